@@ -53,7 +53,8 @@ Status update_geometry(const Robot& robot, const VecN& q, Geometry& g) {
 }
 
 ForwardGeometry::ForwardGeometry(const Robot& robot)
-    : robot_(robot), geometry_(robot), trial_(robot), r_(robot.n_cables()), r_trial_(robot.n_cables()) {}
+    : robot_(robot), geometry_(robot), trial_(robot), r_(robot.n_cables()), r_trial_(robot.n_cables()),
+      llt_(robot.dof()) {}
 
 Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const ForwardGeometrySettings& settings,
                               ForwardGeometryResult& result) {
@@ -74,13 +75,19 @@ Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const Forw
   for (int it = 0; it < settings.max_iterations && !converged; ++it) {
     result.iterations = it + 1;
     // J = dl/dX = -W^T, so the Gauss-Newton step solves (W W^T) dX = W r.
-    const MatN A = geometry_.W * geometry_.W.transpose();
-    const VecN g = geometry_.W * r_;
+    // Coefficient-wise (lazy) products: n x m times m x n is too small for Eigen's blocked GEMM.
+    const MatN A = geometry_.W.lazyProduct(geometry_.W.transpose());
+    const VecN g = geometry_.W.lazyProduct(r_);
     bool accepted = false;
     for (int tries = 0; tries < 30 && !accepted; ++tries) {
       MatN Ad = A;
       Ad.diagonal() += mu * (A.diagonal().array() + 1e-12).matrix();
-      const VecN dq = Ad.ldlt().solve(g);
+      llt_.compute(Ad);  // A + mu diag(A) is positive definite unless W loses rank
+      if (llt_.info() != Eigen::Success) {
+        mu *= 10.0;
+        continue;
+      }
+      const VecN dq = llt_.solve(g);
       if (!dq.allFinite()) break;
       Vec6 dX = Vec6::Zero();
       for (int c = 0; c < n; ++c) dX(idx[c]) = dq(c);

@@ -66,19 +66,21 @@ SotdaSolver::SotdaSolver(const Robot& robot, int capacity)
       polygon_(feasible_.polygon()),
       segment_(feasible_.segment()),
       A_(robot.n_cables()),
-      K0_(MatN::Zero(n_, n_)),
-      Kj_(std::max(r_, 0), MatN::Zero(n_, n_)),
-      K_(MatN::Zero(n_, n_)),
-      lu_(n_),
-      dwe_(VecN::Zero(n_)),
-      dtrans_(VecN::Zero(n_)),
-      y_(VecN::Zero(n_)),
-      tmp_(VecN::Zero(n_)),
-      tmp2_(VecN::Zero(n_)),
+      K0_(Mat6::Zero()),
+      Kj_(std::max(r_, 0), Mat6::Zero()),
+      K_(Mat6::Zero()),
+      dwe_(Vec6::Zero()),
+      dtrans_(Vec6::Zero()),
+      dX6_(Vec6::Zero()),
+      y_(Vec6::Zero()),
+      tmp2_(Vec6::Zero()),
       lam_(VecX::Zero(std::max(r_, 1))),
       lam2_(VecX::Zero(std::max(r_, 1))) {}
 
-bool SotdaSolver::evaluate(const VecX& lam, double& dpd, VecN& dX) {
+// The stiffness algebra is 6 x 6 whatever the pattern, so that it runs on fixed-size matrices:
+// a frozen coordinate's row and column of K0 are the identity (scaled), and zero in K_j, dw_e
+// and d, so the pattern's block of K^-1 dw_e is the pattern's K^-1 dw_e and the rest is zero.
+bool SotdaSolver::evaluate(const VecX& lam, double& dpd) {
   K_ = K0_;  // K(lam) = K0 + sum_j lam_j K_j
   for (int j = 0; j < r_; ++j) K_ += lam(j) * Kj_[j];
   lu_.compute(K_);
@@ -87,22 +89,29 @@ bool SotdaSolver::evaluate(const VecX& lam, double& dpd, VecN& dX) {
     dpd = kNaN;
     return false;
   }
-  dX = lu_.solve(dwe_);  // dX = K^-1 dw_e
-  dpd = dtrans_.dot(dX);  // d^T dp
+  dX6_ = lu_.solve(dwe_);  // dX = K^-1 dw_e
+  dpd = dtrans_.dot(dX6_);  // d^T dp
   return std::isfinite(dpd);
+}
+
+bool SotdaSolver::evaluate(const VecX& lam, double& dpd, VecN& dX) {
+  const bool ok = evaluate(lam, dpd);
+  const auto& idx = screw_indices(robot_.pattern());
+  for (int c = 0; c < n_; ++c) dX(c) = ok ? dX6_(idx[c]) : 0.0;
+  return ok;
 }
 
 bool SotdaSolver::evaluate(const Eigen::Vector2d& lam, double& dpd) {
   lam_(0) = lam(0);
   lam_(1) = lam(1);
-  return evaluate(lam_, dpd, tmp_);
+  return evaluate(lam_, dpd);
 }
 
 bool SotdaSolver::derivatives(const Eigen::Vector2d& lam, double& g, Eigen::Vector2d& grad, Eigen::Matrix2d& hess) {
   if (!evaluate(lam, g)) return false;
   y_ = lu_.transpose().solve(dtrans_);  // K^T y = d, so g = y^T dw_e and dg = -y^T dK dX
-  const VecN dX = tmp_;
-  VecN z[2];
+  const Vec6 dX = dX6_;
+  Vec6 z[2];
   for (int j = 0; j < 2; ++j) {
     tmp2_.noalias() = Kj_[j] * dX;
     grad(j) = -y_.dot(tmp2_);
@@ -128,13 +137,12 @@ void SotdaSolver::add_candidate(const VecX& lam, SotdaResult& out) {
   t.noalias() += space_.N * lam.head(r_);
   t = t.cwiseMax(robot_.t_min()).cwiseMin(robot_.t_max());  // moves a value by at most the tolerance
   double dpd;
-  evaluate(lam, dpd, tmp_);
+  evaluate(lam, dpd);
   out.candidate_dpd(c) = dpd;
 }
 
 double SotdaSolver::residual(const VecN& f, const VecX& t) {
-  tmp2_.noalias() = geometry_.W * t;  // |W t - f|
-  return (tmp2_ - f).norm();
+  return (geometry_.W.lazyProduct(t) - f).norm();  // |W t - f|
 }
 
 bool SotdaSolver::inside(const Eigen::Vector2d& lam, double slack) const {
@@ -145,7 +153,25 @@ bool SotdaSolver::inside(const Eigen::Vector2d& lam, double slack) const {
   return true;
 }
 
+bool geometry_matches(const Robot& robot, const Geometry& g) {
+  return g.W.rows() == robot.dof() && g.W.cols() == robot.n_cables() && g.wg.size() == robot.dof() &&
+         g.W6.cols() == robot.n_cables() && g.l.size() == robot.n_cables();
+}
+
 Status SotdaSolver::solve(const VecN& pose, const VecN& w_e, const SotdaSettings& s, SotdaResult& out) {
+  return solve_prepared(update_geometry(robot_, pose, geometry_), w_e, s, out);
+}
+
+Status SotdaSolver::solve(const Geometry& geometry, const VecN& w_e, const SotdaSettings& s, SotdaResult& out) {
+  if (!geometry_matches(robot_, geometry)) return solve_prepared(Status::InvalidInput, w_e, s, out);
+  if (&geometry != &geometry_) geometry_ = geometry;  // same sizes: a copy without allocation
+  const bool finite = geometry_.W.allFinite() && geometry_.wg.allFinite();
+  return solve_prepared(!finite ? Status::InvalidInput : geometry_.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular,
+                        w_e, s, out);
+}
+
+Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, const SotdaSettings& s,
+                                   SotdaResult& out) {
   out.count = 0;
   out.chosen = -1;
   out.fallback_used = false;
@@ -174,7 +200,7 @@ Status SotdaSolver::solve(const VecN& pose, const VecN& w_e, const SotdaSettings
   if (r_ < 1 || !sizes_ok || !settings_ok || !grid_ok || !mode_ok || w_e.size() != n_ || !w_e.allFinite())
     return out.status = Status::InvalidInput;
 
-  Status st = update_geometry(robot_, pose, geometry_);
+  Status st = geometry_status;
   if (st != Status::Ok) return out.status = st;
   const VecN f = -(w_e + geometry_.wg);  // W t = f, f = -(w_e + w_g)
   const TdaProblem problem{geometry_.W, f, robot_.t_min(), robot_.t_max()};
@@ -185,10 +211,16 @@ Status SotdaSolver::solve(const VecN& pose, const VecN& w_e, const SotdaSettings
   out.tensions_bary = barycenter_result_.tensions;
   const int n_vertices = feasible_.vertex_count();
 
-  dwe_ = s.dwe.size() ? s.dwe : w_e;
   const Vec3 d = s.direction.normalized();
   const auto& idx = screw_indices(robot_.pattern());
-  for (int c = 0; c < n_; ++c) dtrans_(c) = idx[c] < 3 ? d(idx[c]) : 0.0;  // d^T dp, dp = translation of dX
+  dwe_.setZero();
+  dtrans_.setZero();
+  Vec6 free = Vec6::Zero();  // 1 for the pattern's coordinates
+  for (int c = 0; c < n_; ++c) {
+    dwe_(idx[c]) = s.dwe.size() ? s.dwe(c) : w_e(c);
+    dtrans_(idx[c]) = idx[c] < 3 ? d(idx[c]) : 0.0;  // d^T dp, dp = translation of dX
+    free(idx[c]) = 1.0;
+  }
   if (dtrans_.norm() < 1e-12) {  // d is orthogonal to every translation of the pattern (planar: y)
     out.tensions_bary.setZero();
     out.lam_bary.setZero();
@@ -205,11 +237,16 @@ Status SotdaSolver::solve(const VecN& pose, const VecN& w_e, const SotdaSettings
     active_stiffness_of_cable(geometry_, i, A_[i]);
     K6 += space_.t0(i) * A_[i];
   }
-  reduce_to_pattern(robot_.pattern(), K6, K0_);
+  // Frozen coordinates: identity rows and columns in K0 (scaled like K), zero in K_j.
+  const Mat6 keep = free * free.transpose();
+  K0_ = K6.cwiseProduct(keep);
+  const double pad = std::fmax(1.0, K0_.diagonal().cwiseAbs().maxCoeff());
+  for (int c = 0; c < 6; ++c)
+    if (free(c) == 0.0) K0_(c, c) = pad;
   for (int j = 0; j < r_; ++j) {
     K6.setZero();
     for (int i = 0; i < m_; ++i) K6 += space_.N(i, j) * A_[i];
-    reduce_to_pattern(robot_.pattern(), K6, Kj_[j]);
+    Kj_[j] = K6.cwiseProduct(keep);
   }
 
   evaluate(out.lam_bary, out.dpd_bary, out.dX_bary);
@@ -457,7 +494,7 @@ void SotdaSolver::optimal_r1(SotdaResult& out, double tol) {
   auto g_at = [&](double x) {
     double v;
     p(0) = x;
-    return evaluate(p, v, tmp_) ? v : kNaN;
+    return evaluate(p, v) ? v : kNaN;
   };
   double prev_x = a, prev_g = g_at(a);
   int best_j = 0;

@@ -49,23 +49,35 @@ TensionDistribution::TensionDistribution(const Robot& robot, int sotda_capacity)
 
 Status TensionDistribution::solve(TdaMethod method, const VecN& pose, const VecN& w_e, const TdaSettings& s,
                                   TdaResult& out) {
+  const Status st = update_geometry(robot_, pose, geometry_);
+  if (st != Status::Ok) {
+    out.iterations = 0;
+    out.residual = out.bound_violation = 0.0;
+    if (out.tensions.size() == robot_.n_cables()) out.tensions.setZero();  // no error returns a previous result
+    return out.status = out.tensions.size() != robot_.n_cables() ? Status::InvalidInput : st;
+  }
+  return solve(method, geometry_, w_e, s, out);
+}
+
+Status TensionDistribution::solve(TdaMethod method, const Geometry& geometry, const VecN& w_e, const TdaSettings& s,
+                                  TdaResult& out) {
   out.iterations = 0;
   out.residual = out.bound_violation = 0.0;
   if (out.tensions.size() != robot_.n_cables()) return out.status = Status::InvalidInput;
   out.tensions.setZero();  // no error path returns a previous result
-  if (w_e.size() != robot_.dof() || !w_e.allFinite()) return out.status = Status::InvalidInput;
-  if (method == TdaMethod::Sotda) {
-    out.status = sotda_.solve(pose, w_e, s.sotda, sotda_result_);
-    out.tensions = sotda_result_.tensions_is;
-    geometry_ = sotda_.geometry();  // same sizes: a copy without allocation
-    f_ = -(w_e + geometry_.wg);
-    tda_measure(TdaProblem{geometry_.W, f_, robot_.t_min(), robot_.t_max()}, out);
-    return out.status;
-  }
-  const Status st = update_geometry(robot_, pose, geometry_);
-  if (st != Status::Ok) return out.status = st;
+  if (w_e.size() != robot_.dof() || !w_e.allFinite() || !geometry_matches(robot_, geometry))
+    return out.status = Status::InvalidInput;
+  if (&geometry != &geometry_) geometry_ = geometry;  // same sizes: a copy without allocation
+  if (!geometry_.W.allFinite() || !geometry_.wg.allFinite()) return out.status = Status::InvalidInput;
+  if (!(geometry_.l.minCoeff() > 1e-12)) return out.status = Status::Singular;
   f_ = -(w_e + geometry_.wg);  // W t = f
   const TdaProblem p{geometry_.W, f_, robot_.t_min(), robot_.t_max()};
+  if (method == TdaMethod::Sotda) {
+    out.status = sotda_.solve(geometry_, w_e, s.sotda, sotda_result_);
+    out.tensions = sotda_result_.tensions_is;
+    tda_measure(p, out);
+    return out.status;
+  }
   switch (method) {
     case TdaMethod::Sotda: break;
     case TdaMethod::Barycenter: return barycenter_.solve(p, out);

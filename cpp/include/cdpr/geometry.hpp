@@ -51,11 +51,14 @@ class ForwardGeometry {
   Status solve(const VecX& lengths, const VecN& guess, const ForwardGeometrySettings& settings,
                ForwardGeometryResult& result);
   double residual_tolerance = 1e-9;  // m; lengths that no pose reproduces better than this fail
+  // The geometry at the last result's pose (valid after a solve that did not return InvalidInput).
+  const Geometry& geometry() const { return geometry_; }
 
  private:
   const Robot& robot_;
   Geometry geometry_, trial_;
   VecX r_, r_trial_;
+  Eigen::LLT<MatN> llt_;
 };
 
 }  // namespace cdpr

@@ -57,6 +57,9 @@ struct SotdaResult {
 };
 
 // Everything SOTDA needs at a pose, allocated once for a robot.
+// True if g has the sizes of robot's geometry (so that a solver of robot can use it).
+bool geometry_matches(const Robot& robot, const Geometry& g);
+
 class SotdaSolver {
  public:
   explicit SotdaSolver(const Robot& robot, int capacity = 2601);
@@ -74,13 +77,18 @@ class SotdaSolver {
   // method on the analytic gradient and Hessian of d^T dp (dg/dlam_j = -y^T K_j dX with
   // K^T y = d) is run from the best interior sample; (4) the best of all is the SO solution.
   Status solve(const VecN& pose, const VecN& w_e, const SotdaSettings& settings, SotdaResult& out);
+  // The same with the geometry at the pose already computed (update_geometry for this robot),
+  // e.g. by forward geometry in a controller. InvalidInput if its sizes are not this robot's.
+  Status solve(const Geometry& geometry, const VecN& w_e, const SotdaSettings& settings, SotdaResult& out);
 
   const Geometry& geometry() const { return geometry_; }
   const BarycenterSolver& feasible_set() const { return feasible_; }  // t0, N, polygon, vertices
   int capacity() const { return capacity_; }
 
  private:
+  Status solve_prepared(Status geometry_status, const VecN& w_e, const SotdaSettings& settings, SotdaResult& out);
   // d^T dp and dX at lam; false if K(lam) is singular.
+  bool evaluate(const VecX& lam, double& dpd);  // dX in dX6_
   bool evaluate(const VecX& lam, double& dpd, VecN& dX);
   bool evaluate(const Eigen::Vector2d& lam, double& dpd);
   // Gradient and Hessian of d^T dp at lam (r = 2); false if K is singular.
@@ -100,11 +108,12 @@ class SotdaSolver {
   const FeasiblePolygon& polygon_;   // = feasible_.polygon() (r = 2)
   const FeasibleSegment& segment_;   // = feasible_.segment() (r = 1)
   std::vector<Mat6> A_;       // per-cable active stiffness A_i
-  MatN K0_;                   // pattern rows/columns
-  std::vector<MatN> Kj_;      // r of them
-  MatN K_;
-  Eigen::PartialPivLU<MatN> lu_;
-  VecN dwe_, dtrans_, y_, tmp_, tmp2_;
+  // K(lam) = K0 + sum_j lam_j K_j, 6 x 6 with the frozen coordinates padded (sotda.cpp).
+  Mat6 K0_;
+  std::vector<Mat6> Kj_;      // r of them
+  Mat6 K_;
+  Eigen::PartialPivLU<Mat6> lu_;
+  Vec6 dwe_, dtrans_, dX6_, y_, tmp2_;  // dX6_: K^-1 dw_e at the last evaluate
   VecX lam_, lam2_;
   double tension_scale_ = 1.0;
 };

@@ -57,9 +57,14 @@ class TensionDistribution {
   // a rank-deficient W (tensions are then zero); otherwise the method's status (tda/tda.hpp).
   // Allocation-free.
   Status solve(TdaMethod method, const VecN& pose, const VecN& w_e, const TdaSettings& settings, TdaResult& out);
+  // The same with the geometry at the pose already computed (update_geometry for this robot, e.g.
+  // by forward geometry in a controller): InvalidInput if its sizes are not this robot's or its
+  // numbers are not finite, Singular for a zero-length cable.
+  Status solve(TdaMethod method, const Geometry& geometry, const VecN& w_e, const TdaSettings& settings,
+               TdaResult& out);
 
   const Robot& robot() const { return robot_; }
-  const Geometry& geometry() const { return geometry_; }  // at the last pose (not for SOTDA)
+  const Geometry& geometry() const { return geometry_; }  // at the last pose
   const SotdaSolver& sotda_solver() const { return sotda_; }
   const SotdaResult& sotda() const { return sotda_result_; }  // the last SOTDA solve
   const OptimallySafeSolver& optimally_safe_solver() const { return optimally_safe_; }

@@ -1,5 +1,6 @@
 #include "cdpr/sim/plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -32,26 +33,30 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
   if (!(J_ > 0.0) && !p_.winches_locked)
     throw std::invalid_argument("PlantParameters: winch inertia J_drum + G^2 J_rotor must be > 0");
   t_.setZero(m);
+  l_.setZero(m);
   l0_.setZero(m);
-  e_dot_.setZero(m);
   tau_applied_.setZero(m);
-  M_.setZero();
-  b_.setZero();
   // The pattern's coordinates move; the others (out-of-plane, or every rotation of a point mass)
   // are frozen: their rows and columns of M are replaced by the identity with a zero right-hand side.
   mask_.setZero();
   const auto& idx = screw_indices(robot.pattern());
   for (int r = 0; r < robot.dof(); ++r) mask_(idx[r]) = 1.0;
-  // M must be positive definite on the moving coordinates (mass > 0, and inertia for rotations).
+  // M(R) = T M^p T^T with T = diag(R, R) and M^p = M(I) (platform.hpp), so M(R)^-1 = T (M^p)^-1 T^T:
+  // one inverse at set-up. The frozen coordinates' mask commutes with T for every pattern (3R3T:
+  // none frozen; 1R2T: R about y keeps y and the x-z plane; 3T, 2T: R = I), so the masked inverse
+  // transforms the same way.
   Mat6 M;
   platform_mass_matrix(robot, Mat3::Identity(), M);
   for (int r = 0; r < 6; ++r)
     for (int c = 0; c < 6; ++c)
       if (mask_(r) == 0.0 || mask_(c) == 0.0) M(r, c) = (r == c) ? 1.0 : 0.0;
-  llt_.compute(M);
-  if (llt_.info() != Eigen::Success)
+  const Eigen::LLT<Mat6> llt(M);
+  if (llt.info() != Eigen::Success)
     throw std::invalid_argument("Plant: the platform mass matrix is not positive definite on the pattern's "
                                 "coordinates (mass > 0 and, for rotations, a positive definite inertia are needed)");
+  M_inv_p_ = llt.solve(Mat6::Identity());
+  // c_i = 2 zeta sqrt(k_i m) = damping_factor sqrt(k_i)
+  damping_factor_ = 2.0 * p_.damping_ratio * std::sqrt(robot.mass());
   // Default reference: the cable lengths at the home pose (every cable taut at zero tension).
   update_geometry(robot, robot.home_pose(), g_);
   l0_ref_ = g_.l;
@@ -94,31 +99,45 @@ void Plant::unstrained_lengths(const VecX& x, VecX& l0) const {
   l0 = l0_ref_ - p_.winch.drum_radius * x.segment(kTheta, m);  // l0_i = l0_ref_i - r theta_i
 }
 
-void Plant::evaluate_cables(const VecX& x) {
+Vec6 Plant::evaluate_cables(const VecX& x) {
   const int m = robot_.n_cables();
-  Pose P;
-  P.p = x.segment<3>(kP);
-  P.R = rotation_of_state(x);
-  update_geometry(robot_, P, g_);  // Singular (a zero-length cable) leaves u_i = 0: that cable pulls nothing
-  unstrained_lengths(x, l0_);
-  Vec6 V;
-  V.head<3>() = x.segment<3>(kV);
-  V.tail<3>() = x.segment<3>(kW);
+  const Mat3 R = rotation_of_state(x);
+  const Vec3 p = x.segment<3>(kP);
+  const Vec3 v = x.segment<3>(kV);
+  const Vec3 w = x.segment<3>(kW).cwiseProduct(mask_.tail<3>());  // frozen rotations do not move cables
   const double r = p_.winch.drum_radius;
-  const double mass = robot_.mass();
+  const Mat3X& a = robot_.exit_points();
+  const Mat3X& bp = robot_.anchor_points();
+  const double* ES = robot_.ES().data();
+  const double* lx = robot_.l_extra().data();
+  const double* theta = x.data() + kTheta;
+  const double* theta_dot = theta + m;
+  Vec3 F = Vec3::Zero(), M = Vec3::Zero();
   for (int i = 0; i < m; ++i) {
-    const double theta_dot = p_.winches_locked ? 0.0 : x(kTheta + m + i);
-    const double l_dot = -g_.W6.col(i).dot(V);  // dl_i/dt = -w_i^T [v; w]
-    e_dot_(i) = l_dot + r * theta_dot;          // de_i/dt = dl_i/dt + r theta_dot_i
-    const double e = g_.l(i) - l0_(i);
-    if (e <= 0.0) {  // slack: a cable cannot push
+    const Vec3 b = R * bp.col(i);                      // b_i = R b_i^p
+    const Vec3 L = a.col(i) - p - b;                   // L_i = a_i - p - b_i
+    const double l = L.norm();
+    const double l0 = l0_ref_(i) - r * theta[i];       // l0_i = l0_ref_i - r theta_i
+    l_(i) = l;
+    l0_(i) = l0;
+    const double e = l - l0;
+    if (!(e > 0.0) || !(l > 1e-12)) {  // slack (a cable cannot push), or a zero-length cable
       t_(i) = 0.0;
       continue;
     }
-    const double k = robot_.ES()(i) / (l0_(i) + robot_.l_extra()(i));
-    const double c = 2.0 * p_.damping_ratio * std::sqrt(k * mass);
-    t_(i) = std::fmax(0.0, k * e + c * e_dot_(i));
+    const Vec3 u = L * (1.0 / l);
+    // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) (the speed of B_i along u_i)
+    const double e_dot = -u.dot(v + w.cross(b)) + (p_.winches_locked ? 0.0 : r * theta_dot[i]);
+    const double k = ES[i] / (l0 + lx[i]);
+    const double c = damping_factor_ > 0.0 ? damping_factor_ * std::sqrt(k) : 0.0;
+    const double t = std::max(0.0, k * e + c * e_dot);
+    t_(i) = t;
+    F += t * u;                                        // W t = sum t_i [u_i; b_i x u_i]
+    M += t * b.cross(u);
   }
+  Vec6 wrench;
+  wrench << F, M;
+  return wrench;
 }
 
 void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) const {
@@ -127,7 +146,7 @@ void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) const
   applied.resize(m);
   for (int i = 0; i < m; ++i) {
     const double tau_i = tau.size() == m ? tau(i) : 0.0;  // a wrong-sized command gives no torque
-    double t = std::isfinite(tau_i) ? std::fmax(-w.torque_limit, std::fmin(w.torque_limit, tau_i)) : 0.0;
+    double t = std::isfinite(tau_i) ? std::max(-w.torque_limit, std::min(w.torque_limit, tau_i)) : 0.0;
     const double theta_dot = x(kTheta + m + i);
     // At or beyond the speed limit the motor gives no torque that would speed it up further.
     if (std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit && t * theta_dot > 0.0) t = 0.0;
@@ -143,26 +162,23 @@ void Plant::cable_tensions(const VecX& x, VecX& t) {
 void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& dx) {
   const int m = robot_.n_cables();
   if (dx.size() != state_size()) dx.resize(state_size());
-  evaluate_cables(x);
-  const Mat3& R = g_.pose.R;
+  const Vec6 Wt = evaluate_cables(x);
+  const Mat3 R = rotation_of_state(x);
   // Only the pattern's rotations turn the platform (point masses: none; planar: about y only).
   const Vec3 w = x.segment<3>(kW).cwiseProduct(mask_.tail<3>());
 
-  // Platform: M [a; alpha] = W t + w_e + w_g - b, frozen coordinates removed.
-  platform_mass_matrix(robot_, R, M_);
-  platform_bias(robot_, R, w, b_);
-  Vec6 rhs;
-  rhs.noalias() = g_.W6 * t_;
-  rhs += w_e + g_.wg6 - b_;
-  for (int r = 0; r < 6; ++r) {
-    if (mask_(r) != 0.0) continue;
-    M_.row(r).setZero();
-    M_.col(r).setZero();
-    M_(r, r) = 1.0;
-    rhs(r) = 0.0;
-  }
-  llt_.compute(M_);
-  const Vec6 acc = llt_.solve(rhs);
+  // Platform: M [a; alpha] = W t + w_e + w_g - b, frozen coordinates removed, solved as
+  // [a; alpha] = T (M^p)^-1 T^T rhs (constructor).
+  // In F_p (a^p = R^T a, ...): b^p = [m w x (w x c); w x (I w) + m c x (w x (w x c))] with w, c, I
+  // in F_p (platform.hpp), w_g^p = [m g^p; c x m g^p].
+  const Vec3 w_p = R.transpose() * w, c_p = robot_.com(), mg_p = robot_.mass() * (R.transpose() * robot_.gravity());
+  const Vec3 centripetal = robot_.mass() * w_p.cross(w_p.cross(c_p));
+  const Vec6 rhs = Wt + w_e;
+  Vec6 rhs_p, acc_p;
+  rhs_p << R.transpose() * rhs.head<3>() + mg_p - centripetal,
+      R.transpose() * rhs.tail<3>() + c_p.cross(mg_p) - w_p.cross(robot_.inertia() * w_p) - c_p.cross(centripetal);
+  // Frozen coordinates: mask in F_p (the same as in F_b, constructor).
+  acc_p.noalias() = M_inv_p_ * rhs_p.cwiseProduct(mask_);
 
   dx.segment<3>(kP) = x.segment<3>(kV);
   // q_dot = 1/2 [0; w] (x) q  (w in F_b, so the product is on the left): with q = (s, u),
@@ -171,7 +187,8 @@ void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& d
   const Vec3 u = x.segment<3>(kQ + 1);
   dx(kQ) = -0.5 * w.dot(u);
   dx.segment<3>(kQ + 1) = 0.5 * (s * w + w.cross(u));
-  dx.segment<6>(kV) = acc;
+  dx.segment<3>(kV) = (R * acc_p.head<3>()).cwiseProduct(mask_.head<3>());
+  dx.segment<3>(kW) = (R * acc_p.tail<3>()).cwiseProduct(mask_.tail<3>());
 
   // Winches.
   if (p_.winches_locked) {
@@ -180,13 +197,13 @@ void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& d
   }
   applied_torques(x, tau, tau_applied_);
   const WinchParameters& wp = p_.winch;
+  const bool coulomb = wp.coulomb_friction != 0.0;
   for (int i = 0; i < m; ++i) {
     const double theta_dot = x(kTheta + m + i);
     dx(kTheta + i) = theta_dot;
     // J theta_ddot = G tau - r t - b theta_dot - tau_c tanh(theta_dot / omega_c)
-    const double torque = wp.gear_ratio * tau_applied_(i) - wp.drum_radius * t_(i) -
-                          wp.viscous_friction * theta_dot -
-                          wp.coulomb_friction * std::tanh(theta_dot / wp.coulomb_smoothing);
+    double torque = wp.gear_ratio * tau_applied_(i) - wp.drum_radius * t_(i) - wp.viscous_friction * theta_dot;
+    if (coulomb) torque -= wp.coulomb_friction * std::tanh(theta_dot / wp.coulomb_smoothing);
     dx(kTheta + m + i) = torque / J_;
   }
 }
@@ -201,11 +218,11 @@ Pose Plant::pose(const VecX& x) const {
 double Plant::energy(const VecX& x) {
   const int m = robot_.n_cables();
   evaluate_cables(x);
-  const Mat3& R = g_.pose.R;
-  double E = platform_kinetic_energy(robot_, R, x.segment<3>(kV), x.segment<3>(kW));
-  E -= robot_.mass() * robot_.gravity().dot(g_.pose.p + R * robot_.com());  // -m g.(p + c)
+  const Pose P = pose(x);
+  double E = platform_kinetic_energy(robot_, P.R, x.segment<3>(kV), x.segment<3>(kW).cwiseProduct(mask_.tail<3>()));
+  E -= robot_.mass() * robot_.gravity().dot(P.p + P.R * robot_.com());  // -m g.(p + c)
   for (int i = 0; i < m; ++i) {
-    const double e = g_.l(i) - l0_(i);
+    const double e = l_(i) - l0_(i);
     if (e > 0.0) E += 0.5 * robot_.ES()(i) / (l0_(i) + robot_.l_extra()(i)) * e * e;  // 1/2 k_i e_i^2
     if (!p_.winches_locked) E += 0.5 * J_ * x(kTheta + m + i) * x(kTheta + m + i);
   }

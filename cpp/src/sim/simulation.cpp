@@ -115,17 +115,22 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
     const Pose P_true = plant_.pose(x_);
     VecN twist_m(n);
     plant_.unstrained_lengths(x_, l0_);
+    const Geometry* g_meas = &gm_;  // the geometry at the measured pose
     if (c.feedback == Feedback::Encoders) {
       fk_.solve(l0_, q_meas_, fk_settings, fk_result);
-      if (fk_result.pose.allFinite()) q_meas_ = fk_result.pose;
+      if (fk_result.status != Status::InvalidInput && fk_result.pose.allFinite()) {
+        q_meas_ = fk_result.pose;
+        g_meas = &fk_.geometry();  // forward geometry's last iterate: the geometry at q_meas_
+      } else {
+        update_geometry(robot_, q_meas_, gm_);
+      }
       if (!(fk_result.residual < 1e-2)) ++log.fk_failed;
-      update_geometry(robot_, q_meas_, gm_);
       // dl0/dt = -r theta_dot; dl/dt = -W^T twist  =>  twist = -(W W^T)^-1 W dl0/dt
       ldot0_ = -wp.drum_radius * x_.segment(13 + m, m);
-      const MatN A = gm_.W * gm_.W.transpose();
-      tmp_m_ = ldot0_;
-      const VecN Wl = gm_.W * tmp_m_;
-      twist_m = -A.ldlt().solve(Wl);
+      const MatX& W = g_meas->W;
+      const MatN A = W.lazyProduct(W.transpose());  // lazy: too small for a blocked product
+      const VecN Wl = W.lazyProduct(ldot0_);
+      twist_m = -A.llt().solve(Wl);
     } else {
       q_meas_ = coordinates_from_pose(pat, P_true);
       Vec6 tw;
@@ -149,7 +154,7 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
     const Vec6 ff6 = M * expand(pat, VecN(twist_rate_d.col(k))) + b;
     const VecN w_c = reduce(pat, ff6) + c.kp.cwiseProduct(e) + c.kd.cwiseProduct(de);
     // 4. tension distribution: -w_c stands for w_e, so that W t = w_c - w_g
-    st = tda_.solve(s_.method, q_meas_, -w_c, s_.tda, tda_result_);
+    st = tda_.solve(s_.method, *g_meas, -w_c, s_.tda, tda_result_);
     if (st == Status::Ok) {
       t_cmd_ = tda_result_.tensions;
     } else if (st == Status::Infeasible) {

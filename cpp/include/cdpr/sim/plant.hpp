@@ -89,16 +89,16 @@ class Plant {
   const Robot& robot_;
   PlantParameters p_;
   VecX l0_ref_;
-  Geometry g_;
+  Geometry g_;       // set-up only (initial_state)
   double J_ = 0.0;   // winch inertia at the drum
   Vec6 mask_;       // 1 for the pattern's screw coordinates, 0 for the frozen ones
-  // Updates g_, l0_, t_ at state x (tensions with damping from the velocities in x).
-  void evaluate_cables(const VecX& x);
+  Mat6 M_inv_p_;           // (M^p)^-1, the frozen coordinates masked (constructor)
+  double damping_factor_;  // 2 zeta sqrt(m): c_i = damping_factor sqrt(k_i)
+  // Updates l_, l0_, t_ at state x (tensions with damping from the velocities in x) and returns
+  // the cables' wrench W t at P. The hot path of the simulator: no Geometry, no W matrix.
+  Vec6 evaluate_cables(const VecX& x);
   // buffers
-  VecX t_, l0_, e_dot_, tau_applied_;
-  Mat6 M_;
-  Vec6 b_;
-  Eigen::LLT<Mat6> llt_;
+  VecX t_, l_, l0_, tau_applied_;
 };
 
 enum class Integrator { Rk4, SemiImplicitEuler };
