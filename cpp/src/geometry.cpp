@@ -1,5 +1,7 @@
 #include "cdpr/geometry.hpp"
 
+#include "cdpr/stiffness.hpp"
+
 #include <cmath>
 
 namespace cdpr {
@@ -54,7 +56,7 @@ Status update_geometry(const Robot& robot, const VecN& q, Geometry& g) {
 
 ForwardGeometry::ForwardGeometry(const Robot& robot)
     : robot_(robot), geometry_(robot), trial_(robot), r_(robot.n_cables()), r_trial_(robot.n_cables()),
-      llt_(robot.dof()) {}
+      H_(robot.dof(), robot.dof()), lu_(robot.dof()) {}
 
 Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const ForwardGeometrySettings& settings,
                               ForwardGeometryResult& result) {
@@ -74,20 +76,35 @@ Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const Forw
   bool converged = false;
   for (int it = 0; it < settings.max_iterations && !converged; ++it) {
     result.iterations = it + 1;
-    // J = dl/dX = -W^T, so the Gauss-Newton step solves (W W^T) dX = W r.
+    // Newton's method on the gradient of 1/2 |l(X) - lengths|^2, with J = dl/dX = -W^T:
+    //   (W W^T + sum_i r_i A_i) dX = W r,
+    // A_i = d^2 l_i / dX^2 being cable i's active-stiffness matrix (stiffness.hpp: dw_i/dX = -A_i).
+    // The sum matters because encoder lengths miss the cable stretch, so the residual r does not
+    // vanish at the solution: Gauss-Newton alone (W W^T) then converges only linearly (ROWC
+    // under load: a factor ~0.3 per step), Newton quadratically.
     // Coefficient-wise (lazy) products: n x m times m x n is too small for Eigen's blocked GEMM.
     const MatN A = geometry_.W.lazyProduct(geometry_.W.transpose());
     const VecN g = geometry_.W.lazyProduct(r_);
+    Mat6 S6 = Mat6::Zero(), A_i;
+    for (int i = 0; i < m; ++i) {
+      active_stiffness_of_cable(geometry_, i, A_i);
+      S6 += r_(i) * A_i;
+    }
+    reduce_to_pattern(robot_.pattern(), S6, H_);
+    H_ += A;
     bool accepted = false;
     for (int tries = 0; tries < 30 && !accepted; ++tries) {
-      MatN Ad = A;
-      Ad.diagonal() += mu * (A.diagonal().array() + 1e-12).matrix();
-      llt_.compute(Ad);  // A + mu diag(A) is positive definite unless W loses rank
-      if (llt_.info() != Eigen::Success) {
+      // Levenberg-Marquardt damping: far from the solution the Newton matrix may be indefinite;
+      // a rejected step raises mu, which turns the step towards the gradient.
+      MatN Hd = H_;
+      Hd.diagonal() += mu * (A.diagonal().array() + 1e-12).matrix();
+      lu_.compute(Hd);
+      const auto d = lu_.matrixLU().diagonal().cwiseAbs();
+      if (!(d.minCoeff() > 1e-14 * d.maxCoeff())) {
         mu *= 10.0;
         continue;
       }
-      const VecN dq = llt_.solve(g);
+      const VecN dq = lu_.solve(g);
       if (!dq.allFinite()) break;
       Vec6 dX = Vec6::Zero();
       for (int c = 0; c < n; ++c) dX(idx[c]) = dq(c);

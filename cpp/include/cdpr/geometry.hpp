@@ -41,8 +41,10 @@ struct ForwardGeometryResult {
   double residual = 0.0;   // |l(pose) - lengths| (m)
 };
 
-// Forward geometry by Levenberg-Marquardt on the pose, starting from a guess. The residual's
-// Jacobian is dl/dX = -W^T (conventions' screw; orientation updated on SO(3)).
+// Forward geometry by Newton's method with Levenberg-Marquardt damping on the pose (least
+// squares of the length residual), starting from a guess. The residual's Jacobian is
+// dl/dX = -W^T (conventions' screw; orientation updated on SO(3)), its Hessian the per-cable
+// active-stiffness matrices (geometry.cpp).
 // Status: Ok when the step converged and the residual is below residual_tolerance,
 // NotConverged otherwise (the pose is the best iterate), InvalidInput for bad sizes or numbers.
 class ForwardGeometry {
@@ -58,7 +60,8 @@ class ForwardGeometry {
   const Robot& robot_;
   Geometry geometry_, trial_;
   VecX r_, r_trial_;
-  Eigen::LLT<MatN> llt_;
+  MatN H_;
+  Eigen::PartialPivLU<MatN> lu_;
 };
 
 }  // namespace cdpr

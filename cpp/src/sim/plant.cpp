@@ -34,6 +34,16 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
     throw std::invalid_argument("PlantParameters: winch inertia J_drum + G^2 J_rotor must be > 0");
   t_.setZero(m);
   l_.setZero(m);
+  Cables& c = cables_;
+  c.ax = robot.exit_points().row(0).transpose().array();
+  c.ay = robot.exit_points().row(1).transpose().array();
+  c.az = robot.exit_points().row(2).transpose().array();
+  c.bpx = robot.anchor_points().row(0).transpose().array();
+  c.bpy = robot.anchor_points().row(1).transpose().array();
+  c.bpz = robot.anchor_points().row(2).transpose().array();
+  c.ES = robot.ES().array();
+  c.l_extra = robot.l_extra().array();
+  for (Eigen::ArrayXd* a : {&c.bx, &c.by, &c.bz, &c.ux, &c.uy, &c.uz, &c.s, &c.e_dot, &c.k}) a->setZero(m);
   l0_.setZero(m);
   tau_applied_.setZero(m);
   // The pattern's coordinates move; the others (out-of-plane, or every rotation of a point mass)
@@ -106,37 +116,37 @@ Vec6 Plant::evaluate_cables(const VecX& x) {
   const Vec3 v = x.segment<3>(kV);
   const Vec3 w = x.segment<3>(kW).cwiseProduct(mask_.tail<3>());  // frozen rotations do not move cables
   const double r = p_.winch.drum_radius;
-  const Mat3X& a = robot_.exit_points();
-  const Mat3X& bp = robot_.anchor_points();
-  const double* ES = robot_.ES().data();
-  const double* lx = robot_.l_extra().data();
-  const double* theta = x.data() + kTheta;
-  const double* theta_dot = theta + m;
-  Vec3 F = Vec3::Zero(), M = Vec3::Zero();
-  for (int i = 0; i < m; ++i) {
-    const Vec3 b = R * bp.col(i);                      // b_i = R b_i^p
-    const Vec3 L = a.col(i) - p - b;                   // L_i = a_i - p - b_i
-    const double l = L.norm();
-    const double l0 = l0_ref_(i) - r * theta[i];       // l0_i = l0_ref_i - r theta_i
-    l_(i) = l;
-    l0_(i) = l0;
-    const double e = l - l0;
-    if (!(e > 0.0) || !(l > 1e-12)) {  // slack (a cable cannot push), or a zero-length cable
-      t_(i) = 0.0;
-      continue;
-    }
-    const Vec3 u = L * (1.0 / l);
-    // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) (the speed of B_i along u_i)
-    const double e_dot = -u.dot(v + w.cross(b)) + (p_.winches_locked ? 0.0 : r * theta_dot[i]);
-    const double k = ES[i] / (l0 + lx[i]);
-    const double c = damping_factor_ > 0.0 ? damping_factor_ * std::sqrt(k) : 0.0;
-    const double t = std::max(0.0, k * e + c * e_dot);
-    t_(i) = t;
-    F += t * u;                                        // W t = sum t_i [u_i; b_i x u_i]
-    M += t * b.cross(u);
-  }
-  Vec6 wrench;
-  wrench << F, M;
+  const Eigen::Map<const Eigen::ArrayXd> theta(x.data() + kTheta, m), theta_dot(x.data() + kTheta + m, m);
+  // One cable per array entry (structure of arrays, so that the compiler vectorises across cables).
+  Cables& c = cables_;
+  c.bx = R(0, 0) * c.bpx + R(0, 1) * c.bpy + R(0, 2) * c.bpz;  // b_i = R b_i^p
+  c.by = R(1, 0) * c.bpx + R(1, 1) * c.bpy + R(1, 2) * c.bpz;
+  c.bz = R(2, 0) * c.bpx + R(2, 1) * c.bpy + R(2, 2) * c.bpz;
+  c.ux = c.ax - p(0) - c.bx;                                    // L_i = a_i - p - b_i
+  c.uy = c.ay - p(1) - c.by;
+  c.uz = c.az - p(2) - c.bz;
+  l_ = (c.ux.square() + c.uy.square() + c.uz.square()).sqrt().matrix();  // l_i = |L_i|
+  // u_i = L_i / l_i; a zero-length cable has no direction and pulls nothing (u_i = 0)
+  c.s = (l_.array() > 1e-12).select(l_.array().inverse(), 0.0);
+  c.ux *= c.s;
+  c.uy *= c.s;
+  c.uz *= c.s;
+  l0_ = (l0_ref_.array() - r * theta).matrix();                 // l0_i = l0_ref_i - r theta_i
+  // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) (the speed of B_i along u_i)
+  c.e_dot = -(c.ux * (v(0) + w(1) * c.bz - w(2) * c.by) + c.uy * (v(1) + w(2) * c.bx - w(0) * c.bz) +
+              c.uz * (v(2) + w(0) * c.by - w(1) * c.bx));
+  if (!p_.winches_locked) c.e_dot += r * theta_dot;
+  c.k = c.ES / (l0_.array() + c.l_extra);                       // k_i = E S / (l0_i + l_extra,i)
+  c.s = l_.array() - l0_.array();                               // e_i = l_i - l0_i
+  // t_i = max(0, k_i e_i + c_i de_i/dt), zero when slack (e_i <= 0: a cable cannot push)
+  if (damping_factor_ > 0.0)
+    t_ = (c.s > 0.0).select((c.k * c.s + damping_factor_ * c.k.sqrt() * c.e_dot).max(0.0), 0.0).matrix();
+  else
+    t_ = (c.s > 0.0).select(c.k * c.s, 0.0).matrix();
+  const auto t = t_.array();
+  Vec6 wrench;                                                  // W t = sum t_i [u_i; b_i x u_i]
+  wrench << (t * c.ux).sum(), (t * c.uy).sum(), (t * c.uz).sum(), (t * (c.by * c.uz - c.bz * c.uy)).sum(),
+      (t * (c.bz * c.ux - c.bx * c.uz)).sum(), (t * (c.bx * c.uy - c.by * c.ux)).sum();
   return wrench;
 }
 
@@ -197,15 +207,14 @@ void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& d
   }
   applied_torques(x, tau, tau_applied_);
   const WinchParameters& wp = p_.winch;
-  const bool coulomb = wp.coulomb_friction != 0.0;
-  for (int i = 0; i < m; ++i) {
-    const double theta_dot = x(kTheta + m + i);
-    dx(kTheta + i) = theta_dot;
-    // J theta_ddot = G tau - r t - b theta_dot - tau_c tanh(theta_dot / omega_c)
-    double torque = wp.gear_ratio * tau_applied_(i) - wp.drum_radius * t_(i) - wp.viscous_friction * theta_dot;
-    if (coulomb) torque -= wp.coulomb_friction * std::tanh(theta_dot / wp.coulomb_smoothing);
-    dx(kTheta + m + i) = torque / J_;
-  }
+  const Eigen::Map<const Eigen::ArrayXd> theta_dot(x.data() + kTheta + m, m);
+  dx.segment(kTheta, m) = theta_dot.matrix();
+  // J theta_ddot = G tau - r t - b theta_dot - tau_c tanh(theta_dot / omega_c)
+  auto theta_ddot = dx.segment(kTheta + m, m).array();
+  theta_ddot = wp.gear_ratio * tau_applied_.array() - wp.drum_radius * t_.array() - wp.viscous_friction * theta_dot;
+  if (wp.coulomb_friction != 0.0)
+    for (int i = 0; i < m; ++i) theta_ddot(i) -= wp.coulomb_friction * std::tanh(theta_dot(i) / wp.coulomb_smoothing);
+  theta_ddot *= 1.0 / J_;
 }
 
 Pose Plant::pose(const VecX& x) const {

@@ -100,11 +100,13 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
   log.tda_infeasible = log.tda_failed = log.slack_ticks = log.fk_failed = 0;
 
   // Encoder lengths l0 are inconsistent by the cable stretch (a few mm), so forward geometry
-  // converges to a least-squares pose with a non-zero residual. Warm-started from the previous
-  // tick (the platform moves < 1 mm per tick), three Gauss-Newton steps reach it to ~1e-12 m;
-  // a failure is a fit residual above 1 cm.
+  // converges to a least-squares pose with a non-zero residual, millimetres from the true pose.
+  // The first tick starts from pose_d(0) and iterates to convergence; later ticks are
+  // warm-started from the previous one (the platform moves < 1 mm per tick), and two Newton
+  // steps reach the fit (ROWC line under 30 N: 4e-13 m from a converged solve, worst tick). A
+  // failure is a fit residual above 1 cm.
   ForwardGeometrySettings fk_settings;
-  fk_settings.max_iterations = 3;
+  fk_settings.max_iterations = 100;
   fk_settings.tolerance = 1e-12;
   ForwardGeometryResult fk_result;
   Mat6 M;
@@ -118,6 +120,7 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
     const Geometry* g_meas = &gm_;  // the geometry at the measured pose
     if (c.feedback == Feedback::Encoders) {
       fk_.solve(l0_, q_meas_, fk_settings, fk_result);
+      fk_settings.max_iterations = 2;
       if (fk_result.status != Status::InvalidInput && fk_result.pose.allFinite()) {
         q_meas_ = fk_result.pose;
         g_meas = &fk_.geometry();  // forward geometry's last iterate: the geometry at q_meas_

@@ -99,6 +99,10 @@ class Plant {
   Vec6 evaluate_cables(const VecX& x);
   // buffers
   VecX t_, l_, l0_, tau_applied_;
+  struct Cables {  // per-cable constants and scratch, one array entry per cable
+    Eigen::ArrayXd ax, ay, az, bpx, bpy, bpz, ES, l_extra;  // a_i, b_i^p, E S, l_extra (constant)
+    Eigen::ArrayXd bx, by, bz, ux, uy, uz, s, e_dot, k;     // b_i, u_i (L_i first), scratch, de_i/dt, k_i
+  } cables_;
 };
 
 enum class Integrator { Rk4, SemiImplicitEuler };
