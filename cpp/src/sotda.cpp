@@ -74,6 +74,7 @@ SotdaSolver::SotdaSolver(const Robot& robot, int capacity)
       dX6_(Vec6::Zero()),
       y_(Vec6::Zero()),
       tmp2_(Vec6::Zero()),
+      dX_best_(Vec6::Zero()),
       lam_(VecX::Zero(std::max(r_, 1))),
       lam2_(VecX::Zero(std::max(r_, 1))) {}
 
@@ -139,6 +140,10 @@ void SotdaSolver::add_candidate(const VecX& lam, SotdaResult& out) {
   double dpd;
   evaluate(lam, dpd);
   out.candidate_dpd(c) = dpd;
+  if (std::fabs(dpd) < best_abs_dpd_) {  // the SO candidate so far (the first of least |d^T dp|)
+    best_abs_dpd_ = std::fabs(dpd);
+    dX_best_ = dX6_;
+  }
 }
 
 double SotdaSolver::residual(const VecN& f, const VecX& t) {
@@ -174,6 +179,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
                                    SotdaResult& out) {
   out.count = 0;
   out.chosen = -1;
+  best_abs_dpd_ = std::numeric_limits<double>::infinity();
   out.fallback_used = false;
   out.residual = 0.0;
   // Until a solution is found every output is zero, so that no error returns a previous result.
@@ -337,7 +343,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   out.lam_so = out.candidate_lam.col(out.chosen);
   out.tensions_so = out.candidate_tensions.col(out.chosen);
   out.dpd_so = out.candidate_dpd(out.chosen);
-  evaluate(out.lam_so, out.dpd_so, out.dX_so);
+  for (int c = 0; c < n_; ++c) out.dX_so(c) = dX_best_(idx[c]);  // kept by add_candidate
   // Intermediate solution: lam_IS = lam_bary + nu (lam_SO - lam_bary).
   out.lam_is = out.lam_bary + s.nu * (out.lam_so - out.lam_bary);
   out.tensions_is = space_.t0;

@@ -136,6 +136,40 @@ TEST_CASE("forward geometry: IK -> FK round trip to 1e-9 m, allocation-free") {
   }
 }
 
+TEST_CASE("forward geometry: stretched (inconsistent) lengths give the least-squares pose quadratically") {
+  // Encoder lengths miss the cable stretch t_i / k_i, so no pose fits them exactly. The fit is
+  // checked by its first-order optimality, independent of the method: the gradient of
+  // 1/2 |l(X) - lengths|^2 is -W r, r = l(X) - lengths (zero to the cost's round-off). Quadratic
+  // convergence: two steps from a guess 1 mm / 1 mrad from the fit give it to ~1e-9.
+  const Robot robot(cdpr_test::rowc_description());
+  Geometry g(robot);
+  ForwardGeometry fk(robot);
+  ForwardGeometryResult res, res2;
+  ForwardGeometrySettings settings, two;
+  two.max_iterations = 2;
+  std::mt19937 rng(5);
+  double worst_grad = 0.0, worst_two = 0.0, min_residual = 1.0;
+  for (int k = 0; k < 50; ++k) {
+    const VecN q = cdpr_test::random_pose_near(robot.home_pose(), rng, 0.3, 0.2);
+    CHECK(update_geometry(robot, q, g) == Status::Ok);
+    VecX lengths = g.l;
+    for (int i = 0; i < 8; ++i) lengths(i) -= (50.0 + 100.0 * (i % 3)) / g.k(i);  // 50..250 N of stretch
+    const VecN guess = cdpr_test::random_pose_near(q, rng, 1e-3, 1e-3);
+    fk.solve(lengths, guess, settings, res);
+    CHECK(res.status == Status::NotConverged);  // the residual is not zero: a least-squares fit
+    CHECK(res.residual > 1e-3);
+    min_residual = std::fmin(min_residual, res.residual);
+    CHECK(update_geometry(robot, res.pose, g) == Status::Ok);
+    worst_grad = std::fmax(worst_grad, (g.W * (g.l - lengths)).norm());
+    fk.solve(lengths, cdpr_test::random_pose_near(res.pose, rng, 1e-3, 1e-3), two, res2);
+    worst_two = std::fmax(worst_two, (res2.pose - res.pose).cwiseAbs().maxCoeff());
+  }
+  std::printf("  stretched lengths: |W r| = %.2e at the fit (residual >= %.2e m); 2 steps from 1 mm off the fit: %.2e\n",
+              worst_grad, min_residual, worst_two);
+  CHECK(worst_grad < 1e-9);
+  CHECK(worst_two < 1e-8);  // Gauss-Newton alone: ~1e-4 (a factor ~0.3 per step)
+}
+
 TEST_CASE("geometry: update_geometry allocates nothing") {
   const Robot robot(cdpr_test::rowc_description());
   Geometry g(robot);

@@ -1,5 +1,4 @@
 // Tests of the simulated plant (platform dynamics, elastic cables, winches, integrators).
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -454,23 +453,75 @@ TEST_CASE("plant: derivatives and step allocate nothing") {
   CHECK(std::isfinite(sink));
 }
 
-TEST_CASE("plant: timing of 10 s of ROWC with RK4 at dt = 2.5e-4") {
-  const Robot robot(cdpr_test::rowc_description());
-  PlantParameters pp;
-  pp.damping_ratio = 0.05;
-  Plant plant(robot, pp);
-  PlantStepper stepper(plant);
-  const VecX t_eq = plant_test_equilibrium_tensions(robot, robot.home_pose());
-  VecX x;
-  plant.initial_state(robot.home_pose(), t_eq, x);
-  x(8) = 0.01;
-  const VecX tau = t_eq * (pp.winch.drum_radius / pp.winch.gear_ratio);
-  const auto start = std::chrono::steady_clock::now();
-  for (int k = 0; k < 40000; ++k) stepper.step(Integrator::Rk4, 2.5e-4, tau, Vec6::Zero(), x);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("  timing: 10 s simulated in %.3f s = %.3f us per derivative call (160000 calls)\n", s,
-              1e6 * s / 160000.0);
-  CHECK(x.allFinite());
+TEST_CASE("plant: accelerations and tensions match update_geometry and the masked M(X) solve") {
+  // The plant's hot path skips Geometry and uses a constant inverse mass matrix in F_p; this
+  // rebuilds every quantity the direct way (update_geometry, the conventions' tension law,
+  // platform_mass_matrix / platform_bias at R, frozen rows replaced by the identity, LLT).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  double worst_acc = 0.0, worst_t = 0.0, worst_winch = 0.0;
+  for (int variant = 0; variant < 2; ++variant) {
+    const Robot robot(variant == 0 ? cdpr_test::rowc_offset_description() : cdpr_test::rowc_description());
+    const int m = robot.n_cables();
+    PlantParameters pp;
+    pp.damping_ratio = 0.1;
+    pp.winch.viscous_friction = 0.01;
+    pp.winch.coulomb_friction = 0.02;
+    Plant plant(robot, pp);
+    for (int trial = 0; trial < 50; ++trial) {
+      VecX x;
+      plant.initial_state(robot.home_pose(), plant_test_equilibrium_tensions(robot, robot.home_pose()), x);
+      Vec6 dX;
+      dX << plant_test_random_vec(rng, 0.005), plant_test_random_vec(rng, 0.02);
+      plant_test_displace(x, dX);
+      x.segment<3>(7) = plant_test_random_vec(rng, 0.3);
+      x.segment<3>(10) = plant_test_random_vec(rng, 2.0);
+      for (int i = 0; i < m; ++i) {
+        x(13 + i) = 0.02 * U(rng);
+        x(13 + m + i) = 5.0 * U(rng);
+      }
+      const VecX tau = VecX::Constant(m, 0.5) + 0.3 * VecX::Random(m);
+      Vec6 w_e;
+      w_e << plant_test_random_vec(rng, 20.0), plant_test_random_vec(rng, 2.0);
+      VecX dx(plant.state_size());
+      plant.derivatives(x, tau, w_e, dx);
+      // Direct: geometry, tensions, M a = W t + w_e + w_g - b.
+      const Pose P = plant.pose(x);
+      Geometry g(robot);
+      CHECK(update_geometry(robot, P, g) == Status::Ok);
+      VecX t(m), l0(m), t_plant(m);
+      plant.unstrained_lengths(x, l0);
+      Vec6 V;
+      V << x.segment<3>(7), x.segment<3>(10);
+      for (int i = 0; i < m; ++i) {
+        const double k = robot.ES()(i) / (l0(i) + robot.l_extra()(i));
+        const double e = g.l(i) - l0(i), e_dot = -g.W6.col(i).dot(V) + pp.winch.drum_radius * x(13 + m + i);
+        t(i) = e > 0.0 ? std::fmax(0.0, k * e + 2.0 * pp.damping_ratio * std::sqrt(k * robot.mass()) * e_dot) : 0.0;
+      }
+      plant.cable_tensions(x, t_plant);
+      worst_t = std::fmax(worst_t, (t - t_plant).cwiseAbs().maxCoeff());
+      Mat6 M;
+      Vec6 b;
+      platform_mass_matrix(robot, P.R, M);
+      platform_bias(robot, P.R, x.segment<3>(10), b);
+      const Vec6 acc = M.llt().solve(g.W6 * t + w_e + g.wg6 - b);
+      worst_acc = std::fmax(worst_acc, (acc - dx.segment<6>(7)).norm() / (1.0 + acc.norm()));
+      VecX applied(m);
+      plant.applied_torques(x, tau, applied);
+      for (int i = 0; i < m; ++i) {
+        const double rate = x(13 + m + i);
+        const double torque = pp.winch.gear_ratio * applied(i) - pp.winch.drum_radius * t(i) -
+                              pp.winch.viscous_friction * rate -
+                              pp.winch.coulomb_friction * std::tanh(rate / pp.winch.coulomb_smoothing);
+        worst_winch = std::fmax(worst_winch, std::fabs(torque / plant.winch_inertia() - dx(13 + m + i)));
+      }
+    }
+  }
+  std::printf("  plant vs direct: accelerations %.2e (relative), tensions %.2e N, winch %.2e rad/s^2\n", worst_acc,
+              worst_t, worst_winch);
+  CHECK(worst_acc < 1e-10);
+  CHECK(worst_t < 1e-8);
+  CHECK(worst_winch < 1e-8);
 }
 
 TEST_CASE("plant: point-mass and planar patterns keep their frozen coordinates") {

@@ -96,3 +96,53 @@ TEST_CASE("tension distribution: infeasible and bad input, allocation-free for e
   CHECK(tda_method_from_string("optimally_safe", m) && m == TdaMethod::OptimallySafe);
   CHECK(!tda_method_from_string("nope", m));
 }
+
+TEST_CASE("tension distribution: a given geometry gives the pose call's tensions; wrong geometry is named") {
+  const Robot robot(cdpr_test::rowc_offset_description());
+  TensionDistribution tda(robot);
+  TdaSettings settings;
+  settings.sotda.nu = 0.7;
+  TdaResult from_pose(8), from_geometry(8);
+  Geometry g(robot);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  double worst = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const VecN q = cdpr_test::random_pose_near(robot.home_pose(), rng, 0.3, 0.1);
+    VecN we(6);
+    for (int i = 0; i < 6; ++i) we(i) = (i < 3 ? 40.0 : 2.0) * U(rng);
+    CHECK(update_geometry(robot, q, g) == Status::Ok);
+    for (int mi = 0; mi < kTdaMethodCount; ++mi) {
+      const auto method = static_cast<TdaMethod>(mi);
+      const Status a = tda.solve(method, q, we, settings, from_pose);
+      cdpr_test::AllocationScope scope;
+      const Status b = tda.solve(method, g, we, settings, from_geometry);
+      CHECK(scope.count() == 0);
+      CHECK(a == b);
+      worst = std::fmax(worst, (from_pose.tensions - from_geometry.tensions).cwiseAbs().maxCoeff());
+    }
+  }
+  CHECK(worst == 0.0);  // the same computation on the same numbers
+  // A geometry of another robot (3 cables) or with a NaN is InvalidInput, tensions zero.
+  RobotDescription d = cdpr_test::rowc_description();
+  d.pattern = MotionPattern::Point3T;
+  d.exit_points = d.exit_points.leftCols(3).eval();
+  d.anchor_points = Mat3X::Zero(3, 3);
+  d.t_min = d.t_min.head(3).eval();
+  d.t_max = d.t_max.head(3).eval();
+  d.ES = d.ES.head(3).eval();
+  d.l_extra = d.l_extra.head(3).eval();
+  d.inertia.setZero();
+  d.home_pose = d.home_pose.head(3).eval();
+  const Robot other(d);
+  Geometry g_other(other);
+  update_geometry(other, other.home_pose(), g_other);
+  const VecN we = VecN::Zero(6);
+  CHECK(tda.solve(TdaMethod::Sotda, g_other, we, settings, from_geometry) == Status::InvalidInput);
+  CHECK(from_geometry.tensions.norm() == 0.0);
+  update_geometry(robot, robot.home_pose(), g);
+  g.W(0, 0) = std::nan("");
+  for (int mi = 0; mi < kTdaMethodCount; ++mi)
+    CHECK(tda.solve(static_cast<TdaMethod>(mi), g, we, settings, from_geometry) == Status::InvalidInput);
+  CHECK(from_geometry.tensions.norm() == 0.0);
+}

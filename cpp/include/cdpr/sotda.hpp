@@ -114,6 +114,8 @@ class SotdaSolver {
   Mat6 K_;
   Eigen::PartialPivLU<Mat6> lu_;
   Vec6 dwe_, dtrans_, dX6_, y_, tmp2_;  // dX6_: K^-1 dw_e at the last evaluate
+  Vec6 dX_best_;                         // dX at the best candidate so far
+  double best_abs_dpd_ = 0.0;
   VecX lam_, lam2_;
   double tension_scale_ = 1.0;
 };
