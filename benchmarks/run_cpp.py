@@ -1,5 +1,6 @@
-"""Builds the C++ core's benchmark program (cpp/bench) with CMake and runs it: per-call figures
-of geometry, stiffness, tension space and every TDA on ROWC at X0. Figures, not assertions.
+"""Builds the C++ core's benchmark programs (cpp/bench) with CMake and runs them: per-call figures
+of geometry, stiffness, tension space and every TDA on ROWC at X0 (cdpr_bench), then the
+simulator's parts and the 10 s ROWC line of issue 4 (cdpr_bench_sim). Figures, not assertions.
 
     python benchmarks/run_cpp.py [--quick]
 """
@@ -18,3 +19,4 @@ subprocess.run([cmake, "-S", ROOT / "cpp", "-B", BUILD, "-DCMAKE_BUILD_TYPE=Rele
                 f"-DPython3_EXECUTABLE={sys.executable}"], check=True, stdout=subprocess.DEVNULL)
 subprocess.run([cmake, "--build", BUILD, "--parallel", str(os.cpu_count() or 2)], check=True, stdout=subprocess.DEVNULL)
 subprocess.run([BUILD / "cdpr_bench", *sys.argv[1:]], check=True)
+subprocess.run([BUILD / "cdpr_bench_sim", *sys.argv[1:]], check=True)

@@ -36,3 +36,9 @@ def test_cpp_benchmark_builds_and_runs(cpp_build):
     run = subprocess.run([str(cpp_build / "cdpr_bench"), "--quick"], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "us/call" in run.stdout
+
+
+def test_cpp_simulator_benchmark_runs(cpp_build):
+    run = subprocess.run([str(cpp_build / "cdpr_bench_sim"), "--quick"], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "real time" in run.stdout and "status" not in run.stdout  # a run that fails prints its status

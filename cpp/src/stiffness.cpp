@@ -8,14 +8,19 @@ void passive_stiffness(const Geometry& g, Mat6& K_p) {
 }
 
 void active_stiffness_of_cable(const Geometry& g, int i, Mat6& A) {
-  const Vec3 u = g.u.col(i);
-  const Mat3 P = Mat3::Identity() - u * u.transpose();  // P_i = I - u_i u_i^T
-  const Mat3 B = skew(g.b.col(i));                        // [b_i]x;  G_i = [I, -B], G_i^T = [I; B]
+  // A_i = (1/l_i) [[P, -P B], [B P, -B P B]] - [[0, 0], [0, [u]x B]], P = I - u u^T, B = [b_i]x,
+  // expanded into outer products with c = b x u (the moment row of W) so that no 3 x 3 product
+  // is formed: P B = B + u c^T, B P = B - c u^T, B P B = b b^T - |b|^2 I + c c^T,
+  // [u]x B = b u^T - (u.b) I.
+  const Vec3 u = g.u.col(i), b = g.b.col(i);
+  const Vec3 c = b.cross(u);
+  const Mat3 B = skew(b);
   const double s = 1.0 / g.l(i);
-  A.topLeftCorner<3, 3>() = s * P;
-  A.topRightCorner<3, 3>() = -s * P * B;
-  A.bottomLeftCorner<3, 3>() = s * B * P;
-  A.bottomRightCorner<3, 3>() = -s * B * P * B - skew(u) * B;
+  A.topLeftCorner<3, 3>() = s * (Mat3::Identity() - u * u.transpose());
+  A.topRightCorner<3, 3>() = -s * (B + u * c.transpose());
+  A.bottomLeftCorner<3, 3>() = s * (B - c * u.transpose());
+  A.bottomRightCorner<3, 3>() = -s * (b * b.transpose() + c * c.transpose()) - b * u.transpose();
+  A.bottomRightCorner<3, 3>().diagonal().array() += s * b.squaredNorm() + u.dot(b);
 }
 
 void active_stiffness(const Geometry& g, const VecX& tensions, Mat6& K_a) {
