@@ -37,6 +37,32 @@ inline cdpr::RobotDescription rowc_offset_description() {
   return d;
 }
 
+// A planar (1R2T, x-z plane) 4-cable robot with an offset centre of mass (in plane).
+inline cdpr::RobotDescription planar4_description() {
+  using namespace cdpr;
+  RobotDescription d;
+  d.name = "planar4";
+  d.pattern = MotionPattern::Planar1R2T;
+  d.exit_points.resize(3, 4);
+  d.exit_points << 0.0, 3.0, 3.0, 0.0,  //
+    0.0, 0.0, 0.0, 0.0,        //
+      1.5, 1.5, 0.0, 0.0;
+  d.anchor_points.resize(3, 4);
+  d.anchor_points << -0.1, 0.1, 0.1, -0.1,  //
+    0.0, 0.0, 0.0, 0.0,          //
+      0.15, 0.15, -0.15, -0.15;
+  d.t_min = VecX::Constant(4, 10.0);
+  d.t_max = VecX::Constant(4, 200.0);
+  d.ES = VecX::Constant(4, 6e4);
+  d.l_extra = VecX::Zero(4);
+  d.mass = 3.0;
+  d.com = Vec3(0.01, 0.0, -0.02);
+  d.inertia = Vec3(0.025, 0.0325, 0.0125).asDiagonal();
+  d.home_pose.resize(3);
+  d.home_pose << 1.5, 0.7, 0.0;
+  return d;
+}
+
 inline cdpr::VecN random_pose_near(const cdpr::VecN& home, std::mt19937& rng, double dp, double da) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   cdpr::VecN q = home;

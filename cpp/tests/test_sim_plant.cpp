@@ -460,8 +460,12 @@ TEST_CASE("plant: accelerations and tensions match update_geometry and the maske
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   double worst_acc = 0.0, worst_t = 0.0, worst_winch = 0.0;
-  for (int variant = 0; variant < 2; ++variant) {
-    const Robot robot(variant == 0 ? cdpr_test::rowc_offset_description() : cdpr_test::rowc_description());
+  for (int variant = 0; variant < 3; ++variant) {
+    // ROWC with an offset centre of mass, ROWC, and a planar (1R2T) robot, where the frozen
+    // coordinates must come out as in the masked solve.
+    const Robot robot(variant == 0   ? cdpr_test::rowc_offset_description()
+                      : variant == 1 ? cdpr_test::rowc_description()
+                                     : cdpr_test::planar4_description());
     const int m = robot.n_cables();
     PlantParameters pp;
     pp.damping_ratio = 0.1;
@@ -471,11 +475,11 @@ TEST_CASE("plant: accelerations and tensions match update_geometry and the maske
     for (int trial = 0; trial < 50; ++trial) {
       VecX x;
       plant.initial_state(robot.home_pose(), plant_test_equilibrium_tensions(robot, robot.home_pose()), x);
-      Vec6 dX;
+      Vec6 dX, mask = plant.coordinate_mask();
       dX << plant_test_random_vec(rng, 0.005), plant_test_random_vec(rng, 0.02);
-      plant_test_displace(x, dX);
-      x.segment<3>(7) = plant_test_random_vec(rng, 0.3);
-      x.segment<3>(10) = plant_test_random_vec(rng, 2.0);
+      plant_test_displace(x, dX.cwiseProduct(mask));
+      x.segment<3>(7) = plant_test_random_vec(rng, 0.3).cwiseProduct(mask.head<3>());
+      x.segment<3>(10) = plant_test_random_vec(rng, 2.0).cwiseProduct(mask.tail<3>());
       for (int i = 0; i < m; ++i) {
         x(13 + i) = 0.02 * U(rng);
         x(13 + m + i) = 5.0 * U(rng);
@@ -504,7 +508,15 @@ TEST_CASE("plant: accelerations and tensions match update_geometry and the maske
       Vec6 b;
       platform_mass_matrix(robot, P.R, M);
       platform_bias(robot, P.R, x.segment<3>(10), b);
-      const Vec6 acc = M.llt().solve(g.W6 * t + w_e + g.wg6 - b);
+      Vec6 rhs = g.W6 * t + w_e + g.wg6 - b;
+      for (int r = 0; r < 6; ++r)  // frozen coordinates: identity rows and columns, zero right-hand side
+        if (mask(r) == 0.0) {
+          M.row(r).setZero();
+          M.col(r).setZero();
+          M(r, r) = 1.0;
+          rhs(r) = 0.0;
+        }
+      const Vec6 acc = M.llt().solve(rhs);
       worst_acc = std::fmax(worst_acc, (acc - dx.segment<6>(7)).norm() / (1.0 + acc.norm()));
       VecX applied(m);
       plant.applied_torques(x, tau, applied);
@@ -554,27 +566,7 @@ TEST_CASE("plant: point-mass and planar patterns keep their frozen coordinates")
   }
   // 1R2T: a planar robot in the x-z plane, disturbed in plane, with an offset com (in plane).
   {
-    RobotDescription d;
-    d.name = "planar4";
-    d.pattern = MotionPattern::Planar1R2T;
-    d.exit_points.resize(3, 4);
-    d.exit_points << 0.0, 3.0, 3.0, 0.0,  //
-        0.0, 0.0, 0.0, 0.0,                //
-        1.5, 1.5, 0.0, 0.0;
-    d.anchor_points.resize(3, 4);
-    d.anchor_points << -0.1, 0.1, 0.1, -0.1,  //
-        0.0, 0.0, 0.0, 0.0,                    //
-        0.15, 0.15, -0.15, -0.15;
-    d.t_min = VecX::Constant(4, 10.0);
-    d.t_max = VecX::Constant(4, 200.0);
-    d.ES = VecX::Constant(4, 6e4);
-    d.l_extra = VecX::Zero(4);
-    d.mass = 3.0;
-    d.com = Vec3(0.01, 0.0, -0.02);
-    d.inertia = Vec3(0.025, 0.0325, 0.0125).asDiagonal();
-    d.home_pose.resize(3);
-    d.home_pose << 1.5, 0.7, 0.0;
-    const Robot robot(d);
+    const Robot robot(cdpr_test::planar4_description());
     PlantParameters pp;
     pp.winches_locked = true;
     Plant plant(robot, pp);
