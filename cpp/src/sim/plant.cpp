@@ -109,9 +109,8 @@ void Plant::unstrained_lengths(const VecX& x, VecX& l0) const {
   l0 = l0_ref_ - p_.winch.drum_radius * x.segment(kTheta, m);  // l0_i = l0_ref_i - r theta_i
 }
 
-Vec6 Plant::evaluate_cables(const VecX& x) {
+Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
   const int m = robot_.n_cables();
-  const Mat3 R = rotation_of_state(x);
   const Vec3 p = x.segment<3>(kP);
   const Vec3 v = x.segment<3>(kV);
   const Vec3 w = x.segment<3>(kW).cwiseProduct(mask_.tail<3>());  // frozen rotations do not move cables
@@ -165,15 +164,15 @@ void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) const
 }
 
 void Plant::cable_tensions(const VecX& x, VecX& t) {
-  evaluate_cables(x);
+  evaluate_cables(x, rotation_of_state(x));
   t = t_;
 }
 
 void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& dx) {
   const int m = robot_.n_cables();
   if (dx.size() != state_size()) dx.resize(state_size());
-  const Vec6 Wt = evaluate_cables(x);
   const Mat3 R = rotation_of_state(x);
+  const Vec6 Wt = evaluate_cables(x, R);
   // Only the pattern's rotations turn the platform (point masses: none; planar: about y only).
   const Vec3 w = x.segment<3>(kW).cwiseProduct(mask_.tail<3>());
 
@@ -226,7 +225,7 @@ Pose Plant::pose(const VecX& x) const {
 
 double Plant::energy(const VecX& x) {
   const int m = robot_.n_cables();
-  evaluate_cables(x);
+  evaluate_cables(x, rotation_of_state(x));
   const Pose P = pose(x);
   double E = platform_kinetic_energy(robot_, P.R, x.segment<3>(kV), x.segment<3>(kW).cwiseProduct(mask_.tail<3>()));
   E -= robot_.mass() * robot_.gravity().dot(P.p + P.R * robot_.com());  // -m g.(p + c)

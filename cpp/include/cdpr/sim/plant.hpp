@@ -94,9 +94,10 @@ class Plant {
   Vec6 mask_;       // 1 for the pattern's screw coordinates, 0 for the frozen ones
   Mat6 M_inv_p_;           // (M^p)^-1, the frozen coordinates masked (constructor)
   double damping_factor_;  // 2 zeta sqrt(m): c_i = damping_factor sqrt(k_i)
-  // Updates l_, l0_, t_ at state x (tensions with damping from the velocities in x) and returns
-  // the cables' wrench W t at P. The hot path of the simulator: no Geometry, no W matrix.
-  Vec6 evaluate_cables(const VecX& x);
+  // Updates l_, l0_, t_ at state x, whose rotation is R (tensions with damping from the
+  // velocities in x), and returns the cables' wrench W t at P. The hot path of the simulator:
+  // no Geometry, no W matrix.
+  Vec6 evaluate_cables(const VecX& x, const Mat3& R);
   // buffers
   VecX t_, l_, l0_, tau_applied_;
   struct Cables {  // per-cable constants and scratch, one array entry per cable
