@@ -1,0 +1,108 @@
+"""The built-in plant against MuJoCo's physics (tests/mujoco_plant.py builds the same robot:
+platform as a free body, cables as dead-band spring tendons, winches as carriages on slide
+joints). Both integrate with RK4 at 0.25 ms; the same inputs must give the same motion."""
+
+import numpy as np
+import pytest
+
+import cdpr
+from cdpr import trajectory
+
+from mujoco_plant import mjcf, set_cable_stiffness
+
+mujoco = pytest.importorskip("mujoco")  # a test dependency (pip install .[test]): never skipped in CI
+
+DT = 2.5e-4
+STEPS = 4  # RK4 steps per 1 ms control tick
+
+
+def _robot(com=(0.01, -0.005, 0.02)) -> cdpr.Robot:
+    """ROWC with an offset centre of mass, a full inertia and extra cable lengths, so that the
+    moment transport, the products of inertia and k_i = E S / (l0_i + l_extra,i) all matter."""
+    base = cdpr.load_robot("rowc")
+    inertia = np.diag(base.inertia)
+    inertia = np.array([[inertia[0], 0.002, -0.001], [0.002, inertia[1], 0.0015], [-0.001, 0.0015, inertia[2]]])
+    return cdpr.Robot.from_arrays(base.exit_points, base.anchor_points, t_min=10.0, t_max=150.0, ES=base.ES,
+                                  mass=base.mass, com=com, inertia=inertia,
+                                  home_pose=base.home_pose, l_extra=np.linspace(0.0, 0.7, 8), name="rowc_offset")
+
+
+def _replay(robot, res, wrench_at, winch, damping_ratio):
+    """Runs MuJoCo from the built-in run's initial state with its motor torques (held over each
+    tick, as in the built-in loop) and its external wrench; returns poses and l0 at the ticks."""
+    ticks = len(res.time)
+    l0_ref = res.l0[0]
+    model = mujoco.MjModel.from_xml_string(mjcf(robot, res.pose[0], l0_ref, dt=DT, winch=winch,
+                                                damping_ratio=damping_ratio))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    platform = model.body("platform").id
+    m = robot.n_cables
+    nq_w = m if winch is not None else 0
+    poses, l0s = np.zeros((ticks, 6)), np.zeros((ticks, m))
+    for k in range(ticks):
+        l0s[k] = set_cable_stiffness(model, data, robot, l0_ref, winch, damping_ratio)
+        p = data.qpos[nq_w:nq_w + 3]
+        R = data.xmat[platform].reshape(3, 3)
+        poses[k] = cdpr.pose_from_rotation(p, R)
+        if winch is not None:
+            data.ctrl[:] = winch.gear_ratio * res.motor_torque[k] / winch.drum_radius  # G tau / r on the carriage
+        w = np.asarray(wrench_at(res.time[k]), float)
+        c = R @ robot.com  # MuJoCo applies xfrc_applied at the centre of mass: move the moment there
+        data.xfrc_applied[platform, :3] = w[:3]
+        data.xfrc_applied[platform, 3:] = w[3:] - np.cross(c, w[:3])
+        for _ in range(STEPS):
+            mujoco.mj_step(model, data)
+    return poses, l0s
+
+
+def _compare(res, poses):
+    dp = np.abs(res.pose[:, :3] - poses[:, :3]).max()
+    da = np.abs(res.pose[:, 3:] - poses[:, 3:]).max()
+    motion = np.abs(res.pose[:, :3] - res.pose[0, :3]).max()
+    turn = np.abs(res.pose[:, 3:] - res.pose[0, 3:]).max()
+    return dp, da, motion, turn
+
+
+# The external wrench is held over each 1 ms tick: the built-in loop holds it at P, MuJoCo's
+# xfrc_applied at the centre of mass. With an offset centre of mass the two holds differ by the
+# rotation within a tick, unless the external force is zero (a pure moment is the same about
+# every point). So: offset centre of mass with a moment step, centred one with a full wrench.
+@pytest.mark.parametrize("com, wrench", [((0.01, -0.005, 0.02), [0.0, 0.0, 0.0, 0.5, -0.3, 1.0]),
+                                         ((0.0, 0.0, 0.0), [5.0, 30.0, -3.0, 0.5, -0.3, 1.0])])
+def test_locked_winches_match_mujoco(com, wrench):
+    robot = _robot(com)
+    wrench = np.asarray(wrench)
+    ext = cdpr.ExternalWrench.step(wrench, at=0.05)
+    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 0.6), external_wrench=ext, method="barycenter",
+                        winches_locked=True, damping_ratio=0.02)
+    poses, _ = _replay(robot, res, lambda t: wrench if t >= 0.05 else np.zeros(6), None, 0.02)
+    dp, da, motion, turn = _compare(res, poses)
+    print(f"locked winches, com {com}, 0.6 s: |dp| {dp:.2e} m (motion {motion * 1e3:.2f} mm), |da| {da:.2e} rad "
+          f"(rotation {turn * 1e3:.2f} mrad)")
+    assert motion > 1e-4 and turn > 5e-3  # it moved and turned: the comparison can fail
+    # Seen: 1e-14 m and 1.5e-8 rad; the rotation differs by how the two RK4s carry the
+    # orientation (a quaternion renormalised after the step here, the exponential map in MuJoCo).
+    assert dp < 1e-10 and da < 1e-7
+
+
+def test_free_winches_closed_loop_replay_matches_mujoco():
+    # The built-in closed loop (encoders, SOTDA, PD) drives the winches; MuJoCo replays its motor
+    # torques open loop. Torque-driven winches hold no pose by themselves, so without the PD the
+    # two runs drift apart exponentially from round-off (x30 per 0.1 s): the window is 0.15 s,
+    # with the platform accelerating along a line and under a 30 N step.
+    robot = _robot(com=(0.0, 0.0, 0.0))
+    wrench = np.array([0.0, 30.0, 0.0, 0.0, 0.0, 0.0])
+    ext = cdpr.ExternalWrench.step(wrench, at=0.01)
+    start = robot.home_pose
+    end = start + np.array([0.01, 0.0, 0.005, 0.0, 0.0, 0.01])
+    res = cdpr.simulate(robot, trajectory.line(start, end, 0.15), external_wrench=ext, method="sotda", nu=0.9)
+    poses, l0s = _replay(robot, res, lambda t: wrench if t >= 0.01 else np.zeros(6), cdpr.WinchParameters(), 0.05)
+    dp, da, motion, turn = _compare(res, poses)
+    winding = np.abs(res.l0 - res.l0[0]).max()
+    dl0 = np.abs(res.l0 - l0s).max()
+    print(f"free winches, 0.15 s replay: |dp| {dp:.2e} m (motion {motion * 1e3:.2f} mm), |da| {da:.2e} rad "
+          f"(rotation {turn * 1e3:.2f} mrad), |dl0| {dl0:.2e} m (winding {winding * 1e3:.2f} mm)")
+    assert motion > 1e-3 and winding > 1e-3  # the platform moved and the winches turned
+    # Seen: 5e-8 m, 1.2e-6 rad, 1.3e-7 m, limited by the drift above.
+    assert dp < 5e-7 and da < 1e-5 and dl0 < 1e-6
