@@ -21,10 +21,10 @@ def _vec(v) -> str:
     return " ".join(f"{x:.17g}" for x in np.ravel(v))
 
 
-def mjcf(robot: cdpr.Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch: cdpr.WinchParameters | None,
-         damping_ratio: float) -> str:
+def mjcf(robot: cdpr.Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch: cdpr.WinchParameters | None) -> str:
     """MJCF of `robot` with the platform at `pose` (3R3T coordinates) and unstrained lengths
-    l0_ref; winch None locks the winches (no carriages)."""
+    l0_ref; winch None locks the winches (no carriages). Stiffness and damping are set after
+    loading (set_cable_stiffness)."""
     u = robot.unit_vectors(pose)  # (m, 3), from B_i towards A_i
     q = _quaternion(cdpr.rotation_matrix(pose))
     I = robot.inertia

@@ -32,8 +32,7 @@ def _replay(robot, res, wrench_at, winch, damping_ratio):
     tick, as in the built-in loop) and its external wrench; returns poses and l0 at the ticks."""
     ticks = len(res.time)
     l0_ref = res.l0[0]
-    model = mujoco.MjModel.from_xml_string(mjcf(robot, res.pose[0], l0_ref, dt=DT, winch=winch,
-                                                damping_ratio=damping_ratio))
+    model = mujoco.MjModel.from_xml_string(mjcf(robot, res.pose[0], l0_ref, dt=DT, winch=winch))
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     platform = model.body("platform").id
