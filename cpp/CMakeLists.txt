@@ -76,6 +76,7 @@ if(CDPR_BUILD_TESTS)
     tests/test_tda_qp.cpp
     tests/test_tension_distribution.cpp
     tests/test_sim_plant.cpp
+    tests/test_lu6.cpp
   )
   target_link_libraries(cdpr_core_tests PRIVATE cdpr::core)
 endif()

@@ -56,12 +56,14 @@ Status update_geometry(const Robot& robot, const VecN& q, Geometry& g) {
 
 ForwardGeometry::ForwardGeometry(const Robot& robot)
     : robot_(robot), geometry_(robot), trial_(robot), r_(robot.n_cables()), r_trial_(robot.n_cables()),
-      H_(robot.dof(), robot.dof()), lu_(robot.dof()) {}
+      H_(Mat6::Zero()), free_(Vec6::Zero()) {
+  const auto& idx = screw_indices(robot.pattern());
+  for (int c = 0; c < robot.dof(); ++c) free_(idx[c]) = 1.0;
+}
 
 Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const ForwardGeometrySettings& settings,
                               ForwardGeometryResult& result) {
   const int m = robot_.n_cables(), n = robot_.dof();
-  const auto& idx = screw_indices(robot_.pattern());
   result.iterations = 0;
   result.pose = guess;
   result.residual = 0.0;
@@ -82,32 +84,40 @@ Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const Forw
     // The sum matters because encoder lengths miss the cable stretch, so the residual r does not
     // vanish at the solution: Gauss-Newton alone (W W^T) then converges only linearly (ROWC
     // under load: a factor ~0.3 per step), Newton quadratically.
-    // Coefficient-wise (lazy) products: n x m times m x n is too small for Eigen's blocked GEMM.
-    const MatN A = geometry_.W.lazyProduct(geometry_.W.transpose());
-    const VecN g = geometry_.W.lazyProduct(r_);
-    Mat6 S6 = Mat6::Zero(), A_i;
+    // Fixed-size 6 x 6 algebra whatever the pattern: a frozen coordinate's row and column are
+    // the identity (scaled) and its gradient zero, so its step is zero. Coefficient-wise (lazy)
+    // products: 6 x m times m x 6 is too small for Eigen's blocked GEMM.
+    const Mat6X& W6 = geometry_.W6;
+    Mat6 A = W6.lazyProduct(W6.transpose());
+    Vec6 g = W6.lazyProduct(r_);
+    H_ = A;
+    Mat6 A_i;
     for (int i = 0; i < m; ++i) {
       active_stiffness_of_cable(geometry_, i, A_i);
-      S6 += r_(i) * A_i;
+      H_ += r_(i) * A_i;
     }
-    reduce_to_pattern(robot_.pattern(), S6, H_);
-    H_ += A;
+    const double pad = std::fmax(1.0, A.diagonal().cwiseAbs().maxCoeff());
+    for (int c = 0; c < 6; ++c) {
+      if (free_(c) != 0.0) continue;
+      H_.row(c).setZero();
+      H_.col(c).setZero();
+      H_(c, c) = pad;
+      A(c, c) = 0.0;
+      g(c) = 0.0;
+    }
     bool accepted = false;
     for (int tries = 0; tries < 30 && !accepted; ++tries) {
       // Levenberg-Marquardt damping: far from the solution the Newton matrix may be indefinite;
       // a rejected step raises mu, which turns the step towards the gradient.
-      MatN Hd = H_;
+      Mat6 Hd = H_;
       Hd.diagonal() += mu * (A.diagonal().array() + 1e-12).matrix();
       lu_.compute(Hd);
-      const auto d = lu_.matrixLU().diagonal().cwiseAbs();
-      if (!(d.minCoeff() > 1e-14 * d.maxCoeff())) {
+      if (!(lu_.min_pivot() > 1e-14 * lu_.max_pivot())) {
         mu *= 10.0;
         continue;
       }
-      const VecN dq = lu_.solve(g);
-      if (!dq.allFinite()) break;
-      Vec6 dX = Vec6::Zero();
-      for (int c = 0; c < n; ++c) dX(idx[c]) = dq(c);
+      const Vec6 dX = lu_.solve(g);
+      if (!dX.allFinite()) break;
       Pose p = geometry_.pose;
       apply_screw(dX, p);
       if (update_geometry(robot_, p, trial_) != Status::Ok) {
@@ -122,7 +132,7 @@ Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const Forw
         cost = trial_cost;
         mu = std::fmax(mu / 10.0, 1e-12);
         accepted = true;
-        if (dq.norm() < settings.tolerance) converged = true;
+        if (dX.norm() < settings.tolerance) converged = true;
       } else {
         mu *= 10.0;
       }

@@ -85,8 +85,7 @@ bool SotdaSolver::evaluate(const VecX& lam, double& dpd) {
   K_ = K0_;  // K(lam) = K0 + sum_j lam_j K_j
   for (int j = 0; j < r_; ++j) K_ += lam(j) * Kj_[j];
   lu_.compute(K_);
-  const auto d = lu_.matrixLU().diagonal().cwiseAbs();
-  if (!(d.minCoeff() > 1e-13 * d.maxCoeff())) {
+  if (!(lu_.min_pivot() > 1e-13 * lu_.max_pivot())) {
     dpd = kNaN;
     return false;
   }
@@ -110,7 +109,7 @@ bool SotdaSolver::evaluate(const Eigen::Vector2d& lam, double& dpd) {
 
 bool SotdaSolver::derivatives(const Eigen::Vector2d& lam, double& g, Eigen::Vector2d& grad, Eigen::Matrix2d& hess) {
   if (!evaluate(lam, g)) return false;
-  y_ = lu_.transpose().solve(dtrans_);  // K^T y = d, so g = y^T dw_e and dg = -y^T dK dX
+  y_ = lu_.solve_transposed(dtrans_);  // K^T y = d, so g = y^T dw_e and dg = -y^T dK dX
   const Vec6 dX = dX6_;
   Vec6 z[2];
   for (int j = 0; j < 2; ++j) {

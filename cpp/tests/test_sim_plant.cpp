@@ -460,12 +460,17 @@ TEST_CASE("plant: accelerations and tensions match update_geometry and the maske
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   double worst_acc = 0.0, worst_t = 0.0, worst_winch = 0.0;
-  for (int variant = 0; variant < 3; ++variant) {
-    // ROWC with an offset centre of mass, ROWC, and a planar (1R2T) robot, where the frozen
-    // coordinates must come out as in the masked solve.
+  // ROWC with an offset centre of mass, ROWC, a planar (1R2T) robot, where the frozen
+  // coordinates must come out as in the masked solve, and ROWC without its last cable (an odd
+  // count: the plant pads its per-cable arrays to pairs).
+  RobotDescription seven = cdpr_test::rowc_offset_description();
+  for (Mat3X* points : {&seven.exit_points, &seven.anchor_points}) *points = points->leftCols(7).eval();
+  for (VecX* values : {&seven.t_min, &seven.t_max, &seven.ES, &seven.l_extra}) *values = values->head(7).eval();
+  for (int variant = 0; variant < 4; ++variant) {
     const Robot robot(variant == 0   ? cdpr_test::rowc_offset_description()
                       : variant == 1 ? cdpr_test::rowc_description()
-                                     : cdpr_test::planar4_description());
+                      : variant == 2 ? cdpr_test::planar4_description()
+                                     : seven);
     const int m = robot.n_cables();
     PlantParameters pp;
     pp.damping_ratio = 0.1;

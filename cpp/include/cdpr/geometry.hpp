@@ -4,6 +4,7 @@
 // functions never allocate.
 #pragma once
 #include "cdpr/robot.hpp"
+#include "cdpr/lu6.hpp"
 #include "cdpr/status.hpp"
 
 namespace cdpr {
@@ -60,8 +61,9 @@ class ForwardGeometry {
   const Robot& robot_;
   Geometry geometry_, trial_;
   VecX r_, r_trial_;
-  MatN H_;
-  Eigen::PartialPivLU<MatN> lu_;
+  Mat6 H_;                        // Newton matrix, frozen coordinates padded (geometry.cpp)
+  Lu6 lu_;
+  Vec6 free_;                     // 1 for the pattern's screw coordinates
 };
 
 }  // namespace cdpr

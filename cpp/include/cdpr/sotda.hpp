@@ -112,7 +112,7 @@ class SotdaSolver {
   Mat6 K0_;
   std::vector<Mat6> Kj_;      // r of them
   Mat6 K_;
-  Eigen::PartialPivLU<Mat6> lu_;
+  Lu6 lu_;
   Vec6 dwe_, dtrans_, dX6_, y_, tmp2_;  // dX6_: K^-1 dw_e at the last evaluate
   Vec6 dX_best_;                         // dX at the best candidate so far
   double best_abs_dpd_ = 0.0;

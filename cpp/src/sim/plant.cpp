@@ -32,19 +32,26 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
   J_ = w.drum_inertia + w.gear_ratio * w.gear_ratio * w.rotor_inertia;
   if (!(J_ > 0.0) && !p_.winches_locked)
     throw std::invalid_argument("PlantParameters: winch inertia J_drum + G^2 J_rotor must be > 0");
-  t_.setZero(m);
-  l_.setZero(m);
+  // Per-cable arrays padded to an even length; a padding cable has E S = 0 (no tension).
   Cables& c = cables_;
-  c.ax = robot.exit_points().row(0).transpose().array();
-  c.ay = robot.exit_points().row(1).transpose().array();
-  c.az = robot.exit_points().row(2).transpose().array();
-  c.bpx = robot.anchor_points().row(0).transpose().array();
-  c.bpy = robot.anchor_points().row(1).transpose().array();
-  c.bpz = robot.anchor_points().row(2).transpose().array();
-  c.ES = robot.ES().array();
-  c.l_extra = robot.l_extra().array();
-  for (Eigen::ArrayXd* a : {&c.bx, &c.by, &c.bz, &c.ux, &c.uy, &c.uz, &c.s, &c.e_dot, &c.k}) a->setZero(m);
-  l0_.setZero(m);
+  const int m2 = m + (m % 2);
+  for (Eigen::ArrayXd* a : {&c.ax, &c.ay, &c.az, &c.bpx, &c.bpy, &c.bpz, &c.ES, &c.l_extra, &c.l0_ref, &c.theta,
+                            &c.theta_dot, &c.l, &c.l0, &c.t})
+    a->setOnes(m2);
+  c.ax.head(m) = robot.exit_points().row(0).transpose().array();
+  c.ay.head(m) = robot.exit_points().row(1).transpose().array();
+  c.az.head(m) = robot.exit_points().row(2).transpose().array();
+  c.bpx.head(m) = robot.anchor_points().row(0).transpose().array();
+  c.bpy.head(m) = robot.anchor_points().row(1).transpose().array();
+  c.bpz.head(m) = robot.anchor_points().row(2).transpose().array();
+  c.bpx.tail(m2 - m).setZero();
+  c.bpy.tail(m2 - m).setZero();
+  c.bpz.tail(m2 - m).setZero();
+  c.ES.head(m) = robot.ES().array();
+  c.ES.tail(m2 - m).setZero();
+  c.l_extra.head(m) = robot.l_extra().array();
+  c.theta.setZero();
+  c.theta_dot.setZero();
   tau_applied_.setZero(m);
   // The pattern's coordinates move; the others (out-of-plane, or every rotation of a point mass)
   // are frozen: their rows and columns of M are replaced by the identity with a zero right-hand side.
@@ -70,12 +77,14 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
   // Default reference: the cable lengths at the home pose (every cable taut at zero tension).
   update_geometry(robot, robot.home_pose(), g_);
   l0_ref_ = g_.l;
+  cables_.l0_ref.head(m) = l0_ref_.array();
 }
 
 Status Plant::set_l0_ref(const VecX& l0_ref) {
   if (l0_ref.size() != robot_.n_cables() || !l0_ref.allFinite() || (l0_ref.array() <= 0.0).any())
     return Status::InvalidInput;
   l0_ref_ = l0_ref;
+  cables_.l0_ref.head(l0_ref.size()) = l0_ref_.array();
   return Status::Ok;
 }
 
@@ -91,6 +100,7 @@ Status Plant::initial_state(const VecN& pose, const VecX& tensions, VecX& x) {
   // k_i (l_i - l0_i) = t_i with k_i = E S / (l0_i + l_extra,i), solved for l0_i (theta = 0).
   for (int i = 0; i < m; ++i)
     l0_ref_(i) = (robot_.ES()(i) * g_.l(i) - tensions(i) * robot_.l_extra()(i)) / (robot_.ES()(i) + tensions(i));
+  cables_.l0_ref.head(m) = l0_ref_.array();
   x.setZero(state_size());
   x.segment<3>(kP) = P.p;
   Eigen::Quaterniond q(P.R);
@@ -110,42 +120,59 @@ void Plant::unstrained_lengths(const VecX& x, VecX& l0) const {
 }
 
 Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
+  using A2 = Eigen::Array2d;  // two cables at a time, in SIMD registers (the arrays are padded)
+  using In = Eigen::Map<const A2>;
+  using Out = Eigen::Map<A2>;
   const int m = robot_.n_cables();
+  Cables& c = cables_;
+  const int m2 = static_cast<int>(c.ax.size());
+  const double r = p_.winch.drum_radius;
+  const double rd = p_.winches_locked ? 0.0 : r;  // a locked drum does not turn
+  const double* theta = x.data() + kTheta;  // an odd count reads padded copies
+  const double* theta_dot = theta + m;
+  if (m2 != m) {
+    c.theta.head(m) = x.segment(kTheta, m).array();
+    c.theta_dot.head(m) = x.segment(kTheta + m, m).array();
+    theta = c.theta.data();
+    theta_dot = c.theta_dot.data();
+  }
   const Vec3 p = x.segment<3>(kP);
   const Vec3 v = x.segment<3>(kV);
   const Vec3 w = x.segment<3>(kW).cwiseProduct(mask_.tail<3>());  // frozen rotations do not move cables
-  const double r = p_.winch.drum_radius;
-  const Eigen::Map<const Eigen::ArrayXd> theta(x.data() + kTheta, m), theta_dot(x.data() + kTheta + m, m);
-  // One cable per array entry (structure of arrays, so that the compiler vectorises across cables).
-  Cables& c = cables_;
-  c.bx = R(0, 0) * c.bpx + R(0, 1) * c.bpy + R(0, 2) * c.bpz;  // b_i = R b_i^p
-  c.by = R(1, 0) * c.bpx + R(1, 1) * c.bpy + R(1, 2) * c.bpz;
-  c.bz = R(2, 0) * c.bpx + R(2, 1) * c.bpy + R(2, 2) * c.bpz;
-  c.ux = c.ax - p(0) - c.bx;                                    // L_i = a_i - p - b_i
-  c.uy = c.ay - p(1) - c.by;
-  c.uz = c.az - p(2) - c.bz;
-  l_ = (c.ux.square() + c.uy.square() + c.uz.square()).sqrt().matrix();  // l_i = |L_i|
-  // u_i = L_i / l_i; a zero-length cable has no direction and pulls nothing (u_i = 0)
-  c.s = (l_.array() > 1e-12).select(l_.array().inverse(), 0.0);
-  c.ux *= c.s;
-  c.uy *= c.s;
-  c.uz *= c.s;
-  l0_ = (l0_ref_.array() - r * theta).matrix();                 // l0_i = l0_ref_i - r theta_i
-  // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) (the speed of B_i along u_i)
-  c.e_dot = -(c.ux * (v(0) + w(1) * c.bz - w(2) * c.by) + c.uy * (v(1) + w(2) * c.bx - w(0) * c.bz) +
-              c.uz * (v(2) + w(0) * c.by - w(1) * c.bx));
-  if (!p_.winches_locked) c.e_dot += r * theta_dot;
-  c.k = c.ES / (l0_.array() + c.l_extra);                       // k_i = E S / (l0_i + l_extra,i)
-  c.s = l_.array() - l0_.array();                               // e_i = l_i - l0_i
-  // t_i = max(0, k_i e_i + c_i de_i/dt), zero when slack (e_i <= 0: a cable cannot push)
-  if (damping_factor_ > 0.0)
-    t_ = (c.s > 0.0).select((c.k * c.s + damping_factor_ * c.k.sqrt() * c.e_dot).max(0.0), 0.0).matrix();
-  else
-    t_ = (c.s > 0.0).select(c.k * c.s, 0.0).matrix();
-  const auto t = t_.array();
-  Vec6 wrench;                                                  // W t = sum t_i [u_i; b_i x u_i]
-  wrench << (t * c.ux).sum(), (t * c.uy).sum(), (t * c.uz).sum(), (t * (c.by * c.uz - c.bz * c.uy)).sum(),
-      (t * (c.bz * c.ux - c.bx * c.uz)).sum(), (t * (c.bx * c.uy - c.by * c.ux)).sum();
+  A2 F0 = A2::Zero(), F1 = A2::Zero(), F2 = A2::Zero(), M0 = A2::Zero(), M1 = A2::Zero(), M2 = A2::Zero();
+  for (int i = 0; i < m2; i += 2) {
+    const In bpx(c.bpx.data() + i), bpy(c.bpy.data() + i), bpz(c.bpz.data() + i);
+    const A2 b0 = R(0, 0) * bpx + R(0, 1) * bpy + R(0, 2) * bpz;  // b_i = R b_i^p
+    const A2 b1 = R(1, 0) * bpx + R(1, 1) * bpy + R(1, 2) * bpz;
+    const A2 b2 = R(2, 0) * bpx + R(2, 1) * bpy + R(2, 2) * bpz;
+    const A2 L0 = In(c.ax.data() + i) - p(0) - b0;               // L_i = a_i - p - b_i
+    const A2 L1 = In(c.ay.data() + i) - p(1) - b1;
+    const A2 L2 = In(c.az.data() + i) - p(2) - b2;
+    const A2 l = (L0 * L0 + L1 * L1 + L2 * L2).sqrt();           // l_i = |L_i|
+    // u_i = L_i / l_i (a cable shorter than 1e-12 m is slack, l0_i > 0, so its u_i never pulls)
+    const A2 inv = l.max(1e-12).inverse();
+    const A2 u0 = L0 * inv, u1 = L1 * inv, u2 = L2 * inv;
+    const A2 l0 = In(c.l0_ref.data() + i) - r * In(theta + i);  // l0_i = l0_ref_i - r theta_i
+    // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) (the speed of B_i along u_i)
+    const A2 e_dot = rd * In(theta_dot + i) - (u0 * (v(0) + w(1) * b2 - w(2) * b1) +
+                                                       u1 * (v(1) + w(2) * b0 - w(0) * b2) +
+                                                       u2 * (v(2) + w(0) * b1 - w(1) * b0));
+    const A2 k = In(c.ES.data() + i) / (l0 + In(c.l_extra.data() + i));  // k_i = E S / (l0_i + l_extra,i)
+    const A2 e = l - l0;                                                   // e_i = l_i - l0_i
+    // t_i = max(0, k_i e_i + c_i de_i/dt), c_i = 2 zeta sqrt(k_i m); zero when slack (e_i <= 0)
+    const A2 t = (e > 0.0).select((k * e + damping_factor_ * k.sqrt() * e_dot).max(0.0), 0.0);
+    Out(c.l.data() + i) = l;
+    Out(c.l0.data() + i) = l0;
+    Out(c.t.data() + i) = t;
+    F0 += t * u0;  // W t = sum t_i [u_i; b_i x u_i]
+    F1 += t * u1;
+    F2 += t * u2;
+    M0 += t * (b1 * u2 - b2 * u1);
+    M1 += t * (b2 * u0 - b0 * u2);
+    M2 += t * (b0 * u1 - b1 * u0);
+  }
+  Vec6 wrench;
+  wrench << F0.sum(), F1.sum(), F2.sum(), M0.sum(), M1.sum(), M2.sum();
   return wrench;
 }
 
@@ -165,7 +192,7 @@ void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) const
 
 void Plant::cable_tensions(const VecX& x, VecX& t) {
   evaluate_cables(x, rotation_of_state(x));
-  t = t_;
+  t = cables_.t.head(robot_.n_cables()).matrix();
 }
 
 void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& dx) {
@@ -210,7 +237,7 @@ void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& d
   dx.segment(kTheta, m) = theta_dot.matrix();
   // J theta_ddot = G tau - r t - b theta_dot - tau_c tanh(theta_dot / omega_c)
   auto theta_ddot = dx.segment(kTheta + m, m).array();
-  theta_ddot = wp.gear_ratio * tau_applied_.array() - wp.drum_radius * t_.array() - wp.viscous_friction * theta_dot;
+  theta_ddot = wp.gear_ratio * tau_applied_.array() - wp.drum_radius * cables_.t.head(m) - wp.viscous_friction * theta_dot;
   if (wp.coulomb_friction != 0.0)
     for (int i = 0; i < m; ++i) theta_ddot(i) -= wp.coulomb_friction * std::tanh(theta_dot(i) / wp.coulomb_smoothing);
   theta_ddot *= 1.0 / J_;
@@ -230,8 +257,8 @@ double Plant::energy(const VecX& x) {
   double E = platform_kinetic_energy(robot_, P.R, x.segment<3>(kV), x.segment<3>(kW).cwiseProduct(mask_.tail<3>()));
   E -= robot_.mass() * robot_.gravity().dot(P.p + P.R * robot_.com());  // -m g.(p + c)
   for (int i = 0; i < m; ++i) {
-    const double e = l_(i) - l0_(i);
-    if (e > 0.0) E += 0.5 * robot_.ES()(i) / (l0_(i) + robot_.l_extra()(i)) * e * e;  // 1/2 k_i e_i^2
+    const double e = cables_.l(i) - cables_.l0(i);
+    if (e > 0.0) E += 0.5 * robot_.ES()(i) / (cables_.l0(i) + robot_.l_extra()(i)) * e * e;  // 1/2 k_i e_i^2
     if (!p_.winches_locked) E += 0.5 * J_ * x(kTheta + m + i) * x(kTheta + m + i);
   }
   return E;

@@ -94,15 +94,16 @@ class Plant {
   Vec6 mask_;       // 1 for the pattern's screw coordinates, 0 for the frozen ones
   Mat6 M_inv_p_;           // (M^p)^-1, the frozen coordinates masked (constructor)
   double damping_factor_;  // 2 zeta sqrt(m): c_i = damping_factor sqrt(k_i)
-  // Updates l_, l0_, t_ at state x, whose rotation is R (tensions with damping from the
+  // Updates cables_.l, l0, t at state x, whose rotation is R (tensions with damping from the
   // velocities in x), and returns the cables' wrench W t at P. The hot path of the simulator:
   // no Geometry, no W matrix.
   Vec6 evaluate_cables(const VecX& x, const Mat3& R);
   // buffers
-  VecX t_, l_, l0_, tau_applied_;
-  struct Cables {  // per-cable constants and scratch, one array entry per cable
+  VecX tau_applied_;
+  struct Cables {  // one array entry per cable, padded to an even count (plant.cpp)
     Eigen::ArrayXd ax, ay, az, bpx, bpy, bpz, ES, l_extra;  // a_i, b_i^p, E S, l_extra (constant)
-    Eigen::ArrayXd bx, by, bz, ux, uy, uz, s, e_dot, k;     // b_i, u_i (L_i first), scratch, de_i/dt, k_i
+    Eigen::ArrayXd l0_ref, theta, theta_dot;                 // copies of l0_ref_ and the state
+    Eigen::ArrayXd l, l0, t;                                 // results
   } cables_;
 };
 
