@@ -52,7 +52,6 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
   c.l_extra.head(m) = robot.l_extra().array();
   c.theta.setZero();
   c.theta_dot.setZero();
-  tau_applied_.setZero(m);
   // The pattern's coordinates move; the others (out-of-plane, or every rotation of a point mass)
   // are frozen: their rows and columns of M are replaced by the identity with a zero right-hand side.
   mask_.setZero();
@@ -176,18 +175,19 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
   return wrench;
 }
 
+double Plant::applied_torque(double tau, double theta_dot) const {
+  const WinchParameters& w = p_.winch;
+  double t = std::isfinite(tau) ? std::max(-w.torque_limit, std::min(w.torque_limit, tau)) : 0.0;
+  // At or beyond the speed limit the motor gives no torque that would speed it up further.
+  if (std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit && t * theta_dot > 0.0) t = 0.0;
+  return t;
+}
+
 void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) const {
   const int m = robot_.n_cables();
-  const WinchParameters& w = p_.winch;
   applied.resize(m);
-  for (int i = 0; i < m; ++i) {
-    const double tau_i = tau.size() == m ? tau(i) : 0.0;  // a wrong-sized command gives no torque
-    double t = std::isfinite(tau_i) ? std::max(-w.torque_limit, std::min(w.torque_limit, tau_i)) : 0.0;
-    const double theta_dot = x(kTheta + m + i);
-    // At or beyond the speed limit the motor gives no torque that would speed it up further.
-    if (std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit && t * theta_dot > 0.0) t = 0.0;
-    applied(i) = t;
-  }
+  for (int i = 0; i < m; ++i)  // a wrong-sized command gives no torque
+    applied(i) = applied_torque(tau.size() == m ? tau(i) : 0.0, x(kTheta + m + i));
 }
 
 void Plant::cable_tensions(const VecX& x, VecX& t) {
@@ -231,16 +231,21 @@ void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& d
     dx.segment(kTheta, 2 * m).setZero();
     return;
   }
-  applied_torques(x, tau, tau_applied_);
   const WinchParameters& wp = p_.winch;
-  const Eigen::Map<const Eigen::ArrayXd> theta_dot(x.data() + kTheta + m, m);
-  dx.segment(kTheta, m) = theta_dot.matrix();
-  // J theta_ddot = G tau - r t - b theta_dot - tau_c tanh(theta_dot / omega_c)
-  auto theta_ddot = dx.segment(kTheta + m, m).array();
-  theta_ddot = wp.gear_ratio * tau_applied_.array() - wp.drum_radius * cables_.t.head(m) - wp.viscous_friction * theta_dot;
-  if (wp.coulomb_friction != 0.0)
-    for (int i = 0; i < m; ++i) theta_ddot(i) -= wp.coulomb_friction * std::tanh(theta_dot(i) / wp.coulomb_smoothing);
-  theta_ddot *= 1.0 / J_;
+  const bool coulomb = wp.coulomb_friction != 0.0;
+  const bool tau_ok = tau.size() == m;  // a wrong-sized command gives no torque
+  const double inv_J = 1.0 / J_;
+  const double* theta_dot = x.data() + kTheta + m;
+  double* out = dx.data() + kTheta;
+  for (int i = 0; i < m; ++i) {
+    const double rate = theta_dot[i];
+    out[i] = rate;
+    // J theta_ddot = G tau - r t - b theta_dot - tau_c tanh(theta_dot / omega_c)
+    double torque = wp.gear_ratio * applied_torque(tau_ok ? tau(i) : 0.0, rate) - wp.drum_radius * cables_.t(i) -
+                    wp.viscous_friction * rate;
+    if (coulomb) torque -= wp.coulomb_friction * std::tanh(rate / wp.coulomb_smoothing);
+    out[m + i] = torque * inv_J;
+  }
 }
 
 Pose Plant::pose(const VecX& x) const {

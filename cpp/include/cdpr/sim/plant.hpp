@@ -98,8 +98,9 @@ class Plant {
   // velocities in x), and returns the cables' wrench W t at P. The hot path of the simulator:
   // no Geometry, no W matrix.
   Vec6 evaluate_cables(const VecX& x, const Mat3& R);
+  // The motor torque after saturation and the speed limit, for a command tau at drum rate theta_dot.
+  double applied_torque(double tau, double theta_dot) const;
   // buffers
-  VecX tau_applied_;
   struct Cables {  // one array entry per cable, padded to an even count (plant.cpp)
     Eigen::ArrayXd ax, ay, az, bpx, bpy, bpz, ES, l_extra;  // a_i, b_i^p, E S, l_extra (constant)
     Eigen::ArrayXd l0_ref, theta, theta_dot;                 // copies of l0_ref_ and the state
