@@ -97,13 +97,15 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
   if (st != Status::Ok) return st;
   t_cmd_ = tda_result_.tensions;
   q_meas_ = q0;
+  twist_prev_.setZero(n);
   log.tda_infeasible = log.tda_failed = log.slack_ticks = log.fk_failed = 0;
 
   // Encoder lengths l0 are inconsistent by the cable stretch (a few mm), so forward geometry
   // converges to a least-squares pose with a non-zero residual, millimetres from the true pose.
-  // The first tick starts from pose_d(0) and iterates to convergence; later ticks are
-  // warm-started from the previous one (the platform moves < 1 mm per tick), and two Newton
-  // steps reach the fit (ROWC line under 30 N: 4e-13 m from a converged solve, worst tick). A
+  // The first tick starts from pose_d(0) and iterates to convergence; later ticks start from
+  // the last measurement moved on by the last measured twist, and one Newton step (quadratic
+  // convergence) reaches the fit: on the ROWC line under 30 N within 3e-9 m of a converged
+  // solve at the worst tick (the start-up transient), far below an encoder's resolution. A
   // failure is a fit residual above 1 cm.
   ForwardGeometrySettings fk_settings;
   fk_settings.max_iterations = 100;
@@ -119,8 +121,12 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
     plant_.unstrained_lengths(x_, l0_);
     const Geometry* g_meas = &gm_;  // the geometry at the measured pose
     if (c.feedback == Feedback::Encoders) {
-      fk_.solve(l0_, q_meas_, fk_settings, fk_result);
-      fk_settings.max_iterations = 2;
+      // Guess: the last measured pose moved on by the last measured twist over one tick, so that
+      // the guess is within ~(acceleration) T^2 of the fit.
+      Pose guess = pose_from_coordinates(pat, q_meas_);
+      apply_screw(expand(pat, twist_prev_) * T, guess);
+      fk_.solve(l0_, coordinates_from_pose(pat, guess), fk_settings, fk_result);
+      fk_settings.max_iterations = 1;
       if (fk_result.status != Status::InvalidInput && fk_result.pose.allFinite()) {
         q_meas_ = fk_result.pose;
         g_meas = &fk_.geometry();  // forward geometry's last iterate: the geometry at q_meas_
@@ -134,6 +140,7 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
       const MatN A = W.lazyProduct(W.transpose());  // lazy: too small for a blocked product
       const VecN Wl = W.lazyProduct(ldot0_);
       twist_m = -A.llt().solve(Wl);
+      twist_prev_ = twist_m;
     } else {
       q_meas_ = coordinates_from_pose(pat, P_true);
       Vec6 tw;

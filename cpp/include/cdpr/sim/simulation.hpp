@@ -97,7 +97,7 @@ class Simulation {
   Geometry gm_;
   TdaResult tda_result_;
   VecX x_, tau_, t_cmd_, l0_, ldot0_, tmp_m_;
-  VecN q_meas_;
+  VecN q_meas_, twist_prev_;
 };
 
 // Settles the plant with the winches locked at the unstrained lengths that give `tensions` at
