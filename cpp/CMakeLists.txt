@@ -42,6 +42,7 @@ set(CDPR_CORE_SOURCES
   src/tda/simplex.cpp
   src/sim/platform.cpp
   src/sim/plant.cpp
+  src/sim/controller.cpp
   src/sim/simulation.cpp
 )
 add_library(cdpr_core STATIC ${CDPR_CORE_SOURCES})

@@ -51,6 +51,21 @@ const std::array<int, 6>& screw_indices(MotionPattern pattern) {
   return spatial;
 }
 
+Vec6 screw_from_coordinates(MotionPattern pattern, const VecN& v) {
+  Vec6 out = Vec6::Zero();
+  const auto& idx = screw_indices(pattern);
+  for (int c = 0; c < v.size(); ++c) out(idx[c]) = v(c);
+  return out;
+}
+
+VecN coordinates_from_screw(MotionPattern pattern, const Vec6& v) {
+  const int n = dof(pattern);
+  const auto& idx = screw_indices(pattern);
+  VecN out(n);
+  for (int c = 0; c < n; ++c) out(c) = v(idx[c]);
+  return out;
+}
+
 Pose pose_from_coordinates(MotionPattern pattern, const VecN& q) {
   Pose pose;
   switch (pattern) {

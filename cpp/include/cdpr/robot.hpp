@@ -30,6 +30,10 @@ int dof(MotionPattern pattern);
 // (3R3T: 0..5, 1R2T: x, z, rot_y = {0, 2, 4}, 3T: {0, 1, 2}, 2T: {0, 2}). Entries past dof() are unused.
 const std::array<int, 6>& screw_indices(MotionPattern pattern);
 
+// A pattern-coordinate vector (size dof) as a 6-D screw or wrench (zeros elsewhere), and back.
+Vec6 screw_from_coordinates(MotionPattern pattern, const VecN& v);
+VecN coordinates_from_screw(MotionPattern pattern, const Vec6& v);
+
 // Pose from the pattern's coordinates q (size dof) and back.
 Pose pose_from_coordinates(MotionPattern pattern, const VecN& q);
 VecN coordinates_from_pose(MotionPattern pattern, const Pose& pose);

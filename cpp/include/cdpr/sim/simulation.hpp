@@ -1,37 +1,17 @@
-// The closed loop of the seed's Fig. 3: a PD controller on the platform pose plus a dynamic
-// feedforward give a wrench, the tension distribution turns it into cable tensions, the
-// torque-controlled winches apply them to the plant (plant.hpp).
-//
-// Control tick k (rate f_c, period T = 1 / f_c; the plant is integrated with a fixed step dt,
-// T / dt steps per tick, torques and the external wrench held over a tick):
-//  1. measure: Encoders: X_m = forward geometry of the unstrained lengths l0(theta) (cable
-//     stretch is invisible, as on the prototype), twist_m = -(W W^T)^-1 W dl0/dt; TruePose:
-//     the plant's pose and twist;
-//  2. error: e = [p_d - p_m; log(R_d R_m^T)] (rotation vector), de = twist_d - twist_m, both in
-//     the pattern's coordinates;
-//  3. wrench the cables must produce besides gravity: w_c = M(X_m) [a_d; alpha_d]
-//     + b(X_m, w_d) + Kp e + Kd de (platform.hpp), so W t = w_c - w_g;
-//  4. TDA at X_m with the wrench -w_c standing for w_e (so f = -(w_e + w_g) = w_c - w_g);
-//     if it reports Infeasible the least-violating tensions are used and the event counted;
-//     on any other failure the previous command is kept (also counted);
-//  5. motor torque tau_i = (r t_i + friction compensation) / G.
+// The closed loop of the seed's Fig. 3: the controller (controller.hpp: PD plus dynamic
+// feedforward, then the tension distribution) drives the torque-controlled winches of the plant
+// (plant.hpp). Control tick k (rate f_c, period T = 1 / f_c): the controller reads the encoders
+// (or the true pose) and returns motor torques, which are held, with the external wrench, over
+// the T / dt integration steps of the tick.
 // The desired trajectory arrives sampled at the ticks: pose (pattern coordinates), twist and
 // twist rate in screw form (pattern rows of [v; w] and [a; alpha]).
 #pragma once
 #include <functional>
 
+#include "cdpr/sim/controller.hpp"
 #include "cdpr/sim/plant.hpp"
-#include "cdpr/tension_distribution.hpp"
 
 namespace cdpr {
-
-enum class Feedback { Encoders, TruePose };
-
-struct ControllerSettings {
-  VecN kp, kd;                 // diagonal PD gains, pattern coordinates (n each)
-  Feedback feedback = Feedback::Encoders;
-  bool friction_compensation = false;
-};
 
 // External wrench on the platform (6-D, at P, in F_b).
 struct ExternalWrench {
@@ -74,6 +54,8 @@ struct SimulationLog {
 
 class Simulation {
  public:
+  // Set-up only: throws std::invalid_argument for bad plant or controller settings (gains of
+  // the wrong size, non-positive winch parameters, ...), naming them.
   Simulation(const Robot& robot, const SimulationSettings& settings);
   // Runs the loop over the ticks of the trajectory (pose_d: n x ticks, twist_d, twist_rate_d:
   // n x ticks). Initial state: at rest at pose_d(0), the cables carrying the TDA's tensions for
@@ -92,12 +74,10 @@ class Simulation {
   SimulationSettings s_;
   Plant plant_;
   PlantStepper stepper_;
-  TensionDistribution tda_;
-  ForwardGeometry fk_;
-  Geometry gm_;
-  TdaResult tda_result_;
-  VecX x_, tau_, t_cmd_, l0_, ldot0_, tmp_m_;
-  VecN q_meas_, twist_prev_;
+  Controller controller_;
+  ControllerInput in_;
+  ControllerOutput out_;
+  VecX x_, tmp_m_;
 };
 
 // Settles the plant with the winches locked at the unstrained lengths that give `tensions` at

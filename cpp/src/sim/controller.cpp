@@ -1,0 +1,145 @@
+#include "cdpr/sim/controller.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cdpr/sim/platform.hpp"
+
+namespace cdpr {
+
+ControllerInput::ControllerInput(const Robot& robot)
+    : l0(VecX::Zero(robot.n_cables())),
+      theta_dot(VecX::Zero(robot.n_cables())),
+      pose(VecN::Zero(robot.dof())),
+      twist(VecN::Zero(robot.dof())),
+      pose_d(VecN::Zero(robot.dof())),
+      twist_d(VecN::Zero(robot.dof())),
+      twist_rate_d(VecN::Zero(robot.dof())) {}
+
+ControllerOutput::ControllerOutput(const Robot& robot)
+    : tau(VecX::Zero(robot.n_cables())),
+      tensions(VecX::Zero(robot.n_cables())),
+      pose_measured(VecN::Zero(robot.dof())) {}
+
+Controller::Controller(const Robot& robot, const ControllerSettings& settings, TdaMethod method,
+                       const TdaSettings& tda, const WinchParameters& winch, double period)
+    : robot_(robot),
+      s_(settings),
+      method_(method),
+      tda_settings_(tda),
+      winch_(winch),
+      period_(period),
+      tda_(robot),
+      fk_(robot),
+      gm_(robot),
+      tda_result_(robot.n_cables()),
+      t_cmd_(VecX::Zero(robot.n_cables())),
+      ldot0_(VecX::Zero(robot.n_cables())),
+      q_meas_(robot.home_pose()),
+      twist_prev_(VecN::Zero(robot.dof())) {
+  const int n = robot.dof();
+  if (s_.kp.size() != n || s_.kd.size() != n || !s_.kp.allFinite() || !s_.kd.allFinite())
+    throw std::invalid_argument("ControllerSettings: kp and kd need one finite gain per coordinate");
+  if (!(period > 0.0) || !std::isfinite(period))
+    throw std::invalid_argument("Controller: the control period must be > 0");
+  if (!(winch.drum_radius > 0.0) || !(winch.gear_ratio > 0.0))
+    throw std::invalid_argument("Controller: drum radius and gear ratio must be > 0");
+  fk_settings_.tolerance = 1e-12;
+  reset(robot.home_pose(), VecX::Zero(robot.n_cables()));
+}
+
+void Controller::reset(const VecN& pose, const VecX& tensions) {
+  if (pose.size() == robot_.dof() && pose.allFinite()) q_meas_ = pose;
+  if (tensions.size() == robot_.n_cables() && tensions.allFinite()) t_cmd_ = tensions;
+  twist_prev_.setZero();
+  // Encoder lengths l0 are inconsistent by the cable stretch (a few mm), so forward geometry
+  // converges to a least-squares pose with a non-zero residual, millimetres from the true pose.
+  // The first tick starts from the reset pose and iterates to convergence; later ticks start
+  // from the last measurement moved on by the last measured twist, and one Newton step
+  // (quadratic convergence) reaches the fit: on the ROWC line under 30 N within 3e-9 m of a
+  // converged solve at the worst tick (the start-up transient), far below an encoder's
+  // resolution. A failure is a fit residual above 1 cm.
+  fk_settings_.max_iterations = 100;
+}
+
+Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
+  const int n = robot_.dof(), m = robot_.n_cables();
+  const MotionPattern pat = robot_.pattern();
+  const bool encoders = s_.feedback == Feedback::Encoders;
+  const bool sizes = in.l0.size() == m && in.theta_dot.size() == m && in.pose.size() == n && in.twist.size() == n &&
+                     in.pose_d.size() == n && in.twist_d.size() == n && in.twist_rate_d.size() == n &&
+                     out.tau.size() == m && out.tensions.size() == m && out.pose_measured.size() == n;
+  if (!sizes || !in.theta_dot.allFinite() || !in.pose_d.allFinite() || !in.twist_d.allFinite() ||
+      !in.twist_rate_d.allFinite() || (encoders && !in.l0.allFinite()) ||
+      (!encoders && (!in.pose.allFinite() || !in.twist.allFinite())))
+    return out.tda_status = Status::InvalidInput;
+  const WinchParameters& wp = winch_;
+
+  // 1. measurement
+  VecN twist_m(n);
+  const Geometry* g_meas = &gm_;  // the geometry at the measured pose
+  out.fk_failed = false;
+  if (encoders) {
+    // Guess: the last measured pose moved on by the last measured twist over one tick, so that
+    // the guess is within ~(acceleration) T^2 of the fit.
+    Pose guess = pose_from_coordinates(pat, q_meas_);
+    apply_screw(screw_from_coordinates(pat, twist_prev_) * period_, guess);
+    fk_.solve(in.l0, coordinates_from_pose(pat, guess), fk_settings_, fk_result_);
+    fk_settings_.max_iterations = 1;
+    if (fk_result_.status != Status::InvalidInput && fk_result_.pose.allFinite()) {
+      q_meas_ = fk_result_.pose;
+      g_meas = &fk_.geometry();  // forward geometry's last iterate: the geometry at q_meas_
+    } else {
+      update_geometry(robot_, q_meas_, gm_);
+    }
+    out.fk_failed = !(fk_result_.residual < 1e-2);
+    // dl0/dt = -r theta_dot; dl/dt = -W^T twist  =>  twist = -(W W^T)^-1 W dl0/dt
+    ldot0_ = -wp.drum_radius * in.theta_dot;
+    const MatX& W = g_meas->W;
+    const MatN A = W.lazyProduct(W.transpose());  // lazy: too small for a blocked product
+    const VecN Wl = W.lazyProduct(ldot0_);
+    twist_m = -A.llt().solve(Wl);
+    twist_prev_ = twist_m;
+  } else {
+    q_meas_ = in.pose;
+    twist_m = in.twist;
+    update_geometry(robot_, q_meas_, gm_);
+  }
+  const Pose P_m = pose_from_coordinates(pat, q_meas_);
+  // 2. error (pattern coordinates)
+  const Pose P_d = pose_from_coordinates(pat, in.pose_d);
+  Vec6 e6;
+  e6.head<3>() = P_d.p - P_m.p;
+  e6.tail<3>() = log_so3(P_d.R * P_m.R.transpose());
+  const VecN e = coordinates_from_screw(pat, e6);
+  const VecN de = in.twist_d - twist_m;
+  // 3. feedforward M [a_d; alpha_d] + b(w_d), plus PD
+  Mat6 M;
+  Vec6 b;
+  platform_mass_matrix(robot_, P_m.R, M);
+  const Vec6 w_d6 = screw_from_coordinates(pat, in.twist_d);
+  platform_bias(robot_, P_m.R, w_d6.tail<3>(), b);
+  const Vec6 ff6 = M * screw_from_coordinates(pat, in.twist_rate_d) + b;
+  const VecN w_c = coordinates_from_screw(pat, ff6) + s_.kp.cwiseProduct(e) + s_.kd.cwiseProduct(de);
+  // 4. tension distribution: -w_c stands for w_e, so that W t = w_c - w_g
+  const Status st = tda_.solve(method_, *g_meas, -w_c, tda_settings_, tda_result_);
+  if (st == Status::Ok)
+    t_cmd_ = tda_result_.tensions;
+  else if (st == Status::Infeasible)
+    t_cmd_ = tda_result_.tensions.cwiseMax(0.0);  // least-violating; a cable cannot push
+  // (any other failure keeps the previous command)
+  // 5. motor torques
+  for (int i = 0; i < m; ++i) {
+    double drum = wp.drum_radius * t_cmd_(i);
+    if (s_.friction_compensation) {
+      const double rate = in.theta_dot(i);
+      drum += wp.viscous_friction * rate + wp.coulomb_friction * std::tanh(rate / wp.coulomb_smoothing);
+    }
+    out.tau(i) = drum / wp.gear_ratio;
+  }
+  out.tensions = t_cmd_;
+  out.pose_measured = q_meas_;
+  return out.tda_status = st;
+}
+
+}  // namespace cdpr
