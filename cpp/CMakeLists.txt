@@ -78,6 +78,7 @@ if(CDPR_BUILD_TESTS)
     tests/test_tension_distribution.cpp
     tests/test_sim_plant.cpp
     tests/test_lu6.cpp
+    tests/test_sim_controller.cpp
   )
   target_link_libraries(cdpr_core_tests PRIVATE cdpr::core)
 endif()

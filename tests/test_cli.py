@@ -88,3 +88,21 @@ def test_simulate_writes_logs_and_figures(tmp_path, capsys):
     res = cdpr.SimulationResult.from_npz(out / "result.npz")
     assert res.time.shape == (300,)
     capsys.readouterr()
+
+
+def test_simulate_with_the_mujoco_plant(tmp_path, capsys):
+    import numpy as np
+
+    import cdpr
+
+    runs = {}
+    for plant in ("builtin", "mujoco"):
+        out = tmp_path / plant
+        assert main(["simulate", "rowc", "--path", "1.4,0.35,0.59,0,0,0", "1.5,0.35,0.59,0,0,0", "--duration", "0.3",
+                     "--force", "0,30,0", "--plant", plant, "--out", str(out)]) == 0
+        runs[plant] = cdpr.SimulationResult.from_npz(out / "result.npz")
+    assert runs["mujoco"].meta["plant"] == "mujoco"
+    # The same run from either plant (seen: 1.2e-6 m apart, with 10 mm of start-up yield).
+    assert np.abs(runs["builtin"].pose - runs["builtin"].pose_desired).max() > 5e-3
+    assert np.abs(runs["builtin"].pose - runs["mujoco"].pose).max() < 1e-5
+    capsys.readouterr()

@@ -1,6 +1,7 @@
-"""The built-in plant against MuJoCo's physics (tests/mujoco_plant.py builds the same robot:
+"""The built-in plant against MuJoCo's physics (cdpr.mujoco_plant builds the same robot:
 platform as a free body, cables as dead-band spring tendons, winches as carriages on slide
-joints). Both integrate with RK4 at 0.25 ms; the same inputs must give the same motion."""
+joints). Both integrate with RK4 at 0.25 ms; the same inputs must give the same motion, and the
+same controller in closed loop the same run."""
 
 import numpy as np
 import pytest
@@ -8,7 +9,7 @@ import pytest
 import cdpr
 from cdpr import trajectory
 
-from mujoco_plant import mjcf, set_cable_stiffness
+from cdpr.mujoco_plant import mjcf, set_cable_stiffness
 
 mujoco = pytest.importorskip("mujoco")  # a test dependency (pip install .[test]): never skipped in CI
 
@@ -105,3 +106,30 @@ def test_free_winches_closed_loop_replay_matches_mujoco():
     assert motion > 1e-3 and winding > 1e-3  # the platform moved and the winches turned
     # Seen: 5e-8 m, 1.2e-6 rad, 1.3e-7 m, limited by the drift above.
     assert dp < 5e-7 and da < 1e-5 and dl0 < 1e-6
+
+
+def test_simulate_with_the_mujoco_plant_matches_the_builtin_one():
+    # The closed loop (encoder feedback, SOTDA nu = 0.9, a water jet fixed to the platform)
+    # with each plant: MuJoCo's differences (stiffness and speed limit refreshed per tick) are
+    # far below the motion.
+    robot = _robot(com=(0.0, 0.0, 0.0))
+    path = trajectory.line(robot.home_pose, robot.home_pose + np.array([0.3, 0.0, 0.1, 0.0, 0.0, 0.05]), 2.0)
+    jet = cdpr.ExternalWrench.water_jet(20.0, axis=(0.0, 1.0, 0.2), point=(0.0, 0.05, 0.0))
+    a = cdpr.simulate(robot, path, external_wrench=jet, method="sotda", nu=0.9)
+    b = cdpr.simulate(robot, path, external_wrench=jet, method="sotda", nu=0.9, plant="mujoco")
+    dp = np.abs(a.pose - b.pose).max()
+    dt = np.abs(a.tensions - b.tensions).max()
+    print(f"closed loop, builtin vs MuJoCo over 2 s: |dpose| {dp:.2e}, |dt| {dt:.2e} N, "
+          f"displacement {np.abs(a.pose - a.pose_desired).max() * 1e3:.1f} mm")
+    assert a.events == b.events
+    assert np.abs(a.pose - a.pose_desired).max() > 5e-3  # the jet displaces the platform
+    assert dp < 1e-5 and dt < 0.1
+    assert b.meta["plant"] == "mujoco"
+
+
+def test_mujoco_plant_needs_a_spatial_robot():
+    planar = cdpr.load_robot("planar5")
+    with pytest.raises(ValueError, match="3R3T"):
+        cdpr.simulate(planar, trajectory.hold(planar.home_pose, 0.1), plant="mujoco")
+    with pytest.raises(ValueError, match="plant"):
+        cdpr.simulate(planar, trajectory.hold(planar.home_pose, 0.1), plant="gazebo")

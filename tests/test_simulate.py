@@ -130,7 +130,7 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="feedback"):
         cdpr.simulate(robot, hold, feedback="camera")
     with pytest.raises(ValueError, match="plant"):
-        cdpr.simulate(robot, hold, plant="mujoco")
+        cdpr.simulate(robot, hold, plant="gazebo")
     with pytest.raises(ValueError, match="wrench: expected 6"):
         cdpr.simulate(robot, hold, external_wrench=[0, 1])
 

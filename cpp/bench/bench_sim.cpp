@@ -81,14 +81,14 @@ int main(int argc, char** argv) {
   });
   ForwardGeometry fk(robot);
   ForwardGeometrySettings fk_settings;
-  fk_settings.max_iterations = 2;  // as in the loop after the first tick
+  fk_settings.max_iterations = 1;  // as in the controller after the first tick
   fk_settings.tolerance = 1e-12;
   ForwardGeometryResult fk_result;
   VecX l0(m);
   plant.unstrained_lengths(x, l0);
   VecN guess = robot.home_pose();
   guess(0) += 1e-4;
-  measure("encoder forward geometry (2 Newton steps, warm start)", [&] {
+  measure("encoder forward geometry (1 Newton step, warm start)", [&] {
     fk.solve(l0, guess, fk_settings, fk_result);
     keep(fk_result.pose);
   });

@@ -15,17 +15,8 @@ namespace {
 
 MatX columns(const RowMatX& a) { return a.transpose(); }  // (ticks, n) -> n x ticks
 
-nb::dict run_simulation(const Robot& robot, const RowMatX& pose_d, const RowMatX& twist_d, const RowMatX& twist_rate_d,
-                        const nb::dict& o, const TdaSettings& tda) {
-  SimulationSettings s;
-  s.dt = nb::cast<double>(o["dt"]);
-  s.control_rate = nb::cast<double>(o["control_rate"]);
-  const std::string integrator = nb::cast<std::string>(o["integrator"]);
-  if (integrator == "rk4") s.integrator = Integrator::Rk4;
-  else if (integrator == "semi_implicit_euler") s.integrator = Integrator::SemiImplicitEuler;
-  else raise_value("integrator: expected 'rk4' or 'semi_implicit_euler', got '" + integrator + "'");
-  const nb::dict w = nb::cast<nb::dict>(o["winch"]);
-  WinchParameters& wp = s.plant.winch;
+WinchParameters winch_from(const nb::dict& w) {
+  WinchParameters wp;
   wp.drum_radius = nb::cast<double>(w["drum_radius"]);
   wp.gear_ratio = nb::cast<double>(w["gear_ratio"]);
   wp.rotor_inertia = nb::cast<double>(w["rotor_inertia"]);
@@ -34,25 +25,27 @@ nb::dict run_simulation(const Robot& robot, const RowMatX& pose_d, const RowMatX
   wp.coulomb_friction = nb::cast<double>(w["coulomb_friction"]);
   wp.torque_limit = nb::cast<double>(w["torque_limit"]);
   wp.speed_limit = nb::cast<double>(w["speed_limit"]);
-  s.plant.damping_ratio = nb::cast<double>(o["damping_ratio"]);
-  s.plant.winches_locked = nb::cast<bool>(o["winches_locked"]);
-  s.controller.kp = nb::cast<VecX>(o["kp"]);
-  s.controller.kd = nb::cast<VecX>(o["kd"]);
-  s.controller.feedback = nb::cast<std::string>(o["feedback"]) == "true_pose" ? Feedback::TruePose : Feedback::Encoders;
-  s.controller.friction_compensation = nb::cast<bool>(o["friction_compensation"]);
-  const std::string method = nb::cast<std::string>(o["method"]);
-  if (!tda_method_from_string(method.c_str(), s.method)) raise_value("method: unknown method '" + method + "'");
-  s.tda = tda;
-  if (o.contains("progress") && !o["progress"].is_none()) {
-    nb::callable fn = nb::cast<nb::callable>(o["progress"]);
-    s.progress = [fn](double fraction) {
-      nb::gil_scoped_acquire gil;
-      fn(fraction);
-    };
-  }
+  return wp;
+}
 
+ControllerSettings controller_from(const nb::dict& o) {
+  ControllerSettings c;
+  c.kp = nb::cast<VecX>(o["kp"]);
+  c.kd = nb::cast<VecX>(o["kd"]);
+  c.feedback = nb::cast<std::string>(o["feedback"]) == "true_pose" ? Feedback::TruePose : Feedback::Encoders;
+  c.friction_compensation = nb::cast<bool>(o["friction_compensation"]);
+  return c;
+}
+
+TdaMethod method_from(const nb::dict& o) {
+  TdaMethod method;
+  const std::string name = nb::cast<std::string>(o["method"]);
+  if (!tda_method_from_string(name.c_str(), method)) raise_value("method: unknown method '" + name + "'");
+  return method;
+}
+
+ExternalWrench external_from(const nb::dict& e) {
   ExternalWrench ext;
-  const nb::dict e = nb::cast<nb::dict>(o["external"]);
   const std::string kind = nb::cast<std::string>(e["kind"]);
   if (kind == "none") ext.kind = ExternalWrench::Kind::None;
   else if (kind == "constant") ext.kind = ExternalWrench::Kind::Constant;
@@ -72,6 +65,33 @@ nb::dict run_simulation(const Robot& robot, const RowMatX& pose_d, const RowMatX
       return nb::cast<Vec6>(fn(t, state));
     };
   }
+  return ext;
+}
+
+nb::dict run_simulation(const Robot& robot, const RowMatX& pose_d, const RowMatX& twist_d, const RowMatX& twist_rate_d,
+                        const nb::dict& o, const TdaSettings& tda) {
+  SimulationSettings s;
+  s.dt = nb::cast<double>(o["dt"]);
+  s.control_rate = nb::cast<double>(o["control_rate"]);
+  const std::string integrator = nb::cast<std::string>(o["integrator"]);
+  if (integrator == "rk4") s.integrator = Integrator::Rk4;
+  else if (integrator == "semi_implicit_euler") s.integrator = Integrator::SemiImplicitEuler;
+  else raise_value("integrator: expected 'rk4' or 'semi_implicit_euler', got '" + integrator + "'");
+  s.plant.winch = winch_from(nb::cast<nb::dict>(o["winch"]));
+  s.plant.damping_ratio = nb::cast<double>(o["damping_ratio"]);
+  s.plant.winches_locked = nb::cast<bool>(o["winches_locked"]);
+  s.controller = controller_from(o);
+  s.method = method_from(o);
+  s.tda = tda;
+  if (o.contains("progress") && !o["progress"].is_none()) {
+    nb::callable fn = nb::cast<nb::callable>(o["progress"]);
+    s.progress = [fn](double fraction) {
+      nb::gil_scoped_acquire gil;
+      fn(fraction);
+    };
+  }
+
+  const ExternalWrench ext = external_from(nb::cast<nb::dict>(o["external"]));
 
   Simulation sim(robot, s);
   const int ticks = static_cast<int>(pose_d.rows());
@@ -101,7 +121,79 @@ nb::dict run_simulation(const Robot& robot, const RowMatX& pose_d, const RowMatX
 
 }  // namespace
 
+// The controller alone, one tick per call, for plants outside the C++ loop (MuJoCo, hardware).
+struct PyController {
+  PyController(const Robot& robot, const nb::dict& o, const TdaSettings& tda)
+      : controller(robot, controller_from(o), method_from(o), tda, winch_from(nb::cast<nb::dict>(o["winch"])),
+                   1.0 / nb::cast<double>(o["control_rate"])),
+        in(robot),
+        out(robot) {}
+  Controller controller;
+  ControllerInput in;
+  ControllerOutput out;
+};
+
 void bind_sim(nb::module_& m) {
+  nb::class_<PyController>(m, "Controller")
+      .def(nb::init<const Robot&, const nb::dict&, const TdaSettings&>(), nb::arg("robot"), nb::arg("options"),
+           nb::arg("tda"), nb::keep_alive<1, 2>())
+      .def(
+          "reset", [](PyController& c, const VecX& pose, const VecX& tensions) { c.controller.reset(VecN(pose), tensions); },
+          nb::arg("pose"), nb::arg("tensions"))
+      .def(
+          "update",
+          [](PyController& c, const VecX& l0, const VecX& theta_dot, const VecX& pose, const VecX& twist,
+             const VecX& pose_d, const VecX& twist_d, const VecX& twist_rate_d) {
+            c.in.l0 = l0;
+            c.in.theta_dot = theta_dot;
+            c.in.pose = pose;
+            c.in.twist = twist;
+            c.in.pose_d = pose_d;
+            c.in.twist_d = twist_d;
+            c.in.twist_rate_d = twist_rate_d;
+            const Status st = c.controller.update(c.in, c.out);
+            nb::dict r;
+            r["status"] = std::string(to_string(st));
+            r["tau"] = c.out.tau;
+            r["tensions"] = c.out.tensions;
+            r["pose_measured"] = VecX(c.out.pose_measured);
+            r["fk_failed"] = c.out.fk_failed;
+            return r;
+          },
+          nb::arg("l0"), nb::arg("theta_dot"), nb::arg("pose"), nb::arg("twist"), nb::arg("pose_d"),
+          nb::arg("twist_d"), nb::arg("twist_rate_d"));
+  // The plant's rules that another plant must share: the unstrained lengths that give tensions at
+  // a pose (k_i (l_i - l0_i) = t_i), and the motor torque after saturation and the speed limit.
+  m.def(
+      "unstrained_lengths_for",
+      [](const Robot& robot, const VecX& pose, const VecX& tensions) {
+        Plant plant(robot, PlantParameters{});
+        VecX x;
+        const Status st = plant.initial_state(VecN(pose), tensions, x);
+        return std::make_pair(std::string(to_string(st)), VecX(plant.l0_ref()));
+      },
+      nb::arg("robot"), nb::arg("pose"), nb::arg("tensions"));
+  m.def(
+      "external_wrench_at",
+      [](const nb::dict& external, double time, const VecX& state) {
+        if (state.size() < 13) raise_value("state: expected the plant's state [p, q, v, w, theta, theta_dot]");
+        const Mat3 R = Eigen::Quaterniond(state(3), state(4), state(5), state(6)).normalized().toRotationMatrix();
+        return Vec6(external_from(external).at(time, state, R));
+      },
+      nb::arg("external"), nb::arg("time"), nb::arg("state"));
+  m.def(
+      "applied_torques",
+      [](const Robot& robot, const nb::dict& winch, const VecX& theta_dot, const VecX& tau) {
+        PlantParameters p;
+        p.winch = winch_from(winch);
+        Plant plant(robot, p);
+        VecX x = VecX::Zero(plant.state_size()), applied;
+        if (theta_dot.size() != robot.n_cables()) raise_value("theta_dot: one rate per cable");
+        x.tail(robot.n_cables()) = theta_dot;
+        plant.applied_torques(x, tau, applied);
+        return applied;
+      },
+      nb::arg("robot"), nb::arg("winch"), nb::arg("theta_dot"), nb::arg("tau"));
   m.def("simulate", &run_simulation, nb::arg("robot"), nb::arg("pose_d"), nb::arg("twist_d"), nb::arg("twist_rate_d"),
         nb::arg("options"), nb::arg("tda"));
   m.def(

@@ -190,7 +190,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(f"\r  [{'#' * done}{'.' * (40 - done)}] {100 * fraction:5.1f} %", end="" if fraction < 1 else "\n",
               file=sys.stderr, flush=True)
 
-    res = simulate(robot, traj, external_wrench=wrench, method=args.method, feedback=args.feedback,
+    res = simulate(robot, traj, external_wrench=wrench, method=args.method, feedback=args.feedback, plant=args.plant,
                    progress=bar if args.duration >= 2.0 else None, **options)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -280,6 +280,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--method", default="sotda", choices=methods)
     p.add_argument("--nu", type=float, default=0.0)
     p.add_argument("--feedback", default="encoders", choices=("encoders", "true_pose"))
+    p.add_argument("--plant", default="builtin", choices=("builtin", "mujoco"),
+                   help="the C++ plant, or MuJoCo (3R3T robots, needs the mujoco package)")
     p.add_argument("--out", required=True, help="output folder")
     p.set_defaults(func=cmd_simulate)
     p = sub.add_parser("reproduce", help="the seed study's experiments on ROWC, with figures and a report")

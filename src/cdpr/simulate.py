@@ -18,7 +18,7 @@ from typing import Any, Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from cdpr import _core
+from cdpr import _core, mujoco_plant
 from cdpr.robot import Robot
 from cdpr.sim_result import SimulationResult
 from cdpr.solve import TensionDistribution
@@ -179,6 +179,9 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
         Control rate (Hz) and integration step (s); 1 / (control_rate dt) must be a whole number.
     kp, kd : array_like (n,), optional
         Diagonal PD gains (default: :func:`default_gains`).
+    plant : {"builtin", "mujoco"}
+        The C++ plant, or MuJoCo (3R3T robots; the mujoco package is needed) driven by the same
+        C++ controller one tick at a time (:mod:`cdpr.mujoco_plant` says how it differs).
     winch : WinchParameters
     damping_ratio : float
         Cable damping ratio zeta (c_i = 2 zeta sqrt(k_i m)), default 0.05. With no damping at all,
@@ -201,8 +204,10 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     ValueError
         For a bad argument (named), or when the simulation cannot start or diverges.
     """
-    if plant != "builtin":
-        raise ValueError(f"plant: only 'builtin' is available, got {plant!r}")
+    if plant not in ("builtin", "mujoco"):
+        raise ValueError(f"plant: expected 'builtin' or 'mujoco', got {plant!r}")
+    if plant == "mujoco" and robot.motion_pattern != "3R3T":
+        raise ValueError(f"plant='mujoco': only 3R3T robots, got {robot.motion_pattern}")
     if feedback not in ("encoders", "true_pose"):
         raise ValueError(f"feedback: expected 'encoders' or 'true_pose', got {feedback!r}")
     if not (dt > 0 and control_rate > 0):
@@ -245,14 +250,17 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
                "damping_ratio": float(damping_ratio), "winches_locked": bool(winches_locked), "kp": kp, "kd": kd,
                "feedback": feedback, "friction_compensation": bool(friction_compensation), "method": method,
                "external": {"kind": ext.kind, **ext.spec}, "progress": progress}
-    out = _core.simulate(robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist),
-                         np.ascontiguousarray(twist_rate), options, settings)
+    if plant == "mujoco":
+        out = mujoco_plant.run(robot, X, twist, twist_rate, options, settings, winch)
+    else:
+        out = _core.simulate(robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist),
+                             np.ascontiguousarray(twist_rate), options, settings)
     if out["status"] != "ok":
         raise ValueError(f"simulation: status {out['status']} (initial tensions not found, or the integration diverged)")
     events = {"tda_infeasible": out["tda_infeasible"], "tda_failed": out["tda_failed"],
               "slack_ticks": out["slack_ticks"], "fk_failed": out["fk_failed"]}
     meta = {"robot": robot.name, "motion_pattern": robot.motion_pattern, "method": method, "nu": float(tda_options.get("nu", nu)), "dt": float(dt),
-            "control_rate": float(control_rate), "feedback": feedback, "cable_names": list(robot.cable_names),
+            "control_rate": float(control_rate), "feedback": feedback, "plant": plant, "cable_names": list(robot.cable_names),
             "t_min": robot.t_min.tolist(), "t_max": robot.t_max.tolist(), "max_motor_tension": out["max_motor_tension"]}
     return SimulationResult(time=out["time"], pose=out["pose"], pose_desired=out["pose_desired"],
                             pose_measured=out["pose_measured"], tensions=out["tensions"], tensions_cmd=out["tensions_cmd"],

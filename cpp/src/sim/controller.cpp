@@ -58,7 +58,7 @@ void Controller::reset(const VecN& pose, const VecX& tensions) {
   // from the last measurement moved on by the last measured twist, and one Newton step
   // (quadratic convergence) reaches the fit: on the ROWC line under 30 N within 3e-9 m of a
   // converged solve at the worst tick (the start-up transient), far below an encoder's
-  // resolution. A failure is a fit residual above 1 cm.
+  // resolution.
   fk_settings_.max_iterations = 100;
 }
 
@@ -92,7 +92,14 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     } else {
       update_geometry(robot_, q_meas_, gm_);
     }
-    out.fk_failed = !(fk_result_.residual < 1e-2);
+    // The fit's residual is at most the true pose's, |stretch| = |t_i / k_i|: a failure is a
+    // residual above twice the stretch every cable would have at t_max.
+    double stretch2 = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const double stretch = robot_.t_max()(i) * (in.l0(i) + robot_.l_extra()(i)) / robot_.ES()(i);
+      stretch2 += stretch * stretch;
+    }
+    out.fk_failed = !(fk_result_.residual <= 2.0 * std::sqrt(stretch2) + 1e-9);
     // dl0/dt = -r theta_dot; dl/dt = -W^T twist  =>  twist = -(W W^T)^-1 W dl0/dt
     ldot0_ = -wp.drum_radius * in.theta_dot;
     const MatX& W = g_meas->W;

@@ -44,7 +44,9 @@ struct ControllerOutput {
   VecX tensions;                  // the commanded tensions (m)
   VecN pose_measured;             // the pose the controller used (n)
   Status tda_status = Status::InvalidInput;
-  bool fk_failed = false;         // encoder forward geometry left a residual above 1 cm
+  // Encoder forward geometry failed: its residual is above twice the stretch of every cable at
+  // t_max (the fit can be no worse than the true pose, whose residual is the stretch).
+  bool fk_failed = false;
 };
 
 class Controller {

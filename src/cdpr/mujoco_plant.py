@@ -1,0 +1,249 @@
+"""MuJoCo as a second plant: the same robot, integrated by MuJoCo, driven by the same C++
+controller (``cdpr._core.Controller``) one control tick at a time. ``simulate(plant="mujoco")``
+runs it; `mjcf` alone exports the robot as an MJCF model.
+
+The model:
+
+- the platform is a free body (mass, centre of mass, full inertia of the robot file);
+- each cable is a spatial tendon with a dead-band spring (no force below its unstrained length,
+  so it cannot push) and a damper;
+- each winch is a carriage on a slide joint behind the cable's exit point. The tendon runs
+  carriage -> exit point -> platform anchor, so moving the carriage by s away from the exit point
+  shortens the unstrained length by s, exactly as a drum turned by theta = s / r does
+  (l0 = l0_ref - r theta). The carriage's mass is the winch inertia seen at the cable, J / r^2;
+  its motor force is G tau / r and its viscous damping b / r^2.
+
+Where it differs from the built-in plant (``docs/simulation.md``): MuJoCo's tendon stiffness and
+damping are constants of the model, so k_i = E S / (l0_i + l_extra,i) and c_i = 2 zeta sqrt(k_i m)
+are refreshed once per control tick; the motor's speed limit is applied once per tick; Coulomb
+friction is MuJoCo's dry friction (``frictionloss``) instead of the tanh law; a slack cable's
+damper can still push (MuJoCo's tendon damping is bilateral).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from .pose import pose_from_rotation, rotation_matrix
+from .robot import Robot
+
+__all__ = ["mjcf", "carriage_offset", "set_cable_stiffness"]
+
+
+def carriage_offset(robot: Robot) -> float:
+    """Distance (m) from a winch's carriage to its exit point at s = 0: more than any cable can
+    pay out (twice the frame's diameter plus 1 m), so that a carriage never reaches its exit
+    point."""
+    a = robot.exit_points
+    return float(2.0 * np.max(np.linalg.norm(a[:, None, :] - a[None, :, :], axis=2)) + 1.0)
+
+
+def _mujoco() -> Any:
+    try:
+        import mujoco
+    except ImportError as error:  # an optional dependency
+        raise ImportError("plant='mujoco' needs the mujoco package: pip install mujoco") from error
+    return mujoco
+
+
+def _vec(v: Any) -> str:
+    return " ".join(f"{x:.17g}" for x in np.ravel(v))
+
+
+def _quaternion(R: np.ndarray) -> np.ndarray:
+    """(w, x, y, z) of a rotation matrix."""
+    w = np.sqrt(max(0.0, 1.0 + np.trace(R))) / 2.0
+    if w > 1e-6:
+        q = np.array([w, (R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w), (R[1, 0] - R[0, 1]) / (4 * w)])
+    else:  # a half turn: the largest diagonal entry picks the axis
+        k = int(np.argmax(np.diag(R)))
+        axis = np.zeros(3)
+        axis[k] = np.sqrt(max(0.0, 1 + 2 * R[k, k] - np.trace(R))) / 2
+        for j in range(3):
+            if j != k:
+                axis[j] = (R[j, k] + R[k, j]) / (4 * axis[k])
+        q = np.r_[0.0, axis]
+    return q / np.linalg.norm(q)
+
+
+def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch: Any | None,
+         integrator: str = "RK4") -> str:
+    """The robot as an MJCF model.
+
+    Parameters
+    ----------
+    robot : Robot
+        A 3R3T robot.
+    pose : array_like (6,)
+        The platform's pose in the model (its reference configuration).
+    l0_ref : array_like (m,)
+        Unstrained cable lengths with every carriage at s = 0.
+    dt : float
+        MuJoCo's time step.
+    winch : cdpr.WinchParameters or None
+        None locks the winches: the tendons run from the exit points, with no carriage.
+    integrator : str
+        MuJoCo's integrator ("RK4" or "Euler").
+
+    Returns
+    -------
+    str
+        The MJCF text. Tendon stiffness and damping are 1 and 0 in it:
+        set them with `set_cable_stiffness` after loading.
+
+    Examples
+    --------
+    >>> import numpy as np, cdpr
+    >>> from cdpr.mujoco_plant import mjcf
+    >>> robot = cdpr.load_robot("rowc")
+    >>> xml = mjcf(robot, robot.home_pose, robot.cable_lengths(robot.home_pose), dt=2.5e-4, winch=None)
+    >>> xml.count("<spatial ")
+    8
+    """
+    if robot.motion_pattern != "3R3T":
+        raise ValueError(f"mjcf: only 3R3T robots, got {robot.motion_pattern}")
+    pose = np.asarray(pose, float)
+    l0_ref = np.asarray(l0_ref, float)
+    u = robot.unit_vectors(pose)  # (m, 3), from B_i towards A_i
+    q = _quaternion(rotation_matrix(pose))
+    I = robot.inertia
+    m = robot.n_cables
+    offset = carriage_offset(robot) if winch is not None else 0.0
+    parts = [f'<mujoco model="{robot.name}">',
+             f'<option timestep="{dt:.17g}" integrator="{integrator}" gravity="{_vec(robot.gravity)}"/>',
+             "<worldbody>"]
+    for i in range(m):
+        a = robot.exit_points[i]
+        parts.append(f'<site name="exit{i}" pos="{_vec(a)}"/>')
+        if winch is not None:
+            d = -u[i]  # from the exit point away from the platform
+            J = winch.drum_inertia + winch.gear_ratio**2 * winch.rotor_inertia
+            r = winch.drum_radius
+            parts.append(
+                f'<body name="carriage{i}" pos="{_vec(a + offset * d)}" gravcomp="1">'
+                f'<joint name="winch{i}" type="slide" axis="{_vec(d)}" damping="{winch.viscous_friction / r**2:.17g}" '
+                f'frictionloss="{winch.coulomb_friction / r:.17g}"/>'
+                f'<inertial pos="0 0 0" mass="{J / r**2:.17g}" diaginertia="1e-6 1e-6 1e-6"/>'
+                f'<site name="carriage_site{i}" pos="0 0 0"/></body>')
+    parts.append(f'<body name="platform" pos="{_vec(pose[:3])}" quat="{_vec(q)}"><freejoint/>'
+                 f'<inertial pos="{_vec(robot.com)}" mass="{robot.mass:.17g}" '
+                 f'fullinertia="{I[0, 0]:.17g} {I[1, 1]:.17g} {I[2, 2]:.17g} {I[0, 1]:.17g} {I[0, 2]:.17g} {I[1, 2]:.17g}"/>')
+    for i in range(m):
+        parts.append(f'<site name="anchor{i}" pos="{_vec(robot.anchor_points[i])}"/>')
+    parts.append("</body></worldbody><tendon>")
+    for i in range(m):
+        start = f'<site site="carriage_site{i}"/>' if winch is not None else ""
+        parts.append(f'<spatial name="cable{i}" springlength="0 {l0_ref[i] + offset:.17g}" stiffness="1" damping="0">'
+                     f'{start}<site site="exit{i}"/><site site="anchor{i}"/></spatial>')
+    parts.append("</tendon>")
+    if winch is not None:
+        parts.append("<actuator>" + "".join(f'<motor joint="winch{i}" gear="1"/>' for i in range(m)) + "</actuator>")
+    parts.append("</mujoco>")
+    return "".join(parts)
+
+
+def set_cable_stiffness(model: Any, data: Any, robot: Robot, l0_ref: np.ndarray, winch: Any | None,
+                        damping_ratio: float) -> np.ndarray:
+    """Sets k_i = E S / (l0_i + l_extra,i) and c_i = 2 zeta sqrt(k_i m) at the current carriage
+    positions (l0_i = l0_ref_i - s_i) and returns l0."""
+    s = data.qpos[:robot.n_cables] if winch is not None else np.zeros(robot.n_cables)
+    l0 = l0_ref - s
+    k = robot.ES / (l0 + robot.l_extra)
+    model.tendon_stiffness[:] = k
+    model.tendon_damping[:] = 2.0 * damping_ratio * np.sqrt(k * robot.mass)
+    return l0
+
+
+def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, options: dict, settings: Any,
+        winch: Any) -> dict:
+    """The closed loop with MuJoCo as the plant; returns the same dictionary as ``_core.simulate``
+    (called by ``cdpr.simulate(plant="mujoco")``, which checks the arguments)."""
+    mujoco = _mujoco()
+    if robot.motion_pattern != "3R3T":
+        raise ValueError(f"plant='mujoco': only 3R3T robots, got {robot.motion_pattern}")
+    m, n = robot.n_cables, robot.dof
+    dt, rate = options["dt"], options["control_rate"]
+    steps = int(round(1.0 / (rate * dt)))
+    locked = options["winches_locked"]
+    zeta = options["damping_ratio"]
+    external = options["external"]
+    w_spec = options["winch"]
+    r, G = w_spec["drum_radius"], w_spec["gear_ratio"]
+    ticks = len(X)
+    fail = {"status": "invalid_input"}
+
+    # Initial state: at rest at X[0], holding the TDA's tensions for the wrench at t = 0.
+    tda = _core.TensionDistribution(robot.core, 2601)
+    rest = np.r_[X[0, :3], _quaternion(rotation_matrix(X[0])), np.zeros(6 + 2 * m)]
+    w0 = _core.external_wrench_at(external, 0.0, rest)
+    first = tda.solve(options["method"], X[0], w0, settings)
+    if first["status"] != "ok":
+        return {**fail, "status": first["status"]}
+    tensions0 = first["tensions"]
+    status, l0_ref = _core.unstrained_lengths_for(robot.core, X[0], tensions0)
+    if status != "ok":
+        return {**fail, "status": status}
+    model = mujoco.MjModel.from_xml_string(mjcf(robot, X[0], l0_ref, dt=dt, winch=None if locked else winch,
+                                                integrator="RK4" if options["integrator"] == "rk4" else "Euler"))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    platform = model.body("platform").id
+    nw = 0 if locked else m  # carriage coordinates come first in qpos and qvel
+    offset = 0.0 if locked else carriage_offset(robot)
+    controller = _core.Controller(robot.core, options, settings)
+    controller.reset(X[0], tensions0)
+
+    out = {k: np.zeros((ticks, m)) for k in ("tensions", "tensions_cmd", "l0", "motor_torque")}
+    out.update({k: np.zeros((ticks, n)) for k in ("pose", "pose_desired", "pose_measured")})
+    out["time"] = np.arange(ticks) / rate
+    out["slack"] = np.zeros((ticks, m), dtype=int)
+    status_log, events = [], {"tda_infeasible": 0, "tda_failed": 0, "slack_ticks": 0, "fk_failed": 0}
+    progress = options.get("progress")
+    for k in range(ticks):
+        l0 = set_cable_stiffness(model, data, robot, l0_ref, None if locked else winch, zeta)
+        theta = data.qpos[:nw] / r if nw else np.zeros(m)
+        theta_dot = data.qvel[:nw] / r if nw else np.zeros(m)
+        p = data.qpos[nw:nw + 3].copy()
+        quat = data.qpos[nw + 3:nw + 7].copy()
+        R = data.xmat[platform].reshape(3, 3).copy()
+        v = data.qvel[nw:nw + 3].copy()
+        w = R @ data.qvel[nw + 3:nw + 6]  # MuJoCo's free-joint angular velocity is in the body frame
+        pose = pose_from_rotation(p, R)
+        result = controller.update(l0, theta_dot, pose, np.r_[v, w], X[k], twist[k], twist_rate[k])
+        if result["status"] == "infeasible":
+            events["tda_infeasible"] += 1
+        elif result["status"] != "ok":
+            events["tda_failed"] += 1
+        events["fk_failed"] += int(result["fk_failed"])
+        applied = _core.applied_torques(robot.core, w_spec, theta_dot, result["tau"])
+        # Cable tensions: the dead-band spring plus the damper, as MuJoCo applies them.
+        stretch = np.maximum(0.0, data.ten_length - (l0_ref + offset))
+        t = model.tendon_stiffness * stretch + model.tendon_damping * data.ten_velocity
+        t = np.where(stretch > 0.0, np.maximum(t, 0.0), 0.0)
+        out["pose"][k], out["pose_desired"][k], out["pose_measured"][k] = pose, X[k], result["pose_measured"]
+        out["tensions"][k], out["tensions_cmd"][k], out["l0"][k], out["motor_torque"][k] = t, result["tensions"], l0, applied
+        out["slack"][k] = t <= 0.0
+        events["slack_ticks"] += int(np.any(t <= 0.0))
+        status_log.append(result["status"])
+        # External wrench (at P, held over the tick), applied by MuJoCo at the centre of mass.
+        state = np.r_[p, quat, v, w, theta, theta_dot]
+        we = _core.external_wrench_at(external, float(out["time"][k]), state)
+        c = R @ robot.com
+        data.xfrc_applied[platform, :3] = we[:3]
+        data.xfrc_applied[platform, 3:] = we[3:] - np.cross(c, we[:3])
+        if nw:
+            data.ctrl[:] = G * applied / r  # the motor force on the carriage
+        for _ in range(steps):
+            mujoco.mj_step(model, data)
+        if not np.all(np.isfinite(data.qpos)):
+            return {**fail, "status": "not_converged"}
+        if progress is not None and ((k + 1) % 500 == 0 or k + 1 == ticks):
+            progress((k + 1) / ticks)
+    out.update(events)
+    out["status"] = "ok"
+    out["tda_status"] = status_log
+    out["max_motor_tension"] = G * w_spec["torque_limit"] / r
+    return out
