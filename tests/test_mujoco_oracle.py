@@ -41,6 +41,7 @@ def _replay(robot, res, wrench_at, winch, damping_ratio):
     nq_w = m if winch is not None else 0
     poses, l0s = np.zeros((ticks, 6)), np.zeros((ticks, m))
     for k in range(ticks):
+        mujoco.mj_forward(model, data)  # xmat and tendon quantities at the state mj_step reached
         l0s[k] = set_cable_stiffness(model, data, robot, l0_ref, winch, damping_ratio)
         p = data.qpos[nq_w:nq_w + 3]
         R = data.xmat[platform].reshape(3, 3)
@@ -81,9 +82,8 @@ def test_locked_winches_match_mujoco(com, wrench):
     print(f"locked winches, com {com}, 0.6 s: |dp| {dp:.2e} m (motion {motion * 1e3:.2f} mm), |da| {da:.2e} rad "
           f"(rotation {turn * 1e3:.2f} mrad)")
     assert motion > 1e-4 and turn > 5e-3  # it moved and turned: the comparison can fail
-    # Seen: 1e-14 m and 1.5e-8 rad; the rotation differs by how the two RK4s carry the
-    # orientation (a quaternion renormalised after the step here, the exponential map in MuJoCo).
-    assert dp < 1e-10 and da < 1e-7
+    # Seen: 1e-14 m and 4e-13 rad: the same motion to round-off.
+    assert dp < 1e-10 and da < 1e-11
 
 
 def test_free_winches_closed_loop_replay_matches_mujoco():

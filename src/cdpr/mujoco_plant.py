@@ -16,8 +16,11 @@ The model:
 Where it differs from the built-in plant (``docs/simulation.md``): MuJoCo's tendon stiffness and
 damping are constants of the model, so k_i = E S / (l0_i + l_extra,i) and c_i = 2 zeta sqrt(k_i m)
 are refreshed once per control tick; the motor's speed limit is applied once per tick; Coulomb
-friction is MuJoCo's dry friction (``frictionloss``) instead of the tanh law; a slack cable's
-damper can still push (MuJoCo's tendon damping is bilateral).
+friction is MuJoCo's dry friction (``frictionloss``) instead of the tanh law; MuJoCo's tendon
+damping is bilateral, so a cable whose k e + c de/dt is negative pushes (the built-in plant
+clamps the tension at zero; the logged tensions are clamped either way); and MuJoCo's "Euler"
+integrator, used for ``integrator="semi_implicit_euler"``, is MuJoCo's own semi-implicit scheme,
+not the built-in one.
 """
 
 from __future__ import annotations
@@ -203,6 +206,9 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
     status_log, events = [], {"tda_infeasible": 0, "tda_failed": 0, "slack_ticks": 0, "fk_failed": 0}
     progress = options.get("progress")
     for k in range(ticks):
+        # mj_step leaves the derived quantities (xmat, tendon lengths and velocities) at its last
+        # stage: recompute them at the state it reached.
+        mujoco.mj_forward(model, data)
         l0 = set_cable_stiffness(model, data, robot, l0_ref, None if locked else winch, zeta)
         theta = data.qpos[:nw] / r if nw else np.zeros(m)
         theta_dot = data.qvel[:nw] / r if nw else np.zeros(m)

@@ -99,7 +99,8 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
       const double stretch = robot_.t_max()(i) * (in.l0(i) + robot_.l_extra()(i)) / robot_.ES()(i);
       stretch2 += stretch * stretch;
     }
-    out.fk_failed = !(fk_result_.residual <= 2.0 * std::sqrt(stretch2) + 1e-9);
+    out.fk_failed = fk_result_.status == Status::InvalidInput || fk_result_.status == Status::Singular ||
+                    !(fk_result_.residual <= 2.0 * std::sqrt(stretch2) + 1e-9);
     // dl0/dt = -r theta_dot; dl/dt = -W^T twist  =>  twist = -(W W^T)^-1 W dl0/dt
     ldot0_ = -wp.drum_radius * in.theta_dot;
     const MatX& W = g_meas->W;
