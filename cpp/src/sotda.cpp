@@ -146,7 +146,7 @@ void SotdaSolver::add_candidate(const VecX& lam, SotdaResult& out) {
 }
 
 double SotdaSolver::residual(const VecN& f, const VecX& t) {
-  return (geometry_.W.lazyProduct(t) - f).norm();  // |W t - f|
+  return (g_->W.lazyProduct(t) - f).norm();  // |W t - f|
 }
 
 bool SotdaSolver::inside(const Eigen::Vector2d& lam, double slack) const {
@@ -163,14 +163,15 @@ bool geometry_matches(const Robot& robot, const Geometry& g) {
 }
 
 Status SotdaSolver::solve(const VecN& pose, const VecN& w_e, const SotdaSettings& s, SotdaResult& out) {
+  g_ = &geometry_;
   return solve_prepared(update_geometry(robot_, pose, geometry_), w_e, s, out);
 }
 
 Status SotdaSolver::solve(const Geometry& geometry, const VecN& w_e, const SotdaSettings& s, SotdaResult& out) {
+  g_ = &geometry;  // read during this call only
   if (!geometry_matches(robot_, geometry)) return solve_prepared(Status::InvalidInput, w_e, s, out);
-  if (&geometry != &geometry_) geometry_ = geometry;  // same sizes: a copy without allocation
-  const bool finite = geometry_.W.allFinite() && geometry_.wg.allFinite();
-  return solve_prepared(!finite ? Status::InvalidInput : geometry_.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular,
+  const bool finite = geometry.W.allFinite() && geometry.wg.allFinite();
+  return solve_prepared(!finite ? Status::InvalidInput : geometry.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular,
                         w_e, s, out);
 }
 
@@ -207,8 +208,9 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
 
   Status st = geometry_status;
   if (st != Status::Ok) return out.status = st;
-  const VecN f = -(w_e + geometry_.wg);  // W t = f, f = -(w_e + w_g)
-  const TdaProblem problem{geometry_.W, f, robot_.t_min(), robot_.t_max()};
+  const Geometry& geometry = *g_;
+  const VecN f = -(w_e + geometry.wg);  // W t = f, f = -(w_e + w_g)
+  const TdaProblem problem{geometry.W, f, robot_.t_min(), robot_.t_max()};
   // Tension space t0, N, the feasible set and its barycenter.
   st = feasible_.solve(problem, barycenter_result_);
   if (st != Status::Ok && st != Status::Infeasible) return out.status = st;  // outputs still zero
@@ -235,11 +237,11 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
 
   // K(lam) = K0 + sum_j lam_j K_j  (K0 = K_p + K_g + sum_i t0_i A_i, K_j = sum_i N_ij A_i)
   Mat6 K6, Kg6;
-  passive_stiffness(geometry_, K6);
-  gravity_stiffness(robot_, geometry_, Kg6);
+  passive_stiffness(geometry, K6);
+  gravity_stiffness(robot_, geometry, Kg6);
   K6 += Kg6;
   for (int i = 0; i < m_; ++i) {
-    active_stiffness_of_cable(geometry_, i, A_[i]);
+    active_stiffness_of_cable(geometry, i, A_[i]);
     K6 += space_.t0(i) * A_[i];
   }
   // Frozen coordinates: identity rows and columns in K0 (scaled like K), zero in K_j.

@@ -67,13 +67,12 @@ Status TensionDistribution::solve(TdaMethod method, const Geometry& geometry, co
   out.tensions.setZero();  // no error path returns a previous result
   if (w_e.size() != robot_.dof() || !w_e.allFinite() || !geometry_matches(robot_, geometry))
     return out.status = Status::InvalidInput;
-  if (&geometry != &geometry_) geometry_ = geometry;  // same sizes: a copy without allocation
-  if (!geometry_.W.allFinite() || !geometry_.wg.allFinite()) return out.status = Status::InvalidInput;
-  if (!(geometry_.l.minCoeff() > 1e-12)) return out.status = Status::Singular;
-  f_ = -(w_e + geometry_.wg);  // W t = f
-  const TdaProblem p{geometry_.W, f_, robot_.t_min(), robot_.t_max()};
+  if (!geometry.W.allFinite() || !geometry.wg.allFinite()) return out.status = Status::InvalidInput;
+  if (!(geometry.l.minCoeff() > 1e-12)) return out.status = Status::Singular;
+  f_ = -(w_e + geometry.wg);  // W t = f
+  const TdaProblem p{geometry.W, f_, robot_.t_min(), robot_.t_max()};
   if (method == TdaMethod::Sotda) {
-    out.status = sotda_.solve(geometry_, w_e, s.sotda, sotda_result_);
+    out.status = sotda_.solve(geometry, w_e, s.sotda, sotda_result_);
     out.tensions = sotda_result_.tensions_is;
     tda_measure(p, out);
     return out.status;

@@ -81,7 +81,6 @@ class SotdaSolver {
   // e.g. by forward geometry in a controller. InvalidInput if its sizes are not this robot's.
   Status solve(const Geometry& geometry, const VecN& w_e, const SotdaSettings& settings, SotdaResult& out);
 
-  const Geometry& geometry() const { return geometry_; }
   const BarycenterSolver& feasible_set() const { return feasible_; }  // t0, N, polygon, vertices
   int capacity() const { return capacity_; }
 
@@ -101,7 +100,8 @@ class SotdaSolver {
 
   const Robot& robot_;
   int n_, m_, r_, capacity_;
-  Geometry geometry_;
+  Geometry geometry_;          // the pose overload's geometry
+  const Geometry* g_ = &geometry_;  // the geometry of the current solve
   BarycenterSolver feasible_;        // tension space, feasible set and barycenter
   TdaResult barycenter_result_;
   const TensionSpace& space_;        // = feasible_.tension_space()

@@ -64,14 +64,13 @@ class TensionDistribution {
                TdaResult& out);
 
   const Robot& robot() const { return robot_; }
-  const Geometry& geometry() const { return geometry_; }  // at the last pose
   const SotdaSolver& sotda_solver() const { return sotda_; }
   const SotdaResult& sotda() const { return sotda_result_; }  // the last SOTDA solve
   const OptimallySafeSolver& optimally_safe_solver() const { return optimally_safe_; }
 
  private:
   const Robot& robot_;
-  Geometry geometry_;
+  Geometry geometry_;  // the pose overload's geometry
   VecN f_;
   SotdaSolver sotda_;
   SotdaResult sotda_result_;
