@@ -156,3 +156,23 @@ def test_progress_is_reported():
     seen.clear()
     cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), progress=seen.append)
     assert seen == [0.5, 1.0]  # 1.0 once
+
+
+def test_controller_tick_from_python():
+    # Feedforward only (the reference is the measured pose, at rest): the tick asks the TDA for
+    # the gravity-only equilibrium, so its tensions are cdpr.solve's, and tau = r t / G.
+    robot = cdpr.load_robot("rowc")
+    q = robot.home_pose + np.array([0.1, 0.0, 0.02, 0.0, 0.05, 0.0])
+    ctrl = cdpr.Controller(robot, method="qp", feedback="true_pose")
+    out = ctrl.update(robot.cable_lengths(q), np.zeros(8), q, pose=q, twist=np.zeros(6))
+    expected = cdpr.solve(robot, q, np.zeros(6), "qp").tensions
+    assert out.status == "ok"
+    np.testing.assert_allclose(out.tensions, expected, atol=1e-9)
+    np.testing.assert_allclose(out.tau, expected * 0.045 / 5.0, atol=1e-12)
+    with pytest.raises(ValueError, match="true_pose"):
+        ctrl.update(robot.cable_lengths(q), np.zeros(8), q)
+    enc = cdpr.Controller(robot, method="sotda", nu=0.5)
+    with pytest.raises(ValueError, match="l0"):
+        enc.update(np.zeros(7), np.zeros(8), q)
+    with pytest.raises(ValueError, match="not finite"):
+        enc.update(np.full(8, np.nan), np.zeros(8), q)

@@ -11,6 +11,7 @@ from cdpr import trajectory
 from cdpr.sim_result import SimulationResult
 from cdpr.simulate import ExternalWrench, WinchParameters, default_gains, settle, simulate
 from cdpr import tuning
+from cdpr.controller import Controller, ControllerOutput
 from cdpr.solve import (METHODS, SOTDA_MODES, FeasibleSet, SotdaCandidates, TdaSolution, TensionDistribution,
                         feasible_polygon, feasible_set, solve)
 
@@ -38,6 +39,8 @@ __all__ = [
     "simulate",
     "settle",
     "ExternalWrench",
+    "Controller",
+    "ControllerOutput",
     "WinchParameters",
     "default_gains",
     "SimulationResult",

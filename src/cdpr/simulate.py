@@ -24,7 +24,7 @@ from cdpr.sim_result import SimulationResult
 from cdpr.solve import TensionDistribution
 from cdpr.trajectory import Trajectory
 
-__all__ = ["ExternalWrench", "WinchParameters", "default_gains", "simulate", "settle", "ROWC_WINCH"]
+__all__ = ["ExternalWrench", "WinchParameters", "default_gains", "controller_options", "simulate", "settle", "ROWC_WINCH"]
 
 
 @dataclass(frozen=True)
@@ -130,6 +130,38 @@ def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
     return (inertia * omega**2)[rows], (2 * damping * inertia * omega)[rows]
 
 
+def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: ArrayLike | None, feedback: str,
+                       control_rate: float, winch: WinchParameters, friction_compensation: bool,
+                       nominal_wrench: np.ndarray, **tda_options: Any) -> tuple[dict, Any]:
+    """The controller's options and TDA settings as the C++ core takes them (checked): default
+    gains, and for SOTDA dw_e defaulting to the nominal external wrench (or 1 N along
+    ``direction``)."""
+    n = robot.dof
+    if feedback not in ("encoders", "true_pose"):
+        raise ValueError(f"feedback: expected 'encoders' or 'true_pose', got {feedback!r}")
+    if not control_rate > 0:
+        raise ValueError("control_rate must be > 0")
+    gp, gd = default_gains(robot)
+    kp = gp if kp is None else np.asarray(kp, float)
+    kd = gd if kd is None else np.asarray(kd, float)
+    if kp.shape != (n,) or kd.shape != (n,):
+        raise ValueError(f"kp, kd: expected {n} gains each")
+    if method == "sotda" and "dwe" not in tda_options:
+        nominal = np.asarray(nominal_wrench, float)[ROWS[robot.motion_pattern]]
+        if np.linalg.norm(nominal) > 0:
+            tda_options["dwe"] = nominal
+        else:
+            d = np.asarray(tda_options.get("direction", (0.0, 1.0, 0.0)), float)
+            tda_options["dwe"] = np.r_[d, 0, 0, 0][ROWS[robot.motion_pattern]]
+    settings = TensionDistribution(robot)._settings(method, tda_options)
+    options = {"control_rate": float(control_rate), "kp": kp, "kd": kd, "feedback": feedback,
+               "friction_compensation": bool(friction_compensation), "method": method,
+               "winch": {k: float(getattr(winch, k)) for k in ("drum_radius", "gear_ratio", "rotor_inertia",
+                                                             "drum_inertia", "viscous_friction", "coulomb_friction",
+                                                             "torque_limit", "speed_limit")}}
+    return options, settings
+
+
 def _euler_rate_matrix(rpy: np.ndarray) -> np.ndarray:
     """E(rpy) with w = E rpy_dot for R = Rz(psi) Ry(theta) Rx(phi) (N, 3, 3)."""
     _, th, ps = rpy[:, 0], rpy[:, 1], rpy[:, 2]
@@ -208,8 +240,6 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
         raise ValueError(f"plant: expected 'builtin' or 'mujoco', got {plant!r}")
     if plant == "mujoco" and robot.motion_pattern != "3R3T":
         raise ValueError(f"plant='mujoco': only 3R3T robots, got {robot.motion_pattern}")
-    if feedback not in ("encoders", "true_pose"):
-        raise ValueError(f"feedback: expected 'encoders' or 'true_pose', got {feedback!r}")
     if not (dt > 0 and control_rate > 0):
         raise ValueError("dt and control_rate must be > 0")
     steps = 1.0 / (control_rate * dt)
@@ -222,34 +252,21 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     else:
         ext = ExternalWrench.constant(external_wrench)
     n = robot.dof
-    gp, gd = default_gains(robot)
-    kp = gp if kp is None else np.asarray(kp, float)
-    kd = gd if kd is None else np.asarray(kd, float)
-    if kp.shape != (n,) or kd.shape != (n,):
-        raise ValueError(f"kp, kd: expected {n} gains each")
     if method == "sotda":
         tda_options.setdefault("nu", nu)
-        nominal = ext.nominal()[ROWS[robot.motion_pattern]]
-        if "dwe" not in tda_options:
-            if np.linalg.norm(nominal) > 0:
-                tda_options["dwe"] = nominal
-            else:
-                d = np.asarray(tda_options.get("direction", (0.0, 1.0, 0.0)), float)
-                tda_options["dwe"] = np.r_[d, 0, 0, 0][ROWS[robot.motion_pattern]]
-    settings = TensionDistribution(robot)._settings(method, tda_options)
+    options, settings = controller_options(robot, method=method, kp=kp, kd=kd, feedback=feedback,
+                                           control_rate=control_rate, winch=winch,
+                                           friction_compensation=friction_compensation,
+                                           nominal_wrench=ext.nominal(), **tda_options)
     ticks = int(round(trajectory.duration * control_rate))
     times = np.arange(ticks) / control_rate
     X, Xd, Xdd = trajectory.sample(times)
     if X.shape[1] != n:
         raise ValueError(f"trajectory: {X.shape[1]} coordinates, robot {robot.name} has {n}")
     twist, twist_rate = _twists(robot.motion_pattern, X, Xd, Xdd)
-    options = {"dt": float(dt), "control_rate": float(control_rate), "integrator": integrator,
-               "winch": {k: float(getattr(winch, k)) for k in ("drum_radius", "gear_ratio", "rotor_inertia", "drum_inertia",
-                                                             "viscous_friction", "coulomb_friction", "torque_limit",
-                                                             "speed_limit")},
-               "damping_ratio": float(damping_ratio), "winches_locked": bool(winches_locked), "kp": kp, "kd": kd,
-               "feedback": feedback, "friction_compensation": bool(friction_compensation), "method": method,
-               "external": {"kind": ext.kind, **ext.spec}, "progress": progress}
+    options.update({"dt": float(dt), "integrator": integrator, "damping_ratio": float(damping_ratio),
+                    "winches_locked": bool(winches_locked), "external": {"kind": ext.kind, **ext.spec},
+                    "progress": progress})
     if plant == "mujoco":
         out = mujoco_plant.run(robot, X, twist, twist_rate, options, settings, winch)
     else:

@@ -1,0 +1,128 @@
+"""The control tick of the seed's Fig. 3 from Python, for plants other than the built-in
+simulator (a MuJoCo model, hardware in the loop): the C++ ``cdpr::Controller`` one tick per call
+(encoder forward geometry or the true pose, PD plus dynamic feedforward, the TDA, motor torques;
+``docs/simulation.md``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cdpr import _core
+from cdpr.robot import Robot
+from cdpr.simulate import ROWC_WINCH, WinchParameters, controller_options
+
+__all__ = ["Controller", "ControllerOutput"]
+
+
+@dataclass(frozen=True)
+class ControllerOutput:
+    """One tick's result: motor torques (N m at the motor, before saturation), the commanded
+    tensions, the measured pose (pattern coordinates), the TDA's status ("infeasible": the
+    least-violating tensions; any other failure keeps the previous command) and whether encoder
+    forward geometry failed."""
+
+    tau: np.ndarray
+    tensions: np.ndarray
+    pose_measured: np.ndarray
+    status: str
+    fk_failed: bool
+
+
+class Controller:
+    """The controller, one control tick per :meth:`update`.
+
+    Parameters
+    ----------
+    robot : Robot
+    method : str
+        The TDA (any of ``cdpr.METHODS``).
+    kp, kd : array_like (n,), optional
+        Diagonal PD gains (default: :func:`cdpr.default_gains`).
+    feedback : {"encoders", "true_pose"}
+        Encoders: the pose from forward geometry of the unstrained lengths.
+    control_rate : float
+        Ticks per second (the measured twist predicts the next forward-geometry guess).
+    winch : WinchParameters
+        Drum radius and gear ratio turn tensions into motor torques.
+    friction_compensation : bool
+    **tda_options
+        Options of the method (``nu``, ``dwe``, ``direction``, ...; see :func:`cdpr.solve`).
+
+    Examples
+    --------
+    >>> import numpy as np, cdpr
+    >>> robot = cdpr.load_robot("rowc")
+    >>> ctrl = cdpr.Controller(robot, method="sotda", nu=0.9)
+    >>> ctrl.reset(robot.home_pose, np.full(8, 50.0))
+    >>> l0 = robot.cable_lengths(robot.home_pose)  # encoders of an unstretched robot at home
+    >>> out = ctrl.update(l0, np.zeros(8), robot.home_pose)
+    >>> out.status, bool(np.allclose(out.pose_measured, robot.home_pose, atol=1e-9))
+    ('ok', True)
+    """
+
+    def __init__(self, robot: Robot, *, method: str = "sotda", kp: ArrayLike | None = None,
+                 kd: ArrayLike | None = None, feedback: str = "encoders", control_rate: float = 1000.0,
+                 winch: WinchParameters = ROWC_WINCH, friction_compensation: bool = False, **tda_options: Any):
+        self.robot = robot
+        self.feedback = feedback
+        options, settings = controller_options(robot, method=method, kp=kp, kd=kd, feedback=feedback,
+                                               control_rate=control_rate, winch=winch,
+                                               friction_compensation=friction_compensation,
+                                               nominal_wrench=np.zeros(6), **tda_options)
+        self._core = _core.Controller(robot.core, options, settings)
+        self.reset(robot.home_pose, np.zeros(robot.n_cables))
+
+    def reset(self, pose: ArrayLike, tensions: ArrayLike) -> None:
+        """Starts from a known pose and command: the next encoder tick iterates forward geometry
+        from ``pose`` to convergence."""
+        self._core.reset(self._vector(pose, self.robot.dof, "pose"), self._vector(tensions, self.robot.n_cables, "tensions"))
+
+    def update(self, l0: ArrayLike, theta_dot: ArrayLike, pose_d: ArrayLike, twist_d: ArrayLike | None = None,
+               twist_rate_d: ArrayLike | None = None, *, pose: ArrayLike | None = None,
+               twist: ArrayLike | None = None) -> ControllerOutput:
+        """One control tick.
+
+        Parameters
+        ----------
+        l0, theta_dot : array_like (m,)
+            Encoder readings: unstrained cable lengths (m) and drum rates (rad/s).
+        pose_d, twist_d, twist_rate_d : array_like (n,)
+            The reference (pattern coordinates; twists in screw form), zero twists by default.
+        pose, twist : array_like (n,), optional
+            The true pose and twist, read with ``feedback="true_pose"`` only.
+
+        Returns
+        -------
+        ControllerOutput
+
+        Raises
+        ------
+        ValueError
+            For a wrong size or a non-finite reading.
+        """
+        n, m = self.robot.dof, self.robot.n_cables
+        if self.feedback == "true_pose" and (pose is None or twist is None):
+            raise ValueError("Controller.update: feedback='true_pose' needs pose and twist")
+        zeros = np.zeros(n)
+        r = self._core.update(self._vector(l0, m, "l0"), self._vector(theta_dot, m, "theta_dot"),
+                              zeros if pose is None else self._vector(pose, n, "pose"),
+                              zeros if twist is None else self._vector(twist, n, "twist"),
+                              self._vector(pose_d, n, "pose_d"),
+                              zeros if twist_d is None else self._vector(twist_d, n, "twist_d"),
+                              zeros if twist_rate_d is None else self._vector(twist_rate_d, n, "twist_rate_d"))
+        if r["status"] == "invalid_input":
+            raise ValueError("Controller.update: a reading or reference is not finite")
+        return ControllerOutput(tau=np.asarray(r["tau"]), tensions=np.asarray(r["tensions"]),
+                                pose_measured=np.asarray(r["pose_measured"]), status=r["status"],
+                                fk_failed=bool(r["fk_failed"]))
+
+    @staticmethod
+    def _vector(v: ArrayLike, size: int, name: str) -> np.ndarray:
+        a = np.asarray(v, float)
+        if a.shape != (size,):
+            raise ValueError(f"{name}: expected {size} values, got shape {a.shape}")
+        return a
