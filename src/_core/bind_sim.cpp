@@ -133,6 +133,20 @@ struct PyController {
   ControllerOutput out;
 };
 
+// The winches' torque limits (saturation, speed limit) for a plant outside the C++ loop.
+struct PyWinches {
+  PyWinches(const Robot& robot, const nb::dict& winch)
+      : plant(robot, [&] {
+          PlantParameters p;
+          p.winch = winch_from(winch);
+          return p;
+        }()),
+        x(VecX::Zero(plant.state_size())),
+        applied(VecX::Zero(robot.n_cables())) {}
+  Plant plant;
+  VecX x, applied;
+};
+
 void bind_sim(nb::module_& m) {
   nb::class_<PyController>(m, "Controller")
       .def(nb::init<const Robot&, const nb::dict&, const TdaSettings&>(), nb::arg("robot"), nb::arg("options"),
@@ -181,19 +195,18 @@ void bind_sim(nb::module_& m) {
         return Vec6(external_from(external).at(time, state, R));
       },
       nb::arg("external"), nb::arg("time"), nb::arg("state"));
-  m.def(
-      "applied_torques",
-      [](const Robot& robot, const nb::dict& winch, const VecX& theta_dot, const VecX& tau) {
-        PlantParameters p;
-        p.winch = winch_from(winch);
-        Plant plant(robot, p);
-        VecX x = VecX::Zero(plant.state_size()), applied;
-        if (theta_dot.size() != robot.n_cables()) raise_value("theta_dot: one rate per cable");
-        x.tail(robot.n_cables()) = theta_dot;
-        plant.applied_torques(x, tau, applied);
-        return applied;
-      },
-      nb::arg("robot"), nb::arg("winch"), nb::arg("theta_dot"), nb::arg("tau"));
+  nb::class_<PyWinches>(m, "Winches")
+      .def(nb::init<const Robot&, const nb::dict&>(), nb::arg("robot"), nb::arg("winch"), nb::keep_alive<1, 2>())
+      .def(
+          "applied_torques",
+          [](PyWinches& w, const VecX& theta_dot, const VecX& tau) {
+            const int m = w.plant.robot().n_cables();
+            if (theta_dot.size() != m || tau.size() != m) raise_value("theta_dot, tau: one value per cable");
+            w.x.tail(m) = theta_dot;
+            w.plant.applied_torques(w.x, tau, w.applied);
+            return w.applied;
+          },
+          nb::arg("theta_dot"), nb::arg("tau"));
   m.def("simulate", &run_simulation, nb::arg("robot"), nb::arg("pose_d"), nb::arg("twist_d"), nb::arg("twist_rate_d"),
         nb::arg("options"), nb::arg("tda"));
   m.def(

@@ -197,6 +197,7 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
     nw = 0 if locked else m  # carriage coordinates come first in qpos and qvel
     offset = 0.0 if locked else carriage_offset(robot)
     controller = _core.Controller(robot.core, options, settings)
+    winches = _core.Winches(robot.core, w_spec)
     controller.reset(X[0], tensions0)
 
     out = {k: np.zeros((ticks, m)) for k in ("tensions", "tensions_cmd", "l0", "motor_torque")}
@@ -224,7 +225,7 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
         elif result["status"] != "ok":
             events["tda_failed"] += 1
         events["fk_failed"] += int(result["fk_failed"])
-        applied = _core.applied_torques(robot.core, w_spec, theta_dot, result["tau"])
+        applied = winches.applied_torques(theta_dot, result["tau"])
         # Cable tensions: the dead-band spring plus the damper, as MuJoCo applies them.
         stretch = np.maximum(0.0, data.ten_length - (l0_ref + offset))
         t = model.tendon_stiffness * stretch + model.tendon_damping * data.ten_velocity
