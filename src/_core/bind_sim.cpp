@@ -15,6 +15,14 @@ namespace {
 
 MatX columns(const RowMatX& a) { return a.transpose(); }  // (ticks, n) -> n x ticks
 
+// An n x ticks column-major log as a (ticks, n) numpy array owning it (the same memory layout).
+nb::ndarray<nb::numpy, double, nb::ndim<2>> rows_of(MatX&& columns) {
+  auto* owned = new MatX(std::move(columns));
+  nb::capsule owner(owned, [](void* p) noexcept { delete static_cast<MatX*>(p); });
+  const size_t shape[2] = {static_cast<size_t>(owned->cols()), static_cast<size_t>(owned->rows())};
+  return nb::ndarray<nb::numpy, double, nb::ndim<2>>(owned->data(), 2, shape, owner);
+}
+
 WinchParameters winch_from(const nb::dict& w) {
   WinchParameters wp;
   wp.drum_radius = nb::cast<double>(w["drum_radius"]);
@@ -100,17 +108,21 @@ nb::dict run_simulation(const Robot& robot, const RowMatX& pose_d, const RowMatX
   nb::dict out;
   out["status"] = std::string(to_string(st));
   out["time"] = log.time;
-  out["pose"] = RowMatX(log.pose.transpose());
-  out["pose_desired"] = RowMatX(log.pose_desired.transpose());
-  out["pose_measured"] = RowMatX(log.pose_measured.transpose());
-  out["tensions"] = RowMatX(log.tensions.transpose());
-  out["tensions_cmd"] = RowMatX(log.tensions_cmd.transpose());
-  out["l0"] = RowMatX(log.l0.transpose());
-  out["motor_torque"] = RowMatX(log.motor_torque.transpose());
+  // The logs are n x ticks column-major, the memory of (ticks, n) C-ordered arrays: handed over
+  // without a copy.
+  out["pose"] = rows_of(std::move(log.pose));
+  out["pose_desired"] = rows_of(std::move(log.pose_desired));
+  out["pose_measured"] = rows_of(std::move(log.pose_measured));
+  out["tensions"] = rows_of(std::move(log.tensions));
+  out["tensions_cmd"] = rows_of(std::move(log.tensions_cmd));
+  out["l0"] = rows_of(std::move(log.l0));
+  out["motor_torque"] = rows_of(std::move(log.motor_torque));
   out["slack"] = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>(log.slack.transpose());
-  nb::list status;
-  for (int k = 0; k < ticks; ++k) status.append(to_string(static_cast<Status>(log.tda_status(k))));
-  out["tda_status"] = status;
+  out["tda_status"] = Eigen::VectorXi(log.tda_status);  // Status codes; names in "status_names"
+  nb::list names;
+  for (int code = 0; code <= static_cast<int>(Status::InvalidInput); ++code)
+    names.append(to_string(static_cast<Status>(code)));
+  out["status_names"] = names;
   out["tda_infeasible"] = log.tda_infeasible;
   out["tda_failed"] = log.tda_failed;
   out["slack_ticks"] = log.slack_ticks;

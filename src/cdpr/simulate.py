@@ -282,7 +282,14 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     return SimulationResult(time=out["time"], pose=out["pose"], pose_desired=out["pose_desired"],
                             pose_measured=out["pose_measured"], tensions=out["tensions"], tensions_cmd=out["tensions_cmd"],
                             l0=out["l0"], motor_torque=out["motor_torque"], slack=out["slack"].astype(bool),
-                            tda_status=np.asarray(out["tda_status"]), events=events, meta=meta)
+                            tda_status=_status_names(out), events=events, meta=meta)
+
+
+def _status_names(out: dict) -> np.ndarray:
+    """The per-tick TDA statuses as names (the C++ loop returns codes and the names)."""
+    if "status_names" in out:
+        return np.asarray(out["status_names"])[np.asarray(out["tda_status"])]
+    return np.asarray(out["tda_status"])
 
 
 def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, external_wrench: ArrayLike, *, duration: float = 5.0,
