@@ -81,6 +81,8 @@ if(CDPR_BUILD_TESTS)
     tests/test_sim_controller.cpp
   )
   target_link_libraries(cdpr_core_tests PRIVATE cdpr::core)
+  add_executable(cdpr_example_controller_loop examples/controller_loop.cpp)  # run by the tests
+  target_link_libraries(cdpr_example_controller_loop PRIVATE cdpr::core)
 endif()
 
 if(CDPR_BUILD_BENCHMARKS)

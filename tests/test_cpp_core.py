@@ -42,3 +42,27 @@ def test_cpp_simulator_benchmark_runs(cpp_build):
     run = subprocess.run([str(cpp_build / "cdpr_bench_sim"), "--quick"], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "real time" in run.stdout and "status" not in run.stdout  # a run that fails prints its status
+
+
+def test_cpp_controller_loop_example_matches_simulate(cpp_build):
+    # cpp/examples/controller_loop.cpp drives the core's plant with cdpr::Controller by hand;
+    # cdpr.simulate runs the same set-up in the core's own loop: the same 1 s, the same pose.
+    import re
+
+    import numpy as np
+
+    import cdpr
+    from cdpr import trajectory
+
+    run = subprocess.run([str(cpp_build / "cdpr_example_controller_loop")], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stdout + run.stderr
+    shown = float(re.search(r"y displaced ([-0-9.]+) mm", run.stdout).group(1))
+    base = cdpr.load_robot("rowc")
+    robot = cdpr.Robot.from_arrays(base.exit_points, base.anchor_points, t_min=10.0, t_max=150.0, ES=base.ES,
+                                   mass=base.mass, inertia=base.inertia, home_pose=base.home_pose)
+    push = cdpr.ExternalWrench.step([0, 30, 0, 0, 0, 0], 0.2)
+    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.001), external_wrench=push, method="sotda", nu=0.9,
+                        dwe=[0, 1, 0, 0, 0, 0])
+    expected = 1e3 * (res.pose[1000, 1] - robot.home_pose[1])
+    assert abs(shown - expected) < 1e-5, (shown, expected)
+    assert "0 infeasible" in run.stdout
