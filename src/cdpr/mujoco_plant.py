@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from .pose import pose_from_rotation, rotation_matrix
+from .pose import rotation_matrix
 from .robot import Robot
 
 __all__ = ["mjcf", "carriage_offset", "set_cable_stiffness"]
@@ -206,6 +206,7 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
     out["slack"] = np.zeros((ticks, m), dtype=int)
     status_log, events = [], {"tda_infeasible": 0, "tda_failed": 0, "slack_ticks": 0, "fk_failed": 0}
     progress = options.get("progress")
+    com_offset = bool(np.any(robot.com != 0.0))
     for k in range(ticks):
         # mj_step leaves the derived quantities (xmat, tendon lengths and velocities) at its last
         # stage: recompute them at the state it reached.
@@ -218,8 +219,8 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
         R = data.xmat[platform].reshape(3, 3).copy()
         v = data.qvel[nw:nw + 3].copy()
         w = R @ data.qvel[nw + 3:nw + 6]  # MuJoCo's free-joint angular velocity is in the body frame
-        pose = pose_from_rotation(p, R)
-        result = controller.update(l0, theta_dot, pose, np.r_[v, w], X[k], twist[k], twist_rate[k])
+        pose = np.concatenate((p, _core.rpy_from_rotation(R)))  # MuJoCo's R is orthonormal
+        result = controller.update(l0, theta_dot, pose, np.concatenate((v, w)), X[k], twist[k], twist_rate[k])
         if result["status"] == "infeasible":
             events["tda_infeasible"] += 1
         elif result["status"] != "ok":
@@ -236,11 +237,14 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
         events["slack_ticks"] += int(np.any(t <= 0.0))
         status_log.append(result["status"])
         # External wrench (at P, held over the tick), applied by MuJoCo at the centre of mass.
-        state = np.r_[p, quat, v, w, theta, theta_dot]
+        state = np.concatenate((p, quat, v, w, theta, theta_dot))
         we = _core.external_wrench_at(external, float(out["time"][k]), state)
-        c = R @ robot.com
         data.xfrc_applied[platform, :3] = we[:3]
-        data.xfrc_applied[platform, 3:] = we[3:] - np.cross(c, we[:3])
+        if com_offset:
+            c, f = R @ robot.com, we[:3]
+            we = we.copy()
+            we[3:] -= (c[1] * f[2] - c[2] * f[1], c[2] * f[0] - c[0] * f[2], c[0] * f[1] - c[1] * f[0])  # c x F
+        data.xfrc_applied[platform, 3:] = we[3:]
         if nw:
             data.ctrl[:] = G * applied / r  # the motor force on the carriage
         for _ in range(steps):
