@@ -22,16 +22,7 @@ ClosedFormSolver::ClosedFormSolver(int n, int m) : n_(n), m_(m), ts_(n, m), tm_(
 }
 
 Status ClosedFormSolver::solve(const TdaProblem& p, const ClosedFormSettings&, TdaResult& out) {
-  out.iterations = 0;
-  out.residual = out.bound_violation = 0.0;
-  out.status = Status::InvalidInput;
-  if (!tda_sizes_ok(n_, m_, p, out)) return out.status;
-  out.status = ts_.compute(p.W, p.f, space_);
-  if (out.status != Status::Ok) {
-    out.tensions.setZero();
-    tda_measure(p, out);
-    return out.status;
-  }
+  if (!tda_begin(n_, m_, p, out) || !tda_tension_space(ts_, p, space_, out)) return out.status;
   // t = t_m + W^+ (f - W t_m) = t0 + (I - W^+ W) t_m = t0 + N N^T t_m.
   tm_ = 0.5 * (p.t_min + p.t_max);
   lam_.noalias() = space_.N.transpose() * tm_;
@@ -49,10 +40,7 @@ ImprovedClosedFormSolver::ImprovedClosedFormSolver(int n, int m)
 }
 
 Status ImprovedClosedFormSolver::solve(const TdaProblem& p, const ImprovedClosedFormSettings&, TdaResult& out) {
-  out.iterations = 0;
-  out.residual = out.bound_violation = 0.0;
-  out.status = Status::InvalidInput;
-  if (!tda_sizes_ok(n_, m_, p, out)) return out.status;
+  if (!tda_begin(n_, m_, p, out)) return out.status;
   Wr_ = p.W;
   fr_ = p.f;
   free_.setConstant(true);

@@ -22,25 +22,14 @@ DykstraSolver::DykstraSolver(int n, int m)
 }
 
 Status DykstraSolver::solve(const TdaProblem& p, const DykstraSettings& s, TdaResult& out) {
-  out.iterations = 0;
-  out.residual = 0.0;
-  out.bound_violation = 0.0;
-  out.status = Status::InvalidInput;
-  if (!tda_sizes_ok(n_, m_, p, out))
-    return out.status;
+  if (!tda_begin(n_, m_, p, out)) return out.status;
   const bool has_ref = s.t_ref.size() != 0;
   if (s.max_iterations < 1 || !(s.tolerance > 0.0) || !(s.feasibility_tolerance > 0.0) ||
       !std::isfinite(s.tolerance) || !std::isfinite(s.feasibility_tolerance) ||
       (has_ref && (s.t_ref.size() != m_ || !s.t_ref.allFinite())))
     return out.status;
 
-  const Status ts = ts_.compute(p.W, p.f, space_);
-  if (ts != Status::Ok) {
-    out.tensions.setZero();
-    tda_measure(p, out);
-    out.status = ts;
-    return ts;
-  }
+  if (!tda_tension_space(ts_, p, space_, out)) return out.status;
   const VecX& t0 = space_.t0;
   const MatX& N = space_.N;
   const double scale = tension_scale(p);

@@ -38,19 +38,10 @@ double GradientSolver::objective(const VecX& lam, double pw) {
 }
 
 Status GradientSolver::solve(const TdaProblem& p, const GradientSettings& s, TdaResult& out) {
-  out.iterations = 0;
-  out.residual = out.bound_violation = 0.0;
-  out.status = Status::InvalidInput;
-  if (!tda_sizes_ok(n_, m_, p, out))
-    return out.status;
+  if (!tda_begin(n_, m_, p, out)) return out.status;
   if (!(s.p >= 2.0 && s.p <= 100.0) || s.max_iterations < 1 || !(s.tolerance > 0.0) || !std::isfinite(s.tolerance))
     return out.status;
-  out.status = ts_.compute(p.W, p.f, space_);
-  if (out.status != Status::Ok) {
-    out.tensions.setZero();
-    tda_measure(p, out);
-    return out.status;
-  }
+  if (!tda_tension_space(ts_, p, space_, out)) return out.status;
   const double scale = tension_scale(p);
   const double pw = s.p;
   tm_ = 0.5 * (p.t_min + p.t_max);

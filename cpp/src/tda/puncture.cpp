@@ -11,17 +11,7 @@ PunctureSolver::PunctureSolver(int n, int m)
 }
 
 Status PunctureSolver::solve(const TdaProblem& p, const PunctureSettings& s, TdaResult& out) {
-  out.iterations = 0;
-  out.residual = out.bound_violation = 0.0;
-  out.status = Status::InvalidInput;
-  if (!tda_sizes_ok(n_, m_, p, out))
-    return out.status;
-  out.status = ts_.compute(p.W, p.f, space_);
-  if (out.status != Status::Ok) {
-    out.tensions.setZero();
-    tda_measure(p, out);
-    return out.status;
-  }
+  if (!tda_begin(n_, m_, p, out) || !tda_tension_space(ts_, p, space_, out)) return out.status;
   const double snap = 1e-12 * std::max({1.0, p.t_min.cwiseAbs().maxCoeff(), p.t_max.cwiseAbs().maxCoeff()});
   const VecX& t0 = space_.t0;
   if (bound_violation(p, t0) <= snap) {  // the minimum-norm solution is feasible

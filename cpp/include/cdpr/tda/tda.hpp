@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "cdpr/status.hpp"
+#include "cdpr/tension_space.hpp"
 #include "cdpr/types.hpp"
 
 namespace cdpr {
@@ -49,6 +50,15 @@ inline bool tda_sizes_ok(int n, int m, const TdaProblem& p, const TdaResult& out
   return n >= 1 && n <= kMaxDof && m >= n && p.W.rows() == n && p.W.cols() == m && tda_problem_is_valid(p, out);
 }
 
+// The start of every solve: clears the counters, marks the result InvalidInput until proven
+// otherwise, and returns whether the problem suits a solver built for (n, m).
+inline bool tda_begin(int n, int m, const TdaProblem& p, TdaResult& out) {
+  out.iterations = 0;
+  out.residual = out.bound_violation = 0.0;
+  out.status = Status::InvalidInput;
+  return tda_sizes_ok(n, m, p, out);
+}
+
 // Fills residual and bound_violation from result.tensions (allocation-free).
 inline void tda_measure(const TdaProblem& p, TdaResult& result) {
   double r2 = 0.0;
@@ -72,6 +82,17 @@ inline double tension_scale(const TdaProblem& p) {
 // |W| times that tolerance.
 inline void clamp_to_limits(const TdaProblem& p, VecX& t) {
   for (Eigen::Index i = 0; i < t.size(); ++i) t(i) = std::min(std::max(t(i), p.t_min(i)), p.t_max(i));
+}
+
+// The tension space t0, N of the problem; on failure (Singular: W rank-deficient) the result
+// gets zero tensions, its measures and that status, and false is returned.
+inline bool tda_tension_space(TensionSpaceSolver& solver, const TdaProblem& p, TensionSpace& space, TdaResult& out) {
+  const Status st = solver.compute(p.W, p.f, space);
+  if (st == Status::Ok) return true;
+  out.tensions.setZero();
+  tda_measure(p, out);
+  out.status = st;
+  return false;
 }
 
 }  // namespace cdpr
