@@ -56,10 +56,7 @@ Status update_geometry(const Robot& robot, const VecN& q, Geometry& g) {
 
 ForwardGeometry::ForwardGeometry(const Robot& robot)
     : robot_(robot), geometry_(robot), trial_(robot), r_(robot.n_cables()), r_trial_(robot.n_cables()),
-      H_(Mat6::Zero()), free_(Vec6::Zero()) {
-  const auto& idx = screw_indices(robot.pattern());
-  for (int c = 0; c < robot.dof(); ++c) free_(idx[c]) = 1.0;
-}
+      H_(Mat6::Zero()), free_(pattern_mask(robot.pattern())) {}
 
 Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const ForwardGeometrySettings& settings,
                               ForwardGeometryResult& result) {
@@ -96,15 +93,9 @@ Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const Forw
       active_stiffness_of_cable(geometry_, i, A_i);
       H_ += r_(i) * A_i;
     }
-    const double pad = std::fmax(1.0, A.diagonal().cwiseAbs().maxCoeff());
-    for (int c = 0; c < 6; ++c) {
-      if (free_(c) != 0.0) continue;
-      H_.row(c).setZero();
-      H_.col(c).setZero();
-      H_(c, c) = pad;
-      A(c, c) = 0.0;
-      g(c) = 0.0;
-    }
+    mask_frozen(free_, std::fmax(1.0, A.diagonal().cwiseProduct(free_).cwiseAbs().maxCoeff()), H_);
+    mask_frozen(free_, 0.0, A);  // no damping of the frozen coordinates
+    g = g.cwiseProduct(free_);
     bool accepted = false;
     for (int tries = 0; tries < 30 && !accepted; ++tries) {
       // Levenberg-Marquardt damping: far from the solution the Newton matrix may be indefinite;

@@ -51,6 +51,22 @@ const std::array<int, 6>& screw_indices(MotionPattern pattern) {
   return spatial;
 }
 
+Vec6 pattern_mask(MotionPattern pattern) {
+  Vec6 mask = Vec6::Zero();
+  const auto& idx = screw_indices(pattern);
+  for (int c = 0; c < dof(pattern); ++c) mask(idx[c]) = 1.0;
+  return mask;
+}
+
+void mask_frozen(const Vec6& mask, double diagonal, Mat6& A) {
+  for (int c = 0; c < 6; ++c) {
+    if (mask(c) != 0.0) continue;
+    A.row(c).setZero();
+    A.col(c).setZero();
+    A(c, c) = diagonal;
+  }
+}
+
 Vec6 screw_from_coordinates(MotionPattern pattern, const VecN& v) {
   Vec6 out = Vec6::Zero();
   const auto& idx = screw_indices(pattern);

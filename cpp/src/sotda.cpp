@@ -222,11 +222,9 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   const auto& idx = screw_indices(robot_.pattern());
   dwe_.setZero();
   dtrans_.setZero();
-  Vec6 free = Vec6::Zero();  // 1 for the pattern's coordinates
   for (int c = 0; c < n_; ++c) {
     dwe_(idx[c]) = s.dwe.size() ? s.dwe(c) : w_e(c);
     dtrans_(idx[c]) = idx[c] < 3 ? d(idx[c]) : 0.0;  // d^T dp, dp = translation of dX
-    free(idx[c]) = 1.0;
   }
   if (dtrans_.norm() < 1e-12) {  // d is orthogonal to every translation of the pattern (planar: y)
     out.tensions_bary.setZero();
@@ -245,15 +243,13 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
     K6 += space_.t0(i) * A_[i];
   }
   // Frozen coordinates: identity rows and columns in K0 (scaled like K), zero in K_j.
-  const Mat6 keep = free * free.transpose();
-  K0_ = K6.cwiseProduct(keep);
-  const double pad = std::fmax(1.0, K0_.diagonal().cwiseAbs().maxCoeff());
-  for (int c = 0; c < 6; ++c)
-    if (free(c) == 0.0) K0_(c, c) = pad;
+  const Vec6 free = pattern_mask(robot_.pattern());
+  K0_ = K6;
+  mask_frozen(free, std::fmax(1.0, K6.diagonal().cwiseProduct(free).cwiseAbs().maxCoeff()), K0_);
   for (int j = 0; j < r_; ++j) {
-    K6.setZero();
-    for (int i = 0; i < m_; ++i) K6 += space_.N(i, j) * A_[i];
-    Kj_[j] = K6.cwiseProduct(keep);
+    Kj_[j].setZero();
+    for (int i = 0; i < m_; ++i) Kj_[j] += space_.N(i, j) * A_[i];
+    mask_frozen(free, 0.0, Kj_[j]);
   }
 
   evaluate(out.lam_bary, out.dpd_bary, out.dX_bary);

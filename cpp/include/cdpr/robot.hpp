@@ -30,6 +30,13 @@ int dof(MotionPattern pattern);
 // (3R3T: 0..5, 1R2T: x, z, rot_y = {0, 2, 4}, 3T: {0, 1, 2}, 2T: {0, 2}). Entries past dof() are unused.
 const std::array<int, 6>& screw_indices(MotionPattern pattern);
 
+// 1 for the screw coordinates the pattern moves, 0 for the frozen ones.
+Vec6 pattern_mask(MotionPattern pattern);
+// A 6 x 6 matrix of screw coordinates reduced to a pattern without changing its size: the frozen
+// coordinates' rows and columns become zero with `diagonal` on the diagonal (a scale like the
+// matrix's for one to be solved, so that its solution is zero there; 0 for a term added to one).
+void mask_frozen(const Vec6& mask, double diagonal, Mat6& A);
+
 // A pattern-coordinate vector (size dof) as a 6-D screw or wrench (zeros elsewhere), and back.
 Vec6 screw_from_coordinates(MotionPattern pattern, const VecN& v);
 VecN coordinates_from_screw(MotionPattern pattern, const Vec6& v);

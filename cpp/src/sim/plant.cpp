@@ -54,18 +54,14 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
   c.theta_dot.setZero();
   // The pattern's coordinates move; the others (out-of-plane, or every rotation of a point mass)
   // are frozen: their rows and columns of M are replaced by the identity with a zero right-hand side.
-  mask_.setZero();
-  const auto& idx = screw_indices(robot.pattern());
-  for (int r = 0; r < robot.dof(); ++r) mask_(idx[r]) = 1.0;
+  mask_ = pattern_mask(robot.pattern());
   // M(R) = T M^p T^T with T = diag(R, R) and M^p = M(I) (platform.hpp), so M(R)^-1 = T (M^p)^-1 T^T:
   // one inverse at set-up. The frozen coordinates' mask commutes with T for every pattern (3R3T:
   // none frozen; 1R2T: R about y keeps y and the x-z plane; 3T, 2T: R = I), so the masked inverse
   // transforms the same way.
   Mat6 M;
   platform_mass_matrix(robot, Mat3::Identity(), M);
-  for (int r = 0; r < 6; ++r)
-    for (int c = 0; c < 6; ++c)
-      if (mask_(r) == 0.0 || mask_(c) == 0.0) M(r, c) = (r == c) ? 1.0 : 0.0;
+  mask_frozen(mask_, 1.0, M);
   const Eigen::LLT<Mat6> llt(M);
   if (llt.info() != Eigen::Success)
     throw std::invalid_argument("Plant: the platform mass matrix is not positive definite on the pattern's "
