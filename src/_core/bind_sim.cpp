@@ -188,17 +188,23 @@ void bind_sim(nb::module_& m) {
           },
           nb::arg("l0"), nb::arg("theta_dot"), nb::arg("pose"), nb::arg("twist"), nb::arg("pose_d"),
           nb::arg("twist_d"), nb::arg("twist_rate_d"));
-  // The plant's rules that another plant must share: the unstrained lengths that give tensions at
-  // a pose (k_i (l_i - l0_i) = t_i), and the motor torque after saturation and the speed limit.
+  // The simulator's rules that another plant must share: its start (at rest, the cables carrying
+  // the TDA's tensions for the wrench at t = 0), the external wrench, and the torque limits.
   m.def(
-      "unstrained_lengths_for",
-      [](const Robot& robot, const VecX& pose, const VecX& tensions) {
+      "start_at_rest",
+      [](const Robot& robot, const nb::dict& o, const TdaSettings& tda_settings, const VecX& pose) {
         Plant plant(robot, PlantParameters{});
-        VecX x;
-        const Status st = plant.initial_state(VecN(pose), tensions, x);
-        return std::make_pair(std::string(to_string(st)), VecX(plant.l0_ref()));
+        TensionDistribution tda(robot);
+        VecX x, tensions(robot.n_cables());
+        const Status st = start_at_rest(plant, tda, method_from(o), tda_settings, VecN(pose),
+                                        external_from(nb::cast<nb::dict>(o["external"])), x, tensions);
+        nb::dict out;
+        out["status"] = std::string(to_string(st));
+        out["tensions"] = tensions;
+        out["l0_ref"] = VecX(plant.l0_ref());
+        return out;
       },
-      nb::arg("robot"), nb::arg("pose"), nb::arg("tensions"));
+      nb::arg("robot"), nb::arg("options"), nb::arg("tda"), nb::arg("pose"));
   m.def(
       "external_wrench_at",
       [](const nb::dict& external, double time, const VecX& state) {

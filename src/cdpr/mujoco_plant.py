@@ -178,17 +178,11 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
     ticks = len(X)
     fail = {"status": "invalid_input"}
 
-    # Initial state: at rest at X[0], holding the TDA's tensions for the wrench at t = 0.
-    tda = _core.TensionDistribution(robot.core, 2601)
-    rest = np.r_[X[0, :3], _quaternion(rotation_matrix(X[0])), np.zeros(6 + 2 * m)]
-    w0 = _core.external_wrench_at(external, 0.0, rest)
-    first = tda.solve(options["method"], X[0], w0, settings)
-    if first["status"] != "ok":
-        return {**fail, "status": first["status"]}
-    tensions0 = first["tensions"]
-    status, l0_ref = _core.unstrained_lengths_for(robot.core, X[0], tensions0)
-    if status != "ok":
-        return {**fail, "status": status}
+    # The built-in simulator's start: at rest at X[0], holding the TDA's tensions for the wrench at t = 0.
+    start = _core.start_at_rest(robot.core, options, settings, X[0])
+    if start["status"] != "ok":
+        return {**fail, "status": start["status"]}
+    tensions0, l0_ref = start["tensions"], start["l0_ref"]
     model = mujoco.MjModel.from_xml_string(mjcf(robot, X[0], l0_ref, dt=dt, winch=None if locked else winch,
                                                 integrator="RK4" if options["integrator"] == "rk4" else "Euler"))
     data = mujoco.MjData(model)

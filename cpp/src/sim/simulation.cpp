@@ -59,17 +59,11 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
       log.time.size() != ticks || log.pose.rows() != n || log.tensions.rows() != m)
     return Status::InvalidInput;
 
-  // Initial state: at rest at pose_d(0), holding the TDA's tensions for the wrench at t = 0.
   const VecN q0 = pose_d.col(0);
-  const Pose P0 = pose_from_coordinates(pat, q0);
-  plant_.initial_state(q0, VecX::Zero(m), x_);  // the rest state at q0, for a wrench that reads it
-  const VecN we0 = coordinates_from_screw(pat, w_e.at(0.0, x_, P0.R));
-  TdaResult initial(m);
-  Status st = controller_.tension_distribution().solve(s_.method, q0, we0, s_.tda, initial);
+  VecX tensions0(m);
+  Status st = start_at_rest(plant_, controller_.tension_distribution(), s_.method, s_.tda, q0, w_e, x_, tensions0);
   if (st != Status::Ok) return st;
-  st = plant_.initial_state(q0, initial.tensions, x_);
-  if (st != Status::Ok) return st;
-  controller_.reset(q0, initial.tensions);
+  controller_.reset(q0, tensions0);
   log.tda_infeasible = log.tda_failed = log.slack_ticks = log.fk_failed = 0;
 
   for (Eigen::Index k = 0; k < ticks; ++k) {
@@ -116,6 +110,20 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
   }
   if (s_.progress && (s_.progress_every <= 0 || ticks % s_.progress_every != 0)) s_.progress(1.0);
   return Status::Ok;
+}
+
+Status start_at_rest(Plant& plant, TensionDistribution& tda, TdaMethod method, const TdaSettings& settings,
+                     const VecN& pose, const ExternalWrench& w_e, VecX& x, VecX& tensions) {
+  const Robot& robot = plant.robot();
+  Status st = plant.initial_state(pose, VecX::Zero(robot.n_cables()), x);  // the rest state, for a wrench that reads it
+  if (st != Status::Ok) return st;
+  const Mat3 R = pose_from_coordinates(robot.pattern(), pose).R;
+  const VecN we0 = coordinates_from_screw(robot.pattern(), w_e.at(0.0, x, R));
+  TdaResult initial(robot.n_cables());
+  st = tda.solve(method, pose, we0, settings, initial);
+  if (st != Status::Ok) return st;
+  tensions = initial.tensions;
+  return plant.initial_state(pose, tensions, x);
 }
 
 Status settle(const Robot& robot, const VecN& pose, const VecX& tensions, const VecN& w_e, double duration, double dt,

@@ -80,6 +80,13 @@ class Simulation {
   VecX x_, tmp_m_;
 };
 
+// The simulator's start: x at rest at `pose` (pattern coordinates), its cables carrying the
+// tensions the TDA gives for the external wrench at t = 0 (also written to `tensions`), so that
+// the plant starts in equilibrium. Set-up only (allocates); InvalidInput, Singular or Infeasible
+// when those tensions cannot be found.
+Status start_at_rest(Plant& plant, TensionDistribution& tda, TdaMethod method, const TdaSettings& settings,
+                     const VecN& pose, const ExternalWrench& w_e, VecX& x, VecX& tensions);
+
 // Settles the plant with the winches locked at the unstrained lengths that give `tensions` at
 // `pose`, under the constant external wrench w_e (pattern coordinates), for `duration` seconds
 // with cable damping ratio `damping_ratio`; writes the final pose (pattern coordinates).
