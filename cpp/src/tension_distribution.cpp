@@ -47,24 +47,31 @@ TensionDistribution::TensionDistribution(const Robot& robot, int sotda_capacity)
       improved_closed_form_(robot.dof(), robot.n_cables()),
       puncture_(robot.dof(), robot.n_cables()) {}
 
+namespace {
+
+// Clears a result so that no error path returns a previous one; false if it has the wrong size.
+bool reset_result(TdaResult& out, int m) {
+  out.iterations = 0;
+  out.residual = out.bound_violation = 0.0;
+  if (out.tensions.size() != m) return false;
+  out.tensions.setZero();
+  return true;
+}
+
+}  // namespace
+
 Status TensionDistribution::solve(TdaMethod method, const VecN& pose, const VecN& w_e, const TdaSettings& s,
                                   TdaResult& out) {
-  const Status st = update_geometry(robot_, pose, geometry_);
-  if (st != Status::Ok) {
-    out.iterations = 0;
-    out.residual = out.bound_violation = 0.0;
-    if (out.tensions.size() == robot_.n_cables()) out.tensions.setZero();  // no error returns a previous result
-    return out.status = out.tensions.size() != robot_.n_cables() ? Status::InvalidInput : st;
+  if (update_geometry(robot_, pose, geometry_) == Status::InvalidInput) {
+    reset_result(out, robot_.n_cables());
+    return out.status = Status::InvalidInput;
   }
-  return solve(method, geometry_, w_e, s, out);
+  return solve(method, geometry_, w_e, s, out);  // a zero-length cable is Singular there
 }
 
 Status TensionDistribution::solve(TdaMethod method, const Geometry& geometry, const VecN& w_e, const TdaSettings& s,
                                   TdaResult& out) {
-  out.iterations = 0;
-  out.residual = out.bound_violation = 0.0;
-  if (out.tensions.size() != robot_.n_cables()) return out.status = Status::InvalidInput;
-  out.tensions.setZero();  // no error path returns a previous result
+  if (!reset_result(out, robot_.n_cables())) return out.status = Status::InvalidInput;
   if (w_e.size() != robot_.dof() || !w_e.allFinite() || !geometry_matches(robot_, geometry))
     return out.status = Status::InvalidInput;
   if (!geometry.W.allFinite() || !geometry.wg.allFinite()) return out.status = Status::InvalidInput;
