@@ -42,6 +42,13 @@ Mat3 rotation_from_quaternion(double w, double x, double y, double z) {
   return R;
 }
 
+Eigen::Vector4d quaternion_from_rotation(const Mat3& R) {
+  Eigen::Quaterniond q(R);
+  q.normalize();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // the representative with w >= 0 (deterministic)
+  return Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+}
+
 Mat3 exp_so3(const Vec3& w) {
   const double a = w.norm();
   const Mat3 W = skew(w);

@@ -56,22 +56,6 @@ def _vec(v: Any) -> str:
     return " ".join(f"{x:.17g}" for x in np.ravel(v))
 
 
-def _quaternion(R: np.ndarray) -> np.ndarray:
-    """(w, x, y, z) of a rotation matrix."""
-    w = np.sqrt(max(0.0, 1.0 + np.trace(R))) / 2.0
-    if w > 1e-6:
-        q = np.array([w, (R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w), (R[1, 0] - R[0, 1]) / (4 * w)])
-    else:  # a half turn: the largest diagonal entry picks the axis
-        k = int(np.argmax(np.diag(R)))
-        axis = np.zeros(3)
-        axis[k] = np.sqrt(max(0.0, 1 + 2 * R[k, k] - np.trace(R))) / 2
-        for j in range(3):
-            if j != k:
-                axis[j] = (R[j, k] + R[k, j]) / (4 * axis[k])
-        q = np.r_[0.0, axis]
-    return q / np.linalg.norm(q)
-
-
 def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch: Any | None,
          integrator: str = "RK4") -> str:
     """The robot as an MJCF model.
@@ -111,7 +95,7 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     pose = np.asarray(pose, float)
     l0_ref = np.asarray(l0_ref, float)
     u = robot.unit_vectors(pose)  # (m, 3), from B_i towards A_i
-    q = _quaternion(rotation_matrix(pose))
+    q = _core.quaternion_from_rotation(rotation_matrix(pose))
     I = robot.inertia
     m = robot.n_cables
     offset = carriage_offset(robot) if winch is not None else 0.0

@@ -21,6 +21,8 @@ Vec3 rpy_from_rotation(const Mat3& R);
 
 // Rotation of the unit quaternion (w, x, y, z). The caller checks that it is a unit quaternion.
 Mat3 rotation_from_quaternion(double w, double x, double y, double z);
+// The unit quaternion (w, x, y, z) of a rotation matrix, the representative with w >= 0.
+Eigen::Vector4d quaternion_from_rotation(const Mat3& R);
 
 // exp([w]x): the rotation by angle |w| about w / |w| (Rodrigues).
 Mat3 exp_so3(const Vec3& w);

@@ -98,13 +98,7 @@ Status Plant::initial_state(const VecN& pose, const VecX& tensions, VecX& x) {
   cables_.l0_ref.head(m) = l0_ref_.array();
   x.setZero(state_size());
   x.segment<3>(kP) = P.p;
-  Eigen::Quaterniond q(P.R);
-  q.normalize();
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // the representative with w >= 0 (deterministic)
-  x(kQ) = q.w();
-  x(kQ + 1) = q.x();
-  x(kQ + 2) = q.y();
-  x(kQ + 3) = q.z();
+  x.segment<4>(kQ) = quaternion_from_rotation(P.R);
   return Status::Ok;
 }
 
