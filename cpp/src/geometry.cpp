@@ -49,6 +49,14 @@ Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
   return status;
 }
 
+Status check_geometry(const Robot& robot, const Geometry& g) {
+  const int m = robot.n_cables(), n = robot.dof();
+  if (g.W.rows() != n || g.W.cols() != m || g.wg.size() != n || g.W6.cols() != m || g.l.size() != m ||
+      !g.W.allFinite() || !g.wg.allFinite())
+    return Status::InvalidInput;
+  return g.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular;
+}
+
 Status update_geometry(const Robot& robot, const VecN& q, Geometry& g) {
   if (q.size() != robot.dof() || !q.allFinite()) return Status::InvalidInput;
   return update_geometry(robot, pose_from_coordinates(robot.pattern(), q), g);

@@ -157,11 +157,6 @@ bool SotdaSolver::inside(const Eigen::Vector2d& lam, double slack) const {
   return true;
 }
 
-bool geometry_matches(const Robot& robot, const Geometry& g) {
-  return g.W.rows() == robot.dof() && g.W.cols() == robot.n_cables() && g.wg.size() == robot.dof() &&
-         g.W6.cols() == robot.n_cables() && g.l.size() == robot.n_cables();
-}
-
 Status SotdaSolver::solve(const VecN& pose, const VecN& w_e, const SotdaSettings& s, SotdaResult& out) {
   g_ = &geometry_;
   return solve_prepared(update_geometry(robot_, pose, geometry_), w_e, s, out);
@@ -169,10 +164,7 @@ Status SotdaSolver::solve(const VecN& pose, const VecN& w_e, const SotdaSettings
 
 Status SotdaSolver::solve(const Geometry& geometry, const VecN& w_e, const SotdaSettings& s, SotdaResult& out) {
   g_ = &geometry;  // read during this call only
-  if (!geometry_matches(robot_, geometry)) return solve_prepared(Status::InvalidInput, w_e, s, out);
-  const bool finite = geometry.W.allFinite() && geometry.wg.allFinite();
-  return solve_prepared(!finite ? Status::InvalidInput : geometry.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular,
-                        w_e, s, out);
+  return solve_prepared(check_geometry(robot_, geometry), w_e, s, out);
 }
 
 Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, const SotdaSettings& s,

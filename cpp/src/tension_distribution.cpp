@@ -72,10 +72,9 @@ Status TensionDistribution::solve(TdaMethod method, const VecN& pose, const VecN
 Status TensionDistribution::solve(TdaMethod method, const Geometry& geometry, const VecN& w_e, const TdaSettings& s,
                                   TdaResult& out) {
   if (!reset_result(out, robot_.n_cables())) return out.status = Status::InvalidInput;
-  if (w_e.size() != robot_.dof() || !w_e.allFinite() || !geometry_matches(robot_, geometry))
-    return out.status = Status::InvalidInput;
-  if (!geometry.W.allFinite() || !geometry.wg.allFinite()) return out.status = Status::InvalidInput;
-  if (!(geometry.l.minCoeff() > 1e-12)) return out.status = Status::Singular;
+  if (w_e.size() != robot_.dof() || !w_e.allFinite()) return out.status = Status::InvalidInput;
+  const Status g = check_geometry(robot_, geometry);
+  if (g != Status::Ok) return out.status = g;
   f_ = -(w_e + geometry.wg);  // W t = f
   const TdaProblem p{geometry.W, f_, robot_.t_min(), robot_.t_max()};
   if (method == TdaMethod::Sotda) {

@@ -29,6 +29,9 @@ struct Geometry {
 Status update_geometry(const Robot& robot, const VecN& q, Geometry& geometry);
 // The same at a pose given as position and rotation (for 3R3T, any rotation matrix).
 Status update_geometry(const Robot& robot, const Pose& pose, Geometry& geometry);
+// Whether a geometry computed elsewhere can be used for robot: InvalidInput if its sizes are not
+// robot's or W, w_g are not finite, Singular for a zero-length cable, Ok otherwise.
+Status check_geometry(const Robot& robot, const Geometry& geometry);
 
 struct ForwardGeometrySettings {
   int max_iterations = 100;

@@ -57,8 +57,6 @@ struct SotdaResult {
 };
 
 // Everything SOTDA needs at a pose, allocated once for a robot.
-// True if g has the sizes of robot's geometry (so that a solver of robot can use it).
-bool geometry_matches(const Robot& robot, const Geometry& g);
 
 class SotdaSolver {
  public:
