@@ -95,12 +95,8 @@ Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const Forw
     const Mat6X& W6 = geometry_.W6;
     Mat6 A = W6.lazyProduct(W6.transpose());
     Vec6 g = W6.lazyProduct(r_);
-    H_ = A;
-    Mat6 A_i;
-    for (int i = 0; i < m; ++i) {
-      active_stiffness_of_cable(geometry_, i, A_i);
-      H_ += r_(i) * A_i;
-    }
+    active_stiffness(geometry_, r_, H_);  // sum_i r_i A_i
+    H_ += A;
     mask_frozen(free_, std::fmax(1.0, A.diagonal().cwiseProduct(free_).cwiseAbs().maxCoeff()), H_);
     mask_frozen(free_, 0.0, A);  // no damping of the frozen coordinates
     g = g.cwiseProduct(free_);

@@ -65,7 +65,6 @@ SotdaSolver::SotdaSolver(const Robot& robot, int capacity)
       space_(feasible_.tension_space()),
       polygon_(feasible_.polygon()),
       segment_(feasible_.segment()),
-      A_(robot.n_cables()),
       K0_(Mat6::Zero()),
       Kj_(std::max(r_, 0), Mat6::Zero()),
       K_(Mat6::Zero()),
@@ -227,20 +226,15 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
 
   // K(lam) = K0 + sum_j lam_j K_j  (K0 = K_p + K_g + sum_i t0_i A_i, K_j = sum_i N_ij A_i)
   Mat6 K6, Kg6;
-  passive_stiffness(geometry, K6);
+  cable_stiffness(geometry, space_.t0, K6);
   gravity_stiffness(robot_, geometry, Kg6);
   K6 += Kg6;
-  for (int i = 0; i < m_; ++i) {
-    active_stiffness_of_cable(geometry, i, A_[i]);
-    K6 += space_.t0(i) * A_[i];
-  }
   // Frozen coordinates: identity rows and columns in K0 (scaled like K), zero in K_j.
   const Vec6 free = pattern_mask(robot_.pattern());
   K0_ = K6;
   mask_frozen(free, std::fmax(1.0, K6.diagonal().cwiseProduct(free).cwiseAbs().maxCoeff()), K0_);
   for (int j = 0; j < r_; ++j) {
-    Kj_[j].setZero();
-    for (int i = 0; i < m_; ++i) Kj_[j] += space_.N(i, j) * A_[i];
+    active_stiffness(geometry, space_.N.col(j), Kj_[j]);
     mask_frozen(free, 0.0, Kj_[j]);
   }
 

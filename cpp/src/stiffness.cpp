@@ -23,13 +23,46 @@ void active_stiffness_of_cable(const Geometry& g, int i, Mat6& A) {
   A.bottomRightCorner<3, 3>().diagonal().array() += s * b.squaredNorm() + u.dot(b);
 }
 
-void active_stiffness(const Geometry& g, const VecX& tensions, Mat6& K_a) {
-  K_a.setZero();
-  Mat6 A;
+namespace {
+
+// K = sum_i c_i A_i (+ sum_i k_i w_i w_i^T with passive) without forming any A_i. Summing the
+// per-cable expansion (active_stiffness_of_cable) with alpha_i = c_i / l_i, w_i = [u_i; b_i x u_i]:
+//   sum_i c_i A_i = -sum_i alpha_i w_i w_i^T
+//                   + [[sigma I, -[beta]x], [[beta]x, delta I - sum_i b_i (alpha_i b_i + c_i u_i)^T]]
+// with sigma = sum alpha_i, beta = sum alpha_i b_i, delta = sum alpha_i |b_i|^2 + c_i u_i.b_i;
+// the first term joins the passive part as one weighted Gram matrix. About a third of the work
+// of forming the m matrices A_i and summing them; SOTDA runs it three times per solve.
+void stiffness_sum(const Geometry& g, const Eigen::Ref<const VecX>& c, bool passive, Mat6& K) {
+  K.setZero();
+  Mat3 S = Mat3::Zero();
+  Vec3 beta = Vec3::Zero();
+  double sigma = 0.0, delta = 0.0;
   for (Eigen::Index i = 0; i < g.W6.cols(); ++i) {
-    active_stiffness_of_cable(g, static_cast<int>(i), A);
-    K_a += tensions(i) * A;
+    const double alpha = c(i) / g.l(i);
+    const Vec6 w = g.W6.col(i);
+    const Vec3 b = g.b.col(i), u = g.u.col(i);
+    K.noalias() += ((passive ? g.k(i) : 0.0) - alpha) * w * w.transpose();
+    S.noalias() += b * (alpha * b + c(i) * u).transpose();
+    beta += alpha * b;
+    sigma += alpha;
+    delta += alpha * b.squaredNorm() + c(i) * u.dot(b);
   }
+  const Mat3 B = skew(beta);
+  K.topLeftCorner<3, 3>().diagonal().array() += sigma;
+  K.topRightCorner<3, 3>() -= B;
+  K.bottomLeftCorner<3, 3>() += B;
+  K.bottomRightCorner<3, 3>() -= S;
+  K.bottomRightCorner<3, 3>().diagonal().array() += delta;
+}
+
+}  // namespace
+
+void active_stiffness(const Geometry& g, const Eigen::Ref<const VecX>& tensions, Mat6& K_a) {
+  stiffness_sum(g, tensions, false, K_a);
+}
+
+void cable_stiffness(const Geometry& g, const Eigen::Ref<const VecX>& tensions, Mat6& K) {
+  stiffness_sum(g, tensions, true, K);
 }
 
 void gravity_stiffness(const Robot& robot, const Geometry& g, Mat6& K_g) {
@@ -47,11 +80,10 @@ void reduce_to_pattern(MotionPattern pattern, const Mat6& K6, MatN& K) {
 }
 
 void stiffness(const Robot& robot, const Geometry& g, const VecX& tensions, MatN& K) {
-  Mat6 Kp, Ka, Kg;
-  passive_stiffness(g, Kp);
-  active_stiffness(g, tensions, Ka);
+  Mat6 Kc, Kg;
+  cable_stiffness(g, tensions, Kc);
   gravity_stiffness(robot, g, Kg);
-  reduce_to_pattern(robot.pattern(), Kp + Ka + Kg, K);
+  reduce_to_pattern(robot.pattern(), Kc + Kg, K);
 }
 
 }  // namespace cdpr

@@ -1,17 +1,112 @@
 #include "cdpr/tension_space.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cdpr {
 
 TensionSpaceSolver::TensionSpaceSolver(int n, int m)
-    : n_(n), m_(m), A_(m, n), V_(MatX::Zero(m, n)), tau_(VecN::Zero(n)), Q1_(m, n), v_(m), y_(n) {}
+    : n_(n),
+      m_(m),
+      A_(m, n),
+      V_(MatX::Zero(m, n)),
+      tau_(VecN::Zero(n)),
+      Q1_(m, n),
+      v_(m),
+      y_(n),
+      Z_(MatX::Zero(m, std::max(m - n, 0))),
+      G_(MatX::Zero(std::max(m - n, 0), std::max(m - n, 0))),
+      a_(VecX::Zero(std::max(m - n, 0))) {}
+
+bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, TensionSpace& out) {
+  const int n = n_, r = m_ - n_;
+  if (n > 6 || r < 1) return false;
+  // W = [W_B W_F] with W_B the first n columns (padded to 6 x 6 with the identity):
+  //   Z = [-W_B^-1 W_F; I_r] spans null(W),  t_p = [W_B^-1 f; 0] solves W t = f.
+  Mat6 B = Mat6::Identity();
+  B.topLeftCorner(n, n) = W.leftCols(n);
+  lu_.compute(B);
+  // Only a well-conditioned W_B: the errors grow with its condition, the QR's with W's.
+  if (!(lu_.min_pivot() > block_pivot_ratio * lu_.max_pivot())) return false;
+  // Plain loops on column-major storage below: at these sizes (m ~ 8, r ~ 2) Eigen's dynamic
+  // block expressions cost more than their arithmetic.
+  const int m = m_;
+  double* Z = Z_.data();  // column j at Z + j m
+  Vec6 rhs = Vec6::Zero();
+  for (int j = 0; j < r; ++j) {
+    rhs.head(n) = W.col(n + j);
+    const Vec6 x = lu_.solve(rhs);
+    double* z = Z + j * m;
+    for (int i = 0; i < n; ++i) z[i] = -x(i);
+    for (int i = n; i < m; ++i) z[i] = i == n + j ? 1.0 : 0.0;
+  }
+  rhs.head(n) = f;
+  const Vec6 x = lu_.solve(rhs);
+  // Z -> an orthonormal basis Q of null(W) (Gram-Schmidt, twice), in place.
+  for (int j = 0; j < r; ++j) {
+    double* zj = Z + j * m;
+    for (int pass = 0; pass < 2; ++pass)
+      for (int c = 0; c < j; ++c) {
+        const double* zc = Z + c * m;
+        double d = 0.0;
+        for (int i = 0; i < m; ++i) d += zc[i] * zj[i];
+        for (int i = 0; i < m; ++i) zj[i] -= d * zc[i];
+      }
+    double nn = 0.0;
+    for (int i = 0; i < m; ++i) nn += zj[i] * zj[i];
+    const double inv = 1.0 / std::sqrt(nn);  // |z_j| >= 1: z_j contains e_{n+j}
+    for (int i = 0; i < m; ++i) zj[i] *= inv;
+  }
+  // The basis rule (header) in Q's coordinates: P e_j = Q a_j with a_j = Q^T e_j (row j of Q),
+  // and Q preserves inner products, so Gram-Schmidt runs on the r-vectors a_j; N = Q G.
+  double* G = G_.data();  // column c at G + c r
+  double* a = a_.data();
+  int taken = 0;
+  for (int j = 0; j < m && taken < r; ++j) {
+    for (int k = 0; k < r; ++k) a[k] = Z[j + k * m];
+    for (int pass = 0; pass < 2; ++pass)
+      for (int c = 0; c < taken; ++c) {
+        double d = 0.0;
+        for (int k = 0; k < r; ++k) d += G[k + c * r] * a[k];
+        for (int k = 0; k < r; ++k) a[k] -= d * G[k + c * r];
+      }
+    double nn = 0.0;
+    for (int k = 0; k < r; ++k) nn += a[k] * a[k];
+    const double norm = std::sqrt(nn);
+    if (norm < 1e-6) continue;
+    for (int k = 0; k < r; ++k) G[k + taken * r] = a[k] / norm;
+    ++taken;
+  }
+  if (taken < r) return false;
+  double* N = out.N.data();
+  for (int c = 0; c < r; ++c)
+    for (int i = 0; i < m; ++i) {
+      double s = 0.0;
+      for (int k = 0; k < r; ++k) s += Z[i + k * m] * G[k + c * r];
+      N[i + c * m] = s;
+    }
+  // t0 = t_p - Q (Q^T t_p), the minimum-norm solution; t_p is zero below row n.
+  for (int k = 0; k < r; ++k) {
+    double d = 0.0;
+    for (int i = 0; i < n; ++i) d += Z[i + k * m] * x(i);
+    a[k] = d;
+  }
+  double* t0 = out.t0.data();
+  for (int i = 0; i < m; ++i) {
+    double s = i < n ? x(i) : 0.0;
+    for (int k = 0; k < r; ++k) s -= Z[i + k * m] * a[k];
+    t0[i] = s;
+  }
+  out.rank = n;
+  return true;
+}
 
 Status TensionSpaceSolver::compute(const MatX& W, const VecN& f, TensionSpace& out) {
   const int r = m_ - n_;
   if (W.rows() != n_ || W.cols() != m_ || f.size() != n_ || out.t0.size() != m_ || out.N.rows() != m_ ||
       out.N.cols() != r || !W.allFinite() || !f.allFinite())
     return Status::InvalidInput;
+  if (block_elimination(W, f, out)) return Status::Ok;
   A_ = W.transpose();
   // Householder QR, W^T = H_0 ... H_{n-1} R: H_k zeroes column k below the diagonal.
   double* a = A_.data();

@@ -53,6 +53,30 @@ TEST_CASE("stiffness: K_p + K_a + K_g equals the finite-difference Jacobian (rot
   }
 }
 
+TEST_CASE("stiffness: the closed-form sums equal the per-cable matrices summed (K_a, K_p + K_a)") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> T(-50.0, 200.0);  // any weights: SOTDA sums N's columns
+  for (auto desc : {cdpr_test::rowc_description(), cdpr_test::rowc_offset_description()}) {
+    const Robot robot(desc);
+    Geometry g(robot);
+    for (int k = 0; k < 20; ++k) {
+      update_geometry(robot, cdpr_test::random_pose_near(robot.home_pose(), rng, 0.3, 0.4), g);
+      VecX t(8);
+      for (int i = 0; i < 8; ++i) t(i) = T(rng);
+      Mat6 expected = Mat6::Zero(), A, Ka, Kp, Kc;
+      for (int i = 0; i < 8; ++i) {
+        active_stiffness_of_cable(g, i, A);
+        expected += t(i) * A;
+      }
+      active_stiffness(g, t, Ka);
+      passive_stiffness(g, Kp);
+      cable_stiffness(g, t, Kc);
+      CHECK((Ka - expected).norm() < 1e-13 * expected.norm());
+      CHECK((Kc - (Kp + expected)).norm() < 1e-13 * (Kp + expected).norm());
+    }
+  }
+}
+
 TEST_CASE("stiffness: antisymmetric part is (1/2)[[0,0],[0,[m_c]x]] and K_g vanishes for com at P") {
   const Robot robot(cdpr_test::rowc_description());
   Geometry g(robot);

@@ -105,7 +105,6 @@ class SotdaSolver {
   const TensionSpace& space_;        // = feasible_.tension_space()
   const FeasiblePolygon& polygon_;   // = feasible_.polygon() (r = 2)
   const FeasibleSegment& segment_;   // = feasible_.segment() (r = 1)
-  std::vector<Mat6> A_;       // per-cable active stiffness A_i
   // K(lam) = K0 + sum_j lam_j K_j, 6 x 6 with the frozen coordinates padded (sotda.cpp).
   Mat6 K0_;
   std::vector<Mat6> Kj_;      // r of them

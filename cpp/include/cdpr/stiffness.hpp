@@ -14,8 +14,12 @@ void passive_stiffness(const Geometry& g, Mat6& K_p);
 //   A_i = (1 / l_i) G_i^T P_i G_i - [[0, 0], [0, [u_i]x [b_i]x]],  P_i = I - u_i u_i^T, G_i = [I, -[b_i]x]
 void active_stiffness_of_cable(const Geometry& g, int i, Mat6& A_i);
 
-// K_a = sum_i t_i A_i   (active part, from the tensions)
-void active_stiffness(const Geometry& g, const VecX& tensions, Mat6& K_a);
+// K_a = sum_i t_i A_i   (active part, from the tensions; any weights: SOTDA's K_j = sum_i N_ij A_i,
+// forward geometry's Newton term sum_i r_i A_i). Summed in closed form, no A_i formed.
+void active_stiffness(const Geometry& g, const Eigen::Ref<const VecX>& tensions, Mat6& K_a);
+
+// K_p + K_a in one pass (the cables' part of K).
+void cable_stiffness(const Geometry& g, const Eigen::Ref<const VecX>& tensions, Mat6& K);
 
 // K_g = -[[0, 0], [0, [m g]x [c]x]], c = R c^p   (gravity acting at an offset centre of mass)
 void gravity_stiffness(const Robot& robot, const Geometry& g, Mat6& K_g);

@@ -7,6 +7,7 @@
 // the columns already taken has norm below 1e-6. N therefore depends only on null(W), not on the
 // factorisation, and the same W always gives the same N.
 #pragma once
+#include "cdpr/lu6.hpp"
 #include "cdpr/status.hpp"
 #include "cdpr/types.hpp"
 
@@ -18,11 +19,13 @@ struct TensionSpace {
   int rank = 0;        // numerical rank of W
 };
 
-// Computes t0 and N with a Householder QR of W^T (m x n): W^T = Q R, so W = R^T Q1^T with Q1 the
-// first n columns of Q; t0 = Q1 R^-T f, and the projector onto null(W) is I - Q1 Q1^T.
-// The QR is written out with plain loops: for these small sizes (n <= 6, m ~ 8) Eigen's
-// dynamic-size HouseholderQR spends most of its time in overhead (0.7 us against ~0.15 us).
-// Allocation-free after construction.
+// Computes t0 and N by block elimination when the first n columns W_B of W are well conditioned
+// (LU pivots within block_pivot_ratio: the usual case, about a fifth of the QR's work), else
+// with a Householder QR of W^T (m x n): W^T = Q R, so W = R^T Q1^T with Q1 the first n columns
+// of Q; t0 = Q1 R^-T f, and the projector onto null(W) is I - Q1 Q1^T. Both give the same t0
+// and N (the basis rule makes N independent of the method) to rounding.
+// Both are written out for the small fixed sizes: Eigen's dynamic-size HouseholderQR spends
+// most of its time in overhead (0.7 us against ~0.15 us). Allocation-free after construction.
 class TensionSpaceSolver {
  public:
   TensionSpaceSolver(int n, int m);
@@ -31,8 +34,11 @@ class TensionSpaceSolver {
   // for wrong sizes or non-finite entries; Ok otherwise.
   Status compute(const MatX& W, const VecN& f, TensionSpace& out);
   double rank_tolerance = 1e-10;
+  double block_pivot_ratio = 1e-2;  // block elimination when min |pivot| > this * max |pivot| of W_B
 
  private:
+  // The fast path (file comment); false when W_B is ill-conditioned or n > 6.
+  bool block_elimination(const MatX& W, const VecN& f, TensionSpace& out);
   int n_, m_;
   MatX A_;    // m x n: W^T, overwritten by R (upper triangle) during the factorisation
   MatX V_;    // m x n: the Householder vectors v_k (rows k..m-1 of column k)
@@ -40,6 +46,10 @@ class TensionSpaceSolver {
   MatX Q1_;   // m x n: the first n columns of Q = H_0 H_1 ... H_{n-1}
   VecX v_;
   VecN y_;
+  Lu6 lu_;    // of W_B, padded to 6 x 6
+  MatX Z_;    // m x r: null(W) basis from the block elimination, orthonormalised in place
+  MatX G_;    // r x r: the basis rule's coordinates in Z_
+  VecX a_;
 };
 
 }  // namespace cdpr
