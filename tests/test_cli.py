@@ -12,7 +12,10 @@ def test_show_json_matches_the_library(capsys, rowc):
     assert main(["show", "rowc", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     np.testing.assert_allclose(out["cable_lengths"], rowc.cable_lengths(rowc.home_pose))
-    np.testing.assert_allclose(out["stiffness"], rowc.stiffness(rowc.home_pose, np.full(8, 100.0)))
+    K = rowc.stiffness(rowc.home_pose, np.full(8, 100.0))
+    # The CLI sums K_p + K_a + K_g from the parts, the library in one pass: rounding differs, and
+    # entries that are zero in exact arithmetic are rounding noise of the size of the matrix.
+    np.testing.assert_allclose(out["stiffness"], K, rtol=1e-12, atol=1e-14 * np.abs(K).max())
 
 
 def test_show_text_and_errors(capsys):

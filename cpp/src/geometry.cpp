@@ -49,10 +49,20 @@ Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
   return status;
 }
 
+namespace {
+// x - x is 0 for a finite x and NaN otherwise, so the sum is 0 iff every entry is finite: a
+// branch-free pass (check_geometry runs in every TDA solve on a given geometry).
+bool all_finite(const double* x, Eigen::Index size) {
+  double probe = 0.0;
+  for (Eigen::Index i = 0; i < size; ++i) probe += x[i] - x[i];
+  return probe == 0.0;
+}
+}  // namespace
+
 Status check_geometry(const Robot& robot, const Geometry& g) {
   const int m = robot.n_cables(), n = robot.dof();
   if (g.W.rows() != n || g.W.cols() != m || g.wg.size() != n || g.W6.cols() != m || g.l.size() != m ||
-      !g.W.allFinite() || !g.wg.allFinite())
+      !all_finite(g.W.data(), g.W.size()) || !all_finite(g.wg.data(), g.wg.size()))
     return Status::InvalidInput;
   return g.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular;
 }

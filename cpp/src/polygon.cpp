@@ -71,6 +71,46 @@ PolygonSolver::PolygonSolver(int m)
     q.v.assign(2 * cap_, Vertex{0.0, 0.0, 0, 0, 0, 1});
     q.k = 0;
   }
+  exact_.v.assign(2 * std::max(m, 1), Vertex{0.0, 0.0, 0, 0, 0, 0});
+  edges_.assign(2 * cap_, 0);
+  last_edges_.assign(2 * std::max(m, 1), 0);
+}
+
+bool PolygonSolver::from_edges(const int* edges, int k) {
+  const int n_constraints = 2 * m_;
+  if (k < 3 || k > n_constraints) return false;
+  int first = 0;
+  for (int j = 0; j < k; ++j) {
+    if (edges[j] < 0 || edges[j] >= n_constraints) return false;
+    for (int i = 0; i < j; ++i)
+      if (edges[i] == edges[j]) return false;  // each constraint gives at most one edge
+    if (edges[j] < edges[first]) first = j;
+  }
+  const double margin = 100.0 * tol_;
+  Vertex* v = exact_.v.data();
+  for (int j = 0; j < k; ++j) {
+    // Vertex j: the incoming edge's line meets the outgoing edge's (cycle started at `first`).
+    const int c1 = edges[(first + j + k - 1) % k], c2 = edges[(first + j) % k];
+    const double a1x = ax_[c1], a1y = ay_[c1], a2x = ax_[c2], a2y = ay_[c2];
+    const double det = a1x * a2y - a1y * a2x;
+    // Far from parallel: |sin| of the angle between the lines above 1e-6.
+    if (!(std::fabs(det) > 1e-6 * std::sqrt((a1x * a1x + a1y * a1y) * (a2x * a2x + a2y * a2y)))) return false;
+    const double x = (b_[c1] * a2y - b_[c2] * a1y) / det, y = (a1x * b_[c2] - a2x * b_[c1]) / det;
+    for (int c = 0; c < n_constraints; ++c)
+      if (c != c1 && c != c2 && !(ax_[c] * x + ay_[c] * y - b_[c] < -margin)) return false;
+    v[j] = Vertex{x, y, c1, c2, c2, 0};
+  }
+  double a2 = 0.0;
+  for (int j = 0; j < k; ++j) {
+    const Vertex &p = v[j > 0 ? j - 1 : k - 1], &q = v[j], &r = v[j + 1 < k ? j + 1 : 0];
+    const double dx = r.x - p.x, dy = r.y - p.y, ex = q.x - p.x, ey = q.y - p.y;
+    const double cr = dx * ey - dy * ex;  // |cr| / |d|: the distance of q from the chord p r
+    if (!(cr * cr > margin * margin * (dx * dx + dy * dy))) return false;
+    a2 += q.x * r.y - q.y * r.x;
+  }
+  if (!(a2 > 0.0)) return false;  // counter-clockwise
+  exact_.k = k;
+  return true;
 }
 
 bool PolygonSolver::removable(const Poly& q, int i) const {
@@ -237,6 +277,7 @@ Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
   out.shape = PolygonShape::Empty;
   out.count = 0;
   out.area = 0.0;
+  reused_ = false;
   out.barycenter.setZero();
   const int m = m_;
   if (m < 2 || t0.size() != m || N.rows() != m || N.cols() != 2 || t_min.size() != m || t_max.size() != m ||
@@ -277,9 +318,12 @@ Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
 
   scale_ = scale > 0.0 ? scale : 1.0;
   tol_ = tolerance * scale_;
-  if (!clip_all(0.0)) return Status::NotConverged;
+  // The last call's polygon structure, else clipping (file comment).
+  bool exact = reused_ = from_edges(last_edges_.data(), last_count_);
+  last_count_ = 0;
+  if (!exact && !clip_all(0.0)) return Status::NotConverged;
 
-  if (buf_[cur_].k == 0) {
+  if (!exact && buf_[cur_].k == 0) {
     // Least-violating lam: bisection on a uniform relaxation v of every bound (the set
     // {violation <= v} is non-empty iff v >= the minimax violation); lam = 0 bounds it above.
     // A much finer tolerance here: the bisection's answer is only as good as its emptiness test.
@@ -306,9 +350,18 @@ Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
     return Status::Infeasible;
   }
 
-  const Vertex* v = buf_[cur_].v.data();
-  const int k = buf_[cur_].k;
+  if (!exact && buf_[cur_].k >= 3) {  // the clipped cycle, output from its line intersections if it passes
+    const Vertex* c = buf_[cur_].v.data();
+    for (int j = 0; j < buf_[cur_].k; ++j) edges_[j] = c[j].edge;
+    exact = from_edges(edges_.data(), buf_[cur_].k);
+  }
+  const Vertex* v = exact ? exact_.v.data() : buf_[cur_].v.data();
+  const int k = exact ? exact_.k : buf_[cur_].k;
   if (k > out.capacity()) return Status::NotConverged;
+  if (exact) {
+    for (int j = 0; j < k; ++j) last_edges_[j] = v[j].edge;
+    last_count_ = k;
+  }
   for (int j = 0; j < k; ++j) {
     if (v[j].tag0 < 0 || v[j].tag1 < 0 || (k >= 3 && v[j].edge < 0)) return Status::NotConverged;
   }

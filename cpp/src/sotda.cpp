@@ -238,7 +238,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
     mask_frozen(free, 0.0, Kj_[j]);
   }
 
-  evaluate(out.lam_bary, out.dpd_bary, out.dX_bary);
+  if (s.displacements) evaluate(out.lam_bary, out.dpd_bary, out.dX_bary);
   if (st == Status::Infeasible) {  // every solution is the least-violating tensions
     out.lam_so = out.lam_is = out.lam_bary;
     out.tensions_so = out.tensions_is = out.tensions_bary;
@@ -332,7 +332,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   out.tensions_is = space_.t0;
   out.tensions_is.noalias() += space_.N * out.lam_is;
   out.tensions_is = out.tensions_is.cwiseMax(robot_.t_min()).cwiseMin(robot_.t_max());
-  evaluate(out.lam_is, out.dpd_is, out.dX_is);
+  if (s.displacements) evaluate(out.lam_is, out.dpd_is, out.dX_is);
   out.residual = residual(f, out.tensions_is);
   return out.status = Status::Ok;
 }

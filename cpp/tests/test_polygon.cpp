@@ -262,6 +262,48 @@ TEST_CASE("polygon: random cases match the pair-enumeration oracle") {
   CHECK(infeasible > 100);
 }
 
+TEST_CASE("polygon: a drifting case reuses the last structure, bit-identical to a fresh solver") {
+  // A control loop's sequence: t0 drifts, N turns slowly, now and then a jump to a new case. The
+  // solver that keeps its last structure must give exactly what a fresh solver gives.
+  std::mt19937 rng(77);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int reused = 0, steps = 0;
+  for (int m : {4, 8, 12}) {
+    PolygonSolver kept(m);
+    FeasiblePolygon P(m), Q(m);
+    Case c = random_case(rng, m, 0.0, 1.0);
+    for (int step = 0; step < 300; ++step, ++steps) {
+      if (step % 60 == 59) {
+        c = random_case(rng, m, u(rng) < 0.5 ? 0.0 : 500.0 * u(rng), 1.0);
+      } else {
+        for (int i = 0; i < m; ++i) c.t0(i) += 0.5 * g(rng);
+        const double a = 0.002 * g(rng);  // N -> N [[cos, -sin], [sin, cos]]: still orthonormal
+        const Eigen::Matrix2d turn = (Eigen::Matrix2d() << std::cos(a), -std::sin(a), std::sin(a), std::cos(a)).finished();
+        c.N = c.N * turn;
+      }
+      const Status st = kept.compute(c.t0, c.N, c.t_min, c.t_max, P);
+      reused += kept.reused_structure();
+      PolygonSolver fresh(m);
+      CHECK(fresh.compute(c.t0, c.N, c.t_min, c.t_max, Q) == st);
+      CHECK(!fresh.reused_structure());
+      CHECK(P.count == Q.count);
+      if (P.count != Q.count) continue;
+      const int k = P.count;
+      CHECK((P.vertices.leftCols(k).array() == Q.vertices.leftCols(k).array()).all());
+      CHECK((P.cables.leftCols(k).array() == Q.cables.leftCols(k).array()).all());
+      CHECK((P.bounds.leftCols(k).array() == Q.bounds.leftCols(k).array()).all());
+      CHECK((P.tensions.leftCols(k).array() == Q.tensions.leftCols(k).array()).all());
+      CHECK(P.barycenter == Q.barycenter);
+      CHECK(P.area == Q.area);
+      if (step % 10 == 0) check_against_oracle(c, st, P);
+    }
+  }
+  std::printf("    last structure reused in %d of %d steps\n", reused, steps);
+  CHECK(reused > steps / 2);
+  CHECK(reused < steps);
+}
+
 TEST_CASE("polygon: many bound lines through a few common points (degenerate vertices)") {
   // Every bound line passes through one of three points p_0, p_1, p_2 (exactly, or moved by
   // ~1e-12 relative): vertices where 3+ lines meet, lines coincident at their ends.

@@ -14,12 +14,16 @@ TEST_CASE("tension space: t0 is the SVD pseudo-inverse solution, N orthonormal a
   for (int n : {2, 3, 6}) {
     for (int r : {1, 2, 3}) {
       const int m = n + r;
-      TensionSpaceSolver solver(n, m);
-      TensionSpace ts{VecX(m), MatX(m, r), 0};
+      TensionSpaceSolver solver(n, m), qr_only(n, m);
+      qr_only.block_pivot_ratio = 2.0;  // never met: always the Householder QR
+      TensionSpace ts{VecX(m), MatX(m, r), 0}, ts_qr{VecX(m), MatX(m, r), 0};
       for (int k = 0; k < 30; ++k) {
         MatX W(n, m);
         for (int i = 0; i < n; ++i)
           for (int j = 0; j < m; ++j) W(i, j) = G(rng);
+        // Some cases with a singular or ill-conditioned first n columns (the QR fallback).
+        if (k % 5 == 1) W.col(n - 1) = W.col(0);
+        if (k % 5 == 2) W.col(0) *= 1e-5;
         VecN f(n);
         for (int i = 0; i < n; ++i) f(i) = 10.0 * G(rng);
         CHECK(solver.compute(W, f, ts) == Status::Ok);
@@ -42,6 +46,10 @@ TEST_CASE("tension space: t0 is the SVD pseudo-inverse solution, N orthonormal a
           Nref.col(Nref.cols() - 1) = v.normalized();
         }
         CHECK((ts.N - Nref).norm() < 1e-9);
+        // Block elimination and QR agree.
+        CHECK(qr_only.compute(W, f, ts_qr) == Status::Ok);
+        CHECK((ts_qr.N - ts.N).norm() < 1e-11);
+        CHECK((ts_qr.t0 - ts.t0).norm() < 1e-11 * (1.0 + ts.t0.norm()));
         // Scaling a row of W (same null space) gives the same N.
         MatX W2 = W;
         W2.row(0) *= 3.0;

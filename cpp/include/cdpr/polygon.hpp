@@ -18,6 +18,17 @@
 // polygon collapse to a segment or a point. A zero row N_i = 0 needs no special case: its
 // violation is the same at every vertex, so it keeps all of them or none.
 //
+// Previous structure first: a control loop asks for nearly the same polygon every tick, so
+// compute first tries the last polygon's cycle of edge constraints. Each vertex is then the
+// intersection of its two edge lines, and the cycle is accepted when every vertex meets every
+// other constraint with a margin (100 x the tolerance), consecutive lines are far from
+// parallel, no vertex is near its neighbours' chord and the area is positive: such vertices
+// are vertices of P joined by P's edges, so they are all of P's vertices, and the clipping
+// would find the same cycle. Otherwise (a change of structure, a near-degeneracy) the polygon
+// is clipped as above. Either way a polygon whose cycle passes that test is output from the
+// line intersections with its cycle started at the lowest constraint id, so the result does
+// not depend on the previous call.
+//
 // Output order: counter-clockwise, starting at the vertex of lowest lam_2, ties (within the
 // tolerance) broken by lowest lam_1. For a polygon, vertex k is tagged (incoming edge's
 // constraint, outgoing edge's constraint); for a segment or a point, each vertex carries the two
@@ -86,6 +97,9 @@ class PolygonSolver {
   // Allocation-free.
   Status compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, FeasiblePolygon& out);
   double tolerance = 1e-9;  // on tension bounds (N), relative to the tension scale
+  // Whether the last compute took the previous polygon's structure (no clipping). The result is
+  // the same either way; this is for benchmarks and tests.
+  bool reused_structure() const { return reused_; }
 
   // Constraint id c = 2 * cable + bound (Bound as int); negative ids are the start box's sides.
   static int constraint_id(int cable, Bound b) { return 2 * cable + static_cast<int>(b); }
@@ -109,6 +123,10 @@ class PolygonSolver {
   // Clips cur_ by constraint c (a . lam <= b + relax); returns false on breakdown.
   bool clip_one(int c, double relax);
   void cleanup(Poly& q) const;
+  // Vertices of the cycle of edge constraints edges[0..k) (edge j from vertex j to j + 1) into
+  // exact_, rotated to start at the lowest id; false unless it is the feasible polygon with
+  // margin (file comment).
+  bool from_edges(const int* edges, int k);
   // True when vertex i is within tol_ of the segment joining its two neighbours.
   bool removable(const Poly& q, int i) const;
   void remove_vertex(Poly& q, int i) const;
@@ -120,6 +138,11 @@ class PolygonSolver {
   std::vector<double> lo_, hi_;  // t_min - t0, t_max - t0
   std::vector<double> s_;        // violations of the current polygon's vertices
   Poly buf_[2];
+  Poly exact_;                   // the polygon from its edge cycle (from_edges)
+  std::vector<int> edges_;       // the edge cycle of the clipped polygon
+  std::vector<int> last_edges_;  // the last output polygon's edge cycle (last_count_ >= 3)
+  int last_count_ = 0;
+  bool reused_ = false;
   int cur_ = 0;
   double tol_ = 0.0;             // absolute tolerance (N)
   double far2_ = 0.0;            // cleanup's quick test: squared distance surely above tol_ (see removable)

@@ -36,6 +36,9 @@ struct SotdaSettings {
   // Optimal mode: the minimiser is located to this tolerance in lam (N; relative to the tension
   // scale), and |d^T dp| there is below that of every vertex, edge and grid sample checked.
   double optimal_tolerance = 1e-10;
+  // Also K^-1 dw_e and d^T dp of the barycenter and intermediate solutions (two n x n LUs). The
+  // controller turns it off: its loop needs the tensions only (those fields then stay zero).
+  bool displacements = true;
 };
 
 struct SotdaResult {

@@ -36,7 +36,8 @@ Controller::Controller(const Robot& robot, const ControllerSettings& settings, T
       t_cmd_(VecX::Zero(robot.n_cables())),
       ldot0_(VecX::Zero(robot.n_cables())),
       q_meas_(robot.home_pose()),
-      twist_prev_(VecN::Zero(robot.dof())) {
+      twist_prev_(VecN::Zero(robot.dof())),
+      free_(pattern_mask(robot.pattern())) {
   const int n = robot.dof();
   if (s_.kp.size() != n || s_.kd.size() != n || !s_.kp.allFinite() || !s_.kd.allFinite())
     throw std::invalid_argument("ControllerSettings: kp and kd need one finite gain per coordinate");
@@ -45,6 +46,7 @@ Controller::Controller(const Robot& robot, const ControllerSettings& settings, T
   if (!(winch.drum_radius > 0.0) || !(winch.gear_ratio > 0.0))
     throw std::invalid_argument("Controller: drum radius and gear ratio must be > 0");
   fk_settings_.tolerance = 1e-12;
+  tda_settings_.sotda.displacements = false;  // the loop needs the tensions only
   reset(robot.home_pose(), VecX::Zero(robot.n_cables()));
 }
 
@@ -103,10 +105,12 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
                     !(fk_result_.residual <= 2.0 * std::sqrt(stretch2) + 1e-9);
     // dl0/dt = -r theta_dot; dl/dt = -W^T twist  =>  twist = -(W W^T)^-1 W dl0/dt
     ldot0_ = -wp.drum_radius * in.theta_dot;
-    const MatX& W = g_meas->W;
-    const MatN A = W.lazyProduct(W.transpose());  // lazy: too small for a blocked product
-    const VecN Wl = W.lazyProduct(ldot0_);
-    twist_m = -A.llt().solve(Wl);
+    // Fixed-size 6 x 6 with the frozen coordinates padded (identity rows, zero right-hand side).
+    const Mat6X& W6 = g_meas->W6;
+    Mat6 A = W6.lazyProduct(W6.transpose());
+    mask_frozen(free_, 1.0, A);
+    const Vec6 Wl = W6.lazyProduct(ldot0_).cwiseProduct(free_);
+    twist_m = -coordinates_from_screw(pat, Eigen::LLT<Mat6>(A).solve(Wl));
     twist_prev_ = twist_m;
   } else {
     q_meas_ = in.pose;

@@ -10,7 +10,8 @@
 //     the pattern's coordinates;
 //  3. wrench the cables must produce besides gravity: w_c = M(X_m) [a_d; alpha_d]
 //     + b(X_m, w_d) + Kp e + Kd de (platform.hpp), so W t = w_c - w_g;
-//  4. TDA at X_m with the wrench -w_c standing for w_e (so f = -(w_e + w_g) = w_c - w_g);
+//  4. TDA at X_m with the wrench -w_c standing for w_e (so f = -(w_e + w_g) = w_c - w_g; SOTDA
+//     without its displacement diagnostics, SotdaSettings::displacements);
 //     if it reports Infeasible the least-violating tensions are used; on any other failure the
 //     previous command is kept;
 //  5. motor torque tau_i = (r t_i + friction compensation) / G.
@@ -80,6 +81,7 @@ class Controller {
   TdaResult tda_result_;
   VecX t_cmd_, ldot0_;
   VecN q_meas_, twist_prev_;
+  Vec6 free_;  // 1 for the pattern's screw coordinates
 };
 
 }  // namespace cdpr
