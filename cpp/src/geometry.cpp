@@ -78,15 +78,30 @@ ForwardGeometry::ForwardGeometry(const Robot& robot)
 
 Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const ForwardGeometrySettings& settings,
                               ForwardGeometryResult& result) {
-  const int m = robot_.n_cables(), n = robot_.dof();
-  result.iterations = 0;
-  result.pose = guess;
-  result.residual = 0.0;
-  if (lengths.size() != m || !lengths.allFinite() || (lengths.array() < 0.0).any() || guess.size() != n ||
-      settings.max_iterations < 1 || !(settings.tolerance > 0.0))
+  if (guess.size() != robot_.dof() || !guess.allFinite()) {
+    result.iterations = 0;
+    result.pose = guess;
+    result.residual = 0.0;
     return result.status = Status::InvalidInput;
+  }
+  return solve(lengths, pose_from_coordinates(robot_.pattern(), guess), settings, result);
+}
+
+Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const ForwardGeometrySettings& settings,
+                              ForwardGeometryResult& result) {
+  const int m = robot_.n_cables();
+  result.iterations = 0;
+  result.residual = 0.0;
+  if (lengths.size() != m || !lengths.allFinite() || (lengths.array() < 0.0).any() || settings.max_iterations < 1 ||
+      !(settings.tolerance > 0.0) || !guess.p.allFinite() || !guess.R.allFinite()) {
+    if (guess.p.allFinite() && guess.R.allFinite()) result.pose = coordinates_from_pose(robot_.pattern(), guess);
+    return result.status = Status::InvalidInput;
+  }
   Status s = update_geometry(robot_, guess, geometry_);
-  if (s != Status::Ok) return result.status = s;
+  if (s != Status::Ok) {
+    result.pose = coordinates_from_pose(robot_.pattern(), guess);
+    return result.status = s;
+  }
   r_ = geometry_.l - lengths;
   double cost = r_.squaredNorm();
   double mu = 1e-6;  // Levenberg-Marquardt damping, relative to the normal matrix's diagonal

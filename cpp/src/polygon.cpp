@@ -96,8 +96,17 @@ bool PolygonSolver::from_edges(const int* edges, int k) {
     // Far from parallel: |sin| of the angle between the lines above 1e-6.
     if (!(std::fabs(det) > 1e-6 * std::sqrt((a1x * a1x + a1y * a1y) * (a2x * a2x + a2y * a2y)))) return false;
     const double x = (b_[c1] * a2y - b_[c2] * a1y) / det, y = (a1x * b_[c2] - a2x * b_[c1]) / det;
-    for (int c = 0; c < n_constraints; ++c)
-      if (c != c1 && c != c2 && !(ax_[c] * x + ay_[c] * y - b_[c] < -margin)) return false;
+    // Every other constraint's violation below -margin: branch-free passes over the 2m
+    // constraints (an even count), two at a time, the vertex's own two masked out.
+    using A2 = Eigen::Array2d;
+    double* sv = s_.data();
+    for (int c = 0; c < n_constraints; c += 2)
+      Eigen::Map<A2>(sv + c) = Eigen::Map<const A2>(ax_.data() + c) * x + Eigen::Map<const A2>(ay_.data() + c) * y -
+                               Eigen::Map<const A2>(b_.data() + c);
+    sv[c1] = sv[c2] = -std::numeric_limits<double>::infinity();
+    A2 worst = Eigen::Map<const A2>(sv);
+    for (int c = 2; c < n_constraints; c += 2) worst = worst.max(Eigen::Map<const A2>(sv + c));
+    if (!(worst.maxCoeff() < -margin)) return false;
     v[j] = Vertex{x, y, c1, c2, c2, 0};
   }
   double a2 = 0.0;

@@ -56,6 +56,10 @@ class ForwardGeometry {
   explicit ForwardGeometry(const Robot& robot);
   Status solve(const VecX& lengths, const VecN& guess, const ForwardGeometrySettings& settings,
                ForwardGeometryResult& result);
+  // The same from a guess given as a pose (a pose of the robot's pattern: its frozen
+  // coordinates stay as given), which saves the conversions in a loop that keeps poses.
+  Status solve(const VecX& lengths, const Pose& guess, const ForwardGeometrySettings& settings,
+               ForwardGeometryResult& result);
   double residual_tolerance = 1e-9;  // m; lengths that no pose reproduces better than this fail
   // The geometry at the last result's pose (valid after a solve that did not return InvalidInput).
   const Geometry& geometry() const { return geometry_; }

@@ -52,6 +52,7 @@ Controller::Controller(const Robot& robot, const ControllerSettings& settings, T
 
 void Controller::reset(const VecN& pose, const VecX& tensions) {
   if (pose.size() == robot_.dof() && pose.allFinite()) q_meas_ = pose;
+  pose_meas_ = pose_from_coordinates(robot_.pattern(), q_meas_);
   if (tensions.size() == robot_.n_cables() && tensions.allFinite()) t_cmd_ = tensions;
   twist_prev_.setZero();
   // Encoder lengths l0 are inconsistent by the cable stretch (a few mm), so forward geometry
@@ -84,9 +85,9 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
   if (encoders) {
     // Guess: the last measured pose moved on by the last measured twist over one tick, so that
     // the guess is within ~(acceleration) T^2 of the fit.
-    Pose guess = pose_from_coordinates(pat, q_meas_);
+    Pose guess = pose_meas_;
     apply_screw(screw_from_coordinates(pat, twist_prev_) * period_, guess);
-    fk_.solve(in.l0, coordinates_from_pose(pat, guess), fk_settings_, fk_result_);
+    fk_.solve(in.l0, guess, fk_settings_, fk_result_);
     fk_settings_.max_iterations = 1;
     if (fk_result_.status != Status::InvalidInput && fk_result_.pose.allFinite()) {
       q_meas_ = fk_result_.pose;
@@ -106,18 +107,27 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     // dl0/dt = -r theta_dot; dl/dt = -W^T twist  =>  twist = -(W W^T)^-1 W dl0/dt
     ldot0_ = -wp.drum_radius * in.theta_dot;
     // Fixed-size 6 x 6 with the frozen coordinates padded (identity rows, zero right-hand side).
+    // A sum of fixed-size outer products and the fixed-size LU: the dynamic inner dimension
+    // made Eigen's product and LLT several times slower.
     const Mat6X& W6 = g_meas->W6;
-    Mat6 A = W6.lazyProduct(W6.transpose());
+    Mat6 A = Mat6::Zero();
+    Vec6 Wl = Vec6::Zero();
+    for (int i = 0; i < m; ++i) {
+      const Vec6 w = W6.col(i);
+      A.noalias() += w * w.transpose();
+      Wl += ldot0_(i) * w;
+    }
     mask_frozen(free_, 1.0, A);
-    const Vec6 Wl = W6.lazyProduct(ldot0_).cwiseProduct(free_);
-    twist_m = -coordinates_from_screw(pat, Eigen::LLT<Mat6>(A).solve(Wl));
+    twist_lu_.compute(A);  // A is positive definite: the pivots are far from zero
+    twist_m = -coordinates_from_screw(pat, twist_lu_.solve(Wl.cwiseProduct(free_)));
     twist_prev_ = twist_m;
   } else {
     q_meas_ = in.pose;
     twist_m = in.twist;
     update_geometry(robot_, q_meas_, gm_);
   }
-  const Pose P_m = pose_from_coordinates(pat, q_meas_);
+  pose_meas_ = g_meas->pose;  // = pose_from_coordinates(q_meas_), without the round trip
+  const Pose& P_m = pose_meas_;
   // 2. error (pattern coordinates)
   const Pose P_d = pose_from_coordinates(pat, in.pose_d);
   Vec6 e6;

@@ -81,7 +81,9 @@ class Controller {
   TdaResult tda_result_;
   VecX t_cmd_, ldot0_;
   VecN q_meas_, twist_prev_;
+  Pose pose_meas_;  // q_meas_ as a pose
   Vec6 free_;  // 1 for the pattern's screw coordinates
+  Lu6 twist_lu_;
 };
 
 }  // namespace cdpr
