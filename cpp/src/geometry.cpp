@@ -25,19 +25,31 @@ Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
   const auto& idx = screw_indices(robot.pattern());
   g.pose = pose;
   Status status = Status::Ok;
-  for (int i = 0; i < m; ++i) {
-    g.b.col(i) = pose.R * robot.anchor_points().col(i);                   // b_i = R b_i^p
-    g.L.col(i) = robot.exit_points().col(i) - pose.p - g.b.col(i);        // L_i = a_i - p - b_i
-    g.l(i) = g.L.col(i).norm();                                           // l_i = |L_i|
-    if (!(g.l(i) > 1e-12)) {
-      status = Status::Singular;
-      g.u.col(i).setZero();
-    } else {
-      g.u.col(i) = g.L.col(i) / g.l(i);                                   // u_i = L_i / l_i
+  // Plain loops on the column-major storage: at m ~ 8, Eigen's per-column block expressions cost
+  // more than the arithmetic (forward geometry runs this twice per control tick).
+  const Mat3& R = pose.R;
+  const double* bp = robot.anchor_points().data();
+  const double* ap = robot.exit_points().data();
+  double *b = g.b.data(), *L = g.L.data(), *u = g.u.data(), *w = g.W6.data();
+  for (int i = 0; i < m; ++i, bp += 3, ap += 3, b += 3, L += 3, u += 3, w += 6) {
+    for (int r = 0; r < 3; ++r) {
+      b[r] = R(r, 0) * bp[0] + R(r, 1) * bp[1] + R(r, 2) * bp[2];  // b_i = R b_i^p
+      L[r] = ap[r] - pose.p(r) - b[r];                              // L_i = a_i - p - b_i
     }
-    g.k(i) = robot.ES()(i) / (g.l(i) + robot.l_extra()(i));               // k_i = E S / (l_i + l_extra,i)
-    g.W6.col(i).head<3>() = g.u.col(i);                                   // W column [u_i; b_i x u_i]
-    g.W6.col(i).tail<3>() = g.b.col(i).cross(g.u.col(i));
+    const double l = std::sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);  // l_i = |L_i|
+    g.l(i) = l;
+    if (!(l > 1e-12)) {
+      status = Status::Singular;
+      u[0] = u[1] = u[2] = 0.0;
+    } else {
+      const double inv = 1.0 / l;
+      for (int r = 0; r < 3; ++r) u[r] = L[r] * inv;                // u_i = L_i / l_i
+    }
+    g.k(i) = robot.ES()(i) / (l + robot.l_extra()(i));              // k_i = E S / (l_i + l_extra,i)
+    w[0] = u[0], w[1] = u[1], w[2] = u[2];                           // W column [u_i; b_i x u_i]
+    w[3] = b[1] * u[2] - b[2] * u[1];
+    w[4] = b[2] * u[0] - b[0] * u[2];
+    w[5] = b[0] * u[1] - b[1] * u[0];
   }
   const Vec3 mg = robot.mass() * robot.gravity();
   g.wg6.head<3>() = mg;                                                   // w_g = [m g; c x m g]

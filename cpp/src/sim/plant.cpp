@@ -270,12 +270,14 @@ PlantStepper::PlantStepper(Plant& plant) : plant_(plant) {
   k3_.setZero(n);
   k4_.setZero(n);
   tmp_.setZero(n);
+  t_start_.setZero(plant.robot().n_cables());
 }
 
 void PlantStepper::step(Integrator method, double dt, const VecX& tau, const Vec6& w_e, VecX& x) {
   const int m = plant_.robot().n_cables();
+  plant_.derivatives(x, tau, w_e, k1_);  // both methods start with the derivatives at x
+  t_start_ = plant_.last_tensions().head(m).matrix();
   if (method == Integrator::Rk4) {
-    plant_.derivatives(x, tau, w_e, k1_);
     tmp_ = x + (0.5 * dt) * k1_;
     plant_.derivatives(tmp_, tau, w_e, k2_);
     tmp_ = x + (0.5 * dt) * k2_;
@@ -286,7 +288,6 @@ void PlantStepper::step(Integrator method, double dt, const VecX& tau, const Vec
   } else {
     // Semi-implicit (symplectic) Euler: velocities first, then positions with the new velocities;
     // the orientation is advanced by the exact rotation exp(w dt) (left, w in F_b).
-    plant_.derivatives(x, tau, w_e, k1_);
     x.segment<6>(kV) += dt * k1_.segment<6>(kV);
     x.segment(kTheta + m, m) += dt * k1_.segment(kTheta + m, m);
     x.segment<3>(kP) += dt * x.segment<3>(kV);

@@ -88,22 +88,23 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
     log.pose.col(k) = in_.pose;
     log.pose_desired.col(k) = in_.pose_d;
     log.pose_measured.col(k) = out_.pose_measured;
-    plant_.cable_tensions(x_, tmp_m_);
-    log.tensions.col(k) = tmp_m_;
     log.tensions_cmd.col(k) = out_.tensions;
     log.l0.col(k) = in_.l0;
     plant_.applied_torques(x_, out_.tau, tmp_m_);
     log.motor_torque.col(k) = tmp_m_;
+    log.tda_status(k) = static_cast<int>(st);
+    // integrate over the tick
+    const Vec6 wext = w_e.at(time, x_, P_true.R);
+    for (int sidx = 0; sidx < steps; ++sidx) {
+      stepper_.step(s_.integrator, s_.dt, out_.tau, wext, x_);
+      if (sidx == 0) log.tensions.col(k) = stepper_.start_tensions();  // the tensions at this tick
+    }
     bool any_slack = false;
     for (int i = 0; i < m; ++i) {
       log.slack(i, k) = log.tensions(i, k) <= 0.0 ? 1 : 0;
       any_slack = any_slack || log.slack(i, k);
     }
     log.slack_ticks += any_slack ? 1 : 0;
-    log.tda_status(k) = static_cast<int>(st);
-    // integrate over the tick
-    const Vec6 wext = w_e.at(time, x_, P_true.R);
-    for (int sidx = 0; sidx < steps; ++sidx) stepper_.step(s_.integrator, s_.dt, out_.tau, wext, x_);
     if (!x_.allFinite()) return Status::NotConverged;
     if (s_.progress && s_.progress_every > 0 && (k + 1) % s_.progress_every == 0)
       s_.progress(static_cast<double>(k + 1) / static_cast<double>(ticks));

@@ -63,6 +63,8 @@ class Plant {
   void derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& dx);
   // Cable tensions, unstrained lengths and the applied (saturated) motor torques at x.
   void cable_tensions(const VecX& x, VecX& t);
+  // The tensions of the last derivatives() call (padded to an even count: read the first m).
+  const Eigen::ArrayXd& last_tensions() const { return cables_.t; }
   void unstrained_lengths(const VecX& x, VecX& l0) const;
   void applied_torques(const VecX& x, const VecX& tau, VecX& applied) const;
   // Pose of x in the pattern's coordinates (and the full Pose).
@@ -116,10 +118,13 @@ class PlantStepper {
  public:
   explicit PlantStepper(Plant& plant);
   void step(Integrator method, double dt, const VecX& tau, const Vec6& w_e, VecX& x);
+  // The cable tensions at the state the last step started from (its first evaluation computed
+  // them): what Plant::cable_tensions gives there, without evaluating the cables again.
+  const VecX& start_tensions() const { return t_start_; }
 
  private:
   Plant& plant_;
-  VecX k1_, k2_, k3_, k4_, tmp_;
+  VecX k1_, k2_, k3_, k4_, tmp_, t_start_;
 };
 
 }  // namespace cdpr
