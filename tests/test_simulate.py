@@ -176,3 +176,30 @@ def test_controller_tick_from_python():
         enc.update(np.zeros(7), np.zeros(8), q)
     with pytest.raises(ValueError, match="not finite"):
         enc.update(np.full(8, np.nan), np.zeros(8), q)
+
+
+def test_reference_twists_match_finite_differences_of_the_rotation():
+    """The reference twist and its rate (fed to the controller) against central differences of
+    R(t) = Rz Ry Rx from the trajectory's poses: w from log(R(t+h) R(t-h)^T) / 2h, alpha from w."""
+    from scipy.spatial.transform import Rotation
+
+    from cdpr.simulate import _twists
+
+    traj = cdpr.trajectory.line([1.0, 0.3, 0.6, 0.1, -0.2, 0.3], [1.4, 0.4, 0.5, -0.3, 0.25, -0.4], 2.0)
+    t = np.linspace(0.1, 1.9, 13)
+    h = 1e-5
+
+    def rotation(times):
+        return Rotation.from_euler("ZYX", traj.sample(times)[0][:, [5, 4, 3]]).as_matrix()
+
+    def w_fd(times):
+        dR = rotation(times + h) @ np.transpose(rotation(times - h), (0, 2, 1))
+        return Rotation.from_matrix(dR).as_rotvec() / (2 * h)
+
+    X, Xd, Xdd = traj.sample(t)
+    twist, rate = _twists("3R3T", X, Xd, Xdd)
+    np.testing.assert_allclose(twist[:, :3], Xd[:, :3])
+    np.testing.assert_allclose(twist[:, 3:], w_fd(t), atol=1e-8)
+    alpha_fd = (_twists("3R3T", *traj.sample(t + h))[0][:, 3:] - _twists("3R3T", *traj.sample(t - h))[0][:, 3:]) / (2 * h)
+    np.testing.assert_allclose(rate[:, 3:], alpha_fd, atol=1e-7)
+    assert np.abs(twist[:, 3:]).max() > 0.1 and np.abs(rate[:, 3:]).max() > 0.1  # a case that moves

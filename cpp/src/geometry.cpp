@@ -20,7 +20,7 @@ Geometry::Geometry(const Robot& robot) {
 }
 
 Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
-  if (!pose.p.allFinite() || !pose.R.allFinite()) return Status::InvalidInput;
+  if (!all_finite(pose.p) || !all_finite(pose.R)) return Status::InvalidInput;
   const int m = robot.n_cables(), n = robot.dof();
   const auto& idx = screw_indices(robot.pattern());
   g.pose = pose;
@@ -61,26 +61,17 @@ Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
   return status;
 }
 
-namespace {
-// x - x is 0 for a finite x and NaN otherwise, so the sum is 0 iff every entry is finite: a
-// branch-free pass (check_geometry runs in every TDA solve on a given geometry).
-bool all_finite(const double* x, Eigen::Index size) {
-  double probe = 0.0;
-  for (Eigen::Index i = 0; i < size; ++i) probe += x[i] - x[i];
-  return probe == 0.0;
-}
-}  // namespace
 
 Status check_geometry(const Robot& robot, const Geometry& g) {
   const int m = robot.n_cables(), n = robot.dof();
   if (g.W.rows() != n || g.W.cols() != m || g.wg.size() != n || g.W6.cols() != m || g.l.size() != m ||
-      !all_finite(g.W.data(), g.W.size()) || !all_finite(g.wg.data(), g.wg.size()))
+      !all_finite(g.W) || !all_finite(g.wg))
     return Status::InvalidInput;
   return g.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular;
 }
 
 Status update_geometry(const Robot& robot, const VecN& q, Geometry& g) {
-  if (q.size() != robot.dof() || !q.allFinite()) return Status::InvalidInput;
+  if (q.size() != robot.dof() || !all_finite(q)) return Status::InvalidInput;
   return update_geometry(robot, pose_from_coordinates(robot.pattern(), q), g);
 }
 
@@ -90,7 +81,7 @@ ForwardGeometry::ForwardGeometry(const Robot& robot)
 
 Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const ForwardGeometrySettings& settings,
                               ForwardGeometryResult& result) {
-  if (guess.size() != robot_.dof() || !guess.allFinite()) {
+  if (guess.size() != robot_.dof() || !all_finite(guess)) {
     result.iterations = 0;
     result.pose = guess;
     result.residual = 0.0;
@@ -104,9 +95,9 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
   const int m = robot_.n_cables();
   result.iterations = 0;
   result.residual = 0.0;
-  if (lengths.size() != m || !lengths.allFinite() || (lengths.array() < 0.0).any() || settings.max_iterations < 1 ||
-      !(settings.tolerance > 0.0) || !guess.p.allFinite() || !guess.R.allFinite()) {
-    if (guess.p.allFinite() && guess.R.allFinite()) result.pose = coordinates_from_pose(robot_.pattern(), guess);
+  if (lengths.size() != m || !all_finite(lengths) || (lengths.array() < 0.0).any() || settings.max_iterations < 1 ||
+      !(settings.tolerance > 0.0) || !all_finite(guess.p) || !all_finite(guess.R)) {
+    if (all_finite(guess.p) && all_finite(guess.R)) result.pose = coordinates_from_pose(robot_.pattern(), guess);
     return result.status = Status::InvalidInput;
   }
   Status s = update_geometry(robot_, guess, geometry_);
@@ -149,7 +140,7 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
         continue;
       }
       const Vec6 dX = lu_.solve(g);
-      if (!dX.allFinite()) break;
+      if (!all_finite(dX)) break;
       Pose p = geometry_.pose;
       apply_screw(dX, p);
       if (update_geometry(robot_, p, trial_) != Status::Ok) {

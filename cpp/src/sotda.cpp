@@ -188,13 +188,13 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
                         out.candidate_lam.cols() >= capacity_ && out.candidate_lam.rows() == r_ &&
                         out.candidate_tensions.rows() == m_ && out.candidate_tensions.cols() >= capacity_ &&
                         out.candidate_dpd.size() >= capacity_;
-  const bool settings_ok = std::isfinite(s.nu) && s.nu >= 0.0 && s.nu <= 1.0 && s.direction.allFinite() &&
-                           s.direction.norm() > 0.0 && (s.dwe.size() == 0 || (s.dwe.size() == n_ && s.dwe.allFinite())) &&
+  const bool settings_ok = std::isfinite(s.nu) && s.nu >= 0.0 && s.nu <= 1.0 && all_finite(s.direction) &&
+                           s.direction.norm() > 0.0 && (s.dwe.size() == 0 || (s.dwe.size() == n_ && all_finite(s.dwe))) &&
                            s.optimal_tolerance > 0.0 && std::isfinite(s.optimal_tolerance);
   const bool grid_ok = s.mode != SotdaMode::Grid || (s.grid >= 2 && s.grid <= capacity_ / s.grid);
   // The polytope (r >= 3) has vertices only: Grid and Optimal need r <= 2.
   const bool mode_ok = !(s.mode == SotdaMode::Grid || s.mode == SotdaMode::Optimal) || r_ <= 2;
-  if (r_ < 1 || !sizes_ok || !settings_ok || !grid_ok || !mode_ok || w_e.size() != n_ || !w_e.allFinite())
+  if (r_ < 1 || !sizes_ok || !settings_ok || !grid_ok || !mode_ok || w_e.size() != n_ || !all_finite(w_e))
     return out.status = Status::InvalidInput;
 
   Status st = geometry_status;

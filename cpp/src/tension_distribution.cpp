@@ -72,7 +72,7 @@ Status TensionDistribution::solve(TdaMethod method, const VecN& pose, const VecN
 Status TensionDistribution::solve(TdaMethod method, const Geometry& geometry, const VecN& w_e, const TdaSettings& s,
                                   TdaResult& out) {
   if (!reset_result(out, robot_.n_cables())) return out.status = Status::InvalidInput;
-  if (w_e.size() != robot_.dof() || !w_e.allFinite()) return out.status = Status::InvalidInput;
+  if (w_e.size() != robot_.dof() || !all_finite(w_e)) return out.status = Status::InvalidInput;
   const Status g = check_geometry(robot_, geometry);
   if (g != Status::Ok) return out.status = g;
   f_ = -(w_e + geometry.wg);  // W t = f

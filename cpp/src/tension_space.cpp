@@ -104,7 +104,7 @@ bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, Tension
 Status TensionSpaceSolver::compute(const MatX& W, const VecN& f, TensionSpace& out) {
   const int r = m_ - n_;
   if (W.rows() != n_ || W.cols() != m_ || f.size() != n_ || out.t0.size() != m_ || out.N.rows() != m_ ||
-      out.N.cols() != r || !W.allFinite() || !f.allFinite())
+      out.N.cols() != r || !all_finite(W) || !all_finite(f))
     return Status::InvalidInput;
   if (block_elimination(W, f, out)) return Status::Ok;
   A_ = W.transpose();

@@ -162,30 +162,33 @@ def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: A
     return options, settings
 
 
-def _euler_rate_matrix(rpy: np.ndarray) -> np.ndarray:
-    """E(rpy) with w = E rpy_dot for R = Rz(psi) Ry(theta) Rx(phi) (N, 3, 3)."""
-    _, th, ps = rpy[:, 0], rpy[:, 1], rpy[:, 2]
-    E = np.zeros((len(rpy), 3, 3))
-    E[:, :, 0] = np.c_[np.cos(ps) * np.cos(th), np.sin(ps) * np.cos(th), -np.sin(th)]
-    E[:, :, 1] = np.c_[-np.sin(ps), np.cos(ps), np.zeros(len(rpy))]
-    E[:, 2, 2] = 1.0
-    return E
-
-
 def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Twist [v; w] and its rate [a; alpha] (pattern rows) from pose-coordinate derivatives."""
+    """Twist [v; w] and its rate [a; alpha] (pattern rows) from pose-coordinate derivatives.
+
+    For R = Rz(psi) Ry(theta) Rx(phi), w = E(rpy) rpy_dot with E's columns
+    e_phi = [c_psi c_theta, s_psi c_theta, -s_theta], e_theta = [-s_psi, c_psi, 0], e_psi = z, and
+    alpha = E rpy_ddot + E_dot rpy_dot; written out per component (no (N, 3, 3) arrays).
+    """
     if pattern != "3R3T":
         return Xd, Xdd  # translations and the planar rotation angle are their own screw coordinates
-    E = _euler_rate_matrix(X[:, 3:])
     th, ps = X[:, 4], X[:, 5]
-    thd, psd = Xd[:, 4], Xd[:, 5]
-    Edot = np.zeros_like(E)
-    Edot[:, :, 0] = np.c_[-np.sin(ps) * np.cos(th) * psd - np.cos(ps) * np.sin(th) * thd,
-                          np.cos(ps) * np.cos(th) * psd - np.sin(ps) * np.sin(th) * thd, -np.cos(th) * thd]
-    Edot[:, :, 1] = np.c_[-np.cos(ps) * psd, -np.sin(ps) * psd, np.zeros(len(X))]
-    w = np.einsum("kij,kj->ki", E, Xd[:, 3:])
-    alpha = np.einsum("kij,kj->ki", E, Xdd[:, 3:]) + np.einsum("kij,kj->ki", Edot, Xd[:, 3:])
-    return np.c_[Xd[:, :3], w], np.c_[Xdd[:, :3], alpha]
+    fd, thd, psd = Xd[:, 3], Xd[:, 4], Xd[:, 5]
+    fdd, thdd, psdd = Xdd[:, 3], Xdd[:, 4], Xdd[:, 5]
+    ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ps), np.sin(ps)
+    twist = np.empty_like(Xd)
+    rate = np.empty_like(Xdd)
+    twist[:, :3] = Xd[:, :3]
+    rate[:, :3] = Xdd[:, :3]
+    twist[:, 3] = cp * ct * fd - sp * thd
+    twist[:, 4] = sp * ct * fd + cp * thd
+    twist[:, 5] = -st * fd + psd
+    # d/dt of e_phi = [-s_psi c_theta psi_dot - c_psi s_theta theta_dot,
+    #                  c_psi c_theta psi_dot - s_psi s_theta theta_dot, -c_theta theta_dot],
+    # d/dt of e_theta = [-c_psi psi_dot, -s_psi psi_dot, 0]
+    rate[:, 3] = cp * ct * fdd - sp * thdd + (-sp * ct * psd - cp * st * thd) * fd - cp * psd * thd
+    rate[:, 4] = sp * ct * fdd + cp * thdd + (cp * ct * psd - sp * st * thd) * fd - sp * psd * thd
+    rate[:, 5] = -st * fdd + psdd - ct * thd * fd
+    return twist, rate
 
 
 def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalWrench | ArrayLike | None = None,

@@ -19,4 +19,15 @@ using MatX = Eigen::MatrixXd;
 using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
 using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxDof>;
 
+// Whether every entry is finite, in one branch-free pass: x - x is 0 for a finite x and NaN
+// otherwise, so the sum is 0 exactly when all are finite. At these sizes Eigen's allFinite()
+// costs several times more; the real-time path validates its inputs with this.
+template <typename Derived>
+inline bool all_finite(const Eigen::PlainObjectBase<Derived>& a) {
+  const double* x = a.data();
+  double probe = 0.0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) probe += x[i] - x[i];
+  return probe == 0.0;
+}
+
 }  // namespace cdpr

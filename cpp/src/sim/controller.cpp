@@ -39,7 +39,7 @@ Controller::Controller(const Robot& robot, const ControllerSettings& settings, T
       twist_prev_(VecN::Zero(robot.dof())),
       free_(pattern_mask(robot.pattern())) {
   const int n = robot.dof();
-  if (s_.kp.size() != n || s_.kd.size() != n || !s_.kp.allFinite() || !s_.kd.allFinite())
+  if (s_.kp.size() != n || s_.kd.size() != n || !all_finite(s_.kp) || !all_finite(s_.kd))
     throw std::invalid_argument("ControllerSettings: kp and kd need one finite gain per coordinate");
   if (!(period > 0.0) || !std::isfinite(period))
     throw std::invalid_argument("Controller: the control period must be > 0");
@@ -51,9 +51,9 @@ Controller::Controller(const Robot& robot, const ControllerSettings& settings, T
 }
 
 void Controller::reset(const VecN& pose, const VecX& tensions) {
-  if (pose.size() == robot_.dof() && pose.allFinite()) q_meas_ = pose;
+  if (pose.size() == robot_.dof() && all_finite(pose)) q_meas_ = pose;
   pose_meas_ = pose_from_coordinates(robot_.pattern(), q_meas_);
-  if (tensions.size() == robot_.n_cables() && tensions.allFinite()) t_cmd_ = tensions;
+  if (tensions.size() == robot_.n_cables() && all_finite(tensions)) t_cmd_ = tensions;
   twist_prev_.setZero();
   // Encoder lengths l0 are inconsistent by the cable stretch (a few mm), so forward geometry
   // converges to a least-squares pose with a non-zero residual, millimetres from the true pose.
@@ -72,9 +72,9 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
   const bool sizes = in.l0.size() == m && in.theta_dot.size() == m && in.pose.size() == n && in.twist.size() == n &&
                      in.pose_d.size() == n && in.twist_d.size() == n && in.twist_rate_d.size() == n &&
                      out.tau.size() == m && out.tensions.size() == m && out.pose_measured.size() == n;
-  if (!sizes || !in.theta_dot.allFinite() || !in.pose_d.allFinite() || !in.twist_d.allFinite() ||
-      !in.twist_rate_d.allFinite() || (encoders && !in.l0.allFinite()) ||
-      (!encoders && (!in.pose.allFinite() || !in.twist.allFinite())))
+  if (!sizes || !all_finite(in.theta_dot) || !all_finite(in.pose_d) || !all_finite(in.twist_d) ||
+      !all_finite(in.twist_rate_d) || (encoders && !all_finite(in.l0)) ||
+      (!encoders && (!all_finite(in.pose) || !all_finite(in.twist))))
     return out.tda_status = Status::InvalidInput;
   const WinchParameters& wp = winch_;
 
@@ -89,7 +89,7 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     apply_screw(screw_from_coordinates(pat, twist_prev_) * period_, guess);
     fk_.solve(in.l0, guess, fk_settings_, fk_result_);
     fk_settings_.max_iterations = 1;
-    if (fk_result_.status != Status::InvalidInput && fk_result_.pose.allFinite()) {
+    if (fk_result_.status != Status::InvalidInput && all_finite(fk_result_.pose)) {
       q_meas_ = fk_result_.pose;
       g_meas = &fk_.geometry();  // forward geometry's last iterate: the geometry at q_meas_
     } else {

@@ -54,7 +54,7 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
   const double steps_real = T / s_.dt;
   const int steps = static_cast<int>(std::lround(steps_real));
   if (ticks < 1 || pose_d.rows() != n || twist_d.rows() != n || twist_rate_d.rows() != n || twist_d.cols() != ticks ||
-      twist_rate_d.cols() != ticks || !pose_d.allFinite() || !twist_d.allFinite() || !twist_rate_d.allFinite() ||
+      twist_rate_d.cols() != ticks || !all_finite(pose_d) || !all_finite(twist_d) || !all_finite(twist_rate_d) ||
       !(s_.dt > 0.0) || !(s_.control_rate > 0.0) || steps < 1 || std::fabs(steps_real - steps) > 1e-9 * steps ||
       log.time.size() != ticks || log.pose.rows() != n || log.tensions.rows() != m)
     return Status::InvalidInput;
@@ -105,7 +105,7 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
       any_slack = any_slack || log.slack(i, k);
     }
     log.slack_ticks += any_slack ? 1 : 0;
-    if (!x_.allFinite()) return Status::NotConverged;
+    if (!all_finite(x_)) return Status::NotConverged;
     if (s_.progress && s_.progress_every > 0 && (k + 1) % s_.progress_every == 0)
       s_.progress(static_cast<double>(k + 1) / static_cast<double>(ticks));
   }
@@ -130,7 +130,7 @@ Status start_at_rest(Plant& plant, TensionDistribution& tda, TdaMethod method, c
 Status settle(const Robot& robot, const VecN& pose, const VecX& tensions, const VecN& w_e, double duration, double dt,
               double damping_ratio, VecN& settled) {
   if (pose.size() != robot.dof() || w_e.size() != robot.dof() || tensions.size() != robot.n_cables() ||
-      !w_e.allFinite() || !(duration > 0.0) || !(dt > 0.0) || !(damping_ratio >= 0.0))
+      !all_finite(w_e) || !(duration > 0.0) || !(dt > 0.0) || !(damping_ratio >= 0.0))
     return Status::InvalidInput;
   PlantParameters parameters;
   parameters.winches_locked = true;
@@ -144,7 +144,7 @@ Status settle(const Robot& robot, const VecN& pose, const VecX& tensions, const 
   const VecX tau = VecX::Zero(robot.n_cables());
   const long steps = std::lround(duration / dt);
   for (long k = 0; k < steps; ++k) stepper.step(Integrator::Rk4, dt, tau, w, x);
-  if (!x.allFinite()) return Status::NotConverged;
+  if (!all_finite(x)) return Status::NotConverged;
   settled = coordinates_from_pose(robot.pattern(), plant.pose(x));
   return Status::Ok;
 }

@@ -34,7 +34,7 @@ inline bool tda_problem_is_valid(const TdaProblem& p, const TdaResult& result) {
   const auto m = p.W.cols();
   if (p.W.rows() != p.f.size() || p.t_min.size() != m || p.t_max.size() != m || result.tensions.size() != m)
     return false;
-  if (!p.W.allFinite() || !p.f.allFinite() || !p.t_min.allFinite() || !p.t_max.allFinite()) return false;
+  if (!all_finite(p.W) || !all_finite(p.f) || !all_finite(p.t_min) || !all_finite(p.t_max)) return false;
   return (p.t_min.array() <= p.t_max.array()).all();
 }
 
