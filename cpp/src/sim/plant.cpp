@@ -55,6 +55,7 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
   // The pattern's coordinates move; the others (out-of-plane, or every rotation of a point mass)
   // are frozen: their rows and columns of M are replaced by the identity with a zero right-hand side.
   mask_ = pattern_mask(robot.pattern());
+  com_offset_ = robot.com().squaredNorm() > 0.0;
   // M(R) = T M^p T^T with T = diag(R, R) and M^p = M(I) (platform.hpp), so M(R)^-1 = T (M^p)^-1 T^T:
   // one inverse at set-up. The frozen coordinates' mask commutes with T for every pattern (3R3T:
   // none frozen; 1R2T: R about y keeps y and the x-z plane; 3T, 2T: R = I), so the masked inverse
@@ -197,12 +198,16 @@ void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& d
   // [a; alpha] = T (M^p)^-1 T^T rhs (constructor).
   // In F_p (a^p = R^T a, ...): b^p = [m w x (w x c); w x (I w) + m c x (w x (w x c))] with w, c, I
   // in F_p (platform.hpp), w_g^p = [m g^p; c x m g^p].
-  const Vec3 w_p = R.transpose() * w, c_p = robot_.com(), mg_p = robot_.mass() * (R.transpose() * robot_.gravity());
-  const Vec3 centripetal = robot_.mass() * w_p.cross(w_p.cross(c_p));
+  const Vec3 w_p = R.transpose() * w, mg_p = robot_.mass() * (R.transpose() * robot_.gravity());
   const Vec6 rhs = Wt + w_e;
   Vec6 rhs_p, acc_p;
-  rhs_p << R.transpose() * rhs.head<3>() + mg_p - centripetal,
-      R.transpose() * rhs.tail<3>() + c_p.cross(mg_p) - w_p.cross(robot_.inertia() * w_p) - c_p.cross(centripetal);
+  rhs_p << R.transpose() * rhs.head<3>() + mg_p, R.transpose() * rhs.tail<3>() - w_p.cross(robot_.inertia() * w_p);
+  if (com_offset_) {  // the centre-of-mass terms (zero for a centre of mass at P)
+    const Vec3 c_p = robot_.com();
+    const Vec3 centripetal = robot_.mass() * w_p.cross(w_p.cross(c_p));
+    rhs_p.head<3>() -= centripetal;
+    rhs_p.tail<3>() += c_p.cross(mg_p) - c_p.cross(centripetal);
+  }
   // Frozen coordinates: mask in F_p (the same as in F_b, constructor).
   acc_p.noalias() = M_inv_p_ * rhs_p.cwiseProduct(mask_);
 

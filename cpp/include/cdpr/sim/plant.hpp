@@ -108,6 +108,7 @@ class Plant {
     Eigen::ArrayXd l0_ref, theta, theta_dot;                 // copies of l0_ref_ and the state
     Eigen::ArrayXd l, l0, t;                                 // results
   } cables_;
+  bool com_offset_ = false;  // the centre of mass is not at P
 };
 
 enum class Integrator { Rk4, SemiImplicitEuler };
