@@ -62,10 +62,14 @@ def _is_angle(name: str) -> bool:
 
 
 def _array(value: ArrayLike, name: str, shape: tuple[int | None, ...], kind: str = "float") -> np.ndarray:
-    """``value`` as a read-only array of ``shape`` (None: any size), or a ValueError naming it."""
+    """``value`` as a read-only array of ``shape`` (None: any size), or a ValueError naming it.
+
+    An array that already has the right dtype is not copied: the result holds a read-only view
+    of it (a simulation's logs, megabytes per run, come straight from the C++ loop).
+    """
     try:
         if kind == "float":
-            a = np.array(value, dtype=float)
+            a = np.asarray(value, dtype=float).view()
         elif kind == "bool":
             raw = np.array(value)
             if raw.dtype != bool and (raw.dtype.kind not in "iuf" or not np.all((raw == 0) | (raw == 1))):
@@ -75,7 +79,7 @@ def _array(value: ArrayLike, name: str, shape: tuple[int | None, ...], kind: str
             raw = np.array(value)
             if raw.dtype.kind not in "UO" and raw.size:
                 raise ValueError
-            a = raw.astype(str) if raw.size else raw.astype("<U1")
+            a = raw.view() if raw.dtype.kind == "U" else raw.astype(str) if raw.size else raw.astype("<U1")
     except (TypeError, ValueError):
         what = {"float": "numbers", "bool": "booleans (or 0/1)", "str": "strings"}[kind]
         raise ValueError(f"{name}: expected an array of {what}") from None
