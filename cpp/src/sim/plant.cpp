@@ -143,10 +143,10 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
     const A2 inv = l.max(1e-12).inverse();
     const A2 u0 = L0 * inv, u1 = L1 * inv, u2 = L2 * inv;
     const A2 l0 = In(c.l0_ref.data() + i) - r * In(theta + i);  // l0_i = l0_ref_i - r theta_i
-    // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) (the speed of B_i along u_i)
-    const A2 e_dot = rd * In(theta_dot + i) - (u0 * (v(0) + w(1) * b2 - w(2) * b1) +
-                                                       u1 * (v(1) + w(2) * b0 - w(0) * b2) +
-                                                       u2 * (v(2) + w(0) * b1 - w(1) * b0));
+    const A2 c0 = b1 * u2 - b2 * u1, c1 = b2 * u0 - b0 * u2, c2 = b0 * u1 - b1 * u0;  // c_i = b_i x u_i
+    // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) = -(u_i . v + c_i . w)
+    // (the speed of B_i along u_i; W's column [u_i; c_i] dotted with the twist)
+    const A2 e_dot = rd * In(theta_dot + i) - ((u0 * v(0) + u1 * v(1) + u2 * v(2)) + (c0 * w(0) + c1 * w(1) + c2 * w(2)));
     const A2 k = In(c.ES.data() + i) / (l0 + In(c.l_extra.data() + i));  // k_i = E S / (l0_i + l_extra,i)
     const A2 e = l - l0;                                                   // e_i = l_i - l0_i
     // t_i = max(0, k_i e_i + c_i de_i/dt), c_i = 2 zeta sqrt(k_i m); zero when slack (e_i <= 0)
@@ -157,9 +157,9 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
     F0 += t * u0;  // W t = sum t_i [u_i; b_i x u_i]
     F1 += t * u1;
     F2 += t * u2;
-    M0 += t * (b1 * u2 - b2 * u1);
-    M1 += t * (b2 * u0 - b0 * u2);
-    M2 += t * (b0 * u1 - b1 * u0);
+    M0 += t * c0;
+    M1 += t * c1;
+    M2 += t * c2;
   }
   Vec6 wrench;
   wrench << F0.sum(), F1.sum(), F2.sum(), M0.sum(), M1.sum(), M2.sum();
