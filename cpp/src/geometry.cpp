@@ -118,22 +118,23 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
     // vanish at the solution: Gauss-Newton alone (W W^T) then converges only linearly (ROWC
     // under load: a factor ~0.3 per step), Newton quadratically.
     // Fixed-size 6 x 6 algebra whatever the pattern: a frozen coordinate's row and column are
-    // the identity (scaled) and its gradient zero, so its step is zero. Coefficient-wise (lazy)
-    // products: 6 x m times m x 6 is too small for Eigen's blocked GEMM.
+    // the identity (scaled) and its gradient zero, so its step is zero.
     const Mat6X& W6 = geometry_.W6;
-    Mat6 A = W6.lazyProduct(W6.transpose());
-    Vec6 g = W6.lazyProduct(r_);
-    active_stiffness(geometry_, r_, H_);  // sum_i r_i A_i
-    H_ += A;
-    mask_frozen(free_, std::fmax(1.0, A.diagonal().cwiseProduct(free_).cwiseAbs().maxCoeff()), H_);
-    mask_frozen(free_, 0.0, A);  // no damping of the frozen coordinates
+    length_hessian(geometry_, r_, H_);  // W W^T + sum_i r_i A_i
+    Vec6 g = Vec6::Zero(), A = Vec6::Zero();  // W r and the diagonal of W W^T
+    for (int i = 0; i < m; ++i) {
+      g += r_(i) * W6.col(i);
+      A += W6.col(i).cwiseAbs2();
+    }
+    mask_frozen(free_, std::fmax(1.0, A.cwiseProduct(free_).maxCoeff()), H_);
+    A = A.cwiseProduct(free_);  // no damping of the frozen coordinates
     g = g.cwiseProduct(free_);
     bool accepted = false;
     for (int tries = 0; tries < 30 && !accepted; ++tries) {
       // Levenberg-Marquardt damping: far from the solution the Newton matrix may be indefinite;
       // a rejected step raises mu, which turns the step towards the gradient.
       Mat6 Hd = H_;
-      Hd.diagonal() += mu * (A.diagonal().array() + 1e-12).matrix();
+      Hd.diagonal() += mu * (A.array() + 1e-12).matrix();
       lu_.compute(Hd);
       if (!(lu_.min_pivot() > 1e-14 * lu_.max_pivot())) {
         mu *= 10.0;

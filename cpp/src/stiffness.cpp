@@ -25,14 +25,17 @@ void active_stiffness_of_cable(const Geometry& g, int i, Mat6& A) {
 
 namespace {
 
-// K = sum_i c_i A_i (+ sum_i k_i w_i w_i^T with passive) without forming any A_i. Summing the
+// K = sum_i c_i A_i (+ sum_i k_i w_i w_i^T, or W W^T, by `gram`) without forming any A_i. Summing the
 // per-cable expansion (active_stiffness_of_cable) with alpha_i = c_i / l_i, w_i = [u_i; b_i x u_i]:
 //   sum_i c_i A_i = -sum_i alpha_i w_i w_i^T
 //                   + [[sigma I, -[beta]x], [[beta]x, delta I - sum_i b_i (alpha_i b_i + c_i u_i)^T]]
 // with sigma = sum alpha_i, beta = sum alpha_i b_i, delta = sum alpha_i |b_i|^2 + c_i u_i.b_i;
 // the first term joins the passive part as one weighted Gram matrix. About a third of the work
 // of forming the m matrices A_i and summing them; SOTDA runs it three times per solve.
-void stiffness_sum(const Geometry& g, const Eigen::Ref<const VecX>& c, bool passive, Mat6& K) {
+// The Gram block's own weights: none, k_i (K_p) or 1 (W W^T).
+enum class Gram { None, Passive, Unit };
+
+void stiffness_sum(const Geometry& g, const Eigen::Ref<const VecX>& c, Gram gram, Mat6& K) {
   K.setZero();
   Mat3 S = Mat3::Zero();
   Vec3 beta = Vec3::Zero();
@@ -41,7 +44,8 @@ void stiffness_sum(const Geometry& g, const Eigen::Ref<const VecX>& c, bool pass
     const double alpha = c(i) / g.l(i);
     const Vec6 w = g.W6.col(i);
     const Vec3 b = g.b.col(i), u = g.u.col(i);
-    K.noalias() += ((passive ? g.k(i) : 0.0) - alpha) * w * w.transpose();
+    const double own = gram == Gram::Passive ? g.k(i) : gram == Gram::Unit ? 1.0 : 0.0;
+    K.noalias() += (own - alpha) * w * w.transpose();
     S.noalias() += b * (alpha * b + c(i) * u).transpose();
     beta += alpha * b;
     sigma += alpha;
@@ -58,11 +62,15 @@ void stiffness_sum(const Geometry& g, const Eigen::Ref<const VecX>& c, bool pass
 }  // namespace
 
 void active_stiffness(const Geometry& g, const Eigen::Ref<const VecX>& tensions, Mat6& K_a) {
-  stiffness_sum(g, tensions, false, K_a);
+  stiffness_sum(g, tensions, Gram::None, K_a);
 }
 
 void cable_stiffness(const Geometry& g, const Eigen::Ref<const VecX>& tensions, Mat6& K) {
-  stiffness_sum(g, tensions, true, K);
+  stiffness_sum(g, tensions, Gram::Passive, K);
+}
+
+void length_hessian(const Geometry& g, const Eigen::Ref<const VecX>& r, Mat6& H) {
+  stiffness_sum(g, r, Gram::Unit, H);
 }
 
 void gravity_stiffness(const Robot& robot, const Geometry& g, Mat6& K_g) {

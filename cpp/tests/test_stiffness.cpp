@@ -53,7 +53,7 @@ TEST_CASE("stiffness: K_p + K_a + K_g equals the finite-difference Jacobian (rot
   }
 }
 
-TEST_CASE("stiffness: the closed-form sums equal the per-cable matrices summed (K_a, K_p + K_a)") {
+TEST_CASE("stiffness: the closed-form sums equal the per-cable matrices summed (K_a, K_p + K_a, W W^T + K_a)") {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> T(-50.0, 200.0);  // any weights: SOTDA sums N's columns
   for (auto desc : {cdpr_test::rowc_description(), cdpr_test::rowc_offset_description()}) {
@@ -73,6 +73,10 @@ TEST_CASE("stiffness: the closed-form sums equal the per-cable matrices summed (
       cable_stiffness(g, t, Kc);
       CHECK((Ka - expected).norm() < 1e-13 * expected.norm());
       CHECK((Kc - (Kp + expected)).norm() < 1e-13 * (Kp + expected).norm());
+      Mat6 H;
+      length_hessian(g, t, H);
+      const Mat6 WWt = g.W6 * g.W6.transpose();
+      CHECK((H - (WWt + expected)).norm() < 1e-13 * (WWt + expected).norm());
     }
   }
 }

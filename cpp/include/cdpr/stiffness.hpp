@@ -21,6 +21,10 @@ void active_stiffness(const Geometry& g, const Eigen::Ref<const VecX>& tensions,
 // K_p + K_a in one pass (the cables' part of K).
 void cable_stiffness(const Geometry& g, const Eigen::Ref<const VecX>& tensions, Mat6& K);
 
+// W W^T + sum_i r_i A_i: the Hessian of 1/2 |l(X) - lengths|^2 with residuals r = l(X) - lengths
+// (J = dl/dX = -W^T, and A_i = d^2 l_i / dX^2): forward geometry's Newton matrix, in one pass.
+void length_hessian(const Geometry& g, const Eigen::Ref<const VecX>& r, Mat6& H);
+
 // K_g = -[[0, 0], [0, [m g]x [c]x]], c = R c^p   (gravity acting at an offset centre of mass)
 void gravity_stiffness(const Robot& robot, const Geometry& g, Mat6& K_g);
 
