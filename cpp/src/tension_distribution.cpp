@@ -80,7 +80,12 @@ Status TensionDistribution::solve(TdaMethod method, const Geometry& geometry, co
   if (method == TdaMethod::Sotda) {
     out.status = sotda_.solve(geometry, w_e, s.sotda, sotda_result_);
     out.tensions = sotda_result_.tensions_is;
-    tda_measure(p, out);
+    if (out.status == Status::Ok || out.status == Status::Infeasible) {
+      out.residual = sotda_result_.residual;  // |W t_IS - f|, computed by the solve
+      out.bound_violation = bound_violation(p, out.tensions);
+    } else {
+      tda_measure(p, out);
+    }
     return out.status;
   }
   switch (method) {

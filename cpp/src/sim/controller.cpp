@@ -37,7 +37,8 @@ Controller::Controller(const Robot& robot, const ControllerSettings& settings, T
       ldot0_(VecX::Zero(robot.n_cables())),
       q_meas_(robot.home_pose()),
       twist_prev_(VecN::Zero(robot.dof())),
-      free_(pattern_mask(robot.pattern())) {
+      free_(pattern_mask(robot.pattern())),
+      tmax_per_ES_(robot.t_max().cwiseQuotient(robot.ES())) {
   const int n = robot.dof();
   if (s_.kp.size() != n || s_.kd.size() != n || !all_finite(s_.kp) || !all_finite(s_.kd))
     throw std::invalid_argument("ControllerSettings: kp and kd need one finite gain per coordinate");
@@ -99,7 +100,7 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     // residual above twice the stretch every cable would have at t_max.
     double stretch2 = 0.0;
     for (int i = 0; i < m; ++i) {
-      const double stretch = robot_.t_max()(i) * (in.l0(i) + robot_.l_extra()(i)) / robot_.ES()(i);
+      const double stretch = tmax_per_ES_(i) * (in.l0(i) + robot_.l_extra()(i));  // t_max / k_i
       stretch2 += stretch * stretch;
     }
     out.fk_failed = fk_result_.status == Status::InvalidInput || fk_result_.status == Status::Singular ||

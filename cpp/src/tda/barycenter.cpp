@@ -67,11 +67,4 @@ void BarycenterSolver::vertex(int k, VecX& lam) const {
   else lam = polytope_.vertices.col(k);
 }
 
-double BarycenterSolver::vertex_tension(int k, int cable) const {
-  const int r = m_ - n_;
-  if (r == 1) return k == 0 ? segment_.tensions_lo(cable) : segment_.tensions_hi(cable);
-  if (r == 2) return polygon_.tensions(cable, k);
-  return polytope_.tensions(cable, k);
-}
-
 }  // namespace cdpr

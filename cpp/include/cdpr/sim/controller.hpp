@@ -84,6 +84,7 @@ class Controller {
   Pose pose_meas_;  // q_meas_ as a pose
   Vec6 free_;  // 1 for the pattern's screw coordinates
   Lu6 twist_lu_;
+  VecX tmax_per_ES_;  // t_max,i / (E S)_i
 };
 
 }  // namespace cdpr

@@ -34,7 +34,12 @@ class BarycenterSolver {
   // Vertices of the last feasible set: count, lam of vertex k (into lam, size r), tensions.
   int vertex_count() const;
   void vertex(int k, VecX& lam) const;
-  double vertex_tension(int k, int cable) const;
+  double vertex_tension(int k, int cable) const {  // inline: SOTDA reads every entry per solve
+    const int r = m_ - n_;
+    if (r == 1) return k == 0 ? segment_.tensions_lo(cable) : segment_.tensions_hi(cable);
+    if (r == 2) return polygon_.tensions(cable, k);
+    return polytope_.tensions(cable, k);
+  }
 
  private:
   int n_, m_;
