@@ -18,8 +18,10 @@ TensionSpaceSolver::TensionSpaceSolver(int n, int m)
       G_(MatX::Zero(std::max(m - n, 0), std::max(m - n, 0))),
       a_(VecX::Zero(std::max(m - n, 0))) {}
 
+template <int Nc, int Mc>
 bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, TensionSpace& out) {
-  const int n = n_, r = m_ - n_;
+  // Nc, Mc > 0: n and m known at compile time (the loops below unroll), else n_, m_.
+  const int n = Nc > 0 ? Nc : n_, r = (Mc > 0 ? Mc : m_) - n;
   if (n > 6 || r < 1) return false;
   // W = [W_B W_F] with W_B the first n columns (padded to 6 x 6 with the identity):
   //   Z = [-W_B^-1 W_F; I_r] spans null(W),  t_p = [W_B^-1 f; 0] solves W t = f.
@@ -30,7 +32,7 @@ bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, Tension
   if (!(lu_.min_pivot() > block_pivot_ratio * lu_.max_pivot())) return false;
   // Plain loops on column-major storage below: at these sizes (m ~ 8, r ~ 2) Eigen's dynamic
   // block expressions cost more than their arithmetic.
-  const int m = m_;
+  const int m = Mc > 0 ? Mc : m_;
   double* Z = Z_.data();  // column j at Z + j m
   Vec6 rhs = Vec6::Zero();
   for (int j = 0; j < r; ++j) {
@@ -106,7 +108,8 @@ Status TensionSpaceSolver::compute(const MatX& W, const VecN& f, TensionSpace& o
   if (W.rows() != n_ || W.cols() != m_ || f.size() != n_ || out.t0.size() != m_ || out.N.rows() != m_ ||
       out.N.cols() != r || !all_finite(W) || !all_finite(f))
     return Status::InvalidInput;
-  if (block_elimination(W, f, out)) return Status::Ok;
+  // Six degrees of freedom and eight cables (redundancy 2, as ROWC) with sizes fixed at compile time.
+  if (n_ == 6 && m_ == 8 ? block_elimination<6, 8>(W, f, out) : block_elimination<0, 0>(W, f, out)) return Status::Ok;
   A_ = W.transpose();
   // Householder QR, W^T = H_0 ... H_{n-1} R: H_k zeroes column k below the diagonal.
   double* a = A_.data();
