@@ -76,8 +76,9 @@ PolygonSolver::PolygonSolver(int m)
   last_edges_.assign(2 * std::max(m, 1), 0);
 }
 
+template <int Mc>
 bool PolygonSolver::from_edges(const int* edges, int k) {
-  const int n_constraints = 2 * m_;
+  const int n_constraints = 2 * (Mc > 0 ? Mc : m_);
   if (k < 3 || k > n_constraints) return false;
   int first = 0;
   for (int j = 0; j < k; ++j) {
@@ -283,12 +284,19 @@ bool PolygonSolver::clip_all(double relax) {
 
 Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max,
                               FeasiblePolygon& out) {
+  // Eight cables (ROWC's count) with the size known at compile time: the loops unroll.
+  return m_ == 8 ? compute_sized<8>(t0, N, t_min, t_max, out) : compute_sized<0>(t0, N, t_min, t_max, out);
+}
+
+template <int Mc>
+Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max,
+                                    FeasiblePolygon& out) {
   out.shape = PolygonShape::Empty;
   out.count = 0;
   out.area = 0.0;
   reused_ = false;
   out.barycenter.setZero();
-  const int m = m_;
+  const int m = Mc > 0 ? Mc : m_;
   if (m < 2 || t0.size() != m || N.rows() != m || N.cols() != 2 || t_min.size() != m || t_max.size() != m ||
       out.tensions.rows() != m || out.tensions.cols() != 2 * m || out.vertices.cols() != 2 * m ||
       out.cables.cols() != 2 * m || out.bounds.cols() != 2 * m || out.barycenter_tensions.size() != m)
@@ -328,7 +336,7 @@ Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
   scale_ = scale > 0.0 ? scale : 1.0;
   tol_ = tolerance * scale_;
   // The last call's polygon structure, else clipping (file comment).
-  bool exact = reused_ = from_edges(last_edges_.data(), last_count_);
+  bool exact = reused_ = from_edges<Mc>(last_edges_.data(), last_count_);
   last_count_ = 0;
   if (!exact && !clip_all(0.0)) return Status::NotConverged;
 
@@ -362,7 +370,7 @@ Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
   if (!exact && buf_[cur_].k >= 3) {  // the clipped cycle, output from its line intersections if it passes
     const Vertex* c = buf_[cur_].v.data();
     for (int j = 0; j < buf_[cur_].k; ++j) edges_[j] = c[j].edge;
-    exact = from_edges(edges_.data(), buf_[cur_].k);
+    exact = from_edges<Mc>(edges_.data(), buf_[cur_].k);
   }
   const Vertex* v = exact ? exact_.v.data() : buf_[cur_].v.data();
   const int k = exact ? exact_.k : buf_[cur_].k;
