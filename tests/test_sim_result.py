@@ -55,6 +55,29 @@ def test_construction_sizes_and_errors(result):
         result.time = np.zeros(K)
 
 
+def test_result_is_independent_of_writable_inputs_and_shares_read_only_ones():
+    d = synthetic()
+    res = SimulationResult(**d)
+    before = res.pose.copy(), res.time.copy(), res.tda_status.copy()
+    d["pose"][0, 0] = 5.0
+    d["time"][:] = 0.0
+    d["tda_status"][0] = "singular"
+    np.testing.assert_array_equal(res.pose, before[0])
+    np.testing.assert_array_equal(res.time, before[1])
+    np.testing.assert_array_equal(res.tda_status, before[2])
+    shared = synthetic()
+    shared["pose_measured"] = shared["pose"]  # one array for two fields: each gets its own copy
+    res1 = SimulationResult(**shared)
+    assert not np.shares_memory(res1.pose, shared["pose"]) and not np.shares_memory(res1.pose_measured, shared["pose"])
+    # Read-only inputs (what simulate hands over) are kept without a copy.
+    frozen = synthetic()
+    for name in ("tensions", "l0"):
+        frozen[name].setflags(write=False)
+    res2 = SimulationResult(**frozen)
+    assert np.shares_memory(res2.tensions, frozen["tensions"]) and np.shares_memory(res2.l0, frozen["l0"])
+    assert not np.shares_memory(res2.pose, frozen["pose"])
+
+
 def test_planar_result_uses_the_position_coordinates():
     res = SimulationResult(**synthetic(n=3, meta={"motion_pattern": "1R2T"}))
     assert res.coordinates == ("x", "z", "theta")

@@ -3,6 +3,7 @@
 #include "cdpr/stiffness.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace cdpr {
 
@@ -87,7 +88,9 @@ Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const Forw
     result.residual = 0.0;
     return result.status = Status::InvalidInput;
   }
-  return solve(lengths, pose_from_coordinates(robot_.pattern(), guess), settings, result);
+  const Status st = solve(lengths, pose_from_coordinates(robot_.pattern(), guess), settings, result);
+  if (st == Status::InvalidInput) result.pose = guess;  // the guess as given, not a round trip
+  return st;
 }
 
 Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const ForwardGeometrySettings& settings,
@@ -97,7 +100,9 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
   result.residual = 0.0;
   if (lengths.size() != m || !all_finite(lengths) || (lengths.array() < 0.0).any() || settings.max_iterations < 1 ||
       !(settings.tolerance > 0.0) || !all_finite(guess.p) || !all_finite(guess.R)) {
-    if (all_finite(guess.p) && all_finite(guess.R)) result.pose = coordinates_from_pose(robot_.pattern(), guess);
+    result.pose = all_finite(guess.p) && all_finite(guess.R)
+                      ? coordinates_from_pose(robot_.pattern(), guess)
+                      : VecN::Constant(robot_.dof(), std::numeric_limits<double>::quiet_NaN());
     return result.status = Status::InvalidInput;
   }
   Status s = update_geometry(robot_, guess, geometry_);

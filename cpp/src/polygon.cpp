@@ -87,7 +87,10 @@ bool PolygonSolver::from_edges(const int* edges, int k) {
       if (edges[i] == edges[j]) return false;  // each constraint gives at most one edge
     if (edges[j] < edges[first]) first = j;
   }
-  const double margin = 100.0 * tol_;
+  // 100 x the tolerance, and never below the clipping's own rounding (the coordinates are of
+  // the order of the tension scale), so that a zero tolerance does not accept a cycle the
+  // clipping would cut differently.
+  const double margin = 100.0 * tol_ + 4096.0 * std::numeric_limits<double>::epsilon() * scale_;
   Vertex* v = exact_.v.data();
   for (int j = 0; j < k; ++j) {
     // Vertex j: the incoming edge's line meets the outgoing edge's (cycle started at `first`).

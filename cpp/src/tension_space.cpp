@@ -28,8 +28,14 @@ bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, Tension
   Mat6 B = Mat6::Identity();
   B.topLeftCorner(n, n) = W.leftCols(n);
   lu_.compute(B);
-  // Only a well-conditioned W_B: the errors grow with its condition, the QR's with W's.
-  if (!(lu_.min_pivot() > block_pivot_ratio * lu_.max_pivot())) return false;
+  // Only a well-conditioned W_B: the errors grow with its condition, the QR's with W's. The
+  // padding's pivots are 1 (it is decoupled, so never pivoted in): W_B's own are the first n.
+  double pmin = lu_.pivot(0), pmax = pmin;
+  for (int k = 1; k < n; ++k) {
+    pmin = std::fmin(pmin, lu_.pivot(k));
+    pmax = std::fmax(pmax, lu_.pivot(k));
+  }
+  if (!(pmin > block_pivot_ratio * pmax)) return false;
   // Plain loops on column-major storage below: at these sizes (m ~ 8, r ~ 2) Eigen's dynamic
   // block expressions cost more than their arithmetic.
   const int m = Mc > 0 ? Mc : m_;

@@ -269,8 +269,11 @@ TEST_CASE("polygon: a drifting case reuses the last structure, bit-identical to 
   std::normal_distribution<double> g(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int reused = 0, steps = 0;
-  for (int m : {4, 8, 12}) {
+  for (int m : {4, 8, 12, -8}) {  // -8: eight cables with a zero tolerance
+    const double tolerance = m < 0 ? 0.0 : 1e-9;
+    m = std::abs(m);
     PolygonSolver kept(m);
+    kept.tolerance = tolerance;
     FeasiblePolygon P(m), Q(m);
     Case c = random_case(rng, m, 0.0, 1.0);
     for (int step = 0; step < 300; ++step, ++steps) {
@@ -285,6 +288,7 @@ TEST_CASE("polygon: a drifting case reuses the last structure, bit-identical to 
       const Status st = kept.compute(c.t0, c.N, c.t_min, c.t_max, P);
       reused += kept.reused_structure();
       PolygonSolver fresh(m);
+      fresh.tolerance = tolerance;
       CHECK(fresh.compute(c.t0, c.N, c.t_min, c.t_max, Q) == st);
       CHECK(!fresh.reused_structure());
       CHECK(P.count == Q.count);

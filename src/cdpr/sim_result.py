@@ -61,15 +61,22 @@ def _is_angle(name: str) -> bool:
     return name in ("phi", "theta", "psi")
 
 
+def _private(value: Any, a: np.ndarray) -> np.ndarray:
+    """``a`` (converted from ``value``) as an array no caller can write to: a copy when ``a`` is
+    the caller's own writable array, else a view."""
+    return a.copy() if a is value and a.flags.writeable else a.view()
+
+
 def _array(value: ArrayLike, name: str, shape: tuple[int | None, ...], kind: str = "float") -> np.ndarray:
     """``value`` as a read-only array of ``shape`` (None: any size), or a ValueError naming it.
 
-    An array that already has the right dtype is not copied: the result holds a read-only view
-    of it (a simulation's logs, megabytes per run, come straight from the C++ loop).
+    A read-only array of the right dtype is kept without a copy (``simulate`` hands over its logs,
+    megabytes per run, that way); a writable one is copied, so that the result stays unchanged
+    whatever happens to the caller's arrays.
     """
     try:
         if kind == "float":
-            a = np.asarray(value, dtype=float).view()
+            a = _private(value, np.asarray(value, dtype=float))
         elif kind == "bool":
             raw = np.array(value)
             if raw.dtype != bool and (raw.dtype.kind not in "iuf" or not np.all((raw == 0) | (raw == 1))):
@@ -79,7 +86,7 @@ def _array(value: ArrayLike, name: str, shape: tuple[int | None, ...], kind: str
             raw = np.array(value)
             if raw.dtype.kind not in "UO" and raw.size:
                 raise ValueError
-            a = raw.view() if raw.dtype.kind == "U" else raw.astype(str) if raw.size else raw.astype("<U1")
+            a = _private(value, raw) if raw.dtype.kind == "U" else raw.astype(str) if raw.size else raw.astype("<U1")
     except (TypeError, ValueError):
         what = {"float": "numbers", "bool": "booleans (or 0/1)", "str": "strings"}[kind]
         raise ValueError(f"{name}: expected an array of {what}") from None

@@ -275,6 +275,8 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     else:
         out = _core.simulate(robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist),
                              np.ascontiguousarray(twist_rate), options, settings)
+    for key in ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "motor_torque"):
+        out[key] = _read_only(out[key])  # owned here: SimulationResult keeps them without a copy
     if out["status"] != "ok":
         raise ValueError(f"simulation: status {out['status']} (initial tensions not found, or the integration diverged)")
     events = {"tda_infeasible": out["tda_infeasible"], "tda_failed": out["tda_failed"],
@@ -285,7 +287,13 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     return SimulationResult(time=out["time"], pose=out["pose"], pose_desired=out["pose_desired"],
                             pose_measured=out["pose_measured"], tensions=out["tensions"], tensions_cmd=out["tensions_cmd"],
                             l0=out["l0"], motor_torque=out["motor_torque"], slack=out["slack"].astype(bool),
-                            tda_status=_status_names(out), events=events, meta=meta)
+                            tda_status=_read_only(_status_names(out)), events=events, meta=meta)
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a = np.asarray(a)
+    a.setflags(write=False)
+    return a
 
 
 def _status_names(out: dict) -> np.ndarray:

@@ -83,6 +83,7 @@ class Lu6 {
     return y;
   }
 
+  double pivot(int k) const { return std::fabs(u_[k][k]); }  // |U_kk|
   double min_pivot() const { return min_pivot_; }
   double max_pivot() const { return max_pivot_; }
 

@@ -21,7 +21,8 @@
 // Previous structure first: a control loop asks for nearly the same polygon every tick, so
 // compute first tries the last polygon's cycle of edge constraints. Each vertex is then the
 // intersection of its two edge lines, and the cycle is accepted when every vertex meets every
-// other constraint with a margin (100 x the tolerance), consecutive lines are far from
+// other constraint with a margin (100 x the tolerance, and at least 4096 eps x the scale),
+// consecutive lines are far from
 // parallel, no vertex is near its neighbours' chord and the area is positive: such vertices
 // are vertices of P joined by P's edges, so they are all of P's vertices, and the clipping
 // would find the same cycle. Otherwise (a change of structure, a near-degeneracy) the polygon

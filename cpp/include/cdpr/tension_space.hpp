@@ -23,7 +23,8 @@ struct TensionSpace {
 // (LU pivots within block_pivot_ratio: the usual case, about a fifth of the QR's work), else
 // with a Householder QR of W^T (m x n): W^T = Q R, so W = R^T Q1^T with Q1 the first n columns
 // of Q; t0 = Q1 R^-T f, and the projector onto null(W) is I - Q1 Q1^T. Both give the same t0
-// and N (the basis rule makes N independent of the method) to rounding.
+// and N (the basis rule makes N independent of the method) up to the rounding of the less
+// accurate one (the QR's grows with W's condition, e.g. on badly scaled columns).
 // Both are written out for the small fixed sizes: Eigen's dynamic-size HouseholderQR spends
 // most of its time in overhead (0.7 us against ~0.15 us). Allocation-free after construction.
 class TensionSpaceSolver {

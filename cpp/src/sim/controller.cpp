@@ -119,7 +119,7 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
       Wl += ldot0_(i) * w;
     }
     mask_frozen(free_, 1.0, A);
-    twist_lu_.compute(A);  // A is positive definite: the pivots are far from zero
+    twist_lu_.compute(A);  // W W^T: positive definite when W has full rank (a rank-deficient W fails the TDA)
     twist_m = -coordinates_from_screw(pat, twist_lu_.solve(Wl.cwiseProduct(free_)));
     twist_prev_ = twist_m;
   } else {
@@ -128,6 +128,10 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     update_geometry(robot_, q_meas_, gm_);
   }
   pose_meas_ = g_meas->pose;  // = pose_from_coordinates(q_meas_), without the round trip
+  // Re-projected onto SO(3) (unit quaternion): the next tick's guess composes rotations onto it,
+  // and rounding would otherwise accumulate tick after tick.
+  const Eigen::Vector4d q = quaternion_from_rotation(pose_meas_.R);
+  pose_meas_.R = rotation_from_quaternion(q(0), q(1), q(2), q(3));
   const Pose& P_m = pose_meas_;
   // 2. error (pattern coordinates)
   const Pose P_d = pose_from_coordinates(pat, in.pose_d);
