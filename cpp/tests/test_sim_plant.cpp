@@ -297,6 +297,36 @@ TEST_CASE("plant: step halving shows 4th order for RK4 and 1st for semi-implicit
   }
 }
 
+TEST_CASE("plant: a step's start tensions are the cable tensions at the state it started from") {
+  // The simulator logs them instead of evaluating the cables again: both integrators, and an odd
+  // cable count (the padded arrays).
+  RobotDescription seven = cdpr_test::rowc_offset_description();
+  for (Mat3X* points : {&seven.exit_points, &seven.anchor_points}) *points = points->leftCols(7).eval();
+  for (VecX* values : {&seven.t_min, &seven.t_max, &seven.ES, &seven.l_extra}) *values = values->head(7).eval();
+  for (const RobotDescription& d : {cdpr_test::rowc_offset_description(), seven}) {
+    const Robot robot(d);
+    PlantParameters pp;
+    pp.damping_ratio = 0.05;
+    Plant plant(robot, pp);
+    PlantStepper stepper(plant);
+    VecX x;
+    CHECK(plant.initial_state(robot.home_pose(), VecX::Constant(robot.n_cables(), 40.0), x) == Status::Ok);
+    Vec6 dX;
+    dX << 0.001, -0.002, 0.0005, 0.003, -0.001, 0.002;
+    plant_test_displace(x, dX);
+    x.segment<3>(7) << 0.01, -0.02, 0.005;  // moving, so that damping contributes
+    const VecX tau = VecX::Constant(robot.n_cables(), 0.3);
+    for (Integrator method : {Integrator::Rk4, Integrator::SemiImplicitEuler})
+      for (int k = 0; k < 5; ++k) {
+        VecX t(robot.n_cables());
+        plant.cable_tensions(x, t);
+        stepper.step(method, 2.5e-4, tau, Vec6::Zero(), x);
+        CHECK(stepper.start_tensions() == t);
+        CHECK(t.minCoeff() > 0.0);
+      }
+  }
+}
+
 TEST_CASE("plant: locked-winch static displacement matches K^-1 dw_e and a static Newton solve") {
   const Robot robot(cdpr_test::rowc_description());
   const int m = robot.n_cables();
