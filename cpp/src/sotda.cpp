@@ -65,6 +65,7 @@ SotdaSolver::SotdaSolver(const Robot& robot, int capacity)
       space_(feasible_.tension_space()),
       polygon_(feasible_.polygon()),
       segment_(feasible_.segment()),
+      free_(pattern_mask(robot.pattern())),
       K0_(Mat6::Zero()),
       Kj_(std::max(r_, 0), Mat6::Zero()),
       K_(Mat6::Zero()),
@@ -141,6 +142,7 @@ void SotdaSolver::add_candidate(const VecX& lam, SotdaResult& out) {
   if (std::fabs(dpd) < best_abs_dpd_) {  // the SO candidate so far (the first of least |d^T dp|)
     best_abs_dpd_ = std::fabs(dpd);
     dX_best_ = dX6_;
+    out.chosen = c;
   }
 }
 
@@ -230,12 +232,11 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   gravity_stiffness(robot_, geometry, Kg6);
   K6 += Kg6;
   // Frozen coordinates: identity rows and columns in K0 (scaled like K), zero in K_j.
-  const Vec6 free = pattern_mask(robot_.pattern());
   K0_ = K6;
-  mask_frozen(free, std::fmax(1.0, K6.diagonal().cwiseProduct(free).cwiseAbs().maxCoeff()), K0_);
+  mask_frozen(free_, std::fmax(1.0, K6.diagonal().cwiseProduct(free_).cwiseAbs().maxCoeff()), K0_);
   for (int j = 0; j < r_; ++j) {
     active_stiffness(geometry, space_.N.col(j), Kj_[j]);
-    mask_frozen(free, 0.0, Kj_[j]);
+    mask_frozen(free_, 0.0, Kj_[j]);
   }
 
   if (s.displacements) evaluate(out.lam_bary, out.dpd_bary, out.dX_bary);
@@ -309,13 +310,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
       break;
   }
 
-  // The SO solution: the candidate of least |d^T dp|.
-  double best = std::numeric_limits<double>::infinity();
-  for (int c = 0; c < out.count; ++c)
-    if (std::fabs(out.candidate_dpd(c)) < best) {
-      best = std::fabs(out.candidate_dpd(c));
-      out.chosen = c;
-    }
+  // The SO solution: the candidate of least |d^T dp| (out.chosen, kept by add_candidate).
   if (out.chosen < 0) {
     out.tensions_bary.setZero();
     out.lam_bary.setZero();

@@ -78,7 +78,7 @@ Status TensionDistribution::solve(TdaMethod method, const Geometry& geometry, co
   f_ = -(w_e + geometry.wg);  // W t = f
   const TdaProblem p{geometry.W, f_, robot_.t_min(), robot_.t_max()};
   if (method == TdaMethod::Sotda) {
-    out.status = sotda_.solve(geometry, w_e, s.sotda, sotda_result_);
+    out.status = sotda_.solve_checked(geometry, w_e, s.sotda, sotda_result_);  // checked above
     out.tensions = sotda_result_.tensions_is;
     if (out.status == Status::Ok || out.status == Status::Infeasible) {
       out.residual = sotda_result_.residual;  // |W t_IS - f|, computed by the solve

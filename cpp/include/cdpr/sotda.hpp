@@ -86,7 +86,13 @@ class SotdaSolver {
   int capacity() const { return capacity_; }
 
  private:
+  friend class TensionDistribution;  // has checked the geometry already: solve_prepared(Ok, ...)
   Status solve_prepared(Status geometry_status, const VecN& w_e, const SotdaSettings& settings, SotdaResult& out);
+  // The geometry call without check_geometry, for a caller that has just checked it.
+  Status solve_checked(const Geometry& geometry, const VecN& w_e, const SotdaSettings& settings, SotdaResult& out) {
+    g_ = &geometry;
+    return solve_prepared(Status::Ok, w_e, settings, out);
+  }
   // d^T dp and dX at lam; false if K(lam) is singular.
   bool evaluate(const VecX& lam, double& dpd);  // dX in dX6_
   bool evaluate(const VecX& lam, double& dpd, VecN& dX);
@@ -108,6 +114,7 @@ class SotdaSolver {
   const TensionSpace& space_;        // = feasible_.tension_space()
   const FeasiblePolygon& polygon_;   // = feasible_.polygon() (r = 2)
   const FeasibleSegment& segment_;   // = feasible_.segment() (r = 1)
+  Vec6 free_;                 // 1 for the pattern's screw coordinates
   // K(lam) = K0 + sum_j lam_j K_j, 6 x 6 with the frozen coordinates padded (sotda.cpp).
   Mat6 K0_;
   std::vector<Mat6> Kj_;      // r of them

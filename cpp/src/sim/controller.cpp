@@ -34,7 +34,6 @@ Controller::Controller(const Robot& robot, const ControllerSettings& settings, T
       gm_(robot),
       tda_result_(robot.n_cables()),
       t_cmd_(VecX::Zero(robot.n_cables())),
-      ldot0_(VecX::Zero(robot.n_cables())),
       q_meas_(robot.home_pose()),
       twist_prev_(VecN::Zero(robot.dof())),
       free_(pattern_mask(robot.pattern())),
@@ -106,7 +105,6 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     out.fk_failed = fk_result_.status == Status::InvalidInput || fk_result_.status == Status::Singular ||
                     !(fk_result_.residual <= 2.0 * std::sqrt(stretch2) + 1e-9);
     // dl0/dt = -r theta_dot; dl/dt = -W^T twist  =>  twist = -(W W^T)^-1 W dl0/dt
-    ldot0_ = -wp.drum_radius * in.theta_dot;
     // Fixed-size 6 x 6 with the frozen coordinates padded (identity rows, zero right-hand side).
     // A sum of fixed-size outer products and the fixed-size LU: the dynamic inner dimension
     // made Eigen's product and LLT several times slower.
@@ -116,7 +114,7 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     for (int i = 0; i < m; ++i) {
       const Vec6 w = W6.col(i);
       A.noalias() += w * w.transpose();
-      Wl += ldot0_(i) * w;
+      Wl += (-wp.drum_radius * in.theta_dot(i)) * w;  // W dl0/dt
     }
     mask_frozen(free_, 1.0, A);
     twist_lu_.compute(A);  // W W^T: positive definite when W has full rank (a rank-deficient W fails the TDA)

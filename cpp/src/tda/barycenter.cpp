@@ -24,12 +24,8 @@ Status BarycenterSolver::solve(const TdaProblem& p, const BarycenterSettings&, T
     out.status = Status::InvalidInput;
     return out.status;
   }
-  Status st = space_solver_.compute(p.W, p.f, space_);
-  if (st != Status::Ok) {
-    out.tensions.setZero();
-    tda_measure(p, out);
-    return out.status = st;
-  }
+  if (!tda_tension_space(space_solver_, p, space_, out)) return out.status;
+  Status st = Status::Ok;
   if (r == 0) {
     out.tensions = space_.t0;
     tda_measure(p, out);

@@ -26,17 +26,6 @@ TensionSpace lp_make_space(int n, int m) {
   return ts;
 }
 
-// Tension-space step shared by both LPs: Ok, or the failure already written to out.
-Status lp_tension_space(TensionSpaceSolver& solver, const TdaProblem& p, TensionSpace& ts, TdaResult& out) {
-  const Status st = solver.compute(p.W, p.f, ts);
-  if (st != Status::Ok) {
-    out.tensions.setZero();
-    tda_measure(p, out);
-    out.status = st;
-  }
-  return st;
-}
-
 }  // namespace
 
 bool tda_opt_check_input(int n, int m, const TdaProblem& p, int max_iterations, double tolerance, TdaResult& out) {
@@ -69,7 +58,7 @@ OptimallySafeSolver::OptimallySafeSolver(int n, int m)
 Status OptimallySafeSolver::solve(const TdaProblem& p, const LpSettings& s, TdaResult& out) {
   margin_ = 0.0;
   if (!tda_opt_check_input(n_, m_, p, s.max_iterations, s.tolerance, out)) return out.status;
-  if (lp_tension_space(ts_solver_, p, ts_, out) != Status::Ok) return out.status;
+  if (!tda_tension_space(ts_solver_, p, ts_, out)) return out.status;
 
   // Variables (lam, s): rows [N_i, 1] and [-N_i, 1]; minimise -s.
   null_space_bound_rows(ts_, p.t_min, p.t_max, lp_.A, lp_.b);
@@ -104,7 +93,7 @@ LpSolver::LpSolver(int n, int m)
 
 Status LpSolver::solve(const TdaProblem& p, const LpSettings& s, TdaResult& out) {
   if (!tda_opt_check_input(n_, m_, p, s.max_iterations, s.tolerance, out)) return out.status;
-  if (lp_tension_space(ts_solver_, p, ts_, out) != Status::Ok) return out.status;
+  if (!tda_tension_space(ts_solver_, p, ts_, out)) return out.status;
 
   // sum_i t_i = sum_i t0_i + (N^T 1)^T lam.
   null_space_bound_rows(ts_, p.t_min, p.t_max, lp_.A, lp_.b);

@@ -152,13 +152,7 @@ QpSolver::Outcome QpSolver::goldfarb_idnani(double feas_tol, int max_iterations,
 
 Status QpSolver::solve(const TdaProblem& p, const QpSettings& s, TdaResult& out) {
   if (!tda_opt_check_input(n_, m_, p, s.max_iterations, s.tolerance, out)) return out.status;
-  const Status ts = ts_solver_.compute(p.W, p.f, ts_);
-  if (ts != Status::Ok) {
-    out.tensions.setZero();
-    tda_measure(p, out);
-    out.status = ts;
-    return ts;
-  }
+  if (!tda_tension_space(ts_solver_, p, ts_, out)) return out.status;
   null_space_bound_rows(ts_, p.t_min, p.t_max, A_, b_);
   const double tol = s.tolerance * tension_scale(p);
   int iterations = 0;

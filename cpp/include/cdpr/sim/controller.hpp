@@ -79,7 +79,7 @@ class Controller {
   ForwardGeometryResult fk_result_;
   Geometry gm_;
   TdaResult tda_result_;
-  VecX t_cmd_, ldot0_;
+  VecX t_cmd_;
   VecN q_meas_, twist_prev_;
   Pose pose_meas_;  // q_meas_ as a pose
   Vec6 free_;  // 1 for the pattern's screw coordinates
