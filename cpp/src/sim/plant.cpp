@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace cdpr {
@@ -18,6 +19,18 @@ Mat3 rotation_of_state(const VecX& x) {
   return rotation_from_quaternion(s * x(kQ), s * x(kQ + 1), s * x(kQ + 2), s * x(kQ + 3));
 }
 
+// The motor torque after saturation and the speed limit, for a command tau at drum rate
+// theta_dot: the command clamped to +-torque_limit (a non-finite command gives none), and none
+// that would speed a motor at or beyond speed_limit up further. Branch-free, so that the loops
+// over the winches vectorise.
+inline double applied_torque(double tau, double theta_dot, const WinchParameters& w) {
+  double t = tau < -w.torque_limit ? -w.torque_limit : tau;
+  t = t > w.torque_limit ? w.torque_limit : t;
+  const bool none = !(std::fabs(tau) <= std::numeric_limits<double>::max()) |                      // non-finite
+                    ((std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit) & (t * theta_dot > 0.0));  // speeding up
+  return none ? 0.0 : t;
+}
+
 }  // namespace
 
 Plant::Plant(const Robot& robot, const PlantParameters& parameters)
@@ -29,6 +42,7 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
       !(w.torque_limit >= 0.0) || !(w.speed_limit > 0.0) || !(p_.damping_ratio >= 0.0) ||
       !std::isfinite(p_.damping_ratio))
     throw std::invalid_argument("PlantParameters: winch parameters must be finite and positive (friction >= 0)");
+  zero_command_.setZero(m);
   J_ = w.drum_inertia + w.gear_ratio * w.gear_ratio * w.rotor_inertia;
   if (!(J_ > 0.0) && !p_.winches_locked)
     throw std::invalid_argument("PlantParameters: winch inertia J_drum + G^2 J_rotor must be > 0");
@@ -126,34 +140,47 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
     theta = c.theta.data();
     theta_dot = c.theta_dot.data();
   }
-  const Vec3 p = x.segment<3>(kP);
-  const Vec3 v = x.segment<3>(kV);
+  // Every input in a local (pointers, broadcast scalars): the loop's stores cannot alias them, so
+  // they stay in registers instead of being reloaded for each pair.
+  auto bcast = [](double value) { return A2::Constant(value); };
+  const A2 R00 = bcast(R(0, 0)), R01 = bcast(R(0, 1)), R02 = bcast(R(0, 2)), R10 = bcast(R(1, 0)),
+           R11 = bcast(R(1, 1)), R12 = bcast(R(1, 2)), R20 = bcast(R(2, 0)), R21 = bcast(R(2, 1)),
+           R22 = bcast(R(2, 2));
+  const A2 p0 = bcast(x(kP)), p1 = bcast(x(kP + 1)), p2 = bcast(x(kP + 2));
+  const A2 v0 = bcast(x(kV)), v1 = bcast(x(kV + 1)), v2 = bcast(x(kV + 2));
   const Vec3 w = x.segment<3>(kW).cwiseProduct(mask_.tail<3>());  // frozen rotations do not move cables
+  const A2 w0 = bcast(w(0)), w1 = bcast(w(1)), w2 = bcast(w(2));
+  const double damping = damping_factor_;
+  const double *ax = c.ax.data(), *ay = c.ay.data(), *az = c.az.data(), *bpx_ = c.bpx.data(), *bpy_ = c.bpy.data(),
+               *bpz_ = c.bpz.data(), *ES = c.ES.data(), *l_extra = c.l_extra.data(), *l0_ref = c.l0_ref.data();
+  double *l_out = c.l.data(), *l0_out = c.l0.data(), *t_out = c.t.data();
   A2 F0 = A2::Zero(), F1 = A2::Zero(), F2 = A2::Zero(), M0 = A2::Zero(), M1 = A2::Zero(), M2 = A2::Zero();
   for (int i = 0; i < m2; i += 2) {
-    const In bpx(c.bpx.data() + i), bpy(c.bpy.data() + i), bpz(c.bpz.data() + i);
-    const A2 b0 = R(0, 0) * bpx + R(0, 1) * bpy + R(0, 2) * bpz;  // b_i = R b_i^p
-    const A2 b1 = R(1, 0) * bpx + R(1, 1) * bpy + R(1, 2) * bpz;
-    const A2 b2 = R(2, 0) * bpx + R(2, 1) * bpy + R(2, 2) * bpz;
-    const A2 L0 = In(c.ax.data() + i) - p(0) - b0;               // L_i = a_i - p - b_i
-    const A2 L1 = In(c.ay.data() + i) - p(1) - b1;
-    const A2 L2 = In(c.az.data() + i) - p(2) - b2;
-    const A2 l = (L0 * L0 + L1 * L1 + L2 * L2).sqrt();           // l_i = |L_i|
+    const In bpx(bpx_ + i), bpy(bpy_ + i), bpz(bpz_ + i);
+    const A2 b0 = R00 * bpx + R01 * bpy + R02 * bpz;  // b_i = R b_i^p
+    const A2 b1 = R10 * bpx + R11 * bpy + R12 * bpz;
+    const A2 b2 = R20 * bpx + R21 * bpy + R22 * bpz;
+    const A2 L0 = In(ax + i) - p0 - b0;  // L_i = a_i - p - b_i
+    const A2 L1 = In(ay + i) - p1 - b1;
+    const A2 L2 = In(az + i) - p2 - b2;
+    const A2 l = (L0 * L0 + L1 * L1 + L2 * L2).sqrt();  // l_i = |L_i|
     // u_i = L_i / l_i (a cable shorter than 1e-12 m is slack, l0_i > 0, so its u_i never pulls)
     const A2 inv = l.max(1e-12).inverse();
     const A2 u0 = L0 * inv, u1 = L1 * inv, u2 = L2 * inv;
-    const A2 l0 = In(c.l0_ref.data() + i) - r * In(theta + i);  // l0_i = l0_ref_i - r theta_i
+    const A2 l0 = In(l0_ref + i) - r * In(theta + i);  // l0_i = l0_ref_i - r theta_i
     const A2 c0 = b1 * u2 - b2 * u1, c1 = b2 * u0 - b0 * u2, c2 = b0 * u1 - b1 * u0;  // c_i = b_i x u_i
     // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) = -(u_i . v + c_i . w)
     // (the speed of B_i along u_i; W's column [u_i; c_i] dotted with the twist)
-    const A2 e_dot = rd * In(theta_dot + i) - ((u0 * v(0) + u1 * v(1) + u2 * v(2)) + (c0 * w(0) + c1 * w(1) + c2 * w(2)));
-    const A2 k = In(c.ES.data() + i) / (l0 + In(c.l_extra.data() + i));  // k_i = E S / (l0_i + l_extra,i)
-    const A2 e = l - l0;                                                   // e_i = l_i - l0_i
+    const A2 e_dot = rd * In(theta_dot + i) - ((u0 * v0 + u1 * v1 + u2 * v2) + (c0 * w0 + c1 * w1 + c2 * w2));
+    const A2 k = In(ES + i) / (l0 + In(l_extra + i));  // k_i = E S / (l0_i + l_extra,i)
+    const A2 e = l - l0;                               // e_i = l_i - l0_i
     // t_i = max(0, k_i e_i + c_i de_i/dt), c_i = 2 zeta sqrt(k_i m); zero when slack (e_i <= 0)
-    const A2 t = (e > 0.0).select((k * e + damping_factor_ * k.sqrt() * e_dot).max(0.0), 0.0);
-    Out(c.l.data() + i) = l;
-    Out(c.l0.data() + i) = l0;
-    Out(c.t.data() + i) = t;
+    // The slack test as min(pull, 1e300 max(e, 0)), branch-free: 0 for e <= 0, the pull itself for
+    // any elongation above 1e-290 m (Eigen's select would run one cable at a time).
+    const A2 t = (k * e + damping * k.sqrt() * e_dot).max(0.0).min(1e300 * e.max(0.0));
+    Out(l_out + i) = l;
+    Out(l0_out + i) = l0;
+    Out(t_out + i) = t;
     F0 += t * u0;  // W t = sum t_i [u_i; b_i x u_i]
     F1 += t * u1;
     F2 += t * u2;
@@ -166,19 +193,13 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
   return wrench;
 }
 
-double Plant::applied_torque(double tau, double theta_dot) const {
-  const WinchParameters& w = p_.winch;
-  double t = std::isfinite(tau) ? std::max(-w.torque_limit, std::min(w.torque_limit, tau)) : 0.0;
-  // At or beyond the speed limit the motor gives no torque that would speed it up further.
-  if (std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit && t * theta_dot > 0.0) t = 0.0;
-  return t;
-}
-
-void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) const {
+void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) {
   const int m = robot_.n_cables();
   applied.resize(m);
-  for (int i = 0; i < m; ++i)  // a wrong-sized command gives no torque
-    applied(i) = applied_torque(tau.size() == m ? tau(i) : 0.0, x(kTheta + m + i));
+  const double* cmd = command(tau);
+  const double* rate = x.data() + kTheta + m;
+  const WinchParameters& w = p_.winch;
+  for (int i = 0; i < m; ++i) applied(i) = applied_torque(cmd[i], rate[i], w);
 }
 
 void Plant::cable_tensions(const VecX& x, VecX& t) {
@@ -226,21 +247,18 @@ void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& d
     dx.segment(kTheta, 2 * m).setZero();
     return;
   }
+  // J theta_ddot = G tau - r t - b theta_dot - tau_c tanh(theta_dot / omega_c)
   const WinchParameters& wp = p_.winch;
-  const bool coulomb = wp.coulomb_friction != 0.0;
-  const bool tau_ok = tau.size() == m;  // a wrong-sized command gives no torque
-  const double inv_J = 1.0 / J_;
-  const double* theta_dot = x.data() + kTheta + m;
-  double* out = dx.data() + kTheta;
-  for (int i = 0; i < m; ++i) {
-    const double rate = theta_dot[i];
-    out[i] = rate;
-    // J theta_ddot = G tau - r t - b theta_dot - tau_c tanh(theta_dot / omega_c)
-    double torque = wp.gear_ratio * applied_torque(tau_ok ? tau(i) : 0.0, rate) - wp.drum_radius * cables_.t(i) -
-                    wp.viscous_friction * rate;
-    if (coulomb) torque -= wp.coulomb_friction * std::tanh(rate / wp.coulomb_smoothing);
-    out[m + i] = torque * inv_J;
-  }
+  const double* rate = x.data() + kTheta + m;
+  double* __restrict acc = dx.data() + kTheta + m;  // restrict: vectorised without aliasing checks
+  const double* __restrict cmd = command(tau);
+  const double* __restrict t = cables_.t.data();
+  const double G = wp.gear_ratio, r = wp.drum_radius, b = wp.viscous_friction, inv_J = 1.0 / J_;
+  const WinchParameters limits = wp;  // a local copy: no store in the loop can change it, so it vectorises
+  for (int i = 0; i < m; ++i) acc[i] = (G * applied_torque(cmd[i], rate[i], limits) - r * t[i] - b * rate[i]) * inv_J;
+  if (wp.coulomb_friction != 0.0)
+    for (int i = 0; i < m; ++i) acc[i] -= wp.coulomb_friction * std::tanh(rate[i] / wp.coulomb_smoothing) * inv_J;
+  dx.segment(kTheta, m) = x.segment(kTheta + m, m);  // d theta / dt = theta_dot
 }
 
 Pose Plant::pose(const VecX& x) const {

@@ -66,7 +66,7 @@ class Plant {
   // The tensions of the last derivatives() call (padded to an even count: read the first m).
   const Eigen::ArrayXd& last_tensions() const { return cables_.t; }
   void unstrained_lengths(const VecX& x, VecX& l0) const;
-  void applied_torques(const VecX& x, const VecX& tau, VecX& applied) const;
+  void applied_torques(const VecX& x, const VecX& tau, VecX& applied);
   // Pose of x in the pattern's coordinates (and the full Pose).
   Pose pose(const VecX& x) const;
   // Total energy: platform kinetic + gravity potential + cable elastic + winch kinetic.
@@ -100,8 +100,9 @@ class Plant {
   // velocities in x), and returns the cables' wrench W t at P. The hot path of the simulator:
   // no Geometry, no W matrix.
   Vec6 evaluate_cables(const VecX& x, const Mat3& R);
-  // The motor torque after saturation and the speed limit, for a command tau at drum rate theta_dot.
-  double applied_torque(double tau, double theta_dot) const;
+  // The command's torques, or zeros for a wrong-sized command (it gives no torque).
+  const double* command(const VecX& tau) const { return tau.size() == robot_.n_cables() ? tau.data() : zero_command_.data(); }
+  VecX zero_command_;
   // buffers
   struct Cables {  // one array entry per cable, padded to an even count (plant.cpp)
     Eigen::ArrayXd ax, ay, az, bpx, bpy, bpz, ES, l_extra;  // a_i, b_i^p, E S, l_extra (constant)
