@@ -26,9 +26,9 @@ Mat3 rotation_of_state(const VecX& x) {
 inline double applied_torque(double tau, double theta_dot, const WinchParameters& w) {
   double t = tau < -w.torque_limit ? -w.torque_limit : tau;
   t = t > w.torque_limit ? w.torque_limit : t;
-  const bool none = !(std::fabs(tau) <= std::numeric_limits<double>::max()) |                      // non-finite
-                    ((std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit) & (t * theta_dot > 0.0));  // speeding up
-  return none ? 0.0 : t;
+  const bool finite = std::fabs(tau) <= std::numeric_limits<double>::max();
+  const bool speeding_up = (std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit) & (t * theta_dot > 0.0);
+  return finite & !speeding_up ? t : 0.0;
 }
 
 }  // namespace
@@ -219,10 +219,11 @@ void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& d
   // [a; alpha] = T (M^p)^-1 T^T rhs (constructor).
   // In F_p (a^p = R^T a, ...): b^p = [m w x (w x c); w x (I w) + m c x (w x (w x c))] with w, c, I
   // in F_p (platform.hpp), w_g^p = [m g^p; c x m g^p].
-  const Vec3 w_p = R.transpose() * w, mg_p = robot_.mass() * (R.transpose() * robot_.gravity());
+  const Mat3 Rt = R.transpose();  // formed once: a product with it is then a sum of its columns
+  const Vec3 w_p = Rt * w, mg_p = robot_.mass() * (Rt * robot_.gravity());
   const Vec6 rhs = Wt + w_e;
   Vec6 rhs_p, acc_p;
-  rhs_p << R.transpose() * rhs.head<3>() + mg_p, R.transpose() * rhs.tail<3>() - w_p.cross(robot_.inertia() * w_p);
+  rhs_p << Rt * rhs.head<3>() + mg_p, Rt * rhs.tail<3>() - w_p.cross(robot_.inertia() * w_p);
   if (com_offset_) {  // the centre-of-mass terms (zero for a centre of mass at P)
     const Vec3 c_p = robot_.com();
     const Vec3 centripetal = robot_.mass() * w_p.cross(w_p.cross(c_p));
