@@ -223,12 +223,14 @@ class Trajectory:
         dt = self._dt[j]
         tau = np.clip((tc - self._times[j]) / dt, 0.0, 1.0)
         s, sd, sdd = _profile(self._law, self._accel_fraction, tau)
-        D = self._delta[j]
-        # From the nearer knot, so that the knots (and a hold) are reproduced exactly.
-        X = np.where((s < 0.5)[:, None], self._poses[j] + s[:, None] * D, self._poses[j + 1] - (1.0 - s)[:, None] * D)
+        D = np.take(self._delta, j, axis=0)  # (take: faster than fancy indexing)
+        # From the nearer knot, so that the knots (and a hold) are reproduced exactly:
+        # P_j + s D, or P_{j+1} + (s - 1) D. Per-time factors first, then one product per array.
+        far = (s >= 0.5).astype(np.intp)
+        X = np.take(self._poses, j + far, axis=0) + (s - far)[:, None] * D
         moving = ((t >= 0.0) & (t < self.duration))[:, None]
-        Xd = np.where(moving, (sd / dt)[:, None] * D, 0.0)
-        Xdd = np.where(moving, (sdd / dt**2)[:, None] * D, 0.0)
+        Xd = np.multiply((sd / dt)[:, None], D, out=np.zeros_like(D), where=moving)
+        Xdd = np.multiply((sdd / dt**2)[:, None], D, out=np.zeros_like(D), where=moving)
         if scalar:
             return X[0], Xd[0], Xdd[0]
         return X, Xd, Xdd
