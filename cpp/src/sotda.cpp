@@ -61,7 +61,6 @@ SotdaSolver::SotdaSolver(const Robot& robot, int capacity)
       capacity_(std::max(std::max(capacity, 1), vertex_capacity(robot.n_cables(), robot.n_cables() - robot.dof()) + 2 * robot.n_cables() + 2)),
       geometry_(robot),
       feasible_(robot.dof(), robot.n_cables()),
-      barycenter_result_(robot.n_cables()),
       space_(feasible_.tension_space()),
       polygon_(feasible_.polygon()),
       segment_(feasible_.segment()),
@@ -205,10 +204,13 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   const VecN f = -(w_e + geometry.wg);  // W t = f, f = -(w_e + w_g)
   const TdaProblem problem{geometry.W, f, robot_.t_min(), robot_.t_max()};
   // Tension space t0, N, the feasible set and its barycenter.
-  st = feasible_.solve(problem, barycenter_result_);
-  if (st != Status::Ok && st != Status::Infeasible) return out.status = st;  // outputs still zero
+  // (The problem is valid: the geometry is checked, w_e is finite and the robot's limits are.)
+  st = feasible_.solve_checked(problem, out.tensions_bary);
+  if (st != Status::Ok && st != Status::Infeasible) {
+    out.tensions_bary.setZero();
+    return out.status = st;  // outputs still zero
+  }
   out.lam_bary = feasible_.barycenter();
-  out.tensions_bary = barycenter_result_.tensions;
   const int n_vertices = feasible_.vertex_count();
 
   const Vec3 d = s.direction.normalized();

@@ -110,7 +110,6 @@ class SotdaSolver {
   Geometry geometry_;          // the pose overload's geometry
   const Geometry* g_ = &geometry_;  // the geometry of the current solve
   BarycenterSolver feasible_;        // tension space, feasible set and barycenter
-  TdaResult barycenter_result_;
   const TensionSpace& space_;        // = feasible_.tension_space()
   const FeasiblePolygon& polygon_;   // = feasible_.polygon() (r = 2)
   const FeasibleSegment& segment_;   // = feasible_.segment() (r = 1)

@@ -24,29 +24,42 @@ Status BarycenterSolver::solve(const TdaProblem& p, const BarycenterSettings&, T
     out.status = Status::InvalidInput;
     return out.status;
   }
-  if (!tda_tension_space(space_solver_, p, space_, out)) return out.status;
-  Status st = Status::Ok;
-  if (r == 0) {
-    out.tensions = space_.t0;
-    tda_measure(p, out);
-    const double tol = 1e-9 * std::max({1.0, p.t_max.cwiseAbs().maxCoeff(), p.t_min.cwiseAbs().maxCoeff()});
-    return out.status = out.bound_violation <= tol ? Status::Ok : Status::Infeasible;
+  const Status st = solve_checked(p, out.tensions);
+  tda_measure(p, out);
+  return out.status = st;
+}
+
+Status BarycenterSolver::solve_checked(const TdaProblem& p, VecX& tensions) {
+  const int r = m_ - n_;
+  if (r >= 3 && !polytope_solver_.valid()) {
+    tensions.setZero();
+    return Status::InvalidInput;
   }
+  const Status space_status = space_solver_.compute(p.W, p.f, space_);
+  if (space_status != Status::Ok) {
+    tensions.setZero();
+    return space_status;
+  }
+  if (r == 0) {
+    tensions = space_.t0;
+    const double tol = 1e-9 * std::max({1.0, p.t_max.cwiseAbs().maxCoeff(), p.t_min.cwiseAbs().maxCoeff()});
+    return bound_violation(p, tensions) <= tol ? Status::Ok : Status::Infeasible;
+  }
+  Status st;
   if (r == 1) {
     st = segment_solver_.compute(space_.t0, space_.N, p.t_min, p.t_max, segment_);
     lam_(0) = segment_.midpoint;
-    out.tensions = segment_.midpoint_tensions;
+    tensions = segment_.midpoint_tensions;
   } else if (r == 2) {
     st = polygon_solver_.compute(space_.t0, space_.N, p.t_min, p.t_max, polygon_);
     lam_ = polygon_.barycenter;
-    out.tensions = polygon_.barycenter_tensions;
+    tensions = polygon_.barycenter_tensions;
   } else {
     st = polytope_solver_.compute(space_.t0, space_.N, p.t_min, p.t_max, polytope_);
     lam_ = polytope_.centroid;
-    out.tensions = polytope_.centroid_tensions;
+    tensions = polytope_.centroid_tensions;
   }
-  tda_measure(p, out);
-  return out.status = st;
+  return st;
 }
 
 int BarycenterSolver::vertex_count() const {

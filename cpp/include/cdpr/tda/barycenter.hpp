@@ -23,6 +23,10 @@ class BarycenterSolver {
   // the polytope). Allocation-free.
   Status solve(const TdaProblem& p, const BarycenterSettings& s, TdaResult& out);
   Status solve(const TdaProblem& p, TdaResult& out) { return solve(p, BarycenterSettings{}, out); }
+  // solve() for a problem its caller knows is valid (sizes n x m, finite, t_min <= t_max): the
+  // barycenter's tensions and the status, without those checks and without measuring the
+  // residual (SOTDA's path, which has checked its problem). InvalidInput only for r > 4.
+  Status solve_checked(const TdaProblem& p, VecX& tensions);
 
   int redundancy() const { return m_ - n_; }
   const TensionSpace& tension_space() const { return space_; }
