@@ -98,6 +98,7 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
   const int m = robot_.n_cables();
   result.iterations = 0;
   result.residual = 0.0;
+  newton_valid_ = false;
   if (lengths.size() != m || !all_finite(lengths) || (lengths.array() < 0.0).any() || settings.max_iterations < 1 ||
       !(settings.tolerance > 0.0) || !all_finite(guess.p) || !all_finite(guess.R)) {
     result.pose = all_finite(guess.p) && all_finite(guess.R)
@@ -166,6 +167,7 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
         mu *= 10.0;
       }
     }
+    newton_valid_ = accepted;
     if (!accepted) converged = true;  // no step decreases the cost: a (local) minimum
   }
   result.pose = coordinates_from_pose(robot_.pattern(), geometry_.pose);

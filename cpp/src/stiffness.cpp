@@ -36,7 +36,9 @@ namespace {
 enum class Gram { None, Passive, Unit };
 
 void stiffness_sum(const Geometry& g, const Eigen::Ref<const VecX>& c, Gram gram, Mat6& K) {
-  K.setZero();
+  // The Gram matrix is symmetric: its lower triangle only, in aligned column pieces (12 of the
+  // 18 two-entry pieces of a whole 6 x 6 update), mirrored at the end.
+  Mat6 G = Mat6::Zero();
   Mat3 S = Mat3::Zero();
   Vec3 beta = Vec3::Zero();
   double sigma = 0.0, delta = 0.0;
@@ -45,12 +47,19 @@ void stiffness_sum(const Geometry& g, const Eigen::Ref<const VecX>& c, Gram gram
     const Vec6 w = g.W6.col(i);
     const Vec3 b = g.b.col(i), u = g.u.col(i);
     const double own = gram == Gram::Passive ? g.k(i) : gram == Gram::Unit ? 1.0 : 0.0;
-    K.noalias() += (own - alpha) * w * w.transpose();
+    const Vec6 gw = (own - alpha) * w;
+    G.col(0) += gw(0) * w;  // G(r, j) += gw_j w_r for r >= j (and a few entries above, unused)
+    G.col(1) += gw(1) * w;
+    G.col(2).tail<4>() += gw(2) * w.tail<4>();
+    G.col(3).tail<4>() += gw(3) * w.tail<4>();
+    G.col(4).tail<2>() += gw(4) * w.tail<2>();
+    G.col(5).tail<2>() += gw(5) * w.tail<2>();
     S.noalias() += b * (alpha * b + c(i) * u).transpose();
     beta += alpha * b;
     sigma += alpha;
     delta += alpha * b.squaredNorm() + c(i) * u.dot(b);
   }
+  K = G.selfadjointView<Eigen::Lower>();
   const Mat3 B = skew(beta);
   K.topLeftCorner<3, 3>().diagonal().array() += sigma;
   K.topRightCorner<3, 3>() -= B;

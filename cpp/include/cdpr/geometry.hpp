@@ -63,6 +63,13 @@ class ForwardGeometry {
   double residual_tolerance = 1e-9;  // m; lengths that no pose reproduces better than this fail
   // The geometry at the last result's pose (valid after a solve that did not return InvalidInput).
   const Geometry& geometry() const { return geometry_; }
+  // The LU of the Newton matrix H = W W^T + sum_i r_i A_i (6 x 6, frozen coordinates padded as
+  // identity) at the start of the last solve's last step, with its Levenberg-Marquardt damping
+  // (1e-6 diag(W W^T) when the first try is accepted); valid when that step was accepted. At the
+  // fit, W r = 0, so d(fit)/dt = -H^-1 W dl/dt for lengths changing at dl/dt (the controller's
+  // measured twist).
+  bool newton_valid() const { return newton_valid_; }
+  const Lu6& newton_factorization() const { return lu_; }
 
  private:
   const Robot& robot_;
@@ -70,6 +77,7 @@ class ForwardGeometry {
   VecX r_, r_trial_;
   Mat6 H_;                        // Newton matrix, frozen coordinates padded (geometry.cpp)
   Lu6 lu_;
+  bool newton_valid_ = false;     // lu_ factorises the last accepted step's matrix
   Vec6 free_;                     // 1 for the pattern's screw coordinates
 };
 

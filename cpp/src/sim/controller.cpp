@@ -104,21 +104,17 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     }
     out.fk_failed = fk_result_.status == Status::InvalidInput || fk_result_.status == Status::Singular ||
                     !(fk_result_.residual <= 2.0 * std::sqrt(stretch2) + 1e-9);
-    // dl0/dt = -r theta_dot; dl/dt = -W^T twist  =>  twist = -(W W^T)^-1 W dl0/dt
-    // Fixed-size 6 x 6 with the frozen coordinates padded (identity rows, zero right-hand side).
-    // A sum of fixed-size outer products and the fixed-size LU: the dynamic inner dimension
-    // made Eigen's product and LLT several times slower.
-    const Mat6X& W6 = g_meas->W6;
-    Mat6 A = Mat6::Zero();
-    Vec6 Wl = Vec6::Zero();
-    for (int i = 0; i < m; ++i) {
-      const Vec6 w = W6.col(i);
-      A.noalias() += w * w.transpose();
-      Wl += (-wp.drum_radius * in.theta_dot(i)) * w;  // W dl0/dt
+    // The measured twist is the time derivative of the fit: H dX/dt = -W dl0/dt, dl0/dt =
+    // -r theta_dot, with forward geometry's Newton matrix H = W W^T + sum_i r_i A_i (its last
+    // factorisation, one step from the fit). Without one (a failed fit), the last estimate.
+    if (fk_.newton_valid()) {
+      const Mat6X& W6 = g_meas->W6;
+      Vec6 Wl = Vec6::Zero();
+      for (int i = 0; i < m; ++i) Wl += (-wp.drum_radius * in.theta_dot(i)) * W6.col(i);  // W dl0/dt
+      twist_m = -coordinates_from_screw(pat, fk_.newton_factorization().solve(Wl.cwiseProduct(free_)));
+    } else {
+      twist_m = twist_prev_;
     }
-    mask_frozen(free_, 1.0, A);
-    twist_lu_.compute(A);  // W W^T: positive definite when W has full rank (a rank-deficient W fails the TDA)
-    twist_m = -coordinates_from_screw(pat, twist_lu_.solve(Wl.cwiseProduct(free_)));
     twist_prev_ = twist_m;
   } else {
     q_meas_ = in.pose;
