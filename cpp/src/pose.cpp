@@ -35,10 +35,14 @@ Vec3 rpy_from_rotation(const Mat3& R) {
 }
 
 Mat3 rotation_from_quaternion(double w, double x, double y, double z) {
+  // R(q / |q|) = I + (2 / |q|^2) (...): the normalisation folds into one factor, no square root
+  // (the plant's RK4 stages hold quaternions slightly off the unit sphere).
+  const double n2 = w * w + x * x + y * y + z * z;
+  const double s = n2 > 0.0 ? 2.0 / n2 : 0.0;
   Mat3 R;
-  R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
-      2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
+  R << 1 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y),  //
+      s * (x * y + w * z), 1 - s * (x * x + z * z), s * (y * z - w * x),   //
+      s * (x * z - w * y), s * (y * z + w * x), 1 - s * (x * x + y * y);
   return R;
 }
 

@@ -11,7 +11,7 @@ void bind_pose(nb::module_& m) {
         "R = Rz(psi) Ry(theta) Rx(phi)");
   m.def("rpy_from_rotation", &rpy_from_rotation, nb::arg("R"), "roll-pitch-yaw angles of R");
   m.def("rotation_from_quaternion", &rotation_from_quaternion, nb::arg("w"), nb::arg("x"), nb::arg("y"),
-        nb::arg("z"), "rotation of a unit quaternion (w, x, y, z)");
+        nb::arg("z"), "rotation of the quaternion (w, x, y, z) normalised (I for zero)");
   m.def("quaternion_from_rotation", &quaternion_from_rotation, nb::arg("R"), "unit quaternion (w, x, y, z), w >= 0");
   m.def("exp_so3", &exp_so3, nb::arg("w"), "exp([w]x)");
   m.def("log_so3", &log_so3, nb::arg("R"), "rotation vector of R");

@@ -209,8 +209,7 @@ void bind_sim(nb::module_& m) {
       "external_wrench_at",
       [](const nb::dict& external, double time, const VecX& state) {
         if (state.size() < 13) raise_value("state: expected the plant's state [p, q, v, w, theta, theta_dot]");
-        const Eigen::Vector4d q = state.segment<4>(3).normalized();  // (w, x, y, z)
-        const Mat3 R = rotation_from_quaternion(q(0), q(1), q(2), q(3));
+        const Mat3 R = rotation_from_quaternion(state(3), state(4), state(5), state(6));  // q = (w, x, y, z)
         return Vec6(external_from(external).at(time, state, R));
       },
       nb::arg("external"), nb::arg("time"), nb::arg("state"));

@@ -12,12 +12,8 @@ namespace {
 // Offsets of the state blocks (plant.hpp).
 constexpr int kP = 0, kQ = 3, kV = 7, kW = 10, kTheta = 13;
 
-// R(q) of the (possibly not exactly unit, e.g. inside an RK4 stage) quaternion stored at x[3:7].
-Mat3 rotation_of_state(const VecX& x) {
-  const double n = std::sqrt(x(kQ) * x(kQ) + x(kQ + 1) * x(kQ + 1) + x(kQ + 2) * x(kQ + 2) + x(kQ + 3) * x(kQ + 3));
-  const double s = n > 0.0 ? 1.0 / n : 1.0;
-  return rotation_from_quaternion(s * x(kQ), s * x(kQ + 1), s * x(kQ + 2), s * x(kQ + 3));
-}
+// R(q / |q|) of the quaternion stored at x[3:7] (inside an RK4 stage it is not exactly unit).
+Mat3 rotation_of_state(const VecX& x) { return rotation_from_quaternion(x(kQ), x(kQ + 1), x(kQ + 2), x(kQ + 3)); }
 
 // The motor torque after saturation and the speed limit, for a command tau at drum rate
 // theta_dot: the command clamped to +-torque_limit (a non-finite command gives none), and none
