@@ -133,7 +133,7 @@ void SotdaSolver::add_candidate(const VecX& lam, SotdaResult& out) {
   out.candidate_lam.col(c) = lam.head(r_);
   auto t = out.candidate_tensions.col(c);
   t = space_.t0;  // t = t0 + N lam, without a temporary
-  t.noalias() += space_.N * lam.head(r_);
+  t.noalias() += space_.N.lazyProduct(lam.head(r_));  // lazy: m x r with r small, no GEMV call
   t = t.cwiseMax(robot_.t_min()).cwiseMin(robot_.t_max());  // moves a value by at most the tolerance
   double dpd;
   evaluate(lam, dpd);
@@ -327,7 +327,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   // Intermediate solution: lam_IS = lam_bary + nu (lam_SO - lam_bary).
   out.lam_is = out.lam_bary + s.nu * (out.lam_so - out.lam_bary);
   out.tensions_is = space_.t0;
-  out.tensions_is.noalias() += space_.N * out.lam_is;
+  out.tensions_is.noalias() += space_.N.lazyProduct(out.lam_is);
   out.tensions_is = out.tensions_is.cwiseMax(robot_.t_min()).cwiseMin(robot_.t_max());
   if (s.displacements) evaluate(out.lam_is, out.dpd_is, out.dX_is);
   out.residual = residual(f, out.tensions_is);
