@@ -55,6 +55,11 @@ Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
   const Vec3 mg = robot.mass() * robot.gravity();
   g.wg6.head<3>() = mg;                                                   // w_g = [m g; c x m g]
   g.wg6.tail<3>() = (pose.R * robot.com()).cross(mg);
+  if (n == 6) {  // 3R3T: every row, one contiguous copy
+    g.W = g.W6;
+    g.wg = g.wg6;
+    return status;
+  }
   for (int r = 0; r < n; ++r) {
     g.W.row(r) = g.W6.row(idx[r]);
     g.wg(r) = g.wg6(idx[r]);
