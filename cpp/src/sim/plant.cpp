@@ -15,16 +15,18 @@ constexpr int kP = 0, kQ = 3, kV = 7, kW = 10, kTheta = 13;
 // R(q / |q|) of the quaternion stored at x[3:7] (inside an RK4 stage it is not exactly unit).
 Mat3 rotation_of_state(const VecX& x) { return rotation_from_quaternion(x(kQ), x(kQ + 1), x(kQ + 2), x(kQ + 3)); }
 
-// The motor torque after saturation and the speed limit, for a command tau at drum rate
-// theta_dot: the command clamped to +-torque_limit (a non-finite command gives none), and none
-// that would speed a motor at or beyond speed_limit up further. Branch-free, so that the loops
-// over the winches vectorise.
-inline double applied_torque(double tau, double theta_dot, const WinchParameters& w) {
-  double t = tau < -w.torque_limit ? -w.torque_limit : tau;
-  t = t > w.torque_limit ? w.torque_limit : t;
-  const bool finite = std::fabs(tau) <= std::numeric_limits<double>::max();
-  const bool speeding_up = (std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit) & (t * theta_dot > 0.0);
-  return finite & !speeding_up ? t : 0.0;
+// The motor torque: the command clamped to +-torque_limit (a non-finite command gives none), and
+// none that would speed a motor at or beyond speed_limit up further. Branch-free, so that the
+// loops over the winches vectorise.
+inline double saturated(double tau, double limit) {
+  double t = tau < -limit ? -limit : tau;
+  t = t > limit ? limit : t;
+  return std::fabs(tau) <= std::numeric_limits<double>::max() ? t : 0.0;
+}
+
+inline double speed_limited(double tau, double theta_dot, const WinchParameters& w) {
+  const bool speeding_up = (std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit) & (tau * theta_dot > 0.0);
+  return speeding_up ? 0.0 : tau;
 }
 
 }  // namespace
@@ -38,7 +40,7 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
       !(w.torque_limit >= 0.0) || !(w.speed_limit > 0.0) || !(p_.damping_ratio >= 0.0) ||
       !std::isfinite(p_.damping_ratio))
     throw std::invalid_argument("PlantParameters: winch parameters must be finite and positive (friction >= 0)");
-  zero_command_.setZero(m);
+  command_.setZero(m);
   J_ = w.drum_inertia + w.gear_ratio * w.gear_ratio * w.rotor_inertia;
   if (!(J_ > 0.0) && !p_.winches_locked)
     throw std::invalid_argument("PlantParameters: winch inertia J_drum + G^2 J_rotor must be > 0");
@@ -189,13 +191,26 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
   return wrench;
 }
 
-void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) {
+void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) const {
   const int m = robot_.n_cables();
-  applied.resize(m);
-  const double* cmd = command(tau);
-  const double* rate = x.data() + kTheta + m;
   const WinchParameters& w = p_.winch;
-  for (int i = 0; i < m; ++i) applied(i) = applied_torque(cmd[i], rate[i], w);
+  applied.resize(m);
+  for (int i = 0; i < m; ++i)  // a wrong-sized command gives no torque
+    applied(i) = speed_limited(tau.size() == m ? saturated(tau(i), w.torque_limit) : 0.0, x(kTheta + m + i), w);
+}
+
+void Plant::set_command(const VecX& tau) {
+  const int m = robot_.n_cables();
+  if (tau.size() != m) {  // a wrong-sized command gives no torque
+    command_.setZero();
+    return;
+  }
+  for (int i = 0; i < m; ++i) command_(i) = saturated(tau(i), p_.winch.torque_limit);
+}
+
+void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& dx) {
+  set_command(tau);
+  derivatives(x, w_e, dx);
 }
 
 void Plant::cable_tensions(const VecX& x, VecX& t) {
@@ -203,7 +218,7 @@ void Plant::cable_tensions(const VecX& x, VecX& t) {
   t = cables_.t.head(robot_.n_cables()).matrix();
 }
 
-void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& dx) {
+void Plant::derivatives(const VecX& x, const Vec6& w_e, VecX& dx) {
   const int m = robot_.n_cables();
   if (dx.size() != state_size()) dx.resize(state_size());
   const Mat3 R = rotation_of_state(x);
@@ -248,11 +263,11 @@ void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& d
   const WinchParameters& wp = p_.winch;
   const double* rate = x.data() + kTheta + m;
   double* __restrict acc = dx.data() + kTheta + m;  // restrict: vectorised without aliasing checks
-  const double* __restrict cmd = command(tau);
+  const double* __restrict cmd = command_.data();
   const double* __restrict t = cables_.t.data();
   const double G = wp.gear_ratio, r = wp.drum_radius, b = wp.viscous_friction, inv_J = 1.0 / J_;
   const WinchParameters limits = wp;  // a local copy: no store in the loop can change it, so it vectorises
-  for (int i = 0; i < m; ++i) acc[i] = (G * applied_torque(cmd[i], rate[i], limits) - r * t[i] - b * rate[i]) * inv_J;
+  for (int i = 0; i < m; ++i) acc[i] = (G * speed_limited(cmd[i], rate[i], limits) - r * t[i] - b * rate[i]) * inv_J;
   if (wp.coulomb_friction != 0.0)
     for (int i = 0; i < m; ++i) acc[i] -= wp.coulomb_friction * std::tanh(rate[i] / wp.coulomb_smoothing) * inv_J;
   dx.segment(kTheta, m) = x.segment(kTheta + m, m);  // d theta / dt = theta_dot
@@ -295,15 +310,16 @@ PlantStepper::PlantStepper(Plant& plant) : plant_(plant) {
 
 void PlantStepper::step(Integrator method, double dt, const VecX& tau, const Vec6& w_e, VecX& x) {
   const int m = plant_.robot().n_cables();
-  plant_.derivatives(x, tau, w_e, k1_);  // both methods start with the derivatives at x
+  plant_.set_command(tau);  // saturated once; the speed limit applies in each evaluation
+  plant_.derivatives(x, w_e, k1_);  // both methods start with the derivatives at x
   t_start_ = plant_.last_tensions().head(m).matrix();
   if (method == Integrator::Rk4) {
     tmp_ = x + (0.5 * dt) * k1_;
-    plant_.derivatives(tmp_, tau, w_e, k2_);
+    plant_.derivatives(tmp_, w_e, k2_);
     tmp_ = x + (0.5 * dt) * k2_;
-    plant_.derivatives(tmp_, tau, w_e, k3_);
+    plant_.derivatives(tmp_, w_e, k3_);
     tmp_ = x + dt * k3_;
-    plant_.derivatives(tmp_, tau, w_e, k4_);
+    plant_.derivatives(tmp_, w_e, k4_);
     x += (dt / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
   } else {
     // Semi-implicit (symplectic) Euler: velocities first, then positions with the new velocities;

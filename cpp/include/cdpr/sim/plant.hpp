@@ -59,14 +59,20 @@ class Plant {
   // l0_ref_i = (E S l_i - t_i l_extra,i) / (E S + t_i), so that k_i (l_i - l0_i) = t_i; theta = 0.
   // InvalidInput for sizes or non-finite values, Singular for a zero-length cable.
   Status initial_state(const VecN& pose, const VecX& tensions, VecX& x);
-  // dx/dt for motor torques tau (m, before saturation) and an external wrench w_e (6, at P).
+  // The motor torques (m, before saturation) for the evaluations that follow, saturated once: a
+  // wrong-sized or non-finite command gives no torque. (The speed limit depends on the state and
+  // applies in each evaluation.)
+  void set_command(const VecX& tau);
+  // dx/dt at x for the last command and an external wrench w_e (6, at P).
+  void derivatives(const VecX& x, const Vec6& w_e, VecX& dx);
+  // set_command(tau), then derivatives(x, w_e, dx).
   void derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& dx);
   // Cable tensions, unstrained lengths and the applied (saturated) motor torques at x.
   void cable_tensions(const VecX& x, VecX& t);
   // The tensions of the last derivatives() call (padded to an even count: read the first m).
   const Eigen::ArrayXd& last_tensions() const { return cables_.t; }
   void unstrained_lengths(const VecX& x, VecX& l0) const;
-  void applied_torques(const VecX& x, const VecX& tau, VecX& applied);
+  void applied_torques(const VecX& x, const VecX& tau, VecX& applied) const;
   // Pose of x in the pattern's coordinates (and the full Pose).
   Pose pose(const VecX& x) const;
   // Total energy: platform kinetic + gravity potential + cable elastic + winch kinetic.
@@ -100,9 +106,7 @@ class Plant {
   // velocities in x), and returns the cables' wrench W t at P. The hot path of the simulator:
   // no Geometry, no W matrix.
   Vec6 evaluate_cables(const VecX& x, const Mat3& R);
-  // The command's torques, or zeros for a wrong-sized command (it gives no torque).
-  const double* command(const VecX& tau) const { return tau.size() == robot_.n_cables() ? tau.data() : zero_command_.data(); }
-  VecX zero_command_;
+  VecX command_;  // the motor torques, saturated (set_command)
   // buffers
   struct Cables {  // one array entry per cable, padded to an even count (plant.cpp)
     Eigen::ArrayXd ax, ay, az, bpx, bpy, bpz, ES, l_extra;  // a_i, b_i^p, E S, l_extra (constant)
