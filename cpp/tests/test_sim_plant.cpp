@@ -94,6 +94,7 @@ TEST_CASE("plant: mass matrix and bias match Newton-Euler about the centre of ma
     const Vec3 M_c = I_c * alpha + w.cross(I_c * w);
     const Vec3 M_P = M_c + c.cross(F);
     worst = std::fmax(worst, (wrench.head<3>() - F).norm() + (wrench.tail<3>() - M_P).norm());
+    worst = std::fmax(worst, (platform_wrench(robot, R, a, alpha, w) - wrench).norm());  // the matrix-free form
     // Power balance: dT/dt = [v; w]^T (M acc + b), T by central differences along the motion.
     const double h = 1e-6;
     const double Tp = platform_kinetic_energy(robot, exp_so3(h * w) * R, v + h * a, w + h * alpha);

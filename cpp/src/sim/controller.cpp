@@ -135,12 +135,8 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
   const VecN e = coordinates_from_screw(pat, e6);
   const VecN de = in.twist_d - twist_m;
   // 3. feedforward M [a_d; alpha_d] + b(w_d), plus PD
-  Mat6 M;
-  Vec6 b;
-  platform_mass_matrix(robot_, P_m.R, M);
-  const Vec6 w_d6 = screw_from_coordinates(pat, in.twist_d);
-  platform_bias(robot_, P_m.R, w_d6.tail<3>(), b);
-  const Vec6 ff6 = M * screw_from_coordinates(pat, in.twist_rate_d) + b;
+  const Vec6 w_d6 = screw_from_coordinates(pat, in.twist_d), acc_d6 = screw_from_coordinates(pat, in.twist_rate_d);
+  const Vec6 ff6 = platform_wrench(robot_, P_m.R, acc_d6.head<3>(), acc_d6.tail<3>(), w_d6.tail<3>());
   const VecN w_c = coordinates_from_screw(pat, ff6) + s_.kp.cwiseProduct(e) + s_.kd.cwiseProduct(de);
   // 4. tension distribution: -w_c stands for w_e, so that W t = w_c - w_g
   const Status st = tda_.solve(method_, *g_meas, -w_c, tda_settings_, tda_result_);

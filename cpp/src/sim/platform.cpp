@@ -22,6 +22,17 @@ void platform_bias(const Robot& robot, const Mat3& R, const Vec3& w, Vec6& b) {
   b.tail<3>() = w.cross(I_c * w) + m * c.cross(centripetal);
 }
 
+Vec6 platform_wrench(const Robot& robot, const Mat3& R, const Vec3& a, const Vec3& alpha, const Vec3& w) {
+  const Vec3 c = R * robot.com();
+  const Mat3 Rt = R.transpose();
+  Vec6 wrench;
+  wrench.head<3>() = robot.mass() * (a + alpha.cross(c) + w.cross(w.cross(c)));  // F = m a_c
+  // I_c v = R I^p R^T v, as three products of vectors
+  const Vec3 I_alpha = R * (robot.inertia() * (Rt * alpha)), I_w = R * (robot.inertia() * (Rt * w));
+  wrench.tail<3>() = I_alpha + w.cross(I_w) + c.cross(wrench.head<3>());
+  return wrench;
+}
+
 double platform_kinetic_energy(const Robot& robot, const Mat3& R, const Vec3& v, const Vec3& w) {
   const Vec3 c = R * robot.com();
   const Vec3 v_c = v + w.cross(c);

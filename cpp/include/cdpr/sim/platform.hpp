@@ -18,6 +18,9 @@ namespace cdpr {
 void platform_mass_matrix(const Robot& robot, const Mat3& R, Mat6& M);
 // b(X, w) (6): the velocity-dependent (Coriolis / centripetal) wrench at orientation R.
 void platform_bias(const Robot& robot, const Mat3& R, const Vec3& w, Vec6& b);
+// M(X) [a; alpha] + b(X, w) without forming M: Newton-Euler at the centre of mass moved to P,
+// F = m (a + alpha x c + w x (w x c)), M_P = I_c alpha + w x (I_c w) + c x F.
+Vec6 platform_wrench(const Robot& robot, const Mat3& R, const Vec3& a, const Vec3& alpha, const Vec3& w);
 // Kinetic energy 1/2 m |v_c|^2 + 1/2 w^T I_c w, v_c = v + w x c.
 double platform_kinetic_energy(const Robot& robot, const Mat3& R, const Vec3& v, const Vec3& w);
 
