@@ -13,7 +13,8 @@ using namespace cdpr_py;
 
 namespace {
 
-MatX columns(const RowMatX& a) { return a.transpose(); }  // (ticks, n) -> n x ticks
+// A C-ordered (ticks, n) array read in place as the n x ticks column-major matrix it is.
+Eigen::Map<const MatX> columns(const In2& a) { return {a.data(), static_cast<Eigen::Index>(a.shape(1)), static_cast<Eigen::Index>(a.shape(0))}; }
 
 // An n x ticks column-major log as a (ticks, n) numpy array owning it (the same memory layout).
 nb::ndarray<nb::numpy, double, nb::ndim<2>> rows_of(MatX&& columns) {
@@ -76,7 +77,7 @@ ExternalWrench external_from(const nb::dict& e) {
   return ext;
 }
 
-nb::dict run_simulation(const Robot& robot, const RowMatX& pose_d, const RowMatX& twist_d, const RowMatX& twist_rate_d,
+nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_d, const In2& twist_rate_d,
                         const nb::dict& o, const TdaSettings& tda) {
   SimulationSettings s;
   s.dt = nb::cast<double>(o["dt"]);
@@ -102,7 +103,7 @@ nb::dict run_simulation(const Robot& robot, const RowMatX& pose_d, const RowMatX
   const ExternalWrench ext = external_from(nb::cast<nb::dict>(o["external"]));
 
   Simulation sim(robot, s);
-  const int ticks = static_cast<int>(pose_d.rows());
+  const int ticks = static_cast<int>(pose_d.shape(0));
   SimulationLog log(robot.dof(), robot.n_cables(), ticks);
   const Status st = sim.run(columns(pose_d), columns(twist_d), columns(twist_rate_d), ext, log);
   nb::dict out;

@@ -45,8 +45,8 @@ Simulation::Simulation(const Robot& robot, const SimulationSettings& settings)
       x_(VecX::Zero(13 + 2 * robot.n_cables())),
       tmp_m_(VecX::Zero(robot.n_cables())) {}
 
-Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twist_rate_d, const ExternalWrench& w_e,
-                       SimulationLog& log) {
+Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Columns& twist_rate_d,
+                       const ExternalWrench& w_e, SimulationLog& log) {
   const int n = robot_.dof(), m = robot_.n_cables();
   const auto ticks = pose_d.cols();
   const MotionPattern pat = robot_.pattern();
@@ -54,7 +54,7 @@ Status Simulation::run(const MatX& pose_d, const MatX& twist_d, const MatX& twis
   const double steps_real = T / s_.dt;
   const int steps = static_cast<int>(std::lround(steps_real));
   if (ticks < 1 || pose_d.rows() != n || twist_d.rows() != n || twist_rate_d.rows() != n || twist_d.cols() != ticks ||
-      twist_rate_d.cols() != ticks || !all_finite(pose_d) || !all_finite(twist_d) || !all_finite(twist_rate_d) ||
+      twist_rate_d.cols() != ticks || !pose_d.allFinite() || !twist_d.allFinite() || !twist_rate_d.allFinite() ||
       !(s_.dt > 0.0) || !(s_.control_rate > 0.0) || steps < 1 || std::fabs(steps_real - steps) > 1e-9 * steps ||
       log.time.size() != ticks || log.pose.rows() != n || log.tensions.rows() != m)
     return Status::InvalidInput;

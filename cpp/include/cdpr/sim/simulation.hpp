@@ -64,7 +64,9 @@ class Simulation {
   // until the PD takes the load (a start-up transient).
   // InvalidInput for sizes, non-finite numbers, dt or rate out of range, rate * dt not a whole
   // fraction; Singular/Infeasible if the initial tensions cannot be found.
-  Status run(const MatX& pose_d, const MatX& twist_d, const MatX& twist_rate_d, const ExternalWrench& w_e,
+  // (Ref: a Map of a caller's buffer, e.g. a C-ordered (ticks, n) array, is read in place.)
+  using Columns = Eigen::Ref<const MatX>;
+  Status run(const Columns& pose_d, const Columns& twist_d, const Columns& twist_rate_d, const ExternalWrench& w_e,
              SimulationLog& log);
   const VecX& state() const { return x_; }
   Plant& plant() { return plant_; }
