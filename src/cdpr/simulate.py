@@ -171,6 +171,8 @@ def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tup
     """
     if pattern != "3R3T":
         return Xd, Xdd  # translations and the planar rotation angle are their own screw coordinates
+    if not (Xd[:, 3:].any() or Xdd[:, 3:].any()):
+        return Xd, Xdd  # the angles at rest: w = E rpy_dot = 0 and alpha = 0, whatever the angles
     th, ps = X[:, 4], X[:, 5]
     fd, thd, psd = Xd[:, 3], Xd[:, 4], Xd[:, 5]
     fdd, thdd, psdd = Xdd[:, 3], Xdd[:, 4], Xdd[:, 5]
