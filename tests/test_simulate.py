@@ -167,6 +167,9 @@ def test_controller_tick_from_python():
     out = ctrl.update(robot.cable_lengths(q), np.zeros(8), q, pose=q, twist=np.zeros(6))
     expected = cdpr.solve(robot, q, np.zeros(6), "qp").tensions
     assert out.status == "ok"
+    twist = np.array([0.1, -0.2, 0.05, 0.3, 0.0, -0.1])  # with the true pose, the twist given is used
+    assert np.array_equal(ctrl.update(robot.cable_lengths(q), np.zeros(8), q, pose=q, twist=twist).twist_measured, twist)
+    out = ctrl.update(robot.cable_lengths(q), np.zeros(8), q, pose=q, twist=np.zeros(6))
     np.testing.assert_allclose(out.tensions, expected, atol=1e-9)
     np.testing.assert_allclose(out.tau, expected * 0.045 / 5.0, atol=1e-12)
     with pytest.raises(ValueError, match="true_pose"):

@@ -118,7 +118,10 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
   }
   r_ = geometry_.l - lengths;
   double cost = r_.squaredNorm();
-  double mu = 1e-6;  // Levenberg-Marquardt damping, relative to the normal matrix's diagonal
+  constexpr double kBaseDamping = 1e-6;
+  double mu = kBaseDamping;  // Levenberg-Marquardt damping, relative to the normal matrix's diagonal
+  double mu_factorised = 0.0;  // the damping in lu_
+  Vec6 A = Vec6::Zero();       // the diagonal of W W^T (the damping's scale)
   bool converged = false;
   for (int it = 0; it < settings.max_iterations && !converged; ++it) {
     result.iterations = it + 1;
@@ -132,7 +135,8 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
     // the identity (scaled) and its gradient zero, so its step is zero.
     const Mat6X& W6 = geometry_.W6;
     length_hessian(geometry_, r_, H_);  // W W^T + sum_i r_i A_i
-    Vec6 g = Vec6::Zero(), A = Vec6::Zero();  // W r and the diagonal of W W^T
+    Vec6 g = Vec6::Zero();  // W r
+    A.setZero();
     for (int i = 0; i < m; ++i) {
       g += r_(i) * W6.col(i);
       A += W6.col(i).cwiseAbs2();
@@ -147,6 +151,7 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
       Mat6 Hd = H_;
       Hd.diagonal() += mu * (A.array() + 1e-12).matrix();
       lu_.compute(Hd);
+      mu_factorised = mu;
       if (!(lu_.min_pivot() > 1e-14 * lu_.max_pivot())) {
         mu *= 10.0;
         continue;
@@ -172,9 +177,17 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
         mu *= 10.0;
       }
     }
-    newton_valid_ = accepted;
     if (!accepted) converged = true;  // no step decreases the cost: a (local) minimum
   }
+  // The factorisation newton_factorization() hands out: the last Newton matrix with at most the
+  // base damping. Near the fit, rounding can reject steps and raise mu; then (or when the last
+  // iteration moved nowhere, H_ then being at the result itself) it is factorised again.
+  if (result.iterations > 0 && mu_factorised > kBaseDamping) {
+    Mat6 Hd = H_;
+    Hd.diagonal() += kBaseDamping * (A.array() + 1e-12).matrix();
+    lu_.compute(Hd);
+  }
+  newton_valid_ = result.iterations > 0 && lu_.min_pivot() > 1e-14 * lu_.max_pivot();
   result.pose = coordinates_from_pose(robot_.pattern(), geometry_.pose);
   result.residual = std::sqrt(cost);
   result.status = result.residual <= residual_tolerance ? Status::Ok : Status::NotConverged;

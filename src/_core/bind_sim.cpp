@@ -184,6 +184,7 @@ void bind_sim(nb::module_& m) {
             r["tau"] = c.out.tau;
             r["tensions"] = c.out.tensions;
             r["pose_measured"] = VecX(c.out.pose_measured);
+            r["twist_measured"] = VecX(c.out.twist_measured);
             r["fk_failed"] = c.out.fk_failed;
             return r;
           },

@@ -21,13 +21,15 @@ __all__ = ["Controller", "ControllerOutput"]
 @dataclass(frozen=True)
 class ControllerOutput:
     """One tick's result: motor torques (N m at the motor, before saturation), the commanded
-    tensions, the measured pose (pattern coordinates), the TDA's status ("infeasible": the
-    least-violating tensions; any other failure keeps the previous command) and whether encoder
-    forward geometry failed."""
+    tensions, the measured pose (pattern coordinates) and twist (screw coordinates [v; w]; with
+    encoders, the time derivative of forward geometry's fit), the TDA's status ("infeasible":
+    the least-violating tensions; any other failure keeps the previous command) and whether
+    encoder forward geometry failed."""
 
     tau: np.ndarray
     tensions: np.ndarray
     pose_measured: np.ndarray
+    twist_measured: np.ndarray
     status: str
     fk_failed: bool
 
@@ -117,7 +119,8 @@ class Controller:
         if r["status"] == "invalid_input":
             raise ValueError("Controller.update: a reading or reference is not finite")
         return ControllerOutput(tau=np.asarray(r["tau"]), tensions=np.asarray(r["tensions"]),
-                                pose_measured=np.asarray(r["pose_measured"]), status=r["status"],
+                                pose_measured=np.asarray(r["pose_measured"]),
+                                twist_measured=np.asarray(r["twist_measured"]), status=r["status"],
                                 fk_failed=bool(r["fk_failed"]))
 
     @staticmethod

@@ -64,10 +64,10 @@ class ForwardGeometry {
   // The geometry at the last result's pose (valid after a solve that did not return InvalidInput).
   const Geometry& geometry() const { return geometry_; }
   // The LU of the Newton matrix H = W W^T + sum_i r_i A_i (6 x 6, frozen coordinates padded as
-  // identity) at the start of the last solve's last step, with its Levenberg-Marquardt damping
-  // (1e-6 diag(W W^T) when the first try is accepted); valid when that step was accepted. At the
-  // fit, W r = 0, so d(fit)/dt = -H^-1 W dl/dt for lengths changing at dl/dt (the controller's
-  // measured twist).
+  // identity) at the start of the last solve's last step (within that step of the result), with
+  // at most 1e-6 diag(W W^T) of Levenberg-Marquardt damping; valid after a solve that iterated
+  // and whose matrix is not singular. At the fit W r = 0, so d(fit)/dt = -H^-1 W dl/dt for
+  // lengths changing at dl/dt (the controller's measured twist).
   bool newton_valid() const { return newton_valid_; }
   const Lu6& newton_factorization() const { return lu_; }
 

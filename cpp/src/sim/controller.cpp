@@ -19,7 +19,8 @@ ControllerInput::ControllerInput(const Robot& robot)
 ControllerOutput::ControllerOutput(const Robot& robot)
     : tau(VecX::Zero(robot.n_cables())),
       tensions(VecX::Zero(robot.n_cables())),
-      pose_measured(VecN::Zero(robot.dof())) {}
+      pose_measured(VecN::Zero(robot.dof())),
+      twist_measured(VecN::Zero(robot.dof())) {}
 
 Controller::Controller(const Robot& robot, const ControllerSettings& settings, TdaMethod method,
                        const TdaSettings& tda, const WinchParameters& winch, double period)
@@ -156,6 +157,7 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
   }
   out.tensions = t_cmd_;
   out.pose_measured = q_meas_;
+  out.twist_measured = twist_m;
   return out.tda_status = st;
 }
 

@@ -46,6 +46,7 @@ struct ControllerOutput {
   VecX tau;                       // motor torques (N m at the motor, before saturation), m
   VecX tensions;                  // the commanded tensions (m)
   VecN pose_measured;             // the pose the controller used (n)
+  VecN twist_measured;            // the twist it used (n, screw coordinates [v; w] of the pattern)
   Status tda_status = Status::InvalidInput;
   // Encoder forward geometry failed: its residual is above twice the stretch of every cable at
   // t_max (the fit can be no worse than the true pose, whose residual is the stretch).
