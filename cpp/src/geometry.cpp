@@ -26,31 +26,50 @@ Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
   const auto& idx = screw_indices(robot.pattern());
   g.pose = pose;
   Status status = Status::Ok;
-  // Plain loops on the column-major storage: at m ~ 8, Eigen's per-column block expressions cost
-  // more than the arithmetic (forward geometry runs this twice per control tick).
+  // Two cables at a time in SIMD registers (an odd count repeats its last cable in the second
+  // lane and stores one), read from and written to the column-major storage entry by entry: at
+  // m ~ 8, Eigen's per-column block expressions cost more than the arithmetic (forward geometry
+  // runs this twice per control tick).
+  using A2 = Eigen::Array2d;
   const Mat3& R = pose.R;
+  auto bcast = [](double value) { return A2::Constant(value); };
+  const A2 R00 = bcast(R(0, 0)), R01 = bcast(R(0, 1)), R02 = bcast(R(0, 2)), R10 = bcast(R(1, 0)),
+           R11 = bcast(R(1, 1)), R12 = bcast(R(1, 2)), R20 = bcast(R(2, 0)), R21 = bcast(R(2, 1)),
+           R22 = bcast(R(2, 2));
+  const A2 p0 = bcast(pose.p(0)), p1 = bcast(pose.p(1)), p2 = bcast(pose.p(2));
   const double* bp = robot.anchor_points().data();
   const double* ap = robot.exit_points().data();
-  double *b = g.b.data(), *L = g.L.data(), *u = g.u.data(), *w = g.W6.data();
-  for (int i = 0; i < m; ++i, bp += 3, ap += 3, b += 3, L += 3, u += 3, w += 6) {
-    for (int r = 0; r < 3; ++r) {
-      b[r] = R(r, 0) * bp[0] + R(r, 1) * bp[1] + R(r, 2) * bp[2];  // b_i = R b_i^p
-      L[r] = ap[r] - pose.p(r) - b[r];                              // L_i = a_i - p - b_i
-    }
-    const double l = std::sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);  // l_i = |L_i|
-    g.l(i) = l;
-    if (!(l > 1e-12)) {
+  const double *ES = robot.ES().data(), *l_extra = robot.l_extra().data();
+  double *b = g.b.data(), *L = g.L.data(), *u = g.u.data(), *w = g.W6.data(), *lo = g.l.data(), *ko = g.k.data();
+  for (int i = 0; i < m; i += 2) {
+    const int j = i + 1 < m ? i + 1 : i;  // the second lane's cable
+    auto pair = [&](const double* v, int stride, int r) { return A2(v[stride * i + r], v[stride * j + r]); };
+    const A2 bx = pair(bp, 3, 0), by = pair(bp, 3, 1), bz = pair(bp, 3, 2);
+    const A2 b0 = R00 * bx + R01 * by + R02 * bz;  // b_i = R b_i^p
+    const A2 b1 = R10 * bx + R11 * by + R12 * bz;
+    const A2 b2 = R20 * bx + R21 * by + R22 * bz;
+    const A2 L0 = pair(ap, 3, 0) - p0 - b0, L1 = pair(ap, 3, 1) - p1 - b1, L2 = pair(ap, 3, 2) - p2 - b2;  // L_i = a_i - p - b_i
+    const A2 l = (L0 * L0 + L1 * L1 + L2 * L2).sqrt();  // l_i = |L_i|
+    A2 inv = l.max(1e-12).inverse();
+    if (!(l(0) > 1e-12) || !(l(1) > 1e-12)) {  // a zero-length cable: no direction
       status = Status::Singular;
-      u[0] = u[1] = u[2] = 0.0;
-    } else {
-      const double inv = 1.0 / l;
-      for (int r = 0; r < 3; ++r) u[r] = L[r] * inv;                // u_i = L_i / l_i
+      if (!(l(0) > 1e-12)) inv(0) = 0.0;
+      if (!(l(1) > 1e-12)) inv(1) = 0.0;
     }
-    g.k(i) = robot.ES()(i) / (l + robot.l_extra()(i));              // k_i = E S / (l_i + l_extra,i)
-    w[0] = u[0], w[1] = u[1], w[2] = u[2];                           // W column [u_i; b_i x u_i]
-    w[3] = b[1] * u[2] - b[2] * u[1];
-    w[4] = b[2] * u[0] - b[0] * u[2];
-    w[5] = b[0] * u[1] - b[1] * u[0];
+    const A2 u0 = L0 * inv, u1 = L1 * inv, u2 = L2 * inv;  // u_i = L_i / l_i
+    const A2 k = pair(ES, 1, 0) / (l + pair(l_extra, 1, 0));  // k_i = E S / (l_i + l_extra,i)
+    const A2 c0 = b1 * u2 - b2 * u1, c1 = b2 * u0 - b0 * u2, c2 = b0 * u1 - b1 * u0;  // b_i x u_i
+    const int lanes = j > i ? 2 : 1;
+    for (int lane = 0; lane < lanes; ++lane) {
+      const int c = i + lane;
+      double *bc = b + 3 * c, *Lc = L + 3 * c, *uc = u + 3 * c, *wc = w + 6 * c;
+      bc[0] = b0(lane), bc[1] = b1(lane), bc[2] = b2(lane);
+      Lc[0] = L0(lane), Lc[1] = L1(lane), Lc[2] = L2(lane);
+      uc[0] = wc[0] = u0(lane), uc[1] = wc[1] = u1(lane), uc[2] = wc[2] = u2(lane);  // W column [u_i; b_i x u_i]
+      wc[3] = c0(lane), wc[4] = c1(lane), wc[5] = c2(lane);
+      lo[c] = l(lane);
+      ko[c] = k(lane);
+    }
   }
   const Vec3 mg = robot.mass() * robot.gravity();
   g.wg6.head<3>() = mg;                                                   // w_g = [m g; c x m g]
