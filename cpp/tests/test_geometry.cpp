@@ -56,6 +56,34 @@ TEST_CASE("geometry: ROWC at X0 matches the conventions' formulas by hand") {
   CHECK_NEAR(g.k(0), 60000.0 / l1, 1e-9);
 }
 
+TEST_CASE("geometry: every cable's L, l, u, W column and k, for even and odd cable counts") {
+  // update_geometry works two cables at a time (an odd count repeats its last cable): each cable
+  // against the formulas written out with Eigen, at a rotated pose.
+  cdpr::RobotDescription seven = cdpr_test::rowc_offset_description();
+  for (Mat3X* points : {&seven.exit_points, &seven.anchor_points}) *points = points->leftCols(7).eval();
+  for (VecX* values : {&seven.t_min, &seven.t_max, &seven.ES, &seven.l_extra}) *values = values->head(7).eval();
+  for (const cdpr::RobotDescription& d : {cdpr_test::rowc_offset_description(), seven}) {
+    const Robot robot(d);
+    Geometry g(robot);
+    VecN q = robot.home_pose();
+    q << 1.3, 0.4, 0.7, 0.2, -0.1, 0.3;
+    CHECK(update_geometry(robot, q, g) == Status::Ok);
+    const Pose P = pose_from_coordinates(robot.pattern(), q);
+    double worst = 0.0;
+    for (int i = 0; i < robot.n_cables(); ++i) {
+      const Vec3 b = P.R * robot.anchor_points().col(i);
+      const Vec3 L = robot.exit_points().col(i) - P.p - b;
+      const Vec3 u = L.normalized();
+      worst = std::fmax(worst, (g.b.col(i) - b).norm() + (g.L.col(i) - L).norm() + std::fabs(g.l(i) - L.norm()) +
+                                   (g.u.col(i) - u).norm() + (g.W6.col(i).head<3>() - u).norm() +
+                                   (g.W6.col(i).tail<3>() - b.cross(u)).norm() +
+                                   std::fabs(g.k(i) - robot.ES()(i) / (L.norm() + robot.l_extra()(i))) / g.k(i));
+    }
+    CHECK(worst < 1e-14);
+    CHECK((g.W - g.W6).norm() == 0.0);  // 3R3T: every row
+  }
+}
+
 TEST_CASE("geometry: update_geometry rejects bad input and a zero-length cable") {
   const Robot robot(cdpr_test::rowc_description());
   Geometry g(robot);
@@ -70,6 +98,10 @@ TEST_CASE("geometry: update_geometry rejects bad input and a zero-length cable")
   on_exit << 3.0 - 0.1, 0.14 + 0.05, 1.5 + 0.15, 0, 0, 0;
   CHECK(update_geometry(robot, on_exit, g) == Status::Singular);
   CHECK(g.W.allFinite());
+  on_exit << 3.0 - 0.1, 0.56 - 0.05, 1.5 + 0.15, 0, 0, 0;  // B_2 on A_2 (the second of a pair)
+  CHECK(update_geometry(robot, on_exit, g) == Status::Singular);
+  CHECK(g.W.allFinite());
+  CHECK(g.W.col(1).norm() == 0.0);
 }
 
 TEST_CASE("robot: validation names the field") {
