@@ -175,6 +175,14 @@ def test_controller_tick_from_python():
     with pytest.raises(ValueError, match="true_pose"):
         ctrl.update(robot.cable_lengths(q), np.zeros(8), q)
     enc = cdpr.Controller(robot, method="sotda", nu=0.5)
+    # Encoders with stretch-free lengths: the fit is exact (r = 0), so its time derivative is the
+    # least-squares twist -(W W^T)^-1 W dl0/dt, dl0/dt = -r_drum theta_dot.
+    theta_dot = np.sin(np.arange(8) + 0.5)
+    W = robot.wrench_matrix(q)
+    expected = -np.linalg.solve(W @ W.T, W @ (-0.045 * theta_dot))
+    out = enc.update(robot.cable_lengths(q), theta_dot, q)
+    np.testing.assert_allclose(out.pose_measured, q, atol=1e-9)
+    np.testing.assert_allclose(out.twist_measured, expected, rtol=1e-6, atol=1e-9)
     with pytest.raises(ValueError, match="l0"):
         enc.update(np.zeros(7), np.zeros(8), q)
     with pytest.raises(ValueError, match="not finite"):

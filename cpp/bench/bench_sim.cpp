@@ -69,8 +69,9 @@ int main(int argc, char** argv) {
   plant.initial_state(robot.home_pose(), res.tensions, x);
   const VecX tau = VecX::Constant(m, 100.0 * 0.045 / 5.0);
   const Vec6 w_e = Vec6::Zero();
+  plant.set_command(tau);  // once per step, as the stepper does
   measure("plant derivatives (one evaluation)", [&] {
-    plant.derivatives(x, tau, w_e, dx);
+    plant.derivatives(x, w_e, dx);
     keep(dx);
   });
   VecX xs = x;

@@ -177,6 +177,10 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
       }
       const Vec6 dX = lu_.solve(g);
       if (!all_finite(dX)) break;
+      if (dX.norm() < settings.tolerance) {  // at the fit: a step this small is rounding, and
+        accepted = converged = true;         // trying it would only reject it and raise mu
+        break;
+      }
       Pose p = geometry_.pose;
       apply_screw(dX, p);
       if (update_geometry(robot_, p, trial_) != Status::Ok) {
@@ -191,7 +195,6 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
         cost = trial_cost;
         mu = std::fmax(mu / 10.0, 1e-12);
         accepted = true;
-        if (dX.norm() < settings.tolerance) converged = true;
       } else {
         mu *= 10.0;
       }

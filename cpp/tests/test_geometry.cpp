@@ -28,12 +28,15 @@ TEST_CASE("pose: quaternion, exp and log of SO(3)") {
     Eigen::Quaterniond q(G(rng), G(rng), G(rng), G(rng));
     q.normalize();
     CHECK((rotation_from_quaternion(q.w(), q.x(), q.y(), q.z()) - q.toRotationMatrix()).norm() < 1e-14);
+    const double s = k % 2 ? 1.0 + 1e-3 * G(rng) : std::exp(3.0 * G(rng));  // off the unit sphere: R(q / |q|)
+    CHECK((rotation_from_quaternion(s * q.w(), s * q.x(), s * q.y(), s * q.z()) - q.toRotationMatrix()).norm() < 1e-14);
     Vec3 w(G(rng), G(rng), G(rng));
     w *= (k % 4 == 0 ? 1e-9 : 3.0) / w.norm();  // tiny and large angles (< pi)
     const Mat3 R = exp_so3(w);
     CHECK((R - Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix()).norm() < 1e-13);
     CHECK((log_so3(R) - w).norm() < 1e-9 * (1.0 + w.norm()));
   }
+  CHECK(rotation_from_quaternion(0.0, 0.0, 0.0, 0.0) == Mat3::Identity());
   const Vec3 w_pi(0.0, M_PI, 0.0);  // angle exactly pi
   CHECK((exp_so3(log_so3(exp_so3(w_pi))) - exp_so3(w_pi)).norm() < 1e-9);
 }
@@ -102,6 +105,12 @@ TEST_CASE("geometry: update_geometry rejects bad input and a zero-length cable")
   CHECK(update_geometry(robot, on_exit, g) == Status::Singular);
   CHECK(g.W.allFinite());
   CHECK(g.W.col(1).norm() == 0.0);
+  Geometry healthy(robot);  // the pair's other cable is computed as usual
+  CHECK(update_geometry(robot, on_exit, healthy) == Status::Singular);
+  const Pose P = pose_from_coordinates(robot.pattern(), on_exit);
+  const Vec3 L0 = robot.exit_points().col(0) - P.p - P.R * robot.anchor_points().col(0);
+  CHECK((healthy.W6.col(0).head<3>() - L0.normalized()).norm() < 1e-15);
+  CHECK(std::fabs(healthy.l(0) - L0.norm()) < 1e-15);
 }
 
 TEST_CASE("robot: validation names the field") {

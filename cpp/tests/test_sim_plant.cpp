@@ -428,6 +428,17 @@ TEST_CASE("plant: motor saturation and speed limit") {
   CHECK(applied(6) == wp.torque_limit);
   CHECK(applied(7) == 0.0);   // a non-finite command gives no torque
   CHECK(plant.max_motor_tension() == wp.gear_ratio * wp.torque_limit / wp.drum_radius);
+  // The evaluations see the same torques (set_command saturates, each evaluation applies the
+  // speed limit): the cables are slack-free at zero tension, so J theta_ddot = G tau_applied.
+  VecX dx(plant.state_size());
+  plant.derivatives(x, tau, Vec6::Zero(), dx);
+  VecX t(m);
+  plant.cable_tensions(x, t);
+  CHECK(t.norm() < 1e-9);
+  for (int i = 0; i < m; ++i)
+    CHECK(std::fabs(dx(13 + m + i) - wp.gear_ratio * applied(i) / plant.winch_inertia()) <= 1e-12 * std::fabs(dx(13 + m + i)) + 1e-9);
+  plant.derivatives(x, VecX::Constant(3, 1.0), Vec6::Zero(), dx);  // a wrong-sized command: none
+  CHECK(dx.segment(13 + m, m).cwiseAbs().maxCoeff() < 1e-9);
 
   // Free winches (slack cables) driven with huge torques both ways.
   CHECK(plant.set_l0_ref(plant.l0_ref() + VecX::Constant(m, 5.0)) == Status::Ok);

@@ -29,9 +29,9 @@ class ControllerOutput:
     tau: np.ndarray
     tensions: np.ndarray
     pose_measured: np.ndarray
-    twist_measured: np.ndarray
     status: str
     fk_failed: bool
+    twist_measured: np.ndarray
 
 
 class Controller:

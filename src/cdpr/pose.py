@@ -69,8 +69,7 @@ def pose_from_quaternion(position: ArrayLike, quaternion: ArrayLike, *, toleranc
         raise ValueError(f"quaternion: expected 4 finite numbers (w, x, y, z), got shape {q.shape}")
     if abs(np.linalg.norm(q) - 1.0) > tolerance:
         raise ValueError(f"quaternion: not a unit quaternion (norm {np.linalg.norm(q):.6g})")
-    q = q / np.linalg.norm(q)
-    return pose_from_rotation(position, _core.rotation_from_quaternion(*q))
+    return pose_from_rotation(position, _core.rotation_from_quaternion(*q))  # (it normalises q)
 
 
 def rotation_matrix(pose: ArrayLike) -> np.ndarray:

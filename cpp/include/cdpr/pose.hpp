@@ -19,7 +19,8 @@ Mat3 rotation_from_rpy(double phi, double theta, double psi);
 // Inverse of rotation_from_rpy; theta in [-pi/2, pi/2] (at theta = +-pi/2, phi is set to 0).
 Vec3 rpy_from_rotation(const Mat3& R);
 
-// Rotation of the quaternion (w, x, y, z) normalised: R(q / |q|) for any q != 0; I for q = 0.
+// Rotation of the quaternion (w, x, y, z) normalised: R(q / |q|) for 1e-150 < |q| < 1e150 (|q|^2
+// must neither underflow nor overflow); I for q = 0.
 Mat3 rotation_from_quaternion(double w, double x, double y, double z);
 // The unit quaternion (w, x, y, z) of a rotation matrix, the representative with w >= 0.
 Eigen::Vector4d quaternion_from_rotation(const Mat3& R);

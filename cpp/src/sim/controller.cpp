@@ -72,7 +72,8 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
   const bool encoders = s_.feedback == Feedback::Encoders;
   const bool sizes = in.l0.size() == m && in.theta_dot.size() == m && in.pose.size() == n && in.twist.size() == n &&
                      in.pose_d.size() == n && in.twist_d.size() == n && in.twist_rate_d.size() == n &&
-                     out.tau.size() == m && out.tensions.size() == m && out.pose_measured.size() == n;
+                     out.tau.size() == m && out.tensions.size() == m && out.pose_measured.size() == n &&
+                     out.twist_measured.size() == n;
   if (!sizes || !all_finite(in.theta_dot) || !all_finite(in.pose_d) || !all_finite(in.twist_d) ||
       !all_finite(in.twist_rate_d) || (encoders && !all_finite(in.l0)) ||
       (!encoders && (!all_finite(in.pose) || !all_finite(in.twist))))
@@ -107,15 +108,24 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
                     !(fk_result_.residual <= 2.0 * std::sqrt(stretch2) + 1e-9);
     // The measured twist is the time derivative of the fit: H dX/dt = -W dl0/dt, dl0/dt =
     // -r theta_dot, with forward geometry's Newton matrix H = W W^T + sum_i r_i A_i (its last
-    // factorisation, one step from the fit). Without one (a failed fit), the last estimate.
-    if (fk_.newton_valid()) {
-      const Mat6X& W6 = g_meas->W6;
-      Vec6 Wl = Vec6::Zero();
-      for (int i = 0; i < m; ++i) Wl += (-wp.drum_radius * in.theta_dot(i)) * W6.col(i);  // W dl0/dt
-      twist_m = -coordinates_from_screw(pat, fk_.newton_factorization().solve(Wl.cwiseProduct(free_)));
+    // factorisation, one step from the fit). When the fit failed (no factorisation, or a
+    // residual too large for H to be trusted), the least-squares twist of W W^T at the
+    // measured pose instead: positive definite whenever W has full rank.
+    const Mat6X& W6 = g_meas->W6;
+    Vec6 Wl = Vec6::Zero();
+    for (int i = 0; i < m; ++i) Wl += (-wp.drum_radius * in.theta_dot(i)) * W6.col(i);  // W dl0/dt
+    Wl = Wl.cwiseProduct(free_);
+    Vec6 twist6;
+    if (fk_.newton_valid() && !out.fk_failed) {
+      twist6 = fk_.newton_factorization().solve(Wl);
     } else {
-      twist_m = twist_prev_;
+      Mat6 A = Mat6::Zero();
+      for (int i = 0; i < m; ++i) A.noalias() += W6.col(i) * W6.col(i).transpose();
+      mask_frozen(free_, 1.0, A);
+      fallback_lu_.compute(A);
+      twist6 = fallback_lu_.min_pivot() > 1e-14 * fallback_lu_.max_pivot() ? fallback_lu_.solve(Wl) : Vec6::Zero();
     }
+    twist_m = -coordinates_from_screw(pat, twist6);
     twist_prev_ = twist_m;
   } else {
     q_meas_ = in.pose;

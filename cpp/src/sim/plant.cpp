@@ -174,7 +174,8 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
     const A2 e = l - l0;                               // e_i = l_i - l0_i
     // t_i = max(0, k_i e_i + c_i de_i/dt), c_i = 2 zeta sqrt(k_i m); zero when slack (e_i <= 0)
     // The slack test as min(pull, 1e300 max(e, 0)), branch-free: 0 for e <= 0, the pull itself for
-    // any elongation above 1e-290 m (Eigen's select would run one cable at a time).
+    // any elongation above 1e-290 m (Eigen's select would run one cable at a time). A NaN state
+    // gives a NaN tension, which the simulator reports as NotConverged.
     const A2 t = (k * e + damping * k.sqrt() * e_dot).max(0.0).min(1e300 * e.max(0.0));
     Out(l_out + i) = l;
     Out(l0_out + i) = l0;

@@ -6,7 +6,8 @@
 //  1. measure: Encoders: X_m = forward geometry of the unstrained lengths l0 (cable stretch is
 //     invisible, as on the prototype), and twist_m its time derivative: at the fit W r = 0
 //     (r = l(X_m) - l0), so H twist_m = -W dl0/dt with dl0/dt = -r theta_dot and H = W W^T +
-//     sum_i r_i A_i, forward geometry's Newton matrix (its factorisation is reused);
+//     sum_i r_i A_i, forward geometry's Newton matrix (its factorisation is reused; W W^T when
+//     the fit failed);
 //     TruePose: the pose and twist given;
 //  2. error: e = [p_d - p_m; log(R_d R_m^T)] (rotation vector), de = twist_d - twist_m, both in
 //     the pattern's coordinates;
@@ -86,6 +87,7 @@ class Controller {
   VecN q_meas_, twist_prev_;
   Pose pose_meas_;  // q_meas_ as a pose
   Vec6 free_;  // 1 for the pattern's screw coordinates
+  Lu6 fallback_lu_;  // W W^T for the measured twist when the fit failed
   VecX tmax_per_ES_;  // t_max,i / (E S)_i
 };
 
