@@ -227,10 +227,13 @@ class Trajectory:
         # From the nearer knot, so that the knots (and a hold) are reproduced exactly:
         # P_j + s D, or P_{j+1} + (s - 1) D. Per-time factors first, then one product per array.
         far = (s >= 0.5).astype(np.intp)
-        X = np.take(self._poses, j + far, axis=0) + (s - far)[:, None] * D
-        moving = ((t >= 0.0) & (t < self.duration))[:, None]
-        Xd = np.multiply((sd / dt)[:, None], D, out=np.zeros_like(D), where=moving)
-        Xdd = np.multiply((sdd / dt**2)[:, None], D, out=np.zeros_like(D), where=moving)
+        X = np.take(self._poses, j + far, axis=0)
+        X += (s - far)[:, None] * D
+        moving = (t >= 0.0) & (t < self.duration)
+        Xd = (np.where(moving, sd / dt, 0.0))[:, None] * D
+        Xdd = (np.where(moving, sdd / dt**2, 0.0))[:, None] * D
+        Xd[~moving] = 0.0  # +0.0, not 0 * D (which is -0.0 where D < 0)
+        Xdd[~moving] = 0.0
         if scalar:
             return X[0], Xd[0], Xdd[0]
         return X, Xd, Xdd
