@@ -77,7 +77,7 @@ class ForwardGeometry {
   VecX r_, r_trial_;
   Mat6 H_;                        // Newton matrix, frozen coordinates padded (geometry.cpp)
   Lu6 lu_;
-  bool newton_valid_ = false;     // lu_ factorises the last accepted step's matrix
+  bool newton_valid_ = false;     // lu_ holds what newton_factorization() promises
   Vec6 free_;                     // 1 for the pattern's screw coordinates
 };
 
