@@ -141,6 +141,12 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
   double mu = kBaseDamping;  // Levenberg-Marquardt damping, relative to the normal matrix's diagonal
   double mu_factorised = 0.0;  // the damping in lu_
   Vec6 A = Vec6::Zero();       // the diagonal of W W^T (the damping's scale)
+  auto factorise = [&](double damping) {  // lu_ = LU(H_ + damping diag(W W^T))
+    Mat6 Hd = H_;
+    Hd.diagonal() += damping * (A.array() + 1e-12).matrix();
+    lu_.compute(Hd);
+    mu_factorised = damping;
+  };
   bool converged = false;
   for (int it = 0; it < settings.max_iterations && !converged; ++it) {
     result.iterations = it + 1;
@@ -167,10 +173,7 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
     for (int tries = 0; tries < 30 && !accepted; ++tries) {
       // Levenberg-Marquardt damping: far from the solution the Newton matrix may be indefinite;
       // a rejected step raises mu, which turns the step towards the gradient.
-      Mat6 Hd = H_;
-      Hd.diagonal() += mu * (A.array() + 1e-12).matrix();
-      lu_.compute(Hd);
-      mu_factorised = mu;
+      factorise(mu);
       if (!(lu_.min_pivot() > 1e-14 * lu_.max_pivot())) {
         mu *= 10.0;
         continue;
@@ -204,11 +207,7 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
   // The factorisation newton_factorization() hands out: the last Newton matrix with at most the
   // base damping. Near the fit, rounding can reject steps and raise mu; then (or when the last
   // iteration moved nowhere, H_ then being at the result itself) it is factorised again.
-  if (result.iterations > 0 && mu_factorised > kBaseDamping) {
-    Mat6 Hd = H_;
-    Hd.diagonal() += kBaseDamping * (A.array() + 1e-12).matrix();
-    lu_.compute(Hd);
-  }
+  if (result.iterations > 0 && mu_factorised > kBaseDamping) factorise(kBaseDamping);
   newton_valid_ = result.iterations > 0 && lu_.min_pivot() > 1e-14 * lu_.max_pivot();
   result.pose = coordinates_from_pose(robot_.pattern(), geometry_.pose);
   result.residual = std::sqrt(cost);

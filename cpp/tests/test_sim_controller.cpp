@@ -12,12 +12,19 @@
 
 using namespace cdpr;
 
+namespace {
+ControllerSettings pd_settings(int n) {  // the gains every test here uses
+  ControllerSettings cs;
+  cs.kp = VecN::Constant(n, 1000.0);
+  cs.kd = VecN::Constant(n, 50.0);
+  return cs;
+}
+}  // namespace
+
 TEST_CASE("controller: feedforward tick equals the TDA of M a_d + b, encoders see the pose, no allocation") {
   const Robot robot(cdpr_test::rowc_offset_description());
   const int m = robot.n_cables();
-  ControllerSettings cs;
-  cs.kp = VecN::Constant(6, 1000.0);
-  cs.kd = VecN::Constant(6, 50.0);
+  ControllerSettings cs = pd_settings(6);
   cs.feedback = Feedback::TruePose;
   TdaSettings tda;
   const WinchParameters winch;
@@ -94,9 +101,7 @@ TEST_CASE("controller: the encoder twist is the time derivative of forward geome
   for (const RobotDescription& d : {cdpr_test::rowc_description(), seven, cdpr_test::planar4_description(), point}) {
     const Robot robot(d);
     const int m = robot.n_cables(), n = robot.dof();
-    ControllerSettings cs;
-    cs.kp = VecN::Constant(n, 1000.0);
-    cs.kd = VecN::Constant(n, 50.0);
+    const ControllerSettings cs = pd_settings(n);
     const WinchParameters winch;
     TdaSettings tda;
     VecN q = robot.home_pose();
@@ -157,9 +162,7 @@ TEST_CASE("controller: a failed fit measures the least-squares twist of W W^T") 
   // t_max, so the fit is flagged and the twist is -(W W^T)^-1 W dl0/dt at the measured pose.
   const Robot robot(cdpr_test::rowc_description());
   const int m = robot.n_cables();
-  ControllerSettings cs;
-  cs.kp = VecN::Constant(6, 1000.0);
-  cs.kd = VecN::Constant(6, 50.0);
+  ControllerSettings cs = pd_settings(6);
   const WinchParameters winch;
   Controller controller(robot, cs, TdaMethod::Barycenter, TdaSettings{}, winch, 1e-3);
   controller.reset(robot.home_pose(), VecX::Constant(m, 50.0));

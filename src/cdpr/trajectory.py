@@ -230,9 +230,9 @@ class Trajectory:
         X = np.take(self._poses, j + far, axis=0)
         X += (s - far)[:, None] * D
         moving = (t >= 0.0) & (t < self.duration)
-        Xd = (np.where(moving, sd / dt, 0.0))[:, None] * D
-        Xdd = (np.where(moving, sdd / dt**2, 0.0))[:, None] * D
-        Xd[~moving] = 0.0  # +0.0, not 0 * D (which is -0.0 where D < 0)
+        Xd = (sd / dt)[:, None] * D
+        Xdd = (sdd / dt**2)[:, None] * D
+        Xd[~moving] = 0.0  # at rest outside [0, duration), and +0.0 rather than 0 * D
         Xdd[~moving] = 0.0
         if scalar:
             return X[0], Xd[0], Xdd[0]

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "cdpr/sim/platform.hpp"
+#include "cdpr/stiffness.hpp"
 
 namespace cdpr {
 
@@ -38,7 +39,8 @@ Controller::Controller(const Robot& robot, const ControllerSettings& settings, T
       q_meas_(robot.home_pose()),
       twist_prev_(VecN::Zero(robot.dof())),
       free_(pattern_mask(robot.pattern())),
-      tmax_per_ES_(robot.t_max().cwiseQuotient(robot.ES())) {
+      tmax_per_ES_(robot.t_max().cwiseQuotient(robot.ES())),
+      zero_residual_(VecX::Zero(robot.n_cables())) {
   const int n = robot.dof();
   if (s_.kp.size() != n || s_.kd.size() != n || !all_finite(s_.kp) || !all_finite(s_.kd))
     throw std::invalid_argument("ControllerSettings: kp and kd need one finite gain per coordinate");
@@ -119,8 +121,8 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     if (fk_.newton_valid() && !out.fk_failed) {
       twist6 = fk_.newton_factorization().solve(Wl);
     } else {
-      Mat6 A = Mat6::Zero();
-      for (int i = 0; i < m; ++i) A.noalias() += W6.col(i) * W6.col(i).transpose();
+      Mat6 A;
+      length_hessian(*g_meas, zero_residual_, A);  // W W^T + sum_i 0 A_i
       mask_frozen(free_, 1.0, A);
       fallback_lu_.compute(A);
       twist6 = fallback_lu_.min_pivot() > 1e-14 * fallback_lu_.max_pivot() ? fallback_lu_.solve(Wl) : Vec6::Zero();

@@ -263,9 +263,9 @@ void Plant::derivatives(const VecX& x, const Vec6& w_e, VecX& dx) {
   // J theta_ddot = G tau - r t - b theta_dot - tau_c tanh(theta_dot / omega_c)
   const WinchParameters& wp = p_.winch;
   const double* rate = x.data() + kTheta + m;
-  double* __restrict acc = dx.data() + kTheta + m;  // restrict: vectorised without aliasing checks
-  const double* __restrict cmd = command_.data();
-  const double* __restrict t = cables_.t.data();
+  double* acc = dx.data() + kTheta + m;
+  const double* cmd = command_.data();
+  const double* t = cables_.t.data();
   const double G = wp.gear_ratio, r = wp.drum_radius, b = wp.viscous_friction, inv_J = 1.0 / J_;
   const WinchParameters limits = wp;  // a local copy: no store in the loop can change it, so it vectorises
   for (int i = 0; i < m; ++i) acc[i] = (G * speed_limited(cmd[i], rate[i], limits) - r * t[i] - b * rate[i]) * inv_J;

@@ -42,8 +42,7 @@ Status BarycenterSolver::solve_checked(const TdaProblem& p, VecX& tensions) {
   }
   if (r == 0) {
     tensions = space_.t0;
-    const double tol = 1e-9 * std::max({1.0, p.t_max.cwiseAbs().maxCoeff(), p.t_min.cwiseAbs().maxCoeff()});
-    return bound_violation(p, tensions) <= tol ? Status::Ok : Status::Infeasible;
+    return bound_violation(p, tensions) <= 1e-9 * tension_scale(p) ? Status::Ok : Status::Infeasible;
   }
   Status st;
   if (r == 1) {

@@ -89,6 +89,7 @@ class Controller {
   Vec6 free_;  // 1 for the pattern's screw coordinates
   Lu6 fallback_lu_;  // W W^T for the measured twist when the fit failed
   VecX tmax_per_ES_;  // t_max,i / (E S)_i
+  VecX zero_residual_;  // zeros (m): length_hessian then gives W W^T
 };
 
 }  // namespace cdpr
