@@ -1,4 +1,5 @@
-// The status every computation of the core returns (the real-time path never throws).
+// The status every computation of the core returns (the real-time path never throws), and the
+// message that says why a result is not Ok.
 #pragma once
 
 namespace cdpr {
@@ -23,5 +24,10 @@ inline const char* to_string(Status s) {
   }
   return "invalid_input";
 }
+
+// Every result that carries a Status also carries `const char* message`: "" when Ok, otherwise one
+// line that says what went wrong, naming the input or setting at fault. Messages are string
+// literals (static storage), so setting one never allocates; a caller may keep the pointer.
+inline constexpr const char* kNoMessage = "";
 
 }  // namespace cdpr

@@ -21,6 +21,7 @@ struct TdaProblem {
 
 struct TdaResult {
   Status status = Status::InvalidInput;
+  const char* message = "no solve yet";  // why the status is not Ok ("" when Ok; status.hpp)
   VecX tensions;                // m
   int iterations = 0;           // iterations of an iterative method (0 for direct methods)
   double residual = 0.0;        // |W t - f| (2-norm)
@@ -29,13 +30,29 @@ struct TdaResult {
   explicit TdaResult(int m = 0) : tensions(VecX::Zero(m)) {}
 };
 
+// What is wrong with a problem (sizes that disagree, a non-finite number, t_min > t_max), or
+// nullptr when it is valid.
+inline const char* tda_problem_error(const TdaProblem& p, const TdaResult& result) {
+  const auto m = p.W.cols();
+  if (p.W.rows() != p.f.size()) return "invalid input: f and W have different numbers of rows";
+  if (p.t_min.size() != m || p.t_max.size() != m) return "invalid input: t_min and t_max need one value per cable";
+  if (result.tensions.size() != m) return "invalid input: the result's tension vector is not one per cable";
+  if (!all_finite(p.W)) return "invalid input: the wrench matrix W has a non-finite entry";
+  if (!all_finite(p.f)) return "invalid input: the wrench f has a non-finite entry";
+  if (!all_finite(p.t_min) || !all_finite(p.t_max)) return "invalid input: a tension limit is not finite";
+  if (!(p.t_min.array() <= p.t_max.array()).all()) return "invalid input: t_min > t_max for a cable";
+  return nullptr;
+}
+
 // True when the problem's sizes agree and every number is finite (t_min <= t_max is also required).
 inline bool tda_problem_is_valid(const TdaProblem& p, const TdaResult& result) {
-  const auto m = p.W.cols();
-  if (p.W.rows() != p.f.size() || p.t_min.size() != m || p.t_max.size() != m || result.tensions.size() != m)
-    return false;
-  if (!all_finite(p.W) || !all_finite(p.f) || !all_finite(p.t_min) || !all_finite(p.t_max)) return false;
-  return (p.t_min.array() <= p.t_max.array()).all();
+  return tda_problem_error(p, result) == nullptr;
+}
+
+// Sets a result's status and message together and returns the status.
+inline Status tda_fail(TdaResult& out, Status status, const char* message) {
+  out.message = message;
+  return out.status = status;
 }
 
 // max_i max(t_min,i - t_i, t_i - t_max,i, 0): how far t lies outside the limits (N).
@@ -45,18 +62,28 @@ inline double bound_violation(const TdaProblem& p, const VecX& t) {
   return v;
 }
 
-// The sizes a solver built for (n, m) accepts (1 <= n <= 6, m >= n) and a valid problem.
-inline bool tda_sizes_ok(int n, int m, const TdaProblem& p, const TdaResult& out) {
-  return n >= 1 && n <= kMaxDof && m >= n && p.W.rows() == n && p.W.cols() == m && tda_problem_is_valid(p, out);
+// What keeps a solver built for (n, m) (1 <= n <= 6, m >= n) from taking the problem, or nullptr.
+inline const char* tda_sizes_error(int n, int m, const TdaProblem& p, const TdaResult& out) {
+  if (n < 1 || n > kMaxDof || m < n) return "invalid input: the solver needs 1 <= n <= 6 and at least n cables";
+  if (p.W.rows() != n || p.W.cols() != m) return "invalid input: W is not the n x m matrix this solver was built for";
+  return tda_problem_error(p, out);
 }
 
-// The start of every solve: clears the counters, marks the result InvalidInput until proven
-// otherwise, and returns whether the problem suits a solver built for (n, m).
+// The sizes a solver built for (n, m) accepts (1 <= n <= 6, m >= n) and a valid problem.
+inline bool tda_sizes_ok(int n, int m, const TdaProblem& p, const TdaResult& out) {
+  return tda_sizes_error(n, m, p, out) == nullptr;
+}
+
+// The start of every solve: clears the counters, marks the result InvalidInput (with the reason)
+// until proven otherwise, and returns whether the problem suits a solver built for (n, m). A
+// solve that returns Ok sets message to kNoMessage.
 inline bool tda_begin(int n, int m, const TdaProblem& p, TdaResult& out) {
   out.iterations = 0;
   out.residual = out.bound_violation = 0.0;
   out.status = Status::InvalidInput;
-  return tda_sizes_ok(n, m, p, out);
+  const char* error = tda_sizes_error(n, m, p, out);
+  out.message = error ? error : "not solved";
+  return error == nullptr;
 }
 
 // Fills residual and bound_violation from result.tensions (allocation-free).
@@ -77,6 +104,11 @@ inline double tension_scale(const TdaProblem& p) {
   return s;
 }
 
+// The feasibility tolerance every method shares: tensions that exceed no limit by more than
+// kFeasibilityTolerance * tension_scale(p) are feasible (Ok), anything beyond is Infeasible.
+inline constexpr double kFeasibilityTolerance = 1e-9;
+inline double feasibility_tolerance(const TdaProblem& p) { return kFeasibilityTolerance * tension_scale(p); }
+
 // Clamps t into [t_min, t_max]. Used on results already feasible to within the solver tolerance,
 // so that an Ok result never lies outside the limits by rounding; |W t - f| grows by at most
 // |W| times that tolerance.
@@ -91,7 +123,8 @@ inline bool tda_tension_space(TensionSpaceSolver& solver, const TdaProblem& p, T
   if (st == Status::Ok) return true;
   out.tensions.setZero();
   tda_measure(p, out);
-  out.status = st;
+  tda_fail(out, st, st == Status::Singular ? "singular: the wrench matrix W is rank deficient at this pose"
+                                           : "invalid input: the tension space cannot be computed");
   return false;
 }
 
