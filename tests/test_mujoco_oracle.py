@@ -3,6 +3,8 @@ platform as a free body, cables as dead-band spring tendons, winches as carriage
 joints). Both integrate with RK4 at 0.25 ms; the same inputs must give the same motion, and the
 same controller in closed loop the same run."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -28,12 +30,14 @@ def _robot(com=(0.01, -0.005, 0.02)) -> cdpr.Robot:
                                   home_pose=base.home_pose, l_extra=np.linspace(0.0, 0.7, 8), name="rowc_offset")
 
 
-def _replay(robot, res, wrench_at, winch, damping_ratio):
+def _replay(robot, res, wrench_at, winch, damping_ratio, edit=None):
     """Runs MuJoCo from the built-in run's initial state with its motor torques (held over each
-    tick, as in the built-in loop) and its external wrench; returns poses and l0 at the ticks."""
+    tick, as in the built-in loop) and its external wrench; returns poses and l0 at the ticks.
+    ``edit`` changes the MJCF text first."""
     ticks = len(res.time)
     l0_ref = res.l0[0]
-    model = mujoco.MjModel.from_xml_string(mjcf(robot, res.pose[0], l0_ref, dt=DT, winch=winch))
+    xml = mjcf(robot, res.pose[0], l0_ref, dt=DT, winch=winch)
+    model = mujoco.MjModel.from_xml_string(edit(xml) if edit else xml)
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     platform = model.body("platform").id
@@ -69,21 +73,69 @@ def _compare(res, poses):
 # xfrc_applied at the centre of mass. With an offset centre of mass the two holds differ by the
 # rotation within a tick, unless the external force is zero (a pure moment is the same about
 # every point). So: offset centre of mass with a moment step, centred one with a full wrench.
-@pytest.mark.parametrize("com, wrench", [((0.01, -0.005, 0.02), [0.0, 0.0, 0.0, 0.5, -0.3, 1.0]),
-                                         ((0.0, 0.0, 0.0), [5.0, 30.0, -3.0, 0.5, -0.3, 1.0])])
-def test_locked_winches_match_mujoco(com, wrench):
+CASES = [((0.01, -0.005, 0.02), [0.0, 0.0, 0.0, 0.5, -0.3, 1.0]), ((0.0, 0.0, 0.0), [5.0, 30.0, -3.0, 0.5, -0.3, 1.0])]
+DURATION, STEP_AT = 0.6, 0.05
+
+
+def _two_sided_springs(xml: str) -> str:
+    """The model with two-sided cable springs (springlength "L" instead of the dead band "0 L").
+    MuJoCo >= 3.14 treats a dead-band tendon as a cable and saturates its damper smoothly so that
+    it cannot push (t = k e + c de/dt x / sqrt(1 + x^2), x = k e / (c |de/dt|)), where the
+    built-in plant applies c de/dt itself; for a two-sided spring MuJoCo applies c de/dt too. While
+    every cable stays taut the two-sided model is the same robot, so it isolates the rest of the
+    physics."""
+    return re.sub(r'springlength="0 ([^"]+)"', r'springlength="\1"', xml)
+
+
+def _locked_run(com, wrench, zeta, two_sided=False):
     robot = _robot(com)
     wrench = np.asarray(wrench)
-    ext = cdpr.ExternalWrench.step(wrench, at=0.05)
-    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 0.6), external_wrench=ext, method="barycenter",
-                        winches_locked=True, damping_ratio=0.02)
-    poses, _ = _replay(robot, res, lambda t: wrench if t >= 0.05 else np.zeros(6), None, 0.02)
+    ext = cdpr.ExternalWrench.step(wrench, at=STEP_AT)
+    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, DURATION), external_wrench=ext, method="barycenter",
+                        winches_locked=True, damping_ratio=zeta)
+    poses, _ = _replay(robot, res, lambda t: wrench if t >= STEP_AT else np.zeros(6), None, zeta,
+                       edit=_two_sided_springs if two_sided else None)
+    return res, poses
+
+
+def _rounding_bounds(res) -> tuple[float, float]:
+    """How far two RK4 integrations of the same ODE with the same step can drift apart by
+    rounding alone. A step rounds each state entry by a few eps times its size (16 eps allows for
+    the four stages); the system is stable and not chaotic over the window (the cables damp or at
+    worst keep the motion bounded), so the rounding adds up at most linearly over the steps:
+    |dp| <= steps * 16 eps * max|p| (~1e-11 m here), |da| <= steps * 16 eps (~9e-12 rad). A wrong
+    term (an inertia product, the centre-of-mass transport, E S over the wrong length, a damper off
+    by a per cent) shows at 1e-8 and above."""
+    steps = round(DURATION / DT)
+    eps = np.finfo(float).eps
+    return steps * 16 * eps * float(np.abs(res.pose[:, :3]).max()), steps * 16 * eps
+
+
+@pytest.mark.parametrize("com, wrench", CASES)
+def test_locked_winches_match_mujoco(com, wrench):
+    # The plant's own MJCF (dead-band springs), undamped: the same ODE in both engines.
+    res, poses = _locked_run(com, wrench, 0.0)
     dp, da, motion, turn = _compare(res, poses)
-    print(f"locked winches, com {com}, 0.6 s: |dp| {dp:.2e} m (motion {motion * 1e3:.2f} mm), |da| {da:.2e} rad "
-          f"(rotation {turn * 1e3:.2f} mrad)")
+    bound_p, bound_a = _rounding_bounds(res)
+    print(f"locked winches, undamped, com {com}: |dp| {dp:.2e} m (bound {bound_p:.1e}, motion {motion * 1e3:.2f} mm), "
+          f"|da| {da:.2e} rad (bound {bound_a:.1e}, rotation {turn * 1e3:.2f} mrad)")
     assert motion > 1e-4 and turn > 5e-3  # it moved and turned: the comparison can fail
-    # Seen: 1e-14 m and 4e-13 rad: the same motion to round-off.
-    assert dp < 1e-10 and da < 1e-11
+    assert dp < bound_p and da < bound_a
+
+
+@pytest.mark.parametrize("com, wrench", CASES)
+def test_locked_winches_with_cable_damping_match_mujoco(com, wrench):
+    # Cable damping c_i = 2 zeta sqrt(k_i m) with two-sided springs (_two_sided_springs): taut
+    # cables throughout, so the same ODE again, and the same rounding bound.
+    zeta = 0.02
+    res, poses = _locked_run(com, wrench, zeta, two_sided=True)
+    dp, da, motion, turn = _compare(res, poses)
+    bound_p, bound_a = _rounding_bounds(res)
+    print(f"locked winches, zeta {zeta}, com {com}: |dp| {dp:.2e} m (bound {bound_p:.1e}), |da| {da:.2e} rad "
+          f"(bound {bound_a:.1e}); least tension {res.tensions.min():.1f} N")
+    assert res.tensions.min() > 1.0  # taut throughout: the two-sided springs are the same cables
+    assert motion > 1e-4 and turn > 5e-3
+    assert dp < bound_p and da < bound_a
 
 
 def test_free_winches_closed_loop_replay_matches_mujoco():

@@ -16,11 +16,13 @@ The model:
 Where it differs from the built-in plant (``docs/simulation.md``): MuJoCo's tendon stiffness and
 damping are constants of the model, so k_i = E S / (l0_i + l_extra,i) and c_i = 2 zeta sqrt(k_i m)
 are refreshed once per control tick; the motor's speed limit is applied once per tick; Coulomb
-friction is MuJoCo's dry friction (``frictionloss``) instead of the tanh law; MuJoCo's tendon
-damping is bilateral, so a cable whose k e + c de/dt is negative pushes (the built-in plant
-clamps the tension at zero; the logged tensions are clamped either way); and MuJoCo's "Euler"
-integrator, used for ``integrator="semi_implicit_euler"``, is MuJoCo's own semi-implicit scheme,
-not the built-in one.
+friction is MuJoCo's dry friction (``frictionloss``) instead of the tanh law; the cable damper:
+the built-in plant's tension is max(0, k e + c de/dt), while MuJoCo 3.14 and later treat a
+dead-band tendon as a cable and saturate its damper smoothly, k e + c de/dt x / sqrt(1 + x^2)
+with x = k e / (c |de/dt|) (never negative; the same to within c |de/dt| / (2 x^2)), and older
+MuJoCo applies c de/dt on both sides (a cable whose k e + c de/dt is negative pushes; the logged
+tensions are clamped either way); and MuJoCo's "Euler" integrator, used for
+``integrator="semi_implicit_euler"``, is MuJoCo's own semi-implicit scheme, not the built-in one.
 """
 
 from __future__ import annotations
