@@ -96,7 +96,7 @@ def test_planar_and_point_patterns_have_their_own_coordinates():
     point = cdpr.load_robot("point5")
     assert point.dof == 3 and point.wrench_matrix(point.home_pose).shape == (3, 5)
     a = [[0, 0, 1], [1, 0, 1], [1, 0, 0], [0, 0, 0]]
-    r2 = cdpr.Robot.from_arrays(a, None, t_min=1, t_max=50, ES=1e4, motion_pattern="2T", home_pose=[0.5, 0.5])
+    r2 = cdpr.Robot.from_arrays(a, None, t_min=1, t_max=50, ES=1e4, mass=1.0, motion_pattern="2T", home_pose=[0.5, 0.5])
     W = r2.wrench_matrix([0.5, 0.5])
     assert W.shape == (2, 4)
     np.testing.assert_allclose(W[:, 0], [-np.sqrt(0.5), np.sqrt(0.5)])

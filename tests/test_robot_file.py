@@ -69,13 +69,13 @@ def mutate(path, value):
         (("defaults", "Tmin"), 10, "defaults: unknown key 'Tmin'"),
         (("cables", 1, "exit_point"), [1, 2], r"cables\[1\].exit_point: expected a list of 3 numbers"),
         (("cables", 1, "anchor_point"), [0.1, ".nan", 0], r"cables\[1\].anchor_point\[1\]: expected a number"),
-        (("cables", 1, "anchor_point"), [0.1, float("nan"), 0], r"cables\[1\].anchor_point\[1\]: non-finite"),
+        (("cables", 1, "anchor_point"), [0.1, float("nan"), 0], r"cables\[1\].anchor_point: not a finite number"),
         (("home_pose",), [1, 2, 3], r"home_pose \(3R3T coordinates\): expected a list of 6 numbers"),
-        (("cables", 3, "t_min"), 250.0, "cable 4: t_min = 250 > t_max = 200"),
-        (("cables", 0, "t_min"), -1.0, "cable 1: t_min < 0"),
-        (("cables", 5, "EA"), 0.0, "cable 6: E S must be > 0"),
+        (("cables", 3, "t_min"), 250.0, r"cables\[3\].t_min: t_min = 250 > t_max = 200"),
+        (("cables", 0, "t_min"), -1.0, r"cables\[0\].t_min: must be >= 0"),
+        (("cables", 5, "EA"), 0.0, r"cables\[5\]: E S must be > 0"),
         (("defaults", "EA"), 6e4, "defaults: give either E and S or EA, not both"),
-        (("defaults", "E"), -1.0, "cable 1: E S must be > 0"),
+        (("defaults", "E"), -1.0, r"cables\[0\]: E S must be > 0"),
         (("defaults", "S"), KeyError, "defaults: E and S go together"),
         (("motion_pattern",), "6DOF", "motion_pattern: expected one of 3R3T, 1R2T, 3T, 2T"),
         (("platform", "mass"), "heavy", "platform.mass: expected a number"),
@@ -84,7 +84,11 @@ def mutate(path, value):
         (("cables",), [], "cables: expected a non-empty list"),
         (("defaults", "t_max"), KeyError, r"cables\[0\].t_max: not given, and defaults has no t_max"),
         (("gravity",), [0, 0], "gravity: expected a list of 3 numbers"),
-        (("platform", "inertia"), [0.025, -5.0, 0.0125], "inertia: must be positive semi-definite"),
+        (("platform", "inertia"), [0.025, -5.0, 0.0125], "platform.inertia: must be positive semi-definite"),
+        (("platform", "mass"), float("nan"), "platform.mass: must be a finite number >= 0"),
+        (("platform", "mass"), -2.0, "platform.mass: must be a finite number >= 0"),
+        (("winch",), {"drum_radius": 0.0}, "winch.drum_radius: must be a finite number > 0"),
+        (("winch",), {"torque": 3.0}, "winch: unknown key 'torque'"),
     ],
 )
 def test_bad_robot_files_name_the_problem(path, value, message):
@@ -102,7 +106,7 @@ def test_es_per_cable_override_and_zero_length_cable():
     assert load_dict(d).ES[5] == 1234.0
     d = rowc_dict()
     d["cables"][0]["exit_point"] = [1.6, 0.30, 0.44]  # = p + b_1 at the home pose
-    with pytest.raises(cdpr.RobotFileError, match="cable 1: zero length at the home pose"):
+    with pytest.raises(cdpr.RobotFileError, match=r"cables\[0\]: zero length at the home pose"):
         load_dict(d)
 
 
@@ -146,18 +150,60 @@ def test_planar_files_accept_xz_points_and_reject_off_plane_points():
 def test_from_arrays_validates(rng):
     a = rng.uniform(0, 1, (8, 3))
     b = rng.uniform(-0.1, 0.1, (8, 3))
-    r = cdpr.Robot.from_arrays(a, b, t_min=1.0, t_max=np.full(8, 50.0), ES=1e4, mass=1.0,
+    kw = dict(t_min=1.0, t_max=2.0, ES=1e4, mass=1.0, inertia=[0.01, 0.01, 0.01])
+    r = cdpr.Robot.from_arrays(a, b, t_min=1.0, t_max=np.full(8, 50.0), ES=1e4, mass=1.0, inertia=np.eye(3) * 0.01,
                                home_pose=[0.5, 0.5, 0.5, 0, 0, 0])
     assert r.n_cables == 8 and np.all(r.t_max == 50.0)
     with pytest.raises(ValueError, match=r"t_max: expected a scalar or 8 values"):
-        cdpr.Robot.from_arrays(a, b, t_min=1.0, t_max=np.ones(3), ES=1e4)
+        cdpr.Robot.from_arrays(a, b, **{**kw, "t_max": np.ones(3)})
     with pytest.raises(ValueError, match=r"exit_points: expected an \(m, 3\) array"):
-        cdpr.Robot.from_arrays(a[:, :2], b, t_min=1.0, t_max=2.0, ES=1e4)
+        cdpr.Robot.from_arrays(a[:, :2], b, **kw)
     with pytest.raises(ValueError, match="anchor_points: expected shape"):
-        cdpr.Robot.from_arrays(a, b[:4], t_min=1.0, t_max=2.0, ES=1e4)
-    with pytest.raises(ValueError, match="non-finite"):
-        cdpr.Robot.from_arrays(np.where(a > 0.9, np.inf, a), b, t_min=1.0, t_max=2.0, ES=1e4)
-    with pytest.raises(ValueError, match="cable 1: E S must be > 0"):
-        cdpr.Robot.from_arrays(a, b, t_min=1.0, t_max=2.0, ES=0.0)
+        cdpr.Robot.from_arrays(a, b[:4], **kw)
+    with pytest.raises(ValueError, match=r"cables\[\d\].exit_point: not a finite number"):
+        cdpr.Robot.from_arrays(np.where(a > 0.9, np.inf, a), b, **kw)
+    with pytest.raises(ValueError, match=r"cables\[0\]: E S must be > 0"):
+        cdpr.Robot.from_arrays(a, b, **{**kw, "ES": 0.0})
     with pytest.raises(ValueError, match="motion_pattern: expected one of"):
-        cdpr.Robot.from_arrays(a, b, t_min=1.0, t_max=2.0, ES=1.0, motion_pattern="6R")
+        cdpr.Robot.from_arrays(a, b, **kw, motion_pattern="6R")
+
+
+def test_from_arrays_follows_the_file_rules(rng):
+    # The same description by file and by arrays: the same robot, and the same errors (one validator).
+    d = rowc_dict()
+    rowc = load_dict(d)
+    same = cdpr.Robot.from_arrays(rowc.exit_points, rowc.anchor_points, t_min=rowc.t_min, t_max=rowc.t_max, ES=rowc.ES,
+                                  mass=rowc.mass, inertia=np.diag(rowc.inertia), home_pose=rowc.home_pose)
+    np.testing.assert_array_equal(same.inertia, rowc.inertia)  # 3 diagonal values, as files allow
+    np.testing.assert_array_equal(same.wrench_matrix(same.home_pose), rowc.wrench_matrix(rowc.home_pose))
+    assert same.winch == cdpr.WinchParameters()  # the documented default, as for a file without a winch
+    base = dict(t_min=rowc.t_min, t_max=rowc.t_max, ES=rowc.ES, home_pose=rowc.home_pose)
+    with pytest.raises(TypeError, match="mass"):  # required, as in a file
+        cdpr.Robot.from_arrays(rowc.exit_points, rowc.anchor_points, inertia=np.diag(rowc.inertia), **base)
+    with pytest.raises(ValueError, match="platform.inertia: required for motion pattern 3R3T"):
+        cdpr.Robot.from_arrays(rowc.exit_points, rowc.anchor_points, mass=3.0, **base)
+    for bad in (float("nan"), -1.0):
+        messages = []
+        for build in (lambda: load_dict(mutate(("platform", "mass"), bad)),
+                      lambda: cdpr.Robot.from_arrays(rowc.exit_points, rowc.anchor_points, mass=bad,
+                                                     inertia=np.diag(rowc.inertia), **base)):
+            with pytest.raises(ValueError) as info:
+                build()
+            messages.append(str(info.value).split(": ", 1)[1])  # without the origin (file or from_arrays)
+        assert messages[0] == messages[1] and messages[0].startswith("platform.mass:")
+    # Point masses need no inertia, by file and by arrays.
+    point = cdpr.load_robot("point5")
+    cdpr.Robot.from_arrays(point.exit_points, None, t_min=point.t_min, t_max=point.t_max, ES=point.ES, mass=point.mass,
+                           motion_pattern="3T", home_pose=point.home_pose)
+
+
+def test_winch_section_and_replace():
+    d = rowc_dict()
+    d["winch"] = {"torque_limit": 10.0, "drum_radius": 0.05}
+    robot = load_dict(d)
+    assert robot.winch.torque_limit == 10.0 and robot.winch.gear_ratio == cdpr.WinchParameters().gear_ratio
+    assert robot.winch.max_tension == pytest.approx(5.0 * 10.0 / 0.05)
+    stronger = robot.replace(t_max=400.0)
+    assert np.all(stronger.t_max == 400.0) and stronger.winch == robot.winch and stronger.name == robot.name
+    with pytest.raises(ValueError, match="replace: unknown field"):
+        robot.replace(colour="red")

@@ -88,11 +88,20 @@ def test_closed_loop_compliance_split_shrinks_with_gain():
 
 
 def test_motor_torques_respect_saturation_along_a_path():
-    robot = cdpr.load_robot("rowc")
-    line = trajectory.line([1.3, 0.35, 0.59, 0, 0, 0], [1.7, 0.35, 0.59, 0, 0, 0], 1.0)
     winch = cdpr.WinchParameters(torque_limit=0.9)  # 100 N at the cable: SOTDA asks for more
-    res = cdpr.simulate(robot, line, external_wrench=WE, method="sotda", nu=0.9, winch=winch)
+    robot = cdpr.load_robot("rowc").replace(winch=winch)
+    line = trajectory.line([1.3, 0.35, 0.59, 0, 0, 0], [1.7, 0.35, 0.59, 0, 0, 0], 1.0)
+    with pytest.warns(cdpr.SimulationWarning, match="motor at its torque limit"):
+        res = cdpr.simulate(robot, line, external_wrench=WE, method="sotda", nu=0.9, on_infeasible_path="warn")
     assert res.tensions_cmd.max() > winch.max_tension  # the TDA asked for more than the motors give
+    # Saturation is an event, with its cables and times, where the command exceeded the limit.
+    saturated = [e for e in res.event_log if e.kind == "motor_saturated"]
+    assert saturated and res.events["saturated_ticks"] > 0
+    tau_cmd = res.tensions_cmd * winch.drum_radius / winch.gear_ratio
+    for e in saturated:
+        ticks = (res.time >= e.start) & (res.time <= e.end)
+        assert np.all(tau_cmd[ticks, e.cable] > winch.torque_limit)
+    assert "motor at its torque limit" in res.summary()
     # The tension each winch applies to its cable, G tau / r, reaches the saturation and never
     # exceeds it. (The cable's own tension can overshoot it for a moment: the winch's inertia
     # carries it when a slack cable snaps taut.)
@@ -131,19 +140,33 @@ def test_bad_arguments():
         cdpr.simulate(robot, hold, feedback="camera")
     with pytest.raises(ValueError, match="plant"):
         cdpr.simulate(robot, hold, plant="gazebo")
-    with pytest.raises(ValueError, match="wrench: expected 6"):
+    with pytest.raises(ValueError, match=r"external wrench: a 3R3T robot takes 6 values \[fx, fy, fz, mx, my, mz\], got 2"):
         cdpr.simulate(robot, hold, external_wrench=[0, 1])
+    with pytest.raises(ValueError, match="qp: unknown option"):
+        cdpr.simulate(robot, hold, method="qp", nu=0.5)  # solve rejects it too
+    with pytest.raises(ValueError, match="external wrench: value 2 of 6 is not a finite number"):
+        cdpr.simulate(robot, hold, external_wrench=[0, np.nan, 0, 0, 0, 0])
 
 
 def test_empty_feasible_set_is_survived_counted_and_logged():
-    """An 80 N push is more than the 10..200 N cables can balance during the transient: the
-    controller keeps running with the least-violating tensions, and says so."""
+    """An 80 N push is more than the 10..200 N cables can balance at X0: the path check says so
+    before the run (an error unless asked to run anyway); the controller then keeps running with
+    the least-violating tensions, and the result says so."""
     robot = cdpr.load_robot("rowc")
-    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0),
-                        external_wrench=cdpr.ExternalWrench.step([0, 80, 0, 0, 0, 0], at=0.2), method="sotda", nu=0.5)
+    push = cdpr.ExternalWrench.step([0, 80, 0, 0, 0, 0], at=0.2)
+    with pytest.raises(ValueError, match=r"800 of 1000 ticks are outside .* first at t = 0.200 s"):
+        cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), external_wrench=push, method="sotda", nu=0.5)
+    with pytest.warns(cdpr.SimulationWarning) as caught:
+        res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), external_wrench=push, method="sotda", nu=0.5,
+                            on_infeasible_path="warn")
+    assert any("cannot follow it" in str(w.message) for w in caught)
+    assert any("tension distribution infeasible" in str(w.message) for w in caught)
     infeasible = res.tda_status == "infeasible"
     assert res.events["tda_infeasible"] == infeasible.sum() > 0
+    assert res.events["path_infeasible_ticks"] == 800
     assert not infeasible[:200].any()  # before the push every tick was feasible
+    logged = [e for e in res.event_log if e.kind == "tda_infeasible"]
+    assert sum(e.ticks for e in logged) == infeasible.sum() and logged[0].start >= 0.2
     assert np.all(np.isfinite(res.pose)) and np.all(res.tensions_cmd >= 0.0)
     assert res.events["slack_ticks"] == res.slack.any(axis=1).sum()
 

@@ -114,7 +114,7 @@ def test_tensions_are_continuous_along_a_straight_path(rowc):
 
 
 def test_bad_options_are_named(rowc):
-    with pytest.raises(ValueError, match="nu: must be in"):
+    with pytest.raises(ValueError, match=r"sotda: invalid input: nu must be in \[0, 1\]"):
         cdpr.solve(rowc, rowc.home_pose, WE, "sotda", nu=1.5)
     with pytest.raises(ValueError, match="unknown option"):
         cdpr.solve(rowc, rowc.home_pose, WE, "qp", nu=0.5)
@@ -124,13 +124,17 @@ def test_bad_options_are_named(rowc):
         cdpr.solve(rowc, rowc.home_pose, WE, "sotda", mode="best")
     with pytest.raises(ValueError, match="direction: must be a non-zero"):
         cdpr.solve(rowc, rowc.home_pose, WE, "sotda", direction=[0, 0, 0])
-    with pytest.raises(ValueError, match="wrench: expected 6 values"):
+    with pytest.raises(ValueError, match=r"wrench: a 3R3T robot takes 6 values \[fx, fy, fz, mx, my, mz\], got 3"):
         cdpr.solve(rowc, rowc.home_pose, [0, 50, 0])
-    with pytest.raises(ValueError, match="wrench: non-finite"):
+    with pytest.raises(ValueError, match=r"wrench: value 2 of 6 is not a finite number \(nan\)"):
         cdpr.solve(rowc, rowc.home_pose, [0, np.nan, 0, 0, 0, 0])
+    with pytest.raises(ValueError, match="gradient: invalid input"):
+        cdpr.solve(rowc, rowc.home_pose, WE, "gradient", p=0.5)  # was invalid_input and zeros
     sol = cdpr.solve(rowc, rowc.home_pose, [0, 3000, 0, 0, 0, 0], "sotda")
     assert sol.status == "infeasible" and np.all(np.isfinite(sol.tensions))
-    assert cdpr.solve(rowc, rowc.home_pose, WE, "sotda", mode="grid", grid=2000).status == "invalid_input"
+    with pytest.raises(ValueError, match="grid.2 exceeds the solver's candidate capacity"):
+        cdpr.solve(rowc, rowc.home_pose, WE, "sotda", mode="grid", grid=2000)
+    assert sol.message.startswith("infeasible:")
 
 
 def test_planar_and_point_mass_robots_against_direct_displacements():
@@ -150,8 +154,8 @@ def test_planar_and_point_mass_robots_against_direct_displacements():
                     expected = sum(d[axis] * dX[row] for axis, row in rows.items())
                     assert value == pytest.approx(expected, rel=1e-9, abs=1e-15)
     planar = cdpr.load_robot("planar5")
-    sol = cdpr.solve(planar, planar.home_pose, [5.0, 0, 0], "sotda", direction=(0, 1, 0))
-    assert sol.status == "invalid_input"  # y is out of the plane: nothing to minimise
+    with pytest.raises(ValueError, match="direction d has no component along the translations"):
+        cdpr.solve(planar, planar.home_pose, [5.0, 0, 0], "sotda", direction=(0, 1, 0))  # y is out of the plane
 
 
 def test_planar_and_point_mass_robots():

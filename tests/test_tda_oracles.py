@@ -144,7 +144,8 @@ def test_barycenter_for_redundancy_1_and_3(rng):
         for _ in range(40):
             a = np.vstack([base.exit_points, base.exit_points[:1] + [0, 0.2, 0]])[:m] + rng.uniform(-0.1, 0.1, (m, 3))
             b = np.vstack([base.anchor_points, [[0.0, 0.05, 0.0]]])[:m]
-            robot = cdpr.Robot.from_arrays(a, b, t_min=5.0, t_max=300.0, ES=6e4, mass=3.0, home_pose=base.home_pose)
+            robot = cdpr.Robot.from_arrays(a, b, t_min=5.0, t_max=300.0, ES=6e4, mass=3.0, inertia=base.inertia,
+                                           home_pose=base.home_pose)
             pose = base.home_pose + np.r_[rng.uniform(-0.2, 0.2, 3), 0, 0, 0]
             p = oracle.problem(robot, pose, [0, 20, 0, 0, 0, 0])
             fs = robot.feasible_set(pose, [0, 20, 0, 0, 0, 0])

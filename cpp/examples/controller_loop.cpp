@@ -33,7 +33,7 @@ int main() {
   const double T = 1e-3, dt = 2.5e-4;
   cdpr::PlantParameters pp;
   pp.damping_ratio = 0.05;
-  cdpr::Controller controller(robot, cs, cdpr::TdaMethod::Sotda, tda, pp.winch, T);
+  cdpr::Controller controller(robot, cs, cdpr::TdaMethod::Sotda, tda, T);
   cdpr::ControllerInput in(robot);
   cdpr::ControllerOutput out(robot);
 

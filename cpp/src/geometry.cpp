@@ -110,6 +110,8 @@ Status ForwardGeometry::solve(const VecX& lengths, const VecN& guess, const Forw
     result.iterations = 0;
     result.pose = guess;
     result.residual = 0.0;
+    result.message = guess.size() != robot_.dof() ? "invalid input: the guess needs one value per coordinate"
+                                                  : "invalid input: the guess has a non-finite coordinate";
     return result.status = Status::InvalidInput;
   }
   const Status st = solve(lengths, pose_from_coordinates(robot_.pattern(), guess), settings, result);
@@ -128,11 +130,19 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
     result.pose = all_finite(guess.p) && all_finite(guess.R)
                       ? coordinates_from_pose(robot_.pattern(), guess)
                       : VecN::Constant(robot_.dof(), std::numeric_limits<double>::quiet_NaN());
+    result.message = lengths.size() != m                                ? "invalid input: lengths need one value per cable"
+                     : !all_finite(lengths)                             ? "invalid input: a length is not finite"
+                     : (lengths.array() < 0.0).any()                    ? "invalid input: a length is negative"
+                     : settings.max_iterations < 1                      ? "invalid input: max_iterations must be >= 1"
+                     : !(settings.tolerance > 0.0)                      ? "invalid input: tolerance must be > 0"
+                                                                        : "invalid input: the guess is not finite";
     return result.status = Status::InvalidInput;
   }
   Status s = update_geometry(robot_, guess, geometry_);
   if (s != Status::Ok) {
     result.pose = coordinates_from_pose(robot_.pattern(), guess);
+    result.message = s == Status::Singular ? "singular: a cable has zero length at the guess"
+                                           : "invalid input: the guess is not finite";
     return result.status = s;
   }
   r_ = geometry_.l - lengths;
@@ -212,6 +222,9 @@ Status ForwardGeometry::solve(const VecX& lengths, const Pose& guess, const Forw
   result.pose = coordinates_from_pose(robot_.pattern(), geometry_.pose);
   result.residual = std::sqrt(cost);
   result.status = result.residual <= residual_tolerance ? Status::Ok : Status::NotConverged;
+  result.message = result.status == Status::Ok
+                       ? kNoMessage
+                       : "not converged: no pose near the guess reproduces the lengths to residual_tolerance";
   return result.status;
 }
 

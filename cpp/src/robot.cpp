@@ -58,6 +58,11 @@ Vec6 pattern_mask(MotionPattern pattern) {
   return mask;
 }
 
+Vec3 default_direction(MotionPattern pattern) {
+  const bool planar = pattern == MotionPattern::Planar1R2T || pattern == MotionPattern::Point2T;
+  return planar ? Vec3::UnitX() : Vec3::UnitY();
+}
+
 void mask_frozen(const Vec6& mask, double diagonal, Mat6& A) {
   for (int c = 0; c < 6; ++c) {
     if (mask(c) != 0.0) continue;
@@ -123,9 +128,40 @@ VecN coordinates_from_pose(MotionPattern pattern, const Pose& pose) {
   return q;
 }
 
+const char* winch_error(const WinchParameters& w) {
+  auto bad = [](double x, bool positive) { return !std::isfinite(x) || (positive ? !(x > 0.0) : !(x >= 0.0)); };
+  if (bad(w.drum_radius, true)) return "winch.drum_radius: must be a finite number > 0 (m)";
+  if (bad(w.gear_ratio, true)) return "winch.gear_ratio: must be a finite number > 0";
+  if (bad(w.rotor_inertia, false)) return "winch.rotor_inertia: must be a finite number >= 0 (kg m^2)";
+  if (bad(w.drum_inertia, false)) return "winch.drum_inertia: must be a finite number >= 0 (kg m^2)";
+  if (bad(w.viscous_friction, false)) return "winch.viscous_friction: must be a finite number >= 0 (N m s/rad)";
+  if (bad(w.coulomb_friction, false)) return "winch.coulomb_friction: must be a finite number >= 0 (N m)";
+  if (bad(w.coulomb_smoothing, true)) return "winch.coulomb_smoothing: must be a finite number > 0 (rad/s)";
+  if (bad(w.torque_limit, false)) return "winch.torque_limit: must be a finite number >= 0 (N m)";
+  if (bad(w.speed_limit, true)) return "winch.speed_limit: must be a finite number > 0 (rad/s)";
+  return nullptr;
+}
+
 namespace {
 
 [[noreturn]] void invalid(const std::string& message) { throw std::invalid_argument(message); }
+
+std::string cable_field(Eigen::Index i, const char* field) {
+  return "cables[" + std::to_string(i) + "]" + (field[0] == ':' ? "" : ".") + field;
+}
+
+// A per-cable quantity (a column per cable, or one entry per cable) must be finite.
+template <typename Derived>
+void require_finite_per_cable(const Eigen::MatrixBase<Derived>& x, const char* field) {
+  const bool columns = x.rows() > 1 && x.cols() > 1;
+  for (Eigen::Index j = 0; j < x.cols(); ++j)
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+      if (!std::isfinite(x(i, j))) {
+        std::ostringstream s;
+        s << cable_field(columns || x.rows() == 1 ? j : i, field) << ": not a finite number (" << x(i, j) << ")";
+        invalid(s.str());
+      }
+}
 
 template <typename Derived>
 void require_finite(const Eigen::MatrixBase<Derived>& x, const std::string& field) {
@@ -133,8 +169,7 @@ void require_finite(const Eigen::MatrixBase<Derived>& x, const std::string& fiel
     for (Eigen::Index i = 0; i < x.rows(); ++i)
       if (!std::isfinite(x(i, j))) {
         std::ostringstream s;
-        s << field << ": non-finite number";
-        if (x.cols() > 1) s << " (cable " << j + 1 << ")";
+        s << field << ": not a finite number (" << x(i, j) << ")";
         invalid(s.str());
       }
 }
@@ -167,14 +202,14 @@ Robot::Robot(RobotDescription d) : d_(std::move(d)) {
   require_size(d_.t_max, m, "t_max");
   require_size(d_.ES, m, "ES");
   require_size(d_.l_extra, m, "l_extra");
-  require_finite(d_.exit_points, "exit_points");
-  require_finite(d_.anchor_points, "anchor_points");
-  require_finite(d_.t_min, "t_min");
-  require_finite(d_.t_max, "t_max");
-  require_finite(d_.ES, "ES");
-  require_finite(d_.l_extra, "l_extra");
-  require_finite(d_.com, "com");
-  require_finite(d_.inertia, "inertia");
+  require_finite_per_cable(d_.exit_points, "exit_point");
+  require_finite_per_cable(d_.anchor_points, "anchor_point");
+  require_finite_per_cable(d_.t_min, "t_min");
+  require_finite_per_cable(d_.t_max, "t_max");
+  require_finite_per_cable(d_.ES, ": E S");
+  require_finite_per_cable(d_.l_extra, "l_extra");
+  require_finite(d_.com, "platform.com");
+  require_finite(d_.inertia, "platform.inertia");
   require_finite(d_.gravity, "gravity");
   if (d_.home_pose.size() != n) {
     std::ostringstream s;
@@ -183,43 +218,48 @@ Robot::Robot(RobotDescription d) : d_(std::move(d)) {
     invalid(s.str());
   }
   require_finite(d_.home_pose, "home_pose");
-  if (!std::isfinite(d_.mass) || d_.mass < 0.0) invalid("mass: must be a finite number >= 0");
+  if (!std::isfinite(d_.mass) || d_.mass < 0.0) {
+    std::ostringstream s;
+    s << "platform.mass: must be a finite number >= 0 (kg), got " << d_.mass;
+    invalid(s.str());
+  }
   for (Eigen::Index i = 0; i < m; ++i) {
     std::ostringstream s;
-    s << "cable " << i + 1 << ": ";
-    if (d_.t_min(i) < 0.0) invalid(s.str() + "t_min < 0 (cables can only pull)");
+    if (d_.t_min(i) < 0.0) invalid(cable_field(i, "t_min") + ": must be >= 0 (cables can only pull)");
     if (d_.t_min(i) > d_.t_max(i)) {
-      s << "t_min = " << d_.t_min(i) << " > t_max = " << d_.t_max(i);
+      s << cable_field(i, "t_min") << ": t_min = " << d_.t_min(i) << " > t_max = " << d_.t_max(i);
       invalid(s.str());
     }
-    if (d_.ES(i) <= 0.0) invalid(s.str() + "E S must be > 0");
-    if (d_.l_extra(i) < 0.0) invalid(s.str() + "l_extra must be >= 0");
+    if (d_.ES(i) <= 0.0) invalid(cable_field(i, ": E S must be > 0"));
+    if (d_.l_extra(i) < 0.0) invalid(cable_field(i, "l_extra") + ": must be >= 0");
   }
+  if (const char* why = winch_error(d_.winch)) invalid(why);
   const bool point_mass = d_.pattern == MotionPattern::Point3T || d_.pattern == MotionPattern::Point2T;
-  if (point_mass && d_.anchor_points.cwiseAbs().maxCoeff() > 0.0)
-    invalid("anchor_points: a point-mass pattern (" + std::string(to_string(d_.pattern)) +
-            ") has every cable anchored at P; anchor points must be zero");
+  if (point_mass)
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (d_.anchor_points.col(i).cwiseAbs().maxCoeff() > 0.0)
+        invalid(cable_field(i, "anchor_point") + ": a point-mass pattern (" + to_string(d_.pattern) +
+                ") has every cable anchored at P; anchor points must be zero");
   if (d_.pattern == MotionPattern::Planar1R2T || d_.pattern == MotionPattern::Point2T) {
-    if (d_.exit_points.row(1).cwiseAbs().maxCoeff() > 0.0 || d_.anchor_points.row(1).cwiseAbs().maxCoeff() > 0.0)
-      invalid(std::string("exit_points/anchor_points: a planar pattern (") + to_string(d_.pattern) +
-              ") moves in the x-z plane; every point must have y = 0");
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (d_.exit_points(1, i) != 0.0 || d_.anchor_points(1, i) != 0.0)
+        invalid(cable_field(i, d_.exit_points(1, i) != 0.0 ? "exit_point" : "anchor_point") +
+                ": a planar pattern (" + to_string(d_.pattern) + ") moves in the x-z plane; every point must have y = 0");
     if (d_.gravity.y() != 0.0) invalid("gravity: a planar pattern moves in the x-z plane; gravity must have y = 0");
-    if (d_.com.y() != 0.0) invalid("com: a planar pattern moves in the x-z plane; the centre of mass must have y = 0");
+    if (d_.com.y() != 0.0)
+      invalid("platform.com: a planar pattern moves in the x-z plane; the centre of mass must have y = 0");
   }
   if (d_.inertia.cwiseAbs().maxCoeff() > 0.0 && (d_.inertia - d_.inertia.transpose()).cwiseAbs().maxCoeff() >
                                                      1e-12 * d_.inertia.cwiseAbs().maxCoeff())
-    invalid("inertia: must be symmetric");
+    invalid("platform.inertia: must be symmetric");
   if (Eigen::SelfAdjointEigenSolver<Mat3>(d_.inertia, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() <
       -1e-12 * std::fmax(d_.inertia.cwiseAbs().maxCoeff(), 1e-300))
-    invalid("inertia: must be positive semi-definite (an inertia has no negative principal moment)");
+    invalid("platform.inertia: must be positive semi-definite (an inertia has no negative principal moment)");
   const Pose home = pose_from_coordinates(d_.pattern, d_.home_pose);
   for (Eigen::Index i = 0; i < m; ++i) {
     const double l = (d_.exit_points.col(i) - home.p - home.R * d_.anchor_points.col(i)).norm();
-    if (l < 1e-9) {
-      std::ostringstream s;
-      s << "cable " << i + 1 << ": zero length at the home pose (exit point coincides with the anchor point)";
-      invalid(s.str());
-    }
+    if (l < 1e-9)
+      invalid(cable_field(i, ": zero length at the home pose (exit point coincides with the anchor point)"));
   }
 }
 

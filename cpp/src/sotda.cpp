@@ -189,17 +189,24 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
                         out.candidate_lam.cols() >= capacity_ && out.candidate_lam.rows() == r_ &&
                         out.candidate_tensions.rows() == m_ && out.candidate_tensions.cols() >= capacity_ &&
                         out.candidate_dpd.size() >= capacity_;
-  const bool settings_ok = std::isfinite(s.nu) && s.nu >= 0.0 && s.nu <= 1.0 && all_finite(s.direction) &&
-                           s.direction.norm() > 0.0 && (s.dwe.size() == 0 || (s.dwe.size() == n_ && all_finite(s.dwe))) &&
-                           s.optimal_tolerance > 0.0 && std::isfinite(s.optimal_tolerance);
-  const bool grid_ok = s.mode != SotdaMode::Grid || (s.grid >= 2 && s.grid <= capacity_ / s.grid);
-  // The polytope (r >= 3) has vertices only: Grid and Optimal need r <= 2.
-  const bool mode_ok = !(s.mode == SotdaMode::Grid || s.mode == SotdaMode::Optimal) || r_ <= 2;
-  if (r_ < 1 || !sizes_ok || !settings_ok || !grid_ok || !mode_ok || w_e.size() != n_ || !all_finite(w_e))
+  auto invalid = [&](const char* why) {
+    out.message = why;
     return out.status = Status::InvalidInput;
+  };
+  if (r_ < 1) return invalid("invalid input: SOTDA needs redundancy r >= 1 (more cables than degrees of freedom)");
+  if (!sizes_ok) return invalid("invalid input: the result was not built for this robot and solver capacity");
+  if (const char* why = check_settings(s, r_, capacity_)) return invalid(why);
+  if (s.dwe.size() != 0 && s.dwe.size() != n_)
+    return invalid("invalid input: dwe needs one value per coordinate of the pattern (or none: w_e)");
+  if (w_e.size() != n_) return invalid("invalid input: w_e needs one value per coordinate of the pattern");
+  if (!all_finite(w_e)) return invalid("invalid input: w_e has a non-finite entry");
 
   Status st = geometry_status;
-  if (st != Status::Ok) return out.status = st;
+  if (st != Status::Ok) {
+    out.message = st == Status::Singular ? "singular: a cable has zero length at this pose (no direction)"
+                                         : "invalid input: the pose is not finite, or the geometry is not this robot's";
+    return out.status = st;
+  }
   const Geometry& geometry = *g_;
   const VecN f = -(w_e + geometry.wg);  // W t = f, f = -(w_e + w_g)
   const TdaProblem problem{geometry.W, f, robot_.t_min(), robot_.t_max()};
@@ -208,24 +215,30 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   st = feasible_.solve_checked(problem, out.tensions_bary);
   if (st != Status::Ok && st != Status::Infeasible) {
     out.tensions_bary.setZero();
+    out.message = st == Status::Singular ? "singular: the wrench matrix W is rank deficient at this pose"
+                                         : "invalid input: the feasible set of this redundancy is not supported";
     return out.status = st;  // outputs still zero
   }
   out.lam_bary = feasible_.barycenter();
   const int n_vertices = feasible_.vertex_count();
 
-  const Vec3 d = s.direction.normalized();
   const auto& idx = screw_indices(robot_.pattern());
   dwe_.setZero();
+  for (int c = 0; c < n_; ++c) dwe_(idx[c]) = s.dwe.size() ? s.dwe(c) : w_e(c);
+  // d: as given; else the direction of dw_e's force; else the pattern's default axis.
+  const Vec3 force = dwe_.head<3>();
+  Vec3 d = s.direction.squaredNorm() > 0.0 ? s.direction
+           : force.squaredNorm() > 0.0     ? force
+                                           : default_direction(robot_.pattern());
+  d.normalize();
   dtrans_.setZero();
-  for (int c = 0; c < n_; ++c) {
-    dwe_(idx[c]) = s.dwe.size() ? s.dwe(c) : w_e(c);
-    dtrans_(idx[c]) = idx[c] < 3 ? d(idx[c]) : 0.0;  // d^T dp, dp = translation of dX
-  }
+  dtrans_.head<3>() = d.cwiseProduct(free_.head<3>());  // d^T dp, dp = translation of dX
   if (dtrans_.norm() < 1e-12) {  // d is orthogonal to every translation of the pattern (planar: y)
     out.tensions_bary.setZero();
     out.lam_bary.setZero();
-    return out.status = Status::InvalidInput;
+    return invalid("invalid input: direction d has no component along the translations of the motion pattern");
   }
+  out.direction = d;
   tension_scale_ = std::fmax(1.0, robot_.t_max().cwiseAbs().maxCoeff());
 
   // K(lam) = K0 + sum_j lam_j K_j  (K0 = K_p + K_g + sum_i t0_i A_i, K_j = sum_i N_ij A_i)
@@ -248,6 +261,8 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
     out.dX_so = out.dX_is = out.dX_bary;
     out.dpd_so = out.dpd_is = out.dpd_bary;
     out.residual = residual(f, out.tensions_is);
+    out.message = "infeasible: no tensions within [t_min, t_max] balance the wrench; the least-violating tensions "
+                  "are returned";
     return out.status = Status::Infeasible;
   }
 
@@ -318,6 +333,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
     out.lam_bary.setZero();
     out.dX_bary.setZero();
     out.dpd_bary = 0.0;
+    out.message = "singular: the stiffness matrix K is singular at every candidate";
     return out.status = Status::Singular;
   }
   out.lam_so = out.candidate_lam.col(out.chosen);
@@ -331,7 +347,23 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   out.tensions_is = out.tensions_is.cwiseMax(robot_.t_min()).cwiseMin(robot_.t_max());
   if (s.displacements) evaluate(out.lam_is, out.dpd_is, out.dX_is);
   out.residual = residual(f, out.tensions_is);
+  out.message = kNoMessage;
   return out.status = Status::Ok;
+}
+
+const char* SotdaSolver::check_settings(const SotdaSettings& s, int r, int capacity) {
+  if (!(std::isfinite(s.nu) && s.nu >= 0.0 && s.nu <= 1.0)) return "invalid input: nu must be in [0, 1]";
+  if (!all_finite(s.direction)) return "invalid input: direction has a non-finite entry";
+  if (s.dwe.size() != 0 && !all_finite(s.dwe)) return "invalid input: dwe has a non-finite entry";
+  if (!(s.optimal_tolerance > 0.0 && std::isfinite(s.optimal_tolerance)))
+    return "invalid input: optimal_tolerance must be a finite number > 0";
+  // The polytope (r >= 3) has vertices only: Grid and Optimal need r <= 2.
+  if ((s.mode == SotdaMode::Grid || s.mode == SotdaMode::Optimal) && r > 2)
+    return "invalid input: SOTDA modes grid and optimal need redundancy r <= 2 (use vertices or all_vertices)";
+  if (s.mode == SotdaMode::Grid && s.grid < 2) return "invalid input: grid must be at least 2 points per axis";
+  if (s.mode == SotdaMode::Grid && s.grid > capacity / s.grid)
+    return "invalid input: grid^2 exceeds the solver's candidate capacity (sotda_capacity)";
+  return nullptr;
 }
 
 // ---- Optimal mode ----------------------------------------------------------------------------

@@ -20,6 +20,22 @@ const char* to_string(TdaMethod method) {
   return "sotda";
 }
 
+const char* settings_group(TdaMethod method) {
+  switch (method) {
+    case TdaMethod::Sotda: return "sotda";
+    case TdaMethod::Qp: return "qp";
+    case TdaMethod::Lp:
+    case TdaMethod::OptimallySafe: return "lp";
+    case TdaMethod::Dykstra: return "dykstra";
+    case TdaMethod::Gradient: return "gradient";
+    case TdaMethod::Puncture: return "puncture";
+    case TdaMethod::Barycenter:
+    case TdaMethod::ClosedForm:
+    case TdaMethod::ImprovedClosedForm: return "";
+  }
+  return "";
+}
+
 bool tda_method_from_string(const char* name, TdaMethod& out) {
   for (int k = 0; k < kTdaMethodCount; ++k) {
     const auto method = static_cast<TdaMethod>(k);
@@ -58,12 +74,35 @@ bool reset_result(TdaResult& out, int m) {
   return true;
 }
 
+// What a status means when the method said nothing more specific.
+const char* generic_message(Status s) {
+  switch (s) {
+    case Status::Ok: return kNoMessage;
+    case Status::Infeasible:
+      return "infeasible: no tensions within [t_min, t_max] balance the wrench (heuristic methods: the method's "
+             "point lies outside them)";
+    case Status::Singular: return "singular: a matrix the method needs is singular at this pose";
+    case Status::NotConverged: return "not converged: the method reached its iteration cap";
+    case Status::InvalidInput: return "invalid input";
+  }
+  return "invalid input";
+}
+
+Status finish(TdaResult& out, Status st) {
+  out.status = st;
+  if (st == Status::Ok) out.message = kNoMessage;
+  else if (out.message == nullptr || out.message[0] == '\0') out.message = generic_message(st);
+  return st;
+}
+
 }  // namespace
 
 Status TensionDistribution::solve(TdaMethod method, const VecN& pose, const VecN& w_e, const TdaSettings& s,
                                   TdaResult& out) {
   if (update_geometry(robot_, pose, geometry_) == Status::InvalidInput) {
     reset_result(out, robot_.n_cables());
+    out.message = pose.size() != robot_.dof() ? "invalid input: the pose needs one value per coordinate of the pattern"
+                                              : "invalid input: the pose has a non-finite coordinate";
     return out.status = Status::InvalidInput;
   }
   return solve(method, geometry_, w_e, s, out);  // a zero-length cable is Singular there
@@ -71,36 +110,50 @@ Status TensionDistribution::solve(TdaMethod method, const VecN& pose, const VecN
 
 Status TensionDistribution::solve(TdaMethod method, const Geometry& geometry, const VecN& w_e, const TdaSettings& s,
                                   TdaResult& out) {
-  if (!reset_result(out, robot_.n_cables())) return out.status = Status::InvalidInput;
-  if (w_e.size() != robot_.dof() || !all_finite(w_e)) return out.status = Status::InvalidInput;
+  if (!reset_result(out, robot_.n_cables())) {
+    out.message = "invalid input: the result's tension vector is not one per cable";
+    return out.status = Status::InvalidInput;
+  }
+  if (w_e.size() != robot_.dof() || !all_finite(w_e)) {
+    out.message = w_e.size() != robot_.dof() ? "invalid input: w_e needs one value per coordinate of the pattern"
+                                             : "invalid input: w_e has a non-finite entry";
+    return out.status = Status::InvalidInput;
+  }
   const Status g = check_geometry(robot_, geometry);
-  if (g != Status::Ok) return out.status = g;
+  if (g != Status::Ok) {
+    out.message = g == Status::Singular ? "singular: a cable has zero length at this pose (no direction)"
+                                        : "invalid input: the geometry is not this robot's, or not finite";
+    return out.status = g;
+  }
   f_ = -(w_e + geometry.wg);  // W t = f
   const TdaProblem p{geometry.W, f_, robot_.t_min(), robot_.t_max()};
+  out.message = kNoMessage;
   if (method == TdaMethod::Sotda) {
-    out.status = sotda_.solve_checked(geometry, w_e, s.sotda, sotda_result_);  // checked above
+    const Status st = sotda_.solve_checked(geometry, w_e, s.sotda, sotda_result_);  // checked above
     out.tensions = sotda_result_.tensions_is;
-    if (out.status == Status::Ok || out.status == Status::Infeasible) {
+    out.message = sotda_result_.message;
+    if (st == Status::Ok || st == Status::Infeasible) {
       out.residual = sotda_result_.residual;  // |W t_IS - f|, computed by the solve
       out.bound_violation = bound_violation(p, out.tensions);
     } else {
       tda_measure(p, out);
     }
-    return out.status;
+    return finish(out, st);
   }
+  Status st = Status::InvalidInput;
   switch (method) {
     case TdaMethod::Sotda: break;
-    case TdaMethod::Barycenter: return barycenter_.solve(p, out);
-    case TdaMethod::Qp: return qp_.solve(p, s.qp, out);
-    case TdaMethod::Lp: return lp_.solve(p, s.lp, out);
-    case TdaMethod::OptimallySafe: return optimally_safe_.solve(p, s.lp, out);
-    case TdaMethod::Dykstra: return dykstra_.solve(p, s.dykstra, out);
-    case TdaMethod::Gradient: return gradient_.solve(p, s.gradient, out);
-    case TdaMethod::ClosedForm: return closed_form_.solve(p, out);
-    case TdaMethod::ImprovedClosedForm: return improved_closed_form_.solve(p, out);
-    case TdaMethod::Puncture: return puncture_.solve(p, s.puncture, out);
+    case TdaMethod::Barycenter: st = barycenter_.solve(p, out); break;
+    case TdaMethod::Qp: st = qp_.solve(p, s.qp, out); break;
+    case TdaMethod::Lp: st = lp_.solve(p, s.lp, out); break;
+    case TdaMethod::OptimallySafe: st = optimally_safe_.solve(p, s.lp, out); break;
+    case TdaMethod::Dykstra: st = dykstra_.solve(p, s.dykstra, out); break;
+    case TdaMethod::Gradient: st = gradient_.solve(p, s.gradient, out); break;
+    case TdaMethod::ClosedForm: st = closed_form_.solve(p, out); break;
+    case TdaMethod::ImprovedClosedForm: st = improved_closed_form_.solve(p, out); break;
+    case TdaMethod::Puncture: st = puncture_.solve(p, s.puncture, out); break;
   }
-  return out.status = Status::InvalidInput;
+  return finish(out, st);
 }
 
 }  // namespace cdpr

@@ -126,16 +126,16 @@ TEST_CASE("robot: validation names the field") {
   };
   auto d = cdpr_test::rowc_description();
   d.t_min(2) = 300.0;
-  expect_error(d, "cable 3: t_min = 300 > t_max = 200");
+  expect_error(d, "cables[2].t_min: t_min = 300 > t_max = 200");
   d = cdpr_test::rowc_description();
   d.t_min(0) = -1.0;
-  expect_error(d, "cable 1: t_min < 0");
+  expect_error(d, "cables[0].t_min: must be >= 0");
   d = cdpr_test::rowc_description();
   d.ES(4) = 0.0;
-  expect_error(d, "cable 5: E S must be > 0");
+  expect_error(d, "cables[4]: E S must be > 0");
   d = cdpr_test::rowc_description();
   d.exit_points(1, 6) = std::nan("");
-  expect_error(d, "exit_points: non-finite number (cable 7)");
+  expect_error(d, "cables[6].exit_point: not a finite number");
   d = cdpr_test::rowc_description();
   d.exit_points.conservativeResize(3, 5);
   d.anchor_points.conservativeResize(3, 5);
@@ -146,7 +146,18 @@ TEST_CASE("robot: validation names the field") {
   expect_error(d, "5 cables cannot control the 6 degrees of freedom");
   d = cdpr_test::rowc_description();
   d.exit_points.col(0) = Vec3(1.5 + 0.1, 0.35 - 0.05, 0.59 - 0.15);
-  expect_error(d, "cable 1: zero length at the home pose");
+  expect_error(d, "cables[0]: zero length at the home pose");
+  d = cdpr_test::rowc_description();
+  d.mass = std::nan("");
+  expect_error(d, "platform.mass: must be a finite number >= 0");
+  d.mass = -1.0;
+  expect_error(d, "platform.mass: must be a finite number >= 0");
+  d = cdpr_test::rowc_description();
+  d.winch.drum_radius = 0.0;
+  expect_error(d, "winch.drum_radius: must be a finite number > 0");
+  d = cdpr_test::rowc_description();
+  d.winch.torque_limit = std::nan("");
+  expect_error(d, "winch.torque_limit");
 }
 
 TEST_CASE("forward geometry: IK -> FK round trip to 1e-9 m, allocation-free") {

@@ -27,8 +27,8 @@ TEST_CASE("controller: feedforward tick equals the TDA of M a_d + b, encoders se
   ControllerSettings cs = pd_settings(6);
   cs.feedback = Feedback::TruePose;
   TdaSettings tda;
-  const WinchParameters winch;
-  Controller controller(robot, cs, TdaMethod::Qp, tda, winch, 1e-3);
+  const WinchParameters& winch = robot.winch();
+  Controller controller(robot, cs, TdaMethod::Qp, tda, 1e-3);
   ControllerInput in(robot);
   ControllerOutput out(robot);
   VecN q = robot.home_pose();
@@ -55,7 +55,7 @@ TEST_CASE("controller: feedforward tick equals the TDA of M a_d + b, encoders se
 
   // Encoders with the true cable lengths (no stretch): forward geometry returns the pose.
   cs.feedback = Feedback::Encoders;
-  Controller encoders(robot, cs, TdaMethod::Sotda, tda, winch, 1e-3);
+  Controller encoders(robot, cs, TdaMethod::Sotda, tda, 1e-3);
   encoders.reset(robot.home_pose(), VecX::Constant(m, 50.0));
   Geometry g(robot);
   update_geometry(robot, q, g);
@@ -78,7 +78,7 @@ TEST_CASE("controller: feedforward tick equals the TDA of M a_d + b, encoders se
   try {
     ControllerSettings bad = cs;
     bad.kp = VecN::Constant(3, 1.0);
-    Controller c(robot, bad, TdaMethod::Qp, tda, winch, 1e-3);
+    Controller c(robot, bad, TdaMethod::Qp, tda, 1e-3);
   } catch (const std::invalid_argument&) {
     threw = true;
   }
@@ -102,7 +102,7 @@ TEST_CASE("controller: the encoder twist is the time derivative of forward geome
     const Robot robot(d);
     const int m = robot.n_cables(), n = robot.dof();
     const ControllerSettings cs = pd_settings(n);
-    const WinchParameters winch;
+    const WinchParameters& winch = robot.winch();
     TdaSettings tda;
     VecN q = robot.home_pose();
     q(0) += 0.2;
@@ -137,7 +137,7 @@ TEST_CASE("controller: the encoder twist is the time derivative of forward geome
     mask_frozen(free, 1.0, WWt);
     const VecN gauss_newton = coordinates_from_screw(robot.pattern(), Vec6(-WWt.lu().solve((gf.W6 * l0_dot).cwiseProduct(free))));
 
-    Controller controller(robot, cs, TdaMethod::Qp, tda, winch, T);
+    Controller controller(robot, cs, TdaMethod::Qp, tda, T);
     controller.reset(q, VecX::Constant(m, 50.0));
     ControllerInput in(robot);
     ControllerOutput out(robot);
@@ -163,8 +163,8 @@ TEST_CASE("controller: a failed fit measures the least-squares twist of W W^T") 
   const Robot robot(cdpr_test::rowc_description());
   const int m = robot.n_cables();
   ControllerSettings cs = pd_settings(6);
-  const WinchParameters winch;
-  Controller controller(robot, cs, TdaMethod::Barycenter, TdaSettings{}, winch, 1e-3);
+  const WinchParameters& winch = robot.winch();
+  Controller controller(robot, cs, TdaMethod::Barycenter, TdaSettings{}, 1e-3);
   controller.reset(robot.home_pose(), VecX::Constant(m, 50.0));
   Geometry g(robot);
   update_geometry(robot, robot.home_pose(), g);

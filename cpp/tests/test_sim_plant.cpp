@@ -132,14 +132,14 @@ TEST_CASE("plant: equilibrium tensions give zero acceleration") {
       plant.cable_tensions(x, tc);
       CHECK((tc - t).norm() < 1e-9);
       // Holding torque: G tau = r t  (unlocked winches then have zero acceleration too).
-      const VecX tau = t * (pp.winch.drum_radius / pp.winch.gear_ratio);
+      const VecX tau = t * (robot.winch().drum_radius / robot.winch().gear_ratio);
       VecX dx(plant.state_size());
       plant.derivatives(x, tau, Vec6::Zero(), dx);
       CHECK(dx.segment<6>(7).norm() < 1e-9);
       CHECK(dx.head<7>().norm() == 0.0);
       // theta_ddot = (G tau - r t) / J: a tension round-off of ~1e-11 N (from l - l0 ~ 3 mm) is
       // amplified by r / J ~ 130, so the bound is relative to r t / J.
-      CHECK(dx.tail(2 * m).norm() < 1e-12 * pp.winch.drum_radius * t.norm() / plant.winch_inertia());
+      CHECK(dx.tail(2 * m).norm() < 1e-12 * robot.winch().drum_radius * t.norm() / plant.winch_inertia());
       if (variant == 1 && locked == 0)
         std::printf("  equilibrium: |a| = %.2e, |theta_ddot| = %.2e rad/s^2\n", dx.segment<6>(7).norm(),
                     dx.tail(m).norm());
@@ -272,7 +272,7 @@ TEST_CASE("plant: step halving shows 4th order for RK4 and 1st for semi-implicit
     dX << 0.0005, -0.001, 0.0003, 0.004, -0.002, 0.002;
     plant_test_displace(x0, dX);
     x0.segment<3>(7) << 0.005, 0.0, -0.01;
-    const VecX tau = t_eq * (pp.winch.drum_radius / pp.winch.gear_ratio);  // holding torques
+    const VecX tau = t_eq * (robot.winch().drum_radius / robot.winch().gear_ratio);  // holding torques
     auto run = [&](Integrator method, double dt) {
       VecX x = x0;
       const int steps = static_cast<int>(std::lround(horizon / dt));
@@ -410,7 +410,7 @@ TEST_CASE("plant: motor saturation and speed limit") {
   const int m = robot.n_cables();
   PlantParameters pp;
   Plant plant(robot, pp);
-  const WinchParameters& wp = pp.winch;
+  const WinchParameters& wp = robot.winch();
   VecX x;
   plant.initial_state(robot.home_pose(), VecX::Zero(m), x);
   const double over = 1.01 * wp.speed_limit / wp.gear_ratio;  // drum speed just past the limit
@@ -466,10 +466,11 @@ TEST_CASE("plant: motor saturation and speed limit") {
 }
 
 TEST_CASE("plant: derivatives and step allocate nothing") {
-  const Robot robot(cdpr_test::rowc_offset_description());
+  RobotDescription d = cdpr_test::rowc_offset_description();
+  d.winch.coulomb_friction = 0.01;
+  const Robot robot(d);
   PlantParameters pp;
   pp.damping_ratio = 0.05;
-  pp.winch.coulomb_friction = 0.01;
   Plant plant(robot, pp);
   PlantStepper stepper(plant);
   VecX x;
@@ -509,15 +510,17 @@ TEST_CASE("plant: accelerations and tensions match update_geometry and the maske
   for (Mat3X* points : {&seven.exit_points, &seven.anchor_points}) *points = points->leftCols(7).eval();
   for (VecX* values : {&seven.t_min, &seven.t_max, &seven.ES, &seven.l_extra}) *values = values->head(7).eval();
   for (int variant = 0; variant < 4; ++variant) {
-    const Robot robot(variant == 0   ? cdpr_test::rowc_offset_description()
-                      : variant == 1 ? cdpr_test::rowc_description()
-                      : variant == 2 ? cdpr_test::planar4_description()
-                                     : seven);
+    RobotDescription d = variant == 0   ? cdpr_test::rowc_offset_description()
+                         : variant == 1 ? cdpr_test::rowc_description()
+                         : variant == 2 ? cdpr_test::planar4_description()
+                                        : seven;
+    d.winch.viscous_friction = 0.01;
+    d.winch.coulomb_friction = 0.02;
+    const Robot robot(d);
+    const WinchParameters& winch = robot.winch();
     const int m = robot.n_cables();
     PlantParameters pp;
     pp.damping_ratio = 0.1;
-    pp.winch.viscous_friction = 0.01;
-    pp.winch.coulomb_friction = 0.02;
     Plant plant(robot, pp);
     for (int trial = 0; trial < 50; ++trial) {
       VecX x;
@@ -546,7 +549,7 @@ TEST_CASE("plant: accelerations and tensions match update_geometry and the maske
       V << x.segment<3>(7), x.segment<3>(10);
       for (int i = 0; i < m; ++i) {
         const double k = robot.ES()(i) / (l0(i) + robot.l_extra()(i));
-        const double e = g.l(i) - l0(i), e_dot = -g.W6.col(i).dot(V) + pp.winch.drum_radius * x(13 + m + i);
+        const double e = g.l(i) - l0(i), e_dot = -g.W6.col(i).dot(V) + winch.drum_radius * x(13 + m + i);
         t(i) = e > 0.0 ? std::fmax(0.0, k * e + 2.0 * pp.damping_ratio * std::sqrt(k * robot.mass()) * e_dot) : 0.0;
       }
       plant.cable_tensions(x, t_plant);
@@ -569,9 +572,9 @@ TEST_CASE("plant: accelerations and tensions match update_geometry and the maske
       plant.applied_torques(x, tau, applied);
       for (int i = 0; i < m; ++i) {
         const double rate = x(13 + m + i);
-        const double torque = pp.winch.gear_ratio * applied(i) - pp.winch.drum_radius * t(i) -
-                              pp.winch.viscous_friction * rate -
-                              pp.winch.coulomb_friction * std::tanh(rate / pp.winch.coulomb_smoothing);
+        const double torque = winch.gear_ratio * applied(i) - winch.drum_radius * t(i) -
+                              winch.viscous_friction * rate -
+                              winch.coulomb_friction * std::tanh(rate / winch.coulomb_smoothing);
         worst_winch = std::fmax(worst_winch, std::fabs(torque / plant.winch_inertia() - dx(13 + m + i)));
       }
     }

@@ -1,7 +1,9 @@
 // SOTDA on ROWC at X0 against the independent reference numbers (tests/data/rowc_x0.json, the
 // same values as below), the real-time rule against "optimal" and a brute-force grid, and the
 // allocation-free guarantee.
+#include <cmath>
 #include <random>
+#include <string>
 
 #include "alloc_counter.hpp"
 #include "cdpr/sotda.hpp"
@@ -84,9 +86,11 @@ TEST_CASE("sotda: bad settings, infeasible limits, allocation-free") {
   SotdaSettings s;
   s.nu = 1.5;
   CHECK(solver.solve(robot.home_pose(), rowc_we(), s, res) == Status::InvalidInput);
+  CHECK(std::string(res.message).find("nu") != std::string::npos);
   s.nu = 0.9;
-  s.direction = Vec3::Zero();
+  s.direction = Vec3(0.0, std::nan(""), 0.0);
   CHECK(solver.solve(robot.home_pose(), rowc_we(), s, res) == Status::InvalidInput);
+  CHECK(std::string(res.message).find("direction") != std::string::npos);
   s.direction = Vec3::UnitY();
   s.mode = SotdaMode::Grid;
   s.grid = 1000;
@@ -96,6 +100,7 @@ TEST_CASE("sotda: bad settings, infeasible limits, allocation-free") {
   huge(1) = 5000.0;  // no tension set within 10..200 N can hold that
   CHECK(solver.solve(robot.home_pose(), huge, s, res) == Status::Infeasible);
   CHECK(res.tensions_is.allFinite());
+  CHECK(std::string(res.message).rfind("infeasible", 0) == 0);
   for (SotdaMode mode : {SotdaMode::Vertices, SotdaMode::AllVertices, SotdaMode::Grid, SotdaMode::Optimal}) {
     s.mode = mode;
     s.grid = 30;
@@ -104,4 +109,36 @@ TEST_CASE("sotda: bad settings, infeasible limits, allocation-free") {
     CHECK(solver.solve(robot.home_pose(), rowc_we(), s, res) == Status::Ok);
     CHECK(scope.count() == 0);
   }
+}
+
+TEST_CASE("sotda: the default direction is dw_e's force, else the pattern's axis (planar robots)") {
+  // A planar robot moves in x-z: the old default d = y_b had no component there (InvalidInput).
+  const Robot robot(cdpr_test::planar4_description());
+  SotdaSolver solver(robot);
+  SotdaResult res(3, 4, 1, solver.capacity());
+  SotdaSettings s;
+  VecN we = VecN::Zero(3);
+  we << 3.0, -4.0, 0.5;  // [fx, fz, m_y]
+  CHECK(solver.solve(robot.home_pose(), we, s, res) == Status::Ok);
+  CHECK(std::string(res.message).empty());
+  CHECK_NEAR(res.direction.x(), 0.6, 1e-15);  // (3, 0, -4) / 5
+  CHECK_NEAR(res.direction.y(), 0.0, 0.0);
+  CHECK_NEAR(res.direction.z(), -0.8, 1e-15);
+  // d^T dp of the SO solution along that d, recomputed from its dX: dX = [dx, dz, dtheta].
+  CHECK_NEAR(res.dpd_so, 0.6 * res.dX_so(0) - 0.8 * res.dX_so(1), 1e-15);
+  // No force at all (a pure moment): the pattern's default axis, x_b.
+  we << 0.0, 0.0, 0.5;
+  CHECK(solver.solve(robot.home_pose(), we, s, res) == Status::Ok);
+  CHECK(res.direction == default_direction(MotionPattern::Planar1R2T));
+  CHECK(res.direction == Vec3::UnitX());
+  // A given direction out of the plane is still an error, with a reason.
+  s.direction = Vec3::UnitY();
+  CHECK(solver.solve(robot.home_pose(), we, s, res) == Status::InvalidInput);
+  CHECK(std::string(res.message).find("direction") != std::string::npos);
+  // ROWC: w_e along y gives d = y_b, the seed's choice.
+  const Robot rowc(cdpr_test::rowc_description());
+  SotdaSolver rowc_solver(rowc);
+  SotdaResult r6(6, 8, 2, rowc_solver.capacity());
+  CHECK(rowc_solver.solve(rowc.home_pose(), rowc_we(), SotdaSettings{}, r6) == Status::Ok);
+  CHECK(r6.direction == Vec3::UnitY());
 }

@@ -18,7 +18,7 @@ namespace {
 Robot make_robot(const std::string& name, const std::string& pattern, const RowMatX& exit_points,
                  const RowMatX& anchor_points, const VecX& t_min, const VecX& t_max, const VecX& ES,
                  const VecX& l_extra, double mass, const Vec3& com, const Mat3& inertia, const Vec3& gravity,
-                 const VecX& home_pose) {
+                 const VecX& home_pose, const WinchParameters& winch) {
   RobotDescription d;
   d.name = name;
   if (!motion_pattern_from_string(pattern, d.pattern))
@@ -36,6 +36,7 @@ Robot make_robot(const std::string& name, const std::string& pattern, const RowM
   d.inertia = inertia;
   d.gravity = gravity;
   d.home_pose = home_pose;
+  d.winch = winch;
   try {
     return Robot(std::move(d));
   } catch (const std::invalid_argument& e) {
@@ -76,10 +77,46 @@ Array per_pose(const Robot& robot, const In2& poses, std::initializer_list<size_
 }  // namespace
 
 void bind_robot(nb::module_& m) {
+  // The motion patterns: names, degrees of freedom, the rows of a 6-D screw or wrench each keeps,
+  // and the default lateral axis (robot.hpp). Python reads them from here.
+  nb::dict patterns;
+  for (MotionPattern p : {MotionPattern::Spatial3R3T, MotionPattern::Planar1R2T, MotionPattern::Point3T,
+                          MotionPattern::Point2T}) {
+    nb::list rows;
+    for (int c = 0; c < dof(p); ++c) rows.append(screw_indices(p)[c]);
+    nb::dict info;
+    info["dof"] = dof(p);
+    info["rows"] = nb::tuple(rows);
+    info["default_direction"] = Vec3(default_direction(p));
+    patterns[to_string(p)] = info;
+  }
+  m.attr("PATTERNS") = patterns;
+
+  // The winch (winch.hpp): its fields in declaration order, for cdpr.WinchParameters.
+  nb::class_<WinchParameters> winch(m, "WinchParameters");
+  winch.def(nb::init<>());
+  nb::list winch_fields;
+  auto field = [&](const char* name, double WinchParameters::*member) {
+    winch.def_rw(name, member);
+    winch_fields.append(name);
+  };
+  field("drum_radius", &WinchParameters::drum_radius);
+  field("gear_ratio", &WinchParameters::gear_ratio);
+  field("rotor_inertia", &WinchParameters::rotor_inertia);
+  field("drum_inertia", &WinchParameters::drum_inertia);
+  field("viscous_friction", &WinchParameters::viscous_friction);
+  field("coulomb_friction", &WinchParameters::coulomb_friction);
+  field("coulomb_smoothing", &WinchParameters::coulomb_smoothing);
+  field("torque_limit", &WinchParameters::torque_limit);
+  field("speed_limit", &WinchParameters::speed_limit);
+  winch.def_prop_ro("max_tension", [](const WinchParameters& w) { return max_tension(w); });
+  m.attr("WINCH_FIELDS") = nb::tuple(winch_fields);
+
   nb::class_<Robot>(m, "Robot", "The immutable robot model of the C++ core (see cdpr.Robot)")
       .def(nb::new_(&make_robot), nb::arg("name"), nb::arg("motion_pattern"), nb::arg("exit_points"),
            nb::arg("anchor_points"), nb::arg("t_min"), nb::arg("t_max"), nb::arg("ES"), nb::arg("l_extra"),
-           nb::arg("mass"), nb::arg("com"), nb::arg("inertia"), nb::arg("gravity"), nb::arg("home_pose"))
+           nb::arg("mass"), nb::arg("com"), nb::arg("inertia"), nb::arg("gravity"), nb::arg("home_pose"),
+           nb::arg("winch"))
       .def_prop_ro("name", &Robot::name)
       .def_prop_ro("motion_pattern", [](const Robot& r) { return std::string(to_string(r.pattern())); })
       .def_prop_ro("n_cables", &Robot::n_cables)
@@ -94,7 +131,8 @@ void bind_robot(nb::module_& m) {
       .def_prop_ro("com", [](const Robot& r) { return Vec3(r.com()); })
       .def_prop_ro("inertia", [](const Robot& r) { return Mat3(r.inertia()); })
       .def_prop_ro("gravity", [](const Robot& r) { return Vec3(r.gravity()); })
-      .def_prop_ro("home_pose", [](const Robot& r) { return VecX(r.home_pose()); });
+      .def_prop_ro("home_pose", [](const Robot& r) { return VecX(r.home_pose()); })
+      .def_prop_ro("winch", [](const Robot& r) { return r.winch(); });
 
   m.def("cable_lengths", [](const Robot& robot, const In2& poses) {
     const size_t mc = robot.n_cables();
@@ -165,7 +203,7 @@ void bind_robot(nb::module_& m) {
         ForwardGeometryResult result;
         fk.solve(lengths, VecN(guess), settings, result);
         return std::make_tuple(std::string(to_string(result.status)), VecX(result.pose), result.iterations,
-                               result.residual);
+                               result.residual, std::string(result.message));
       },
       nb::arg("robot"), nb::arg("lengths"), nb::arg("guess"), nb::arg("max_iterations"), nb::arg("tolerance"));
 }

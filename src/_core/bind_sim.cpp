@@ -24,19 +24,6 @@ nb::ndarray<nb::numpy, double, nb::ndim<2>> rows_of(MatX&& columns) {
   return nb::ndarray<nb::numpy, double, nb::ndim<2>>(owned->data(), 2, shape, owner);
 }
 
-WinchParameters winch_from(const nb::dict& w) {
-  WinchParameters wp;
-  wp.drum_radius = nb::cast<double>(w["drum_radius"]);
-  wp.gear_ratio = nb::cast<double>(w["gear_ratio"]);
-  wp.rotor_inertia = nb::cast<double>(w["rotor_inertia"]);
-  wp.drum_inertia = nb::cast<double>(w["drum_inertia"]);
-  wp.viscous_friction = nb::cast<double>(w["viscous_friction"]);
-  wp.coulomb_friction = nb::cast<double>(w["coulomb_friction"]);
-  wp.torque_limit = nb::cast<double>(w["torque_limit"]);
-  wp.speed_limit = nb::cast<double>(w["speed_limit"]);
-  return wp;
-}
-
 ControllerSettings controller_from(const nb::dict& o) {
   ControllerSettings c;
   c.kp = nb::cast<VecX>(o["kp"]);
@@ -86,7 +73,6 @@ nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_
   if (integrator == "rk4") s.integrator = Integrator::Rk4;
   else if (integrator == "semi_implicit_euler") s.integrator = Integrator::SemiImplicitEuler;
   else raise_value("integrator: expected 'rk4' or 'semi_implicit_euler', got '" + integrator + "'");
-  s.plant.winch = winch_from(nb::cast<nb::dict>(o["winch"]));
   s.plant.damping_ratio = nb::cast<double>(o["damping_ratio"]);
   s.plant.winches_locked = nb::cast<bool>(o["winches_locked"]);
   s.controller = controller_from(o);
@@ -100,6 +86,13 @@ nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_
     };
   }
 
+  if (o.contains("faults")) {
+    const nb::dict f = nb::cast<nb::dict>(o["faults"]);
+    s.faults.snap_time = nb::cast<VecX>(f["snap_time"]);
+    s.faults.freeze_start = nb::cast<VecX>(f["freeze_start"]);
+    s.faults.freeze_end = nb::cast<VecX>(f["freeze_end"]);
+  }
+
   const ExternalWrench ext = external_from(nb::cast<nb::dict>(o["external"]));
 
   Simulation sim(robot, s);
@@ -108,6 +101,7 @@ nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_
   const Status st = sim.run(columns(pose_d), columns(twist_d), columns(twist_rate_d), ext, log);
   nb::dict out;
   out["status"] = std::string(to_string(st));
+  out["message"] = std::string(log.message);
   out["time"] = log.time;
   // The logs are n x ticks column-major, the memory of (ticks, n) C-ordered arrays: handed over
   // without a copy.
@@ -118,7 +112,11 @@ nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_
   out["tensions_cmd"] = rows_of(std::move(log.tensions_cmd));
   out["l0"] = rows_of(std::move(log.l0));
   out["motor_torque"] = rows_of(std::move(log.motor_torque));
-  out["slack"] = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>(log.slack.transpose());
+  using RowMatI = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  out["slack"] = RowMatI(log.slack.transpose());
+  out["saturated"] = RowMatI(log.saturated.transpose());
+  out["speed_limited"] = RowMatI(log.speed_limited.transpose());
+  out["fk_failed_at"] = Eigen::VectorXi(log.fk_failed_at);
   out["tda_status"] = Eigen::VectorXi(log.tda_status);  // Status codes; names in "status_names"
   nb::list names;
   for (int code = 0; code <= static_cast<int>(Status::InvalidInput); ++code)
@@ -128,6 +126,7 @@ nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_
   out["tda_failed"] = log.tda_failed;
   out["slack_ticks"] = log.slack_ticks;
   out["fk_failed"] = log.fk_failed;
+  out["saturated_ticks"] = log.saturated_ticks;
   out["max_motor_tension"] = sim.plant().max_motor_tension();
   return out;
 }
@@ -137,8 +136,7 @@ nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_
 // The controller alone, one tick per call, for plants outside the C++ loop (MuJoCo, hardware).
 struct PyController {
   PyController(const Robot& robot, const nb::dict& o, const TdaSettings& tda)
-      : controller(robot, controller_from(o), method_from(o), tda, winch_from(nb::cast<nb::dict>(o["winch"])),
-                   1.0 / nb::cast<double>(o["control_rate"])),
+      : controller(robot, controller_from(o), method_from(o), tda, 1.0 / nb::cast<double>(o["control_rate"])),
         in(robot),
         out(robot) {}
   Controller controller;
@@ -148,14 +146,8 @@ struct PyController {
 
 // The winches' torque limits (saturation, speed limit) for a plant outside the C++ loop.
 struct PyWinches {
-  PyWinches(const Robot& robot, const nb::dict& winch)
-      : plant(robot, [&] {
-          PlantParameters p;
-          p.winch = winch_from(winch);
-          return p;
-        }()),
-        x(VecX::Zero(plant.state_size())),
-        applied(VecX::Zero(robot.n_cables())) {}
+  explicit PyWinches(const Robot& robot)
+      : plant(robot, PlantParameters{}), x(VecX::Zero(plant.state_size())), applied(VecX::Zero(robot.n_cables())) {}
   Plant plant;
   VecX x, applied;
 };
@@ -181,6 +173,7 @@ void bind_sim(nb::module_& m) {
             const Status st = c.controller.update(c.in, c.out);
             nb::dict r;
             r["status"] = std::string(to_string(st));
+            r["message"] = std::string(c.out.message);
             r["tau"] = c.out.tau;
             r["tensions"] = c.out.tensions;
             r["pose_measured"] = VecX(c.out.pose_measured);
@@ -202,6 +195,7 @@ void bind_sim(nb::module_& m) {
                                         external_from(nb::cast<nb::dict>(o["external"])), x, tensions);
         nb::dict out;
         out["status"] = std::string(to_string(st));
+        out["message"] = std::string(st == Status::Ok ? "" : "the start state cannot be found at the first pose");
         out["tensions"] = tensions;
         out["l0_ref"] = VecX(plant.l0_ref());
         return out;
@@ -216,7 +210,7 @@ void bind_sim(nb::module_& m) {
       },
       nb::arg("external"), nb::arg("time"), nb::arg("state"));
   nb::class_<PyWinches>(m, "Winches")
-      .def(nb::init<const Robot&, const nb::dict&>(), nb::arg("robot"), nb::arg("winch"), nb::keep_alive<1, 2>())
+      .def(nb::init<const Robot&>(), nb::arg("robot"), nb::keep_alive<1, 2>())
       .def(
           "applied_torques",
           [](PyWinches& w, const VecX& theta_dot, const VecX& tau) {
@@ -227,6 +221,47 @@ void bind_sim(nb::module_& m) {
             return w.applied;
           },
           nb::arg("theta_dot"), nb::arg("tau"));
+  // The wrench M(X) [a; alpha] + b(X, w) (platform.hpp) the cables and the external wrench must
+  // produce to follow a trajectory, per pose: poses (N, n), twists and twist rates (N, n, screw
+  // rows of the pattern); returns (N, n) in the pattern's rows.
+  m.def(
+      "platform_wrench",
+      [](const Robot& robot, const In2& poses, const In2& twists, const In2& rates) {
+        const size_t N = poses.shape(0), n = robot.dof();
+        if (poses.shape(1) != n || twists.shape(1) != n || rates.shape(1) != n || twists.shape(0) != N ||
+            rates.shape(0) != N)
+          raise_value("poses, twists, twist rates: expected three (N, " + std::to_string(n) + ") arrays");
+        Array out = new_array({N, n});
+        for (size_t k = 0; k < N; ++k) {
+          const Pose P = pose_from_coordinates(robot.pattern(), row_n(poses, k));
+          const Vec6 w = screw_from_coordinates(robot.pattern(), row_n(twists, k));
+          const Vec6 a = screw_from_coordinates(robot.pattern(), row_n(rates, k));
+          const VecN wrench = coordinates_from_screw(robot.pattern(), platform_wrench(robot, P.R, a.head<3>(), a.tail<3>(), w.tail<3>()));
+          for (size_t c = 0; c < n; ++c) data(out)[k * n + c] = wrench(c);
+        }
+        return out;
+      },
+      nb::arg("robot"), nb::arg("poses"), nb::arg("twists"), nb::arg("twist_rates"));
+  // The plant's state [p, q, v, w, theta = 0, theta_dot = 0] (plant.hpp) at poses (N, n) moving
+  // with twists (N, n, screw rows of the pattern): what a state-dependent external wrench reads.
+  m.def(
+      "plant_states",
+      [](const Robot& robot, const In2& poses, const In2& twists) {
+        const size_t N = poses.shape(0), n = robot.dof(), size = 13 + 2 * robot.n_cables();
+        if (poses.shape(1) != n || twists.shape(1) != n || twists.shape(0) != N)
+          raise_value("poses, twists: expected two (N, " + std::to_string(n) + ") arrays");
+        Array out = new_array({N, size});
+        for (size_t k = 0; k < N; ++k) {
+          const Pose P = pose_from_coordinates(robot.pattern(), row_n(poses, k));
+          const Vec6 w = screw_from_coordinates(robot.pattern(), row_n(twists, k));
+          double* state = data(out) + k * size;
+          Eigen::Map<Vec3>{state} = P.p;
+          Eigen::Map<Eigen::Vector4d>{state + 3} = quaternion_from_rotation(P.R);
+          Eigen::Map<Vec6>{state + 7} = w;
+        }
+        return out;
+      },
+      nb::arg("robot"), nb::arg("poses"), nb::arg("twists"));
   m.def("simulate", &run_simulation, nb::arg("robot"), nb::arg("pose_d"), nb::arg("twist_d"), nb::arg("twist_rate_d"),
         nb::arg("options"), nb::arg("tda"));
   m.def(

@@ -15,14 +15,38 @@ using namespace cdpr_py;
 
 namespace {
 
+std::string method_names() {
+  std::string names;
+  for (int k = 0; k < kTdaMethodCount; ++k) names += std::string(k ? ", " : "") + to_string(static_cast<TdaMethod>(k));
+  return names;
+}
+
 TdaMethod method_from(const std::string& name) {
   TdaMethod m;
   if (!tda_method_from_string(name.c_str(), m))
-    raise_value("method: unknown method '" + name +
-                "' (expected sotda, barycenter, qp, lp, optimally_safe, dykstra, gradient, closed_form, "
-                "improved_closed_form or puncture)");
+    raise_value("method: unknown method '" + name + "' (expected one of " + method_names() + ")");
   return m;
 }
+
+// Binds a settings struct field by field, recording the field names: the option table of a
+// method (cdpr.solve's options, the CLI's --option) is read from here.
+template <typename S>
+struct SettingsBinder {
+  nb::class_<S> cls;
+  nb::list names;
+  template <typename T>
+  SettingsBinder& field(const char* name, T S::*member) {
+    cls.def_rw(name, member);
+    names.append(name);
+    return *this;
+  }
+  template <typename Get, typename Set>
+  SettingsBinder& property(const char* name, Get get, Set set) {
+    cls.def_prop_rw(name, get, set);
+    names.append(name);
+    return *this;
+  }
+};
 
 void check_size(const VecX& v, int n, const char* what) {
   if (v.size() != n) raise_value(std::string(what) + ": expected " + std::to_string(n) + " values, got " + std::to_string(v.size()));
@@ -36,12 +60,22 @@ nb::dict feasible_set(const Robot& robot, const VecX& pose, const VecX& w_e) {
   Status st = update_geometry(robot, VecN(pose), g);
   nb::dict out;
   out["status"] = std::string(to_string(st));
-  if (st != Status::Ok) return out;
+  if (st != Status::Ok) {
+    out["message"] = std::string(st == Status::Singular ? "singular: a cable has zero length at this pose (no direction)"
+                                                        : "invalid input: the pose has a non-finite coordinate");
+    return out;
+  }
   const VecN f = -(VecN(w_e) + g.wg);
   BarycenterSolver solver(robot.dof(), robot.n_cables());
   TdaResult res(robot.n_cables());
   st = solver.solve(TdaProblem{g.W, f, robot.t_min(), robot.t_max()}, res);
   out["status"] = std::string(to_string(st));
+  out["message"] = std::string(st == Status::Ok ? kNoMessage
+                               : res.message[0] ? res.message
+                               : st == Status::Infeasible
+                                   ? "infeasible: no tensions within [t_min, t_max] balance the wrench; the least-violating "
+                                     "tensions are returned"
+                                   : "singular: the wrench matrix W is rank deficient at this pose");
   out["t0"] = VecX(solver.tension_space().t0);
   out["N"] = MatX(solver.tension_space().N);
   out["f"] = VecX(f);
@@ -90,6 +124,7 @@ void store_sotda(const SotdaResult& s, nb::dict& out) {
   out["candidate_dpd"] = VecX(s.candidate_dpd.head(s.count));
   out["chosen"] = s.chosen;
   out["fallback_used"] = s.fallback_used;
+  out["direction"] = Vec3(s.direction);
 }
 
 struct PyTda {
@@ -101,44 +136,57 @@ struct PyTda {
 }  // namespace
 
 void bind_tda(nb::module_& m) {
-  nb::class_<SotdaSettings>(m, "SotdaSettings")
-      .def(nb::init<>())
-      .def_rw("nu", &SotdaSettings::nu)
-      .def_rw("direction", &SotdaSettings::direction)
-      .def_prop_rw("dwe", [](const SotdaSettings& s) { return VecX(s.dwe); },
-                   [](SotdaSettings& s, const VecX& v) {
-                     if (v.size() > kMaxDof) raise_value("dwe: at most 6 values");
-                     s.dwe = v;
-                   })
-      .def_prop_rw("mode", [](const SotdaSettings& s) { return std::string(to_string(s.mode)); },
-                   [](SotdaSettings& s, const std::string& name) {
-                     if (!sotda_mode_from_string(name.c_str(), s.mode))
-                       raise_value("mode: unknown SOTDA mode '" + name + "' (expected vertices, all_vertices, grid or optimal)");
-                   })
-      .def_rw("grid", &SotdaSettings::grid)
-      .def_rw("optimal_tolerance", &SotdaSettings::optimal_tolerance);
-  nb::class_<QpSettings>(m, "QpSettings")
-      .def(nb::init<>())
-      .def_rw("max_iterations", &QpSettings::max_iterations)
-      .def_rw("tolerance", &QpSettings::tolerance);
-  nb::class_<LpSettings>(m, "LpSettings")
-      .def(nb::init<>())
-      .def_rw("max_iterations", &LpSettings::max_iterations)
-      .def_rw("tolerance", &LpSettings::tolerance);
-  nb::class_<DykstraSettings>(m, "DykstraSettings")
-      .def(nb::init<>())
-      .def_rw("max_iterations", &DykstraSettings::max_iterations)
-      .def_rw("tolerance", &DykstraSettings::tolerance)
-      .def_rw("feasibility_tolerance", &DykstraSettings::feasibility_tolerance)
-      .def_rw("t_ref", &DykstraSettings::t_ref);
-  nb::class_<GradientSettings>(m, "GradientSettings")
-      .def(nb::init<>())
-      .def_rw("p", &GradientSettings::p)
-      .def_rw("max_iterations", &GradientSettings::max_iterations)
-      .def_rw("tolerance", &GradientSettings::tolerance);
-  nb::class_<PunctureSettings>(m, "PunctureSettings")
-      .def(nb::init<>())
-      .def_rw("use_improved_closed_form", &PunctureSettings::use_improved_closed_form);
+  nb::dict fields;  // settings group -> its option names
+  {
+    SettingsBinder<SotdaSettings> b{nb::class_<SotdaSettings>(m, "SotdaSettings").def(nb::init<>())};
+    b.field("nu", &SotdaSettings::nu)
+        .field("direction", &SotdaSettings::direction)
+        .property(
+            "dwe", [](const SotdaSettings& s) { return VecX(s.dwe); },
+            [](SotdaSettings& s, const VecX& v) {
+              if (v.size() > kMaxDof) raise_value("dwe: at most 6 values");
+              s.dwe = v;
+            })
+        .property(
+            "mode", [](const SotdaSettings& s) { return std::string(to_string(s.mode)); },
+            [](SotdaSettings& s, const std::string& name) {
+              if (!sotda_mode_from_string(name.c_str(), s.mode))
+                raise_value("mode: unknown SOTDA mode '" + name + "' (expected vertices, all_vertices, grid or optimal)");
+            })
+        .field("grid", &SotdaSettings::grid)
+        .field("optimal_tolerance", &SotdaSettings::optimal_tolerance);
+    fields["sotda"] = b.names;
+  }
+  {
+    SettingsBinder<QpSettings> b{nb::class_<QpSettings>(m, "QpSettings").def(nb::init<>())};
+    b.field("max_iterations", &QpSettings::max_iterations).field("tolerance", &QpSettings::tolerance);
+    fields["qp"] = b.names;
+  }
+  {
+    SettingsBinder<LpSettings> b{nb::class_<LpSettings>(m, "LpSettings").def(nb::init<>())};
+    b.field("max_iterations", &LpSettings::max_iterations).field("tolerance", &LpSettings::tolerance);
+    fields["lp"] = b.names;
+  }
+  {
+    SettingsBinder<DykstraSettings> b{nb::class_<DykstraSettings>(m, "DykstraSettings").def(nb::init<>())};
+    b.field("max_iterations", &DykstraSettings::max_iterations)
+        .field("tolerance", &DykstraSettings::tolerance)
+        .field("feasibility_tolerance", &DykstraSettings::feasibility_tolerance)
+        .field("t_ref", &DykstraSettings::t_ref);
+    fields["dykstra"] = b.names;
+  }
+  {
+    SettingsBinder<GradientSettings> b{nb::class_<GradientSettings>(m, "GradientSettings").def(nb::init<>())};
+    b.field("p", &GradientSettings::p)
+        .field("max_iterations", &GradientSettings::max_iterations)
+        .field("tolerance", &GradientSettings::tolerance);
+    fields["gradient"] = b.names;
+  }
+  {
+    SettingsBinder<PunctureSettings> b{nb::class_<PunctureSettings>(m, "PunctureSettings").def(nb::init<>())};
+    b.field("use_improved_closed_form", &PunctureSettings::use_improved_closed_form);
+    fields["puncture"] = b.names;
+  }
   nb::class_<TdaSettings>(m, "TdaSettings")
       .def(nb::init<>())
       .def_rw("sotda", &TdaSettings::sotda)
@@ -147,6 +195,25 @@ void bind_tda(nb::module_& m) {
       .def_rw("dykstra", &TdaSettings::dykstra)
       .def_rw("gradient", &TdaSettings::gradient)
       .def_rw("puncture", &TdaSettings::puncture);
+  // The method table: names in enum order, and each method's settings group and option names.
+  nb::list methods;
+  nb::dict options;
+  for (int k = 0; k < kTdaMethodCount; ++k) {
+    const TdaMethod method = static_cast<TdaMethod>(k);
+    methods.append(to_string(method));
+    const std::string group = settings_group(method);
+    options[to_string(method)] = nb::make_tuple(group, group.empty() ? nb::list() : nb::list(fields[group.c_str()]));
+  }
+  m.attr("METHODS") = nb::tuple(methods);
+  m.attr("METHOD_OPTIONS") = options;
+  nb::list modes;
+  for (SotdaMode mode : {SotdaMode::Vertices, SotdaMode::AllVertices, SotdaMode::Grid, SotdaMode::Optimal})
+    modes.append(to_string(mode));
+  m.attr("SOTDA_MODES") = nb::tuple(modes);
+  nb::list statuses;
+  for (int code = 0; code <= static_cast<int>(Status::InvalidInput); ++code) statuses.append(to_string(static_cast<Status>(code)));
+  m.attr("STATUSES") = nb::tuple(statuses);
+  m.attr("FEASIBILITY_TOLERANCE") = kFeasibilityTolerance;
 
   m.def("feasible_set", &feasible_set, nb::arg("robot"), nb::arg("pose"), nb::arg("wrench"));
 
@@ -161,6 +228,7 @@ void bind_tda(nb::module_& m) {
              self.tda.solve(tm, VecN(pose), VecN(w_e), s, res);
              nb::dict out;
              out["status"] = std::string(to_string(res.status));
+             out["message"] = std::string(res.message);
              out["tensions"] = VecX(res.tensions);
              out["iterations"] = res.iterations;
              out["residual"] = res.residual;
@@ -179,7 +247,7 @@ void bind_tda(nb::module_& m) {
           raise_value("poses and wrenches: expected two (N, " + std::to_string(n) + ") arrays");
         Array tensions = new_array({N, mc}), residual = new_array({N}), violation = new_array({N}),
               dpd = new_array({N}), iterations = new_array({N});
-        std::vector<std::string> status(N);
+        std::vector<std::string> status(N), message(N);
         TdaResult res(mc);
         for (size_t k = 0; k < N; ++k) {
           self.tda.solve(tm, row_n(poses, k), row_n(wrenches, k), s, res);
@@ -189,6 +257,7 @@ void bind_tda(nb::module_& m) {
           data(iterations)[k] = res.iterations;
           data(dpd)[k] = tm == TdaMethod::Sotda ? self.tda.sotda().dpd_is : std::nan("");
           status[k] = to_string(res.status);
+          message[k] = res.message;
         }
         nb::dict out;
         out["tensions"] = tensions;
@@ -197,6 +266,7 @@ void bind_tda(nb::module_& m) {
         out["iterations"] = iterations;
         out["dpd"] = dpd;
         out["status"] = status;
+        out["message"] = message;
         return out;
       });
 }

@@ -5,11 +5,14 @@
 """
 
 from cdpr.pose import pose_from_quaternion, pose_from_rotation, rotation_matrix
-from cdpr.robot import ForwardGeometryResult, Robot, load_robot, shipped_models
+from cdpr.robot import ForwardGeometryResult, Robot, RobotWarning, load_robot, shipped_models
 from cdpr.robot_file import RobotFileError
 from cdpr import trajectory
-from cdpr.sim_result import SimulationResult
-from cdpr.simulate import ExternalWrench, WinchParameters, default_gains, settle, simulate
+from cdpr import patterns
+from cdpr.sim_result import Event, SimulationResult
+from cdpr.simulate import (ExternalWrench, Fault, PathCheck, SimulationWarning, check_path, default_gains, settle,
+                           simulate)
+from cdpr.winch import WinchParameters
 from cdpr import tuning
 from cdpr.controller import Controller, ControllerOutput
 from cdpr.solve import (METHODS, SOTDA_MODES, FeasibleSet, SotdaCandidates, TdaSolution, TensionDistribution,
@@ -19,6 +22,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "Robot",
+    "RobotWarning",
     "RobotFileError",
     "ForwardGeometryResult",
     "load_robot",
@@ -39,6 +43,12 @@ __all__ = [
     "simulate",
     "settle",
     "ExternalWrench",
+    "Fault",
+    "PathCheck",
+    "SimulationWarning",
+    "check_path",
+    "Event",
+    "patterns",
     "Controller",
     "ControllerOutput",
     "WinchParameters",

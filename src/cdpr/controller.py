@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike
 
 from cdpr import _core
 from cdpr.robot import Robot
-from cdpr.simulate import ROWC_WINCH, WinchParameters, controller_options
+from cdpr.simulate import controller_options
 
 __all__ = ["Controller", "ControllerOutput"]
 
@@ -32,6 +32,7 @@ class ControllerOutput:
     status: str
     fk_failed: bool
     twist_measured: np.ndarray
+    message: str = ""  # why the status is not "ok"
 
 
 class Controller:
@@ -40,6 +41,7 @@ class Controller:
     Parameters
     ----------
     robot : Robot
+        Its winches (``robot.winch``: drum radius and gear ratio) turn tensions into motor torques.
     method : str
         The TDA (any of ``cdpr.METHODS``).
     kp, kd : array_like (n,), optional
@@ -48,8 +50,6 @@ class Controller:
         Encoders: the pose from forward geometry of the unstrained lengths.
     control_rate : float
         Ticks per second (the measured twist predicts the next forward-geometry guess).
-    winch : WinchParameters
-        Drum radius and gear ratio turn tensions into motor torques.
     friction_compensation : bool
     **tda_options
         Options of the method (``nu``, ``dwe``, ``direction``, ...; see :func:`cdpr.solve`).
@@ -68,11 +68,11 @@ class Controller:
 
     def __init__(self, robot: Robot, *, method: str = "sotda", kp: ArrayLike | None = None,
                  kd: ArrayLike | None = None, feedback: str = "encoders", control_rate: float = 1000.0,
-                 winch: WinchParameters = ROWC_WINCH, friction_compensation: bool = False, **tda_options: Any):
+                 friction_compensation: bool = False, **tda_options: Any):
         self.robot = robot
         self.feedback = feedback
         options, settings = controller_options(robot, method=method, kp=kp, kd=kd, feedback=feedback,
-                                               control_rate=control_rate, winch=winch,
+                                               control_rate=control_rate,
                                                friction_compensation=friction_compensation,
                                                nominal_wrench=np.zeros(6), **tda_options)
         self._core = _core.Controller(robot.core, options, settings)
@@ -117,11 +117,11 @@ class Controller:
                               zeros if twist_d is None else self._vector(twist_d, n, "twist_d"),
                               zeros if twist_rate_d is None else self._vector(twist_rate_d, n, "twist_rate_d"))
         if r["status"] == "invalid_input":
-            raise ValueError("Controller.update: a reading or reference is not finite")
+            raise ValueError(f"Controller.update: {r['message']}")
         return ControllerOutput(tau=np.asarray(r["tau"]), tensions=np.asarray(r["tensions"]),
                                 pose_measured=np.asarray(r["pose_measured"]),
                                 twist_measured=np.asarray(r["twist_measured"]), status=r["status"],
-                                fk_failed=bool(r["fk_failed"]))
+                                fk_failed=bool(r["fk_failed"]), message="" if r["status"] == "ok" else r["message"])
 
     @staticmethod
     def _vector(v: ArrayLike, size: int, name: str) -> np.ndarray:

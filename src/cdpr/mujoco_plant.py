@@ -73,7 +73,8 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     dt : float
         MuJoCo's time step.
     winch : cdpr.WinchParameters or None
-        None locks the winches: the tendons run from the exit points, with no carriage.
+        The winches (``robot.winch``), or None to lock them: the tendons then run from the exit
+        points, with no carriage.
     integrator : str
         MuJoCo's integrator ("RK4" or "Euler").
 
@@ -146,8 +147,7 @@ def set_cable_stiffness(model: Any, data: Any, robot: Robot, l0_ref: np.ndarray,
     return l0
 
 
-def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, options: dict, settings: Any,
-        winch: Any) -> dict:
+def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, options: dict, settings: Any) -> dict:
     """The closed loop with MuJoCo as the plant; returns the same dictionary as ``_core.simulate``
     (called by ``cdpr.simulate(plant="mujoco")``, which checks the arguments)."""
     mujoco = _mujoco()
@@ -159,15 +159,14 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
     locked = options["winches_locked"]
     zeta = options["damping_ratio"]
     external = options["external"]
-    w_spec = options["winch"]
-    r, G = w_spec["drum_radius"], w_spec["gear_ratio"]
+    winch = robot.winch
+    r, G = winch.drum_radius, winch.gear_ratio
     ticks = len(X)
-    fail = {"status": "invalid_input"}
 
     # The built-in simulator's start: at rest at X[0], holding the TDA's tensions for the wrench at t = 0.
     start = _core.start_at_rest(robot.core, options, settings, X[0])
     if start["status"] != "ok":
-        return {**fail, "status": start["status"]}
+        return {"status": start["status"], "message": f"{start['status']}: {start['message']}"}
     tensions0, l0_ref = start["tensions"], start["l0_ref"]
     model = mujoco.MjModel.from_xml_string(mjcf(robot, X[0], l0_ref, dt=dt, winch=None if locked else winch,
                                                 integrator="RK4" if options["integrator"] == "rk4" else "Euler"))
@@ -177,14 +176,17 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
     nw = 0 if locked else m  # carriage coordinates come first in qpos and qvel
     offset = 0.0 if locked else carriage_offset(robot)
     controller = _core.Controller(robot.core, options, settings)
-    winches = _core.Winches(robot.core, w_spec)
+    winches = _core.Winches(robot.core)
     controller.reset(X[0], tensions0)
 
     out = {k: np.zeros((ticks, m)) for k in ("tensions", "tensions_cmd", "l0", "motor_torque")}
     out.update({k: np.zeros((ticks, n)) for k in ("pose", "pose_desired", "pose_measured")})
     out["time"] = np.arange(ticks) / rate
-    out["slack"] = np.zeros((ticks, m), dtype=int)
-    status_log, events = [], {"tda_infeasible": 0, "tda_failed": 0, "slack_ticks": 0, "fk_failed": 0}
+    for key in ("slack", "saturated", "speed_limited"):
+        out[key] = np.zeros((ticks, m), dtype=int)
+    out["fk_failed_at"] = np.zeros(ticks, dtype=int)
+    status_log = []
+    events = {"tda_infeasible": 0, "tda_failed": 0, "slack_ticks": 0, "fk_failed": 0, "saturated_ticks": 0}
     progress = options.get("progress")
     com_offset = bool(np.any(robot.com != 0.0))
     for k in range(ticks):
@@ -206,7 +208,12 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
         elif result["status"] != "ok":
             events["tda_failed"] += 1
         events["fk_failed"] += int(result["fk_failed"])
+        out["fk_failed_at"][k] = int(result["fk_failed"])
         applied = winches.applied_torques(theta_dot, result["tau"])
+        beyond = np.abs(result["tau"]) > winch.torque_limit  # the simulator's rules (simulation.cpp)
+        held = np.where(beyond, np.copysign(winch.torque_limit, result["tau"]), result["tau"])
+        out["saturated"][k], out["speed_limited"][k] = beyond, applied != held
+        events["saturated_ticks"] += int(beyond.any())
         # Cable tensions: the dead-band spring plus the damper, as MuJoCo applies them.
         stretch = np.maximum(0.0, data.ten_length - (l0_ref + offset))
         t = model.tendon_stiffness * stretch + model.tendon_damping * data.ten_velocity
@@ -230,11 +237,10 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
         for _ in range(steps):
             mujoco.mj_step(model, data)
         if not np.all(np.isfinite(data.qpos)):
-            return {**fail, "status": "not_converged"}
+            return {"status": "not_converged", "message": "not converged: MuJoCo's state stopped being finite"}
         if progress is not None and ((k + 1) % 500 == 0 or k + 1 == ticks):
             progress((k + 1) / ticks)
     out.update(events)
-    out["status"] = "ok"
+    out["status"], out["message"] = "ok", ""
     out["tda_status"] = status_log
-    out["max_motor_tension"] = G * w_spec["torque_limit"] / r
     return out

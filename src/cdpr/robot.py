@@ -8,7 +8,8 @@ leading axis of size N.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -16,9 +17,15 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-from cdpr.robot_file import DOF, PATTERNS, RobotFileError, RobotSpec, read_robot_file
+from cdpr.patterns import PATTERNS, dof
+from cdpr.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file
+from cdpr.winch import WinchParameters
 
-__all__ = ["Robot", "ForwardGeometryResult", "load_robot", "MODELS_DIR", "shipped_models"]
+__all__ = ["Robot", "RobotWarning", "ForwardGeometryResult", "load_robot", "MODELS_DIR", "shipped_models"]
+
+
+class RobotWarning(UserWarning):
+    """A robot that loads but will not work as it stands (singular or infeasible at its home pose)."""
 
 MODELS_DIR = Path(__file__).parent / "models"
 
@@ -28,6 +35,11 @@ def shipped_models() -> list[str]:
     return sorted(p.stem for p in MODELS_DIR.glob("*.yaml"))
 
 
+def _plain(value: Any, name: str) -> Any:
+    """A number as the file format holds it (numpy scalars become Python numbers)."""
+    return value.item() if isinstance(value, np.generic) else value
+
+
 def _readonly(a: np.ndarray) -> np.ndarray:
     a = np.array(a, dtype=float)
     a.setflags(write=False)
@@ -35,7 +47,7 @@ def _readonly(a: np.ndarray) -> np.ndarray:
 
 
 def _per_cable(value: ArrayLike, m: int, name: str) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
+    a = _array(value, name)
     if a.ndim == 0:
         return np.full(m, float(a))
     if a.shape != (m,):
@@ -43,11 +55,11 @@ def _per_cable(value: ArrayLike, m: int, name: str) -> np.ndarray:
     return a.copy()
 
 
-def _fixed(value: ArrayLike, shape: tuple[int, ...], name: str) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
-    if a.shape != shape:
-        raise ValueError(f"{name}: expected shape {shape}, got {a.shape}")
-    return a
+def _array(value: ArrayLike, name: str) -> np.ndarray:
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected numbers, got {value!r}") from None
 
 
 @dataclass(frozen=True)
@@ -55,9 +67,10 @@ class ForwardGeometryResult:
     """Result of :meth:`Robot.forward_geometry`."""
 
     pose: np.ndarray
-    status: str  # "ok", "not_converged" or "invalid_input"
+    status: str  # "ok", "not_converged" or "singular"
     iterations: int
     residual: float  # |l(pose) - lengths| (m)
+    message: str = ""  # why the status is not "ok"
 
 
 class Robot:
@@ -74,12 +87,29 @@ class Robot:
             model = _core.Robot(
                 spec.name, spec.motion_pattern, np.ascontiguousarray(spec.exit_points), np.ascontiguousarray(spec.anchor_points),
                 spec.t_min, spec.t_max, spec.ES, spec.l_extra, float(spec.mass), spec.com, spec.inertia,
-                spec.gravity, spec.home_pose,
+                spec.gravity, spec.home_pose, spec.winch.core(),
             )
         except ValueError as e:
             raise RobotFileError(f"{spec.origin or spec.name}: {e}") from None
         object.__setattr__(self, "_model", model)
         object.__setattr__(self, "_spec", spec)
+        self._warn_at_home()
+
+    def _warn_at_home(self) -> None:
+        """A RobotWarning when the home pose is singular or cannot be held under gravity: such a
+        robot loads (its geometry is fine), but solve, polygon and simulate will fail there."""
+        from cdpr.solve import feasible_set
+
+        fs = feasible_set(self, self.home_pose, np.zeros(self.dof))
+        where = self._spec.origin or self.name
+        if fs.status == "singular":
+            warnings.warn(f"{where}: the home pose is singular ({fs.message.removeprefix('singular: ')}); "
+                          "no tension distribution exists there", RobotWarning, stacklevel=4)
+        elif fs.status == "infeasible":
+            excess = np.max(np.maximum(self.t_min - fs.barycenter_tensions, fs.barycenter_tensions - self.t_max))
+            warnings.warn(f"{where}: no tensions within [t_min, t_max] hold the platform at its home pose under "
+                          f"gravity (the least-violating ones exceed a limit by {excess:.3g} N)", RobotWarning,
+                          stacklevel=4)
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError("a Robot is immutable; build a new one instead")
@@ -94,16 +124,20 @@ class Robot:
         t_min: ArrayLike,
         t_max: ArrayLike,
         ES: ArrayLike,
-        mass: float = 0.0,
+        mass: float,
         com: ArrayLike = (0.0, 0.0, 0.0),
         inertia: ArrayLike | None = None,
         gravity: ArrayLike = (0.0, 0.0, -9.81),
         motion_pattern: str = "3R3T",
         home_pose: ArrayLike | None = None,
         l_extra: ArrayLike = 0.0,
+        winch: WinchParameters | None = None,
         name: str = "robot",
+        cable_names: tuple[str, ...] | None = None,
     ) -> "Robot":
-        """A robot from arrays.
+        """A robot from arrays, by the rules of the robot file format (docs/robot-files.md): the
+        arguments become a robot file's fields and go through the same checks, and errors name
+        those fields (``platform.mass``, ``cables[2].t_min``, ``winch.drum_radius``).
 
         Parameters
         ----------
@@ -113,19 +147,24 @@ class Robot:
             Anchor points b_i^p in F_p (m); None for point-mass patterns (all at P).
         t_min, t_max, ES : float or array_like, shape (m,)
             Tension limits (N) and axial stiffness E S (N), a scalar applying to every cable.
-        mass, com, inertia, gravity
-            Platform mass (kg), centre of mass in F_p (m), inertia at the centre of mass (3x3,
-            kg m^2, default zero) and gravity (m/s^2).
+        mass : float
+            Platform mass (kg), required (as in a robot file).
+        com, inertia, gravity
+            Centre of mass in F_p (m), inertia at the centre of mass in F_p (3x3 matrix or its 3
+            diagonal values, kg m^2; required except for the point-mass patterns 3T and 2T) and
+            gravity (m/s^2).
         motion_pattern : {"3R3T", "1R2T", "3T", "2T"}
         home_pose : array_like, optional
             In the pattern's coordinates; default: the centroid of the exit points, no rotation.
         l_extra : float or array_like
             Extra cable length from drum to exit point (m), in k_i = E S / (l_i + l_extra,i).
+        winch : WinchParameters, optional
+            Every cable's winch and motor (default: ROWC's, :class:`cdpr.WinchParameters`).
 
         Raises
         ------
-        ValueError
-            Naming the argument and the problem (shape, non-finite number, limits, ...).
+        RobotFileError
+            A ValueError naming the field and the problem (shape, non-finite number, limits, ...).
 
         Examples
         --------
@@ -137,28 +176,64 @@ class Robot:
         (5, 3)
         """
         if motion_pattern not in PATTERNS:
-            raise ValueError(f"motion_pattern: expected one of {', '.join(PATTERNS)}, got {motion_pattern!r}")
-        a = np.asarray(exit_points, dtype=float)
+            raise RobotFileError(f"motion_pattern: expected one of {', '.join(PATTERNS)}, got {motion_pattern!r}")
+        a = _array(exit_points, "exit_points")
         if a.ndim != 2 or a.shape[1] != 3:
-            raise ValueError(f"exit_points: expected an (m, 3) array, got shape {a.shape}")
+            raise RobotFileError(f"exit_points: expected an (m, 3) array, got shape {a.shape}")
         m = a.shape[0]
-        b = np.zeros_like(a) if anchor_points is None else np.asarray(anchor_points, dtype=float)
-        if b.shape != a.shape:
-            raise ValueError(f"anchor_points: expected shape {a.shape} (one per exit point), got {b.shape}")
-        n = DOF[motion_pattern]
+        b = None if anchor_points is None else _array(anchor_points, "anchor_points")
+        if b is not None and b.shape != a.shape:
+            raise RobotFileError(f"anchor_points: expected shape {a.shape} (one per exit point), got {b.shape}")
         if home_pose is None:
-            c = a.mean(axis=0)
-            home = {"3R3T": [*c, 0, 0, 0], "1R2T": [c[0], c[2], 0], "3T": list(c), "2T": [c[0], c[2]]}[motion_pattern]
-        else:
-            home = _fixed(home_pose, (n,), f"home_pose ({motion_pattern} coordinates)")
-        spec = RobotSpec(
-            name=name, motion_pattern=motion_pattern, exit_points=a, anchor_points=b,
-            t_min=_per_cable(t_min, m, "t_min"), t_max=_per_cable(t_max, m, "t_max"), ES=_per_cable(ES, m, "ES"),
-            l_extra=_per_cable(l_extra, m, "l_extra"), mass=float(mass), com=_fixed(com, (3,), "com"),
-            inertia=np.zeros((3, 3)) if inertia is None else _fixed(inertia, (3, 3), "inertia"),
-            gravity=_fixed(gravity, (3,), "gravity"), home_pose=np.asarray(home, dtype=float),
-        )
-        return cls(spec)
+            c = a.mean(axis=0) if m else np.zeros(3)
+            home_pose = {"3R3T": [*c, 0, 0, 0], "1R2T": [c[0], c[2], 0], "3T": list(c), "2T": [c[0], c[2]]}[motion_pattern]
+        per = {key: _per_cable(value, m, key).tolist() for key, value in
+               (("t_min", t_min), ("t_max", t_max), ("EA", ES), ("l_extra", l_extra))}
+        cables = []
+        for i in range(m):
+            cable: dict[str, Any] = {"exit_point": a[i].tolist(), **{key: per[key][i] for key in per}}
+            if b is not None:
+                cable["anchor_point"] = b[i].tolist()
+            if cable_names is not None:
+                cable["name"] = cable_names[i]
+            cables.append(cable)
+        platform: dict[str, Any] = {"mass": _plain(mass, "mass"), "com": _array(com, "com").tolist()}
+        if inertia is not None:
+            platform["inertia"] = _array(inertia, "inertia").tolist()
+        data = {"name": name, "motion_pattern": motion_pattern, "home_pose": _array(home_pose, "home_pose").tolist(),
+                "gravity": _array(gravity, "gravity").tolist(), "platform": platform, "cables": cables,
+                "winch": (winch or WinchParameters()).as_dict()}
+        return cls(parse_robot_dict(data, "Robot.from_arrays"))
+
+    def replace(self, **changes: Any) -> "Robot":
+        """A new robot with some fields changed (checked as at construction): any of
+        ``exit_points``, ``anchor_points``, ``t_min``, ``t_max``, ``ES``, ``l_extra``, ``mass``,
+        ``com``, ``inertia``, ``gravity``, ``home_pose``, ``winch``, ``name``.
+
+        Examples
+        --------
+        >>> import cdpr
+        >>> rowc = cdpr.load_robot("rowc")
+        >>> float(rowc.replace(t_max=300.0).t_max[0])
+        300.0
+        """
+        fields = {"exit_points": self.exit_points, "anchor_points": self.anchor_points, "t_min": self.t_min,
+                  "t_max": self.t_max, "ES": self.ES, "l_extra": self.l_extra, "mass": self.mass, "com": self.com,
+                  "inertia": self.inertia, "gravity": self.gravity, "home_pose": self.home_pose, "winch": self.winch,
+                  "name": self.name}
+        unknown = sorted(set(changes) - set(fields))
+        if unknown:
+            raise ValueError(f"replace: unknown field(s) {', '.join(unknown)} (allowed: {', '.join(fields)})")
+        fields.update(changes)
+        new = Robot.from_arrays(fields.pop("exit_points"), fields.pop("anchor_points"),
+                                motion_pattern=self.motion_pattern, cable_names=self.cable_names, **fields)
+        spec = replace(new._spec, description=self.description, source=self.source)
+        return Robot.__new__(Robot)._init_from(new._model, spec)
+
+    def _init_from(self, model: Any, spec: RobotSpec) -> "Robot":
+        object.__setattr__(self, "_model", model)
+        object.__setattr__(self, "_spec", spec)
+        return self
 
     # --- description --------------------------------------------------------------------------
     @property
@@ -232,6 +307,11 @@ class Robot:
     @property
     def gravity(self) -> np.ndarray:
         return _readonly(self._spec.gravity)
+
+    @property
+    def winch(self) -> WinchParameters:
+        """Every cable's winch and motor (its ``max_tension`` is what a motor can hold, N)."""
+        return self._spec.winch
 
     @property
     def cable_names(self) -> tuple[str, ...]:
@@ -388,8 +468,11 @@ class Robot:
         g = self._spec.home_pose if guess is None else np.asarray(guess, dtype=float)
         if g.shape != (self.dof,) or not np.all(np.isfinite(g)):
             raise ValueError(f"guess: expected {self.dof} finite coordinates, got shape {g.shape}")
-        status, pose, iterations, residual = _core.forward_geometry(self._model, l, g, int(max_iterations), float(tolerance))
-        return ForwardGeometryResult(np.asarray(pose), status, iterations, residual)
+        status, pose, iterations, residual, message = _core.forward_geometry(self._model, l, g, int(max_iterations),
+                                                                             float(tolerance))
+        if status == "invalid_input":
+            raise ValueError(f"forward geometry: {message}")
+        return ForwardGeometryResult(np.asarray(pose), status, iterations, residual, message)
 
 
 def load_robot(name_or_path: str | os.PathLike) -> Robot:

@@ -24,17 +24,29 @@ The format (every key is listed here; any other key is an error)::
       - exit_point: [3.0, 0.14, 1.5]     # a_i in F_b (m)
         anchor_point: [0.1, -0.05, -0.15] # b_i^p in F_p (m); omitted (= P) for point masses
         # optional per cable: name, t_min, t_max, E, S, EA, l_extra (override the defaults)
+    winch:                          # optional, every cable's winch and motor; each key optional,
+      drum_radius: 0.045            # m          (documented default: ROWC's winch, as here)
+      gear_ratio: 5.0               # motor turns per drum turn
+      rotor_inertia: 1.5e-4         # kg m^2 at the motor
+      drum_inertia: 5.0e-4          # kg m^2 at the drum
+      viscous_friction: 0.0         # N m s/rad at the drum
+      coulomb_friction: 0.0         # N m at the drum
+      coulomb_smoothing: 0.01       # rad/s, tanh width of the Coulomb term
+      torque_limit: 2.6             # N m at the motor: the cable tension it holds is G torque_limit / r
+      speed_limit: 219.9114857512855  # rad/s at the motor (2100 rpm)
 
 Points have 3 coordinates; planar patterns (1R2T, 2T) also accept [x, z] (y = 0). Every cable
 must end up with t_min, t_max and an axial stiffness (E and S, or EA) from itself or from
-``defaults``: nothing else is defaulted. Numerical checks (t_min <= t_max, t_min >= 0, E S > 0,
-no zero-length cable at the home pose, at least n cables) are made by the C++ core, and every
-error is a ``RobotFileError`` (a ``ValueError``) whose one-line message names the file and field.
+``defaults``: nothing else is defaulted. The structure (keys, types, counts) is checked here;
+the numbers (finite, t_min <= t_max, t_min >= 0, E S > 0, mass >= 0, inertia, winch, no
+zero-length cable at the home pose, at least n cables) by the C++ core, which names the field
+the same way (``platform.mass``, ``cables[2].t_min``, ``winch.drum_radius``). Every error is a
+``RobotFileError`` (a ``ValueError``) whose one-line message names the file and field.
+``Robot.from_arrays`` builds the same description and goes through the same checks.
 """
 
 from __future__ import annotations
 
-import math
 import os
 import re
 from dataclasses import dataclass, field, replace
@@ -44,14 +56,17 @@ from typing import Any
 import numpy as np
 import yaml
 
+from cdpr.patterns import PATTERNS, dof
+from cdpr.winch import WinchParameters
+
 __all__ = ["RobotFileError", "RobotSpec", "read_robot_file", "parse_robot_dict"]
 
-PATTERNS = ("3R3T", "1R2T", "3T", "2T")
-DOF = {"3R3T": 6, "1R2T": 3, "3T": 3, "2T": 2}
-TOP_KEYS = {"name", "description", "source", "motion_pattern", "gravity", "home_pose", "defaults", "platform", "cables"}
+TOP_KEYS = {"name", "description", "source", "motion_pattern", "gravity", "home_pose", "defaults", "platform", "cables",
+            "winch"}
 DEFAULT_KEYS = {"t_min", "t_max", "E", "S", "EA", "l_extra"}
 PLATFORM_KEYS = {"mass", "com", "inertia"}
 CABLE_KEYS = {"name", "exit_point", "anchor_point"} | DEFAULT_KEYS
+WINCH_KEYS = set(WinchParameters.__dataclass_fields__)
 
 
 class RobotFileError(ValueError):
@@ -75,6 +90,7 @@ class RobotSpec:
     inertia: np.ndarray  # (3, 3)
     gravity: np.ndarray  # (3,)
     home_pose: np.ndarray  # (n,)
+    winch: WinchParameters = field(default_factory=WinchParameters)
     description: str = ""
     source: str = ""
     cable_names: tuple[str, ...] = field(default_factory=tuple)
@@ -82,12 +98,10 @@ class RobotSpec:
 
 
 def _number(value: Any, where: str) -> float:
+    # Whether it is finite and in range is the core's check (one place for file and arrays).
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise RobotFileError(f"{where}: expected a number, got {value!r}")
-    x = float(value)
-    if not math.isfinite(x):
-        raise RobotFileError(f"{where}: non-finite number {value!r}")
-    return x
+    return float(value)
 
 
 def _vector(value: Any, size: int | tuple[int, ...], where: str) -> np.ndarray:
@@ -164,7 +178,7 @@ def _parse(data: Any) -> RobotSpec:
         if key in d and not isinstance(d[key], str):
             raise RobotFileError(f"{key}: expected text, got {type(d[key]).__name__}")
     gravity = _vector(d["gravity"], 3, "gravity") if "gravity" in d else np.array([0.0, 0.0, -9.81])
-    home = _vector(d["home_pose"], DOF[pattern], f"home_pose ({pattern} coordinates)")
+    home = _vector(d["home_pose"], dof(pattern), f"home_pose ({pattern} coordinates)")
 
     defaults = _check_keys(d.get("defaults", {}), DEFAULT_KEYS, "defaults")
     default_es = _stiffness(defaults, "defaults")
@@ -226,6 +240,9 @@ def _parse(data: Any) -> RobotSpec:
             raise RobotFileError(f"{where}.name: expected text, got {cname!r}")
         rows["name"].append(str(cname))
 
+    winch = _check_keys(d.get("winch", {}), WINCH_KEYS, "winch")
+    winch = WinchParameters(**{k: _number(v, f"winch.{k}") for k, v in winch.items()})
+
     return RobotSpec(
         name=name,
         motion_pattern=pattern,
@@ -240,6 +257,7 @@ def _parse(data: Any) -> RobotSpec:
         inertia=inertia,
         gravity=gravity,
         home_pose=home,
+        winch=winch,
         description=d.get("description", "").strip(),
         source=d.get("source", "").strip(),
         cable_names=tuple(rows["name"]),

@@ -10,7 +10,7 @@ from __future__ import annotations
 import csv
 import io
 import json
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -21,19 +21,86 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from numpy.typing import ArrayLike  # noqa: E402
 
-__all__ = ["SimulationResult", "PLOT_KINDS", "coordinate_names"]
+from cdpr.patterns import PATTERNS, coordinate_names as pattern_coordinates  # noqa: E402
+
+__all__ = ["SimulationResult", "Event", "EVENT_KINDS", "event_log", "PLOT_KINDS", "coordinate_names"]
 
 PLOT_KINDS = ("tensions", "pose_error", "displacement")
 
-# Pose coordinate names of each motion pattern (conventions.md, docs/robot-files.md).
-_COORDINATES = {
-    "3R3T": ("x", "y", "z", "phi", "theta", "psi"),
-    "1R2T": ("x", "z", "theta"),
-    "3T": ("x", "y", "z"),
-    "2T": ("x", "z"),
-}
-_FORMAT_VERSION = 1
+# Pose coordinate names of each motion pattern (cdpr.patterns).
+_COORDINATES = {pattern: tuple(pattern_coordinates(pattern)) for pattern in PATTERNS}
+_FORMAT_VERSION = 2
 _FLOAT_FORMAT = "%.9g"
+
+# What the event log records (per cable, or for the whole robot where cable is None).
+EVENT_KINDS = {
+    "slack": "slack (no tension)",
+    "motor_saturated": "motor at its torque limit (the commanded tension is more than the winch gives)",
+    "speed_limited": "motor held back by its speed limit",
+    "tda_infeasible": "tension distribution infeasible (least-violating tensions commanded)",
+    "tda_failed": "tension distribution failed (previous command kept)",
+    "fk_failed": "encoder forward geometry failed",
+    "cable_snapped": "cable snapped (fault)",
+    "encoder_frozen": "encoder frozen (fault)",
+}
+
+
+@dataclass(frozen=True)
+class Event:
+    """A stretch of ticks with something wrong: ``kind`` (one of EVENT_KINDS), ``cable`` (0-based,
+    or None for the whole robot), the first and last tick times ``start`` and ``end`` (s) and the
+    number of ticks."""
+
+    kind: str
+    cable: int | None
+    start: float
+    end: float
+    ticks: int
+
+    def describe(self, cable_names: list[str] | None = None) -> str:
+        """One line: the cable (by its label in ``cable_names``, else "cable i" counted from 1),
+        what happened and when."""
+        label = f"cable {self.cable + 1}" if self.cable is not None and not cable_names else \
+            (cable_names[self.cable] if self.cable is not None else "")
+        who = f"{label}: " if label else ""
+        when = f"{self.start:.3f} s" if self.ticks == 1 else f"{self.start:.3f}-{self.end:.3f} s ({self.ticks} ticks)"
+        return f"{who}{EVENT_KINDS.get(self.kind, self.kind)}, {when}"
+
+
+def _stretches(flags: np.ndarray) -> list[tuple[int, int]]:
+    """(first, last) tick of every run of True in a 1-D boolean array."""
+    k = np.flatnonzero(flags)
+    if k.size == 0:
+        return []
+    breaks = np.flatnonzero(np.diff(k) > 1)
+    return list(zip(k[np.r_[0, breaks + 1]].tolist(), k[np.r_[breaks, k.size - 1]].tolist()))
+
+
+def event_log(time: np.ndarray, *, slack: np.ndarray, saturated: np.ndarray, speed_limited: np.ndarray,
+              tda_status: np.ndarray, fk_failed: np.ndarray, faults: Any = ()) -> tuple[Event, ...]:
+    """The events of a run from its per-tick flags ((k, m) per cable, (k,) for the robot) and the
+    faults it injected (cdpr.Fault), in time order."""
+    time = np.asarray(time)
+    events: list[Event] = []
+
+    def add(kind: str, cable: int | None, flags: np.ndarray) -> None:
+        for a, b in _stretches(np.asarray(flags, bool)):
+            events.append(Event(kind, cable, float(time[a]), float(time[b]), b - a + 1))
+
+    for kind, flags in (("slack", slack), ("motor_saturated", saturated), ("speed_limited", speed_limited)):
+        flags = np.asarray(flags, bool)
+        for i in range(flags.shape[1]):
+            add(kind, i, flags[:, i])
+    status = np.asarray(tda_status)
+    add("tda_infeasible", None, status == "infeasible")
+    add("tda_failed", None, (status != "ok") & (status != "infeasible"))
+    add("fk_failed", None, np.asarray(fk_failed, bool))
+    for f in faults:
+        kind = {"cable_snap": "cable_snapped", "encoder_freeze": "encoder_frozen"}[f.kind]
+        during = (time >= f.at) & (time < f.until)
+        if during.any():
+            add(kind, f.cable, during)
+    return tuple(sorted(events, key=lambda e: (e.start, e.kind, -1 if e.cable is None else e.cable)))
 
 
 def coordinate_names(n: int, motion_pattern: str | None = None) -> tuple[str, ...]:
@@ -141,7 +208,9 @@ class SimulationResult:
     tda_status : array_like of str, shape (k,)
         The TDA status at each tick ("ok", "infeasible", ...).
     events : dict[str, int]
-        Event counts, e.g. {"tda_infeasible": 3, "slack": 0}.
+        Event counts, e.g. {"tda_infeasible": 3, "slack_ticks": 0}.
+    event_log : sequence of Event (or dicts with its fields)
+        Each event with its kind, cable and times (:func:`event_log`).
     meta : dict
         Run description: robot name, method, nu, dt, control_rate, feedback, ... Known keys used
         here: "cable_names" (m strings, for legends), "t_min" / "t_max" (scalar or m values, N,
@@ -182,6 +251,7 @@ class SimulationResult:
     tda_status: np.ndarray
     events: dict[str, int] = field(default_factory=dict)
     meta: dict[str, Any] = field(default_factory=dict)
+    event_log: tuple[Event, ...] = ()
 
     def __post_init__(self) -> None:
         def put(name: str, value: Any) -> None:  # the dataclass is frozen
@@ -218,6 +288,16 @@ class SimulationResult:
                 raise ValueError(f"events: expected str -> int items, got {key!r}: {value!r}")
             events[key] = int(value)
         put("events", events)
+        log = []
+        for k, e in enumerate(self.event_log):
+            try:
+                e = e if isinstance(e, Event) else Event(**e)
+            except TypeError:
+                raise ValueError(f"event_log[{k}]: expected an Event or a dict of its fields, got {e!r}") from None
+            if e.cable is not None and not 0 <= e.cable < m:
+                raise ValueError(f"event_log[{k}]: cable {e.cable} does not exist ({m} cables)")
+            log.append(e)
+        put("event_log", tuple(log))
         if not isinstance(self.meta, dict) or not all(isinstance(key, str) for key in self.meta):
             raise ValueError("meta: expected a dict with str keys")
         meta = dict(self.meta)
@@ -270,6 +350,51 @@ class SimulationResult:
         cols = [i for i, c in enumerate(self.coordinates) if not _is_angle(c)]
         return np.linalg.norm(self.pose_error[:, cols], axis=1)
 
+    # --- what happened ------------------------------------------------------------------------
+    def problems(self) -> list[str]:
+        """One line per kind of event that did occur (the run did not do what was asked), with the
+        cables and the first time; empty for a clean run."""
+        lines = []
+        for kind, what in EVENT_KINDS.items():
+            found = [e for e in self.event_log if e.kind == kind]
+            if not found:
+                continue
+            cables = sorted({e.cable for e in found if e.cable is not None})
+            names = [self.cable_names[c].removeprefix("cable ") for c in cables]
+            on = f" on cable{'s' if len(cables) > 1 else ''} {', '.join(names)}" if cables else ""
+            ticks = sum(e.ticks for e in found)
+            lines.append(f"{what}{on}: {ticks} cable-ticks from {found[0].start:.3f} s" if cables
+                         else f"{what}: {ticks} ticks from {found[0].start:.3f} s")
+        return lines
+
+    def summary(self) -> str:
+        """What the run did, in a few lines: duration, largest position error and tensions, and
+        every event (:attr:`event_log`).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from cdpr.sim_result import SimulationResult, Event
+        >>> z = np.zeros((3, 2))
+        >>> res = SimulationResult([0, 1, 2], z, z, z, z + 5, z, z, z, z, ["ok"] * 3,
+        ...                        event_log=[Event("slack", 1, 1.0, 2.0, 2)])
+        >>> print(res.summary().splitlines()[-1])
+          cable 2: slack (no tension), 1.000-2.000 s (2 ticks)
+        """
+        lines = [f"{self.meta.get('robot', 'robot')}: {self.time[-1] - self.time[0] + self._period():.3f} s, "
+                 f"largest position error {self.position_error_norm.max() * 1e3:.3f} mm, tensions "
+                 f"{self.tensions.min():.1f} to {self.tensions.max():.1f} N"]
+        for reason in self.meta.get("path_check", []):
+            lines.append(f"  path check: {reason}")
+        if not self.event_log:
+            lines.append("  no events: every tick ok")
+        labels = [c if c.startswith("cable") else f"cable {c}" for c in self.cable_names]
+        lines += [f"  {e.describe(labels)}" for e in self.event_log]
+        return "\n".join(lines)
+
+    def _period(self) -> float:
+        return float(self.time[1] - self.time[0]) if self.n_ticks > 1 else 0.0
+
     # --- files --------------------------------------------------------------------------------
     _ARRAYS = ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "motor_torque",
                "slack", "tda_status")
@@ -292,7 +417,8 @@ class SimulationResult:
         arrays = {name: getattr(self, name) for name in self._ARRAYS}
         with open(path, "wb") as f:  # a file object: numpy would append ".npz" to a bare name
             np.savez(f, format_version=np.array(_FORMAT_VERSION), events=np.array(json.dumps(self.events)),
-                     meta=np.array(json.dumps(self.meta, cls=_MetaEncoder)), **arrays)
+                     meta=np.array(json.dumps(self.meta, cls=_MetaEncoder)),
+                     event_log=np.array(json.dumps([asdict(e) for e in self.event_log])), **arrays)
 
     @classmethod
     def from_npz(cls, path: str | Path) -> "SimulationResult":
@@ -307,12 +433,14 @@ class SimulationResult:
             missing = [name for name in (*cls._ARRAYS, "events", "meta", "format_version") if name not in data.files]
             if missing:
                 raise ValueError(f"path: not a SimulationResult file (missing {', '.join(missing)})")
-            if int(data["format_version"]) != _FORMAT_VERSION:
-                raise ValueError(f"path: unknown SimulationResult format version {int(data['format_version'])}")
+            version = int(data["format_version"])
+            if version not in (1, _FORMAT_VERSION):
+                raise ValueError(f"path: unknown SimulationResult format version {version}")
             arrays = {name: data[name] for name in cls._ARRAYS}
             events = json.loads(str(data["events"]))
             meta = json.loads(str(data["meta"]), object_hook=_meta_hook)
-        return cls(**arrays, events=events, meta=meta)
+            log = json.loads(str(data["event_log"])) if version >= 2 else []  # version 1 had no event log
+        return cls(**arrays, events=events, meta=meta, event_log=log)
 
     def csv_header(self) -> list[str]:
         """The CSV column names: time, the pose (x, y, ...), the desired pose (x_d, ...), the measured

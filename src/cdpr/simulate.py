@@ -5,107 +5,175 @@ and the integrator run in C++ (cpp/include/cdpr/sim/); this module sets them up.
 >>> import numpy as np, cdpr
 >>> robot = cdpr.load_robot("rowc")
 >>> traj = cdpr.trajectory.hold(robot.home_pose, 0.2)
->>> res = cdpr.simulate(robot, traj, external_wrench=cdpr.ExternalWrench.water_jet())
+>>> res = cdpr.simulate(robot, traj, external_wrench=cdpr.ExternalWrench.water_jet(12.5))
 >>> res.time.shape, bool(res.events["tda_infeasible"] == 0)
 ((200,), True)
 """
 
 from __future__ import annotations
 
+import math
+import warnings
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core, mujoco_plant
+from cdpr.patterns import base_wrench, default_direction, pattern_force, pattern_wrench, rows
 from cdpr.robot import Robot
-from cdpr.sim_result import SimulationResult
+from cdpr.sim_result import SimulationResult, event_log
 from cdpr.solve import TensionDistribution
 from cdpr.trajectory import Trajectory
+from cdpr.winch import ROWC_WINCH, WinchParameters
 
-__all__ = ["ExternalWrench", "WinchParameters", "default_gains", "controller_options", "simulate", "settle", "ROWC_WINCH"]
-
-
-@dataclass(frozen=True)
-class WinchParameters:
-    """Winch and motor of every cable (ROWC's by default: 45 mm drum, gearbox 5, 2.6 N m
-    nominal motor torque, 2100 rpm). Inertias in kg m^2 (rotor at the motor, drum at the drum),
-    friction at the drum (viscous N m s/rad, Coulomb N m), limits at the motor. The inertias are
-    ASSUMED typical values (a ~0.75 kW servo rotor, a 0.5 kg drum): the prototype's are not
-    published. With encoder feedback a much lighter winch destabilises the loop (the D term sees
-    cable-stretch changes as fast motion)."""
-
-    drum_radius: float = 0.045
-    gear_ratio: float = 5.0
-    rotor_inertia: float = 1.5e-4
-    drum_inertia: float = 5.0e-4
-    viscous_friction: float = 0.0
-    coulomb_friction: float = 0.0
-    torque_limit: float = 2.6
-    speed_limit: float = 2100.0 * 2 * np.pi / 60
-
-    @property
-    def max_tension(self) -> float:
-        """The cable tension at which the motor saturates: G torque_limit / r (N)."""
-        return self.gear_ratio * self.torque_limit / self.drum_radius
+__all__ = ["ExternalWrench", "Fault", "PathCheck", "SimulationWarning", "WinchParameters", "default_gains",
+           "controller_options", "check_path", "simulate", "settle", "ROWC_WINCH"]
 
 
-ROWC_WINCH = WinchParameters()
+class SimulationWarning(UserWarning):
+    """A run that does not do what was asked: an infeasible stretch of path, motors that cannot
+    give the commanded tensions, TDA failures."""
 
 
 @dataclass(frozen=True)
 class ExternalWrench:
-    """The external wrench on the platform (6-D at P, in F_b; pattern rows for reduced
-    patterns are taken from it). Build one with the class methods."""
+    """The external wrench on the platform (at P, in F_b). Build one with the class methods; a
+    wrench is given by the rule of :mod:`cdpr.patterns` (the pattern's n coordinates, or 6 values
+    with zeros where the pattern cannot take them), checked against the robot when the simulation
+    starts."""
 
     kind: str = "none"
     spec: dict = field(default_factory=dict)
 
     @classmethod
     def constant(cls, wrench: ArrayLike) -> "ExternalWrench":
-        return cls("constant", {"wrench": _six(wrench, "wrench")})
+        return cls("constant", {"wrench": _numbers(wrench, "external wrench")})
 
     @classmethod
     def step(cls, wrench: ArrayLike, at: float) -> "ExternalWrench":
         """Zero before time ``at``, ``wrench`` from then on."""
-        return cls("step", {"wrench": _six(wrench, "wrench"), "step_time": float(at)})
+        if not math.isfinite(at):
+            raise ValueError(f"at: expected a finite time, got {at}")
+        return cls("step", {"wrench": _numbers(wrench, "external wrench"), "step_time": float(at)})
 
     @classmethod
-    def water_jet(cls, magnitude: float = 12.5, axis: ArrayLike = (0.0, 1.0, 0.0),
+    def water_jet(cls, magnitude: float, axis: ArrayLike | None = None,
                   point: ArrayLike = (0.0, 0.0, 0.0)) -> "ExternalWrench":
-        """A force of ``magnitude`` N along a nozzle ``axis`` fixed to the platform (F_p),
-        applied at ``point`` (F_p): it turns with the platform."""
-        a = np.asarray(axis, float)
-        if a.shape != (3,) or not np.linalg.norm(a) > 0:
-            raise ValueError("axis: expected a non-zero 3-vector")
-        return cls("water_jet", {"magnitude": float(magnitude), "axis": a / np.linalg.norm(a),
-                                 "point": np.asarray(point, float)})
+        """A force of ``magnitude`` N along a nozzle ``axis`` fixed to the platform (F_p), applied
+        at ``point`` (F_p): it turns with the platform. The axis defaults to the pattern's lateral
+        axis (y for 3R3T and 3T, x for the planar patterns); the seed's jet is 12.5 N along y."""
+        if not (math.isfinite(magnitude) and magnitude >= 0):
+            raise ValueError(f"magnitude: expected a finite number >= 0 (N), got {magnitude}")
+        spec: dict[str, Any] = {"magnitude": float(magnitude), "point": _numbers(point, "point", 3)}
+        if axis is not None:
+            a = _numbers(axis, "axis", 3)
+            if not np.linalg.norm(a) > 0:
+                raise ValueError("axis: expected a non-zero 3-vector")
+            spec["axis"] = a / np.linalg.norm(a)
+        return cls("water_jet", spec)
 
     @classmethod
     def function(cls, fn: Callable[[float, np.ndarray], ArrayLike]) -> "ExternalWrench":
-        """``fn(time, state) -> 6-vector``, called once per control tick (held over the tick).
-        The state is the plant's [p, q (w, x, y, z), v, w, theta, theta_dot]."""
-        return cls("function", {"function": lambda t, x: _six(fn(t, np.asarray(x)), "function value")})
+        """``fn(time, state) -> wrench`` (n or 6 values, :mod:`cdpr.patterns`), called once per
+        control tick (held over the tick) and by the path check at each tick of the desired
+        trajectory. The state is the plant's [p, q (w, x, y, z), v, w, theta, theta_dot]."""
+        return cls("function", {"function": fn})
 
-    def nominal(self) -> np.ndarray:
-        """The wrench at t = 0 in the home orientation (what SOTDA's dw_e defaults to)."""
+    def resolve(self, pattern: str) -> dict:
+        """The wrench as the C++ core takes it (6-D values), checked against ``pattern``.
+
+        Raises
+        ------
+        ValueError
+            Naming a value that cannot act on the pattern.
+        """
+        spec = dict(self.spec)
         if self.kind in ("constant", "step"):
-            return self.spec["wrench"]
+            spec["wrench"] = base_wrench(pattern, spec["wrench"], "external wrench")
+        elif self.kind == "water_jet":
+            axis = spec.get("axis", default_direction(pattern))
+            spec["axis"] = pattern_force(pattern, axis, "water jet axis")
+            force = spec["magnitude"] * spec["axis"]
+            base_wrench(pattern, np.r_[force, np.cross(spec["point"], force)], "water jet (its force at its point)")
+        elif self.kind == "function":
+            fn = spec.pop("function")
+            spec["function"] = lambda t, x: base_wrench(pattern, fn(t, np.asarray(x)), "external wrench function value")
+        elif self.kind != "none":
+            raise ValueError(f"external wrench: unknown kind {self.kind!r}")
+        return {"kind": self.kind, **spec}
+
+    def nominal(self, pattern: str) -> np.ndarray:
+        """The 6-D wrench at t = 0 in the home orientation, once a step is applied (what SOTDA's
+        dw_e defaults to)."""
+        spec = self.resolve(pattern)
+        if self.kind in ("constant", "step"):
+            return spec["wrench"]
         if self.kind == "water_jet":
-            f = self.spec["magnitude"] * self.spec["axis"]
-            return np.r_[f, np.cross(self.spec["point"], f)]
+            f = spec["magnitude"] * spec["axis"]
+            return np.r_[f, np.cross(spec["point"], f)]
         return np.zeros(6)
 
 
-def _six(w: ArrayLike, name: str) -> np.ndarray:
-    a = np.asarray(w, float)
-    if a.shape != (6,) or not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: expected 6 finite numbers [fx, fy, fz, mx, my, mz], got shape {a.shape}")
+def _numbers(value: ArrayLike, name: str, size: int | None = None) -> np.ndarray:
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected numbers, got {value!r}") from None
+    if a.ndim != 1 or (size is not None and a.size != size):
+        want = f"{size} values" if size else "a list of numbers"
+        raise ValueError(f"{name}: expected {want}, got shape {a.shape}")
+    bad = np.flatnonzero(~np.isfinite(a))
+    if bad.size:
+        raise ValueError(f"{name}: value {bad[0] + 1} of {a.size} is not a finite number ({a[bad[0]]})")
     return a
 
 
-ROWS = {"3R3T": [0, 1, 2, 3, 4, 5], "1R2T": [0, 2, 4], "3T": [0, 1, 2], "2T": [0, 2]}
+@dataclass(frozen=True)
+class Fault:
+    """A fault injected into a run (the built-in plant), on one cable (0-based index).
+
+    - ``Fault.cable_snap(cable, at)``: from time ``at`` the cable carries no tension.
+    - ``Fault.encoder_freeze(cable, at, until=inf)``: over [at, until) the controller reads the
+      winch's last length before ``at`` and a zero drum rate.
+
+    The run goes on; its events and summary say what happened (``SimulationResult.event_log``).
+    """
+
+    kind: str
+    cable: int
+    at: float
+    until: float = math.inf
+
+    @classmethod
+    def cable_snap(cls, cable: int, at: float) -> "Fault":
+        return cls("cable_snap", int(cable), float(at))
+
+    @classmethod
+    def encoder_freeze(cls, cable: int, at: float, until: float = math.inf) -> "Fault":
+        return cls("encoder_freeze", int(cable), float(at), float(until))
+
+
+def _faults_spec(robot: Robot, faults: Sequence[Fault]) -> dict:
+    m = robot.n_cables
+    snap, start, end = np.full(m, np.inf), np.full(m, np.inf), np.full(m, np.inf)
+    for k, f in enumerate(faults):
+        if not isinstance(f, Fault):
+            raise ValueError(f"faults[{k}]: expected a cdpr.Fault, got {type(f).__name__}")
+        if not 0 <= f.cable < m:
+            raise ValueError(f"faults[{k}]: cable {f.cable} does not exist (robot {robot.name} has cables 0..{m - 1})")
+        if not (math.isfinite(f.at) and f.at >= 0 and f.until > f.at):
+            raise ValueError(f"faults[{k}]: expected 0 <= at < until, got at = {f.at}, until = {f.until}")
+        if f.kind == "cable_snap":
+            snap[f.cable] = min(snap[f.cable], f.at)
+        elif f.kind == "encoder_freeze":
+            if np.isfinite(start[f.cable]):
+                raise ValueError(f"faults[{k}]: cable {f.cable} already has an encoder freeze")
+            start[f.cable], end[f.cable] = f.at, f.until
+        else:
+            raise ValueError(f"faults[{k}]: unknown fault kind {f.kind!r}")
+    return {"snap_time": snap, "freeze_start": start, "freeze_end": end}
 
 
 def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
@@ -126,40 +194,109 @@ def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
     w_rot = 3.0 * bandwidth if rotation_bandwidth is None else rotation_bandwidth
     inertia = np.r_[np.full(3, robot.mass), np.maximum(np.diag(robot.inertia), 1e-6)]
     omega = np.r_[np.full(3, bandwidth), np.full(3, w_rot)]
-    rows = ROWS[robot.motion_pattern]
-    return (inertia * omega**2)[rows], (2 * damping * inertia * omega)[rows]
+    keep = rows(robot.motion_pattern)
+    return (inertia * omega**2)[keep], (2 * damping * inertia * omega)[keep]
 
 
 def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: ArrayLike | None, feedback: str,
-                       control_rate: float, winch: WinchParameters, friction_compensation: bool,
-                       nominal_wrench: np.ndarray, **tda_options: Any) -> tuple[dict, Any]:
+                       control_rate: float, friction_compensation: bool, nominal_wrench: np.ndarray,
+                       **tda_options: Any) -> tuple[dict, Any]:
     """The controller's options and TDA settings as the C++ core takes them (checked): default
-    gains, and for SOTDA dw_e defaulting to the nominal external wrench (or 1 N along
-    ``direction``)."""
+    gains, and for SOTDA dw_e defaulting to the nominal external wrench, or, when that is zero,
+    to 1 N along ``direction`` (default: the pattern's lateral axis, :mod:`cdpr.patterns`)."""
     n = robot.dof
     if feedback not in ("encoders", "true_pose"):
         raise ValueError(f"feedback: expected 'encoders' or 'true_pose', got {feedback!r}")
-    if not control_rate > 0:
-        raise ValueError("control_rate must be > 0")
+    if not (control_rate > 0 and math.isfinite(control_rate)):
+        raise ValueError(f"control_rate: expected a finite number > 0 (Hz), got {control_rate}")
     gp, gd = default_gains(robot)
-    kp = gp if kp is None else np.asarray(kp, float)
-    kd = gd if kd is None else np.asarray(kd, float)
+    kp = gp if kp is None else _numbers(kp, "kp")
+    kd = gd if kd is None else _numbers(kd, "kd")
     if kp.shape != (n,) or kd.shape != (n,):
-        raise ValueError(f"kp, kd: expected {n} gains each")
-    if method == "sotda" and "dwe" not in tda_options:
-        nominal = np.asarray(nominal_wrench, float)[ROWS[robot.motion_pattern]]
+        raise ValueError(f"kp, kd: expected {n} gains each (one per coordinate of {robot.motion_pattern})")
+    if method == "sotda" and tda_options.get("dwe") is None:
+        nominal = np.asarray(nominal_wrench, float)[rows(robot.motion_pattern)]
         if np.linalg.norm(nominal) > 0:
             tda_options["dwe"] = nominal
         else:
-            d = np.asarray(tda_options.get("direction", (0.0, 1.0, 0.0)), float)
-            tda_options["dwe"] = np.r_[d, 0, 0, 0][ROWS[robot.motion_pattern]]
-    settings = TensionDistribution(robot)._settings(method, tda_options)
+            d = tda_options.get("direction")
+            d = default_direction(robot.motion_pattern) if d is None else _numbers(d, "direction", 3)
+            tda_options["dwe"] = pattern_wrench(robot.motion_pattern, np.r_[d / np.linalg.norm(d), 0, 0, 0]
+                                                * np.r_[np.ones(3), np.zeros(3)], "dwe")
+    settings = TensionDistribution(robot).checked_settings(method, tda_options)
     options = {"control_rate": float(control_rate), "kp": kp, "kd": kd, "feedback": feedback,
-               "friction_compensation": bool(friction_compensation), "method": method,
-               "winch": {k: float(getattr(winch, k)) for k in ("drum_radius", "gear_ratio", "rotor_inertia",
-                                                             "drum_inertia", "viscous_friction", "coulomb_friction",
-                                                             "torque_limit", "speed_limit")}}
+               "friction_compensation": bool(friction_compensation), "method": method}
     return options, settings
+
+
+@dataclass(frozen=True)
+class PathCheck:
+    """Where a desired trajectory leaves what the robot can do, before a run: at each tick the
+    tensions that hold the platform on the path (the dynamics M a + b of the desired motion, the
+    external wrench and gravity) must exist within [t_min, t_max] (``infeasible``, a boolean per
+    tick), and within what the winches can give, G torque_limit / r (``beyond_winches``)."""
+
+    time: np.ndarray
+    infeasible: np.ndarray
+    beyond_winches: np.ndarray
+    reasons: list[str]
+
+    @property
+    def ok(self) -> bool:
+        return not (self.infeasible.any() or self.beyond_winches.any())
+
+
+def _stretches(time: np.ndarray, flags: np.ndarray) -> str:
+    k = np.flatnonzero(flags)
+    starts = k[np.r_[True, np.diff(k) > 1]]
+    ends = k[np.r_[np.diff(k) > 1, True]]
+    parts = [f"{time[a]:.3f}-{time[b]:.3f} s" if b > a else f"{time[a]:.3f} s" for a, b in zip(starts, ends)]
+    return ", ".join(parts[:4]) + (f" and {len(parts) - 4} more" if len(parts) > 4 else "")
+
+
+def check_path(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, time: np.ndarray,
+               external: ExternalWrench) -> PathCheck:
+    """Checks a sampled trajectory against the robot's wrench-feasible workspace (see
+    :class:`PathCheck`) with an exact feasibility test (the minimum-norm QP) at every tick."""
+    pattern = robot.motion_pattern
+    spec = external.resolve(pattern)
+    X = np.ascontiguousarray(X)
+    needed = _core.platform_wrench(robot.core, X, np.ascontiguousarray(twist), np.ascontiguousarray(twist_rate))
+    if external.kind in ("none", "constant"):
+        w_ext = np.broadcast_to(_core.external_wrench_at(spec, 0.0, _core.plant_states(robot.core, X[:1], twist[:1])[0]),
+                                (len(X), 6))
+    else:
+        states = _core.plant_states(robot.core, X, np.ascontiguousarray(twist))
+        w_ext = np.array([_core.external_wrench_at(spec, float(t), x) for t, x in zip(time, states)])
+    # W t + w_e + w_g = M a + b: the TDA's problem with M a + b - w_e standing for -w_e.
+    w_tda = w_ext[:, rows(pattern)] - needed
+    method = "qp" if robot.redundancy >= 1 else "barycenter"
+    tda = TensionDistribution(robot)
+    out = tda.solve_path(X, w_tda, method)
+    status = np.asarray(out["status"])
+    infeasible = status != "ok"
+    reasons = []
+    if infeasible.any():
+        first = int(np.flatnonzero(infeasible)[0])
+        reasons.append(f"{int(infeasible.sum())} of {len(X)} ticks are outside the robot's wrench-feasible workspace "
+                       f"({_stretches(time, infeasible)}; first at t = {time[first]:.3f} s, pose "
+                       f"{np.array2string(X[first], precision=3)}: {out['message'][first]})")
+    cap = robot.winch.max_tension
+    beyond = np.zeros(len(X), dtype=bool)
+    if robot.t_max.max() > cap:
+        if robot.t_min.max() > cap:
+            beyond[:] = True
+            reasons.append(f"t_min reaches {robot.t_min.max():g} N but the winches give at most {cap:.4g} N "
+                           "(G torque_limit / r)")
+        else:
+            capped = TensionDistribution(robot.replace(t_max=np.minimum(robot.t_max, cap)))
+            limited = np.asarray(capped.solve_path(X, w_tda, method)["status"]) != "ok"
+            beyond = limited & ~infeasible
+            if beyond.any():
+                reasons.append(f"at {int(beyond.sum())} ticks ({_stretches(time, beyond)}) the path needs more cable "
+                               f"tension than the winches give ({cap:.4g} N = G torque_limit / r, below t_max "
+                               f"{robot.t_max.max():g} N)")
+    return PathCheck(np.asarray(time), infeasible, beyond, reasons)
 
 
 def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -194,22 +331,28 @@ def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tup
 
 
 def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalWrench | ArrayLike | None = None,
-             method: str = "sotda", nu: float = 0.0, feedback: str = "encoders", control_rate: float = 1000.0,
+             method: str = "sotda", nu: float | None = None, feedback: str = "encoders", control_rate: float = 1000.0,
              dt: float = 2.5e-4, plant: str = "builtin", kp: ArrayLike | None = None, kd: ArrayLike | None = None,
-             winch: WinchParameters = ROWC_WINCH, damping_ratio: float = 0.05, winches_locked: bool = False,
-             integrator: str = "rk4", friction_compensation: bool = False,
+             damping_ratio: float = 0.05, winches_locked: bool = False, integrator: str = "rk4",
+             friction_compensation: bool = False, faults: Sequence[Fault] = (), on_infeasible_path: str = "raise",
              progress: Callable[[float], None] | None = None, **tda_options: Any) -> SimulationResult:
     """Simulates the closed loop along ``trajectory``.
 
     Parameters
     ----------
     robot : Robot
+        Its winches (``robot.winch``) are the plant's and the controller's.
     trajectory : cdpr.trajectory.Trajectory
         Desired poses in the pattern's coordinates (``hold``, ``line``, ``waypoints``).
-    external_wrench : ExternalWrench, array_like (6,) (constant) or None
+    external_wrench : ExternalWrench, array_like (constant), or None
+        A wrench by the rule of :mod:`cdpr.patterns`: n values in the pattern's coordinates, or 6
+        in F_b with zeros where the pattern cannot take them.
     method : str
-        The TDA in the loop (any of ``cdpr.METHODS``); SOTDA uses ``nu``, and its ``dwe``
-        defaults to the external wrench's nominal value (or 1 N along ``direction``).
+        The TDA in the loop (any of ``cdpr.METHODS``).
+    nu : float, optional
+        SOTDA's blend coefficient (default 0); an error for another method. SOTDA's ``dwe``
+        defaults to the external wrench's nominal value (or 1 N along ``direction``, by default
+        the pattern's lateral axis).
     feedback : {"encoders", "true_pose"}
         Encoders: the pose from forward geometry of the winch lengths (stretch unseen).
     control_rate, dt : float
@@ -219,12 +362,17 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     plant : {"builtin", "mujoco"}
         The C++ plant, or MuJoCo (3R3T robots; the mujoco package is needed) driven by the same
         C++ controller one tick at a time (:mod:`cdpr.mujoco_plant` says how it differs).
-    winch : WinchParameters
     damping_ratio : float
         Cable damping ratio zeta (c_i = 2 zeta sqrt(k_i m)), default 0.05. With no damping at all,
         the torque-driven winch and the stiff cable form an undamped resonance (~100 rad/s for
         ROWC) that the PD loop can excite.
     integrator : {"rk4", "semi_implicit_euler"}
+    faults : sequence of Fault
+        Faults to inject (built-in plant): a cable snapping, an encoder freezing.
+    on_infeasible_path : {"raise", "warn"}
+        Before running, the trajectory is checked at every tick (:func:`check_path`): where no
+        tensions within the limits (or within what the winches give) hold the platform on it,
+        "raise" (default) raises ValueError, "warn" runs anyway with a :class:`SimulationWarning`.
     progress : callable, optional
         Called with the fraction done (0..1) every 500 control ticks and at the end.
     **tda_options
@@ -233,20 +381,30 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     Returns
     -------
     SimulationResult
-        Logs at the control ticks; ``events`` counts TDA infeasible ticks, TDA failures, ticks
-        with a slack cable and forward-geometry failures.
+        Logs at the control ticks; ``events`` counts, ``event_log`` lists each event (kind, cable,
+        start and end times), ``summary()`` says what happened. A run whose motors saturate or
+        whose TDA fails also gives a :class:`SimulationWarning`.
 
     Raises
     ------
     ValueError
-        For a bad argument (named), or when the simulation cannot start or diverges.
+        For a bad argument (named), a trajectory the robot cannot follow (see
+        ``on_infeasible_path``), or when the simulation cannot start or diverges.
     """
     if plant not in ("builtin", "mujoco"):
         raise ValueError(f"plant: expected 'builtin' or 'mujoco', got {plant!r}")
     if plant == "mujoco" and robot.motion_pattern != "3R3T":
         raise ValueError(f"plant='mujoco': only 3R3T robots, got {robot.motion_pattern}")
-    if not (dt > 0 and control_rate > 0):
-        raise ValueError("dt and control_rate must be > 0")
+    if plant == "mujoco" and faults:
+        raise ValueError("faults: the MuJoCo plant does not inject faults; use plant='builtin'")
+    if on_infeasible_path not in ("raise", "warn"):
+        raise ValueError(f"on_infeasible_path: expected 'raise' or 'warn', got {on_infeasible_path!r}")
+    if integrator not in ("rk4", "semi_implicit_euler"):
+        raise ValueError(f"integrator: expected 'rk4' or 'semi_implicit_euler', got {integrator!r}")
+    if not (dt > 0 and math.isfinite(dt) and control_rate > 0 and math.isfinite(control_rate)):
+        raise ValueError(f"dt and control_rate: expected finite numbers > 0, got {dt}, {control_rate}")
+    if not (damping_ratio >= 0 and math.isfinite(damping_ratio)):
+        raise ValueError(f"damping_ratio: expected a finite number >= 0, got {damping_ratio}")
     steps = 1.0 / (control_rate * dt)
     if abs(steps - round(steps)) > 1e-9 * steps or round(steps) < 1:
         raise ValueError(f"dt: 1 / (control_rate dt) = {steps:g} must be a whole number of steps per tick")
@@ -256,40 +414,57 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
         ext = external_wrench
     else:
         ext = ExternalWrench.constant(external_wrench)
+    external = ext.resolve(robot.motion_pattern)
+    fault_spec = _faults_spec(robot, faults)
     n = robot.dof
-    if method == "sotda":
-        tda_options.setdefault("nu", nu)
+    if nu is not None:
+        tda_options["nu"] = nu  # an error below for a method without nu
     options, settings = controller_options(robot, method=method, kp=kp, kd=kd, feedback=feedback,
-                                           control_rate=control_rate, winch=winch,
-                                           friction_compensation=friction_compensation,
-                                           nominal_wrench=ext.nominal(), **tda_options)
+                                           control_rate=control_rate, friction_compensation=friction_compensation,
+                                           nominal_wrench=ext.nominal(robot.motion_pattern), **tda_options)
     ticks = int(round(trajectory.duration * control_rate))
     times = np.arange(ticks) / control_rate
     X, Xd, Xdd = trajectory.sample(times)
     if X.shape[1] != n:
-        raise ValueError(f"trajectory: {X.shape[1]} coordinates, robot {robot.name} has {n}")
+        raise ValueError(f"trajectory: {X.shape[1]} coordinates, robot {robot.name} ({robot.motion_pattern}) has {n}")
     twist, twist_rate = _twists(robot.motion_pattern, X, Xd, Xdd)
+    path = check_path(robot, X, twist, twist_rate, times, ext)
+    if not path.ok:
+        text = f"trajectory: robot {robot.name} cannot follow it: " + "; ".join(path.reasons)
+        if on_infeasible_path == "raise":
+            raise ValueError(text + " (on_infeasible_path='warn' runs it anyway)")
+        warnings.warn(text, SimulationWarning, stacklevel=2)
     options.update({"dt": float(dt), "integrator": integrator, "damping_ratio": float(damping_ratio),
-                    "winches_locked": bool(winches_locked), "external": {"kind": ext.kind, **ext.spec},
+                    "winches_locked": bool(winches_locked), "external": external, "faults": fault_spec,
                     "progress": progress})
     if plant == "mujoco":
-        out = mujoco_plant.run(robot, X, twist, twist_rate, options, settings, winch)
+        out = mujoco_plant.run(robot, X, twist, twist_rate, options, settings)
     else:
         out = _core.simulate(robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist),
                              np.ascontiguousarray(twist_rate), options, settings)
+    if out["status"] != "ok":
+        raise ValueError(f"simulation: {out['message']}")
     for key in ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "motor_torque"):
         out[key] = _read_only(out[key])  # owned here: SimulationResult keeps them without a copy
-    if out["status"] != "ok":
-        raise ValueError(f"simulation: status {out['status']} (initial tensions not found, or the integration diverged)")
+    tda_status = _read_only(_status_names(out))
+    log = event_log(out["time"], slack=out["slack"], saturated=out["saturated"], speed_limited=out["speed_limited"],
+                    tda_status=tda_status, fk_failed=out["fk_failed_at"], faults=faults)
     events = {"tda_infeasible": out["tda_infeasible"], "tda_failed": out["tda_failed"],
-              "slack_ticks": out["slack_ticks"], "fk_failed": out["fk_failed"]}
-    meta = {"robot": robot.name, "motion_pattern": robot.motion_pattern, "method": method, "nu": float(tda_options.get("nu", nu)), "dt": float(dt),
-            "control_rate": float(control_rate), "feedback": feedback, "plant": plant, "cable_names": list(robot.cable_names),
-            "t_min": robot.t_min.tolist(), "t_max": robot.t_max.tolist(), "max_motor_tension": out["max_motor_tension"]}
-    return SimulationResult(time=out["time"], pose=out["pose"], pose_desired=out["pose_desired"],
-                            pose_measured=out["pose_measured"], tensions=out["tensions"], tensions_cmd=out["tensions_cmd"],
-                            l0=out["l0"], motor_torque=out["motor_torque"], slack=out["slack"].astype(bool),
-                            tda_status=_read_only(_status_names(out)), events=events, meta=meta)
+              "slack_ticks": out["slack_ticks"], "fk_failed": out["fk_failed"], "saturated_ticks": out["saturated_ticks"],
+              "speed_limited_ticks": int(np.any(out["speed_limited"], axis=1).sum()),
+              "path_infeasible_ticks": int(path.infeasible.sum()), "path_beyond_winches_ticks": int(path.beyond_winches.sum())}
+    meta = {"robot": robot.name, "motion_pattern": robot.motion_pattern, "method": method,
+            "nu": float(tda_options.get("nu") or 0.0), "dt": float(dt), "control_rate": float(control_rate),
+            "feedback": feedback, "plant": plant, "cable_names": list(robot.cable_names), "t_min": robot.t_min.tolist(),
+            "t_max": robot.t_max.tolist(), "max_motor_tension": robot.winch.max_tension, "path_check": path.reasons}
+    res = SimulationResult(time=out["time"], pose=out["pose"], pose_desired=out["pose_desired"],
+                           pose_measured=out["pose_measured"], tensions=out["tensions"], tensions_cmd=out["tensions_cmd"],
+                           l0=out["l0"], motor_torque=out["motor_torque"], slack=out["slack"].astype(bool),
+                           tda_status=tda_status, events=events, meta=meta, event_log=log)
+    problems = res.problems()
+    if problems:
+        warnings.warn(f"simulation of {robot.name}: " + "; ".join(problems), SimulationWarning, stacklevel=2)
+    return res
 
 
 def _read_only(a: np.ndarray) -> np.ndarray:

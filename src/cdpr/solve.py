@@ -15,29 +15,32 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
+from cdpr.patterns import pattern_wrench
 from cdpr.robot import Robot
 
-__all__ = ["METHODS", "SOTDA_MODES", "TdaSolution", "SotdaCandidates", "FeasibleSet", "TensionDistribution",
-           "solve", "feasible_set", "feasible_polygon"]
+__all__ = ["METHODS", "SOTDA_MODES", "STATUSES", "FEASIBILITY_TOLERANCE", "TdaSolution", "SotdaCandidates",
+           "FeasibleSet", "TensionDistribution", "solve", "feasible_set", "feasible_polygon", "method_options"]
 
-METHODS = ("sotda", "barycenter", "qp", "lp", "optimally_safe", "dykstra", "gradient", "closed_form",
-           "improved_closed_form", "puncture")
-SOTDA_MODES = ("vertices", "all_vertices", "grid", "optimal")
-STATUSES = ("ok", "infeasible", "singular", "not_converged", "invalid_input")
+# The method table of the C++ core (tension_distribution.hpp): names, and each method's options.
+METHODS: tuple[str, ...] = tuple(_core.METHODS)
+SOTDA_MODES: tuple[str, ...] = tuple(_core.SOTDA_MODES)
+STATUSES: tuple[str, ...] = tuple(_core.STATUSES)
+# Tensions beyond no limit by more than this times max(1 N, |t_min|, |t_max|) are feasible (tda.hpp).
+FEASIBILITY_TOLERANCE: float = float(_core.FEASIBILITY_TOLERANCE)
 
-# The options each method takes, with the settings struct that holds them.
-_OPTIONS: dict[str, tuple[str, tuple[str, ...]]] = {
-    "sotda": ("sotda", ("nu", "direction", "dwe", "mode", "grid", "optimal_tolerance")),
-    "qp": ("qp", ("max_iterations", "tolerance")),
-    "lp": ("lp", ("max_iterations", "tolerance")),
-    "optimally_safe": ("lp", ("max_iterations", "tolerance")),
-    "dykstra": ("dykstra", ("max_iterations", "tolerance", "feasibility_tolerance", "t_ref")),
-    "gradient": ("gradient", ("p", "max_iterations", "tolerance")),
-    "puncture": ("puncture", ("use_improved_closed_form",)),
-    "barycenter": ("", ()),
-    "closed_form": ("", ()),
-    "improved_closed_form": ("", ()),
-}
+
+def method_options(method: str) -> tuple[str, ...]:
+    """The options ``method`` takes (the fields of its C++ settings struct), e.g. ``('p',
+    'max_iterations', 'tolerance')`` for "gradient".
+
+    Raises
+    ------
+    ValueError
+        For an unknown method.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method: unknown method {method!r} (expected one of {', '.join(METHODS)})")
+    return tuple(_core.METHOD_OPTIONS[method][1])
 
 
 @dataclass(frozen=True)
@@ -57,9 +60,10 @@ class TdaSolution:
     ``tensions`` are the method's tensions (for SOTDA the intermediate solution t_IS);
     ``status`` is "ok", "infeasible" (then ``tensions`` are the least-violating ones the method
     gives; for the heuristic methods closed_form, improved_closed_form, puncture and gradient it
-    means their point is outside the limits, not that no feasible set exists), "singular",
-    "not_converged" or "invalid_input" (then ``tensions`` are zero); ``residual`` is |W t - f|
-    and ``bound_violation`` the largest excess over a tension limit (N).
+    means their point is outside the limits, not that no feasible set exists), "singular" (then
+    ``tensions`` are zero) or "not_converged"; ``message`` says why whenever the status is not
+    "ok". Bad input (shapes, non-finite numbers, options out of range) raises ValueError instead.
+    ``residual`` is |W t - f| and ``bound_violation`` the largest excess over a tension limit (N).
     """
 
     method: str
@@ -68,6 +72,7 @@ class TdaSolution:
     residual: float
     bound_violation: float
     iterations: int
+    message: str = ""  # why the status is not "ok" ("" when it is)
     # SOTDA only (None otherwise): SO, IS and barycenter tensions and displacements dX = K^-1 dw_e.
     tensions_so: np.ndarray | None = None
     tensions_is: np.ndarray | None = None
@@ -83,6 +88,7 @@ class TdaSolution:
     lam_bary: np.ndarray | None = None
     candidates: SotdaCandidates | None = None
     fallback_used: bool | None = None  # "vertices" mode found no vertex with a cable at t_max
+    direction: np.ndarray | None = None  # the unit direction d used (F_b)
     margin: float | None = None  # optimally_safe only: distance to the nearest limit (N)
 
     @property
@@ -97,9 +103,11 @@ class FeasibleSet:
     For redundancy 2 it is the feasible polygon: ``vertices`` (k, 2) counter-clockwise, starting
     at the lowest lam_2 (then lowest lam_1); ``active`` (k, 2) the two cables (0-based) meeting at
     each vertex and ``bounds`` (k, 2) their bounds ("min"/"max"); ``area``; ``barycenter`` the
-    area centroid. For r = 1 the two segment ends, for r >= 3 the polytope's vertices and vertex
-    centroid. An empty set has ``is_empty`` true and status "infeasible"; its
-    ``barycenter_tensions`` are then the least-violating tensions.
+    area centroid. For r = 1 the two segment ends, for r >= 3 the polytope's vertices and its
+    barycenter. An empty set has ``is_empty`` true and status "infeasible"; its
+    ``barycenter_tensions`` are then the least-violating tensions. At a singular pose (a cable
+    of zero length, or W rank deficient) the status is "singular", with no vertices and zero
+    tensions; ``message`` says why.
     """
 
     status: str
@@ -110,6 +118,7 @@ class FeasibleSet:
     tensions: np.ndarray
     barycenter: np.ndarray
     barycenter_tensions: np.ndarray
+    message: str = ""  # why the status is not "ok"
     shape: str = ""  # r = 2: "empty", "point", "segment" or "polygon"
     area: float = float("nan")
     active: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=int))
@@ -128,18 +137,20 @@ def _vector(value: ArrayLike, size: int, name: str) -> np.ndarray:
     a = np.asarray(value, dtype=float)
     if a.shape != (size,):
         raise ValueError(f"{name}: expected {size} values, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: non-finite value")
+    bad = np.flatnonzero(~np.isfinite(a))
+    if bad.size:
+        raise ValueError(f"{name}: value {bad[0] + 1} of {size} is not a finite number ({a[bad[0]]})")
     return a
 
 
 def feasible_set(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSet:
-    """The feasible set of tensions at ``pose`` under the external wrench ``wrench``.
+    """The feasible set of tensions at ``pose`` under the external wrench ``wrench`` (n values in
+    the pattern's coordinates, or 6 in F_b: see :mod:`cdpr.patterns`).
 
     Raises
     ------
     ValueError
-        For a wrong shape, non-finite numbers, a zero-length cable or a singular pose.
+        For a wrong shape or non-finite numbers (a singular pose is the status "singular").
 
     Examples
     --------
@@ -150,19 +161,24 @@ def feasible_set(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSe
     ('polygon', 6)
     """
     q = _vector(pose, robot.dof, "pose")
-    w = _vector(wrench, robot.dof, "wrench")
+    w = pattern_wrench(robot.motion_pattern, wrench)
     d = _core.feasible_set(robot.core, q, w)
-    if d["status"] in ("invalid_input", "singular"):
-        reason = "the wrench matrix is rank deficient (singular pose)" if "t0" in d else "a cable has zero length"
-        raise ValueError(f"pose: {reason}" if d["status"] == "singular" else "pose/wrench: invalid input")
+    if d["status"] == "invalid_input":
+        raise ValueError(f"feasible set: {d['message']}")
+    m, r = robot.n_cables, max(robot.redundancy, 0)
+    if "t0" not in d:  # no geometry at this pose
+        zeros = np.zeros(m)
+        return FeasibleSet(status=d["status"], message=d["message"], t0=zeros, N=np.zeros((m, r)),
+                           f=-(w + robot.gravity_wrench(q)), vertices=np.zeros((0, r)), tensions=np.zeros((0, m)),
+                           barycenter=np.full(r, np.nan), barycenter_tensions=zeros)
     names = np.array(["min", "max"])
     extra: dict[str, Any] = {}
     if "shape" in d:
         extra = {"shape": d["shape"], "area": float(d["area"]), "active": np.asarray(d["cables"]),
                  "bounds": names[np.asarray(d["bounds"])]}
-    return FeasibleSet(status=d["status"], t0=d["t0"], N=d["N"], f=d["f"], vertices=d["vertices"],
-                       tensions=d["tensions"], barycenter=d["barycenter"], barycenter_tensions=d["barycenter_tensions"],
-                       **extra)
+    return FeasibleSet(status=d["status"], message=d["message"], t0=d["t0"], N=d["N"], f=d["f"],
+                       vertices=d["vertices"], tensions=d["tensions"], barycenter=d["barycenter"],
+                       barycenter_tensions=d["barycenter_tensions"], **extra)
 
 
 def feasible_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSet:
@@ -174,8 +190,8 @@ def feasible_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> Feasib
         If the robot's redundancy is not 2.
     """
     if robot.redundancy != 2:
-        raise ValueError(f"feasible_polygon: robot '{robot.name}' has redundancy {robot.redundancy}, not 2 "
-                         "(use feasible_set)")
+        raise ValueError(f"feasible polygon: robot '{robot.name}' has {robot.n_cables} cables for {robot.dof} "
+                         f"degrees of freedom (redundancy {robot.redundancy}); a polygon needs redundancy 2")
     return feasible_set(robot, pose, wrench)
 
 
@@ -197,9 +213,10 @@ class TensionDistribution:
         self._tda = _core.TensionDistribution(robot.core, int(sotda_capacity))
 
     def _settings(self, method: str, options: dict[str, Any]) -> Any:
-        if method not in METHODS:
-            raise ValueError(f"method: unknown method {method!r} (expected one of {', '.join(METHODS)})")
-        group, allowed = _OPTIONS[method]
+        """The C++ settings of ``method`` with ``options`` set (names and shapes checked here,
+        ranges by the core at the solve)."""
+        allowed = method_options(method)
+        group = _core.METHOD_OPTIONS[method][0]
         unknown = sorted(set(options) - set(allowed))
         if unknown:
             raise ValueError(f"{method}: unknown option(s) {', '.join(map(repr, unknown))} "
@@ -209,30 +226,56 @@ class TensionDistribution:
             return settings
         sub = getattr(settings, group)
         for key, value in options.items():
+            if value is None:
+                continue  # the default
             if key == "direction":
                 value = _vector(value, 3, "direction")
-                if np.linalg.norm(value) == 0:
-                    raise ValueError("direction: must be a non-zero vector")
-            elif key in ("dwe",):
-                value = _vector(value, self.robot.dof, key)
+                if not np.linalg.norm(value) > 0:
+                    raise ValueError("direction: must be a non-zero vector (omit it for the default: dw_e's force)")
+            elif key == "dwe":
+                value = pattern_wrench(self.robot.motion_pattern, value, "dwe")
             elif key == "t_ref":
                 value = _vector(value, self.robot.n_cables, key)
             elif key == "mode":
                 if value not in SOTDA_MODES:
                     raise ValueError(f"mode: unknown SOTDA mode {value!r} (expected one of {', '.join(SOTDA_MODES)})")
-            elif key == "nu":
-                value = float(value)
-                if not 0.0 <= value <= 1.0:
-                    raise ValueError(f"nu: must be in [0, 1], got {value}")
             elif key in ("grid", "max_iterations"):
-                if int(value) != value or value < 1:
+                if isinstance(value, bool) or not float(value).is_integer() or value < 1:
                     raise ValueError(f"{key}: expected a positive integer, got {value!r}")
                 value = int(value)
-            elif key != "use_improved_closed_form":
-                value = float(value)
+            elif key == "use_improved_closed_form":
+                if not isinstance(value, (bool, np.bool_)):
+                    raise ValueError(f"{key}: expected True or False, got {value!r}")
+                value = bool(value)
+            else:
+                try:
+                    value = float(value)
+                except (TypeError, ValueError):
+                    raise ValueError(f"{key}: expected a number, got {value!r}") from None
             setattr(sub, key, value)
         setattr(settings, group, sub)
         return settings
+
+    def checked_settings(self, method: str, options: dict[str, Any]) -> Any:
+        """The C++ settings of ``method`` with ``options``, every value checked now (the core
+        checks ranges when it solves: one solve at the home pose lets it), for a caller that
+        solves later (the simulator's controller).
+
+        Raises
+        ------
+        ValueError
+            For an unknown option or a value out of range, named.
+        """
+        settings = self._settings(method, options)
+        probe = self._tda.solve(method, self.robot.home_pose, np.zeros(self.robot.dof), settings)
+        self._raise_invalid(method, probe)
+        return settings
+
+    def _raise_invalid(self, method: str, d: dict) -> None:
+        # The inputs are checked here before the core sees them, so an invalid_input from it is an
+        # option out of range (or a method this robot cannot use): an error, named by the core.
+        if d["status"] == "invalid_input":
+            raise ValueError(f"{method}: {d['message']}")
 
     def solve(self, pose: ArrayLike, wrench: ArrayLike, method: str = "sotda", **options: Any) -> TdaSolution:
         """Cable tensions that hold the platform at ``pose`` under the external wrench ``wrench``.
@@ -240,14 +283,18 @@ class TensionDistribution:
         Parameters
         ----------
         pose : array_like, shape (n,)
-        wrench : array_like, shape (n,)
-            External wrench w_e in the pattern's coordinates (gravity is added from the robot).
+        wrench : array_like, shape (n,) or (6,)
+            External wrench w_e: n values in the pattern's coordinates, or 6 in F_b with zeros
+            where the pattern cannot take them (:mod:`cdpr.patterns`). Gravity is added from the
+            robot.
         method : str
             One of ``METHODS``.
         **options
-            SOTDA: ``nu`` (in [0, 1], default 0), ``direction`` (3-vector in F_b, default y_b),
-            ``dwe`` (default ``wrench``), ``mode`` ("vertices" default, "all_vertices", "grid",
-            "optimal"), ``grid`` (points per axis, default 50), ``optimal_tolerance``.
+            SOTDA: ``nu`` (in [0, 1], default 0), ``direction`` (3-vector in F_b; default: the
+            direction of dw_e's force, and where dw_e has no force the pattern's axis, y_b for
+            3R3T and 3T, x_b for 1R2T and 2T), ``dwe`` (default ``wrench``), ``mode`` ("vertices"
+            default, "all_vertices", "grid", "optimal"), ``grid`` (points per axis, default 50),
+            ``optimal_tolerance``.
             qp / lp / optimally_safe: ``max_iterations``, ``tolerance``. dykstra:
             ``max_iterations``, ``tolerance``, ``feasibility_tolerance``, ``t_ref`` (default 0).
             gradient: ``p`` (default 4), ``max_iterations``, ``tolerance``. puncture:
@@ -260,14 +307,16 @@ class TensionDistribution:
         Raises
         ------
         ValueError
-            For an unknown method or option, or arrays of the wrong shape or with NaN.
+            For an unknown method or option, an option out of range, or arrays of the wrong shape
+            or with NaN (the message names it).
         """
         settings = self._settings(method, options)
         q = _vector(pose, self.robot.dof, "pose")
-        w = _vector(wrench, self.robot.dof, "wrench")
+        w = pattern_wrench(self.robot.motion_pattern, wrench)
         d = self._tda.solve(method, q, w, settings)
+        self._raise_invalid(method, d)
         common = dict(method=method, status=d["status"], tensions=d["tensions"], residual=d["residual"],
-                      bound_violation=d["bound_violation"], iterations=d["iterations"])
+                      bound_violation=d["bound_violation"], iterations=d["iterations"], message=d["message"])
         if method == "optimally_safe":
             return TdaSolution(**common, margin=d["margin"])
         if method != "sotda" or "tensions_so" not in d:
@@ -277,7 +326,7 @@ class TensionDistribution:
             displacement=d["dX_is"], displacement_so=d["dX_so"], displacement_bary=d["dX_bary"], dpd=d["dpd_is"],
             dpd_so=d["dpd_so"], dpd_bary=d["dpd_bary"], lam_so=d["lam_so"], lam_is=d["lam_is"], lam_bary=d["lam_bary"],
             candidates=SotdaCandidates(d["candidate_lam"], d["candidate_tensions"], d["candidate_dpd"], d["chosen"]),
-            fallback_used=d["fallback_used"])
+            fallback_used=d["fallback_used"], direction=d["direction"])
 
     def solve_path(self, poses: ArrayLike, wrenches: ArrayLike, method: str = "sotda", **options: Any) -> dict:
         """One method at every pose of a path (looped in C++).
@@ -285,25 +334,38 @@ class TensionDistribution:
         Parameters
         ----------
         poses : array_like, shape (N, n)
-        wrenches : array_like, shape (N, n) or (n,)
-            The external wrench at each pose (one wrench is used for every pose).
+        wrenches : array_like, shape (N, n) or (n,), or (N, 6) or (6,)
+            The external wrench at each pose (one wrench is used for every pose), by the rule of
+            :mod:`cdpr.patterns`.
 
         Returns
         -------
-        dict with ``tensions`` (N, m), ``status`` (list of N strings), ``residual`` (N,),
-        ``bound_violation`` (N,), ``iterations`` (N,) and, for SOTDA, ``dpd`` (N,): d^T dp at t_IS.
+        dict with ``tensions`` (N, m), ``status`` and ``message`` (lists of N strings),
+        ``residual`` (N,), ``bound_violation`` (N,), ``iterations`` (N,) and, for SOTDA, ``dpd``
+        (N,): d^T dp at t_IS.
         """
         settings = self._settings(method, options)
         q = np.ascontiguousarray(np.asarray(poses, dtype=float))
         if q.ndim != 2 or q.shape[1] != self.robot.dof:
             raise ValueError(f"poses: expected an (N, {self.robot.dof}) array, got shape {q.shape}")
         w = np.asarray(wrenches, dtype=float)
-        w = np.ascontiguousarray(np.broadcast_to(w, q.shape) if w.ndim == 1 else w)
-        if w.shape != q.shape:
-            raise ValueError(f"wrenches: expected shape {q.shape} or ({self.robot.dof},), got {np.shape(wrenches)}")
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(w))):
-            raise ValueError("poses/wrenches: non-finite value")
-        return self._tda.solve_path(method, q, w, settings)
+        if w.ndim == 1:
+            w = np.broadcast_to(pattern_wrench(self.robot.motion_pattern, w, "wrenches"), q.shape)
+        elif w.ndim == 2 and w.shape[0] == q.shape[0] and w.shape[1] in (self.robot.dof, 6):
+            w = np.array([pattern_wrench(self.robot.motion_pattern, row, f"wrenches[{k}]") for k, row in enumerate(w)]) \
+                if w.shape[1] != self.robot.dof else w
+        else:
+            raise ValueError(f"wrenches: expected shape ({q.shape[0]}, {self.robot.dof}) or ({self.robot.dof},), "
+                             f"got {np.shape(wrenches)}")
+        w = np.ascontiguousarray(w)
+        bad = np.flatnonzero(~(np.all(np.isfinite(q), axis=1) & np.all(np.isfinite(w), axis=1)))
+        if bad.size:
+            raise ValueError(f"poses/wrenches: row {bad[0]} has a non-finite value")
+        out = self._tda.solve_path(method, q, w, settings)
+        first = next((k for k, st in enumerate(out["status"]) if st == "invalid_input"), None)
+        if first is not None:
+            raise ValueError(f"{method}: {out['message'][first]} (pose {first})")
+        return out
 
 
 def solve(robot: Robot, pose: ArrayLike, wrench: ArrayLike, method: str = "sotda", **options: Any) -> TdaSolution:

@@ -8,12 +8,14 @@ their default gains during the experiment.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from cdpr.robot import Robot
-from cdpr.simulate import ROWS, ExternalWrench, default_gains, simulate
+from cdpr.patterns import rows
+from cdpr.simulate import ExternalWrench, SimulationWarning, default_gains, simulate
 from cdpr.trajectory import hold
 
 __all__ = ["ZieglerNichols", "ziegler_nichols"]
@@ -42,13 +44,15 @@ def _growth(robot: Robot, axis: int, kp: np.ndarray, kd: np.ndarray, duration: f
     """Ratio of the late to the early oscillation amplitude of ``axis`` after a short push, and
     the oscillation period (from zero crossings)."""
     pulse = np.zeros(6)
-    pulse[ROWS[robot.motion_pattern][axis]] = push  # the pattern coordinate's row of the 6-D wrench
+    pulse[rows(robot.motion_pattern)[axis]] = push  # the pattern coordinate's row of the 6-D wrench
 
     def wrench(t: float, state: np.ndarray) -> np.ndarray:
         return pulse if 0.05 <= t < 0.07 else np.zeros(6)
 
-    res = simulate(robot, hold(robot.home_pose, duration), external_wrench=ExternalWrench.function(wrench),
-                   method="qp", kp=kp, kd=kd, **sim)
+    with warnings.catch_warnings():  # the experiment drives the loop to instability on purpose
+        warnings.simplefilter("ignore", SimulationWarning)
+        res = simulate(robot, hold(robot.home_pose, duration), external_wrench=ExternalWrench.function(wrench),
+                       method="qp", kp=kp, kd=kd, **sim)
     y = res.pose[:, axis] - robot.home_pose[axis]
     t = res.time
     after = t > 0.1

@@ -40,6 +40,7 @@ struct ForwardGeometrySettings {
 
 struct ForwardGeometryResult {
   Status status = Status::InvalidInput;
+  const char* message = "no solve yet";  // why the status is not Ok ("" when Ok; status.hpp)
   VecN pose;               // the pattern's coordinates
   int iterations = 0;
   double residual = 0.0;   // |l(pose) - lengths| (m)

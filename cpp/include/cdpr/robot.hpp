@@ -6,6 +6,7 @@
 
 #include "cdpr/pose.hpp"
 #include "cdpr/types.hpp"
+#include "cdpr/winch.hpp"
 
 namespace cdpr {
 
@@ -32,6 +33,10 @@ const std::array<int, 6>& screw_indices(MotionPattern pattern);
 
 // 1 for the screw coordinates the pattern moves, 0 for the frozen ones.
 Vec6 pattern_mask(MotionPattern pattern);
+// The pattern's reference lateral axis in F_b, where a direction is needed and nothing gives one
+// (SOTDA's d when dw_e has no force, a water jet's nozzle): y_b for 3R3T and 3T (the seed's
+// water-jet axis), x_b for the planar patterns 1R2T and 2T (they move in the x-z plane).
+Vec3 default_direction(MotionPattern pattern);
 // A 6 x 6 matrix of screw coordinates reduced to a pattern without changing its size: the frozen
 // coordinates' rows and columns become zero with `diagonal` on the diagonal (a scale like the
 // matrix's for one to be solved, so that its solution is zero there; 0 for a term added to one).
@@ -59,10 +64,14 @@ struct RobotDescription {
   Mat3 inertia = Mat3::Zero();      // inertia at the centre of mass, in F_p (kg m^2)
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);
   VecN home_pose;       // in the pattern's coordinates
+  WinchParameters winch;  // every cable's winch and motor (default: ROWC's, winch.hpp)
 };
 
 // The validated, immutable model. Construction checks the description and throws
 // std::invalid_argument with a one-line message naming the field and the reason (set-up only).
+// Fields are named as in a robot file (docs/robot-files.md): "platform.mass", "cables[2].t_min"
+// (0-based, as the file's list), "winch.drum_radius", so that a file and Robot.from_arrays report
+// the same problem the same way.
 class Robot {
  public:
   explicit Robot(RobotDescription description);
@@ -84,6 +93,7 @@ class Robot {
   const Mat3& inertia() const { return d_.inertia; }
   const Vec3& gravity() const { return d_.gravity; }
   const VecN& home_pose() const { return d_.home_pose; }
+  const WinchParameters& winch() const { return d_.winch; }
 
  private:
   RobotDescription d_;

@@ -2,7 +2,9 @@
 // (conventions.md, "Stiffness Oriented Tension Distribution").
 //
 // Objective: minimise |d^T dp(t)| over the feasible tension set, dX(t) = K(t)^-1 dw_e, where dp is
-// the translation part of dX and d a unit direction in F_b (default y_b).
+// the translation part of dX and d a unit direction in F_b: by default the direction of dw_e's
+// force (dw_e defaults to w_e; the seed's d is the water jet's direction), and where dw_e has no
+// force the pattern's default_direction (robot.hpp: y_b for 3R3T and 3T, x_b for 1R2T and 2T).
 // Since K_a is linear in t and t = t0 + N lam, K(lam) = K0 + sum_j lam_j K_j with
 //     K0 = K_p + K_g + sum_i t0_i A_i,   K_j = sum_i N_ij A_i   (A_i: stiffness.hpp),
 // so a candidate costs one n x n LU. Modes (SotdaMode):
@@ -29,7 +31,7 @@ bool sotda_mode_from_string(const char* name, SotdaMode& out);
 
 struct SotdaSettings {
   double nu = 0.0;                  // in [0, 1]: 0 barycenter, 1 stiffness-oriented solution
-  Vec3 direction = Vec3::UnitY();   // d in F_b (normalised; must be non-zero)
+  Vec3 direction = Vec3::Zero();    // d in F_b (normalised); zero: dw_e's force direction (file comment)
   VecN dwe;                         // small wrench dw_e in the pattern's coordinates; empty: w_e
   SotdaMode mode = SotdaMode::Vertices;
   int grid = 50;                    // points per axis in Grid mode (grid^2 <= the solver's capacity)
@@ -44,6 +46,8 @@ struct SotdaSettings {
 struct SotdaResult {
   SotdaResult(int n, int m, int r, int capacity);
   Status status = Status::InvalidInput;
+  const char* message = "no solve yet";  // why the status is not Ok ("" when Ok; status.hpp)
+  Vec3 direction = Vec3::Zero();         // the unit d used (F_b)
   // Solutions: stiffness-oriented (SO), intermediate (IS, for nu) and barycenter.
   VecX lam_so, lam_is, lam_bary;    // r
   VecX tensions_so, tensions_is, tensions_bary;  // m
@@ -69,7 +73,8 @@ class SotdaSolver {
   // singular at every candidate); InvalidInput (sizes, non-finite numbers, nu outside [0, 1],
   // a direction with no component along the pattern's translations, grid < 2 or
   // grid^2 > capacity, Grid/Optimal with r > 2). On Singular and InvalidInput every tension,
-  // lam and displacement of the result is zero. Allocation-free.
+  // lam and displacement of the result is zero. out.message says why whenever the status is not
+  // Ok. Allocation-free.
   //
   // Optimal mode: (1) every vertex, grid x grid interior samples (grid from settings, at least
   // 16) and 32 samples per edge are evaluated; (2) if d^T dp changes sign between two samples,
@@ -81,6 +86,10 @@ class SotdaSolver {
   // The same with the geometry at the pose already computed (update_geometry for this robot),
   // e.g. by forward geometry in a controller. InvalidInput if its sizes are not this robot's.
   Status solve(const Geometry& geometry, const VecN& w_e, const SotdaSettings& settings, SotdaResult& out);
+
+  // What is wrong with settings for redundancy r and a candidate capacity (nullptr: nothing);
+  // dwe's size is checked by solve against the pattern.
+  static const char* check_settings(const SotdaSettings& settings, int r, int capacity);
 
   const BarycenterSolver& feasible_set() const { return feasible_; }  // t0, N, polygon, vertices
   int capacity() const { return capacity_; }

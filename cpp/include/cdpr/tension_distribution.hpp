@@ -40,6 +40,10 @@ constexpr int kTdaMethodCount = 10;
 // "improved_closed_form", "puncture".
 const char* to_string(TdaMethod method);
 bool tda_method_from_string(const char* name, TdaMethod& out);
+// The member of TdaSettings a method reads ("sotda", "qp", "lp", "dykstra", "gradient",
+// "puncture"), or "" for a method without settings (barycenter, closed_form,
+// improved_closed_form). lp and optimally_safe share "lp".
+const char* settings_group(TdaMethod method);
 
 struct TdaSettings {
   SotdaSettings sotda;

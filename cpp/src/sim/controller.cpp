@@ -24,12 +24,11 @@ ControllerOutput::ControllerOutput(const Robot& robot)
       twist_measured(VecN::Zero(robot.dof())) {}
 
 Controller::Controller(const Robot& robot, const ControllerSettings& settings, TdaMethod method,
-                       const TdaSettings& tda, const WinchParameters& winch, double period)
+                       const TdaSettings& tda, double period)
     : robot_(robot),
       s_(settings),
       method_(method),
       tda_settings_(tda),
-      winch_(winch),
       period_(period),
       tda_(robot),
       fk_(robot),
@@ -46,8 +45,6 @@ Controller::Controller(const Robot& robot, const ControllerSettings& settings, T
     throw std::invalid_argument("ControllerSettings: kp and kd need one finite gain per coordinate");
   if (!(period > 0.0) || !std::isfinite(period))
     throw std::invalid_argument("Controller: the control period must be > 0");
-  if (!(winch.drum_radius > 0.0) || !(winch.gear_ratio > 0.0))
-    throw std::invalid_argument("Controller: drum radius and gear ratio must be > 0");
   fk_settings_.tolerance = 1e-12;
   tda_settings_.sotda.displacements = false;  // the loop needs the tensions only
   reset(robot.home_pose(), VecX::Zero(robot.n_cables()));
@@ -78,9 +75,12 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
                      out.twist_measured.size() == n;
   if (!sizes || !all_finite(in.theta_dot) || !all_finite(in.pose_d) || !all_finite(in.twist_d) ||
       !all_finite(in.twist_rate_d) || (encoders && !all_finite(in.l0)) ||
-      (!encoders && (!all_finite(in.pose) || !all_finite(in.twist))))
+      (!encoders && (!all_finite(in.pose) || !all_finite(in.twist)))) {
+    out.message = !sizes ? "invalid input: a reading, the reference or the output has the wrong size"
+                         : "invalid input: a reading or the reference is not finite";
     return out.tda_status = Status::InvalidInput;
-  const WinchParameters& wp = winch_;
+  }
+  const WinchParameters& wp = robot_.winch();
 
   // 1. measurement
   VecN twist_m(n);
@@ -170,6 +170,7 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
   out.tensions = t_cmd_;
   out.pose_measured = q_meas_;
   out.twist_measured = twist_m;
+  out.message = tda_result_.message;
   return out.tda_status = st;
 }
 

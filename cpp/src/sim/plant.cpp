@@ -34,12 +34,9 @@ inline double speed_limited(double tau, double theta_dot, const WinchParameters&
 Plant::Plant(const Robot& robot, const PlantParameters& parameters)
     : robot_(robot), p_(parameters), g_(robot) {
   const int m = robot.n_cables();
-  const WinchParameters& w = p_.winch;
-  if (!(w.drum_radius > 0.0) || !(w.gear_ratio > 0.0) || !(w.rotor_inertia >= 0.0) || !(w.drum_inertia >= 0.0) ||
-      !(w.viscous_friction >= 0.0) || !(w.coulomb_friction >= 0.0) || !(w.coulomb_smoothing > 0.0) ||
-      !(w.torque_limit >= 0.0) || !(w.speed_limit > 0.0) || !(p_.damping_ratio >= 0.0) ||
-      !std::isfinite(p_.damping_ratio))
-    throw std::invalid_argument("PlantParameters: winch parameters must be finite and positive (friction >= 0)");
+  const WinchParameters& w = robot.winch();  // validated by the Robot
+  if (!(p_.damping_ratio >= 0.0) || !std::isfinite(p_.damping_ratio))
+    throw std::invalid_argument("PlantParameters: damping_ratio must be a finite number >= 0");
   command_.setZero(m);
   J_ = w.drum_inertia + w.gear_ratio * w.gear_ratio * w.rotor_inertia;
   if (!(J_ > 0.0) && !p_.winches_locked)
@@ -88,6 +85,11 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
   cables_.l0_ref.head(m) = l0_ref_.array();
 }
 
+void Plant::set_cable_snapped(int i, bool snapped) {
+  if (i < 0 || i >= robot_.n_cables()) return;
+  cables_.ES(i) = snapped ? 0.0 : robot_.ES()(i);  // k_i = E S / (l0_i + l_extra,i) = 0: no tension
+}
+
 Status Plant::set_l0_ref(const VecX& l0_ref) {
   if (l0_ref.size() != robot_.n_cables() || !l0_ref.allFinite() || (l0_ref.array() <= 0.0).any())
     return Status::InvalidInput;
@@ -108,6 +110,7 @@ Status Plant::initial_state(const VecN& pose, const VecX& tensions, VecX& x) {
   // k_i (l_i - l0_i) = t_i with k_i = E S / (l0_i + l_extra,i), solved for l0_i (theta = 0).
   for (int i = 0; i < m; ++i)
     l0_ref_(i) = (robot_.ES()(i) * g_.l(i) - tensions(i) * robot_.l_extra()(i)) / (robot_.ES()(i) + tensions(i));
+  cables_.ES.head(m) = robot_.ES().array();  // every cable intact
   cables_.l0_ref.head(m) = l0_ref_.array();
   x.setZero(state_size());
   x.segment<3>(kP) = P.p;
@@ -118,7 +121,7 @@ Status Plant::initial_state(const VecN& pose, const VecX& tensions, VecX& x) {
 void Plant::unstrained_lengths(const VecX& x, VecX& l0) const {
   const int m = robot_.n_cables();
   l0.resize(m);
-  l0 = l0_ref_ - p_.winch.drum_radius * x.segment(kTheta, m);  // l0_i = l0_ref_i - r theta_i
+  l0 = l0_ref_ - robot_.winch().drum_radius * x.segment(kTheta, m);  // l0_i = l0_ref_i - r theta_i
 }
 
 Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
@@ -128,7 +131,7 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
   const int m = robot_.n_cables();
   Cables& c = cables_;
   const int m2 = static_cast<int>(c.ax.size());
-  const double r = p_.winch.drum_radius;
+  const double r = robot_.winch().drum_radius;
   const double rd = p_.winches_locked ? 0.0 : r;  // a locked drum does not turn
   const double* theta = x.data() + kTheta;  // an odd count reads padded copies
   const double* theta_dot = theta + m;
@@ -194,7 +197,7 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
 
 void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) const {
   const int m = robot_.n_cables();
-  const WinchParameters& w = p_.winch;
+  const WinchParameters& w = robot_.winch();
   applied.resize(m);
   for (int i = 0; i < m; ++i)  // a wrong-sized command gives no torque
     applied(i) = speed_limited(tau.size() == m ? saturated(tau(i), w.torque_limit) : 0.0, x(kTheta + m + i), w);
@@ -206,7 +209,7 @@ void Plant::set_command(const VecX& tau) {
     command_.setZero();
     return;
   }
-  for (int i = 0; i < m; ++i) command_(i) = saturated(tau(i), p_.winch.torque_limit);
+  for (int i = 0; i < m; ++i) command_(i) = saturated(tau(i), robot_.winch().torque_limit);
 }
 
 void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& dx) {
@@ -261,7 +264,7 @@ void Plant::derivatives(const VecX& x, const Vec6& w_e, VecX& dx) {
     return;
   }
   // J theta_ddot = G tau - r t - b theta_dot - tau_c tanh(theta_dot / omega_c)
-  const WinchParameters& wp = p_.winch;
+  const WinchParameters& wp = robot_.winch();
   const double* rate = x.data() + kTheta + m;
   double* acc = dx.data() + kTheta + m;
   const double* cmd = command_.data();
@@ -289,14 +292,10 @@ double Plant::energy(const VecX& x) {
   E -= robot_.mass() * robot_.gravity().dot(P.p + P.R * robot_.com());  // -m g.(p + c)
   for (int i = 0; i < m; ++i) {
     const double e = cables_.l(i) - cables_.l0(i);
-    if (e > 0.0) E += 0.5 * robot_.ES()(i) / (cables_.l0(i) + robot_.l_extra()(i)) * e * e;  // 1/2 k_i e_i^2
+    if (e > 0.0) E += 0.5 * cables_.ES(i) / (cables_.l0(i) + robot_.l_extra()(i)) * e * e;  // 1/2 k_i e_i^2
     if (!p_.winches_locked) E += 0.5 * J_ * x(kTheta + m + i) * x(kTheta + m + i);
   }
   return E;
-}
-
-double Plant::max_motor_tension() const {
-  return p_.winch.gear_ratio * p_.winch.torque_limit / p_.winch.drum_radius;
 }
 
 PlantStepper::PlantStepper(Plant& plant) : plant_(plant) {

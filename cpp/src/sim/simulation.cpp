@@ -31,14 +31,17 @@ SimulationLog::SimulationLog(int n, int m, int ticks)
       l0(MatX::Zero(m, ticks)),
       motor_torque(MatX::Zero(m, ticks)),
       slack(Eigen::MatrixXi::Zero(m, ticks)),
-      tda_status(Eigen::VectorXi::Zero(ticks)) {}
+      saturated(Eigen::MatrixXi::Zero(m, ticks)),
+      speed_limited(Eigen::MatrixXi::Zero(m, ticks)),
+      tda_status(Eigen::VectorXi::Zero(ticks)),
+      fk_failed_at(Eigen::VectorXi::Zero(ticks)) {}
 
 Simulation::Simulation(const Robot& robot, const SimulationSettings& settings)
     : robot_(robot),
       s_(settings),
       plant_(robot, settings.plant),
       stepper_(plant_),
-      controller_(robot, settings.controller, settings.method, settings.tda, settings.plant.winch,
+      controller_(robot, settings.controller, settings.method, settings.tda,
                   settings.control_rate > 0.0 ? 1.0 / settings.control_rate : 1.0),
       in_(robot),
       out_(robot),
@@ -53,25 +56,60 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
   const double T = 1.0 / s_.control_rate;
   const double steps_real = T / s_.dt;
   const int steps = static_cast<int>(std::lround(steps_real));
-  if (ticks < 1 || pose_d.rows() != n || twist_d.rows() != n || twist_rate_d.rows() != n || twist_d.cols() != ticks ||
-      twist_rate_d.cols() != ticks || !pose_d.allFinite() || !twist_d.allFinite() || !twist_rate_d.allFinite() ||
-      !(s_.dt > 0.0) || !(s_.control_rate > 0.0) || steps < 1 || std::fabs(steps_real - steps) > 1e-9 * steps ||
-      log.time.size() != ticks || log.pose.rows() != n || log.tensions.rows() != m)
+  auto invalid = [&](const char* why) {
+    log.message = why;
     return Status::InvalidInput;
+  };
+  const SimulationFaults& faults = s_.faults;
+  auto fault_size_ok = [m](const VecX& v) { return v.size() == 0 || v.size() == m; };
+  if (ticks < 1) return invalid("invalid input: the trajectory has no ticks");
+  if (pose_d.rows() != n || twist_d.rows() != n || twist_rate_d.rows() != n || twist_d.cols() != ticks ||
+      twist_rate_d.cols() != ticks)
+    return invalid("invalid input: the trajectory's poses, twists and twist rates need n rows and one column per tick");
+  if (!pose_d.allFinite() || !twist_d.allFinite() || !twist_rate_d.allFinite())
+    return invalid("invalid input: the trajectory has a non-finite value");
+  if (!(s_.dt > 0.0) || !(s_.control_rate > 0.0) || steps < 1 || std::fabs(steps_real - steps) > 1e-9 * steps)
+    return invalid("invalid input: dt and control_rate must be > 0 with 1 / (control_rate dt) a whole number");
+  if (log.time.size() != ticks || log.pose.rows() != n || log.tensions.rows() != m || log.saturated.cols() != ticks)
+    return invalid("invalid input: the log was not built for this robot and trajectory");
+  if (!fault_size_ok(faults.snap_time) || !fault_size_ok(faults.freeze_start) || !fault_size_ok(faults.freeze_end) ||
+      faults.freeze_start.size() != faults.freeze_end.size())
+    return invalid("invalid input: faults need one time per cable (or none)");
 
   const VecN q0 = pose_d.col(0);
   VecX tensions0(m);
   Status st = start_at_rest(plant_, controller_.tension_distribution(), s_.method, s_.tda, q0, w_e, x_, tensions0);
-  if (st != Status::Ok) return st;
+  if (st != Status::Ok) {
+    log.message = st == Status::Infeasible ? "infeasible: no tensions within [t_min, t_max] hold the platform at the "
+                                             "trajectory's first pose under the external wrench at t = 0"
+                  : st == Status::Singular ? "singular: the trajectory's first pose is singular"
+                                           : "invalid input: the start state cannot be computed";
+    return st;
+  }
   controller_.reset(q0, tensions0);
-  log.tda_infeasible = log.tda_failed = log.slack_ticks = log.fk_failed = 0;
+  log.tda_infeasible = log.tda_failed = log.slack_ticks = log.fk_failed = log.saturated_ticks = 0;
+  const WinchParameters& winch = robot_.winch();
+  const bool freezes = faults.freeze_start.size() == m;
+  VecX l0_frozen = VecX::Zero(m);  // what a frozen encoder keeps reading
 
   for (Eigen::Index k = 0; k < ticks; ++k) {
     const double time = k * T;
     // measurements and reference for the controller
     const Pose P_true = plant_.pose(x_);
+    if (faults.snap_time.size() == m)
+      for (int i = 0; i < m; ++i)
+        if (time >= faults.snap_time(i) && !plant_.cable_snapped(i)) plant_.set_cable_snapped(i, true);
     plant_.unstrained_lengths(x_, in_.l0);
     in_.theta_dot = x_.segment(13 + m, m);
+    if (freezes)
+      for (int i = 0; i < m; ++i) {
+        if (time >= faults.freeze_start(i) && time < faults.freeze_end(i)) {
+          in_.l0(i) = l0_frozen(i);  // the reading of the tick before the freeze, held
+          in_.theta_dot(i) = 0.0;
+        } else {
+          l0_frozen(i) = in_.l0(i);
+        }
+      }
     in_.pose = coordinates_from_pose(pat, P_true);
     Vec6 tw;
     tw << x_.segment<3>(7), x_.segment<3>(10);
@@ -83,6 +121,7 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
     if (st == Status::Infeasible) ++log.tda_infeasible;
     else if (st != Status::Ok) ++log.tda_failed;  // the previous command is kept
     if (out_.fk_failed) ++log.fk_failed;
+    log.fk_failed_at(k) = out_.fk_failed ? 1 : 0;
     // log the state at this tick
     log.time(k) = time;
     log.pose.col(k) = in_.pose;
@@ -92,6 +131,16 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
     log.l0.col(k) = in_.l0;
     plant_.applied_torques(x_, out_.tau, tmp_m_);
     log.motor_torque.col(k) = tmp_m_;
+    bool any_saturated = false;
+    for (int i = 0; i < m; ++i) {
+      const double command = out_.tau(i);
+      const bool beyond = std::fabs(command) > winch.torque_limit;
+      const double held = beyond ? std::copysign(winch.torque_limit, command) : command;
+      log.saturated(i, k) = beyond ? 1 : 0;
+      log.speed_limited(i, k) = tmp_m_(i) != held ? 1 : 0;  // the speed limit took the torque away
+      any_saturated = any_saturated || beyond;
+    }
+    log.saturated_ticks += any_saturated ? 1 : 0;
     log.tda_status(k) = static_cast<int>(st);
     // integrate over the tick
     const Vec6 wext = w_e.at(time, x_, P_true.R);
@@ -105,11 +154,15 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
       any_slack = any_slack || log.slack(i, k);
     }
     log.slack_ticks += any_slack ? 1 : 0;
-    if (!all_finite(x_)) return Status::NotConverged;
+    if (!all_finite(x_)) {
+      log.message = "not converged: the state stopped being finite (the integration diverged)";
+      return Status::NotConverged;
+    }
     if (s_.progress && s_.progress_every > 0 && (k + 1) % s_.progress_every == 0)
       s_.progress(static_cast<double>(k + 1) / static_cast<double>(ticks));
   }
   if (s_.progress && (s_.progress_every <= 0 || ticks % s_.progress_every != 0)) s_.progress(1.0);
+  log.message = kNoMessage;
   return Status::Ok;
 }
 

@@ -20,7 +20,6 @@
 //  5. motor torque tau_i = (r t_i + friction compensation) / G.
 #pragma once
 #include "cdpr/geometry.hpp"
-#include "cdpr/sim/plant.hpp"
 #include "cdpr/tension_distribution.hpp"
 
 namespace cdpr {
@@ -49,6 +48,7 @@ struct ControllerOutput {
   VecN pose_measured;             // the pose the controller used (n)
   VecN twist_measured;            // the twist it used (n, screw coordinates [v; w] of the pattern)
   Status tda_status = Status::InvalidInput;
+  const char* message = "no tick yet";  // why tda_status is not Ok: the TDA's message, or the bad input
   // Encoder forward geometry failed: its residual is above twice the stretch of every cable at
   // t_max (the fit can be no worse than the true pose, whose residual is the stretch).
   bool fk_failed = false;
@@ -56,10 +56,11 @@ struct ControllerOutput {
 
 class Controller {
  public:
-  // Keeps a reference to robot. Throws std::invalid_argument at set-up for gains of the wrong
-  // size or non-finite gains, or a control period that is not positive.
+  // Keeps a reference to robot (its winches give the torques, Robot::winch()). Throws
+  // std::invalid_argument at set-up for gains of the wrong size or non-finite gains, or a control
+  // period that is not positive.
   Controller(const Robot& robot, const ControllerSettings& settings, TdaMethod method, const TdaSettings& tda,
-             const WinchParameters& winch, double period);
+             double period);
   // Starts at a known pose with a known command (the first encoder tick iterates forward
   // geometry from it to convergence).
   void reset(const VecN& pose, const VecX& tensions);
@@ -75,7 +76,6 @@ class Controller {
   ControllerSettings s_;
   TdaMethod method_;
   TdaSettings tda_settings_;
-  WinchParameters winch_;
   double period_;
   TensionDistribution tda_;
   ForwardGeometry fk_;

@@ -25,24 +25,8 @@
 
 namespace cdpr {
 
-struct WinchParameters {
-  double drum_radius = 0.045;        // m
-  double gear_ratio = 5.0;           // motor turns per drum turn
-  // Inertias: ROWC's motor and drum are not published beyond 2.6 N m and 2100 rpm; these are
-  // ASSUMED typical values (a ~0.75 kW servo rotor; a 0.5 kg drum of 45 mm radius). They matter:
-  // with encoder feedback, a much lighter winch lets cable-stretch changes look like fast motion
-  // to the D term, and the loop goes unstable (see docs/simulation.md).
-  double rotor_inertia = 1.5e-4;     // kg m^2 at the motor
-  double drum_inertia = 5.0e-4;      // kg m^2 at the drum
-  double viscous_friction = 0.0;     // N m s / rad at the drum
-  double coulomb_friction = 0.0;     // N m at the drum
-  double coulomb_smoothing = 1e-2;   // rad/s: tanh width of the Coulomb term
-  double torque_limit = 2.6;         // N m at the motor (ROWC nominal)
-  double speed_limit = 2100.0 * 2.0 * 3.14159265358979323846 / 60.0;  // rad/s at the motor (2100 rpm)
-};
-
+// The winches are the robot's (Robot::winch(), winch.hpp).
 struct PlantParameters {
-  WinchParameters winch;
   double damping_ratio = 0.0;  // zeta of every cable
   bool winches_locked = false;
 };
@@ -50,8 +34,9 @@ struct PlantParameters {
 class Plant {
  public:
   // Keeps a reference to robot (it must outlive the plant). Set-up only: throws
-  // std::invalid_argument for non-positive winch parameters or a mass matrix that is not positive
-  // definite on the pattern's coordinates. l0_ref defaults to the cable lengths at the home pose.
+  // std::invalid_argument for a negative or non-finite damping ratio, a winch without inertia
+  // (unless locked), or a mass matrix that is not positive definite on the pattern's coordinates.
+  // l0_ref defaults to the cable lengths at the home pose.
   Plant(const Robot& robot, const PlantParameters& parameters);
 
   int state_size() const { return 13 + 2 * robot_.n_cables(); }
@@ -78,11 +63,15 @@ class Plant {
   // Total energy: platform kinetic + gravity potential + cable elastic + winch kinetic.
   double energy(const VecX& x);
   // The tension at which the motors saturate: G torque_limit / r.
-  double max_motor_tension() const;
+  double max_motor_tension() const { return max_tension(robot_.winch()); }
 
   const Robot& robot() const { return robot_; }
   const PlantParameters& parameters() const { return p_; }
   const VecX& l0_ref() const { return l0_ref_; }
+  // Cuts cable i (a snapped cable carries no tension from now on) or mends it; initial_state mends
+  // every cable. Ignored for i outside 0..m-1.
+  void set_cable_snapped(int i, bool snapped);
+  bool cable_snapped(int i) const { return cables_.ES(i) == 0.0 && robot_.ES()(i) != 0.0; }
   // Sets the reference unstrained lengths directly (e.g. long enough for every cable to be slack).
   // InvalidInput for a wrong size or a non-finite or non-positive length. Default at construction:
   // the cable lengths at the home pose (every cable just taut, zero tension).

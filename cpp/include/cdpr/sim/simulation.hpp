@@ -28,6 +28,14 @@ struct ExternalWrench {
   Vec6 at(double time, const VecX& state, const Mat3& R) const;
 };
 
+// Faults injected into a run, per cable (empty vectors: none). Times in s; +inf: never.
+//   snap_time     the cable snaps: from then on it carries no tension (Plant::set_cable_snapped)
+//   freeze_start, freeze_end   the encoder of the winch freezes over [start, end): the controller
+//                 reads the unstrained length of the tick before and a zero drum rate
+struct SimulationFaults {
+  VecX snap_time, freeze_start, freeze_end;
+};
+
 struct SimulationSettings {
   double dt = 2.5e-4;
   double control_rate = 1000.0;
@@ -39,6 +47,7 @@ struct SimulationSettings {
   // Called with the fraction of ticks done every `progress_every` ticks (for progress bars).
   std::function<void(double)> progress;
   int progress_every = 500;
+  SimulationFaults faults;
 };
 
 // Logs at the control ticks (column k = tick k).
@@ -48,8 +57,13 @@ struct SimulationLog {
   MatX pose, pose_desired, pose_measured;  // n x ticks
   MatX tensions, tensions_cmd, l0, motor_torque;  // m x ticks
   Eigen::MatrixXi slack;                    // m x ticks, 1 where a cable is slack
+  // m x ticks, 1 where the motor could not give the commanded torque: beyond its torque limit
+  // (saturated), or held back by its speed limit (speed_limited).
+  Eigen::MatrixXi saturated, speed_limited;
   Eigen::VectorXi tda_status;               // Status as int
-  int tda_infeasible = 0, tda_failed = 0, slack_ticks = 0, fk_failed = 0;
+  Eigen::VectorXi fk_failed_at;             // ticks: 1 where encoder forward geometry failed
+  int tda_infeasible = 0, tda_failed = 0, slack_ticks = 0, fk_failed = 0, saturated_ticks = 0;
+  const char* message = "not run";          // why run() did not return Ok ("" when it did)
 };
 
 class Simulation {
@@ -63,7 +77,8 @@ class Simulation {
   // know that wrench, so its first commands are the no-load tensions and the platform yields
   // until the PD takes the load (a start-up transient).
   // InvalidInput for sizes, non-finite numbers, dt or rate out of range, rate * dt not a whole
-  // fraction; Singular/Infeasible if the initial tensions cannot be found.
+  // fraction, faults of the wrong size; Singular/Infeasible if the initial tensions cannot be
+  // found; NotConverged if the state stops being finite. log.message says why.
   // (Ref: a Map of a caller's buffer, e.g. a C-ordered (ticks, n) array, is read in place.)
   using Columns = Eigen::Ref<const MatX>;
   Status run(const Columns& pose_d, const Columns& twist_d, const Columns& twist_rate_d, const ExternalWrench& w_e,

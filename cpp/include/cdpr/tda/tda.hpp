@@ -82,7 +82,7 @@ inline bool tda_begin(int n, int m, const TdaProblem& p, TdaResult& out) {
   out.residual = out.bound_violation = 0.0;
   out.status = Status::InvalidInput;
   const char* error = tda_sizes_error(n, m, p, out);
-  out.message = error ? error : "not solved";
+  out.message = error ? error : kNoMessage;
   return error == nullptr;
 }
 

@@ -1,0 +1,133 @@
+"""Motion patterns and the one rule for wrenches, forces and directions.
+
+The pattern facts (names, degrees of freedom, which rows of a 6-D screw or wrench a pattern keeps,
+its default lateral axis) come from the C++ core (``cdpr._core.PATTERNS``, robot.hpp).
+
+**Wrenches.** Everywhere (``solve``, ``feasible_set``, ``simulate``, ``settle``, the CLI's
+``--wrench``), a wrench is given either
+
+- in the pattern's coordinates, n values: 3R3T ``[fx, fy, fz, mx, my, mz]``, 1R2T
+  ``[fx, fz, my]``, 3T ``[fx, fy, fz]``, 2T ``[fx, fz]``; or
+- as a full 6-D wrench ``[fx, fy, fz, mx, my, mz]`` at P in F_b, whose components the pattern
+  cannot take (1R2T: fy, mx, mz; 3T: every moment; 2T: fy and every moment) must be zero.
+
+A force (the CLI's ``--force``, a water jet's axis) is 3 values in F_b with the same check on
+its components, and a direction (SOTDA's ``direction``) must have a component the pattern moves
+along. Anything else is a ``ValueError`` that names the argument and the component.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cdpr import _core
+
+__all__ = ["PATTERNS", "dof", "rows", "default_direction", "coordinate_names", "wrench_names", "pattern_wrench",
+           "base_wrench", "pattern_force"]
+
+PATTERNS: tuple[str, ...] = tuple(_core.PATTERNS)
+_SCREW = ("x", "y", "z", "rx", "ry", "rz")
+_WRENCH = ("fx", "fy", "fz", "mx", "my", "mz")
+_POSE = ("x", "y", "z", "phi", "theta", "psi")
+_WHAT = {"3R3T": "moves and turns freely", "1R2T": "moves in the x-z plane and turns about y",
+         "3T": "is a point mass (no moments)", "2T": "is a point mass in the x-z plane"}
+
+
+def _info(pattern: str) -> dict:
+    if pattern not in _core.PATTERNS:
+        raise ValueError(f"motion_pattern: expected one of {', '.join(PATTERNS)}, got {pattern!r}")
+    return _core.PATTERNS[pattern]
+
+
+def dof(pattern: str) -> int:
+    """Number of degrees of freedom n of a pattern."""
+    return int(_info(pattern)["dof"])
+
+
+def rows(pattern: str) -> list[int]:
+    """The rows of a 6-D screw [dp; dphi] or wrench [f; m] that are the pattern's coordinates."""
+    return list(_info(pattern)["rows"])
+
+
+def default_direction(pattern: str) -> np.ndarray:
+    """The pattern's default lateral axis in F_b: y_b for 3R3T and 3T, x_b for 1R2T and 2T."""
+    return np.array(_info(pattern)["default_direction"], dtype=float)
+
+
+def coordinate_names(pattern: str) -> list[str]:
+    """Names of the pose coordinates, e.g. ``['x', 'z', 'theta']`` for 1R2T."""
+    if pattern == "1R2T":
+        return ["x", "z", "theta"]
+    return [_POSE[r] for r in rows(pattern)]
+
+
+def wrench_names(pattern: str) -> list[str]:
+    """Names of the wrench coordinates, e.g. ``['fx', 'fz', 'my']`` for 1R2T."""
+    return [_WRENCH[r] for r in rows(pattern)]
+
+
+def _finite(value: ArrayLike, name: str) -> np.ndarray:
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected numbers, got {value!r}") from None
+    if a.ndim != 1:
+        raise ValueError(f"{name}: expected a list of numbers, got an array of shape {a.shape}")
+    bad = np.flatnonzero(~np.isfinite(a))
+    if bad.size:
+        raise ValueError(f"{name}: value {bad[0] + 1} of {a.size} is not a finite number ({a[bad[0]]})")
+    return a
+
+
+def base_wrench(pattern: str, wrench: ArrayLike, name: str = "wrench") -> np.ndarray:
+    """The 6-D wrench [fx, fy, fz, mx, my, mz] (F_b, at P) of ``wrench`` given by the rule above.
+
+    Raises
+    ------
+    ValueError
+        For a count other than n or 6, a non-finite value, or a component the pattern cannot take.
+
+    Examples
+    --------
+    >>> from cdpr.patterns import base_wrench
+    >>> base_wrench("1R2T", [1.0, 2.0, 0.5]).tolist()
+    [1.0, 0.0, 2.0, 0.0, 0.5, 0.0]
+    """
+    n, keep = dof(pattern), rows(pattern)
+    a = _finite(wrench, name)
+    names = wrench_names(pattern)
+    if a.size == n:
+        out = np.zeros(6)
+        out[keep] = a
+        return out
+    if a.size != 6:
+        also = "" if n == 6 else " or a 6-D wrench [fx, fy, fz, mx, my, mz]"
+        raise ValueError(f"{name}: a {pattern} robot takes {n} values [{', '.join(names)}]{also}, got {a.size}")
+    off = [r for r in range(6) if r not in keep and a[r] != 0.0]
+    if off:
+        comp = ", ".join(f"{_WRENCH[r]} = {a[r]:g}" for r in off)
+        raise ValueError(f"{name}: {comp} cannot act on a {pattern} robot (it {_WHAT[pattern]}): give "
+                         f"[{', '.join(names)}], or set {', '.join(_WRENCH[r] for r in range(6) if r not in keep)} to 0")
+    return a.copy()
+
+
+def pattern_wrench(pattern: str, wrench: ArrayLike, name: str = "wrench") -> np.ndarray:
+    """The wrench in the pattern's coordinates (n values) of ``wrench`` given by the rule above.
+
+    Examples
+    --------
+    >>> from cdpr.patterns import pattern_wrench
+    >>> pattern_wrench("1R2T", [1, 0, 2, 0, 0.5, 0]).tolist()
+    [1.0, 2.0, 0.5]
+    """
+    return base_wrench(pattern, wrench, name)[rows(pattern)]
+
+
+def pattern_force(pattern: str, force: ArrayLike, name: str = "force") -> np.ndarray:
+    """A force [fx, fy, fz] in F_b, checked against the pattern's translations (1R2T and 2T: fy = 0)."""
+    f = _finite(force, name)
+    if f.size != 3:
+        raise ValueError(f"{name}: expected 3 values [fx, fy, fz] in F_b, got {f.size}")
+    base_wrench(pattern, np.r_[f, 0.0, 0.0, 0.0], name)
+    return f
