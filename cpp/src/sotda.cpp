@@ -12,6 +12,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kEdgeSamples = 32;
 constexpr int kMinOptimalGrid = 16;
+// Candidates whose |d^T dp| differ by less than this, relative, are tied: an LU solve of K, whose
+// condition number stays far below 1e6 on a held platform, is accurate to ~1e-10 relative.
+constexpr double kTieTolerance = 1e-9;
 
 int vertex_capacity(int m, int r) {  // the most vertices the feasible set can have
   if (r == 1) return 2;
@@ -138,7 +141,12 @@ void SotdaSolver::add_candidate(const VecX& lam, SotdaResult& out) {
   double dpd;
   evaluate(lam, dpd);
   out.candidate_dpd(c) = dpd;
-  if (std::fabs(dpd) < best_abs_dpd_) {  // the SO candidate so far (the first of least |d^T dp|)
+  // The SO candidate so far: the first of least |d^T dp|, where "less" means by more than the
+  // rounding of K^-1 dw_e (kTieTolerance, relative). Mirror-symmetric robots have vertex pairs
+  // whose |d^T dp| are equal in exact arithmetic; without the tolerance, rounding chose between
+  // them afresh at each pose, and the tensions jumped between the two (90 N on point5 under a
+  // push along its mirror plane, tick to tick).
+  if (std::fabs(dpd) < best_abs_dpd_ * (1.0 - kTieTolerance)) {
     best_abs_dpd_ = std::fabs(dpd);
     dX_best_ = dX6_;
     out.chosen = c;

@@ -74,24 +74,10 @@ bool reset_result(TdaResult& out, int m) {
   return true;
 }
 
-// What a status means when the method said nothing more specific.
-const char* generic_message(Status s) {
-  switch (s) {
-    case Status::Ok: return kNoMessage;
-    case Status::Infeasible:
-      return "infeasible: no tensions within [t_min, t_max] balance the wrench (heuristic methods: the method's "
-             "point lies outside them)";
-    case Status::Singular: return "singular: a matrix the method needs is singular at this pose";
-    case Status::NotConverged: return "not converged: the method reached its iteration cap";
-    case Status::InvalidInput: return "invalid input";
-  }
-  return "invalid input";
-}
-
 Status finish(TdaResult& out, Status st) {
   out.status = st;
   if (st == Status::Ok) out.message = kNoMessage;
-  else if (out.message == nullptr || out.message[0] == '\0') out.message = generic_message(st);
+  else if (out.message == nullptr || out.message[0] == '\0') out.message = default_message(st);
   return st;
 }
 

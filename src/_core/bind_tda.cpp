@@ -63,6 +63,7 @@ nb::dict feasible_set(const Robot& robot, const VecX& pose, const VecX& w_e) {
   if (st != Status::Ok) {
     out["message"] = std::string(st == Status::Singular ? "singular: a cable has zero length at this pose (no direction)"
                                                         : "invalid input: the pose has a non-finite coordinate");
+    if (st == Status::Singular) out["f_only"] = VecX(-(VecN(w_e) + g.wg));  // the geometry is complete but for that cable
     return out;
   }
   const VecN f = -(VecN(w_e) + g.wg);
@@ -70,12 +71,7 @@ nb::dict feasible_set(const Robot& robot, const VecX& pose, const VecX& w_e) {
   TdaResult res(robot.n_cables());
   st = solver.solve(TdaProblem{g.W, f, robot.t_min(), robot.t_max()}, res);
   out["status"] = std::string(to_string(st));
-  out["message"] = std::string(st == Status::Ok ? kNoMessage
-                               : res.message[0] ? res.message
-                               : st == Status::Infeasible
-                                   ? "infeasible: no tensions within [t_min, t_max] balance the wrench; the least-violating "
-                                     "tensions are returned"
-                                   : "singular: the wrench matrix W is rank deficient at this pose");
+  out["message"] = std::string(st == Status::Ok ? kNoMessage : res.message[0] ? res.message : default_message(st));
   out["t0"] = VecX(solver.tension_space().t0);
   out["N"] = MatX(solver.tension_space().N);
   out["f"] = VecX(f);

@@ -16,7 +16,7 @@ from cdpr.winch import WinchParameters
 from cdpr import tuning
 from cdpr.controller import Controller, ControllerOutput
 from cdpr.solve import (METHODS, SOTDA_MODES, FeasibleSet, SotdaCandidates, TdaSolution, TensionDistribution,
-                        feasible_polygon, feasible_set, solve)
+                        feasible_polygon, feasible_set, method_options, solve)
 
 __version__ = "0.1.0"
 
@@ -37,6 +37,7 @@ __all__ = [
     "FeasibleSet",
     "TensionDistribution",
     "solve",
+    "method_options",
     "feasible_set",
     "feasible_polygon",
     "trajectory",

@@ -2,65 +2,167 @@
 
     cdpr models                              list the shipped robot models
     cdpr show ROBOT [--pose ...] [--tension T | --tensions ...] [--json]
-                                             cable lengths, wrench matrix and stiffness at a pose
-    cdpr solve ROBOT [--pose ...] [--wrench ...] [--method M] [--nu NU] [--mode MODE] [--json]
+                                             cable lengths, wrench matrix, stiffness and winches at a pose
+    cdpr solve ROBOT [--pose ...] [--wrench W | --force F] [--method M] [--nu NU] [--mode MODE]
+                     [--direction D] [--option KEY=VALUE ...] [--json]
                                              cable tensions by a tension distribution method
-    cdpr polygon ROBOT [--pose ...] [--wrench ...] [--plot FILE.png|.svg] [--json]
-                                             the feasible polygon (vertices, barycenter, SO point)
-    cdpr simulate ROBOT [--path START END | --hold POSE] --duration T [--force F | --water-jet N]
-                  [--method M] [--nu NU] [--feedback encoders|true_pose] --out DIR
+    cdpr polygon ROBOT [--pose ...] [--wrench W | --force F] [--plot FILE.png|.svg] [--json]
+                                             the feasible set (polygon: vertices, barycenter, SO point)
+    cdpr simulate ROBOT [--path START END | --hold POSE] --duration T [--wrench W | --force F | --water-jet N]
+                  [--method M] [--nu NU] [--option KEY=VALUE ...] [--winch KEY=VALUE,...] [--run-anyway] --out DIR
                                              closed-loop simulation, logs and figures
+    cdpr reproduce [--out DIR] [--study S] [--quick]
+
+Wrenches follow one rule (cdpr.patterns): ``--wrench`` takes the pattern's n coordinates or 6
+values [fx, fy, fz, mx, my, mz] with zeros where the pattern cannot take them; ``--force`` takes
+[fx, fy, fz] in F_b. Exit status: 0 when everything was ok, 1 when the result is not (an
+infeasible or singular pose, a simulation with events), 2 for a usage error.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import textwrap
+import warnings
+from dataclasses import asdict
+from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
 
+from cdpr.patterns import coordinate_names, pattern_force, pattern_wrench
 from cdpr.robot import Robot, load_robot, shipped_models
 from cdpr.robot_file import RobotFileError
-from cdpr.solve import solve
+from cdpr.solve import METHODS, SOTDA_MODES, TensionDistribution, method_options
+from cdpr.winch import WinchParameters
+
+
+class CliError(Exception):
+    """A usage error: printed as one line, exit status 2."""
 
 
 def _floats(text: str) -> list[float]:
+    """Numbers separated by commas or spaces ("1,2 3"); 'nan' and 'inf' parse, and are rejected
+    by the check of the value they give (which names it)."""
+    parts = [p for p in text.replace(",", " ").split() if p]
+    if not parts:
+        raise argparse.ArgumentTypeError(f"expected numbers separated by commas or spaces, got {text!r}")
     try:
-        return [float(v) for v in text.replace(",", " ").split()]
+        return [float(v) for v in parts]
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected numbers separated by commas or spaces, got {text!r}") from None
+
+
+def _assignments(text: str) -> list[tuple[str, str]]:
+    """KEY=VALUE pairs separated by commas ("torque_limit=10,drum_radius=0.05")."""
+    pairs = []
+    for part in text.split(","):
+        key, sep, value = part.partition("=")
+        if not sep or not key.strip() or not value.strip():
+            raise argparse.ArgumentTypeError(f"expected KEY=VALUE[,KEY=VALUE...], got {text!r}")
+        pairs.append((key.strip(), value.strip()))
+    return pairs
+
+
+def _option(text: str) -> tuple[str, str]:
+    key, sep, value = text.partition("=")
+    if not sep or not key.strip() or not value.strip():
+        raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got {text!r}")
+    return key.strip(), value.strip()
+
+
+def _option_value(value: str) -> Any:
+    """A --option value: true/false, a number, a list of numbers, else the text (a mode name)."""
+    if value.lower() in ("true", "false"):
+        return value.lower() == "true"
+    try:
+        numbers = _floats(value)
+    except argparse.ArgumentTypeError:
+        return value
+    return numbers[0] if len(numbers) == 1 else numbers
 
 
 def _matrix(a: np.ndarray, fmt: str = "{:12.5g}") -> str:
     return "\n".join("  " + " ".join(fmt.format(v) for v in row) for row in np.atleast_2d(a))
 
 
-def _tensions(robot: Robot, args: argparse.Namespace) -> np.ndarray:
-    if args.tensions is not None:
-        t = np.asarray(args.tensions, dtype=float)
-        if t.shape != (robot.n_cables,):
-            raise ValueError(f"--tensions: expected {robot.n_cables} values, got {t.size}")
-        return t
-    return np.full(robot.n_cables, args.tension)
+def _pose(robot: Robot, args: argparse.Namespace) -> np.ndarray:
+    if args.pose is None:
+        return np.array(robot.home_pose)
+    q = np.asarray(args.pose, dtype=float)
+    names = coordinate_names(robot.motion_pattern)
+    if q.shape != (robot.dof,):
+        raise CliError(f"--pose: motion pattern {robot.motion_pattern} takes {robot.dof} coordinates "
+                       f"[{', '.join(names)}], got {q.size}")
+    bad = np.flatnonzero(~np.isfinite(q))
+    if bad.size:
+        raise CliError(f"--pose: {names[bad[0]]} is not a finite number ({q[bad[0]]})")
+    return q
+
+
+def _wrench(robot: Robot, args: argparse.Namespace) -> np.ndarray:
+    """The external wrench of --wrench or --force, in the pattern's coordinates."""
+    try:
+        if getattr(args, "force", None) is not None:
+            return pattern_wrench(robot.motion_pattern, np.r_[pattern_force(robot.motion_pattern, args.force, "--force"),
+                                                              0.0, 0.0, 0.0], "--force")
+        if args.wrench is not None:
+            return pattern_wrench(robot.motion_pattern, args.wrench, "--wrench")
+    except ValueError as e:
+        raise CliError(str(e)) from None
+    return np.zeros(robot.dof)
+
+
+def _tda_options(robot: Robot, args: argparse.Namespace) -> dict[str, Any]:
+    """The method's options from --nu, --mode, --direction and --option, each checked against the
+    method's option table (cdpr.solve.method_options), the same as in Python."""
+    options: dict[str, Any] = {}
+    for key in ("nu", "mode", "direction"):
+        value = getattr(args, key, None)
+        if value is not None:
+            options[key] = value
+    for key, value in getattr(args, "option", None) or []:
+        if key in options:
+            raise CliError(f"--option {key}: given twice")
+        options[key] = _option_value(value)
+    allowed = method_options(args.method)
+    unknown = [key for key in options if key not in allowed]
+    if unknown:
+        flag = {"nu": "--nu", "mode": "--mode", "direction": "--direction"}
+        names = ", ".join(flag.get(k, f"--option {k}") for k in unknown)
+        raise CliError(f"{names}: not an option of method {args.method} (its options: {', '.join(allowed) or 'none'})")
+    return options
+
+
+def _dump(out: dict) -> None:
+    json.dump(out, sys.stdout, indent=1)
+    print()
 
 
 def cmd_show(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
-    pose = robot.home_pose if args.pose is None else np.asarray(args.pose, dtype=float)
-    t = _tensions(robot, args)
+    pose = _pose(robot, args)
+    if args.tensions is not None:
+        t = np.asarray(args.tensions, dtype=float)
+        if t.shape != (robot.n_cables,):
+            raise CliError(f"--tensions: expected {robot.n_cables} values (one per cable), got {t.size}")
+    else:
+        t = np.full(robot.n_cables, args.tension)
+    if not np.all(np.isfinite(t)):
+        raise CliError("--tension(s): not a finite number")
     lengths = robot.cable_lengths(pose)
     W = robot.wrench_matrix(pose)
     K_p, K_a, K_g = robot.stiffness(pose, t, parts=True)
     K = K_p + K_a + K_g
     if args.json:
-        out = {"robot": robot.name, "pose": pose.tolist(), "tensions": t.tolist(), "cable_lengths": lengths.tolist(),
+        _dump({"robot": robot.name, "pose": pose.tolist(), "tensions": t.tolist(), "cable_lengths": lengths.tolist(),
                "wrench_matrix": W.tolist(), "gravity_wrench": robot.gravity_wrench(pose).tolist(),
                "stiffness": K.tolist(), "stiffness_passive": K_p.tolist(), "stiffness_active": K_a.tolist(),
-               "stiffness_gravity": K_g.tolist()}
-        json.dump(out, sys.stdout, indent=1)
-        print()
+               "stiffness_gravity": K_g.tolist(), "winch": robot.winch.as_dict(),
+               "winch_max_tension": robot.winch.max_tension})
         return 0
     print(robot)
     print(f"\nPose: {np.array2string(pose, precision=4)}")
@@ -74,13 +176,10 @@ def cmd_show(args: argparse.Namespace) -> int:
     print(_matrix(K))
     print(f"\n|K_p| = {np.linalg.norm(K_p):.6g}, |K_a| = {np.linalg.norm(K_a):.6g}, |K_g| = {np.linalg.norm(K_g):.6g} "
           "(Frobenius norms)")
+    w = robot.winch
+    print(f"\nWinches: drum radius {w.drum_radius:g} m, gear ratio {w.gear_ratio:g}, torque limit {w.torque_limit:g} N m, "
+          f"speed limit {w.speed_limit:g} rad/s: at most {w.max_tension:.4g} N per cable")
     return 0
-
-
-def _pose_and_wrench(robot: Robot, args: argparse.Namespace) -> tuple[np.ndarray, np.ndarray]:
-    pose = robot.home_pose if args.pose is None else np.asarray(args.pose, dtype=float)
-    wrench = np.zeros(robot.dof) if args.wrench is None else np.asarray(args.wrench, dtype=float)
-    return pose, wrench
 
 
 def _table(header: Sequence[str], rows: list[Sequence[Any]]) -> str:
@@ -91,120 +190,206 @@ def _table(header: Sequence[str], rows: list[Sequence[Any]]) -> str:
     return "\n".join(lines)
 
 
+def _not_ok(robot: Robot, pose: np.ndarray, status: str, message: str) -> None:
+    """The one line every command prints for a result that is not ok (singular, infeasible, ...)."""
+    print(f"cdpr: {robot.name} at pose {np.array2string(pose, precision=4)}: {message or status}", file=sys.stderr)
+
+
 def cmd_solve(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
-    pose, wrench = _pose_and_wrench(robot, args)
-    options: dict[str, Any] = {}
-    if args.method == "sotda":
-        options = {"nu": args.nu, "mode": args.mode}
-        if args.direction is not None:
-            options["direction"] = args.direction
-    elif args.nu is not None or args.mode != "vertices" or args.direction is not None:
-        raise ValueError("--nu, --mode and --direction are SOTDA options (use --method sotda)")
-    if args.method == "sotda" and args.nu is None:
-        options["nu"] = 0.0
-    sol = solve(robot, pose, wrench, args.method, **options)
+    pose, wrench = _pose(robot, args), _wrench(robot, args)
+    options = _tda_options(robot, args)
+    sol = TensionDistribution(robot).solve(pose, wrench, args.method, **options)
+    code = 0 if sol.status == "ok" else 1
     if args.json:
-        out = {"robot": robot.name, "method": sol.method, "status": sol.status, "pose": pose.tolist(),
-               "wrench": wrench.tolist(), "tensions": sol.tensions.tolist(), "residual": sol.residual,
-               "bound_violation": sol.bound_violation, "iterations": sol.iterations}
+        out = {"robot": robot.name, "method": sol.method, "status": sol.status, "message": sol.message,
+               "pose": pose.tolist(), "wrench": wrench.tolist(), "tensions": sol.tensions.tolist(),
+               "residual": sol.residual, "bound_violation": sol.bound_violation, "iterations": sol.iterations}
         if sol.tensions_so is not None:
-            out.update(nu=options["nu"], mode=options["mode"], tensions_so=sol.tensions_so.tolist(),
+            out.update(nu=options.get("nu", 0.0), mode=options.get("mode", "vertices"),
+                       direction=sol.direction.tolist(), tensions_so=sol.tensions_so.tolist(),
                        tensions_bary=sol.tensions_bary.tolist(), displacement=sol.displacement.tolist(),
                        displacement_so=sol.displacement_so.tolist(), displacement_bary=sol.displacement_bary.tolist(),
                        dpd=sol.dpd, dpd_so=sol.dpd_so, dpd_bary=sol.dpd_bary)
         if sol.margin is not None:
             out["margin"] = sol.margin
-        json.dump(out, sys.stdout, indent=1)
-        print()
-        return 0 if sol.status == "ok" else 1
+        _dump(out)
+        return code
+    if sol.status == "singular":
+        _not_ok(robot, pose, sol.status, sol.message)
+        return code
     print(f"{robot.name}: method {sol.method}, status {sol.status}, |W t - f| = {sol.residual:.2e}, "
           f"bound violation {sol.bound_violation:.2e} N, {sol.iterations} iterations")
+    if sol.message:
+        print(f"  {sol.message}")
     if sol.tensions_so is None:
         rows = [[name, t, lo, hi] for name, t, lo, hi in zip(robot.cable_names, sol.tensions, robot.t_min, robot.t_max)]
         print(_table(["cable", "tension (N)", "t_min", "t_max"], rows))
     else:
+        nu = options.get("nu", 0.0)
         rows = [[name, ti, so, ba, lo, hi] for name, ti, so, ba, lo, hi in
                 zip(robot.cable_names, sol.tensions, sol.tensions_so, sol.tensions_bary, robot.t_min, robot.t_max)]
-        print(_table([f"cable", f"t_IS (nu={options['nu']:g})", "t_SO", "t_bary", "t_min", "t_max"], rows))
-        print(f"d^T dp: IS {sol.dpd * 1e3:.4f} mm, SO {sol.dpd_so * 1e3:.4f} mm, barycenter {sol.dpd_bary * 1e3:.4f} mm "
-              f"(mode {options['mode']}{', fallback to all vertices' if sol.fallback_used else ''})")
+        print(_table(["cable", f"t_IS (nu={nu:g})", "t_SO", "t_bary", "t_min", "t_max"], rows))
+        d = np.array2string(sol.direction, precision=3)
+        print(f"d^T dp along d = {d}: IS {sol.dpd * 1e3:.4f} mm, SO {sol.dpd_so * 1e3:.4f} mm, barycenter "
+              f"{sol.dpd_bary * 1e3:.4f} mm (mode {options.get('mode', 'vertices')}"
+              f"{', fallback to all vertices' if sol.fallback_used else ''})")
     if sol.margin is not None:
         print(f"margin to the nearest limit: {sol.margin:.4f} N")
-    return 0 if sol.status == "ok" else 1
+    return code
+
+
+def _writable_file(path: str, flag: str) -> Path:
+    """A path a figure or log can be written to: its folder exists (or is made) and takes a file.
+    Checked before the work starts, so that a long run does not fail at its end."""
+    p = Path(path)
+    parent = p.parent if str(p.parent) else Path(".")
+    if p.exists() and p.is_dir():
+        raise CliError(f"{flag} {path}: is a folder, not a file")
+    if not parent.exists():
+        raise CliError(f"{flag} {path}: folder {parent} does not exist")
+    if not parent.is_dir():
+        raise CliError(f"{flag} {path}: {parent} is a file, not a folder")
+    if not os.access(parent, os.W_OK):
+        raise CliError(f"{flag} {path}: folder {parent} is not writable")
+    return p
+
+
+def _output_folder(path: str, flag: str) -> Path:
+    p = Path(path)
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        probe = p / ".cdpr-write-test"
+        probe.write_text("")
+        probe.unlink()
+    except FileExistsError:
+        raise CliError(f"{flag} {path}: a file is in the way (not a folder)") from None
+    except NotADirectoryError:
+        raise CliError(f"{flag} {path}: part of the path is a file, not a folder") from None
+    except OSError as e:
+        raise CliError(f"{flag} {path}: cannot write there ({e.strerror})") from None
+    return p
 
 
 def cmd_polygon(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
-    pose, wrench = _pose_and_wrench(robot, args)
-    fp = robot.feasible_polygon(pose, wrench)
+    pose, wrench = _pose(robot, args), _wrench(robot, args)
+    plot = _writable_file(args.plot, "--plot") if args.plot else None
+    if plot is not None and robot.redundancy != 2:
+        raise CliError(f"--plot: the figure is of a feasible polygon (redundancy 2); robot {robot.name} has "
+                       f"{robot.n_cables} cables for {robot.dof} degrees of freedom (redundancy {robot.redundancy})")
+    fs = robot.feasible_set(pose, wrench)
     if args.json:
-        out = {"robot": robot.name, "status": fp.status, "shape": fp.shape, "area": fp.area,
-               "vertices": fp.vertices.tolist(), "tensions": fp.tensions.tolist(),
-               "active_cables": (fp.active + 1).tolist(), "bounds": fp.bounds.tolist(),
-               "barycenter": fp.barycenter.tolist(), "barycenter_tensions": fp.barycenter_tensions.tolist(),
-               "t0": fp.t0.tolist(), "N": fp.N.tolist()}
-        json.dump(out, sys.stdout, indent=1)
-        print()
+        out = {"robot": robot.name, "status": fs.status, "message": fs.message, "redundancy": robot.redundancy,
+               "vertices": fs.vertices.tolist(), "tensions": fs.tensions.tolist(),
+               "barycenter": fs.barycenter.tolist(), "barycenter_tensions": fs.barycenter_tensions.tolist(),
+               "t0": fs.t0.tolist(), "N": fs.N.tolist()}
+        if fs.shape:
+            out.update(shape=fs.shape, area=fs.area, active_cables=(fs.active + 1).tolist(), bounds=fs.bounds.tolist())
+        _dump(out)
+    elif fs.status == "singular":
+        _not_ok(robot, pose, fs.status, fs.message)
+        return 1
     else:
-        print(f"{robot.name}: feasible set is a {fp.shape}, {len(fp.vertices)} vertices, area {fp.area:.6g} N^2")
-        rows = [[k + 1, v[0], v[1], f"{a[0] + 1} {b[0]} / {a[1] + 1} {b[1]}"]
-                for k, (v, a, b) in enumerate(zip(fp.vertices, fp.active, fp.bounds))]
+        what = {1: "segment", 2: f"{fs.shape}"}.get(robot.redundancy, f"{robot.redundancy}-D polytope")
+        area = f", area {fs.area:.6g} N^2" if fs.shape else ""
+        print(f"{robot.name}: feasible set (redundancy {robot.redundancy}) is "
+              f"{'empty' if fs.is_empty else 'a ' + what}, {len(fs.vertices)} vertices{area}")
+        if fs.message:
+            print(f"  {fs.message}")
+        lam = [f"lam_{j + 1}" for j in range(robot.redundancy)]
+        if fs.shape:
+            rows = [[k + 1, *v, f"{a[0] + 1} {b[0]} / {a[1] + 1} {b[1]}"]
+                    for k, (v, a, b) in enumerate(zip(fs.vertices, fs.active, fs.bounds))]
+            header = ["vertex", *lam, "cables at bounds"]
+        else:
+            rows = [[k + 1, *v] for k, v in enumerate(fs.vertices)]
+            header = ["vertex", *lam]
         if rows:
-            print(_table(["vertex", "lam_1", "lam_2", "cables at bounds"], rows))
-            print(f"barycenter lam = {np.array2string(fp.barycenter, precision=4)}, tensions "
-                  f"{np.array2string(fp.barycenter_tensions, precision=3)} N")
-    if args.plot:
+            print(_table(header, rows))
+            print(f"barycenter lam = {np.array2string(fs.barycenter, precision=4)}, tensions "
+                  f"{np.array2string(fs.barycenter_tensions, precision=3)} N")
+    if plot is not None and not fs.is_empty:
         from cdpr.plots import plot_polygon
 
         nu = [float(v) for v in args.nu] if args.nu else [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
-        fig = plot_polygon(robot, pose, wrench, nu=nu, direction=args.direction or (0.0, 1.0, 0.0))
-        fig.savefig(args.plot, dpi=150)
-        print(f"saved {args.plot}")
-    return 0 if fp.status == "ok" else 1
+        fig = plot_polygon(robot, pose, wrench, nu=nu, direction=args.direction)
+        fig.savefig(plot, dpi=150)
+        print(f"saved {plot}", file=sys.stderr if args.json else sys.stdout)
+    return 0 if fs.status == "ok" else 1
+
+
+def _winch(robot: Robot, pairs: list[tuple[str, str]] | None) -> Robot:
+    if not pairs:
+        return robot
+    fields = robot.winch.as_dict()
+    for key, value in pairs:
+        if key not in fields:
+            raise CliError(f"--winch {key}: not a winch parameter (expected one of {', '.join(fields)})")
+        try:
+            fields[key] = float(value)
+        except ValueError:
+            raise CliError(f"--winch {key}: expected a number, got {value!r}") from None
+    return robot.replace(winch=WinchParameters(**fields))
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from cdpr import trajectory
-    from cdpr.simulate import ExternalWrench, simulate
+    from cdpr.simulate import ExternalWrench, SimulationWarning, simulate
 
-    robot = load_robot(args.robot)
+    robot = _winch(load_robot(args.robot), args.winch)
+    out = _output_folder(args.out, "--out")  # before the run: a bad folder fails now, not after it
+    if not (args.duration > 0 and np.isfinite(args.duration)):
+        raise CliError(f"--duration: expected a finite number of seconds > 0, got {args.duration}")
+    names = coordinate_names(robot.motion_pattern)
+    for flag, pose in (("--path START", args.path[0] if args.path else None), ("--path END", args.path[1] if args.path else None),
+                       ("--hold", args.hold)):
+        if pose is not None and (len(pose) != robot.dof or not np.all(np.isfinite(pose))):
+            raise CliError(f"{flag}: motion pattern {robot.motion_pattern} takes {robot.dof} finite coordinates "
+                           f"[{', '.join(names)}], got {', '.join(f'{v:g}' for v in pose)}")
     if args.path:
-        start, end = (np.asarray(p, dtype=float) for p in args.path)
-        traj = trajectory.line(start, end, args.duration, law=args.law)
+        traj = trajectory.line(np.asarray(args.path[0]), np.asarray(args.path[1]), args.duration, law=args.law)
     else:
         traj = trajectory.hold(robot.home_pose if args.hold is None else np.asarray(args.hold, float), args.duration)
-    if args.water_jet is not None:
-        wrench = ExternalWrench.water_jet(args.water_jet)
-    elif args.force is not None:
-        f = list(args.force) + [0.0] * (6 - len(args.force))
-        wrench = ExternalWrench.constant(f[:6])
-    else:
-        wrench = None
-    options = {"nu": args.nu} if args.method == "sotda" else {}
+    try:
+        if args.water_jet is not None:
+            wrench = ExternalWrench.water_jet(args.water_jet, axis=args.jet_axis)
+        elif args.force is not None or args.wrench is not None:
+            wrench = ExternalWrench.constant(_wrench(robot, args))
+        else:
+            wrench = None
+    except ValueError as e:
+        raise CliError(str(e)) from None
+    if args.jet_axis is not None and args.water_jet is None:
+        raise CliError("--jet-axis: goes with --water-jet")
+    options = _tda_options(robot, args)
     print(f"simulating {args.duration:g} s of {robot.name} ({args.method}, {args.feedback} feedback) ...", flush=True)
+
     def bar(fraction: float) -> None:  # a text progress bar on stderr
         done = int(40 * fraction)
         print(f"\r  [{'#' * done}{'.' * (40 - done)}] {100 * fraction:5.1f} %", end="" if fraction < 1 else "\n",
               file=sys.stderr, flush=True)
 
-    res = simulate(robot, traj, external_wrench=wrench, method=args.method, feedback=args.feedback, plant=args.plant,
-                   progress=bar if args.duration >= 2.0 else None, **options)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SimulationWarning)
+        res = simulate(robot, traj, external_wrench=wrench, method=args.method, feedback=args.feedback,
+                       plant=args.plant, progress=bar if args.duration >= 2.0 else None,
+                       on_infeasible_path="warn" if args.run_anyway else "raise", **options)
     res.to_csv(out / "result.csv")
     res.to_npz(out / "result.npz")
     for kind in ("tensions", "pose_error", "displacement"):
         res.plot(kind).savefig(out / f"{kind}.png", dpi=120)
+    problems = [str(w.message) for w in caught if issubclass(w.category, SimulationWarning)]
     summary = {"robot": robot.name, "method": args.method, "duration": args.duration, "events": res.events,
-               "max_position_error_mm": float(np.abs(res.pose_error[:, :3]).max() * 1e3),
+               "event_log": [asdict(e) for e in res.event_log], "problems": problems,
+               "max_position_error_mm": float(res.position_error_norm.max() * 1e3),
                "max_tension_N": float(res.tensions.max()), "min_tension_N": float(res.tensions.min())}
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
-    print(json.dumps(summary, indent=1))
+    print(res.summary())
+    for line in problems:
+        print(f"cdpr: warning: {line}", file=sys.stderr)
     print(f"wrote {out}/result.csv, result.npz, summary.json and 3 figures")
-    return 0
+    return 1 if problems else 0
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
@@ -212,6 +397,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 
     from cdpr.reproduce import run
 
+    _output_folder(args.out, "--out")
     start = time.perf_counter()
     studies = args.study or None
     print(f"reproducing the seed study ({', '.join(studies) if studies else 'all studies'}"
@@ -230,58 +416,85 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 
 def cmd_models(args: argparse.Namespace) -> int:
     for name in shipped_models():
-        robot = load_robot(name)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            robot = load_robot(name)
         first = robot.description.splitlines()[0] if robot.description else ""
-        print(f"{name:10s} {robot.n_cables} cables, {robot.motion_pattern:4s}  {first[:80]}")
+        print(f"{name:10s} {robot.n_cables} cables, {robot.motion_pattern:4s}  {textwrap.shorten(first, 80, placeholder=' ...')}")
     return 0
+
+
+def _version() -> str:
+    from cdpr import __version__
+
+    return f"cdpr {__version__}"
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="cdpr", description="Cable-driven parallel robots: geometry, stiffness "
                                      "and stiffness-oriented tension distribution.")
+    parser.add_argument("--version", action="version", version=_version())
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("show", help="cable lengths, wrench matrix and stiffness of a robot at a pose")
-    p.add_argument("robot", help="a shipped model name (see 'cdpr models') or a robot YAML file")
+    robot_help = "a shipped model name (see 'cdpr models') or a robot YAML file"
+    p = sub.add_parser("show", help="cable lengths, wrench matrix, stiffness and winches of a robot at a pose")
+    p.add_argument("robot", help=robot_help)
     p.add_argument("--pose", type=_floats, help="pose in the pattern's coordinates (default: the home pose)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--tension", type=float, default=100.0, help="one tension for every cable (N, default 100)")
     g.add_argument("--tensions", type=_floats, help="one tension per cable (N)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(func=cmd_show)
-    methods = ("sotda", "barycenter", "qp", "lp", "optimally_safe", "dykstra", "gradient", "closed_form",
-               "improved_closed_form", "puncture")
+
+    def wrench_options(p: argparse.ArgumentParser, group: Any) -> None:
+        group.add_argument("--wrench", type=_floats, help="external wrench w_e: the pattern's n coordinates, or "
+                           "6 values [fx, fy, fz, mx, my, mz] (default: zero; gravity is added)")
+        group.add_argument("--force", type=_floats, help="external force [fx, fy, fz] at P, in F_b (N)")
+
+    def method_arguments(p: argparse.ArgumentParser) -> None:
+        p.add_argument("--method", default="sotda", choices=METHODS)
+        p.add_argument("--nu", type=float, help="SOTDA blend coefficient in [0, 1] (default 0)")
+        p.add_argument("--mode", choices=SOTDA_MODES, help="SOTDA candidates (default vertices)")
+        p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b (default: the external force's "
+                       "direction, else the pattern's lateral axis)")
+        p.add_argument("--option", action="append", type=_option, metavar="KEY=VALUE",
+                       help="any other option of the method (e.g. max_iterations=500, p=4); repeatable")
+
     for name, help_text in (("solve", "cable tensions by a tension distribution method"),
-                            ("polygon", "the feasible polygon at a pose (and a plot of it)")):
+                            ("polygon", "the feasible set at a pose (and a plot of the polygon)")):
         p = sub.add_parser(name, help=help_text)
-        p.add_argument("robot", help="a shipped model name or a robot YAML file")
+        p.add_argument("robot", help=robot_help)
         p.add_argument("--pose", type=_floats, help="pose in the pattern's coordinates (default: home pose)")
-        p.add_argument("--wrench", type=_floats, help="external wrench w_e (default: zero; gravity is added)")
-        p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b (default: 0,1,0)")
+        wrench_options(p, p.add_mutually_exclusive_group())
         p.add_argument("--json", action="store_true", help="print JSON instead of a table")
         if name == "solve":
-            p.add_argument("--method", default="sotda", choices=methods)
-            p.add_argument("--nu", type=float, help="SOTDA blend coefficient in [0, 1] (default 0)")
-            p.add_argument("--mode", default="vertices", choices=("vertices", "all_vertices", "grid", "optimal"))
+            method_arguments(p)
             p.set_defaults(func=cmd_solve)
         else:
+            p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b for the map (default: the "
+                           "external force's direction, else the pattern's lateral axis)")
             p.add_argument("--plot", help="save a figure (.png or .svg) with the d^T dp colour map")
             p.add_argument("--nu", type=_floats, help="IS points to mark (default 0, 0.1, ..., 0.9)")
             p.set_defaults(func=cmd_polygon)
     p = sub.add_parser("simulate", help="closed-loop simulation (PD + feedforward + TDA + winches)")
-    p.add_argument("robot", help="a shipped model name or a robot YAML file")
+    p.add_argument("robot", help=robot_help)
     g = p.add_mutually_exclusive_group()
     g.add_argument("--path", nargs=2, type=_floats, metavar=("START", "END"), help="a straight line between two poses")
     g.add_argument("--hold", type=_floats, help="hold a pose (default: the home pose)")
     p.add_argument("--duration", type=float, default=2.0, help="seconds (default 2)")
     p.add_argument("--law", default="quintic", choices=("quintic", "trapezoidal"))
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--force", type=_floats, help="constant external wrench (3 or 6 values)")
-    g.add_argument("--water-jet", type=float, help="a water jet of this many newtons along the platform's y axis")
-    p.add_argument("--method", default="sotda", choices=methods)
-    p.add_argument("--nu", type=float, default=0.0)
+    wrench_options(p, g)
+    g.add_argument("--water-jet", type=float, help="a water jet of this many newtons along --jet-axis")
+    p.add_argument("--jet-axis", type=_floats, help="the water jet's axis in F_p (default: the pattern's lateral axis, "
+                   "y for 3R3T and 3T, x for 1R2T and 2T)")
+    method_arguments(p)
     p.add_argument("--feedback", default="encoders", choices=("encoders", "true_pose"))
     p.add_argument("--plant", default="builtin", choices=("builtin", "mujoco"),
                    help="the C++ plant, or MuJoCo (3R3T robots, needs the mujoco package)")
+    p.add_argument("--winch", type=_assignments, metavar="KEY=VALUE,...",
+                   help="change the robot's winch (e.g. torque_limit=10,drum_radius=0.05)")
+    p.add_argument("--run-anyway", action="store_true",
+                   help="run a path the robot cannot follow (a warning and exit status 1 instead of an error)")
     p.add_argument("--out", required=True, help="output folder")
     p.set_defaults(func=cmd_simulate)
     p = sub.add_parser("reproduce", help="the seed study's experiments on ROWC, with figures and a report")
@@ -295,13 +508,28 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message: Any, category: type, filename: str, lineno: int, file: Any = None, line: Any = None) -> None:
+    print(f"cdpr: warning: {message}", file=sys.stderr)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    previous = warnings.showwarning
+    warnings.showwarning = _show_warning  # one line per warning, no source location
     try:
         return args.func(args)
-    except (RobotFileError, ValueError) as e:
+    except (CliError, RobotFileError, ValueError) as e:
         print(f"cdpr: error: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # e.g. `cdpr show rowc | head`: the reader has gone
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so that the interpreter's final flush stays quiet
+        return 0
+    except OSError as e:  # a file that could not be written after all
+        print(f"cdpr: error: {e.filename or ''}: {e.strerror}", file=sys.stderr)
+        return 2
+    finally:
+        warnings.showwarning = previous
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ import numpy as np  # noqa: E402
 from matplotlib.path import Path as MplPath  # noqa: E402
 from numpy.typing import ArrayLike  # noqa: E402
 
+from cdpr.patterns import pattern_wrench, rows  # noqa: E402
 from cdpr.robot import Robot  # noqa: E402
 from cdpr.solve import FeasibleSet, TensionDistribution, feasible_polygon  # noqa: E402
 
@@ -21,7 +22,8 @@ __all__ = ["displacement_map", "plot_polygon"]
 def displacement_map(robot: Robot, pose: ArrayLike, polygon: FeasibleSet, dwe: ArrayLike, direction: ArrayLike,
                      grid: int = 120) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """d^T dp (m) on a grid x grid mesh over the polygon's bounding box (NaN outside), with
-    dX = K(t)^-1 dw_e and t = t0 + N lam: returns (lam1 mesh, lam2 mesh, values)."""
+    dX = K(t)^-1 dw_e and t = t0 + N lam (dw_e in the pattern's coordinates, d a 3-vector in F_b):
+    returns (lam1 mesh, lam2 mesh, values)."""
     V = polygon.vertices
     lo, hi = V.min(axis=0), V.max(axis=0)
     L1, L2 = np.meshgrid(np.linspace(lo[0], hi[0], grid), np.linspace(lo[1], hi[1], grid))
@@ -32,19 +34,21 @@ def displacement_map(robot: Robot, pose: ArrayLike, polygon: FeasibleSet, dwe: A
         t = polygon.tensions_at(lam[inside])
         q = np.broadcast_to(np.asarray(pose, float), (len(t), robot.dof))
         K = robot.stiffness(q, t)
-        dX = np.linalg.solve(K, np.broadcast_to(np.asarray(dwe, float), (len(t), robot.dof))[..., None])[..., 0]
+        w = pattern_wrench(robot.motion_pattern, dwe, "dwe")
+        dX = np.linalg.solve(K, np.broadcast_to(w, (len(t), robot.dof))[..., None])[..., 0]
         d = np.asarray(direction, float) / np.linalg.norm(direction)
-        rows = {"3R3T": [0, 1, 2], "1R2T": [0, None, 1], "3T": [0, 1, 2], "2T": [0, None, 1]}[robot.motion_pattern]
-        dp = np.stack([dX[:, r] if r is not None else np.zeros(len(t)) for r in rows], axis=1)
-        values[inside] = dp @ d
+        # d^T dp: the pattern's translation coordinates are the rows < 3 of a 6-D screw.
+        values[inside] = sum(d[r] * dX[:, c] for c, r in enumerate(rows(robot.motion_pattern)) if r < 3)
     return L1, L2, values.reshape(L1.shape)
 
 
 def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequence[float] = (0.5,),
-                 direction: ArrayLike = (0.0, 1.0, 0.0), dwe: ArrayLike | None = None, grid: int = 120,
+                 direction: ArrayLike | None = None, dwe: ArrayLike | None = None, grid: int = 120,
                  ax: Any = None) -> Any:
     """The feasible polygon in lam coordinates with the colour map of d^T dp (mm), the numbered
-    vertices, the barycenter, the SO solution and the IS points for each ``nu``.
+    vertices, the barycenter, the SO solution and the IS points for each ``nu``. ``direction``
+    and ``dwe`` are SOTDA's (default: dw_e = the wrench, d = its force's direction, else the
+    pattern's lateral axis; see :func:`cdpr.solve`).
 
     Returns the matplotlib Figure.
 
@@ -59,6 +63,9 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     if fp.is_empty:
         raise ValueError("the feasible polygon is empty: no tension set within the limits holds the platform")
     dwe = wrench if dwe is None else dwe
+    tda = TensionDistribution(robot)
+    so = tda.solve(pose, wrench, "sotda", nu=1.0, direction=direction, dwe=dwe)
+    direction = so.direction  # the d SOTDA used, so that the map and its SO point agree
     fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(7, 5.5))
     L1, L2, values = displacement_map(robot, pose, fp, dwe, direction, grid)
     mesh = ax.pcolormesh(L1, L2, values * 1e3, shading="auto", cmap="viridis")
@@ -68,9 +75,6 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     for k, v in enumerate(fp.vertices):
         ax.annotate(str(k + 1), v, textcoords="offset points", xytext=(4, 4), fontsize=9)
     ax.plot(*fp.vertices.T, "ko", ms=4)
-    tda = TensionDistribution(robot)
-    opts = dict(direction=direction, dwe=dwe)
-    so = tda.solve(pose, wrench, "sotda", nu=1.0, **opts)
     ax.plot(*fp.barycenter, "ws", mec="k", ms=8, label="barycenter")
     ax.plot(*so.lam_so, "r*", mec="k", ms=14, label="SO (real-time rule)")
     for v in nu:

@@ -93,15 +93,21 @@ class Robot:
             raise RobotFileError(f"{spec.origin or spec.name}: {e}") from None
         object.__setattr__(self, "_model", model)
         object.__setattr__(self, "_spec", spec)
-        self._warn_at_home()
+        self._warn_if_unusable()
 
-    def _warn_at_home(self) -> None:
-        """A RobotWarning when the home pose is singular or cannot be held under gravity: such a
-        robot loads (its geometry is fine), but solve, polygon and simulate will fail there."""
+    def _warn_if_unusable(self) -> None:
+        """A RobotWarning when the robot loads (its description is valid) but will not work as
+        it stands: a home pose that is singular or cannot be held under gravity (solve, polygon
+        and simulate fail there), or tension limits above what its winches give."""
         from cdpr.solve import feasible_set
 
-        fs = feasible_set(self, self.home_pose, np.zeros(self.dof))
         where = self._spec.origin or self.name
+        cap = self.winch.max_tension
+        if self.t_max.max() > cap * (1 + 1e-12):
+            warnings.warn(f"{where}: t_max reaches {self.t_max.max():g} N but the winches give at most {cap:.4g} N "
+                          "(G torque_limit / r): tensions above that are commanded but not delivered; give the "
+                          "robot its winch (robot file 'winch' section)", RobotWarning, stacklevel=4)
+        fs = feasible_set(self, self.home_pose, np.zeros(self.dof))
         if fs.status == "singular":
             warnings.warn(f"{where}: the home pose is singular ({fs.message.removeprefix('singular: ')}); "
                           "no tension distribution exists there", RobotWarning, stacklevel=4)

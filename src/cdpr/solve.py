@@ -169,7 +169,7 @@ def feasible_set(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSe
     if "t0" not in d:  # no geometry at this pose
         zeros = np.zeros(m)
         return FeasibleSet(status=d["status"], message=d["message"], t0=zeros, N=np.zeros((m, r)),
-                           f=-(w + robot.gravity_wrench(q)), vertices=np.zeros((0, r)), tensions=np.zeros((0, m)),
+                           f=d["f_only"], vertices=np.zeros((0, r)), tensions=np.zeros((0, m)),
                            barycenter=np.full(r, np.nan), barycenter_tensions=zeros)
     names = np.array(["min", "max"])
     extra: dict[str, Any] = {}

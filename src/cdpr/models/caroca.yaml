@@ -14,6 +14,13 @@ defaults:
   t_max: 1000.0
   E: 100.0e9      # ASSUMED (not in the source)
   S: 3.14e-6      # ASSUMED (not in the source)
+winch:          # ASSUMED (not in the source): sized so that G torque_limit / r = t_max
+  drum_radius: 0.05       # m
+  gear_ratio: 10.0
+  rotor_inertia: 3.0e-4   # kg m^2, a ~1 kW servo rotor
+  drum_inertia: 2.0e-3    # kg m^2, a 1.6 kg drum of 0.05 m radius
+  torque_limit: 5.0       # N m at the motor: 1000 N at the cable
+  speed_limit: 314.159    # rad/s at the motor (3000 rpm)
 platform:
   mass: 30.0
   com: [0.0, 0.0, -0.0738]

@@ -15,6 +15,13 @@ defaults:
   t_max: 5000.0
   E: 100.0e9      # ASSUMED (not in the source)
   S: 12.57e-6     # ASSUMED (not in the source)
+winch:          # ASSUMED (not in the source): sized so that G torque_limit / r = t_max
+  drum_radius: 0.1        # m
+  gear_ratio: 20.0
+  rotor_inertia: 1.0e-3   # kg m^2, a ~3 kW servo rotor
+  drum_inertia: 0.05      # kg m^2, a 10 kg drum of 0.1 m radius
+  torque_limit: 25.0      # N m at the motor: 5000 N at the cable
+  speed_limit: 314.159    # rad/s at the motor (3000 rpm)
 platform:
   mass: 91.058
   com: [-0.034, -0.013, 0.264]

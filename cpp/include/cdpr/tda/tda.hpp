@@ -21,7 +21,7 @@ struct TdaProblem {
 
 struct TdaResult {
   Status status = Status::InvalidInput;
-  const char* message = "no solve yet";  // why the status is not Ok ("" when Ok; status.hpp)
+  const char* message = kNoMessage;  // why the status is not Ok ("" when Ok; status.hpp)
   VecX tensions;                // m
   int iterations = 0;           // iterations of an iterative method (0 for direct methods)
   double residual = 0.0;        // |W t - f| (2-norm)
@@ -47,6 +47,22 @@ inline const char* tda_problem_error(const TdaProblem& p, const TdaResult& resul
 // True when the problem's sizes agree and every number is finite (t_min <= t_max is also required).
 inline bool tda_problem_is_valid(const TdaProblem& p, const TdaResult& result) {
   return tda_problem_error(p, result) == nullptr;
+}
+
+// What a status means when the method said nothing more specific.
+inline const char* default_message(Status s) {
+  switch (s) {
+    case Status::Ok: return kNoMessage;
+    case Status::Infeasible:
+      return "infeasible: no tensions within [t_min, t_max] balance the wrench (heuristic methods: the method's "
+             "point lies outside them)";
+    case Status::Singular:
+      return "singular: the wrench matrix W is rank deficient at this pose (or another matrix the method needs is "
+             "singular)";
+    case Status::NotConverged: return "not converged: the method reached its iteration cap";
+    case Status::InvalidInput: return "invalid input";
+  }
+  return "invalid input";
 }
 
 // Sets a result's status and message together and returns the status.

@@ -1,0 +1,148 @@
+"""Defaults and conventions on robots other than ROWC: planar (1R2T), point-mass (3T, 2T), and
+7- and 9-cable spatial robots. Every number is checked against an independent computation."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import cdpr
+from cdpr import trajectory
+from cdpr.patterns import base_wrench, pattern_wrench
+
+ROBOTS = ("rowc", "planar5", "point5", "spatial7", "spatial9")
+
+
+def point2t() -> cdpr.Robot:
+    a = [[0, 0, 1], [1, 0, 1], [1, 0, 0], [0, 0, 0]]
+    return cdpr.Robot.from_arrays(a, None, t_min=1, t_max=100, ES=1e4, mass=1.0, motion_pattern="2T",
+                                  home_pose=[0.5, 0.5], name="point2t")
+
+
+def _dpd(robot: cdpr.Robot, pose, tensions, dwe, d) -> float:
+    """d^T dp from K^-1 dw_e, with the pattern's translation rows written out here."""
+    dX = np.linalg.solve(robot.stiffness(pose, tensions), dwe)
+    rows = {"3R3T": (0, 1, 2), "1R2T": (0, None, 1), "3T": (0, 1, 2), "2T": (0, None, 1)}[robot.motion_pattern]
+    dp = np.array([dX[r] if r is not None else 0.0 for r in rows])
+    return float(d @ dp)
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_sotda_direction_defaults_to_the_force_of_dwe(name):
+    robot = cdpr.load_robot(name)
+    w = np.zeros(robot.dof)
+    w[0], w[1] = 4.0, -3.0  # 1R2T: fx, fz; 3R3T and 3T: fx, fy
+    sol = cdpr.solve(robot, robot.home_pose, w, "sotda", nu=0.5)
+    assert sol.status == "ok", sol.message
+    force = base_wrench(robot.motion_pattern, w)[:3]
+    np.testing.assert_allclose(sol.direction, force / np.linalg.norm(force), atol=1e-15)
+    assert sol.dpd == pytest.approx(_dpd(robot, robot.home_pose, sol.tensions, w, sol.direction), rel=1e-9)
+    # A wrench without force (a moment, or nothing): the pattern's lateral axis.
+    lateral = {"3R3T": [0, 1, 0], "3T": [0, 1, 0], "1R2T": [1, 0, 0], "2T": [1, 0, 0]}[robot.motion_pattern]
+    sol0 = cdpr.solve(robot, robot.home_pose, np.zeros(robot.dof), "sotda", nu=0.5)
+    assert sol0.status == "ok" and sol0.direction.tolist() == lateral
+    np.testing.assert_array_equal(cdpr.patterns.default_direction(robot.motion_pattern), lateral)
+
+
+def test_point_mass_2t_robot():
+    robot = point2t()
+    sol = cdpr.solve(robot, robot.home_pose, [2.0, 0.0], "sotda", nu=1.0)
+    assert sol.status == "ok" and sol.direction.tolist() == [1.0, 0.0, 0.0]
+    assert sol.dpd_so == pytest.approx(_dpd(robot, robot.home_pose, sol.tensions_so, [2.0, 0.0], sol.direction), rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ROBOTS + ("point2t",))
+def test_one_rule_for_wrenches(name):
+    robot = point2t() if name == "point2t" else cdpr.load_robot(name)
+    pattern, n = robot.motion_pattern, robot.dof
+    rng = np.random.default_rng(7)
+    w = rng.uniform(-3, 3, n)
+    full = base_wrench(pattern, w)
+    keep = cdpr.patterns.rows(pattern)
+    assert np.count_nonzero(full) == n and np.all(full[keep] == w)  # n values are the pattern's rows
+    a = cdpr.solve(robot, robot.home_pose, w, "qp")
+    b = cdpr.solve(robot, robot.home_pose, full, "qp")
+    np.testing.assert_array_equal(a.tensions, b.tensions)  # the 6-D form is the same wrench
+    np.testing.assert_array_equal(robot.feasible_set(robot.home_pose, full).vertices,
+                                  robot.feasible_set(robot.home_pose, w).vertices)
+    for r in range(6):
+        if r in keep:
+            continue
+        off = full.copy()
+        off[r] = 1.5
+        with pytest.raises(ValueError, match=f"{['fx', 'fy', 'fz', 'mx', 'my', 'mz'][r]} = 1.5 cannot act on a {pattern}"):
+            cdpr.solve(robot, robot.home_pose, off, "qp")
+    with pytest.raises(ValueError, match=f"takes {n} values"):
+        pattern_wrench(pattern, np.zeros(n + 1 if n + 1 != 6 else n + 2))
+
+
+@pytest.mark.parametrize("name", ("planar5", "point5", "spatial7", "spatial9"))
+def test_simulate_takes_the_same_wrenches_and_the_pattern_axis(name):
+    robot = cdpr.load_robot(name)
+    hold = trajectory.hold(robot.home_pose, 0.4)
+    w = np.zeros(robot.dof)
+    w[0] = 3.0
+    by_rows = cdpr.simulate(robot, hold, external_wrench=w, method="qp")
+    by_six = cdpr.simulate(robot, hold, external_wrench=base_wrench(robot.motion_pattern, w), method="qp")
+    np.testing.assert_array_equal(by_rows.pose, by_six.pose)
+    # The water jet's default axis is the pattern's lateral axis: x for the planar robot, y else;
+    # the platform yields along it, and nowhere else to first order.
+    jet = cdpr.simulate(robot, hold, external_wrench=cdpr.ExternalWrench.water_jet(5.0), method="qp")
+    axis = cdpr.patterns.default_direction(robot.motion_pattern)
+    names = cdpr.patterns.coordinate_names(robot.motion_pattern)
+    moved = jet.pose[-1] - robot.home_pose
+    along = moved[names.index("xyz"[int(np.argmax(axis))])]
+    assert along > 1e-5 and jet.events["tda_infeasible"] == 0
+    if robot.motion_pattern == "1R2T":
+        with pytest.raises(ValueError, match="fy = 5 cannot act on a 1R2T robot"):
+            cdpr.simulate(robot, hold, external_wrench=[0, 5, 0, 0, 0, 0])
+        with pytest.raises(ValueError, match="water jet axis: fy = 1 cannot act"):
+            cdpr.simulate(robot, hold, external_wrench=cdpr.ExternalWrench.water_jet(5.0, axis=(0, 1, 0)))
+
+
+def test_mirror_symmetric_ties_are_broken_the_same_way_at_every_pose():
+    # point5 is mirror-symmetric about x = 1 and y = 1: under a push along x, the vertices with
+    # cables (1, 3) or (2, 4) at t_max give the same d^T dp. Rounding used to pick one or the
+    # other from pose to pose: SO tensions jumped 90 N between 1 ms ticks and cables went slack.
+    robot = cdpr.load_robot("point5")
+    w = [1.0, 0.0, 0.0]
+    chosen = []
+    for dz in np.linspace(0.0, 1e-3, 50):
+        sol = cdpr.solve(robot, robot.home_pose + [0, 0, dz], w, "sotda", nu=1.0)
+        chosen.append(sol.tensions_so.round(6))
+    jumps = np.abs(np.diff(np.array(chosen), axis=0)).max()
+    assert jumps < 1.0  # N over 20 um steps: continuous (was 90 N)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", cdpr.SimulationWarning)  # no slack, no saturation
+        res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0),
+                            external_wrench=cdpr.ExternalWrench.step([0.98, 0, 0], at=0.3), method="sotda", nu=0.9)
+    assert res.events["slack_ticks"] == 0 and np.abs(np.diff(res.tensions_cmd, axis=0)).max() < 1.0
+
+
+def test_loading_warns_about_robots_that_cannot_work():
+    # Every anchor at P on a spatial robot: W has rank 3 (no moments): singular at home.
+    rowc = cdpr.load_robot("rowc")
+    with pytest.warns(cdpr.RobotWarning, match="home pose is singular"):
+        robot = cdpr.Robot.from_arrays(rowc.exit_points, np.zeros((8, 3)), t_min=10, t_max=200, ES=6e4, mass=3.0,
+                                       inertia=rowc.inertia, home_pose=rowc.home_pose)
+    sol = cdpr.solve(robot, robot.home_pose, np.zeros(6), "barycenter")
+    fs = robot.feasible_set(robot.home_pose, np.zeros(6))
+    assert sol.status == fs.status == "singular" and sol.message == fs.message
+    assert np.all(sol.tensions == 0.0) and fs.is_empty
+    # t_max beyond what the winches give.
+    with pytest.warns(cdpr.RobotWarning, match="t_max reaches 1000 N but the winches give at most 288.9 N"):
+        rowc.replace(t_max=1000.0)
+    # The shipped robots load without a warning (their winches suit their limits).
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", cdpr.RobotWarning)
+        for name in cdpr.shipped_models():
+            cdpr.load_robot(name)
+
+
+@pytest.mark.parametrize("name", ("planar5", "point5", "spatial7"))
+def test_path_check_on_other_robots(name):
+    robot = cdpr.load_robot(name)
+    far = robot.home_pose.copy()
+    far[0] += 20.0  # far outside any of these frames
+    with pytest.raises(ValueError, match="cannot follow it"):
+        cdpr.simulate(robot, trajectory.line(robot.home_pose, far, 0.5), method="qp")
