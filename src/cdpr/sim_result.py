@@ -352,24 +352,31 @@ class SimulationResult:
 
     # --- what happened ------------------------------------------------------------------------
     def problems(self) -> list[str]:
-        """One line per kind of event that did occur (the run did not do what was asked), with the
-        cables and the first time; empty for a clean run."""
+        """One line per kind of event that did occur (the run did not do what was asked): the
+        cables, how many ticks in how many stretches, and when; empty for a clean run. (One event
+        of a kind is described in full.)"""
         lines = []
+        labels = [c if c.startswith("cable") else f"cable {c}" for c in self.cable_names]
         for kind, what in EVENT_KINDS.items():
             found = [e for e in self.event_log if e.kind == kind]
             if not found:
+                continue
+            if len(found) == 1:
+                lines.append(found[0].describe(labels))
                 continue
             cables = sorted({e.cable for e in found if e.cable is not None})
             names = [self.cable_names[c].removeprefix("cable ") for c in cables]
             on = f" on cable{'s' if len(cables) > 1 else ''} {', '.join(names)}" if cables else ""
             ticks = sum(e.ticks for e in found)
-            lines.append(f"{what}{on}: {ticks} cable-ticks from {found[0].start:.3f} s" if cables
-                         else f"{what}: {ticks} ticks from {found[0].start:.3f} s")
+            unit = "cable-ticks" if cables else "ticks"
+            lines.append(f"{what}{on}: {ticks} {unit} in {len(found)} stretches, "
+                         f"{found[0].start:.3f}-{max(e.end for e in found):.3f} s")
         return lines
 
     def summary(self) -> str:
-        """What the run did, in a few lines: duration, largest position error and tensions, and
-        every event (:attr:`event_log`).
+        """What the run did, in a few lines: duration, largest position error and tensions, the
+        path check's findings, and one line per kind of event (:meth:`problems`; every event is
+        in :attr:`event_log`).
 
         Examples
         --------
@@ -386,10 +393,10 @@ class SimulationResult:
                  f"{self.tensions.min():.1f} to {self.tensions.max():.1f} N"]
         for reason in self.meta.get("path_check", []):
             lines.append(f"  path check: {reason}")
-        if not self.event_log:
-            lines.append("  no events: every tick ok")
-        labels = [c if c.startswith("cable") else f"cable {c}" for c in self.cable_names]
-        lines += [f"  {e.describe(labels)}" for e in self.event_log]
+        problems = self.problems()
+        lines += [f"  {line}" for line in problems] if problems else ["  no events: every tick ok"]
+        if len(self.event_log) > len(problems):
+            lines.append(f"  (event_log lists all {len(self.event_log)} events)")
         return "\n".join(lines)
 
     def _period(self) -> float:
