@@ -496,12 +496,16 @@ def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, external_wrench: 
     >>> bool(0.005 < x[1] - robot.home_pose[1] < 0.03)
     True
     """
-    q = np.asarray(pose, float)
-    t = np.asarray(tensions, float)
-    w = np.asarray(external_wrench, float)
-    if q.shape != (robot.dof,) or w.shape != (robot.dof,) or t.shape != (robot.n_cables,):
-        raise ValueError(f"pose, external_wrench: {robot.dof} values each; tensions: {robot.n_cables}")
+    q = _numbers(pose, "pose", robot.dof)
+    t = _numbers(tensions, "tensions", robot.n_cables)
+    w = pattern_wrench(robot.motion_pattern, external_wrench, "external_wrench")
+    for name, value in (("duration", duration), ("dt", dt), ("damping_ratio", damping_ratio)):
+        if not (math.isfinite(value) and (value >= 0 if name == "damping_ratio" else value > 0)):
+            raise ValueError(f"{name}: expected a finite number {'>= 0' if name == 'damping_ratio' else '> 0'}, got {value}")
     status, settled = _core.settle(robot.core, q, t, w, float(duration), float(dt), float(damping_ratio))
+    if status == "singular":
+        raise ValueError("settle: a cable has zero length at the pose")
     if status != "ok":
-        raise ValueError(f"settle: status {status}")
+        raise ValueError(f"settle: the motion did not stay finite ({status}); a tension beyond E S, or a platform "
+                         "that falls out of its cables' reach")
     return np.asarray(settled)
