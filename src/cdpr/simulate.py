@@ -221,8 +221,9 @@ def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: A
         else:
             d = tda_options.get("direction")
             d = default_direction(robot.motion_pattern) if d is None else _numbers(d, "direction", 3)
-            tda_options["dwe"] = pattern_wrench(robot.motion_pattern, np.r_[d / np.linalg.norm(d), 0, 0, 0]
-                                                * np.r_[np.ones(3), np.zeros(3)], "dwe")
+            if not np.linalg.norm(d) > 0:
+                raise ValueError("direction: must be a non-zero vector (omit it for the default)")
+            tda_options["dwe"] = pattern_wrench(robot.motion_pattern, np.r_[d / np.linalg.norm(d), 0, 0, 0], "direction")
     settings = TensionDistribution(robot).checked_settings(method, tda_options)
     options = {"control_rate": float(control_rate), "kp": kp, "kd": kd, "feedback": feedback,
                "friction_compensation": bool(friction_compensation), "method": method}
