@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import itertools
 
+import warnings
+
 import numpy as np
 from scipy.optimize import linprog
 
@@ -99,10 +101,12 @@ def random_rowc_like(rng: np.random.Generator) -> cdpr.Robot:
     a = base.exit_points + rng.uniform(-0.15, 0.15, (8, 3))
     b = base.anchor_points + rng.uniform(-0.03, 0.03, (8, 3))
     t_min = rng.uniform(0.0, 20.0, 8)
-    return cdpr.Robot.from_arrays(a, b, t_min=t_min, t_max=t_min + rng.uniform(80.0, 400.0, 8),
-                                  ES=rng.uniform(3e4, 1e5, 8), mass=rng.uniform(1.0, 6.0),
-                                  com=rng.uniform(-0.02, 0.02, 3), inertia=np.diag([0.02, 0.03, 0.01]),
-                                  home_pose=base.home_pose)
+    with warnings.catch_warnings():  # random robots: infeasible at home or beyond the winches at times
+        warnings.simplefilter("ignore", cdpr.RobotWarning)
+        return cdpr.Robot.from_arrays(a, b, t_min=t_min, t_max=t_min + rng.uniform(80.0, 400.0, 8),
+                                      ES=rng.uniform(3e4, 1e5, 8), mass=rng.uniform(1.0, 6.0),
+                                      com=rng.uniform(-0.02, 0.02, 3), inertia=np.diag([0.02, 0.03, 0.01]),
+                                      home_pose=base.home_pose)
 
 
 def random_case(rng: np.random.Generator) -> tuple[cdpr.Robot, np.ndarray, np.ndarray]:

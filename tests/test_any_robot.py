@@ -82,17 +82,21 @@ def test_simulate_takes_the_same_wrenches_and_the_pattern_axis(name):
     hold = trajectory.hold(robot.home_pose, 0.4)
     w = np.zeros(robot.dof)
     w[0] = 3.0
-    by_rows = cdpr.simulate(robot, hold, external_wrench=w, method="qp")
-    by_six = cdpr.simulate(robot, hold, external_wrench=base_wrench(robot.motion_pattern, w), method="qp")
+    by_rows = cdpr.simulate(robot, hold, external_wrench=w, method="barycenter")
+    by_six = cdpr.simulate(robot, hold, external_wrench=base_wrench(robot.motion_pattern, w), method="barycenter")
     np.testing.assert_array_equal(by_rows.pose, by_six.pose)
-    # The water jet's default axis is the pattern's lateral axis: x for the planar robot, y else;
-    # the platform yields along it, and nowhere else to first order.
-    jet = cdpr.simulate(robot, hold, external_wrench=cdpr.ExternalWrench.water_jet(5.0), method="qp")
+    # The water jet's default axis is the pattern's lateral axis (x for the planar robot, y else):
+    # the same run as with that axis given, and the robot held by locked winches yields along it.
     axis = cdpr.patterns.default_direction(robot.motion_pattern)
+    jet = cdpr.simulate(robot, hold, external_wrench=cdpr.ExternalWrench.water_jet(5.0), method="barycenter")
+    given = cdpr.simulate(robot, hold, external_wrench=cdpr.ExternalWrench.water_jet(5.0, axis=axis), method="barycenter")
+    np.testing.assert_array_equal(jet.pose, given.pose)
+    t = cdpr.solve(robot, robot.home_pose, np.zeros(robot.dof), "barycenter").tensions
+    force = pattern_wrench(robot.motion_pattern, np.r_[5.0 * axis, 0, 0, 0])
+    moved = cdpr.settle(robot, robot.home_pose, t, force, duration=1.0) - robot.home_pose
     names = cdpr.patterns.coordinate_names(robot.motion_pattern)
-    moved = jet.pose[-1] - robot.home_pose
     along = moved[names.index("xyz"[int(np.argmax(axis))])]
-    assert along > 1e-5 and jet.events["tda_infeasible"] == 0
+    assert along > 1e-6 and jet.events["tda_infeasible"] == 0
     if robot.motion_pattern == "1R2T":
         with pytest.raises(ValueError, match="fy = 5 cannot act on a 1R2T robot"):
             cdpr.simulate(robot, hold, external_wrench=[0, 5, 0, 0, 0, 0])

@@ -1,6 +1,8 @@
 """Every TDA method against the independent oracles of tests/tda_oracles.py on random robots,
 poses and wrenches (fixed seeds), and the invariants every result must satisfy."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -144,8 +146,10 @@ def test_barycenter_for_redundancy_1_and_3(rng):
         for _ in range(40):
             a = np.vstack([base.exit_points, base.exit_points[:1] + [0, 0.2, 0]])[:m] + rng.uniform(-0.1, 0.1, (m, 3))
             b = np.vstack([base.anchor_points, [[0.0, 0.05, 0.0]]])[:m]
-            robot = cdpr.Robot.from_arrays(a, b, t_min=5.0, t_max=300.0, ES=6e4, mass=3.0, inertia=base.inertia,
-                                           home_pose=base.home_pose)
+            with warnings.catch_warnings():  # random robots may be infeasible at home, or beyond the winches
+                warnings.simplefilter("ignore", cdpr.RobotWarning)
+                robot = cdpr.Robot.from_arrays(a, b, t_min=5.0, t_max=300.0, ES=6e4, mass=3.0, inertia=base.inertia,
+                                               home_pose=base.home_pose)
             pose = base.home_pose + np.r_[rng.uniform(-0.2, 0.2, 3), 0, 0, 0]
             p = oracle.problem(robot, pose, [0, 20, 0, 0, 0, 0])
             fs = robot.feasible_set(pose, [0, 20, 0, 0, 0, 0])
