@@ -4,8 +4,15 @@
 cmake_minimum_required(VERSION 3.18)
 project(cdpr_core LANGUAGES CXX)
 
-option(CDPR_BUILD_TESTS "Build the C++ tests" ${PROJECT_IS_TOP_LEVEL})
-option(CDPR_BUILD_BENCHMARKS "Build the C++ benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# Tests and benchmarks by default when this is the top-level project (PROJECT_IS_TOP_LEVEL needs
+# CMake 3.21; this works from 3.18 on).
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  set(CDPR_TOP_LEVEL ON)
+else()
+  set(CDPR_TOP_LEVEL OFF)
+endif()
+option(CDPR_BUILD_TESTS "Build the C++ tests" ${CDPR_TOP_LEVEL})
+option(CDPR_BUILD_BENCHMARKS "Build the C++ benchmarks" ${CDPR_TOP_LEVEL})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -16,7 +16,6 @@ from cdpr.mujoco_plant import mjcf, set_cable_stiffness
 mujoco = pytest.importorskip("mujoco")  # a test dependency (pip install .[test]): never skipped in CI
 
 DT = 2.5e-4
-STEPS = 4  # RK4 steps per 1 ms control tick
 
 
 def _robot(com=(0.01, -0.005, 0.02)) -> cdpr.Robot:
@@ -30,13 +29,13 @@ def _robot(com=(0.01, -0.005, 0.02)) -> cdpr.Robot:
                                   home_pose=base.home_pose, l_extra=np.linspace(0.0, 0.7, 8), name="rowc_offset")
 
 
-def _replay(robot, res, wrench_at, winch, damping_ratio, edit=None):
+def _replay(robot, res, wrench_at, winch, damping_ratio, edit=None, dt=DT):
     """Runs MuJoCo from the built-in run's initial state with its motor torques (held over each
-    tick, as in the built-in loop) and its external wrench; returns poses and l0 at the ticks.
-    ``edit`` changes the MJCF text first."""
+    tick, as in the built-in loop) and its external wrench, with time step ``dt``; returns poses
+    and l0 at the ticks. ``edit`` changes the MJCF text first."""
     ticks = len(res.time)
     l0_ref = res.l0[0]
-    xml = mjcf(robot, res.pose[0], l0_ref, dt=DT, winch=winch)
+    xml = mjcf(robot, res.pose[0], l0_ref, dt=dt, winch=winch)
     model = mujoco.MjModel.from_xml_string(edit(xml) if edit else xml)
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
@@ -56,7 +55,7 @@ def _replay(robot, res, wrench_at, winch, damping_ratio, edit=None):
         c = R @ robot.com  # MuJoCo applies xfrc_applied at the centre of mass: move the moment there
         data.xfrc_applied[platform, :3] = w[:3]
         data.xfrc_applied[platform, 3:] = w[3:] - np.cross(c, w[:3])
-        for _ in range(STEPS):
+        for _ in range(round(1e-3 / dt)):  # the steps of a 1 ms control tick
             mujoco.mj_step(model, data)
     return poses, l0s
 
@@ -87,36 +86,50 @@ def _two_sided_springs(xml: str) -> str:
     return re.sub(r'springlength="0 ([^"]+)"', r'springlength="\1"', xml)
 
 
-def _locked_run(com, wrench, zeta, two_sided=False):
+def _locked_run(com, wrench, zeta, two_sided=False, dt=DT):
     robot = _robot(com)
     wrench = np.asarray(wrench)
     ext = cdpr.ExternalWrench.step(wrench, at=STEP_AT)
     res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, DURATION), external_wrench=ext, method="barycenter",
-                        winches_locked=True, damping_ratio=zeta)
+                        winches_locked=True, damping_ratio=zeta, dt=dt)
     poses, _ = _replay(robot, res, lambda t: wrench if t >= STEP_AT else np.zeros(6), None, zeta,
-                       edit=_two_sided_springs if two_sided else None)
+                       edit=_two_sided_springs if two_sided else None, dt=dt)
     return res, poses
 
 
-def _rounding_bounds(res) -> tuple[float, float]:
-    """How far two RK4 integrations of the same ODE with the same step can drift apart by
-    rounding alone. A step rounds each state entry by a few eps times its size (16 eps allows for
-    the four stages); the system is stable and not chaotic over the window (the cables damp or at
-    worst keep the motion bounded), so the rounding adds up at most linearly over the steps:
-    |dp| <= steps * 16 eps * max|p| (~1e-11 m here), |da| <= steps * 16 eps (~9e-12 rad). A wrong
-    term (an inertia product, the centre-of-mass transport, E S over the wrong length, a damper off
-    by a per cent) shows at 1e-8 and above."""
-    steps = round(DURATION / DT)
+def _bounds(com, wrench, zeta, two_sided) -> tuple[tuple, tuple[float, float]]:
+    """The comparison at the test's step, and how far apart the two integrations may be.
+
+    Both engines integrate the same ODE with RK4 at step h, but need not round, or turn the
+    quaternion, the same way (MuJoCo 3.2 differs from the built-in plant by ~2e-10 rad here, 4.1
+    by rounding): each is within its own truncation error e of the exact motion, so the two differ
+    by at most e_builtin + e_mujoco, plus rounding. RK4's global error goes as h^4, so
+    e(h) = 16/15 |x(h) - x(h/2)| (Richardson), measured here for each engine at h and h/2 and
+    doubled for safety. Rounding: a step rounds each state entry by a few eps times its size
+    (16 eps allows for the four stages) and, the motion being stable over the window, adds up at
+    most linearly over the steps: steps * 16 eps * max|p| (~1e-11 m) and steps * 16 eps
+    (~9e-12 rad). The bounds come out at ~1e-10 m (damped) to ~1e-7 rad (undamped, whose phase
+    error grows): a wrong term shows far above them (an inertia product or the centre-of-mass
+    transport at ~1e-4, E S over the wrong length at ~1e-5, a damper off by a per cent at ~1e-7 m).
+    """
+    res, poses = _locked_run(com, wrench, zeta, two_sided)
+    fine_res, fine_poses = _locked_run(com, wrench, zeta, two_sided, dt=DT / 2)
     eps = np.finfo(float).eps
-    return steps * 16 * eps * float(np.abs(res.pose[:, :3]).max()), steps * 16 * eps
+    steps = round(DURATION / DT)
+    truncation = []
+    for part in (slice(0, 3), slice(3, 6)):
+        e_builtin = np.abs(res.pose[:, part] - fine_res.pose[:, part]).max()
+        e_mujoco = np.abs(poses[:, part] - fine_poses[:, part]).max()
+        truncation.append(2.0 * 16.0 / 15.0 * (e_builtin + e_mujoco))
+    bound_p = steps * 16 * eps * float(np.abs(res.pose[:, :3]).max()) + truncation[0]
+    bound_a = steps * 16 * eps + truncation[1]
+    return (*_compare(res, poses), res), (bound_p, bound_a)
 
 
 @pytest.mark.parametrize("com, wrench", CASES)
 def test_locked_winches_match_mujoco(com, wrench):
     # The plant's own MJCF (dead-band springs), undamped: the same ODE in both engines.
-    res, poses = _locked_run(com, wrench, 0.0)
-    dp, da, motion, turn = _compare(res, poses)
-    bound_p, bound_a = _rounding_bounds(res)
+    (dp, da, motion, turn, res), (bound_p, bound_a) = _bounds(com, wrench, 0.0, False)
     print(f"locked winches, undamped, com {com}: |dp| {dp:.2e} m (bound {bound_p:.1e}, motion {motion * 1e3:.2f} mm), "
           f"|da| {da:.2e} rad (bound {bound_a:.1e}, rotation {turn * 1e3:.2f} mrad)")
     assert motion > 1e-4 and turn > 5e-3  # it moved and turned: the comparison can fail
@@ -126,11 +139,9 @@ def test_locked_winches_match_mujoco(com, wrench):
 @pytest.mark.parametrize("com, wrench", CASES)
 def test_locked_winches_with_cable_damping_match_mujoco(com, wrench):
     # Cable damping c_i = 2 zeta sqrt(k_i m) with two-sided springs (_two_sided_springs): taut
-    # cables throughout, so the same ODE again, and the same rounding bound.
+    # cables throughout, so the same ODE again, and the same bounds.
     zeta = 0.02
-    res, poses = _locked_run(com, wrench, zeta, two_sided=True)
-    dp, da, motion, turn = _compare(res, poses)
-    bound_p, bound_a = _rounding_bounds(res)
+    (dp, da, motion, turn, res), (bound_p, bound_a) = _bounds(com, wrench, zeta, True)
     print(f"locked winches, zeta {zeta}, com {com}: |dp| {dp:.2e} m (bound {bound_p:.1e}), |da| {da:.2e} rad "
           f"(bound {bound_a:.1e}); least tension {res.tensions.min():.1f} N")
     assert res.tensions.min() > 1.0  # taut throughout: the two-sided springs are the same cables
