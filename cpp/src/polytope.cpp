@@ -4,14 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include "cdpr/tension_limits.hpp"
+
 namespace cdpr {
 
 namespace {
-
-double tension_scale(const VecX& t0, const VecX& t_min, const VecX& t_max) {
-  const double s = std::max(t0.cwiseAbs().maxCoeff(), std::max(t_min.cwiseAbs().maxCoeff(), t_max.cwiseAbs().maxCoeff()));
-  return s > 0.0 ? s : 1.0;
-}
 
 // |N^T N - I| <= 1e-6 entrywise, without temporaries.
 bool orthonormal_columns(const MatX& N) {
@@ -24,17 +21,14 @@ bool orthonormal_columns(const MatX& N) {
   return true;
 }
 
-bool common_input_ok(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double tolerance) {
-  return t0.allFinite() && N.allFinite() && t_min.allFinite() && t_max.allFinite() &&
-         (t_min.array() <= t_max.array()).all() && tolerance >= 0.0 && std::isfinite(tolerance) &&
-         orthonormal_columns(N);
-}
-
-// Largest bound violation of t0 itself (lam = 0): an upper end for the minimax bisection.
-double violation_at_zero(const VecX& lo, const VecX& hi) {
-  double v = 0.0;
-  for (Eigen::Index i = 0; i < lo.size(); ++i) v = std::max(v, std::max(lo(i), -hi(i)));
-  return v;
+// What is wrong with inputs of the right sizes, or nullptr.
+const char* input_error(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double tolerance) {
+  if (!t0.allFinite() || !N.allFinite()) return "invalid input: t0 or N has a non-finite entry";
+  if (!t_min.allFinite() || !t_max.allFinite()) return "invalid input: a tension limit is not finite";
+  if (!(t_min.array() <= t_max.array()).all()) return "invalid input: t_min > t_max for a cable";
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) return "invalid input: tolerance must be finite and >= 0";
+  if (!orthonormal_columns(N)) return "invalid input: N's columns are not orthonormal (|N^T N - I| > 1e-6)";
+  return nullptr;
 }
 
 }  // namespace
@@ -78,11 +72,12 @@ Status SegmentSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
   out.lam_lo = out.lam_hi = out.midpoint = 0.0;
   out.cable_lo = out.cable_hi = -1;
   const int m = m_;
+  out.message = "invalid input: t0, N, the limits or the result do not have the solver's sizes (N: m x 1)";
   if (m < 1 || t0.size() != m || N.rows() != m || N.cols() != 1 || t_min.size() != m || t_max.size() != m ||
       out.tensions_lo.size() != m || out.tensions_hi.size() != m || out.midpoint_tensions.size() != m)
     return Status::InvalidInput;
-  if (!common_input_ok(t0, N, t_min, t_max, tolerance)) return Status::InvalidInput;
-  const double scale = tension_scale(t0, t_min, t_max);
+  if ((out.message = input_error(t0, N, t_min, t_max, tolerance)) != nullptr) return Status::InvalidInput;
+  const double scale = tension_scale(t_min, t_max);
   const double tol = tolerance * scale;
   for (int i = 0; i < m; ++i) {
     n_(i) = N(i, 0);
@@ -91,21 +86,20 @@ Status SegmentSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
   }
   double lr, hr, l, h;
   int cl, ch;
+  // The verdict (file comment): some lam within tol of every limit, i.e. the set relaxed by tol
+  // is non-empty.
   if (!interval(tol, 0.0, lr, hr, cl, ch) || lr > hr) {
-    // Least-violating lam: bisection on the uniform relaxation (see the header).
+    // Least-violating lam: the midpoint of the least relaxed interval (a point to the bisection's
+    // resolution).
     const double fine = 1e-13 * scale;
-    double v_lo = 0.0, v_hi = violation_at_zero(lo_, hi_);
-    for (int it = 0; it < 200 && v_hi - v_lo > fine; ++it) {
-      const double mid = 0.5 * (v_lo + v_hi);
-      if (interval(mid, fine, l, h, cl, ch) && l <= h + fine)
-        v_hi = mid;
-      else
-        v_lo = mid;
-    }
+    const double v = least_violation(violation_at_zero(lo_, hi_, m), fine, [&](double relax) {
+      return interval(relax, fine, l, h, cl, ch) && l <= h + fine;
+    });
     double lam = 0.0;
-    if (interval(v_hi, fine, l, h, cl, ch)) lam = 0.5 * (l + h);
+    if (interval(v, fine, l, h, cl, ch)) lam = 0.5 * (l + h);
     out.midpoint = lam;
     out.midpoint_tensions = t0 + lam * N.col(0);
+    out.message = "infeasible: no lam keeps every tension within its limits; least-violating tensions returned";
     return Status::Infeasible;
   }
   interval(0.0, tol, l, h, cl, ch);
@@ -126,6 +120,7 @@ Status SegmentSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
   out.tensions_lo = (t0 + out.lam_lo * N.col(0)).cwiseMax(t_min).cwiseMin(t_max);
   out.tensions_hi = (t0 + out.lam_hi * N.col(0)).cwiseMax(t_min).cwiseMin(t_max);
   out.midpoint_tensions = (t0 + out.midpoint * N.col(0)).cwiseMax(t_min).cwiseMin(t_max);
+  out.message = kNoMessage;
   return Status::Ok;
 }
 
@@ -148,17 +143,29 @@ FeasiblePolytope::FeasiblePolytope(int m, int r_)
       centroid(VecX::Zero(std::max(r_, 0))),
       centroid_tensions(VecX::Zero(std::max(m, 0))) {}
 
+namespace {
+constexpr int kMasksPerLevel = 3;  // bounds active on every vertex of the face, on some, scratch
+}  // namespace
+
 PolytopeSolver::PolytopeSolver(int m, int r)
     : m_(std::max(m, 0)),
       r_(r),
       capacity_(polytope_capacity(m, r)),
       lo_(m_),
       hi_(m_),
-      degenerate_(Eigen::VectorXi::Zero(capacity_)) {}
+      degenerate_(Eigen::VectorXi::Zero(capacity_)) {
+  if (capacity_ == 0) return;
+  // The facet recursion needs the active sets from r = 3 on (a polygon is ordered by angle).
+  words_ = r >= 3 ? (2 * m_ + 63) / 64 : 0;
+  active_.assign(static_cast<std::size_t>(capacity_) * words_, 0);
+  masks_.assign(static_cast<std::size_t>(r + 2) * kMasksPerLevel * words_, 0);
+  face_.assign(static_cast<std::size_t>(r + 2) * capacity_, 0);
+  residual_ = MatX::Zero(r, capacity_);
+  plane_.assign(3 * static_cast<std::size_t>(capacity_), 0.0);
+  order_.assign(capacity_, 0);
+}
 
-int PolytopeSolver::enumerate(const VecX& t0, const MatX& N, double relax, bool stop_at_first,
-                              FeasiblePolytope& out) {
-  (void)t0;
+int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, FeasiblePolytope& out) {
   const int r = r_, m = m_;
   int idx[kMaxPolytopeRedundancy];
   for (int k = 0; k < r; ++k) idx[k] = k;
@@ -215,58 +222,260 @@ int PolytopeSolver::enumerate(const VecX& t0, const MatX& N, double relax, bool 
   return count;
 }
 
+void PolytopeSolver::mark_active(const MatX& N, double relax, const FeasiblePolytope& out) {
+  const int r = r_;
+  for (int v = 0; v < out.count; ++v) {
+    std::uint64_t* a = active_.data() + static_cast<std::size_t>(v) * words_;
+    for (int w = 0; w < words_; ++w) a[w] = 0;
+    for (int i = 0; i < m_; ++i) {
+      double d = 0.0;  // t_i - t0_i
+      for (int j = 0; j < r; ++j) d += N(i, j) * out.vertices(j, v);
+      if (std::fabs(lo_(i) - relax - d) <= tol_) a[(2 * i) >> 6] |= std::uint64_t{1} << ((2 * i) & 63);
+      if (std::fabs(d - hi_(i) - relax) <= tol_) a[(2 * i + 1) >> 6] |= std::uint64_t{1} << ((2 * i + 1) & 63);
+    }
+  }
+}
+
+int PolytopeSolver::affine_basis(const FeasiblePolytope& out, const int* idx, int n, int max_dim, Basis& q) {
+  const int r = r_;
+  const MatX& V = out.vertices;
+  for (int j = 0; j < n; ++j)
+    for (int a = 0; a < r; ++a) residual_(a, j) = V(a, idx[j]) - V(a, idx[0]);
+  int dim = 0;
+  while (dim < max_dim) {
+    int best = -1;
+    double best2 = tol_ * tol_;
+    for (int j = 1; j < n; ++j) {
+      double d2 = 0.0;
+      for (int a = 0; a < r; ++a) d2 += residual_(a, j) * residual_(a, j);
+      if (d2 > best2) {
+        best2 = d2;
+        best = j;
+      }
+    }
+    if (best < 0) break;
+    const double inv = 1.0 / std::sqrt(best2);
+    for (int a = 0; a < r; ++a) q[dim][a] = residual_(a, best) * inv;
+    // Remove the new direction from every residual (twice: "twice is enough" for orthogonality).
+    for (int pass = 0; pass < 2; ++pass)
+      for (int j = 1; j < n; ++j) {
+        double h = 0.0;
+        for (int a = 0; a < r; ++a) h += q[dim][a] * residual_(a, j);
+        for (int a = 0; a < r; ++a) residual_(a, j) -= h * q[dim][a];
+      }
+    ++dim;
+  }
+  return dim;
+}
+
+namespace {
+
+// A key that increases with the angle of (dx, dy) over [-pi / 2, 3 pi / 2) (no trigonometry):
+// dy / (|dx| + |dy|) on the right half-plane, 2 minus it on the left.
+double pseudo_angle(double dx, double dy) {
+  const double p = dy / (std::fabs(dx) + std::fabs(dy));
+  return dx >= 0.0 ? p : 2.0 - p;
+}
+
+}  // namespace
+
+double PolytopeSolver::polygon_moments(const FeasiblePolytope& out, const int* face, int n, const double* o,
+                                       const Basis& q, double* c) {
+  // In the face's plane (coordinates along q[0], q[1] about the apex o): the vertices in angular
+  // order, then the shoelace formula over every edge (conventions.md's area centroid).
+  const int r = r_;
+  const MatX& V = out.vertices;
+  double* x = plane_.data();
+  double* y = x + capacity_;
+  double* key = y + capacity_;
+  int* order = order_.data();
+  for (int j = 0; j < n; ++j) {
+    double u = 0.0, w = 0.0;
+    for (int a = 0; a < r; ++a) {
+      const double e = V(a, face[j]) - o[a];
+      u += q[0][a] * e;
+      w += q[1][a] * e;
+    }
+    x[j] = u;
+    y[j] = w;
+    key[j] = u == 0.0 && w == 0.0 ? -2.0 : pseudo_angle(u, w);
+    // Insertion sort by the key (a face has few vertices).
+    int i = j;
+    while (i > 0 && key[order[i - 1]] > key[j]) {
+      order[i] = order[i - 1];
+      --i;
+    }
+    order[i] = j;
+  }
+  double a2 = 0.0, sx = 0.0, sy = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const int p = order[j], nx = order[j + 1 < n ? j + 1 : 0];
+    const double cr = x[p] * y[nx] - y[p] * x[nx];
+    a2 += cr;
+    sx += cr * (x[p] + x[nx]);
+    sy += cr * (y[p] + y[nx]);
+  }
+  const double cu = a2 > 0.0 ? sx / (3.0 * a2) : 0.0, cv = a2 > 0.0 ? sy / (3.0 * a2) : 0.0;
+  for (int a = 0; a < r; ++a) c[a] = o[a] + cu * q[0][a] + cv * q[1][a];
+  return 0.5 * std::fabs(a2);
+}
+
+double PolytopeSolver::face_moments(const FeasiblePolytope& out, int level, int k, int n, const Basis& q, double* c) {
+  const int r = r_;
+  const MatX& V = out.vertices;
+  const int* face = face_.data() + static_cast<std::size_t>(level) * capacity_;
+  double o[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};  // the apex: the mean of the vertices
+  for (int j = 0; j < n; ++j)
+    for (int a = 0; a < r; ++a) o[a] += V(a, face[j]);
+  for (int a = 0; a < r; ++a) o[a] /= n;
+  if (k == 0) {  // a point (vertices merged within the tolerance): their mean
+    for (int a = 0; a < r; ++a) c[a] = o[a];
+    return 1.0;
+  }
+  if (k == 1) {  // an edge: its two extreme vertices along its direction q[0]
+    double lo = 0.0, hi = 0.0;
+    int jlo = 0, jhi = 0;
+    for (int j = 0; j < n; ++j) {
+      double s = 0.0;
+      for (int a = 0; a < r; ++a) s += q[0][a] * (V(a, face[j]) - o[a]);
+      if (s < lo) { lo = s; jlo = j; }
+      if (s > hi) { hi = s; jhi = j; }
+    }
+    for (int a = 0; a < r; ++a) c[a] = 0.5 * (V(a, face[jlo]) + V(a, face[jhi]));
+    return hi - lo;
+  }
+  if (k == 2) return polygon_moments(out, face, n, o, q, c);
+  // k >= 3: pyramids over the facets. Bounds active on every vertex of the face (they define its
+  // affine hull) and on some.
+  std::uint64_t* all = masks_.data() + static_cast<std::size_t>(level) * kMasksPerLevel * words_;
+  std::uint64_t* some = all + words_;
+  std::uint64_t* sub = some + words_;
+  for (int w = 0; w < words_; ++w) {
+    all[w] = ~std::uint64_t{0};
+    some[w] = 0;
+  }
+  for (int j = 0; j < n; ++j) {
+    const std::uint64_t* a = active(face[j]);
+    for (int w = 0; w < words_; ++w) {
+      all[w] &= a[w];
+      some[w] |= a[w];
+    }
+  }
+  int* facet = face_.data() + static_cast<std::size_t>(level + 1) * capacity_;
+  double volume = 0.0, moment[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};
+  for (int w = 0; w < words_; ++w) {
+    for (std::uint64_t bits = some[w] & ~all[w]; bits != 0; bits &= bits - 1) {
+      const int b = 64 * w + __builtin_ctzll(bits);
+      // The facet candidate: the face's vertices on bound b.
+      int nf = 0;
+      for (int j = 0; j < n; ++j)
+        if (active(face[j])[b >> 6] >> (b & 63) & 1) facet[nf++] = face[j];
+      if (nf < k) continue;  // k - 1 dimensions need k vertices
+      // Each facet once: b must be the lowest bound active on all its vertices but not on the face.
+      for (int x = 0; x < words_; ++x) sub[x] = ~all[x];
+      for (int j = 0; j < nf; ++j)
+        for (int x = 0; x < words_; ++x) sub[x] &= active(facet[j])[x];
+      int lowest = -1;
+      for (int x = 0; x < words_ && lowest < 0; ++x)
+        if (sub[x]) lowest = 64 * x + __builtin_ctzll(sub[x]);
+      if (lowest != b) continue;
+      Basis qf;
+      if (affine_basis(out, facet, nf, k - 1, qf) != k - 1) continue;  // a lower-dimensional face
+      // h: distance from the apex to the facet's affine hull (in the face's own hull).
+      double e[kMaxPolytopeRedundancy];
+      for (int a = 0; a < r; ++a) e[a] = o[a] - V(a, facet[0]);
+      for (int d = 0; d < k - 1; ++d) {
+        double p = 0.0;
+        for (int a = 0; a < r; ++a) p += qf[d][a] * e[a];
+        for (int a = 0; a < r; ++a) e[a] -= p * qf[d][a];
+      }
+      double h2 = 0.0;
+      for (int a = 0; a < r; ++a) h2 += e[a] * e[a];
+      double cf[kMaxPolytopeRedundancy];
+      const double vf = face_moments(out, level + 1, k - 1, nf, qf, cf);
+      // The pyramid over the facet with apex o: volume h vol / k, centroid o + k / (k + 1) (c_f - o).
+      const double pv = std::sqrt(h2) * vf / k;
+      volume += pv;
+      for (int a = 0; a < r; ++a) moment[a] += pv * (o[a] + k / (k + 1.0) * (cf[a] - o[a]));
+    }
+  }
+  for (int a = 0; a < r; ++a) c[a] = volume > 0.0 ? moment[a] / volume : o[a];
+  return volume;
+}
+
+void PolytopeSolver::finish(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double relax,
+                            bool clamp, FeasiblePolytope& out) {
+  const int r = r_, count = out.count;
+  out.dimension = -1;
+  out.volume = 0.0;
+  out.centroid.setZero();
+  if (count > 0) {
+    int* all = face_.data();
+    for (int v = 0; v < count; ++v) all[v] = v;
+    Basis q;
+    out.dimension = affine_basis(out, all, count, r, q);
+    if (out.dimension >= 3) mark_active(N, relax, out);
+    double c[kMaxPolytopeRedundancy];
+    out.volume = face_moments(out, 0, out.dimension, count, q, c);
+    for (int a = 0; a < r; ++a) out.centroid(a) = c[a];
+  }
+  for (int v = 0; v < count; ++v) {
+    out.tensions.col(v) = t0;
+    out.tensions.col(v).noalias() += N * out.vertices.col(v);
+    out.tensions.col(v) = out.tensions.col(v).cwiseMax(t_min).cwiseMin(t_max);
+  }
+  out.centroid_tensions = t0;
+  out.centroid_tensions.noalias() += N * out.centroid;
+  if (clamp) out.centroid_tensions = out.centroid_tensions.cwiseMax(t_min).cwiseMin(t_max);
+}
+
 Status PolytopeSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max,
                                FeasiblePolytope& out) {
   out.count = 0;
+  out.dimension = -1;
+  out.volume = 0.0;
   const int m = m_, r = r_;
-  if (!valid() || out.r != r || out.capacity() != capacity_ || out.vertices.rows() != r ||
-      out.tensions.rows() != m || out.centroid.size() != r || out.centroid_tensions.size() != m ||
-      t0.size() != m || N.rows() != m || N.cols() != r || t_min.size() != m || t_max.size() != m)
+  out.message = "invalid input: the polytope solver needs 1 <= r <= 4 and at most 100000 vertex candidates";
+  if (!valid()) return Status::InvalidInput;
+  out.message = "invalid input: t0, N, the limits or the result do not have the solver's sizes";
+  if (out.r != r || out.capacity() != capacity_ || out.vertices.rows() != r || out.tensions.rows() != m ||
+      out.centroid.size() != r || out.centroid_tensions.size() != m || t0.size() != m || N.rows() != m ||
+      N.cols() != r || t_min.size() != m || t_max.size() != m)
     return Status::InvalidInput;
   out.centroid.setZero();
   out.centroid_tensions.setZero();
-  if (!common_input_ok(t0, N, t_min, t_max, tolerance)) return Status::InvalidInput;
-  const double scale = tension_scale(t0, t_min, t_max);
+  if ((out.message = input_error(t0, N, t_min, t_max, tolerance)) != nullptr) return Status::InvalidInput;
+  const double scale = tension_scale(t_min, t_max);
   tol_ = tolerance * scale;
   for (int i = 0; i < m; ++i) {
     lo_(i) = t_min(i) - t0(i);
     hi_(i) = t_max(i) - t0(i);
   }
-  const int count = enumerate(t0, N, 0.0, false, out);
-  if (count == 0) {
-    // Least-violating lam: bisection on a uniform relaxation of every bound, with a fine
-    // tolerance (the answer is only as good as the emptiness test), then the vertex centroid.
-    const double tol_saved = tol_;
-    tol_ = 1e-13 * scale;
-    double v_lo = 0.0, v_hi = violation_at_zero(lo_, hi_);
-    for (int it = 0; it < 200 && v_hi - v_lo > 1e-13 * scale; ++it) {
-      const double mid = 0.5 * (v_lo + v_hi);
-      if (enumerate(t0, N, mid, true, out) > 0)
-        v_hi = mid;
-      else
-        v_lo = mid;
-    }
-    const int n = enumerate(t0, N, v_hi, false, out);
-    for (int k = 0; k < n; ++k) out.centroid += out.vertices.col(k);
-    if (n > 0) out.centroid /= static_cast<double>(n);
-    out.centroid_tensions = t0;
-    out.centroid_tensions.noalias() += N * out.centroid;
-    tol_ = tol_saved;
-    out.count = 0;
-    return Status::Infeasible;
+  out.count = enumerate(N, 0.0, false, out);
+  if (out.count > 0) {
+    finish(t0, N, t_min, t_max, 0.0, true, out);
+    out.message = kNoMessage;
+    return Status::Ok;
   }
-  for (int k = 0; k < count; ++k) {
-    out.centroid += out.vertices.col(k);
-    out.tensions.col(k) = t0;
-    out.tensions.col(k).noalias() += N * out.vertices.col(k);
-    out.tensions.col(k) = out.tensions.col(k).cwiseMax(t_min).cwiseMin(t_max);
+  // Empty: the least uniform relaxation v* (bisection with a fine tolerance: the answer is only
+  // as good as the emptiness test), then the centroid of the set relaxed by v*.
+  const double tol_saved = tol_, fine = 1e-13 * scale;
+  tol_ = fine;
+  const double v = least_violation(violation_at_zero(lo_, hi_, m), fine,
+                                   [&](double relax) { return enumerate(N, relax, true, out) > 0; });
+  out.count = enumerate(N, v, false, out);
+  const bool ok = v <= tol_saved;  // the verdict (file comment)
+  finish(t0, N, t_min, t_max, v, ok, out);
+  tol_ = tol_saved;
+  if (ok) {
+    out.message = kNoMessage;
+    return Status::Ok;
   }
-  out.centroid /= static_cast<double>(count);
-  out.centroid_tensions = t0;
-  out.centroid_tensions.noalias() += N * out.centroid;
-  out.centroid_tensions = out.centroid_tensions.cwiseMax(t_min).cwiseMin(t_max);
-  out.count = count;
-  return Status::Ok;
+  out.count = 0;
+  out.dimension = -1;
+  out.volume = 0.0;
+  out.message = "infeasible: no lam keeps every tension within its limits; least-violating tensions returned";
+  return Status::Infeasible;
 }
 
 }  // namespace cdpr

@@ -1,15 +1,20 @@
 // Feasible segment (r = 1) and polytope (r >= 3): brute-force oracles where one is independent
 // (r = 1 endpoints, minimax violations), the polygon solver for r = 2, and for r = 3, 4 checks
-// of the vertices themselves plus containment of rejection-sampled feasible points.
+// of the vertices themselves plus containment of rejection-sampled feasible points; the volume
+// centroid against closed forms, Monte Carlo sampling of the feasible set and continuity along
+// a path of a 9- and a 10-cable robot.
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "cdpr/geometry.hpp"
 #include "cdpr/polygon.hpp"
 #include "cdpr/polytope.hpp"
+#include "cdpr/tda/barycenter.hpp"
 #include "harness.hpp"
+#include "tda_redundant_robots.hpp"
 
 namespace {
 
@@ -110,15 +115,14 @@ double pt_oracle_minimax(const PCase& c) {
 }
 
 // Vertex checks: feasible, the r tagged cables distinct, at their tagged bounds and with
-// independent rows; no two vertices equal; centroid = mean; tensions clamped and consistent.
+// independent rows; no two vertices equal; tensions clamped and consistent; the centroid feasible
+// (it is a convex combination of the vertices) and its tensions clamped.
 void pt_check_vertices(const PCase& c, const FeasiblePolytope& P) {
   const int r = static_cast<int>(c.N.cols());
   const double scale = pt_scale(c);
   const double tol_t = 2e-13 * scale;  // 1e-9 N for tensions of 5000 N, proportional otherwise
-  VecX mean = VecX::Zero(r);
   for (int k = 0; k < P.count; ++k) {
     const VecX lam = P.vertices.col(k);
-    mean += lam;
     const VecX t = c.t0 + c.N * lam;
     CHECK(pt_violation(c, t) <= tol_t);
     CHECK(pt_violation(c, P.tensions.col(k)) == 0.0);
@@ -136,9 +140,9 @@ void pt_check_vertices(const PCase& c, const FeasiblePolytope& P) {
     for (int j = 0; j < k; ++j) CHECK((P.vertices.col(j) - lam).norm() > 1e-9 * scale);
   }
   if (P.count > 0) {
-    mean /= P.count;
-    CHECK((mean - P.centroid).norm() <= 1e-9 * scale);
+    CHECK(pt_violation(c, c.t0 + c.N * P.centroid) <= tol_t);
     CHECK(pt_violation(c, P.centroid_tensions) == 0.0);
+    CHECK((P.centroid_tensions - (c.t0 + c.N * P.centroid)).cwiseAbs().maxCoeff() <= tol_t);
   }
 }
 
@@ -373,6 +377,10 @@ TEST_CASE("polytope: cube with a zero row, a plane through a corner, equal limit
   CHECK(ps.compute(c.t0, c.N, c.t_min, c.t_max, P) == Status::Ok);
   CHECK(P.count == 10);
   pt_check_vertices(c, P);
+  // Volume centroid: the cube (1000, centroid 5) minus the corner tetrahedron (legs 5: volume
+  // 125 / 6, centroid 10 - 5 / 4 on every axis); the 10 vertices' mean would be 5.5.
+  const double v_cut = 1000.0 - 125.0 / 6.0, c_cut = (1000.0 * 5.0 - 125.0 / 6.0 * 8.75) / v_cut;
+  CHECK((P.centroid - c.R * Eigen::Vector3d(c_cut, c_cut, c_cut)).norm() < 1e-9 * 100.0);
   // Equal limits on cable 2 (mu3 = 4): a square, 4 vertices, vertex centroid (5, 5, 4).
   c.t_max(3) = 130.0;
   c.t_min(2) = c.t_max(2) = 104.0;
@@ -436,4 +444,224 @@ TEST_CASE("polytope: sizes refused, invalid input, no allocation") {
     CHECK(scope.count() == 0);
   }
   CHECK(a == Status::Ok && b == Status::Infeasible);
+}
+
+// ---- volume centroid ---------------------------------------------------------------------------
+
+TEST_CASE("polytope centroid: closed forms (4-cube with a corner cut; a flat pentagon, an edge, a point)") {
+  // r = 4: mu in [0, 10]^4 (rows e_1..e_4), cable 4: mu1 + ... + mu4 <= 35 cuts the corner
+  // (10, 10, 10, 10) off as a simplex with legs 5: volume 5^4 / 24, centroid 10 - 5 / 5 = 9.
+  {
+    MatX A = MatX::Zero(5, 4);
+    A.topRows(4).setIdentity();
+    A.row(4).setOnes();
+    VecX t0 = VecX::Constant(5, 100.0), tmin(5), tmax(5);
+    tmin << 100, 100, 100, 100, 0;
+    tmax << 110, 110, 110, 110, 135;
+    PCase c = pt_from_rows(A, t0, tmin, tmax);
+    PolytopeSolver ps(5, 4);
+    FeasiblePolytope P(5, 4);
+    CHECK(ps.compute(c.t0, c.N, c.t_min, c.t_max, P) == Status::Ok);
+    CHECK(P.count == 15 + 4);  // 16 corners - 1 + the 4 cut points on the edges
+    pt_check_vertices(c, P);
+    const double v = 1e4 - 625.0 / 24.0, cc = (1e4 * 5.0 - 625.0 / 24.0 * 9.0) / v;
+    CHECK((P.centroid - c.R * Eigen::Vector4d(cc, cc, cc, cc)).norm() < 1e-9 * 100.0);
+    CHECK(P.dimension == 4);
+    CHECK_NEAR(P.volume, v * std::fabs(c.R.determinant()), 1e-9 * v * std::fabs(c.R.determinant()));
+  }
+  // r = 3, flat: mu in [0, 10]^3, mu3 = 8 (t_min = t_max on cable 2), mu1 + mu2 + mu3 <= 25: the
+  // square [0, 10]^2 less the corner triangle (legs 3, area 4.5, centroid 9): area 95.5,
+  // centroid (459.5 / 95.5, same, 8). Its five vertices' mean would be (5.4, 5.4, 8).
+  MatX A(4, 3);
+  A << 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1;
+  VecX t0 = VecX::Constant(4, 100.0), tmin(4), tmax(4);
+  tmin << 100, 100, 108, 0;
+  tmax << 110, 110, 108, 125;
+  PCase c = pt_from_rows(A, t0, tmin, tmax);
+  PolytopeSolver ps(4, 3);
+  FeasiblePolytope P(4, 3);
+  CHECK(ps.compute(c.t0, c.N, c.t_min, c.t_max, P) == Status::Ok);
+  CHECK(P.count == 5);
+  pt_check_vertices(c, P);
+  CHECK(P.dimension == 2);
+  const double cp = 459.5 / 95.5;
+  CHECK((P.centroid - c.R * Eigen::Vector3d(cp, cp, 8.0)).norm() < 1e-9 * 100.0);
+  const double area_scale = Eigen::Vector3d(c.R.col(0)).cross(Eigen::Vector3d(c.R.col(1))).norm();  // |R e1 x R e2|
+  CHECK_NEAR(P.volume, 95.5 * area_scale, 1e-9 * 95.5 * area_scale);
+  // An edge: mu2 = 9 too, so mu1 in [0, 8] (the cut): midpoint (4, 9, 8), length 8 |R e1|.
+  c.t_min(1) = c.t_max(1) = 109.0;
+  CHECK(ps.compute(c.t0, c.N, c.t_min, c.t_max, P) == Status::Ok);
+  CHECK(P.count == 2 && P.dimension == 1);
+  CHECK((P.centroid - c.R * Eigen::Vector3d(4.0, 9.0, 8.0)).norm() < 1e-9 * 100.0);
+  CHECK_NEAR(P.volume, 8.0 * c.R.col(0).norm(), 1e-9 * 8.0);
+  // A point: mu1 = 2 as well.
+  c.t_min(0) = c.t_max(0) = 102.0;
+  CHECK(ps.compute(c.t0, c.N, c.t_min, c.t_max, P) == Status::Ok);
+  CHECK(P.count == 1 && P.dimension == 0 && P.volume == 1.0);
+  CHECK((P.centroid - c.R * Eigen::Vector3d(2.0, 9.0, 8.0)).norm() < 1e-9 * 100.0);
+}
+
+namespace {
+
+// Monte Carlo oracle of the volume centroid: uniform samples of the box that interval arithmetic
+// on lam = N^T (t - t0) gives (t in the tension box), the feasible ones kept. Returns the sample
+// mean and, per coordinate, its standard error (sample standard deviation / sqrt(accepted)).
+int pt_monte_carlo_centroid(const PCase& c, std::mt19937& rng, int want, long max_draws, VecX& mean, VecX& sem) {
+  const int m = static_cast<int>(c.t0.size()), r = static_cast<int>(c.N.cols());
+  VecX blo = VecX::Zero(r), bhi = VecX::Zero(r);
+  for (int j = 0; j < r; ++j)
+    for (int i = 0; i < m; ++i) {
+      const double x = c.N(i, j) * (c.t_min(i) - c.t0(i)), y = c.N(i, j) * (c.t_max(i) - c.t0(i));
+      blo(j) += std::min(x, y);
+      bhi(j) += std::max(x, y);
+    }
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  VecX s1 = VecX::Zero(r), s2 = VecX::Zero(r), lam(r);
+  int n = 0;
+  for (long d = 0; d < max_draws && n < want; ++d) {
+    for (int j = 0; j < r; ++j) lam(j) = blo(j) + (bhi(j) - blo(j)) * u(rng);
+    if (pt_violation(c, c.t0 + c.N * lam) > 0.0) continue;
+    s1 += lam;
+    s2 += lam.cwiseProduct(lam);
+    ++n;
+  }
+  mean = s1 / std::max(n, 1);
+  sem = ((s2 / std::max(n, 1) - mean.cwiseProduct(mean)).cwiseMax(0.0) / std::max(n - 1, 1)).cwiseSqrt();
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("polytope centroid: the volume centroid agrees with Monte Carlo sampling (r = 3, 4)") {
+  // Tolerance from the sample count: 5 standard errors per coordinate (about 1 in 1.7e6 per
+  // check for a normal estimate; deterministic seed). The vertex mean is reported against the
+  // same estimate, in standard errors, to show the check tells the two apart.
+  std::mt19937 rng(2026);
+  std::uniform_int_distribution<int> mdist(6, 9);
+  int checked = 0;
+  double worst_sigma = 0.0, mean_far_sigma = 0.0, worst_vm = 0.0;
+  for (int trial = 0; trial < 16; ++trial) {
+    const int r = 3 + trial % 2, m = mdist(rng);
+    PCase c = pt_random(rng, m, r, 0.0);
+    PolytopeSolver ps(m, r);
+    FeasiblePolytope P(m, r);
+    if (ps.compute(c.t0, c.N, c.t_min, c.t_max, P) != Status::Ok) continue;
+    pt_check_vertices(c, P);
+    VecX mc, sem;
+    const int n = pt_monte_carlo_centroid(c, rng, 40000, 40000000L, mc, sem);
+    CHECK(n >= 20000);
+    if (n < 20000) continue;
+    ++checked;
+    VecX vmean = VecX::Zero(r);
+    for (int k = 0; k < P.count; ++k) vmean += P.vertices.col(k);
+    vmean /= P.count;
+    double sigma = 0.0, vm_sigma = 0.0;
+    for (int j = 0; j < r; ++j) {
+      CHECK(std::fabs(P.centroid(j) - mc(j)) <= 5.0 * sem(j));
+      sigma = std::max(sigma, std::fabs(P.centroid(j) - mc(j)) / sem(j));
+      vm_sigma = std::max(vm_sigma, std::fabs(vmean(j) - mc(j)) / sem(j));
+    }
+    worst_sigma = std::max(worst_sigma, sigma);
+    mean_far_sigma += vm_sigma;
+    worst_vm = std::max(worst_vm, (c.N * (vmean - P.centroid)).cwiseAbs().maxCoeff());
+  }
+  std::printf("  volume centroid vs Monte Carlo: %d cases, worst %.2f standard errors; vertex mean: %.0f on "
+              "average, up to %.1f N from the volume centroid (largest tension difference)\n",
+              checked, worst_sigma, mean_far_sigma / std::max(checked, 1), worst_vm);
+  CHECK(checked >= 12);
+}
+
+TEST_CASE("polytope centroid: r = 2 equals the polygon's area centroid (shoelace)") {
+  std::mt19937 rng(41);
+  std::uniform_int_distribution<int> mdist(3, 10);
+  int polygons = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int m = mdist(rng);
+    PCase c = pt_random(rng, m, 2, 0.0);
+    PolytopeSolver ps(m, 2);
+    FeasiblePolytope P(m, 2);
+    PolygonSolver gs(m);
+    FeasiblePolygon G(m);
+    const Status st = ps.compute(c.t0, c.N, c.t_min, c.t_max, P);
+    CHECK(st == gs.compute(c.t0, c.N, c.t_min, c.t_max, G));
+    if (st != Status::Ok) continue;
+    CHECK((P.centroid - G.barycenter).norm() <= 1e-9 * pt_scale(c));
+    if (G.count >= 3) {
+      ++polygons;
+      CHECK(P.dimension == 2);
+      CHECK_NEAR(P.volume, G.area, 1e-9 * G.area);
+    }
+  }
+  CHECK(polygons > 150);
+}
+
+namespace {
+
+// Barycenter tensions of ROWC + `extra` cables (r = 2 + extra) at x along the path
+// (x, 0.35 m, 0.59 m, 0, 0, 0), w_e = 20 N along y; also the vertices' mean (the former rule).
+struct PathPoint {
+  Status status;
+  VecX bary, vertex_mean;
+};
+
+PathPoint pt_path_point(const cdpr::Robot& robot, cdpr::BarycenterSolver& solver, double x) {
+  cdpr::Geometry g(robot);
+  cdpr::VecN pose = robot.home_pose();
+  pose << x, 0.35, 0.59, 0.0, 0.0, 0.0;
+  cdpr::update_geometry(robot, pose, g);
+  cdpr::VecN we = cdpr::VecN::Zero(6);
+  we(1) = 20.0;
+  const cdpr::VecN f = -(we + g.wg);
+  cdpr::TdaResult res(robot.n_cables());
+  PathPoint p{solver.solve(cdpr::TdaProblem{g.W, f, robot.t_min(), robot.t_max()}, res), res.tensions, VecX()};
+  const FeasiblePolytope& P = solver.polytope();
+  VecX mean = VecX::Zero(P.r);
+  for (int k = 0; k < P.count; ++k) mean += P.vertices.col(k);
+  p.vertex_mean = solver.tension_space().t0 + solver.tension_space().N * (mean / std::max(P.count, 1));
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("polytope centroid: the barycenter is continuous along a path (9 and 10 cables, r = 3, 4)") {
+  // A continuous barycenter's change over a sub-step shrinks with the sub-step; a jump (the
+  // vertex mean's, when the vertex count changes) does not. On a 0.25 mm grid over 0.4 m, the
+  // largest step change J is found; its step is cut into 64 sub-steps, whose largest change must
+  // be below J / 8 (a smooth path gives about J / 64; 8 leaves room for curvature).
+  for (int extra : {1, 2}) {
+    const cdpr::Robot robot(cdpr_test::rowc_extra_cables_description(extra));
+    cdpr::BarycenterSolver solver(robot.dof(), robot.n_cables());
+    const double x0 = 1.2, h = 0.25e-3;
+    const int steps = 1600;
+    double J = 0.0, J_vm = 0.0, dist_vm = 0.0, x_worst = x0;
+    PathPoint prev = pt_path_point(robot, solver, x0);
+    int ok = prev.status == Status::Ok;
+    for (int k = 1; k <= steps; ++k) {
+      const double x = x0 + k * h;
+      PathPoint p = pt_path_point(robot, solver, x);
+      ok += p.status == Status::Ok;
+      if (p.status == Status::Ok && prev.status == Status::Ok) {
+        const double j = (p.bary - prev.bary).cwiseAbs().maxCoeff();
+        if (j > J) {
+          J = j;
+          x_worst = x - h;
+        }
+        J_vm = std::max(J_vm, (p.vertex_mean - prev.vertex_mean).cwiseAbs().maxCoeff());
+        dist_vm = std::max(dist_vm, (p.vertex_mean - p.bary).cwiseAbs().maxCoeff());
+      }
+      prev = p;
+    }
+    CHECK(ok == steps + 1);
+    double J_sub = 0.0;
+    PathPoint a = pt_path_point(robot, solver, x_worst);
+    for (int k = 1; k <= 64; ++k) {
+      PathPoint b = pt_path_point(robot, solver, x_worst + k * h / 64.0);
+      J_sub = std::max(J_sub, (b.bary - a.bary).cwiseAbs().maxCoeff());
+      a = b;
+    }
+    std::printf("  r = %d path: largest barycenter change %.3f N per 0.25 mm step (%.4f N over 1/64 of it); "
+                "vertex mean: %.2f N per step, up to %.1f N from the volume centroid\n",
+                robot.redundancy(), J, J_sub, J_vm, dist_vm);
+    CHECK(J_sub <= J / 8.0);
+  }
 }

@@ -1,8 +1,14 @@
 // Feasible sets of the tension space for redundancy r = 1 (a segment) and r >= 3 (a polytope):
 //   F = { lam in R^r : t_min <= t0 + N lam <= t_max },  N (m x r) with orthonormal columns
-// (conventions.md, "Tension space"; r = 2 is polygon.hpp). Bounds, shapes and the tolerance rule
-// are the polygon's: a bound counts as met within tolerance * scale, scale = the largest
-// |t_min|, |t_max|, |t0| (or 1 when all are zero); lam is in newtons since N is orthonormal.
+// (conventions.md, "Tension space"; r = 2 is polygon.hpp). A bound counts as met within
+// tolerance * scale, scale = tension_scale(t_min, t_max) = max(1 N, |t_min|_inf, |t_max|_inf)
+// (tension_limits.hpp); lam is in newtons since N is orthonormal.
+//
+// Verdict (the rule every TDA shares, tda.hpp): Ok when some lam violates no limit by more than
+// tolerance * scale, i.e. when the least violation v* = min_lam max_i max(t_min,i - t_i,
+// t_i - t_max,i) is <= tolerance * scale; Infeasible otherwise. When the exact set is empty but
+// v* is within that tolerance, the set reported is the smallest uniformly relaxed one (bounds
+// widened by v*: a point or a sliver, found by the bisection below), its tensions clamped.
 //
 // r = 1 (SegmentSolver): cable i with N_i != 0 limits lam to the interval between
 // (t_min,i - t0,i) / N_i and (t_max,i - t0,i) / N_i; F is the intersection of these intervals, O(m).
@@ -17,12 +23,26 @@
 // order: cable combinations in lexicographic order, then bound patterns in binary order (bit k
 // set = the k-th cable of the combination at its max), so the result is reproducible.
 //
-// Centroid (r >= 3): the vertex centroid, the arithmetic mean of the distinct vertices. This is the
-// "centroid of the polytope" used as a real-time-friendly solution in the spirit of Mikelsons et
-// al. (2008), but it is NOT the volume centroid (it moves when vertices cluster); it is feasible
-// by convexity. For r = 2 use PolygonSolver's area centroid; for r = 1 it is the midpoint.
+// Centroid (any r <= 4): the centroid of F in its own affine hull, i.e. the volume centroid of a
+// full-dimensional F, and for a flat F (t_min = t_max on a cable, bounds that pin lam to a
+// facet, an edge or a point) the centroid of that facet, edge (midpoint) or point, as
+// conventions.md does for r = 2. Computed exactly by the recursive facet-pyramid decomposition:
+// for a k-dimensional face G with apex o = the mean of G's vertices,
+//     vol(G) = sum over facets H of G of  h_H vol(H) / k,
+//     c(G)   = sum over H of  (h_H vol(H) / k) (o + k / (k + 1) (c(H) - o)) / vol(G),
+// where h_H is the distance from o to H's affine hull (the pyramid over H with apex o has that
+// volume and centroid), down to edges (length, midpoint) and points. The facets of a face are
+// read off the vertices' active bounds: the vertices of G on one more bound, when they span
+// k - 1 dimensions (pivoted Gram-Schmidt, directions shorter than the tolerance dropped), each
+// facet taken once (for the lowest bound that defines it); a 2-face's area centroid comes from
+// the shoelace formula over its vertices in angular order. Deterministic, allocation-free;
+// the dimension of F and its k-volume are reported with the centroid. r = 1: the midpoint.
+// r > 4 is not supported (InvalidInput, "polytope_capacity"): the vertex enumeration alone
+// grows as C(m, r) 2^r and the buffers are sized for it.
 #pragma once
 #include <Eigen/Dense>
+#include <cstdint>
+#include <vector>
 
 #include "cdpr/polygon.hpp"
 #include "cdpr/status.hpp"
@@ -40,18 +60,19 @@ struct FeasibleSegment {
   VecX tensions_lo, tensions_hi;    // t0 + N lam at both ends (clamped into the limits), m
   double midpoint = 0.0;            // (lam_lo + lam_hi) / 2; when Infeasible: the least-violating lam
   VecX midpoint_tensions;           // m; clamped when Ok, the least-violating tensions when Infeasible
+  const char* message = kNoMessage;  // why the last compute was not Ok (status.hpp)
   bool is_empty() const { return shape == PolygonShape::Empty; }
 };
 
 class SegmentSolver {
  public:
   explicit SegmentSolver(int m);
-  // Ok (segment or point), Infeasible (empty: midpoint minimises the largest bound violation, by
-  // bisection on a uniform relaxation of every bound, to ~1e-12 * scale), InvalidInput (sizes:
-  // t0, t_min, t_max m, N m x 1, out built for m; non-finite; t_min > t_max; |N^T N - 1| > 1e-6;
-  // tolerance < 0). Allocation-free.
+  // Ok (segment or point; the verdict of the file comment), Infeasible (empty: midpoint
+  // minimises the largest bound violation, by bisection on a uniform relaxation of every bound,
+  // to ~1e-13 * scale), InvalidInput (sizes: t0, t_min, t_max m, N m x 1, out built for m;
+  // non-finite; t_min > t_max; |N^T N - 1| > 1e-6; tolerance < 0). Allocation-free.
   Status compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, FeasibleSegment& out);
-  double tolerance = 1e-9;  // on tension bounds (N), relative to the tension scale
+  double tolerance = 1e-9;  // on tension bounds (N), relative to tension_scale(t_min, t_max)
 
  private:
   // Intersection [lo, hi] of the intervals with every bound relaxed by relax (N); false when a
@@ -74,12 +95,15 @@ struct FeasiblePolytope {
   FeasiblePolytope(int m, int r);  // buffers of polytope_capacity(m, r) vertices
   int r;
   int count = 0;            // number of distinct vertices (0 when empty)
+  int dimension = -1;       // affine dimension of the set: 0 a point ... r full; -1 when empty
+  double volume = 0.0;      // its dimension-dimensional volume (N^dimension; 1 for a point)
   MatX vertices;            // r x capacity: lam of vertex k in column k, k < count
   Eigen::MatrixXi cables;   // r x capacity: the r cables whose bounds define vertex k
   Eigen::MatrixXi bounds;   // r x capacity: their bounds (Bound as int)
   MatX tensions;            // m x capacity: t0 + N lam_k (clamped into the limits)
-  VecX centroid;            // r: vertex centroid (see the file comment); least-violating lam when Infeasible
-  VecX centroid_tensions;   // m
+  VecX centroid;            // r: the centroid (file comment); least-violating lam when Infeasible
+  VecX centroid_tensions;   // m: clamped when Ok, the least-violating tensions when Infeasible
+  const char* message = kNoMessage;  // why the last compute was not Ok (status.hpp)
   bool is_empty() const { return count == 0; }
   int capacity() const { return static_cast<int>(vertices.cols()); }
 };
@@ -89,24 +113,54 @@ class PolytopeSolver {
   PolytopeSolver(int m, int r);
   // False when (m, r) is unsupported (polytope_capacity(m, r) == 0); compute then returns InvalidInput.
   bool valid() const { return capacity_ > 0; }
-  // Ok (at least one vertex), Infeasible (empty; centroid = the vertex centroid of the smallest
-  // non-empty uniformly relaxed set, found by bisection: a least-violating lam), InvalidInput
-  // (unsupported sizes, wrong sizes, non-finite, t_min > t_max, |N^T N - I| > 1e-6, tolerance < 0).
+  // Ok (the verdict of the file comment: at least one vertex, possibly of the least relaxed set),
+  // Infeasible (empty; centroid = the centroid of the smallest non-empty uniformly relaxed set,
+  // found by bisection to ~1e-13 * scale: a least-violating lam), InvalidInput (unsupported
+  // sizes, wrong sizes, non-finite, t_min > t_max, |N^T N - I| > 1e-6, tolerance < 0).
   // Allocation-free.
   Status compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, FeasiblePolytope& out);
-  double tolerance = 1e-9;  // on tension bounds (N), relative to the tension scale
+  double tolerance = 1e-9;  // on tension bounds (N), relative to tension_scale(t_min, t_max)
 
  private:
   using MatR = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPolytopeRedundancy, kMaxPolytopeRedundancy>;
   using VecR = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPolytopeRedundancy, 1>;
+  using Basis = double[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];  // rows: orthonormal directions
   // Enumerates the vertices of the set relaxed by relax into out (stop_at_first: only tells
   // whether one exists). Returns the number of vertices stored.
-  int enumerate(const VecX& t0, const MatX& N, double relax, bool stop_at_first, FeasiblePolytope& out);
+  int enumerate(const MatX& N, double relax, bool stop_at_first, FeasiblePolytope& out);
+  // Fills out's tensions (clamped), dimension, volume, centroid and centroid_tensions (clamped
+  // when clamp) from its count vertices, those of the set relaxed by relax.
+  void finish(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double relax, bool clamp,
+              FeasiblePolytope& out);
+  // Active-bound bit sets of the vertices (bit 2 i + bound: cable i at that bound of the set
+  // relaxed by relax, within tol_).
+  void mark_active(const MatX& N, double relax, const FeasiblePolytope& out);
+  // Orthonormal basis (rows of q, at most max_dim) of the directions of the affine hull of the
+  // vertices idx[0..n): pivoted Gram-Schmidt from vertex idx[0], each step taking the vertex
+  // farthest from the span so far, stopping when that distance is <= tol_. Returns the dimension.
+  int affine_basis(const FeasiblePolytope& out, const int* idx, int n, int max_dim, Basis& q);
+  // k-volume and centroid (into c, r entries) of the k-dimensional face whose vertices are
+  // face_[level][0..n) and whose directions are q's first k rows (file comment: facet pyramids
+  // about the mean of the vertices; an edge from its extremes, a polygon by polygon_moments).
+  double face_moments(const FeasiblePolytope& out, int level, int k, int n, const Basis& q, double* c);
+  // Area and area centroid of a 2-face (vertices face[0..n), plane directions q[0], q[1], vertex
+  // mean o): the vertices in angular order about o, then the shoelace formula.
+  double polygon_moments(const FeasiblePolytope& out, const int* face, int n, const double* o, const Basis& q,
+                         double* c);
+  const std::uint64_t* active(int v) const { return active_.data() + static_cast<std::size_t>(v) * words_; }
+
   int m_, r_, capacity_;
   VecX lo_, hi_;
   Eigen::VectorXi degenerate_;  // 1 when vertex k has more than r active bounds
   double tol_ = 0.0;
   Eigen::FullPivLU<MatR> lu_;
+  int words_ = 0;                      // 64-bit words per active set (2m bits), 0 for r = 1
+  std::vector<std::uint64_t> active_;  // capacity x words_
+  std::vector<std::uint64_t> masks_;   // (r + 1) x 2 words_: per level, bounds active on the whole face, and scratch
+  std::vector<int> face_;              // (r + 1) x capacity: per level, the face's vertex indices
+  MatX residual_;                      // r x capacity: affine_basis's residuals
+  std::vector<double> plane_;          // 3 x capacity: polygon_moments' plane coordinates and keys
+  std::vector<int> order_;             // capacity: polygon_moments' angular order
 };
 
 }  // namespace cdpr
