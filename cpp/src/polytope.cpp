@@ -162,6 +162,7 @@ PolytopeSolver::PolytopeSolver(int m, int r)
   face_.assign(static_cast<std::size_t>(r + 2) * capacity_, 0);
   residual_ = MatX::Zero(r, capacity_);
   plane_.assign(3 * static_cast<std::size_t>(capacity_), 0.0);
+  g_.assign(static_cast<std::size_t>(m_) * r, 0.0);
   order_.assign(capacity_, 0);
 }
 
@@ -169,8 +170,8 @@ int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, F
   const int r = r_, m = m_;
   int idx[kMaxPolytopeRedundancy];
   for (int k = 0; k < r; ++k) idx[k] = k;
-  MatR M(r, r);
-  VecR rhs(r), lam(r);
+  MatR M(r, r), Minv(r, r);
+  double* G = g_.data();  // m x r, column-major: N M^-1, so t_i - t0_i = G_i rhs at the candidate
   int count = 0;
   for (;;) {
     for (int k = 0; k < r; ++k)
@@ -178,33 +179,47 @@ int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, F
     lu_.setThreshold(1e-9);
     lu_.compute(M);
     if (lu_.rank() == r) {
+      // One inverse per combination, then 2^r candidates of r x r and m x r products each (the
+      // rows of the combination's cables reproduce their bounds).
+      Minv = lu_.inverse();
+      for (int j = 0; j < r; ++j)
+        for (int i = 0; i < m; ++i) {
+          double g = 0.0;
+          for (int k = 0; k < r; ++k) g += N(i, k) * Minv(k, j);
+          G[i + j * m] = g;
+        }
       for (int mask = 0; mask < (1 << r); ++mask) {
-        for (int k = 0; k < r; ++k) rhs(k) = (mask >> k) & 1 ? hi_(idx[k]) + relax : lo_(idx[k]) - relax;
-        lam = lu_.solve(rhs);
+        double rhs[kMaxPolytopeRedundancy];
+        for (int k = 0; k < r; ++k) rhs[k] = (mask >> k) & 1 ? hi_(idx[k]) + relax : lo_(idx[k]) - relax;
         bool feasible = true;
         int active = 0;
         for (int i = 0; i < m && feasible; ++i) {
           double d = 0.0;  // t_i - t0_i
-          for (int j = 0; j < r; ++j) d += N(i, j) * lam(j);
+          for (int j = 0; j < r; ++j) d += G[i + j * m] * rhs[j];
           const double s_min = lo_(i) - relax - d, s_max = d - hi_(i) - relax;
           feasible = s_min <= tol_ && s_max <= tol_;
           active += (std::fabs(s_min) <= tol_) + (std::fabs(s_max) <= tol_);
         }
         if (!feasible) continue;
         if (stop_at_first) return 1;
+        double lam[kMaxPolytopeRedundancy];
+        for (int a = 0; a < r; ++a) {
+          lam[a] = 0.0;
+          for (int k = 0; k < r; ++k) lam[a] += Minv(a, k) * rhs[k];
+        }
         if (active > r) {  // degenerate: the same vertex may already be stored
           bool dup = false;
           for (int v = 0; v < count && !dup; ++v) {
             if (!degenerate_(v)) continue;
             double d2 = 0.0;
-            for (int j = 0; j < r; ++j) d2 += (out.vertices(j, v) - lam(j)) * (out.vertices(j, v) - lam(j));
+            for (int j = 0; j < r; ++j) d2 += (out.vertices(j, v) - lam[j]) * (out.vertices(j, v) - lam[j]);
             dup = d2 <= tol_ * tol_;
           }
           if (dup) continue;
         }
         if (count >= capacity_) return count;  // cannot happen: one slot per candidate
         for (int j = 0; j < r; ++j) {
-          out.vertices(j, count) = lam(j);
+          out.vertices(j, count) = lam[j];
           out.cables(j, count) = idx[j];
           out.bounds(j, count) = (mask >> j) & 1;
         }

@@ -16,7 +16,7 @@
 //
 // r >= 3 (PolytopeSolver): vertex enumeration by combinations. Every choice of r distinct cables
 // whose rows of N are linearly independent (full-pivoting LU, relative pivot threshold 1e-9),
-// and of a bound for each (2^r choices, one LU), gives a candidate lam; it is a vertex when every
+// and of a bound for each (2^r choices, one inverse), gives a candidate lam; it is a vertex when every
 // cable's tension is within the limits (to the tolerance). Cost O(C(m, r) 2^r m). A vertex
 // where more than r bounds are active (degenerate: several hyperplanes through it, t_min = t_max)
 // is produced by several combinations; it is kept once (merged within the tolerance). Vertex
@@ -161,6 +161,7 @@ class PolytopeSolver {
   MatX residual_;                      // r x capacity: affine_basis's residuals
   std::vector<double> plane_;          // 3 x capacity: polygon_moments' plane coordinates and keys
   std::vector<int> order_;             // capacity: polygon_moments' angular order
+  std::vector<double> g_;              // m x r: enumerate's N M^-1 for one combination of cables
 };
 
 }  // namespace cdpr
