@@ -9,15 +9,18 @@ namespace cdpr {
 
 namespace {
 
-Status lp_outcome_status(LpOutcome o) {
-  switch (o) {
-    case LpOutcome::Optimal: return Status::Ok;
-    case LpOutcome::Infeasible: return Status::Infeasible;
-    case LpOutcome::IterationLimit: return Status::NotConverged;
-    case LpOutcome::Singular: return Status::Singular;
-  }
-  return Status::Singular;
+// The status and message of a simplex outcome other than Optimal (and Infeasible for the
+// minimum-sum LP, which then falls back to the margin LP).
+Status lp_failure(LpOutcome o, TdaResult& out) {
+  if (o == LpOutcome::IterationLimit)
+    return tda_fail(out, Status::NotConverged, "not converged: simplex iteration cap reached; last iterate returned");
+  if (o == LpOutcome::Singular) return tda_fail(out, Status::Singular, "singular: a simplex basis matrix is singular");
+  // The margin LP is always feasible and bounded: "infeasible" is a numerical failure.
+  return tda_fail(out, Status::NotConverged, "not converged: the margin LP failed numerically (reported infeasible)");
 }
+
+constexpr const char* kLeastViolating =
+    "infeasible: no tensions within the limits balance the wrench; least-violating tensions returned";
 
 TensionSpace lp_make_space(int n, int m) {
   TensionSpace ts;
@@ -34,9 +37,13 @@ bool tda_opt_check_input(int n, int m, const TdaProblem& p, int max_iterations, 
   out.residual = 0.0;
   out.bound_violation = 0.0;
   if (out.tensions.size() == m) out.tensions.setZero();
-  if (n < 1 || n > kMaxDof || m <= n || p.W.rows() != n || p.W.cols() != m || !tda_problem_is_valid(p, out))
-    return false;
-  return max_iterations >= 1 && std::isfinite(tolerance) && tolerance > 0.0;
+  const char* error = tda_sizes_error(n, m, p, out);
+  if (!error && m <= n) error = "invalid input: this method needs redundancy (more cables than degrees of freedom)";
+  if (!error && max_iterations < 1) error = "invalid input: max_iterations must be >= 1";
+  if (!error && !(tolerance > 0.0 && tolerance <= kFeasibilityTolerance))
+    error = "invalid input: tolerance must be in (0, 1e-9] (the shared feasibility tolerance)";
+  out.message = error ? error : "not solved";
+  return error == nullptr;
 }
 
 Status tda_opt_least_violating(OptimallySafeSolver& fallback, const TdaProblem& p, const LpSettings& s,
@@ -69,16 +76,14 @@ Status OptimallySafeSolver::solve(const TdaProblem& p, const LpSettings& s, TdaR
   const LpOutcome o = lp_.solve(s.max_iterations, tol);
   out.iterations = lp_.iterations();
   tensions_from_lambda(ts_, lp_.x(), out.tensions);
-  if (o == LpOutcome::Optimal) {
-    margin_ = lp_.x()(r_);
-    out.status = margin_ >= -tol ? Status::Ok : Status::Infeasible;
-    if (out.status == Status::Ok) clamp_to_limits(p, out.tensions);
-  } else {
-    // This LP is always feasible and bounded: an "infeasible" outcome is a numerical failure.
-    out.status = o == LpOutcome::Infeasible ? Status::NotConverged : lp_outcome_status(o);
+  if (o != LpOutcome::Optimal) {
+    tda_measure(p, out);
+    return lp_failure(o, out);
   }
-  tda_measure(p, out);
-  return out.status;
+  // s* < 0: the tensions are the least-violating ones, their largest violation -s*; the shared
+  // verdict (tda.hpp) then says whether that is within the tolerance.
+  margin_ = lp_.x()(r_);
+  return tda_verdict(p, out, kLeastViolating);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -104,10 +109,11 @@ Status LpSolver::solve(const TdaProblem& p, const LpSettings& s, TdaResult& out)
     return tda_opt_least_violating(fallback_, p, s, lp_.iterations(), out);
   out.iterations = lp_.iterations();
   tensions_from_lambda(ts_, lp_.x(), out.tensions);
-  out.status = lp_outcome_status(o);
-  if (out.status == Status::Ok) clamp_to_limits(p, out.tensions);
-  tda_measure(p, out);
-  return out.status;
+  if (o != LpOutcome::Optimal) {
+    tda_measure(p, out);
+    return lp_failure(o, out);
+  }
+  return tda_verdict(p, out, kLeastViolating);  // Ok: the optimum is within tol <= the tolerance
 }
 
 }  // namespace cdpr

@@ -165,10 +165,12 @@ Status QpSolver::solve(const TdaProblem& p, const QpSettings& s, TdaResult& out)
   }
   out.iterations = iterations;
   tensions_from_lambda(ts_, x_, out.tensions);
-  out.status = o == Outcome::Optimal ? Status::Ok : Status::NotConverged;
-  if (out.status == Status::Ok) clamp_to_limits(p, out.tensions);
-  tda_measure(p, out);
-  return out.status;
+  if (o == Outcome::IterationLimit) {
+    tda_measure(p, out);
+    return tda_fail(out, Status::NotConverged, "not converged: Goldfarb-Idnani iteration cap reached; last iterate returned");
+  }
+  // Optimal: every limit holds to tol <= the shared tolerance, so the verdict is Ok.
+  return tda_verdict(p, out, "infeasible: no tensions within the limits balance the wrench");
 }
 
 }  // namespace cdpr

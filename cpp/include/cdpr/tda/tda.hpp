@@ -1,11 +1,22 @@
 // Common types of the tension distribution algorithms (TDAs). Every method takes the problem
 // W t = f, t_min <= t <= t_max (W: n x m, f = -(w_e + w_g)), its own settings and a workspace
 // sized at construction, and fills a TdaResult; solve calls never allocate and never throw.
+//
+// The verdict every method shares (Ok or Infeasible): Ok exactly when the tensions returned
+// violate no limit by more than feasibility_tolerance(p) = kFeasibilityTolerance (1e-9) times
+// tension_scale(p) = max(1 N, |t_min|_inf, |t_max|_inf), i.e. 1e-9 relative to the largest
+// limit; they are then clamped into the limits. For the exact methods (barycenter, SOTDA, qp, lp,
+// optimally_safe, dykstra) the tensions returned when the feasible set is empty are the
+// least-violating ones, so their verdict is the problem's: Ok iff the max-min margin
+// s* = max_t min_i min(t_i - t_min,i, t_max,i - t_i) over W t = f is >= -feasibility_tolerance(p).
+// A heuristic method (closed forms, puncture, gradient) is Infeasible when its own point is
+// outside the limits by more than that, whether or not the feasible set is empty.
 #pragma once
 #include <algorithm>
 #include <cmath>
 
 #include "cdpr/status.hpp"
+#include "cdpr/tension_limits.hpp"
 #include "cdpr/tension_space.hpp"
 #include "cdpr/types.hpp"
 
@@ -98,14 +109,12 @@ inline void tda_measure(const TdaProblem& p, TdaResult& result) {
 }
 
 // The force scale that makes tolerances relative: max(1 N, |t_min|_inf, |t_max|_inf).
-inline double tension_scale(const TdaProblem& p) {
-  double s = 1.0;
-  for (Eigen::Index i = 0; i < p.t_min.size(); ++i) s = std::max({s, std::fabs(p.t_min(i)), std::fabs(p.t_max(i))});
-  return s;
-}
+inline double tension_scale(const TdaProblem& p) { return tension_scale(p.t_min, p.t_max); }
 
-// The feasibility tolerance every method shares: tensions that exceed no limit by more than
-// kFeasibilityTolerance * tension_scale(p) are feasible (Ok), anything beyond is Infeasible.
+// The feasibility tolerance every method shares (file comment): tensions that exceed no limit by
+// more than kFeasibilityTolerance * tension_scale(p) are feasible (Ok), anything beyond is
+// Infeasible. The feasible-set solvers (polygon.hpp, polytope.hpp) apply the same rule with
+// their default tolerance, and a method's own tolerance settings never loosen it.
 inline constexpr double kFeasibilityTolerance = 1e-9;
 inline double feasibility_tolerance(const TdaProblem& p) { return kFeasibilityTolerance * tension_scale(p); }
 
@@ -114,6 +123,20 @@ inline double feasibility_tolerance(const TdaProblem& p) { return kFeasibilityTo
 // |W| times that tolerance.
 inline void clamp_to_limits(const TdaProblem& p, VecX& t) {
   for (Eigen::Index i = 0; i < t.size(); ++i) t(i) = std::min(std::max(t(i), p.t_min(i)), p.t_max(i));
+}
+
+// The shared verdict (file comment) on out.tensions: Ok (message "") with the tensions clamped
+// into the limits when they violate none by more than feasibility_tolerance(p), else Infeasible
+// with infeasible_message. Measures the result; returns the status.
+inline Status tda_verdict(const TdaProblem& p, TdaResult& out, const char* infeasible_message) {
+  if (bound_violation(p, out.tensions) <= feasibility_tolerance(p)) {
+    clamp_to_limits(p, out.tensions);
+    tda_fail(out, Status::Ok, kNoMessage);
+  } else {
+    tda_fail(out, Status::Infeasible, infeasible_message);
+  }
+  tda_measure(p, out);
+  return out.status;
 }
 
 // The tension space t0, N of the problem; on failure (Singular: W rank-deficient) the result
