@@ -1,4 +1,5 @@
-// Dykstra TDA against a brute-force oracle of the Euclidean projection onto the feasible set.
+// Dykstra TDA against a brute-force oracle of the Euclidean projection onto the feasible set, and
+// (infeasible cases) against the brute-force minimax violation.
 #include <algorithm>
 #include <cstdio>
 #include <functional>
@@ -9,6 +10,7 @@
 #include "alloc_counter.hpp"
 #include "cdpr/tda/dykstra.hpp"
 #include "harness.hpp"
+#include "tda_opt_oracles.hpp"
 #include "tda_test_problems.hpp"
 
 using namespace cdpr;
@@ -137,8 +139,14 @@ TEST_CASE("dykstra: infeasible problems are reported Infeasible, never Ok") {
       ++infeasible;
       CHECK(st != Status::Ok);
       if (st == Status::Infeasible) ++detected;
-      CHECK(res.residual <= 1e-8 * std::max(1.0, c.f.norm()));  // the equilibrium iterate is returned
+      CHECK(res.residual <= 1e-8 * std::max(1.0, c.f.norm()));  // equilibrium tensions are returned
       CHECK(res.bound_violation > 1.0);
+      // ... and they are the least-violating ones: the brute-force max-min margin s* < 0 is minus
+      // the least achievable largest violation (vertex enumeration, tda_opt_oracles.hpp). The LP's
+      // pivots are exact to ~1e-12 relative; 1e-7 * scale leaves room for the oracle's LU solves.
+      const tdaopt_test::Problem pr{c.W, c.f, c.t_min, c.t_max};
+      const double s_star = tdaopt_test::max_margin_oracle(pr).best.s;
+      CHECK_NEAR(res.bound_violation, -s_star, 1e-7 * pr.scale());
     } else if (narrow) {
       CHECK(st == Status::Ok);
       CHECK(res.bound_violation <= 1e-9);
@@ -265,4 +273,75 @@ TEST_CASE("dykstra: KKT certificate of the projection for m up to 16 (r up to 10
   }
   std::printf("  dykstra (m <= 16): %d KKT-certified cases, max %d iterations\n", cases, max_it);
   CHECK(cases >= 95);
+}
+
+namespace {
+
+// The textbook iteration with the former stopping rule (step below tolerance * scale and y within
+// feasibility_tolerance * scale of the box), to find the cases where it is slow. Returns the
+// sweeps it needed, or cap + 1.
+int dy_plain_sweeps(const DyCase& c, int cap) {
+  const int m = static_cast<int>(c.W.cols());
+  const double scale = std::max({1.0, c.t_min.cwiseAbs().maxCoeff(), c.t_max.cwiseAbs().maxCoeff()});
+  Eigen::JacobiSVD<MatX> svd(c.W, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const VecX t0 = svd.solve(VecX(c.f));
+  const MatX N = svd.matrixV().rightCols(m - c.W.rows());
+  VecX x = VecX::Zero(m), q = VecX::Zero(m);
+  for (int k = 1; k <= cap; ++k) {
+    const VecX y = t0 + N * (N.transpose() * (x - t0));
+    const VecX z = y + q, xn = z.cwiseMax(c.t_min).cwiseMin(c.t_max);
+    q = z - xn;
+    const double step = (xn - x).cwiseAbs().maxCoeff();
+    x = xn;
+    const double viol = std::max({0.0, (c.t_min - y).maxCoeff(), (y - c.t_max).maxCoeff()});
+    if (step <= 1e-13 * scale && viol <= 1e-12 * scale) return k;
+  }
+  return cap + 1;
+}
+
+}  // namespace
+
+TEST_CASE("dykstra: the cases that take plain Dykstra > 20000 sweeps are Ok within the cap, at the projection") {
+  // Random feasible cases of every size the other tests use (r = 1..4, n = 2..6, some with every
+  // cable near a bound or near-zero t_min). About 1 in 400 needs 20000 to 90000 plain sweeps
+  // (near-degenerate angles between W t = f and the active face, and stalls). Every case must be
+  // Ok within the default cap; the slow ones, and every 200th, are compared with the brute-force
+  // projection. Tolerance: the KKT test accepts to 1e-12 * scale on the bounds and on the
+  // multipliers, so |t - t*| <= (1 + sqrt(r)) 1e-12 * scale; the oracle's SVD solves add about
+  // 1e-13 * scale * cond; 1e-10 * scale leaves a factor of ~30.
+  std::mt19937 rng(1);
+  int cases = 0, slow = 0, not_ok = 0, max_it = 0, compared = 0;
+  long total_it = 0, total_plain = 0;
+  double worst = 0.0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int n = 2 + trial % 5, r = 1 + (trial / 5) % 4, m = n + r;
+    DyCase c = cdpr_test::random_tda_case(rng, n, m, false, trial % 7 == 3, trial % 11 == 5);
+    DykstraSolver solver(n, m);
+    TdaResult res(m);
+    const Status st = solver.solve({c.W, c.f, c.t_min, c.t_max}, DykstraSettings{}, res);
+    ++cases;
+    not_ok += st != Status::Ok;
+    CHECK(st == Status::Ok);
+    total_it += res.iterations;
+    max_it = std::max(max_it, res.iterations);
+    const int plain = dy_plain_sweeps(c, 20000);
+    total_plain += plain;
+    const bool is_slow = plain > 20000;
+    slow += is_slow;
+    if (!is_slow && trial % 200 != 0) continue;
+    VecX expect;
+    CHECK(dy_oracle(c, VecX::Zero(m), 1e-9, expect));
+    ++compared;
+    const double scale = std::max({1.0, c.t_min.cwiseAbs().maxCoeff(), c.t_max.cwiseAbs().maxCoeff()});
+    const double err = (res.tensions - expect).cwiseAbs().maxCoeff() / scale;
+    worst = std::max(worst, err);
+    CHECK(err <= 1e-10);
+    if (is_slow) std::printf("    slow case %d (n %d, r %d): %d sweeps (plain: > 20000), error %.1e * scale\n", trial, n, r,
+                             res.iterations, err);
+  }
+  std::printf("  dykstra: %d random feasible cases, %d not Ok; %d slow for plain Dykstra (%.2f %%, not converged "
+              "at 20000); sweeps mean %.1f max %d (plain: mean %.0f); %d compared, worst |t - t*| %.1e * scale\n",
+              cases, not_ok, slow, 100.0 * slow / cases, double(total_it) / cases, max_it,
+              double(total_plain) / cases, compared, worst);
+  CHECK(slow >= 5);  // the test does exercise the slow cases
 }
