@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cdpr/tension_limits.hpp"
+
 namespace cdpr {
 
 namespace {
@@ -247,6 +249,11 @@ bool PolygonSolver::clip_one(int c, double relax) {
   return true;
 }
 
+void PolygonSolver::set_quick_rejection() {
+  const double far = tol_ + 256.0 * std::numeric_limits<double>::epsilon() * coord_bound_;
+  far2_ = far * far;
+}
+
 bool PolygonSolver::clip_all(double relax) {
   // Start square: interval arithmetic on lam_j = N_j^T (t - t0) over the (relaxed) tension box,
   // widened by a margin far above the tolerance so that no bound line touches it.
@@ -266,9 +273,8 @@ bool PolygonSolver::clip_all(double relax) {
     hi[j] += margin;
   }
   // Every vertex lies in the start square (intersections are convex combinations of vertices).
-  const double M = std::max(std::max(std::fabs(lo[0]), std::fabs(hi[0])), std::max(std::fabs(lo[1]), std::fabs(hi[1])));
-  const double far = tol_ + 256.0 * std::numeric_limits<double>::epsilon() * M;
-  far2_ = far * far;
+  coord_bound_ = std::max(std::max(std::fabs(lo[0]), std::fabs(hi[0])), std::max(std::fabs(lo[1]), std::fabs(hi[1])));
+  set_quick_rejection();
   cur_ = 0;
   Poly& q = buf_[0];
   q.k = 4;
@@ -300,11 +306,13 @@ Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t
   reused_ = false;
   out.barycenter.setZero();
   const int m = Mc > 0 ? Mc : m_;
+  out.message = "invalid input: t0, N, the limits or the result do not have the solver's sizes (N: m x 2)";
   if (m < 2 || t0.size() != m || N.rows() != m || N.cols() != 2 || t_min.size() != m || t_max.size() != m ||
       out.tensions.rows() != m || out.tensions.cols() != 2 * m || out.vertices.cols() != 2 * m ||
       out.cables.cols() != 2 * m || out.bounds.cols() != 2 * m || out.barycenter_tensions.size() != m)
     return Status::InvalidInput;
   out.barycenter_tensions.setZero();
+  out.message = "invalid input: tolerance must be finite and >= 0";
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) return Status::InvalidInput;
   // One pass over the cables: finiteness, t_min <= t_max, N^T N = I, scale, constraint rows
   // (plain arrays: at m = 8, Eigen's per-expression overhead was a sizeable part of the call).
@@ -313,7 +321,7 @@ Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t
   const double* pn1 = N.data() + m;
   const double* pmin = t_min.data();
   const double* pmax = t_max.data();
-  double g00 = 0.0, g01 = 0.0, g11 = 0.0, scale = 0.0;
+  double g00 = 0.0, g01 = 0.0, g11 = 0.0, scale = 0.0, limits = 1.0;
   double nan_probe = 0.0;  // x - x is 0 for a finite x, NaN for an infinite or NaN one
   bool disordered = false;
   for (int i = 0; i < m; ++i) {
@@ -323,7 +331,8 @@ Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t
     g00 += n0 * n0;
     g01 += n0 * n1;
     g11 += n1 * n1;
-    scale = std::max(scale, std::max(std::fabs(a), std::max(std::fabs(lo), std::fabs(hi))));
+    limits = std::max(limits, std::max(std::fabs(lo), std::fabs(hi)));
+    scale = std::max(scale, std::max(std::fabs(a), limits));
     lo_[i] = lo - a;
     hi_[i] = hi - a;
     ax_[2 * i] = -n0;  // Min: -N_i lam <= -(t_min,i - t0,i)
@@ -333,50 +342,58 @@ Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t
     ay_[2 * i + 1] = n1;
     b_[2 * i + 1] = hi_[i];
   }
-  if (!(nan_probe == 0.0) || disordered) return Status::InvalidInput;
+  out.message = "invalid input: t0, N or a tension limit is not finite";
+  if (!(nan_probe == 0.0)) return Status::InvalidInput;
+  out.message = "invalid input: t_min > t_max for a cable";
+  if (disordered) return Status::InvalidInput;
+  out.message = "invalid input: N's columns are not orthonormal (|N^T N - I| > 1e-6)";
   if (std::fabs(g00 - 1.0) > 1e-6 || std::fabs(g11 - 1.0) > 1e-6 || std::fabs(g01) > 1e-6) return Status::InvalidInput;
 
-  scale_ = scale > 0.0 ? scale : 1.0;
-  tol_ = tolerance * scale_;
+  scale_ = scale;   // >= 1: the size of the coordinates, for rounding margins
+  tol_ = tolerance * limits;  // the verdict's tolerance: relative to tension_scale(t_min, t_max)
   // The last call's polygon structure, else clipping (file comment).
   bool exact = reused_ = from_edges<Mc>(last_edges_.data(), last_count_);
   last_count_ = 0;
+  out.message = "not converged: the polygon clipping broke down (more vertices than its capacity)";
   if (!exact && !clip_all(0.0)) return Status::NotConverged;
 
+  bool relaxed = false;  // the polygon output is the least relaxed one (empty within the tolerance)
   if (!exact && buf_[cur_].k == 0) {
-    // Least-violating lam: bisection on a uniform relaxation v of every bound (the set
-    // {violation <= v} is non-empty iff v >= the minimax violation); lam = 0 bounds it above.
-    // A much finer tolerance here: the bisection's answer is only as good as its emptiness test.
-    const double tol_saved = tol_;
-    tol_ = 1e-13 * scale_;
-    double v_lo = 0.0, v_hi = 0.0;
-    for (int i = 0; i < m; ++i) v_hi = std::max(v_hi, std::max(lo_[i], -hi_[i]));
-    for (int it = 0; it < 200 && v_hi - v_lo > 1e-13 * scale_; ++it) {
-      const double mid = 0.5 * (v_lo + v_hi);
-      if (clip_all(mid) && buf_[cur_].k > 0)
-        v_hi = mid;
-      else
-        v_lo = mid;
-    }
-    double lx = 0.0, ly = 0.0, area = 0.0;
-    if (clip_all(v_hi) && buf_[cur_].k > 0) {
-      const Vertex* v = buf_[cur_].v.data();
-      area_centroid([v](int j) { return v[j].x; }, [v](int j) { return v[j].y; }, buf_[cur_].k, area, lx, ly);
-    }
+    // The least uniform relaxation v* of every bound that leaves a point (bisection, with a much
+    // finer tolerance: its answer is only as good as its emptiness test); lam = 0 bounds it above.
+    const double tol_saved = tol_, fine = 1e-13 * scale_;
+    tol_ = fine;
+    const double v = least_violation(violation_at_zero(lo_.data(), hi_.data(), m), fine,
+                                     [&](double relax) { return clip_all(relax) && buf_[cur_].k > 0; });
+    const bool found = clip_all(v) && buf_[cur_].k > 0;
     tol_ = tol_saved;
-    out.barycenter << lx, ly;
-    double* bt = out.barycenter_tensions.data();
-    for (int i = 0; i < m; ++i) bt[i] = pt0[i] + (pn0[i] * lx + pn1[i] * ly);
-    return Status::Infeasible;
+    if (!found || !(v <= tol_)) {
+      // Infeasible: the least-violating lam, the centroid of that relaxed set.
+      double lx = 0.0, ly = 0.0, area = 0.0;
+      if (found) {
+        const Vertex* v = buf_[cur_].v.data();
+        area_centroid([v](int j) { return v[j].x; }, [v](int j) { return v[j].y; }, buf_[cur_].k, area, lx, ly);
+      }
+      out.barycenter << lx, ly;
+      double* bt = out.barycenter_tensions.data();
+      for (int i = 0; i < m; ++i) bt[i] = pt0[i] + (pn0[i] * lx + pn1[i] * ly);
+      out.message = "infeasible: no lam keeps every tension within its limits; least-violating tensions returned";
+      return Status::Infeasible;
+    }
+    // Ok within the tolerance (the verdict, file comment): that relaxed set, merged at tol_.
+    set_quick_rejection();
+    cleanup(buf_[cur_]);
+    relaxed = true;
   }
 
-  if (!exact && buf_[cur_].k >= 3) {  // the clipped cycle, output from its line intersections if it passes
+  if (!exact && !relaxed && buf_[cur_].k >= 3) {  // the clipped cycle, output from its line intersections if it passes
     const Vertex* c = buf_[cur_].v.data();
     for (int j = 0; j < buf_[cur_].k; ++j) edges_[j] = c[j].edge;
     exact = from_edges<Mc>(edges_.data(), buf_[cur_].k);
   }
   const Vertex* v = exact ? exact_.v.data() : buf_[cur_].v.data();
   const int k = exact ? exact_.k : buf_[cur_].k;
+  out.message = "not converged: the polygon clipping broke down (a vertex without tags, or too many)";
   if (k > out.capacity()) return Status::NotConverged;
   if (exact) {
     for (int j = 0; j < k; ++j) last_edges_[j] = v[j].edge;
@@ -418,6 +435,7 @@ Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t
   out.barycenter << bx, by;
   double* bt = out.barycenter_tensions.data();
   for (int i = 0; i < m; ++i) bt[i] = std::min(std::max(pt0[i] + (pn0[i] * bx + pn1[i] * by), pmin[i]), pmax[i]);
+  out.message = kNoMessage;
   return Status::Ok;
 }
 

@@ -1,12 +1,16 @@
 // Tests of the LP tension distributions (min 1-norm LpSolver, max-min margin OptimallySafeSolver)
 // against brute-force vertex enumeration in tension space (tda_opt_oracles.hpp) and KKT
-// certificates, on random problems with fixed seeds, plus degenerate and invalid cases.
+// certificates, on random problems with fixed seeds, plus degenerate and invalid cases; and the
+// verdict every exact method shares near the feasibility boundary, against the margin oracle.
 #include <cmath>
 #include <limits>
 #include <random>
 
 #include "alloc_counter.hpp"
+#include "cdpr/tda/barycenter.hpp"
+#include "cdpr/tda/dykstra.hpp"
 #include "cdpr/tda/lp.hpp"
+#include "cdpr/tda/qp.hpp"
 #include "harness.hpp"
 #include "tda_opt_oracles.hpp"
 
@@ -335,4 +339,80 @@ TEST_CASE("tda lp: solve allocates nothing after construction") {
   const Status d = os.solve(pi, s, res);
   CHECK(scope.count() == 0);
   CHECK(a == Status::Ok && b == Status::Infeasible && c == Status::Ok && d == Status::Infeasible);
+}
+
+namespace {
+
+// Eight cables, n = 6, r = 2, limits [10, 300 + delta] on cables 0..2 and [10, 300] elsewhere.
+// The null-space basis N = [U; B] / sqrt(3) has rows 0..2 along three unit directions 120 degrees
+// apart (U^T U = 1.5 I, their sum zero) and B^T B = 1.5 I, so N^T N = I. The equilibrium
+// tau (cables 0..2 at 300 N, the others at 150 N) puts the three max lines through one point
+// lam* = N^T tau; since N_0 + N_1 + N_2 = 0 no step from lam* loosens all three, so the max-min
+// margin is s* = delta exactly (the other cables keep a 140 N margin). delta < 0: the three lines
+// bound an empty "inverted" triangle whose least violation is -delta.
+Problem three_lines_case(double delta) {
+  const double a = 2.0 * M_PI / 3.0;
+  MatX U(3, 2);
+  for (int k = 0; k < 3; ++k) U.row(k) << std::cos(k * a), std::sin(k * a);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  MatX G(5, 2);
+  for (int i = 0; i < 5; ++i) G.row(i) << g(rng), g(rng);
+  const MatX B = Eigen::HouseholderQR<MatX>(G).householderQ() * MatX::Identity(5, 2) * std::sqrt(1.5);
+  MatX N(8, 2);
+  N << U, B;
+  N /= std::sqrt(3.0);
+  const MatX Q = Eigen::HouseholderQR<MatX>(N).householderQ();  // its last 6 columns span N's complement
+  Problem pr;
+  pr.W = Q.rightCols(6).transpose();
+  VecX tau = VecX::Constant(8, 150.0);
+  tau.head(3).setConstant(300.0);
+  pr.f = pr.W * tau;
+  pr.t_min = VecX::Constant(8, 10.0);
+  pr.t_max = VecX::Constant(8, 300.0);
+  pr.t_max.head(3).array() += delta;
+  return pr;
+}
+
+}  // namespace
+
+TEST_CASE("tda verdict: every exact method agrees near the boundary (three bound lines almost meeting)") {
+  // feasibility_tolerance = 1e-9 * 300 N = 3e-7 N. Margins of +1e-7, -1e-7 (empty, within the
+  // tolerance), -1e-6 (empty beyond it) and 0.9 / 1.1 times the tolerance: barycenter, qp, lp,
+  // optimally_safe and dykstra must all say Ok exactly when s* >= -3e-7 N; the s* they are judged
+  // against is the closed form delta and the brute-force margin oracle (vertex enumeration).
+  const double tol = cdpr::kFeasibilityTolerance * 300.0;
+  const char* names[5] = {"barycenter", "qp", "lp", "optimally_safe", "dykstra"};
+  for (double delta : {1e-7, -1e-7, -1e-6, -0.9 * tol, -1.1 * tol}) {
+    const Problem pr = three_lines_case(delta);
+    const double s_star = max_margin_oracle(pr).best.s;
+    CHECK_NEAR(s_star, delta, 1e-11);  // the case is the one intended
+    const bool ok_expected = s_star >= -tol;
+    const TdaProblem p{pr.W, pr.f, pr.t_min, pr.t_max};
+    Status st[5];
+    TdaResult res[5] = {TdaResult(8), TdaResult(8), TdaResult(8), TdaResult(8), TdaResult(8)};
+    cdpr::BarycenterSolver bary(6, 8);
+    cdpr::QpSolver qp(6, 8);
+    LpSolver lp(6, 8);
+    OptimallySafeSolver os(6, 8);
+    cdpr::DykstraSolver dy(6, 8);
+    st[0] = bary.solve(p, res[0]);
+    st[1] = qp.solve(p, cdpr::QpSettings{}, res[1]);
+    st[2] = lp.solve(p, LpSettings{}, res[2]);
+    st[3] = os.solve(p, LpSettings{}, res[3]);
+    st[4] = dy.solve(p, cdpr::DykstraSettings{}, res[4]);
+    std::printf("  margin %+.2e N (tolerance %.1e N):", s_star, tol);
+    for (int k = 0; k < 5; ++k) {
+      std::printf(" %s %s%s", names[k], cdpr::to_string(st[k]), k < 4 ? "," : "");
+      CHECK(st[k] == (ok_expected ? Status::Ok : Status::Infeasible));
+      CHECK(*res[k].message == '\0' ? st[k] == Status::Ok : st[k] != Status::Ok);
+      check_measures(pr, res[k]);
+      if (ok_expected) {
+        CHECK(res[k].bound_violation == 0.0);  // clamped into the limits
+      } else {
+        CHECK_NEAR(res[k].bound_violation, -s_star, 1e-3 * std::fabs(s_star));  // the least-violating tensions
+      }
+    }
+    std::printf(" (dykstra: %d iterations)\n", res[4].iterations);
+  }
 }

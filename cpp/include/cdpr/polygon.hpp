@@ -10,7 +10,8 @@
 // Sutherland-Hodgman on a convex polygon, O(current vertex count) per half-plane. Each edge
 // carries the constraint whose line it lies on, each vertex the two constraints that cut it, so
 // the result is tagged without any search. A vertex is "on" a line when its violation is within
-// tolerance * scale (scale = the largest |t_min|, |t_max|, |t0|, or 1 when all are zero); "on"
+// tolerance * scale (scale = tension_scale(t_min, t_max) = max(1 N, |t_min|_inf, |t_max|_inf),
+// tension_limits.hpp: the tolerance of the verdict below); "on"
 // vertices are kept without creating an intersection, so several lines through one vertex,
 // coincident and parallel lines give no duplicate. After each clip a vertex closer than that
 // tolerance (in lam, which is in newtons since N is orthonormal) to the segment joining its two
@@ -21,7 +22,8 @@
 // Previous structure first: a control loop asks for nearly the same polygon every tick, so
 // compute first tries the last polygon's cycle of edge constraints. Each vertex is then the
 // intersection of its two edge lines, and the cycle is accepted when every vertex meets every
-// other constraint with a margin (100 x the tolerance, and at least 4096 eps x the scale),
+// other constraint with a margin (100 x the tolerance, and at least 4096 eps x the size of the
+// coordinates, max(scale, |t0|_inf)),
 // consecutive lines are far from
 // parallel, no vertex is near its neighbours' chord and the area is positive: such vertices
 // are vertices of P joined by P's edges, so they are all of P's vertices, and the clipping
@@ -36,6 +38,14 @@
 // constraints whose intersection created it (two lines through it, not parallel unless the set
 // is a single point on coincident lines). Barycenter: area centroid by the shoelace formula over
 // every edge (the closing edge included); segment midpoint; the point itself.
+//
+// Verdict (the rule every TDA shares, tda.hpp): Ok when some lam violates no limit by more than
+// tolerance * scale. The clipping keeps only such vertices, so a non-empty result is Ok; when it
+// is empty, the least violation v* (min over lam of the largest bound violation) is found by
+// bisection on a uniform relaxation of every bound, and v* <= tolerance * scale is still Ok: the
+// polygon reported is then the least relaxed set (bounds widened by v*), merged at the tolerance
+// (usually a point), its tensions clamped. Three bound lines that almost meet are the typical
+// case: Ok for every exact method or for none.
 //
 // Accuracy: for inputs without near-coincidences, the tagged cables sit at their tagged bounds
 // and every tension is within the limits to rounding (~1e-16 * scale). Lines that nearly meet
@@ -78,6 +88,7 @@ struct FeasiblePolygon {
   // t0 + N barycenter, clamped into the limits when Ok. When Infeasible: the tensions of the
   // least-violating lam (see PolygonSolver::compute), not clamped.
   VecX barycenter_tensions;
+  const char* message = kNoMessage;  // why the last compute was not Ok (status.hpp)
   bool is_empty() const { return count == 0; }
   int capacity() const { return static_cast<int>(vertices.cols()); }
 };
@@ -88,16 +99,16 @@ class PolygonSolver {
   // Computes the feasible polygon (see the file comment). Returns
   //  - Ok: shape Point, Segment or Polygon; every reported tension is within the limits (the
   //    clamp into the limits moves a value by at most tolerance * scale);
-  //  - Infeasible: shape Empty, count 0; barycenter is then a lam that minimises the largest
-  //    bound violation max_i max(t_min,i - t_i, t_i - t_max,i) (to ~1e-12 * scale: bisection on a
-  //    uniform relaxation of all bounds, the centroid of the smallest non-empty relaxed set) and
-  //    barycenter_tensions its tensions;
+  //  - Infeasible (the verdict of the file comment): shape Empty, count 0; barycenter is then a
+  //    lam that minimises the largest bound violation max_i max(t_min,i - t_i, t_i - t_max,i) (to
+  //    ~1e-13 * scale: bisection on a uniform relaxation of all bounds, the centroid of the
+  //    smallest non-empty relaxed set) and barycenter_tensions its tensions;
   //  - InvalidInput: wrong sizes (t0, t_min, t_max: m; N: m x 2; out built for m), non-finite
   //    numbers, t_min > t_max, tolerance < 0, or N's columns not orthonormal (|N^T N - I| > 1e-6);
   //  - NotConverged: internal numerical breakdown (more vertices than the capacity); not expected.
   // Allocation-free.
   Status compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, FeasiblePolygon& out);
-  double tolerance = 1e-9;  // on tension bounds (N), relative to the tension scale
+  double tolerance = 1e-9;  // on tension bounds (N), relative to tension_scale(t_min, t_max)
   // Whether the last compute took the previous polygon's structure (no clipping). The result is
   // the same either way; this is for benchmarks and tests.
   bool reused_structure() const { return reused_; }
@@ -124,6 +135,8 @@ class PolygonSolver {
   // Clips cur_ by constraint c (a . lam <= b + relax); returns false on breakdown.
   bool clip_one(int c, double relax);
   void cleanup(Poly& q) const;
+  // far2_ from tol_ and coord_bound_ (see removable).
+  void set_quick_rejection();
   // Vertices of the cycle of edge constraints edges[0..k) (edge j from vertex j to j + 1) into
   // exact_, rotated to start at the lowest id; false unless it is the feasible polygon with
   // margin (file comment).
@@ -150,7 +163,8 @@ class PolygonSolver {
   int cur_ = 0;
   double tol_ = 0.0;             // absolute tolerance (N)
   double far2_ = 0.0;            // cleanup's quick test: squared distance surely above tol_ (see removable)
-  double scale_ = 1.0;
+  double coord_bound_ = 0.0;     // bound on every coordinate of the last clipping (its start square)
+  double scale_ = 1.0;           // max(1 N, |t0|, |t_min|, |t_max|): the coordinates' size, for rounding margins
 };
 
 }  // namespace cdpr

@@ -6,13 +6,16 @@ namespace cdpr {
 
 namespace {
 
-// Clamps t into the box when it is outside by no more than rounding; true when t is then within.
+// The shared verdict (tda.hpp) on t: true, with t clamped into the box, when it is outside by no
+// more than feasibility_tolerance(p).
 bool cf_snap_into_box(const TdaProblem& p, VecX& t) {
-  const double tol = 1e-12 * tension_scale(p);
-  if (bound_violation(p, t) > tol) return false;
-  t = t.cwiseMax(p.t_min).cwiseMin(p.t_max);
+  if (bound_violation(p, t) > feasibility_tolerance(p)) return false;
+  clamp_to_limits(p, t);
   return true;
 }
+
+constexpr const char* kClosedFormOutside =
+    "infeasible: the closed-form tensions violate a limit (the feasible set may still be non-empty)";
 
 }  // namespace
 
@@ -28,9 +31,7 @@ Status ClosedFormSolver::solve(const TdaProblem& p, const ClosedFormSettings&, T
   lam_.noalias() = space_.N.transpose() * tm_;
   out.tensions = space_.t0;
   out.tensions.noalias() += space_.N * lam_;
-  out.status = cf_snap_into_box(p, out.tensions) ? Status::Ok : Status::Infeasible;
-  tda_measure(p, out);
-  return out.status;
+  return tda_verdict(p, out, kClosedFormOutside);
 }
 
 ImprovedClosedFormSolver::ImprovedClosedFormSolver(int n, int m)
@@ -56,10 +57,12 @@ Status ImprovedClosedFormSolver::solve(const TdaProblem& p, const ImprovedClosed
     if (ts != Status::Ok) {
       if (out.iterations == 0) {  // W itself is rank deficient
         out.tensions.setZero();
-        out.status = Status::Singular;
+        tda_fail(out, Status::Singular, "singular: the wrench matrix W is rank deficient at this pose");
       } else {  // the remaining cables cannot span the wrench space: keep the previous iterate
         out.tensions(last_fixed) = last_value;
-        out.status = Status::Infeasible;
+        tda_fail(out, Status::Infeasible,
+                 "infeasible: the cables left free after fixing the violating ones no longer span the wrench "
+                 "space; last full-rank iterate returned (the feasible set may still be non-empty)");
       }
       tda_measure(p, out);
       return out.status;
@@ -78,12 +81,14 @@ Status ImprovedClosedFormSolver::solve(const TdaProblem& p, const ImprovedClosed
       if (hi > worst_v) { worst_v = hi; worst = j; at_max = true; }
     }
     if (worst < 0 || cf_snap_into_box(p, out.tensions)) {
-      out.tensions = out.tensions.cwiseMax(p.t_min).cwiseMin(p.t_max);
-      out.status = Status::Ok;
+      clamp_to_limits(p, out.tensions);
+      tda_fail(out, Status::Ok, kNoMessage);
       break;
     }
     if (n_free <= n_) {  // the solution is unique (square W_R) and still violates a bound
-      out.status = Status::Infeasible;
+      tda_fail(out, Status::Infeasible,
+               "infeasible: with n cables left free the improved closed form still violates a limit "
+               "(the feasible set may still be non-empty)");
       break;
     }
     // Fix the worst cable at its bound and move its wrench to the right-hand side.

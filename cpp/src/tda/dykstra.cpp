@@ -259,9 +259,22 @@ Status DykstraSolver::solve(const TdaProblem& p, const DykstraSettings& s, TdaRe
     // Converged: x has stopped moving (for good, if it stopped exactly) with y on the box.
     const Stall stall = step == 0.0 ? skip_stall(p) : Stall::Moves;
     const bool still = step == 0.0 ? stall == Stall::Forever : step <= step_tol;
-    if (still && bound_violation(p, y_) <= feas) return finish(p, y_, Status::Ok, kNoMessage, out);
+    const double violation = bound_violation(p, y_);
+    if (still && violation <= feas) return finish(p, y_, Status::Ok, kNoMessage, out);
+    if (stall == Stall::Forever) {
+      // x and y will never move again, y outside the box: the iteration's limit, the pair of
+      // points of A and B nearest each other. An empty set, which the margin LP confirms (a gap
+      // too small for the certificate below to beat rounding), or a rounding fixed point.
+      if (margin_decides(p, out)) {
+        out.iterations += k;
+        return out.status;
+      }
+      out.iterations = k;
+      return finish(p, y_, Status::NotConverged,
+                    "not converged: the iterates stopped outside the limits of a non-empty feasible set", out);
+    }
     if (pattern_settled() && polish(p, feas)) return finish(p, t_, Status::Ok, kNoMessage, out);
-    if (certify && bound_violation(p, y_) > feas && separated(p, scale)) {
+    if (certify && violation > feas && separated(p, scale)) {
       if (margin_decides(p, out)) {
         out.iterations += k;
         return out.status;

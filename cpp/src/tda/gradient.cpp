@@ -39,8 +39,11 @@ double GradientSolver::objective(const VecX& lam, double pw) {
 
 Status GradientSolver::solve(const TdaProblem& p, const GradientSettings& s, TdaResult& out) {
   if (!tda_begin(n_, m_, p, out)) return out.status;
-  if (!(s.p >= 2.0 && s.p <= 100.0) || s.max_iterations < 1 || !(s.tolerance > 0.0) || !std::isfinite(s.tolerance))
-    return out.status;
+  if (!(s.p >= 2.0 && s.p <= 100.0))
+    return tda_fail(out, Status::InvalidInput, "invalid input: the exponent p must be in [2, 100]");
+  if (s.max_iterations < 1) return tda_fail(out, Status::InvalidInput, "invalid input: max_iterations must be >= 1");
+  if (!(s.tolerance > 0.0) || !std::isfinite(s.tolerance))
+    return tda_fail(out, Status::InvalidInput, "invalid input: tolerance must be finite and > 0");
   if (!tda_tension_space(ts_, p, space_, out)) return out.status;
   const double scale = tension_scale(p);
   const double pw = s.p;
@@ -112,14 +115,10 @@ Status GradientSolver::solve(const TdaProblem& p, const GradientSettings& s, Tda
     }
   }
   out.tensions = t_;  // t_ is t0 + N lam at the final lam
-  if (out.status == Status::Ok) {
-    if (bound_violation(p, t_) <= 1e-12 * scale)
-      out.tensions = t_.cwiseMax(p.t_min).cwiseMin(p.t_max);
-    else
-      out.status = Status::Infeasible;
-  }
+  if (out.status == Status::Ok)  // the shared verdict on the minimiser (tda.hpp)
+    return tda_verdict(p, out, "infeasible: the p-norm minimiser violates a limit (the feasible set may still be non-empty)");
   tda_measure(p, out);
-  return out.status;
+  return tda_fail(out, Status::NotConverged, "not converged: Newton iteration cap reached; last iterate returned");
 }
 
 }  // namespace cdpr

@@ -4,6 +4,11 @@
 
 namespace cdpr {
 
+namespace {
+// (Not reached: both verdicts above are on points already within the tolerance.)
+constexpr const char* kPunctureOutside = "infeasible: the puncture point violates a limit";
+}  // namespace
+
 PunctureSolver::PunctureSolver(int n, int m)
     : n_(n), m_(m), ts_(n, m), icf_(n, m), target_(m), tm_(m), lam_(std::max(m - n, 0)), d_(m) {
   space_.t0.resize(m);
@@ -12,22 +17,19 @@ PunctureSolver::PunctureSolver(int n, int m)
 
 Status PunctureSolver::solve(const TdaProblem& p, const PunctureSettings& s, TdaResult& out) {
   if (!tda_begin(n_, m_, p, out) || !tda_tension_space(ts_, p, space_, out)) return out.status;
-  const double snap = 1e-12 * std::max({1.0, p.t_min.cwiseAbs().maxCoeff(), p.t_max.cwiseAbs().maxCoeff()});
+  const double snap = feasibility_tolerance(p);  // the shared verdict (tda.hpp)
   const VecX& t0 = space_.t0;
   if (bound_violation(p, t0) <= snap) {  // the minimum-norm solution is feasible
-    out.tensions = t0.cwiseMax(p.t_min).cwiseMin(p.t_max);
-    out.status = Status::Ok;
-    tda_measure(p, out);
-    return out.status;
+    out.tensions = t0;
+    return tda_verdict(p, out, kPunctureOutside);
   }
   // Target of the segment: a feasible closed-form solution.
   if (s.use_improved_closed_form) {
     icf_.solve(p, target_);
     if (target_.status == Status::Singular) {  // cannot happen after a full-rank W; stay defensive
       out.tensions.setZero();
-      out.status = Status::Singular;
       tda_measure(p, out);
-      return out.status;
+      return tda_fail(out, Status::Singular, "singular: the improved closed form met a rank-deficient W");
     }
   } else {
     tm_ = 0.5 * (p.t_min + p.t_max);
@@ -37,9 +39,9 @@ Status PunctureSolver::solve(const TdaProblem& p, const PunctureSettings& s, Tda
   }
   if (bound_violation(p, target_.tensions) > snap) {
     out.tensions = target_.tensions;
-    out.status = Status::Infeasible;
     tda_measure(p, out);
-    return out.status;
+    return tda_fail(out, Status::Infeasible,
+                    "infeasible: the closed-form target violates a limit (the feasible set may still be non-empty)");
   }
   // First s in [0, 1] at which t0 + s d satisfies every bound.
   d_ = target_.tensions - t0;
@@ -52,15 +54,9 @@ Status PunctureSolver::solve(const TdaProblem& p, const PunctureSettings& s, Tda
   }
   s_enter = std::min(s_enter, 1.0);
   out.tensions = t0 + s_enter * d_;
-  if (bound_violation(p, out.tensions) <= snap) {
-    out.tensions = out.tensions.cwiseMax(p.t_min).cwiseMin(p.t_max);
-    out.status = Status::Ok;
-  } else {  // rounding pushed the entry point outside: fall back to the feasible target
-    out.tensions = target_.tensions.cwiseMax(p.t_min).cwiseMin(p.t_max);
-    out.status = Status::Ok;
-  }
-  tda_measure(p, out);
-  return out.status;
+  // Rounding may push the entry point outside: the feasible target then.
+  if (bound_violation(p, out.tensions) > snap) out.tensions = target_.tensions;
+  return tda_verdict(p, out, kPunctureOutside);  // within snap either way: Ok
 }
 
 }  // namespace cdpr

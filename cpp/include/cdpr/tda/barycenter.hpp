@@ -1,9 +1,16 @@
 // Barycenter tension distribution (Lamaury & Gouttefarde; Mikelsons et al. for r >= 3): the
-// tensions at the barycenter of the feasible set {lam : t_min <= t0 + N lam <= t_max}:
+// tensions at the barycenter of the feasible set {lam : t_min <= t0 + N lam <= t_max}, the
+// centroid of the set in its own affine hull:
 //   r = 0  the unique solution t0 (Ok if within the limits),
 //   r = 1  the feasible segment's midpoint,
 //   r = 2  the feasible polygon's area centroid (conventions.md),
-//   r >= 3 the polytope's vertex centroid (polytope.hpp).
+//   r = 3, 4  the polytope's volume centroid (polytope.hpp: exact facet-pyramid decomposition;
+//          a flat polytope's centroid in its own hull: a facet's, an edge's midpoint, a point),
+//   r > 4  not supported: InvalidInput, "invalid input: the barycenter supports redundancy r <= 4"
+//          (the vertex enumeration grows as C(m, r) 2^r).
+// Ok or Infeasible by the shared rule (tda.hpp: some tensions within feasibility_tolerance(p) of
+// every limit); when the set is empty only within that tolerance, the barycenter is the one of
+// the least relaxed set (a point, in practice).
 // The solver keeps the tension space and the feasible set it computed, for SOTDA and plots.
 #pragma once
 #include "cdpr/polygon.hpp"
@@ -19,14 +26,16 @@ class BarycenterSolver {
  public:
   BarycenterSolver(int n, int m);
   // Ok; Infeasible (empty set: the least-violating tensions of the feasible-set solver);
-  // Singular (rank(W) < n); InvalidInput (sizes, non-finite numbers, t_min > t_max, r > 4 for
-  // the polytope). Allocation-free.
+  // Singular (rank(W) < n); InvalidInput (sizes, non-finite numbers, t_min > t_max, r > 4).
+  // out.message says why it is not Ok. Allocation-free.
   Status solve(const TdaProblem& p, const BarycenterSettings& s, TdaResult& out);
   Status solve(const TdaProblem& p, TdaResult& out) { return solve(p, BarycenterSettings{}, out); }
   // solve() for a problem its caller knows is valid (sizes n x m, finite, t_min <= t_max): the
   // barycenter's tensions and the status, without those checks and without measuring the
   // residual (SOTDA's path, which has checked its problem). InvalidInput only for r > 4.
   Status solve_checked(const TdaProblem& p, VecX& tensions);
+  // Why the last solve or solve_checked was not Ok ("" when it was; a static string).
+  const char* message() const { return message_; }
 
   int redundancy() const { return m_ - n_; }
   const TensionSpace& tension_space() const { return space_; }
@@ -56,6 +65,7 @@ class BarycenterSolver {
   PolytopeSolver polytope_solver_;
   FeasiblePolytope polytope_;
   VecX lam_;
+  const char* message_ = "not solved";
 };
 
 }  // namespace cdpr

@@ -15,8 +15,9 @@
 // Allocation-free: the removed cables are masked (zero columns of W), so every factorisation keeps
 // the constructed size.
 //
-// Both: a computed t within 1e-12 * max(1, |t_min|_inf, |t_max|_inf) of the box is clamped into it
-// (rounding), so an Ok result always satisfies the bounds exactly.
+// Both: Ok by the shared rule (tda.hpp): a computed t within feasibility_tolerance(p) =
+// 1e-9 * max(1 N, |t_min|_inf, |t_max|_inf) of the box is clamped into it, so an Ok result always
+// satisfies the bounds exactly; a t beyond is Infeasible (this method's point is outside).
 #pragma once
 #include "cdpr/tda/tda.hpp"
 #include "cdpr/tension_space.hpp"

@@ -40,12 +40,16 @@
 //  - Infeasible / the verdict near the boundary: when the gap v = y_k - x_k certifies an empty
 //    intersection (v' = v - N N^T v, v's component normal to A: every t in A has v'^T t = v'^T t0
 //    while every t in B has v'^T t <= sum_i max(v'_i t_min,i, v'_i t_max,i); a strict separation by
-//    more than rounding is a Farkas-type proof that A ∩ B is empty), or at the iteration cap, the
-//    max-min margin LP (OptimallySafeSolver, lp.hpp) decides, as for the QP: margin below
+//    more than rounding is a Farkas-type proof that A ∩ B is empty), when x and y stop for good
+//    outside the box (a stall that never ends: the limit of the iteration on an empty set, with
+//    a gap too small for the certificate to beat rounding, ~1e-8 relative), or at the iteration
+//    cap, the max-min margin LP (OptimallySafeSolver, lp.hpp) decides, as for the QP: margin below
 //    -feasibility_tolerance(p) gives Infeasible with the LP's tensions, which minimise the
 //    largest bound violation with W t = f (the least-violating tensions); a margin within the
 //    tolerance (the set is empty or a point to within it) gives Ok with those tensions clamped.
-//  - NotConverged: the cap was reached on a non-empty set; the last y_k (W t = f holds).
+//  - NotConverged: the cap was reached on a non-empty set (or the iterates stopped outside it by
+//    rounding); the last y_k (W t = f holds). A certificate the LP contradicts (rounding) is
+//    ignored from then on.
 // iterations counts the sweeps computed (a stall jump counts as one) plus the LP's pivots when
 // it was consulted. r = 0: t = t0, Ok when within the tolerance, else Infeasible.
 #pragma once

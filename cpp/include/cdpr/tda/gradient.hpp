@@ -10,8 +10,9 @@
 // min max_i |u_i| (the most centred tensions), but the Hessian degrades as p grows; 4 is the usual
 // compromise in the cited work. Any real p in [2, 100] is accepted (|u|^p is C^2 for p >= 2).
 //
-// The p-norm does not enforce the bounds: Ok when the minimiser satisfies them (after clamping a
-// violation within 1e-12 * max(1, |t_min|_inf, |t_max|_inf), i.e. rounding), Infeasible otherwise
+// The p-norm does not enforce the bounds: Ok when the minimiser satisfies them to the shared
+// feasibility_tolerance(p) = 1e-9 * max(1 N, |t_min|_inf, |t_max|_inf) (tda.hpp; it is then
+// clamped into them), Infeasible otherwise
 // with the minimiser (W t = f holds; it is the equilibrium least outside in the p-norm sense).
 // Converged when a Newton step moves t by at most tolerance * max_i h_i (inf-norm), or when
 // backtracking can no longer decrease F (rounding level). NotConverged at max_iterations.

@@ -14,7 +14,8 @@
 // feasible point of the segment nearest to t0 (and, as |t(s)| grows with s, the one of least
 // 2-norm on it). Result t(s*) (Ok). If t_c is outside the bounds: Infeasible, result t_c.
 // (CASPR tests only the lower bounds when computing s*; both bounds are handled here.)
-// A result within 1e-12 * max(1, |t_min|_inf, |t_max|_inf) of the box is clamped into it (rounding).
+// Within the box means within feasibility_tolerance(p) = 1e-9 * max(1 N, |t_min|_inf, |t_max|_inf)
+// of it (the shared rule, tda.hpp); an Ok result is clamped into it.
 #pragma once
 #include "cdpr/tda/closed_form.hpp"
 #include "cdpr/tda/tda.hpp"
