@@ -15,13 +15,15 @@
 //    reaches (deterministic).
 //
 // Status (both): InvalidInput when tda_problem_is_valid fails, the sizes differ from (n, m),
-// m <= n, or the settings are out of range (max_iterations < 1, tolerance not finite and > 0);
-// Singular when TensionSpaceSolver finds rank(W) < n or a simplex basis is singular;
-// NotConverged after max_iterations pivots (last iterate returned); Infeasible when the feasible
-// set is empty, with the least-violating tensions of the margin LP (W t = f holds, the bounds do
-// not); Ok otherwise. An Ok result is feasible to tolerance * scale (scale = max(1 N, |t_min|_inf,
-// |t_max|_inf)) and then clamped into the limits, so the bounds hold exactly. Residual and
-// bound_violation always come from tda_measure (left 0 for InvalidInput, when nothing is measured).
+// m <= n, or the settings are out of range (max_iterations < 1, tolerance not in
+// (0, kFeasibilityTolerance]); Singular when TensionSpaceSolver finds rank(W) < n or a simplex
+// basis is singular; NotConverged after max_iterations pivots (last iterate returned);
+// Infeasible (the shared verdict, tda.hpp) when the margin s* < -feasibility_tolerance(p), with
+// the least-violating tensions of the margin LP (W t = f holds, the bounds do not); Ok otherwise,
+// including an empty set within the tolerance (the margin LP's tensions, clamped). An Ok result
+// is feasible to that tolerance and then clamped into the limits, so the bounds hold exactly.
+// out.message says why a result is not Ok. Residual and bound_violation always come from
+// tda_measure (left 0 for InvalidInput, when nothing is measured).
 #pragma once
 #include "cdpr/tda/simplex.hpp"
 #include "cdpr/tda/tda.hpp"
@@ -31,7 +33,8 @@ namespace cdpr {
 
 struct LpSettings {
   int max_iterations = 500;  // simplex pivots, both phases
-  double tolerance = 1e-10;  // feasibility / optimality tolerance on slacks, relative to scale
+  double tolerance = 1e-10;  // feasibility / optimality tolerance on slacks, relative to scale; at most
+                             // kFeasibilityTolerance (tda.hpp)
 };
 
 // Max-min margin ("optimally safe") tensions. The margin s* of the last solve is margin().
@@ -39,8 +42,9 @@ class OptimallySafeSolver {
  public:
   OptimallySafeSolver(int n, int m);
   Status solve(const TdaProblem& p, const LpSettings& s, TdaResult& out);
-  // s* of the last solve (N): >= 0 when feasible, < 0 (minus the least achievable largest bound
-  // violation) when infeasible; 0 when the last solve found no LP solution (InvalidInput, ...).
+  // s* of the last solve (N): >= 0 when the feasible set is non-empty, < 0 (minus the least
+  // achievable largest bound violation) when it is empty; the verdict is Ok down to
+  // s* = -feasibility_tolerance(p). 0 when the last solve found no LP solution (InvalidInput, ...).
   double margin() const { return margin_; }
 
  private:
@@ -70,9 +74,9 @@ class LpSolver {
 bool tda_opt_check_input(int n, int m, const TdaProblem& p, int max_iterations, double tolerance, TdaResult& out);
 
 // Map of a least-violating fallback solve (OptimallySafeSolver) after the main method found the
-// set empty: an Ok fallback means the set is empty only to within tolerance (a point), so its
-// clamped tensions are returned as Ok; otherwise the fallback's status (Infeasible, ...) stands.
-// Adds the main method's iterations to out.iterations.
+// set empty: an Ok fallback means the set is empty only to within the feasibility tolerance, so
+// its clamped tensions are returned as Ok; otherwise the fallback's status (Infeasible, ...) and
+// message stand. Adds the main method's iterations to out.iterations.
 Status tda_opt_least_violating(OptimallySafeSolver& fallback, const TdaProblem& p, const LpSettings& s,
                                     int main_iterations, TdaResult& out);
 

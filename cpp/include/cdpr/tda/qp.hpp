@@ -17,11 +17,14 @@
 // that can drop (r <= 0) proves the feasible set empty (Goldfarb-Idnani infeasibility test).
 //
 // Status: InvalidInput (tda_problem_is_valid fails, sizes differ from (n, m), m <= n, settings out
-// of range: max_iterations < 1, tolerance not finite and > 0); Singular (rank(W) < n, from
-// TensionSpaceSolver); NotConverged (max_iterations steps, last iterate returned); Infeasible:
-// the least-violating tensions of the max-min margin LP (OptimallySafeSolver, lp.hpp), which
-// minimise the largest bound violation with W t = f; Ok: every limit holds to tolerance * scale
-// (scale = max(1 N, |t_min|_inf, |t_max|_inf)), and the result is then clamped into the limits.
+// of range: max_iterations < 1, tolerance not in (0, kFeasibilityTolerance]); Singular (rank(W) < n,
+// from TensionSpaceSolver); NotConverged (max_iterations steps, last iterate returned). When the
+// Goldfarb-Idnani test finds the set empty, the max-min margin LP (OptimallySafeSolver, lp.hpp)
+// gives the verdict (tda.hpp): Infeasible with its least-violating tensions (they minimise the
+// largest bound violation with W t = f) when that violation exceeds feasibility_tolerance(p),
+// Ok with them clamped when it does not (the set is empty only within the tolerance). Ok
+// otherwise: every limit holds to tolerance * scale (scale = max(1 N, |t_min|_inf, |t_max|_inf)),
+// and the result is then clamped into the limits. out.message says why a result is not Ok.
 // iterations counts the Goldfarb-Idnani steps (plus the fallback's pivots when infeasible).
 #pragma once
 #include "cdpr/tda/lp.hpp"
@@ -32,7 +35,7 @@ namespace cdpr {
 
 struct QpSettings {
   int max_iterations = 500;  // Goldfarb-Idnani steps (full and partial)
-  double tolerance = 1e-10;  // accepted bound violation, relative to scale
+  double tolerance = 1e-10;  // accepted bound violation, relative to scale; at most kFeasibilityTolerance
 };
 
 class QpSolver {
