@@ -468,6 +468,9 @@ TEST_CASE("polytope centroid: closed forms (4-cube with a corner cut; a flat pen
     CHECK((P.centroid - c.R * Eigen::Vector4d(cc, cc, cc, cc)).norm() < 1e-9 * 100.0);
     CHECK(P.dimension == 4);
     CHECK_NEAR(P.volume, v * std::fabs(c.R.determinant()), 1e-9 * v * std::fabs(c.R.determinant()));
+    cdpr_test::AllocationScope scope;  // the r = 4 centroid recursion allocates nothing either
+    CHECK(ps.compute(c.t0, c.N, c.t_min, c.t_max, P) == Status::Ok);
+    CHECK(scope.count() == 0);
   }
   // r = 3, flat: mu in [0, 10]^3, mu3 = 8 (t_min = t_max on cable 2), mu1 + mu2 + mu3 <= 25: the
   // square [0, 10]^2 less the corner triangle (legs 3, area 4.5, centroid 9): area 95.5,
@@ -604,8 +607,7 @@ struct PathPoint {
   VecX bary, vertex_mean;
 };
 
-PathPoint pt_path_point(const cdpr::Robot& robot, cdpr::BarycenterSolver& solver, double x) {
-  cdpr::Geometry g(robot);
+PathPoint pt_path_point(const cdpr::Robot& robot, cdpr::Geometry& g, cdpr::BarycenterSolver& solver, double x) {
   cdpr::VecN pose = robot.home_pose();
   pose << x, 0.35, 0.59, 0.0, 0.0, 0.0;
   cdpr::update_geometry(robot, pose, g);
@@ -631,14 +633,15 @@ TEST_CASE("polytope centroid: the barycenter is continuous along a path (9 and 1
   for (int extra : {1, 2}) {
     const cdpr::Robot robot(cdpr_test::rowc_extra_cables_description(extra));
     cdpr::BarycenterSolver solver(robot.dof(), robot.n_cables());
+    cdpr::Geometry g(robot);
     const double x0 = 1.2, h = 0.25e-3;
     const int steps = 1600;
     double J = 0.0, J_vm = 0.0, dist_vm = 0.0, x_worst = x0;
-    PathPoint prev = pt_path_point(robot, solver, x0);
+    PathPoint prev = pt_path_point(robot, g, solver, x0);
     int ok = prev.status == Status::Ok;
     for (int k = 1; k <= steps; ++k) {
       const double x = x0 + k * h;
-      PathPoint p = pt_path_point(robot, solver, x);
+      PathPoint p = pt_path_point(robot, g, solver, x);
       ok += p.status == Status::Ok;
       if (p.status == Status::Ok && prev.status == Status::Ok) {
         const double j = (p.bary - prev.bary).cwiseAbs().maxCoeff();
@@ -653,9 +656,9 @@ TEST_CASE("polytope centroid: the barycenter is continuous along a path (9 and 1
     }
     CHECK(ok == steps + 1);
     double J_sub = 0.0;
-    PathPoint a = pt_path_point(robot, solver, x_worst);
+    PathPoint a = pt_path_point(robot, g, solver, x_worst);
     for (int k = 1; k <= 64; ++k) {
-      PathPoint b = pt_path_point(robot, solver, x_worst + k * h / 64.0);
+      PathPoint b = pt_path_point(robot, g, solver, x_worst + k * h / 64.0);
       J_sub = std::max(J_sub, (b.bary - a.bary).cwiseAbs().maxCoeff());
       a = b;
     }

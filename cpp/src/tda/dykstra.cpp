@@ -252,8 +252,7 @@ Status DykstraSolver::solve(const TdaProblem& p, const DykstraSettings& s, TdaRe
   stable_ = 0;
   next_try_ = kPolishAfter;
   bool certify = true;  // look for a certificate of emptiness while the bounds are violated
-  int k = 1;
-  for (; k <= s.max_iterations; ++k) {
+  for (int k = 1; k <= s.max_iterations; ++k) {
     const double step = sweep(p);
     out.iterations = k;
     // Converged: x has stopped moving (for good, if it stopped exactly) with y on the box.
