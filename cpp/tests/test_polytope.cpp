@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -421,6 +422,21 @@ TEST_CASE("polytope: sizes refused, invalid input, no allocation") {
   MatX N5 = MatX::Identity(10, 5);
   VecX t0 = VecX::Constant(10, 100.0), tmin = VecX::Constant(10, 10.0), tmax = VecX::Constant(10, 200.0);
   CHECK(too_big.compute(t0, N5, tmin, tmax, P5) == Status::InvalidInput);
+  CHECK(std::string(P5.message).rfind("invalid input: ", 0) == 0);
+  // The barycenter above r = 4: refused, and says so (6 x 11 random W: r = 5).
+  {
+    std::mt19937 g5(5);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    MatX W(6, 11);
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 11; ++j) W(i, j) = n01(g5);
+    const cdpr::VecN f = W * VecX::Constant(11, 100.0);
+    const VecX lo = VecX::Constant(11, 10.0), hi = VecX::Constant(11, 200.0);
+    cdpr::BarycenterSolver b5(6, 11);
+    cdpr::TdaResult res(11);
+    CHECK(b5.solve(cdpr::TdaProblem{W, f, lo, hi}, res) == Status::InvalidInput);
+    CHECK(std::string(res.message) == "invalid input: the barycenter supports redundancy r <= 4 (polytope_capacity)");
+  }
 
   std::mt19937 rng(12);
   PCase c = pt_random(rng, 8, 3, 0.0);

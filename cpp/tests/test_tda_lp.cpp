@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "alloc_counter.hpp"
 #include "cdpr/tda/barycenter.hpp"
@@ -405,7 +406,9 @@ TEST_CASE("tda verdict: every exact method agrees near the boundary (three bound
     for (int k = 0; k < 5; ++k) {
       std::printf(" %s %s%s", names[k], cdpr::to_string(st[k]), k < 4 ? "," : "");
       CHECK(st[k] == (ok_expected ? Status::Ok : Status::Infeasible));
+      // A message exactly when not Ok, starting with the status ("infeasible: ...").
       CHECK(*res[k].message == '\0' ? st[k] == Status::Ok : st[k] != Status::Ok);
+      if (st[k] == Status::Infeasible) CHECK(std::string(res[k].message).rfind("infeasible: ", 0) == 0);
       check_measures(pr, res[k]);
       if (ok_expected) {
         CHECK(res[k].bound_violation == 0.0);  // clamped into the limits
