@@ -4,6 +4,7 @@ simplices' volumes and centroids), on ROWC with one and two extra cables at rand
 Self-contained: the robots are built here."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -19,7 +20,10 @@ def extra_cable_robot(base: cdpr.Robot, extra: int, rng: np.random.Generator) ->
     a = np.vstack([base.exit_points, [[3.0, 0.35, 1.5], [0.0, 0.35, 1.5]][:extra]])
     b = np.vstack([base.anchor_points, [[0.1, 0.0, -0.15], [-0.1, 0.0, -0.15]][:extra]])
     a = a + rng.uniform(-0.05, 0.05, a.shape)
-    return cdpr.Robot.from_arrays(a, b, t_min=5.0, t_max=300.0, ES=6e4, mass=3.0, home_pose=base.home_pose)
+    with warnings.catch_warnings():  # random robots: t_max above ROWC's winches (RobotWarning)
+        warnings.simplefilter("ignore", cdpr.RobotWarning)
+        return cdpr.Robot.from_arrays(a, b, t_min=5.0, t_max=300.0, ES=6e4, mass=3.0, inertia=base.inertia,
+                                      home_pose=base.home_pose)
 
 
 def qhull_centroid(vertices: np.ndarray) -> tuple[np.ndarray, float]:

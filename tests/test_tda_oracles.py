@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import cdpr
+from test_polytope_centroid import qhull_centroid
 import tda_oracles as oracle
 
 N_CASES = 300
@@ -170,7 +171,17 @@ def test_barycenter_for_redundancy_1_and_3(rng):
                 continue
             verts = np.array(verts)
             assert match_rows(fs.tensions, verts) < 1e-7
-            expected = verts.mean(axis=0)  # r = 1: the segment's midpoint; r = 3: the vertex centroid
+            # r = 1: the segment's midpoint; r = 3: the volume centroid of the polytope, from Qhull's
+            # Delaunay simplices of the oracle's vertices in lam (test_polytope_centroid.py).
+            if r == 1 or len(verts) <= r:
+                expected = verts.mean(axis=0)
+            else:
+                lam = (verts - p["t0"]) @ p["N"]
+                try:
+                    centroid, _ = qhull_centroid(lam)
+                except Exception:  # a flat polytope: Qhull needs a full-dimensional set
+                    continue
+                expected = p["t0"] + p["N"] @ centroid
             np.testing.assert_allclose(fs.barycenter_tensions, expected, atol=1e-7)
             np.testing.assert_allclose(cdpr.solve(robot, pose, [0, 20, 0, 0, 0, 0], "barycenter").tensions, expected,
                                        atol=1e-7)

@@ -223,8 +223,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   st = feasible_.solve_checked(problem, out.tensions_bary);
   if (st != Status::Ok && st != Status::Infeasible) {
     out.tensions_bary.setZero();
-    out.message = st == Status::Singular ? "singular: the wrench matrix W is rank deficient at this pose"
-                                         : "invalid input: the feasible set of this redundancy is not supported";
+    out.message = feasible_.message();  // why the feasible set could not be computed
     return out.status = st;  // outputs still zero
   }
   out.lam_bary = feasible_.barycenter();
@@ -269,8 +268,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
     out.dX_so = out.dX_is = out.dX_bary;
     out.dpd_so = out.dpd_is = out.dpd_bary;
     out.residual = residual(f, out.tensions_is);
-    out.message = "infeasible: no tensions within [t_min, t_max] balance the wrench; the least-violating tensions "
-                  "are returned";
+    out.message = feasible_.message();  // the feasible-set solver's: empty, least-violating tensions returned
     return out.status = Status::Infeasible;
   }
 

@@ -103,8 +103,8 @@ class FeasibleSet:
     For redundancy 2 it is the feasible polygon: ``vertices`` (k, 2) counter-clockwise, starting
     at the lowest lam_2 (then lowest lam_1); ``active`` (k, 2) the two cables (0-based) meeting at
     each vertex and ``bounds`` (k, 2) their bounds ("min"/"max"); ``area``; ``barycenter`` the
-    area centroid. For r = 1 the two segment ends, for r >= 3 the polytope's vertices and its
-    barycenter. An empty set has ``is_empty`` true and status "infeasible"; its
+    area centroid. For r = 1 the two segment ends, for r = 3 and 4 the polytope's vertices and
+    its volume centroid (a flat set's: in its own affine hull). An empty set has ``is_empty`` true and status "infeasible"; its
     ``barycenter_tensions`` are then the least-violating tensions. At a singular pose (a cable
     of zero length, or W rank deficient) the status is "singular", with no vertices and zero
     tensions; ``message`` says why.
