@@ -6,6 +6,9 @@ project(cdpr_core LANGUAGES CXX)
 
 option(CDPR_BUILD_TESTS "Build the C++ tests" ${PROJECT_IS_TOP_LEVEL})
 option(CDPR_BUILD_BENCHMARKS "Build the C++ benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# A second build type for the tests: AddressSanitizer + UndefinedBehaviorSanitizer on the library
+# and everything that links it (-O1 -g, any report aborts the run). See docs/testing.md.
+option(CDPR_SANITIZE "Build with -fsanitize=address,undefined (tests only; not for the Python module)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -59,6 +62,19 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(cdpr_core PRIVATE -Wall -Wextra)
 endif()
 
+if(CDPR_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    message(FATAL_ERROR "CDPR_SANITIZE needs GCC or Clang (-fsanitize=address,undefined)")
+  endif()
+  # PUBLIC: the tests' own code and the core's inline headers (Eigen included) are instrumented
+  # too, and every executable links the sanitizer runtimes. -O1 after the build type's flags
+  # wins: fast enough, and it keeps the stack traces readable. -fno-sanitize-recover: a UB report
+  # aborts instead of printing and going on, so it cannot pass unnoticed.
+  target_compile_options(cdpr_core PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                         -fno-omit-frame-pointer -O1 -g)
+  target_link_options(cdpr_core PUBLIC -fsanitize=address,undefined)
+endif()
+
 if(CDPR_BUILD_TESTS)
   add_executable(cdpr_core_tests
     tests/test_main.cpp
@@ -81,6 +97,12 @@ if(CDPR_BUILD_TESTS)
     tests/test_sim_controller.cpp
   )
   target_link_libraries(cdpr_core_tests PRIVATE cdpr::core)
+  if(CDPR_SANITIZE)
+    # alloc_counter.cpp defines malloc itself (forwarding to glibc), which would replace ASan's
+    # malloc and break it; the sanitizer build counts through ASan's allocation hook instead.
+    set_source_files_properties(tests/alloc_counter.cpp PROPERTIES HEADER_FILE_ONLY ON)
+    target_sources(cdpr_core_tests PRIVATE tests/alloc_counter_sanitizer.cpp)
+  endif()
   add_executable(cdpr_example_controller_loop examples/controller_loop.cpp)  # run by the tests
   target_link_libraries(cdpr_example_controller_loop PRIVATE cdpr::core)
 endif()
@@ -90,4 +112,16 @@ if(CDPR_BUILD_BENCHMARKS)
   target_link_libraries(cdpr_bench PRIVATE cdpr::core)
   add_executable(cdpr_bench_sim bench/bench_sim.cpp)
   target_link_libraries(cdpr_bench_sim PRIVATE cdpr::core)
+endif()
+
+# The real-time contract, measured (cpp/tests/rt_contract.cpp): allocations, exceptions and
+# result promises over many calls of every real-time entry point. Run by tests/test_cpp_core.py.
+if(CDPR_BUILD_TESTS)
+  add_executable(cdpr_rt_contract tests/rt_contract.cpp tests/exception_counter.cpp)
+  if(CDPR_SANITIZE)
+    target_sources(cdpr_rt_contract PRIVATE tests/alloc_counter_sanitizer.cpp)
+  else()
+    target_sources(cdpr_rt_contract PRIVATE tests/alloc_counter.cpp)
+  endif()
+  target_link_libraries(cdpr_rt_contract PRIVATE cdpr::core ${CMAKE_DL_LIBS})  # dlsym
 endif()
