@@ -63,15 +63,32 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 if(CDPR_SANITIZE)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    message(FATAL_ERROR "CDPR_SANITIZE needs GCC or Clang (-fsanitize=address,undefined)")
+  # A compiler without the sanitizer runtimes (libasan, libubsan) fails here, with this message,
+  # which tests/test_cpp_core.py reads to skip rather than fail.
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-fsanitize=address,undefined")
+  set(CMAKE_REQUIRED_LINK_OPTIONS "-fsanitize=address,undefined")
+  check_cxx_source_compiles("int main() { return 0; }" CDPR_SANITIZERS_LINK)
+  unset(CMAKE_REQUIRED_FLAGS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(NOT CDPR_SANITIZERS_LINK)
+    message(FATAL_ERROR "CDPR_SANITIZE: the compiler cannot link a program with -fsanitize=address,undefined "
+                        "(no sanitizer runtime: install libasan and libubsan for this compiler)")
   endif()
-  # PUBLIC: the tests' own code and the core's inline headers (Eigen included) are instrumented
-  # too, and every executable links the sanitizer runtimes. -O1 after the build type's flags
-  # wins: fast enough, and it keeps the stack traces readable. -fno-sanitize-recover: a UB report
-  # aborts instead of printing and going on, so it cannot pass unnoticed.
-  target_compile_options(cdpr_core PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=undefined
-                         -fno-omit-frame-pointer -O1 -g)
+  # After the build type's flags, so these win: -O1 is fast enough and keeps the reports
+  # readable; -g1 (line tables) gives every report its file:line, where full -g makes GCC's
+  # variable tracking take about 4x as long on the large test files. -fno-sanitize-recover: a UB
+  # report aborts instead of printing and going on, so it cannot pass unnoticed (ASan always stops
+  # at its first report).
+  set(CDPR_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+      -O1 -g1)
+  # The core itself with every check. The code that links it (the tests; the core's inline
+  # headers and Eigen as instantiated there) with every check but UBSan's null and alignment
+  # ones, which are most of the compile time on the Eigen-heavy test files (43 s -> 25 s for
+  # test_polygon.cpp) and add little there: a null dereference still stops the run (ASan reports
+  # the SEGV), and Eigen's own assertions (Debug) check the alignment of its fixed-size objects.
+  target_compile_options(cdpr_core PRIVATE ${CDPR_SANITIZE_FLAGS})
+  target_compile_options(cdpr_core INTERFACE ${CDPR_SANITIZE_FLAGS} -fno-sanitize=null,alignment)
   target_link_options(cdpr_core PUBLIC -fsanitize=address,undefined)
 endif()
 

@@ -10,6 +10,24 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "build" / "cpp-tests"
+SANITIZE_BUILD = ROOT / "build" / "cpp-sanitize"
+
+# Calls per entry point of cdpr_rt_contract in CI (a few seconds; docs/testing.md has the full run).
+RT_CONTRACT_SOLVES = 2000
+RT_CONTRACT_SOLVES_SANITIZED = 100
+
+# Any sanitizer report ends the run with this exit code (ASan, LeakSanitizer and, through
+# -fno-sanitize-recover, UBSan), so that it cannot be mistaken for a failed test (exit 1).
+SANITIZER_EXIT = 86
+SANITIZER_ENV = {
+    "ASAN_OPTIONS": f"halt_on_error=1:exitcode={SANITIZER_EXIT}:detect_leaks=1:detect_stack_use_after_return=1:"
+                    "check_initialization_order=1:strict_init_order=1",
+    "UBSAN_OPTIONS": f"halt_on_error=1:exitcode={SANITIZER_EXIT}:print_stacktrace=1",
+}
+SANITIZER_REPORTS = ("ERROR: AddressSanitizer", "ERROR: LeakSanitizer", "runtime error:", "SUMMARY: UndefinedBehavior")
+# What LeakSanitizer prints when it cannot stop the process's threads (it needs ptrace, which some
+# containers forbid): the run is then repeated without leak detection, and the test says so.
+LSAN_UNAVAILABLE = ("LeakSanitizer has encountered a fatal error", "LeakSanitizer does not work under ptrace")
 
 
 @pytest.fixture(scope="session")
@@ -66,3 +84,92 @@ def test_cpp_controller_loop_example_matches_simulate(cpp_build):
     expected = 1e3 * (res.pose[1000, 1] - robot.home_pose[1])
     assert abs(shown - expected) < 1e-5, (shown, expected)
     assert "0 infeasible" in run.stdout
+
+
+def _run_sanitized(args: list, timeout: float) -> subprocess.CompletedProcess:
+    """Runs a program of the sanitizer build, repeating it without leak detection if
+    LeakSanitizer cannot work here (and warning that leaks were not checked)."""
+    env = {**os.environ, **SANITIZER_ENV}
+    run = subprocess.run(args, capture_output=True, text=True, timeout=timeout, env=env)
+    if any(m in run.stderr for m in LSAN_UNAVAILABLE):
+        import warnings
+
+        warnings.warn("LeakSanitizer is unavailable here (no ptrace): leaks not checked, ASan and UBSan still on")
+        env["ASAN_OPTIONS"] = env["ASAN_OPTIONS"].replace("detect_leaks=1", "detect_leaks=0")
+        run = subprocess.run(args, capture_output=True, text=True, timeout=timeout, env=env)
+    return run
+
+
+def _assert_no_sanitizer_report(run: subprocess.CompletedProcess) -> None:
+    output = run.stderr + run.stdout
+    starts = [output.find(m) for m in SANITIZER_REPORTS if m in output]
+    # The report from its first line (ASan's shadow-memory legend at the end says little).
+    excerpt = output[max(0, min(starts) - 200):][:6000] if starts else run.stderr[-6000:]
+    assert run.returncode != SANITIZER_EXIT and not starts, f"sanitizer report (exit {run.returncode}):\n{excerpt}"
+
+
+@pytest.fixture(scope="session")
+def sanitize_build() -> Path:
+    # The second build type: the core and its C++ tests with AddressSanitizer and
+    # UndefinedBehaviorSanitizer (CDPR_SANITIZE, cpp/CMakeLists.txt). Debug, so that Eigen's own
+    # range and size assertions are on as well (they see out-of-range accesses inside fixed-size
+    # storage, which ASan cannot); only the two programs run below are built.
+    cmake = shutil.which("cmake")
+    assert cmake, "cmake not found: install the test extras (pip install .[test])"
+    generator = ["-G", "Ninja"] if shutil.which("ninja") and not (SANITIZE_BUILD / "Makefile").exists() else []
+    configure = subprocess.run([cmake, "-S", str(ROOT / "cpp"), "-B", str(SANITIZE_BUILD), "-DCMAKE_BUILD_TYPE=Debug",
+                                "-DCDPR_SANITIZE=ON", "-DCDPR_BUILD_BENCHMARKS=OFF",
+                                f"-DPython3_EXECUTABLE={sys.executable}", *generator], capture_output=True, text=True)
+    if configure.returncode != 0 and "CDPR_SANITIZE: the compiler cannot link" in configure.stdout + configure.stderr:
+        pytest.skip("the C++ compiler has no AddressSanitizer/UBSan runtime (libasan, libubsan): "
+                    "sanitizer build not possible here")
+    assert configure.returncode == 0, configure.stdout[-4000:] + configure.stderr[-4000:]
+    build = subprocess.run([cmake, "--build", str(SANITIZE_BUILD), "--parallel", str(os.cpu_count() or 2),
+                            "--target", "cdpr_core_tests", "cdpr_rt_contract"], capture_output=True, text=True)
+    assert build.returncode == 0, build.stdout[-4000:] + build.stderr[-4000:]
+    return SANITIZE_BUILD
+
+
+def test_cpp_core_tests_under_sanitizers(sanitize_build):
+    run = _run_sanitized([str(sanitize_build / "cdpr_core_tests")], timeout=900)
+    print(run.stdout[-3000:])
+    _assert_no_sanitizer_report(run)
+    assert run.returncode == 0, run.stdout[-6000:] + run.stderr[-3000:]
+    assert " 0 failed" in run.stdout.splitlines()[-1]
+
+
+def test_rt_contract(cpp_build):
+    # Every real-time entry point on random, infeasible, singular, non-finite and out-of-range
+    # inputs: no allocation, no exception, and what each result promises (cpp/tests/rt_contract.cpp).
+    run = subprocess.run([str(cpp_build / "cdpr_rt_contract"), "--solves", str(RT_CONTRACT_SOLVES)],
+                         capture_output=True, text=True, timeout=600)
+    print(run.stdout)
+    assert run.returncode == 0, run.stdout[-8000:] + run.stderr[-2000:]
+    assert "contract held: 0 allocations, 0 exceptions, 0 breaches" in run.stdout
+
+
+@pytest.mark.parametrize("inject, shown", [
+    ("allocation", " allocation(s)"),
+    ("exception", " exception(s) thrown, 1 created"),
+    ("message", 'Ok with a message: "injected'),
+])
+def test_rt_contract_detects_a_breach(cpp_build, inject, shown):
+    # The counters and checks can fail: a deliberate allocation, caught throw or wrong message
+    # inside the measured calls of the first entry point must be reported and fail the run.
+    run = subprocess.run([str(cpp_build / "cdpr_rt_contract"), "--solves", "200", "--inject", inject],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 1, run.stdout[-4000:] + run.stderr[-2000:]
+    assert any(line.startswith("BREACH sotda/vertices") and shown in line for line in run.stdout.splitlines()), \
+        run.stdout[-4000:]
+    assert "CONTRACT BROKEN" in run.stdout
+
+
+def test_rt_contract_under_sanitizers(sanitize_build):
+    # The same calls with ASan and UBSan: no memory error or undefined behaviour on any of those
+    # inputs (contract breaches themselves are test_rt_contract's to report).
+    run = _run_sanitized([str(sanitize_build / "cdpr_rt_contract"), "--solves", str(RT_CONTRACT_SOLVES_SANITIZED)],
+                         timeout=600)
+    print(run.stdout)
+    _assert_no_sanitizer_report(run)
+    assert run.returncode in (0, 1), run.stdout[-4000:] + run.stderr[-4000:]
+    assert "entry points x" in run.stdout.splitlines()[-1]  # it ran to the end

@@ -265,6 +265,7 @@ struct Row {
   std::vector<std::string> first_overflows;
   double seconds = 0.0;
   double max_us = 0.0;
+  std::string slowest;  // the call that took max_us
   std::vector<std::string> first_breaches;  // the first few, for the report
 
   void breach(Kind kind, const std::string& what) {
@@ -306,7 +307,10 @@ void measure(Row& row, const std::string& where, F&& call) {
   const double us = std::chrono::duration<double, std::micro>(Meter::clock::now() - meter.start).count();
   const std::size_t a = meter.alloc.count(), t = meter.exc.thrown(), o = meter.exc.allocated();
   row.seconds += 1e-6 * us;
-  if (us > row.max_us) row.max_us = us;
+  if (us > row.max_us) {
+    row.max_us = us;
+    row.slowest = where;
+  }
   ++row.calls;
   if (a) {
     row.allocations += static_cast<long>(a);
@@ -832,6 +836,8 @@ int main(int argc, char** argv) {
     exceptions += r.exceptions + r.exception_objects;
     breaches += r.breaches;
   }
+  std::printf("\nslowest call of each entry point:\n");
+  for (const Row& r : rows) std::printf("  %-24s %9.1f us  %s\n", r.name.c_str(), r.max_us, r.slowest.c_str());
   if (breaches) {
     std::printf("\nbreaches by kind:\n%-24s", "entry point");
     for (int k = 0; k < kKindCount; ++k) std::printf(" %10s", kind_label(k));
