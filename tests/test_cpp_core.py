@@ -149,18 +149,20 @@ def test_rt_contract(cpp_build):
 
 
 @pytest.mark.parametrize("inject, shown", [
-    ("allocation", " allocation(s)"),
-    ("exception", " exception(s) thrown, 1 created"),
-    ("message", 'Ok with a message: "injected'),
+    ("allocation", ["1 allocation(s)"]),
+    ("exception", ["1 exception(s) thrown, 1 created"]),
+    ("message", ['Ok with a message: "injected', " with an empty message"]),
 ])
 def test_rt_contract_detects_a_breach(cpp_build, inject, shown):
-    # The counters and checks can fail: a deliberate allocation, caught throw or wrong message
-    # inside the measured calls of the first entry point must be reported and fail the run.
+    # The counters and checks can fail: a deliberate allocation, caught throw or a message that
+    # contradicts the status, inside measured calls of the first entry point (tagged [injected]),
+    # must be reported and fail the run.
     run = subprocess.run([str(cpp_build / "cdpr_rt_contract"), "--solves", "200", "--inject", inject],
                          capture_output=True, text=True, timeout=300)
     assert run.returncode == 1, run.stdout[-4000:] + run.stderr[-2000:]
-    assert any(line.startswith("BREACH sotda/vertices") and shown in line for line in run.stdout.splitlines()), \
-        run.stdout[-4000:]
+    injected = [line for line in run.stdout.splitlines() if line.startswith("BREACH sotda/vertices")
+                and "[injected]" in line]
+    assert any(any(s in line for s in shown) for line in injected), run.stdout[-4000:]
     assert "CONTRACT BROKEN" in run.stdout
 
 

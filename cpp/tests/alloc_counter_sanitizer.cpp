@@ -10,14 +10,15 @@
 
 #include "alloc_counter.hpp"
 
-#if !defined(__SANITIZE_ADDRESS__)
-#if defined(__has_feature)
+// GCC says -fsanitize=address by __SANITIZE_ADDRESS__, Clang by __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define CDPR_TEST_ASAN 1
+#elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
-#define __SANITIZE_ADDRESS__ 1
+#define CDPR_TEST_ASAN 1
 #endif
 #endif
-#endif
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(CDPR_TEST_ASAN)
 #error "alloc_counter_sanitizer.cpp is for builds with -fsanitize=address (CDPR_SANITIZE=ON)"
 #endif
 

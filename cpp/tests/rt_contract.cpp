@@ -20,8 +20,8 @@
 // Prints one row per entry point and exits 1 on any allocation, exception or breach.
 //
 // --inject deliberately breaks the contract once per 97 calls of the first row (an allocation, a
-// caught throw, or an Ok result's message replaced by a non-empty one), to show that each
-// counter and check can fail.
+// caught throw, or a message that contradicts the status: non-empty when Ok, empty otherwise),
+// to show that each counter and check can fail; those calls are tagged [injected].
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -240,6 +240,9 @@ void tda_input(const TestRobot& tr, Category cat, Rng& rng, VecN& q, VecN& we) {
 // ---------------------------------------------------------------------------------------------
 // Rows of the table.
 
+// Marks the calls --inject breaks (their breaches are all listed).
+const char* const kInjectedTag = " [injected]";
+
 // What a breach broke (a column each in the breakdown printed after the table).
 enum class Kind { Allocation, Exception, Status, Message, NonFinite, Limits, NotZeroed };
 constexpr int kKindCount = 7;
@@ -271,8 +274,9 @@ struct Row {
   void breach(Kind kind, const std::string& what) {
     ++breaches;
     ++by_kind[static_cast<int>(kind)];
-    // The first few of each kind, for the report.
-    if (by_kind[static_cast<int>(kind)] <= 3) first_breaches.push_back(what);
+    // The first few of each kind, for the report, and every one of a call broken on purpose.
+    if (by_kind[static_cast<int>(kind)] <= 3 || what.find(kInjectedTag) != std::string::npos)
+      first_breaches.push_back(what);
   }
   // A non-finite output for finite inputs: a breach, or an overflow note for extreme inputs.
   void non_finite_output(bool extreme, const std::string& what) {
@@ -343,8 +347,8 @@ void inject_breach(TdaResult& res) {
       } catch (const std::exception&) {
       }
       break;
-    case Inject::Message:
-      if (res.status == Status::Ok) res.message = "injected: an Ok result with a message";
+    case Inject::Message:  // a message that contradicts the status
+      res.message = res.status == Status::Ok ? "injected: an Ok result with a message" : kNoMessage;
       break;
   }
 }
@@ -432,9 +436,10 @@ void run_tda(Row& row, std::vector<TestRobot>& pool, TdaMethod method, SotdaMode
     }
     const bool inputs_finite = all_finite(q) && all_finite(we);
     const bool extreme = inputs_finite && std::max(q.cwiseAbs().maxCoeff(), we.cwiseAbs().maxCoeff()) > 1e100;
-    const std::string where = describe(tr, cat, k) + (by_geometry ? " [geometry]" : " [pose]");
-    Status st = Status::InvalidInput;
     const bool inject_now = inject && k % 97 == 13;
+    const std::string where =
+        describe(tr, cat, k) + (by_geometry ? " [geometry]" : " [pose]") + (inject_now ? kInjectedTag : "");
+    Status st = Status::InvalidInput;
     // A sentinel in the result: a message still pointing at it after the call was not set by
     // this call (a stale message from an earlier solve, which may say something else).
     res.message = kStale;
