@@ -414,7 +414,15 @@ void run_tda(Row& row, std::vector<TestRobot>& pool, TdaMethod method, SotdaMode
       switch (rng.below(8)) {
         case 0: settings.sotda.nu = rng.chance(0.5) ? 1.5 : kNaN; break;
         case 1: settings.sotda.direction = rng.chance(0.5) ? Vec3::Zero() : Vec3(kNaN, 0, 1); break;
-        case 2: settings.sotda.grid = rng.chance(0.5) ? 1 : 100000; break;
+        case 2: {
+          // Outside [2, sqrt(capacity)], which sotda.hpp makes InvalidInput. Optimal mode gets
+          // just one past the top only: it runs grid^2 samples, so an accepted 100000 takes hours.
+          const int capacity = tr.tda->sotda_solver().capacity();
+          int top = 1;
+          while ((top + 1) * (top + 1) <= capacity) ++top;
+          settings.sotda.grid = rng.chance(0.5) ? 1 : mode == SotdaMode::Optimal ? top + 1 : 100000;
+          break;
+        }
         case 3: settings.qp.max_iterations = 0; settings.lp.max_iterations = 0; break;
         case 4: settings.qp.tolerance = kNaN; settings.lp.tolerance = -1.0; break;
         case 5: settings.dykstra.max_iterations = 0; settings.gradient.p = 1.0; break;
@@ -436,7 +444,7 @@ void run_tda(Row& row, std::vector<TestRobot>& pool, TdaMethod method, SotdaMode
     }
     const bool inputs_finite = all_finite(q) && all_finite(we);
     const bool extreme = inputs_finite && std::max(q.cwiseAbs().maxCoeff(), we.cwiseAbs().maxCoeff()) > 1e100;
-    const bool inject_now = inject && k % 97 == 13;
+    const bool inject_now = inject && g_inject != Inject::None && k % 97 == 13;
     const std::string where =
         describe(tr, cat, k) + (by_geometry ? " [geometry]" : " [pose]") + (inject_now ? kInjectedTag : "");
     Status st = Status::InvalidInput;
@@ -474,6 +482,14 @@ void run_tda(Row& row, std::vector<TestRobot>& pool, TdaMethod method, SotdaMode
     if ((st == Status::Singular || st == Status::InvalidInput) && res.tensions.cwiseAbs().maxCoeff() != 0.0)
       row.breach(Kind::NotZeroed, where + ": " + to_string(st) + " with non-zero tensions");
     if (method == TdaMethod::Sotda) {
+      // SotdaSolver::solve: "grid < 2 or grid^2 > capacity" is InvalidInput (checked for the two
+      // modes that use the grid, when the solve went on to a result: a Singular geometry may be
+      // found first).
+      const int grid = settings.sotda.grid, capacity = tr.tda->sotda_solver().capacity();
+      if ((mode == SotdaMode::Grid || mode == SotdaMode::Optimal) && (grid < 2 || grid > capacity / grid) &&
+          (st == Status::Ok || st == Status::Infeasible || st == Status::NotConverged))
+        row.breach(Kind::Status, where + ": grid " + std::to_string(grid) + " (capacity " + std::to_string(capacity) +
+                                     ") accepted, " + to_string(st));
       const SotdaResult& so = tr.tda->sotda();
       // The pose overload's InvalidInput (bad pose or wrench) is decided before SOTDA runs.
       const bool sotda_ran = so.status == st;
