@@ -1,4 +1,6 @@
-"""Builds the C++ core on its own (cpp/CMakeLists.txt, no Python in it) and runs its C++ tests."""
+"""Builds the C++ core on its own (cpp/CMakeLists.txt, no Python in it) and runs its C++ tests, in
+Release and with AddressSanitizer + UBSan (CDPR_SANITIZE), and the real-time contract
+(cdpr_rt_contract) in both; see docs/testing.md."""
 
 import os
 import shutil
