@@ -7,7 +7,7 @@ project(cdpr_core LANGUAGES CXX)
 option(CDPR_BUILD_TESTS "Build the C++ tests" ${PROJECT_IS_TOP_LEVEL})
 option(CDPR_BUILD_BENCHMARKS "Build the C++ benchmarks" ${PROJECT_IS_TOP_LEVEL})
 # A second build type for the tests: AddressSanitizer + UndefinedBehaviorSanitizer on the library
-# and everything that links it (-O1 -g, any report aborts the run). See docs/testing.md.
+# and everything that links it (-O1 -g1, any report aborts the run). See docs/testing.md.
 option(CDPR_SANITIZE "Build with -fsanitize=address,undefined (tests only; not for the Python module)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
