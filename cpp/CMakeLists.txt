@@ -13,6 +13,9 @@ else()
 endif()
 option(CDPR_BUILD_TESTS "Build the C++ tests" ${CDPR_TOP_LEVEL})
 option(CDPR_BUILD_BENCHMARKS "Build the C++ benchmarks" ${CDPR_TOP_LEVEL})
+# A second build type for the tests: AddressSanitizer + UndefinedBehaviorSanitizer on the library
+# and everything that links it (-O1 -g1, any report aborts the run). See docs/testing.md.
+option(CDPR_SANITIZE "Build with -fsanitize=address,undefined (tests only; not for the Python module)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -66,6 +69,36 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(cdpr_core PRIVATE -Wall -Wextra)
 endif()
 
+if(CDPR_SANITIZE)
+  # A compiler without the sanitizer runtimes (libasan, libubsan) fails here, with this message,
+  # which tests/test_cpp_core.py reads to skip rather than fail.
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-fsanitize=address,undefined")
+  set(CMAKE_REQUIRED_LINK_OPTIONS "-fsanitize=address,undefined")
+  check_cxx_source_compiles("int main() { return 0; }" CDPR_SANITIZERS_LINK)
+  unset(CMAKE_REQUIRED_FLAGS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(NOT CDPR_SANITIZERS_LINK)
+    message(FATAL_ERROR "CDPR_SANITIZE: the compiler cannot link a program with -fsanitize=address,undefined "
+                        "(no sanitizer runtime: install libasan and libubsan for this compiler)")
+  endif()
+  # After the build type's flags, so these win: -O1 is fast enough and keeps the reports
+  # readable; -g1 (line tables) gives every report its file:line, where full -g makes GCC's
+  # variable tracking take about 4x as long on the large test files. -fno-sanitize-recover: a UB
+  # report aborts instead of printing and going on, so it cannot pass unnoticed (ASan always stops
+  # at its first report).
+  set(CDPR_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+      -O1 -g1)
+  # The core itself with every check. The code that links it (the tests; the core's inline
+  # headers and Eigen as instantiated there) with every check but UBSan's null and alignment
+  # ones, which are most of the compile time on the Eigen-heavy test files (43 s -> 25 s for
+  # test_polygon.cpp) and add little there: a null dereference still stops the run (ASan reports
+  # the SEGV), and Eigen's own assertions (Debug) check the alignment of its fixed-size objects.
+  target_compile_options(cdpr_core PRIVATE ${CDPR_SANITIZE_FLAGS})
+  target_compile_options(cdpr_core INTERFACE ${CDPR_SANITIZE_FLAGS} -fno-sanitize=null,alignment)
+  target_link_options(cdpr_core PUBLIC -fsanitize=address,undefined)
+endif()
+
 if(CDPR_BUILD_TESTS)
   add_executable(cdpr_core_tests
     tests/test_main.cpp
@@ -88,6 +121,12 @@ if(CDPR_BUILD_TESTS)
     tests/test_sim_controller.cpp
   )
   target_link_libraries(cdpr_core_tests PRIVATE cdpr::core)
+  if(CDPR_SANITIZE)
+    # alloc_counter.cpp defines malloc itself (forwarding to glibc), which would replace ASan's
+    # malloc and break it; the sanitizer build counts through ASan's allocation hook instead.
+    set_source_files_properties(tests/alloc_counter.cpp PROPERTIES HEADER_FILE_ONLY ON)
+    target_sources(cdpr_core_tests PRIVATE tests/alloc_counter_sanitizer.cpp)
+  endif()
   add_executable(cdpr_example_controller_loop examples/controller_loop.cpp)  # run by the tests
   target_link_libraries(cdpr_example_controller_loop PRIVATE cdpr::core)
 endif()
@@ -97,4 +136,16 @@ if(CDPR_BUILD_BENCHMARKS)
   target_link_libraries(cdpr_bench PRIVATE cdpr::core)
   add_executable(cdpr_bench_sim bench/bench_sim.cpp)
   target_link_libraries(cdpr_bench_sim PRIVATE cdpr::core)
+endif()
+
+# The real-time contract, measured (cpp/tests/rt_contract.cpp): allocations, exceptions and
+# result promises over many calls of every real-time entry point. Run by tests/test_cpp_core.py.
+if(CDPR_BUILD_TESTS)
+  add_executable(cdpr_rt_contract tests/rt_contract.cpp tests/exception_counter.cpp)
+  if(CDPR_SANITIZE)
+    target_sources(cdpr_rt_contract PRIVATE tests/alloc_counter_sanitizer.cpp)
+  else()
+    target_sources(cdpr_rt_contract PRIVATE tests/alloc_counter.cpp)
+  endif()
+  target_link_libraries(cdpr_rt_contract PRIVATE cdpr::core ${CMAKE_DL_LIBS})  # dlsym
 endif()
