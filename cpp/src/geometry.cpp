@@ -74,6 +74,9 @@ Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
   const Vec3 mg = robot.mass() * robot.gravity();
   g.wg6.head<3>() = mg;                                                   // w_g = [m g; c x m g]
   g.wg6.tail<3>() = (pose.R * robot.com()).cross(mg);
+  // A pose far beyond double range (|p| ~ 1e155 m and more) overflows l_i = |L_i| to inf, and
+  // u_i = L_i / l_i to 0: finite numbers that mean nothing. Such a pose is not a valid input.
+  if (!all_finite(g.l) || !all_finite(g.wg6)) status = Status::InvalidInput;
   if (n == 6) {  // 3R3T: every row, one contiguous copy
     g.W = g.W6;
     g.wg = g.wg6;
@@ -90,7 +93,7 @@ Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
 Status check_geometry(const Robot& robot, const Geometry& g) {
   const int m = robot.n_cables(), n = robot.dof();
   if (g.W.rows() != n || g.W.cols() != m || g.wg.size() != n || g.W6.cols() != m || g.l.size() != m ||
-      !all_finite(g.W) || !all_finite(g.wg))
+      !all_finite(g.W) || !all_finite(g.wg) || !all_finite(g.l))
     return Status::InvalidInput;
   return g.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular;
 }

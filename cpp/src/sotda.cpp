@@ -366,8 +366,11 @@ const char* SotdaSolver::check_settings(const SotdaSettings& s, int r, int capac
   // The polytope (r >= 3) has vertices only: Grid and Optimal need r <= 2.
   if ((s.mode == SotdaMode::Grid || s.mode == SotdaMode::Optimal) && r > 2)
     return "invalid input: SOTDA modes grid and optimal need redundancy r <= 2 (use vertices or all_vertices)";
-  if (s.mode == SotdaMode::Grid && s.grid < 2) return "invalid input: grid must be at least 2 points per axis";
-  if (s.mode == SotdaMode::Grid && s.grid > capacity / s.grid)
+  // Grid samples grid^2 candidates; Optimal as many interior points (at least 16^2): the same bound
+  // keeps a solve's work within the capacity the solver was built for.
+  const bool gridded = s.mode == SotdaMode::Grid || s.mode == SotdaMode::Optimal;
+  if (gridded && s.grid < 2) return "invalid input: grid must be at least 2 points per axis";
+  if (gridded && s.grid > capacity / s.grid)
     return "invalid input: grid^2 exceeds the solver's candidate capacity (sotda_capacity)";
   return nullptr;
 }

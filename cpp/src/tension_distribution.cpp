@@ -1,5 +1,6 @@
 #include "cdpr/tension_distribution.hpp"
 
+#include <cmath>
 #include <cstring>
 
 namespace cdpr {
@@ -75,6 +76,14 @@ bool reset_result(TdaResult& out, int m) {
 }
 
 Status finish(TdaResult& out, Status st) {
+  // Finite inputs whose numbers overflow (a wrench of 1e300 N, limits near the double range):
+  // the method's arithmetic gave inf or NaN. Not a result: say so, with zero tensions.
+  if (!all_finite(out.tensions) || !std::isfinite(out.residual)) {
+    out.tensions.setZero();
+    out.residual = out.bound_violation = 0.0;
+    out.message = "invalid input: the numbers overflow (a wrench or tension limit far beyond double range)";
+    return out.status = Status::InvalidInput;
+  }
   out.status = st;
   if (st == Status::Ok) out.message = kNoMessage;
   else if (out.message == nullptr || out.message[0] == '\0') out.message = default_message(st);

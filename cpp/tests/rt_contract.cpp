@@ -262,8 +262,8 @@ struct Row {
   long breaches = 0;
   long by_kind[kKindCount] = {0, 0, 0, 0, 0, 0, 0};
   // Finite inputs beyond 1e100 (a 1e300 N wrench, a pose 1e200 m away) whose outputs overflowed
-  // to inf or NaN: reported, not counted as breaches (no robot works at such numbers; the
-  // contract's "finite in, finite out" is checked on every other finite input).
+  // to inf or NaN. The core reports those as InvalidInput ("the numbers overflow"), so a
+  // non-finite output is a breach for them too; the count says how many extreme inputs met it.
   long overflows = 0;
   std::vector<std::string> first_overflows;
   double seconds = 0.0;
@@ -278,11 +278,13 @@ struct Row {
     if (by_kind[static_cast<int>(kind)] <= 3 || what.find(kInjectedTag) != std::string::npos)
       first_breaches.push_back(what);
   }
-  // A non-finite output for finite inputs: a breach, or an overflow note for extreme inputs.
+  // A non-finite output for finite inputs: a breach, extreme inputs included (counted apart).
   void non_finite_output(bool extreme, const std::string& what) {
-    if (!extreme) return breach(Kind::NonFinite, what);
-    ++overflows;
-    if (first_overflows.size() < 3) first_overflows.push_back(what);
+    if (extreme) {
+      ++overflows;
+      if (first_overflows.size() < 3) first_overflows.push_back(what);
+    }
+    breach(Kind::NonFinite, what);
   }
   // The status as a count; a value outside the enum is a breach.
   void count_status(Status s, const std::string& where) {
@@ -774,7 +776,7 @@ std::vector<TestRobot> make_pool(std::mt19937& gen) {
           TdaSettings ts;
           ts.sotda.nu = 0.5;
           tr.controllers.push_back(
-              std::make_unique<Controller>(*tr.robot, cs, method, ts, WinchParameters{}, 1e-3));
+              std::make_unique<Controller>(*tr.robot, cs, method, ts, 1e-3));
           tr.controllers.back()->reset(tr.robot->home_pose(), VecX::Constant(m, d.t_min.maxCoeff() + 1.0));
         }
         ++made;
@@ -873,7 +875,7 @@ int main(int argc, char** argv) {
   for (const Row& r : rows)
     for (const auto& b : r.first_breaches) std::printf("BREACH %s: %s\n", r.name.c_str(), b.c_str());
   for (const Row& r : rows)
-    for (const auto& b : r.first_overflows) std::printf("overflow (not a breach) %s: %s\n", r.name.c_str(), b.c_str());
+    for (const auto& b : r.first_overflows) std::printf("overflow (a breach) %s: %s\n", r.name.c_str(), b.c_str());
   std::printf("%s: %ld allocations, %ld exceptions, %ld breaches in %zu entry points x %ld calls\n",
               breaches ? "CONTRACT BROKEN" : "contract held", allocations, exceptions, breaches, rows.size(), solves);
   return breaches ? 1 : 0;

@@ -24,8 +24,9 @@ struct Geometry {
   VecN wg;   // its pattern rows
 };
 
-// Inverse geometry at q (the pattern's coordinates). Returns InvalidInput for a wrong size or a
-// non-finite coordinate, Singular if a cable has zero length (its direction is undefined).
+// Inverse geometry at q (the pattern's coordinates). Returns InvalidInput for a wrong size, a
+// non-finite coordinate or a pose so far away that the lengths overflow, Singular if a cable has
+// zero length (its direction is undefined).
 Status update_geometry(const Robot& robot, const VecN& q, Geometry& geometry);
 // The same at a pose given as position and rotation (for 3R3T, any rotation matrix).
 Status update_geometry(const Robot& robot, const Pose& pose, Geometry& geometry);

@@ -72,9 +72,9 @@ class SotdaSolver {
   // of the feasible-set solver); Singular (W rank-deficient, a cable of zero length, or K
   // singular at every candidate); InvalidInput (sizes, non-finite numbers, nu outside [0, 1],
   // a direction with no component along the pattern's translations, grid < 2 or
-  // grid^2 > capacity, Grid/Optimal with r > 2). On Singular and InvalidInput every tension,
-  // lam and displacement of the result is zero. out.message says why whenever the status is not
-  // Ok. Allocation-free.
+  // grid^2 > capacity in Grid and Optimal modes, Grid/Optimal with r > 2). On Singular and
+  // InvalidInput every tension, lam and displacement of the result is zero. out.message says why
+  // whenever the status is not Ok. Allocation-free.
   //
   // Optimal mode: (1) every vertex, grid x grid interior samples (grid from settings, at least
   // 16) and 32 samples per edge are evaluated; (2) if d^T dp changes sign between two samples,
