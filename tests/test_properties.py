@@ -70,7 +70,7 @@ settings.register_profile("cdpr-nightly", derandomize=False, database=None, dead
 
 def budget(default: int, nightly: int, shrink: bool = True):
     """The settings of one property: `default` examples in CI, `nightly` in the nightly run.
-    shrink=False skips minimising in CI only (for the xfail properties, whose failures are known:
+    shrink=False skips minimising in CI only (for properties whose failures are known and pinned:
     shrinking them costs a minute); the nightly run always minimises."""
     extra = {}
     if PROFILE == "default" and not shrink:
@@ -464,9 +464,6 @@ def test_barycenter_is_inside_the_feasible_set(case):
 STEP = 1e-4  # m and rad: the largest component of one step of the path
 STEPS = 25
 H = 0.1      # finite-difference step, in steps
-# The r >= 3 continuity properties fail on main: a known defect, being fixed on another branch.
-R3_XFAIL = pytest.mark.xfail(strict=False, raises=AssertionError,
-                             reason="r >= 3 vertex-mean barycenter, issue 11 §4; fixed on the numerics branch")
 
 
 @st.composite
@@ -555,8 +552,7 @@ def test_barycenter_is_continuous_along_small_pose_steps(data):
     _continuity_barycenter(data)
 
 
-@R3_XFAIL
-@budget(default=25, nightly=800, shrink=False)
+@budget(default=25, nightly=800)
 @given(paths((3, 4)))
 def test_barycenter_is_continuous_along_small_pose_steps_r3(data):
     """r >= 3: the same property. The volume centroid is continuous; the vertex mean cdpr uses
@@ -628,8 +624,7 @@ def test_sotda_is_continuous_along_small_pose_steps(data):
     _continuity_sotda(data)
 
 
-@R3_XFAIL
-@budget(default=15, nightly=500, shrink=False)
+@budget(default=15, nightly=500)
 @given(paths((3, 4)))
 def test_sotda_is_continuous_along_small_pose_steps_r3(data):
     """r >= 3: the same property; t_IS inherits the barycenter's jumps."""
@@ -703,20 +698,19 @@ def test_pinned_optimally_safe_agrees_on_feasibility(_):
     test_exact_methods_agree_on_feasibility.hypothesis.inner_test(_optimally_safe_singular())
 
 
-@R3_XFAIL
 @pinned
 @given(st.just(None))
 def test_pinned_r3_barycenter_jump(_):
-    """The vertex-mean barycenter jumps 0.72 N (t_max = 9 N) in one 0.1 mrad step."""
+    """The former vertex-mean barycenter jumped 0.72 N (t_max = 9 N) in one 0.1 mrad step, where
+    the vertex count went 12 -> 10; the volume centroid moves 0.007 N there."""
     _continuity_barycenter(_r3_path([1.0, 0.75, 1.0], [0.28125, 0.1875, 0.125], 9.0, [0.075, 0, 1, 0, 0, 0]))
 
 
-@R3_XFAIL
 @pinned
 @given(st.just(None))
 def test_pinned_r3_sotda_jump(_):
-    """SOTDA's t_IS (nu = 0.5) jumps 3.46 N (t_max = 63 N) in one 0.1 mrad step: (1 - nu) times
-    the vertex-mean barycenter's jump; the SO candidate does not switch."""
+    """SOTDA's t_IS (nu = 0.5) jumped 3.46 N (t_max = 63 N) in one 0.1 mrad step with the former
+    vertex-mean barycenter ((1 - nu) times its jump; the SO candidate does not switch)."""
     _continuity_sotda(_r3_path([1.5, 1.0, 1.0], [0.25, 0.25, 0.125], 63.0, [0.0, 0, 1, 0, 0, 0]))
 
 

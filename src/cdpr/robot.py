@@ -99,7 +99,7 @@ class Robot:
         """A RobotWarning when the robot loads (its description is valid) but will not work as
         it stands: a home pose that is singular or cannot be held under gravity (solve, polygon
         and simulate fail there), or tension limits above what its winches give."""
-        from cdpr.solve import feasible_set
+        from cdpr.solve import TensionDistribution
 
         where = self._spec.origin or self.name
         cap = self.winch.max_tension
@@ -107,15 +107,17 @@ class Robot:
             warnings.warn(f"{where}: t_max reaches {self.t_max.max():g} N but the winches give at most {cap:.4g} N "
                           "(G torque_limit / r): tensions above that are commanded but not delivered; give the "
                           "robot its winch (robot file 'winch' section)", RobotWarning, stacklevel=4)
-        fs = feasible_set(self, self.home_pose, np.zeros(self.dof))
-        if fs.status == "singular":
-            warnings.warn(f"{where}: the home pose is singular ({fs.message.removeprefix('singular: ')}); "
+        # The margin LP decides feasibility for any redundancy (the feasible set's vertices only up
+        # to r = 4); a square robot (r = 0) has one tension set, the barycenter's.
+        method = "optimally_safe" if self.redundancy >= 1 else "barycenter"
+        sol = TensionDistribution(self).solve(self.home_pose, np.zeros(self.dof), method)
+        if sol.status == "singular":
+            warnings.warn(f"{where}: the home pose is singular ({sol.message.removeprefix('singular: ')}); "
                           "no tension distribution exists there", RobotWarning, stacklevel=4)
-        elif fs.status == "infeasible":
-            excess = np.max(np.maximum(self.t_min - fs.barycenter_tensions, fs.barycenter_tensions - self.t_max))
+        elif sol.status == "infeasible":
             warnings.warn(f"{where}: no tensions within [t_min, t_max] hold the platform at its home pose under "
-                          f"gravity (the least-violating ones exceed a limit by {excess:.3g} N)", RobotWarning,
-                          stacklevel=4)
+                          f"gravity (the least-violating ones exceed a limit by {sol.bound_violation:.3g} N)",
+                          RobotWarning, stacklevel=4)
 
     def __setattr__(self, key: str, value: Any) -> None:
         raise AttributeError("a Robot is immutable; build a new one instead")

@@ -6,7 +6,11 @@
 namespace cdpr {
 
 namespace {
-constexpr double kPivotTol = 1e-11;       // |alpha_i| below this is not a pivot (columns are O(1))
+// alpha_i below kPivotTol max(1, |alpha|_inf) is not a pivot (the columns are O(1)). A degenerate
+// pivot (basic value 0) on an entry of 1e-10, rounding of an exact zero, made the next basis
+// singular to working precision: optimally_safe said "singular" for a W of condition 1.3 with a
+// 5.75 N margin (a 3T robot 1 um off a symmetric pose, three bounds meeting at the optimum).
+constexpr double kPivotTol = 1e-9;
 constexpr double kRatioTieTol = 1e-12;    // ratios this close are ties (Bland: lowest index wins)
 constexpr double kPhaseOneCostTol = 1e-11;  // phase-1 reduced costs are unitless and O(1)
 constexpr double kSingularTol = 1e-13;    // LU pivot relative to the basis' largest entry
@@ -24,6 +28,7 @@ InequalityLp::InequalityLp(int d, int rows)
       cost_(rows + d),
       basis_(d),
       is_basic_(rows + d),
+      rejected_(Eigen::VectorXi::Zero(rows)),
       basis_rows_(d),
       perm_(d),
       lu_(d, d),
@@ -101,39 +106,73 @@ void InequalityLp::compute_multipliers() {
   solve_basis_transpose(pi_);
 }
 
-LpOutcome InequalityLp::run(Phase phase, int max_iterations, double reduced_cost_tol) {
-  for (;;) {
-    if (!factor()) return LpOutcome::Singular;
-    compute_multipliers();
-    // Bland's rule, entering variable: the lowest-index structural column with d_j < 0.
-    // Artificial columns never (re-)enter.
-    int enter = -1;
-    for (int j = 0; j < rows_ && enter < 0; ++j) {
-      if (is_basic_(j)) continue;
-      const double dj = cost_(j) - E_.col(j).dot(pi_);
-      if (dj < -reduced_cost_tol) enter = j;
+// Ratio test on alpha_ (the entering column in the basis) and yB_ (the basic values): the basis
+// position that leaves, or -1 when no entry of alpha_ is a pivot. Among ties the basic variable
+// of lowest index leaves (Bland).
+int InequalityLp::ratio_test() const {
+  int leave = -1;
+  double best = std::numeric_limits<double>::infinity();
+  const double pivot_tol = kPivotTol * std::fmax(1.0, alpha_.cwiseAbs().maxCoeff());
+  for (int i = 0; i < d_; ++i) {
+    if (!(alpha_(i) > pivot_tol)) continue;
+    const double ratio = std::fmax(yB_(i), 0.0) / alpha_(i);
+    if (leave < 0 || ratio < best - kRatioTieTol) {
+      best = ratio;
+      leave = i;
+    } else if (ratio <= best + kRatioTieTol && basis_(i) < basis_(leave)) {
+      best = std::fmin(best, ratio);
+      leave = i;
     }
-    if (enter < 0) return LpOutcome::Optimal;
-    if (iterations_ >= max_iterations) return LpOutcome::IterationLimit;
+  }
+  return leave;
+}
+
+LpOutcome InequalityLp::run(Phase phase, int max_iterations, double reduced_cost_tol) {
+  // The last pivot, to take back when it leaves a basis singular to working precision: on a
+  // degenerate vertex a pivot of 1e-8 (real, not rounding) can follow one of 1e-8, and their
+  // product is below the LU's threshold. Its entering column is then passed over at that basis.
+  int undo_position = -1, undo_variable = -1, undo_enter = -1;
+  rejected_.setZero();
+  for (;;) {
+    if (!factor()) {
+      if (undo_position < 0) return LpOutcome::Singular;
+      is_basic_(basis_(undo_position)) = 0;
+      basis_(undo_position) = undo_variable;
+      is_basic_(undo_variable) = 1;
+      rejected_(undo_enter) = 1;
+      undo_position = -1;
+      --iterations_;
+      if (!factor()) return LpOutcome::Singular;
+    } else if (undo_position >= 0) {
+      rejected_.setZero();  // a new basis: every column may enter again
+    }
+    compute_multipliers();
     yB_ = g_;
     solve_basis(yB_);
-    load_column(enter, alpha_);
-    solve_basis(alpha_);
-    // Ratio test; among ties the basic variable of lowest index leaves (Bland).
-    int leave = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < d_; ++i) {
-      if (!(alpha_(i) > kPivotTol)) continue;
-      const double ratio = std::fmax(yB_(i), 0.0) / alpha_(i);
-      if (leave < 0 || ratio < best - kRatioTieTol) {
-        best = ratio;
-        leave = i;
-      } else if (ratio <= best + kRatioTieTol && basis_(i) < basis_(leave)) {
-        best = std::fmin(best, ratio);
-        leave = i;
-      }
+    // Bland's rule, entering variable: the lowest-index structural column with d_j < 0 (and, in
+    // phase 1, a pivot: see below). Artificial columns never (re-)enter.
+    int enter = -1, leave = -1;
+    for (int j = 0; j < rows_ && enter < 0; ++j) {
+      if (is_basic_(j) || rejected_(j)) continue;
+      const double dj = cost_(j) - E_.col(j).dot(pi_);
+      if (!(dj < -reduced_cost_tol)) continue;
+      if (iterations_ >= max_iterations) return LpOutcome::IterationLimit;
+      load_column(j, alpha_);
+      solve_basis(alpha_);
+      leave = ratio_test();
+      // No pivot above kPivotTol: in phase 2, (D) is unbounded along this column ((P) is
+      // infeasible). Phase 1's objective is bounded below by 0, so there the column's descent
+      // lies in entries too small to pivot on: rounding, on a degenerate vertex (several bounds
+      // meeting at (P)'s optimum). It is passed over for the next candidate, instead of
+      // reporting a singular basis for a well-conditioned problem.
+      if (leave < 0 && phase == Phase::One) continue;
+      enter = j;
     }
-    if (leave < 0) return phase == Phase::Two ? LpOutcome::Infeasible : LpOutcome::Singular;
+    if (enter < 0) return LpOutcome::Optimal;
+    if (leave < 0) return LpOutcome::Infeasible;
+    undo_position = leave;
+    undo_variable = basis_(leave);
+    undo_enter = enter;
     is_basic_(basis_(leave)) = 0;
     basis_(leave) = enter;
     is_basic_(enter) = 1;

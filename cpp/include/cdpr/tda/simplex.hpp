@@ -55,6 +55,7 @@ class InequalityLp {
   void solve_basis_transpose(VecX& v) const;  // v <- B^{-T} v
   void load_column(int j, VecX& out) const;  // column j of [E  I]
   void compute_multipliers();               // pi_ from the current basis and cost_
+  int ratio_test() const;                   // the leaving basis position for alpha_, or -1
 
   int d_, rows_;
   int iterations_ = 0;
@@ -64,6 +65,7 @@ class InequalityLp {
   VecX cost_;              // rows + d: the current phase's costs
   Eigen::VectorXi basis_;  // d: variable index at each basis position
   Eigen::VectorXi is_basic_;  // rows + d: 1 if basic
+  Eigen::VectorXi rejected_;  // rows: 1 for a column whose pivot left the current basis singular
   Eigen::VectorXi basis_rows_;
   Eigen::VectorXi perm_;   // d: row permutation of the LU
   MatX lu_;                // d x d
