@@ -35,10 +35,13 @@ inline void fail(const char* file, int line, const std::string& what) {
 
 #define CDPR_CAT2(a, b) a##b
 #define CDPR_CAT(a, b) CDPR_CAT2(a, b)
-#define TEST_CASE(name)                                                                   \
-  static void CDPR_CAT(test_fn_, __LINE__)();                                             \
-  static cdpr_test::Registrar CDPR_CAT(test_reg_, __LINE__)(name, CDPR_CAT(test_fn_, __LINE__)); \
-  static void CDPR_CAT(test_fn_, __LINE__)()
+// Names made unique by __COUNTER__ (not __LINE__), so that test files can share a translation
+// unit (CMake's unity build, which the sanitizer build uses to compile Eigen once per batch).
+#define TEST_CASE(name) CDPR_TEST_CASE_WITH_ID(name, __COUNTER__)
+#define CDPR_TEST_CASE_WITH_ID(name, id)                                                 \
+  static void CDPR_CAT(test_fn_, id)();                                                 \
+  static cdpr_test::Registrar CDPR_CAT(test_reg_, id)(name, CDPR_CAT(test_fn_, id));    \
+  static void CDPR_CAT(test_fn_, id)()
 
 #define CHECK(cond)                                                  \
   do {                                                               \
