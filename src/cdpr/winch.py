@@ -12,7 +12,9 @@ from cdpr import _core
 
 __all__ = ["WinchParameters", "ROWC_WINCH"]
 
-_DEFAULT = _core.WinchParameters()  # ROWC's winch, the documented default
+# ROWC's winch, the documented default: the core's defaults, read once (no core object is kept,
+# so that none outlives the extension module at exit).
+_DEFAULT = {name: float(getattr(_core.WinchParameters(), name)) for name in _core.WINCH_FIELDS}
 
 
 @dataclass(frozen=True)
@@ -34,15 +36,15 @@ class WinchParameters:
     True
     """
 
-    drum_radius: float = _DEFAULT.drum_radius
-    gear_ratio: float = _DEFAULT.gear_ratio
-    rotor_inertia: float = _DEFAULT.rotor_inertia
-    drum_inertia: float = _DEFAULT.drum_inertia
-    viscous_friction: float = _DEFAULT.viscous_friction
-    coulomb_friction: float = _DEFAULT.coulomb_friction
-    coulomb_smoothing: float = _DEFAULT.coulomb_smoothing
-    torque_limit: float = _DEFAULT.torque_limit
-    speed_limit: float = _DEFAULT.speed_limit
+    drum_radius: float = _DEFAULT["drum_radius"]
+    gear_ratio: float = _DEFAULT["gear_ratio"]
+    rotor_inertia: float = _DEFAULT["rotor_inertia"]
+    drum_inertia: float = _DEFAULT["drum_inertia"]
+    viscous_friction: float = _DEFAULT["viscous_friction"]
+    coulomb_friction: float = _DEFAULT["coulomb_friction"]
+    coulomb_smoothing: float = _DEFAULT["coulomb_smoothing"]
+    torque_limit: float = _DEFAULT["torque_limit"]
+    speed_limit: float = _DEFAULT["speed_limit"]
 
     @property
     def max_tension(self) -> float:
