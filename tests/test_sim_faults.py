@@ -89,13 +89,13 @@ def test_an_infeasible_stretch_of_path():
     # leaves the cables' reach, stops with a message saying so).
     robot = cdpr.load_robot("rowc")
     far = trajectory.line(robot.home_pose, np.r_[10.0, robot.home_pose[1:]], 1.0)
-    with pytest.raises(ValueError, match=r"trajectory: robot rowc cannot follow it: \d+ of 1000 ticks are outside .*"
+    with pytest.raises(ValueError, match=r"trajectory: robot rowc cannot follow it: \d+ of 201 samples \(every 5 ticks\) are outside .*"
                                          r"first at t = \d\.\d+ s"):
         cdpr.simulate(robot, far, method="qp")
     with pytest.warns(cdpr.SimulationWarning, match="cannot follow it"):
         res = cdpr.simulate(robot, far, method="qp", on_infeasible_path="warn")
     assert np.all(np.isfinite(res.pose)) and np.all(np.isfinite(res.tensions))
-    assert res.events["path_infeasible_ticks"] > 0
+    assert res.events["path_infeasible_samples"] > 0
     assert any(e.kind in ("tda_infeasible", "tda_failed") for e in res.event_log)
     assert "path check:" in res.summary()
 

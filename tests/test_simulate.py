@@ -154,7 +154,8 @@ def test_empty_feasible_set_is_survived_counted_and_logged():
     the least-violating tensions, and the result says so."""
     robot = cdpr.load_robot("rowc")
     push = cdpr.ExternalWrench.step([0, 80, 0, 0, 0, 0], at=0.2)
-    with pytest.raises(ValueError, match=r"800 of 1000 ticks are outside .* first at t = 0.200 s"):
+    with pytest.raises(ValueError, match=r"161 of 201 samples \(every 5 ticks\) are outside .*\\(0.200-0.999 s; first at "
+                                         r"t = 0.200 s"):
         cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), external_wrench=push, method="sotda", nu=0.5)
     with pytest.warns(cdpr.SimulationWarning) as caught:
         res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), external_wrench=push, method="sotda", nu=0.5,
@@ -163,7 +164,7 @@ def test_empty_feasible_set_is_survived_counted_and_logged():
     assert any("tension distribution infeasible" in str(w.message) for w in caught)
     infeasible = res.tda_status == "infeasible"
     assert res.events["tda_infeasible"] == infeasible.sum() > 0
-    assert res.events["path_infeasible_ticks"] == 800
+    assert res.events["path_infeasible_samples"] == 161  # 0.200 s to 0.995 s every 5 ms, and the last tick
     assert not infeasible[:200].any()  # before the push every tick was feasible
     logged = [e for e in res.event_log if e.kind == "tda_infeasible"]
     assert sum(e.ticks for e in logged) == infeasible.sum() and logged[0].start >= 0.2

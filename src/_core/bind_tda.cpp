@@ -3,6 +3,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -243,7 +244,11 @@ void bind_tda(nb::module_& m) {
           raise_value("poses and wrenches: expected two (N, " + std::to_string(n) + ") arrays");
         Array tensions = new_array({N, mc}), residual = new_array({N}), violation = new_array({N}),
               dpd = new_array({N}), iterations = new_array({N});
-        std::vector<std::string> status(N), message(N);
+        // Statuses and messages as codes into small tables (a message is a string literal, so equal
+        // messages are the same pointer): no N Python strings to build.
+        Eigen::Matrix<int8_t, Eigen::Dynamic, 1> status(N);
+        Eigen::Matrix<int32_t, Eigen::Dynamic, 1> message_code(N);
+        std::vector<const char*> messages;
         TdaResult res(mc);
         for (size_t k = 0; k < N; ++k) {
           self.tda.solve(tm, row_n(poses, k), row_n(wrenches, k), s, res);
@@ -252,8 +257,10 @@ void bind_tda(nb::module_& m) {
           data(violation)[k] = res.bound_violation;
           data(iterations)[k] = res.iterations;
           data(dpd)[k] = tm == TdaMethod::Sotda ? self.tda.sotda().dpd_is : std::nan("");
-          status[k] = to_string(res.status);
-          message[k] = res.message;
+          status(k) = static_cast<int8_t>(res.status);
+          const auto seen = std::find(messages.begin(), messages.end(), res.message);
+          message_code(k) = static_cast<int32_t>(seen - messages.begin());
+          if (seen == messages.end()) messages.push_back(res.message);
         }
         nb::dict out;
         out["tensions"] = tensions;
@@ -261,8 +268,11 @@ void bind_tda(nb::module_& m) {
         out["bound_violation"] = violation;
         out["iterations"] = iterations;
         out["dpd"] = dpd;
-        out["status"] = status;
-        out["message"] = message;
+        out["status_code"] = status;
+        nb::list texts;
+        for (const char* m : messages) texts.append(std::string(m));
+        out["message_code"] = message_code;
+        out["messages"] = texts;
         return out;
       });
 }

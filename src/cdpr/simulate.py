@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 
 from cdpr import _core, mujoco_plant
 from cdpr.patterns import base_wrench, default_direction, pattern_force, pattern_wrench, rows
-from cdpr.robot import Robot
+from cdpr.robot import Robot, RobotWarning
 from cdpr.sim_result import SimulationResult, event_log
 from cdpr.solve import TensionDistribution
 from cdpr.trajectory import Trajectory
@@ -230,12 +230,19 @@ def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: A
     return options, settings
 
 
+# The path check samples the desired trajectory every PATH_CHECK_PERIOD seconds (and at its last
+# tick): every tick for control rates up to 200 Hz, every 5th at 1 kHz. A stretch shorter than that
+# is a transient, which the run's own events report; the check costs ~2 ms per 10 s of path.
+PATH_CHECK_PERIOD = 5e-3
+
+
 @dataclass(frozen=True)
 class PathCheck:
-    """Where a desired trajectory leaves what the robot can do, before a run: at each tick the
-    tensions that hold the platform on the path (the dynamics M a + b of the desired motion, the
-    external wrench and gravity) must exist within [t_min, t_max] (``infeasible``, a boolean per
-    tick), and within what the winches can give, G torque_limit / r (``beyond_winches``)."""
+    """Where a desired trajectory leaves what the robot can do, before a run: at each sample
+    (``time``) the tensions that hold the platform on the path (the dynamics M a + b of the
+    desired motion, the external wrench and gravity) must exist within [t_min, t_max]
+    (``infeasible``, a boolean per sample), and within what the winches can give,
+    G torque_limit / r (``beyond_winches``). ``reasons`` says where, in words."""
 
     time: np.ndarray
     infeasible: np.ndarray
@@ -256,32 +263,35 @@ def _stretches(time: np.ndarray, flags: np.ndarray) -> str:
 
 
 def check_path(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, time: np.ndarray,
-               external: ExternalWrench) -> PathCheck:
-    """Checks a sampled trajectory against the robot's wrench-feasible workspace (see
-    :class:`PathCheck`) with an exact feasibility test (the minimum-norm QP) at every tick."""
+               external: ExternalWrench, period: float = PATH_CHECK_PERIOD) -> PathCheck:
+    """Checks a sampled trajectory (ticks ``time``, poses ``X``, twists and twist rates in screw
+    form) against the robot's wrench-feasible workspace (see :class:`PathCheck`) with an exact
+    feasibility test (the minimum-norm QP; the barycenter for r = 0) every ``period`` seconds and
+    at the last tick."""
     pattern = robot.motion_pattern
     spec = external.resolve(pattern)
-    X = np.ascontiguousarray(X)
-    needed = _core.platform_wrench(robot.core, X, np.ascontiguousarray(twist), np.ascontiguousarray(twist_rate))
+    time = np.asarray(time, float)
+    stride = max(1, int(round(period / (time[1] - time[0])))) if len(time) > 1 else 1
+    pick = np.unique(np.r_[np.arange(0, len(time), stride), len(time) - 1])
+    X, twist, twist_rate, time = (np.ascontiguousarray(np.asarray(a)[pick]) for a in (X, twist, twist_rate, time))
+    needed = _core.platform_wrench(robot.core, X, twist, twist_rate)
     if external.kind in ("none", "constant"):
         w_ext = np.broadcast_to(_core.external_wrench_at(spec, 0.0, _core.plant_states(robot.core, X[:1], twist[:1])[0]),
                                 (len(X), 6))
     else:
-        states = _core.plant_states(robot.core, X, np.ascontiguousarray(twist))
+        states = _core.plant_states(robot.core, X, twist)
         w_ext = np.array([_core.external_wrench_at(spec, float(t), x) for t, x in zip(time, states)])
     # W t + w_e + w_g = M a + b: the TDA's problem with M a + b - w_e standing for -w_e.
     w_tda = w_ext[:, rows(pattern)] - needed
     method = "qp" if robot.redundancy >= 1 else "barycenter"
-    tda = TensionDistribution(robot)
-    out = tda.solve_path(X, w_tda, method)
-    status = np.asarray(out["status"])
-    infeasible = status != "ok"
+    out = TensionDistribution(robot).solve_path(X, w_tda, method)
+    infeasible = out["status"] != "ok"
     reasons = []
     if infeasible.any():
         first = int(np.flatnonzero(infeasible)[0])
-        reasons.append(f"{int(infeasible.sum())} of {len(X)} ticks are outside the robot's wrench-feasible workspace "
-                       f"({_stretches(time, infeasible)}; first at t = {time[first]:.3f} s, pose "
-                       f"{np.array2string(X[first], precision=3)}: {out['message'][first]})")
+        reasons.append(f"{int(infeasible.sum())} of {len(X)} samples (every {stride} ticks) are outside the robot's "
+                       f"wrench-feasible workspace ({_stretches(time, infeasible)}; first at t = {time[first]:.3f} s, "
+                       f"pose {np.array2string(X[first], precision=3)}: {out['message'][first]})")
     cap = robot.winch.max_tension
     beyond = np.zeros(len(X), dtype=bool)
     if robot.t_max.max() > cap:
@@ -290,14 +300,16 @@ def check_path(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.nd
             reasons.append(f"t_min reaches {robot.t_min.max():g} N but the winches give at most {cap:.4g} N "
                            "(G torque_limit / r)")
         else:
-            capped = TensionDistribution(robot.replace(t_max=np.minimum(robot.t_max, cap)))
-            limited = np.asarray(capped.solve_path(X, w_tda, method)["status"]) != "ok"
+            with warnings.catch_warnings():  # the capped robot is this one, already warned about
+                warnings.simplefilter("ignore", RobotWarning)
+                capped = robot.replace(t_max=np.minimum(robot.t_max, cap))
+            limited = TensionDistribution(capped).solve_path(X, w_tda, method)["status"] != "ok"
             beyond = limited & ~infeasible
             if beyond.any():
-                reasons.append(f"at {int(beyond.sum())} ticks ({_stretches(time, beyond)}) the path needs more cable "
+                reasons.append(f"at {int(beyond.sum())} samples ({_stretches(time, beyond)}) the path needs more cable "
                                f"tension than the winches give ({cap:.4g} N = G torque_limit / r, below t_max "
                                f"{robot.t_max.max():g} N)")
-    return PathCheck(np.asarray(time), infeasible, beyond, reasons)
+    return PathCheck(time, infeasible, beyond, reasons)
 
 
 def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -453,7 +465,8 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     events = {"tda_infeasible": out["tda_infeasible"], "tda_failed": out["tda_failed"],
               "slack_ticks": out["slack_ticks"], "fk_failed": out["fk_failed"], "saturated_ticks": out["saturated_ticks"],
               "speed_limited_ticks": int(np.any(out["speed_limited"], axis=1).sum()),
-              "path_infeasible_ticks": int(path.infeasible.sum()), "path_beyond_winches_ticks": int(path.beyond_winches.sum())}
+              "path_infeasible_samples": int(path.infeasible.sum()),
+              "path_beyond_winches_samples": int(path.beyond_winches.sum())}
     meta = {"robot": robot.name, "motion_pattern": robot.motion_pattern, "method": method,
             "nu": float(tda_options.get("nu") or 0.0), "dt": float(dt), "control_rate": float(control_rate),
             "feedback": feedback, "plant": plant, "cable_names": list(robot.cable_names), "t_min": robot.t_min.tolist(),

@@ -340,7 +340,7 @@ class TensionDistribution:
 
         Returns
         -------
-        dict with ``tensions`` (N, m), ``status`` and ``message`` (lists of N strings),
+        dict with ``tensions`` (N, m), ``status`` and ``message`` (arrays of N strings),
         ``residual`` (N,), ``bound_violation`` (N,), ``iterations`` (N,) and, for SOTDA, ``dpd``
         (N,): d^T dp at t_IS.
         """
@@ -362,9 +362,11 @@ class TensionDistribution:
         if bad.size:
             raise ValueError(f"poses/wrenches: row {bad[0]} has a non-finite value")
         out = self._tda.solve_path(method, q, w, settings)
-        first = next((k for k, st in enumerate(out["status"]) if st == "invalid_input"), None)
-        if first is not None:
-            raise ValueError(f"{method}: {out['message'][first]} (pose {first})")
+        out["status"] = np.array(STATUSES)[out.pop("status_code")]
+        out["message"] = np.array(out.pop("messages") or [""])[out.pop("message_code")]
+        invalid = np.flatnonzero(out["status"] == "invalid_input")
+        if invalid.size:
+            raise ValueError(f"{method}: {out['message'][invalid[0]]} (pose {invalid[0]})")
         return out
 
 
