@@ -154,7 +154,7 @@ def test_empty_feasible_set_is_survived_counted_and_logged():
     the least-violating tensions, and the result says so."""
     robot = cdpr.load_robot("rowc")
     push = cdpr.ExternalWrench.step([0, 80, 0, 0, 0, 0], at=0.2)
-    with pytest.raises(ValueError, match=r"161 of 201 samples \(every 5 ticks\) are outside .*\\(0.200-0.999 s; first at "
+    with pytest.raises(ValueError, match=r"161 of 201 samples \(every 5 ticks\) are outside .*\(0.200-0.999 s; first at "
                                          r"t = 0.200 s"):
         cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), external_wrench=push, method="sotda", nu=0.5)
     with pytest.warns(cdpr.SimulationWarning) as caught:
