@@ -234,6 +234,8 @@ Robot::Robot(RobotDescription d) : d_(std::move(d)) {
     if (d_.l_extra(i) < 0.0) invalid(cable_field(i, "l_extra") + ": must be >= 0");
   }
   if (const char* why = winch_error(d_.winch)) invalid(why);
+  if (!std::isfinite(d_.mass * d_.gravity.norm()) || !std::isfinite((d_.mass * d_.gravity).norm()))
+    invalid("platform.mass: its weight, mass x gravity, overflows");
   const bool point_mass = d_.pattern == MotionPattern::Point3T || d_.pattern == MotionPattern::Point2T;
   if (point_mass)
     for (Eigen::Index i = 0; i < m; ++i)
@@ -258,6 +260,8 @@ Robot::Robot(RobotDescription d) : d_(std::move(d)) {
   const Pose home = pose_from_coordinates(d_.pattern, d_.home_pose);
   for (Eigen::Index i = 0; i < m; ++i) {
     const double l = (d_.exit_points.col(i) - home.p - home.R * d_.anchor_points.col(i)).norm();
+    if (!std::isfinite(l))
+      invalid(cable_field(i, ": its length at the home pose overflows (coordinates beyond 1e150 m)"));
     if (l < 1e-9)
       invalid(cable_field(i, ": zero length at the home pose (exit point coincides with the anchor point)"));
   }

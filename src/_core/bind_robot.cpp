@@ -52,8 +52,11 @@ void geometry_at(const Robot& robot, const In2& poses, size_t k, Geometry& g) {
       << poses.shape(1);
     raise_value(s.str());
   }
-  const Status status = update_geometry(robot, row_n(poses, k), g);
-  if (status == Status::InvalidInput) raise_value("pose " + std::to_string(k) + ": non-finite coordinate");
+  const VecN q = row_n(poses, k);
+  const Status status = update_geometry(robot, q, g);
+  if (status == Status::InvalidInput)
+    raise_value("pose " + std::to_string(k) + (all_finite(q) ? ": the cable lengths overflow (coordinates beyond 1e150 m)"
+                                                              : ": non-finite coordinate"));
   if (status == Status::Singular)
     raise_value("pose " + std::to_string(k) + ": a cable has zero length (anchor point on its exit point)");
 }
@@ -184,6 +187,7 @@ void bind_robot(nb::module_& m) {
         if (part == "gravity") gravity_stiffness(robot, g, K6);
         reduce_to_pattern(robot.pattern(), K6, K);
       }
+      if (!all_finite(K)) raise_value("tensions " + std::to_string(k) + ": the stiffness overflows (tensions near the double range)");
       store(K, out);
     });
   });

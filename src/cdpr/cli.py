@@ -137,8 +137,20 @@ def _tda_options(robot: Robot, args: argparse.Namespace) -> dict[str, Any]:
     return options
 
 
+def _strict(value: Any) -> Any:
+    """JSON has no NaN or infinity: a number that is not finite (a barycenter that does not exist
+    at a singular pose) is written as null."""
+    if isinstance(value, float):
+        return value if np.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _strict(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_strict(v) for v in value]
+    return value
+
+
 def _dump(out: dict) -> None:
-    json.dump(out, sys.stdout, indent=1)
+    json.dump(_strict(out), sys.stdout, indent=1, allow_nan=False)
     print()
 
 

@@ -110,7 +110,10 @@ class Robot:
         # The margin LP decides feasibility for any redundancy (the feasible set's vertices only up
         # to r = 4); a square robot (r = 0) has one tension set, the barycenter's.
         method = "optimally_safe" if self.redundancy >= 1 else "barycenter"
-        sol = TensionDistribution(self).solve(self.home_pose, np.zeros(self.dof), method)
+        try:
+            sol = TensionDistribution(self).solve(self.home_pose, np.zeros(self.dof), method)
+        except ValueError as e:  # numbers that overflow at the home pose (limits or mass near 1e308)
+            raise RobotFileError(f"{where}: the robot's numbers overflow at its home pose ({e})") from None
         if sol.status == "singular":
             warnings.warn(f"{where}: the home pose is singular ({sol.message.removeprefix('singular: ')}); "
                           "no tension distribution exists there", RobotWarning, stacklevel=4)
