@@ -155,8 +155,9 @@ def check_load(load: Callable[[], cdpr.Robot], origin: str, *, data: Any = None,
             message = str(e)
             problem = robot_message_problem(message, origin, n_cables)
             if problem is not None:
-                raise Violation("RobotFileError message does not name the field",
-                                f"{problem}: {short(message)}", _message_shape(message)) from None
+                kind = re.split(r" \(|: ", problem)[0]
+                raise Violation("RobotFileError message does not name the field", f"{problem}: {short(message)}",
+                                f"{kind}: {_message_shape(message, origin)}") from None
             if len(message) > MESSAGE_BASE:
                 size = input_size() if callable(input_size) else input_size
                 if len(message) > MESSAGE_BASE + MESSAGE_PER_INPUT_CHAR * size:
@@ -176,9 +177,12 @@ def check_load(load: Callable[[], cdpr.Robot], origin: str, *, data: Any = None,
     return robot
 
 
-def _message_shape(message: str) -> str:
+def _message_shape(message: str, origin: str) -> str:
     """The message without the file name, numbers and quoted values: one signature per kind."""
-    rest = message.split(": ", 1)[-1]
+    for phrase in _FILE_LEVEL + ("unknown robot",):
+        if phrase in message:
+            return phrase
+    rest = message[len(origin) + 2:] if message.startswith(f"{origin}: ") else message
     rest = re.sub(r"'[^']*'|\"[^\"]*\"", "'…'", rest)
     rest = re.sub(r"\[.*", "[…", rest) if rest.startswith("expected") else rest
     rest = re.sub(r"\d+(\.\d+)?(e[-+]?\d+)?", "N", rest)
@@ -236,6 +240,8 @@ def names_on_command_line(argv: list[str]) -> set[str]:
         flag, eq, value = arg.partition("=")
         if arg.startswith("--"):
             names.update({flag, flag[2:], flag[2:].replace("-", "_")})
+            if flag.endswith("s"):
+                names.add(flag[:-1] + "(s)")  # --tensions: "--tension(s): not a finite number"
             if flag in ("--option", "--winch"):
                 value = value if eq else (argv[k + 1] if k + 1 < len(argv) else "")
                 for part in value.split(","):
@@ -273,7 +279,7 @@ def _check_cli(main: Callable[[list[str]], int], argv: list[str]) -> int | None:
         lines = err.getvalue().splitlines()
         if e.code != 2:
             raise Violation("SystemExit with a status other than 2", f"{e.code!r}; stderr {short(err.getvalue())}")
-        if not lines or not re.match(r"cdpr( \w+)?: error: ", lines[-1]):
+        if not any(re.match(r"cdpr( \w+)?: error: ", line) for line in lines):  # (a value may hold a newline)
             raise Violation("usage error without an error line", short(err.getvalue()))
         return 2
     except WouldRun:
@@ -300,7 +306,7 @@ def _check_cli(main: Callable[[list[str]], int], argv: list[str]) -> int | None:
         robot_file = Path(argv[1]).name if len(argv) > 1 else ""
         if robot_file and message.startswith((f"{robot_file}: ", f"unknown robot {argv[1]!r}")):
             return 2  # the robot file's own error (fuzz_robot_file.py checks those)
-        if not any(re.search(r"(?<![\w-])" + re.escape(n) + r"(?![\w-])", message) for n in names):
+        if not any(re.search(r"(?<![\w-])" + re.escape(n) + r"(e?s)?(?![\w-])", message) for n in names):
             raise Violation("error does not name a flag, option or field given",
                             short(message), _cli_message_shape(message))
     if status in (0, 1) and "--json" in argv:

@@ -202,7 +202,7 @@ def _mutate(fdp: Any, data: dict) -> dict:
     elif op == 8:
         depth = fdp.ConsumeIntInRange(2, 7)
         width = fdp.ConsumeIntInRange(2, 9)
-        while width**depth > 5_000_000:
+        while width**depth > 1_000_000:  # stays below EXPANSION_LIMIT: checked in this process
             depth -= 1
         parent[key] = _bomb(depth, width)
     elif op == 9:
