@@ -183,7 +183,7 @@ def _message_shape(message: str, origin: str) -> str:
         if phrase in message:
             return phrase
     rest = message[len(origin) + 2:] if message.startswith(f"{origin}: ") else message
-    rest = re.sub(r"'[^']*'|\"[^\"]*\"", "'…'", rest)
+    rest = re.sub(r"'[^'\s]*'|\"[^\"\s]*\"", "'…'", rest)
     rest = re.sub(r"\[.*", "[…", rest) if rest.startswith("expected") else rest
     rest = re.sub(r"\d+(\.\d+)?(e[-+]?\d+)?", "N", rest)
     return short(rest, 90)
@@ -319,10 +319,11 @@ def _check_cli(main: Callable[[list[str]], int], argv: list[str]) -> int | None:
 
 
 def _cli_message_shape(message: str) -> str:
-    rest = re.sub(r"'[^']*'|\"[^\"]*\"", "'…'", message)
+    """The message's kind: values, numbers and the robot's name left out, cut before details."""
+    rest = re.sub(r"'[^'\s]*'|\"[^\"\s]*\"", "'…'", message)
     rest = re.sub(r"\brobot \S+", "robot R", rest)
     rest = re.sub(r"[-+]?\d+(\.\d+)?(e[-+]?\d+)?|\bnan\b|\binf\b", "N", rest)
-    return short(rest, 90)
+    return short(rest.split(" (")[0], 120)
 
 
 # --- campaigns: keep going after a broken property, keep the smallest input of each kind ----------

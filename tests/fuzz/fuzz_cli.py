@@ -22,9 +22,11 @@ Run a campaign (see docs/testing.md)::
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
 import sys
 import tempfile
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -148,7 +150,7 @@ def _value(fdp: Any, command: str, flag: str, dof: int, m: int) -> list[str]:
 def build_argv(fdp: Any) -> list[str]:
     command = fdp.PickValueInList(["show", "solve", "solve", "polygon", "polygon", "simulate"])
     robot = fdp.PickValueInList(ROBOTS)
-    dof, m = _SHAPES[robot]
+    dof, m = _shape(robot)
     argv = [command, robot]
     if command == "polygon" or fdp.ConsumeIntInRange(0, 3) == 0:
         argv.append("--json")
@@ -165,16 +167,13 @@ def build_argv(fdp: Any) -> list[str]:
     return argv
 
 
+@functools.lru_cache(maxsize=None)
 def _shape(robot: str) -> tuple[int, int]:
-    import warnings
-
+    """(dof, number of cables) of a robot: the counts the generator aims at."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         r = cdpr.load_robot(robot)
     return r.dof, r.n_cables
-
-
-_SHAPES = {r: _shape(r) for r in ROBOTS}
 
 
 # --- simulate: every check, no loop ---------------------------------------------------------------
