@@ -255,9 +255,11 @@ def _write(payload: bytes) -> Path:
     return _FILE
 
 
-def check_file_bytes(payload: bytes) -> None:
-    """The whole of ``payload`` is a robot file: load it by path."""
-    data = _parsed_for_size(payload)
+def check_file_bytes(payload: bytes, data: Any = None) -> None:
+    """The whole of ``payload`` is a robot file (``data`` parsed, when the harness knows it): load
+    it by path."""
+    if data is None:
+        data = _parsed_for_size(payload)
     if data is not _UNPARSED and fuzz_checks.graph_size(data, EXPANSION_LIMIT + 1) > EXPANSION_LIMIT:
         _check_in_child(payload)
         return
@@ -306,7 +308,7 @@ def check_structured(fdp: Any) -> None:
         data = _mutate(fdp, data)
     text = _dump(data, fdp) if fdp.ConsumeBool() else None
     if text is not None:
-        check_file_bytes(text.encode("utf-8"))
+        check_file_bytes(text.encode("utf-8"), data)
         return
     if fuzz_checks.graph_size(data, EXPANSION_LIMIT + 1) > EXPANSION_LIMIT:
         text = _dump(data, fdp)
