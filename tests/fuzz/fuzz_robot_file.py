@@ -64,7 +64,6 @@ if _INSTRUMENT:
     fuzz_checks.instrument_package(atheris, "cdpr")
 
 CORPUS = HERE / "corpus" / "robot_file"
-CRASHES = HERE / "corpus" / "robot_file_crashes"
 ORIGIN = "fuzz.yaml"
 # A parsed file whose aliases expand to more nodes than this is loaded in a child process with a
 # time limit (printing such a value in an error message takes minutes and gigabytes).
@@ -181,7 +180,7 @@ def _mutate(fdp: Any, data: dict) -> dict:
     if op in (0, 1, 2):
         parent[key] = _value(fdp)
     elif op == 3:
-        if isinstance(old, (int, float)) and not isinstance(old, bool):
+        if isinstance(old, (int, float)) and not isinstance(old, bool) and abs(old) < 1e300:
             factor = fdp.PickValueInList([-1.0, 0.0, 1e-300, 1e300, 2.0, 0.5, 1.0 + 2.0**-52, 1e154, -1e-12])
             parent[key] = old * factor if fdp.ConsumeBool() else old + fdp.ConsumeRegularFloat()
         else:
@@ -305,7 +304,10 @@ def _check_in_child(payload: bytes) -> None:
 def check_structured(fdp: Any) -> None:
     data = copy.deepcopy(SEED_DATA[fdp.PickValueInList(SEED_NAMES)])
     for _ in range(fdp.PickValueInList([1, 1, 1, 2, 2, 3, 4])):
-        data = _mutate(fdp, data)
+        try:
+            data = _mutate(fdp, data)
+        except (ArithmeticError, RecursionError):  # the generator's own arithmetic on odd values: stop mutating
+            break
     text = _dump(data, fdp) if fdp.ConsumeBool() else None
     if text is not None:
         check_file_bytes(text.encode("utf-8"), data)
