@@ -1,4 +1,5 @@
-# fuzz reproducer: com 1e308 (finite): the home-pose check of Robot raises a plain ValueError 'feasible set: invalid input'.
+# fuzz reproducer: com 1e308 (finite) passes the checks; then Robot's home-pose check raises a plain ValueError
+# 'barycenter: invalid input: the pose has a non-finite coordinate' (the pose is finite; c x m g overflows).
 # Expected: a one-line RobotFileError naming the file and field (or a robot with finite geometry).
 name: frame3
 motion_pattern: 1R2T

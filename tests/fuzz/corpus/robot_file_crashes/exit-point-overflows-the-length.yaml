@@ -1,4 +1,6 @@
-# fuzz reproducer: an exit point at 1e155 m (finite): the robot loads, its cable length at the home pose is inf.
+# fuzz reproducer: an exit point at 1e155 m (finite) passes the checks, but its cable length overflows; Robot's home-pose
+# check raises a plain ValueError 'optimally_safe: invalid input: the pose has a non-finite coordinate'
+# (before the overflow checks of main 7b748e7 the robot loaded with an infinite cable length).
 # Expected: a one-line RobotFileError naming the file and field (or a robot with finite geometry).
 name: tri3
 motion_pattern: 2T

@@ -1,4 +1,6 @@
-# fuzz reproducer: a home pose at 1e200 m (finite): the robot loads, every cable length is inf.
+# fuzz reproducer: a home pose at 1e200 m (finite) passes the checks, but every cable length overflows; Robot's home-pose
+# check raises a plain ValueError 'optimally_safe: invalid input: the pose has a non-finite coordinate'
+# (before the overflow checks of main 7b748e7 the robot loaded with infinite cable lengths).
 # Expected: a one-line RobotFileError naming the file and field (or a robot with finite geometry).
 name: tri3
 motion_pattern: 2T
