@@ -21,9 +21,11 @@ Run a campaign (see docs/testing.md)::
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import functools
 import os
+import shutil
 import sys
 import tempfile
 import warnings
@@ -58,6 +60,7 @@ MAX_CHECKED_DURATION = 0.05  # s: longer simulations stop before the path check 
 CORPUS = HERE / "corpus" / "robot_file"
 _TMP = Path(tempfile.mkdtemp(prefix="cdpr-fuzz-b-"))
 (_TMP / "a-file").write_text("in the way\n")
+atexit.register(shutil.rmtree, _TMP, ignore_errors=True)
 
 ROBOTS = shipped_models() + [str(p) for p in sorted(CORPUS.glob("*.yaml"))]
 OPTION_KEYS = sorted({k for m in METHODS for k in cdpr.method_options(m)}) + ["", "x", "nu ", "Nu", "max-iterations"]

@@ -28,11 +28,13 @@ kept in DIR (the summary at the end of docs/testing.md reads them).
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import copy
 import datetime
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -73,6 +75,7 @@ CHILD_MEMORY_BYTES = 4 << 30
 
 _TMP = Path(tempfile.mkdtemp(prefix="cdpr-fuzz-a-"))
 _FILE = _TMP / ORIGIN
+atexit.register(shutil.rmtree, _TMP, ignore_errors=True)
 
 
 def _seed_texts() -> dict[str, str]:
