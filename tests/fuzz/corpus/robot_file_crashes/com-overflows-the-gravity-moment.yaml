@@ -1,5 +1,6 @@
-# fuzz reproducer: com 1e308 (finite) passes the checks; then Robot's home-pose check raises a plain ValueError
-# 'barycenter: invalid input: the pose has a non-finite coordinate' (the pose is finite; c x m g overflows).
+# fuzz reproducer: com 1e308 (finite): c x m g overflows. On main 56bd4fb a RobotFileError that names no field:
+# 'the robot's numbers overflow at its home pose (barycenter: invalid input: the pose has a non-finite coordinate)'
+# (the pose is finite; the field is platform.com). Before 56bd4fb: a plain ValueError.
 # Expected: a one-line RobotFileError naming the file and field (or a robot with finite geometry).
 name: frame3
 motion_pattern: 1R2T

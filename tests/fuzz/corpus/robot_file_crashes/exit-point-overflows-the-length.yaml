@@ -1,6 +1,6 @@
-# fuzz reproducer: an exit point at 1e155 m (finite) passes the checks, but its cable length overflows; Robot's home-pose
-# check raises a plain ValueError 'optimally_safe: invalid input: the pose has a non-finite coordinate'
-# (before the overflow checks of main 7b748e7 the robot loaded with an infinite cable length).
+# fuzz reproducer: an exit point at 1e155 m (finite): its cable length overflows. The robot loaded with an infinite
+# length (c3381bd), then raised a plain ValueError (7b748e7); fixed on main 56bd4fb ('cables[2]: its length at the
+# home pose overflows'), kept as a regression test.
 # Expected: a one-line RobotFileError naming the file and field (or a robot with finite geometry).
 name: tri3
 motion_pattern: 2T

@@ -1,5 +1,5 @@
-# fuzz reproducer: mass 1e308 (finite) passes the checks; then Robot's home-pose check raises a plain ValueError
-# 'optimally_safe: invalid input: the pose has a non-finite coordinate' (the pose is finite; m g overflows).
+# fuzz reproducer: mass 1e308 (finite): m g overflows. Was a plain ValueError from Robot's home-pose check;
+# fixed on main 56bd4fb ('platform.mass: its weight, mass x gravity, overflows'), kept as a regression test.
 # Expected: a one-line RobotFileError naming the file and field (or a robot with finite geometry).
 name: tri3
 motion_pattern: 2T
