@@ -244,7 +244,9 @@ def test_simulate_says_what_happened_and_exits_1(capsys, tmp_path):
     out = tmp_path / "run"
     far = ["--path", "1.5,0.35,0.59,0,0,0", "10,0.35,0.59,0,0,0", "--duration", "1"]
     err = _err(capsys, ["simulate", "rowc", *far, "--out", str(out)])
-    assert "cannot follow it" in err and "--run-anyway" not in err or "on_infeasible_path" in err
+    # names the flag that gave the path and the flag that runs it anyway (not the Python parameter)
+    assert err.startswith("cdpr: error: --path: robot rowc cannot follow it") and "--run-anyway runs it" in err
+    assert "on_infeasible_path" not in err
     code = main(["simulate", "rowc", "--path", "1.5,0.35,0.59,0,0,0", "1.9,0.35,0.59,0,0,0", "--duration", "0.3",
                  "--winch", "torque_limit=0.9", "--force", "0,30,0", "--nu", "0.9", "--run-anyway", "--out", str(out)])
     captured = capsys.readouterr()

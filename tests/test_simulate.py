@@ -146,6 +146,8 @@ def test_bad_arguments():
         cdpr.simulate(robot, hold, method="qp", nu=0.5)  # solve rejects it too
     with pytest.raises(ValueError, match="external wrench: value 2 of 6 is not a finite number"):
         cdpr.simulate(robot, hold, external_wrench=[0, np.nan, 0, 0, 0, 0])
+    with pytest.raises(ValueError, match=r"trajectory: its duration 0.0004 s is shorter than half a control tick"):
+        cdpr.simulate(robot, trajectory.hold(robot.home_pose, 0.0004))  # rounds to zero ticks at 1 kHz
 
 
 def test_empty_feasible_set_is_survived_counted_and_logged():
@@ -154,9 +156,10 @@ def test_empty_feasible_set_is_survived_counted_and_logged():
     the least-violating tensions, and the result says so."""
     robot = cdpr.load_robot("rowc")
     push = cdpr.ExternalWrench.step([0, 80, 0, 0, 0, 0], at=0.2)
-    with pytest.raises(ValueError, match=r"161 of 201 samples \(every 5 ticks\) are outside .*\(0.200-0.999 s; first at "
-                                         r"t = 0.200 s"):
+    with pytest.raises(cdpr.InfeasiblePathError, match=r"161 of 201 samples \(every 5 ticks\) are outside .*\(0.200-0.999 s; "
+                                                      r"first at t = 0.200 s") as raised:
         cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), external_wrench=push, method="sotda", nu=0.5)
+    assert isinstance(raised.value, ValueError) and len(raised.value.reasons) == 1
     with pytest.warns(cdpr.SimulationWarning) as caught:
         res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), external_wrench=push, method="sotda", nu=0.5,
                             on_infeasible_path="warn")

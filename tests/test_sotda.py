@@ -168,3 +168,40 @@ def test_planar_and_point_mass_robots():
         opt = cdpr.solve(robot, robot.home_pose, w, "sotda", direction=d, mode="optimal")
         assert abs(opt.dpd_so) <= abs(sol.dpd_so) + 1e-15
         assert abs(opt.dpd_so) <= abs(opt.dpd_bary) + 1e-15  # the vertex rule need not beat the barycenter
+
+
+def test_option_values_of_the_wrong_type_are_named_errors():
+    robot = cdpr.load_robot("rowc")
+    td = cdpr.TensionDistribution(robot)
+    w = np.zeros(6)
+    for options, match in (({"mode": "grid", "grid": [1, 2]}, "grid: expected an integer"),
+                           ({"mode": "grid", "grid": "abc"}, "grid: expected an integer"),
+                           ({"direction": "abc"}, "direction: expected 3 numbers"),
+                           ({"direction": [0.0, 0.0, 0.0]}, "direction: must be a non-zero vector")):
+        with pytest.raises(ValueError, match=match):
+            td.solve(robot.home_pose, w, "sotda", **options)
+    with pytest.raises(ValueError, match="max_iterations: expected an integer from 1 to 2147483647"):
+        td.solve(robot.home_pose, w, "qp", max_iterations=1e10)  # beyond a C++ int
+    with pytest.raises(ValueError, match="t_ref: expected 8 numbers"):
+        td.solve(robot.home_pose, w, "dykstra", t_ref="abc")
+
+
+def test_a_huge_or_tiny_direction_is_a_direction():
+    # d is normalised by the core: 1e308 (whose norm overflows) and 1e-200 (whose square
+    # underflows) along x + y give the tensions of d = (1, 1, 0).
+    robot = cdpr.load_robot("rowc")
+    td = cdpr.TensionDistribution(robot)
+    w = np.array([0.0, 12.5, 0.0, 0.0, 0.0, 0.0])
+    ref = td.solve(robot.home_pose, w, "sotda", direction=[1.0, 1.0, 0.0])
+    for scale in (1e308, 1e-200):
+        sol = td.solve(robot.home_pose, w, "sotda", direction=[scale, scale, 0.0])
+        assert sol.status == "ok"
+        np.testing.assert_allclose(sol.direction, [2**-0.5, 2**-0.5, 0.0], rtol=1e-15)
+        np.testing.assert_allclose(sol.tensions, ref.tensions, rtol=0, atol=1e-12 * robot.t_max.max())
+
+
+def test_a_pose_whose_lengths_overflow_is_named_so():
+    # 1e291 m is a finite coordinate; the core says the lengths overflow, not "non-finite".
+    robot = cdpr.load_robot("rowc")
+    with pytest.raises(ValueError, match="cable lengths overflow"):
+        cdpr.TensionDistribution(robot).solve([1e291, 0.35, 0.59, 0, 0, 0], np.zeros(6), "qp")

@@ -189,3 +189,12 @@ def test_constructor_from_knot_times():
 def test_errors_name_the_argument(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+def test_a_motion_whose_velocity_overflows_is_rejected():
+    # Finite knots 1e308 m apart over 10 ms: the velocity (1e310 m/s) is beyond double range.
+    with pytest.raises(ValueError, match="knot 0 to knot 1 .* beyond the range of a number"):
+        line([0.0, 0.0], [1e308, 0.0], 0.01)
+    with pytest.raises(ValueError, match="beyond the range"):
+        line([-1e308, 0.0], [1e308, 0.0], 1.0)  # the difference itself overflows
+    line([0.0, 0.0], [1e300, 0.0], 1.0)  # large but representable: a path

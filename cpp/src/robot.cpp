@@ -236,6 +236,9 @@ Robot::Robot(RobotDescription d) : d_(std::move(d)) {
   if (const char* why = winch_error(d_.winch)) invalid(why);
   if (!std::isfinite(d_.mass * d_.gravity.norm()) || !std::isfinite((d_.mass * d_.gravity).norm()))
     invalid("platform.mass: its weight, mass x gravity, overflows");
+  // The gravity moment c x m g (the wrench w_g's moment part) must be finite too.
+  if (!std::isfinite(d_.com.cross(d_.mass * d_.gravity).norm()) || !std::isfinite(d_.com.norm()))
+    invalid("platform.com: overflows (|com| beyond 1e150 m, or the gravity moment com x mass x gravity)");
   const bool point_mass = d_.pattern == MotionPattern::Point3T || d_.pattern == MotionPattern::Point2T;
   if (point_mass)
     for (Eigen::Index i = 0; i < m; ++i)

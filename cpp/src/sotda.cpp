@@ -234,10 +234,10 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   for (int c = 0; c < n_; ++c) dwe_(idx[c]) = s.dwe.size() ? s.dwe(c) : w_e(c);
   // d: as given; else the direction of dw_e's force; else the pattern's default axis.
   const Vec3 force = dwe_.head<3>();
-  Vec3 d = s.direction.squaredNorm() > 0.0 ? s.direction
-           : force.squaredNorm() > 0.0     ? force
-                                           : default_direction(robot_.pattern());
-  d.normalize();
+  Vec3 d = s.direction.cwiseAbs().maxCoeff() > 0.0 ? s.direction
+           : force.cwiseAbs().maxCoeff() > 0.0     ? force
+                                                   : default_direction(robot_.pattern());
+  d.stableNormalize();  // a force of 1e300 N or of 1e-200 N has a direction too
   dtrans_.setZero();
   dtrans_.head<3>() = d.cwiseProduct(free_.head<3>());  // d^T dp, dp = translation of dX
   if (dtrans_.norm() < 1e-12) {  // d is orthogonal to every translation of the pattern (planar: y)

@@ -97,7 +97,9 @@ Status TensionDistribution::solve(TdaMethod method, const VecN& pose, const VecN
   if (update_geometry(robot_, pose, geometry_) == Status::InvalidInput) {
     reset_result(out, robot_.n_cables());
     out.message = pose.size() != robot_.dof() ? "invalid input: the pose needs one value per coordinate of the pattern"
-                                              : "invalid input: the pose has a non-finite coordinate";
+                  : !pose.allFinite()          ? "invalid input: the pose has a non-finite coordinate"
+                                               : "invalid input: the pose is so far away that the cable lengths overflow "
+                                                 "(coordinates beyond 1e150 m)";
     return out.status = Status::InvalidInput;
   }
   return solve(method, geometry_, w_e, s, out);  // a zero-length cable is Singular there

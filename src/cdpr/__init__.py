@@ -10,8 +10,8 @@ from cdpr.robot_file import RobotFileError
 from cdpr import trajectory
 from cdpr import patterns
 from cdpr.sim_result import Event, SimulationResult
-from cdpr.simulate import (ExternalWrench, Fault, PathCheck, SimulationWarning, check_path, default_gains, settle,
-                           simulate)
+from cdpr.simulate import (ExternalWrench, Fault, InfeasiblePathError, PathCheck, SimulationWarning, check_path,
+                           default_gains, settle, simulate)
 from cdpr.winch import WinchParameters
 from cdpr import tuning
 from cdpr.controller import Controller, ControllerOutput
@@ -46,6 +46,7 @@ __all__ = [
     "ExternalWrench",
     "Fault",
     "PathCheck",
+    "InfeasiblePathError",
     "SimulationWarning",
     "check_path",
     "Event",

@@ -89,18 +89,47 @@ def _matrix(a: np.ndarray, fmt: str = "{:12.5g}") -> str:
     return "\n".join("  " + " ".join(fmt.format(v) for v in row) for row in np.atleast_2d(a))
 
 
-def _pose(robot: Robot, args: argparse.Namespace) -> np.ndarray:
-    if args.pose is None:
-        return np.array(robot.home_pose)
-    q = np.asarray(args.pose, dtype=float)
+def _checked_pose(robot: Robot, values: Sequence[float], flag: str) -> np.ndarray:
+    """A pose of the robot's pattern from a flag's values: its size, finite, and not so far away
+    that its cable lengths overflow."""
+    q = np.asarray(values, dtype=float)
     names = coordinate_names(robot.motion_pattern)
     if q.shape != (robot.dof,):
-        raise CliError(f"--pose: motion pattern {robot.motion_pattern} takes {robot.dof} coordinates "
+        raise CliError(f"{flag}: motion pattern {robot.motion_pattern} takes {robot.dof} coordinates "
                        f"[{', '.join(names)}], got {q.size}")
     bad = np.flatnonzero(~np.isfinite(q))
     if bad.size:
-        raise CliError(f"--pose: {names[bad[0]]} is not a finite number ({q[bad[0]]})")
+        raise CliError(f"{flag}: {names[bad[0]]} is not a finite number ({q[bad[0]]})")
+    try:
+        robot.cable_lengths(q)
+    except ValueError as e:  # overflowing lengths are a bad pose; a zero-length cable is a singular one
+        if "overflow" in str(e):
+            raise CliError(f"{flag}: {e}") from None
     return q
+
+
+def _pose(robot: Robot, args: argparse.Namespace) -> np.ndarray:
+    return np.array(robot.home_pose) if args.pose is None else _checked_pose(robot, args.pose, "--pose")
+
+
+# The flags whose numbers reach a solve, as an error that comes from them names them.
+_INPUT_FLAGS = (("pose", "--pose"), ("hold", "--hold"), ("path", "--path"), ("wrench", "--wrench"),
+                ("force", "--force"), ("water_jet", "--water-jet"), ("direction", "--direction"))
+
+
+def _inputs(args: argparse.Namespace) -> str:
+    """The input flags given (\"--pose / --force\"), or the robot's home pose when none was."""
+    given = [flag for key, flag in _INPUT_FLAGS if getattr(args, key, None) is not None]
+    return " / ".join(given) or f"robot {args.robot} at its home pose"
+
+
+def _solved(args: argparse.Namespace, solve: Any, *call: Any, **options: Any) -> Any:
+    """``solve(*call, **options)`` with an error from the numbers (a wrench that overflows)
+    naming the flags that gave them."""
+    try:
+        return solve(*call, **options)
+    except ValueError as e:
+        raise CliError(f"{_inputs(args)}: {e}") from None
 
 
 def _wrench(robot: Robot, args: argparse.Namespace) -> np.ndarray:
@@ -186,12 +215,17 @@ def cmd_show(args: argparse.Namespace) -> int:
     tension_text = f"all {t[0]:g} N" if np.ptp(t) == 0 else np.array2string(t, precision=4) + " N"
     print(f"\nStiffness K = K_p + K_a + K_g at tensions {tension_text} (SI units):")
     print(_matrix(K))
-    print(f"\n|K_p| = {np.linalg.norm(K_p):.6g}, |K_a| = {np.linalg.norm(K_a):.6g}, |K_g| = {np.linalg.norm(K_g):.6g} "
-          "(Frobenius norms)")
+    print(f"\n|K_p| = {_norm(K_p):.6g}, |K_a| = {_norm(K_a):.6g}, |K_g| = {_norm(K_g):.6g} (Frobenius norms)")
     w = robot.winch
     print(f"\nWinches: drum radius {w.drum_radius:g} m, gear ratio {w.gear_ratio:g}, torque limit {w.torque_limit:g} N m, "
           f"speed limit {w.speed_limit:g} rad/s: at most {w.max_tension:.4g} N per cable")
     return 0
+
+
+def _norm(a: np.ndarray) -> float:
+    """The Frobenius norm, scaled first so that squaring large entries does not overflow."""
+    scale = float(np.abs(a).max())
+    return scale * float(np.linalg.norm(a / scale)) if scale > 0 else 0.0
 
 
 def _table(header: Sequence[str], rows: list[Sequence[Any]]) -> str:
@@ -211,7 +245,9 @@ def cmd_solve(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     pose, wrench = _pose(robot, args), _wrench(robot, args)
     options = _tda_options(robot, args)
-    sol = TensionDistribution(robot).solve(pose, wrench, args.method, **options)
+    tda = TensionDistribution(robot)
+    tda.checked_settings(args.method, options)  # an option's error names the option
+    sol = _solved(args, tda.solve, pose, wrench, args.method, **options)
     code = 0 if sol.status == "ok" else 1
     if args.json:
         out = {"robot": robot.name, "method": sol.method, "status": sol.status, "message": sol.message,
@@ -290,7 +326,7 @@ def cmd_polygon(args: argparse.Namespace) -> int:
     if plot is not None and robot.redundancy != 2:
         raise CliError(f"--plot: the figure is of a feasible polygon (redundancy 2); robot {robot.name} has "
                        f"{robot.n_cables} cables for {robot.dof} degrees of freedom (redundancy {robot.redundancy})")
-    fs = robot.feasible_set(pose, wrench)
+    fs = _solved(args, robot.feasible_set, pose, wrench)
     if args.json:
         out = {"robot": robot.name, "status": fs.status, "message": fs.message, "redundancy": robot.redundancy,
                "vertices": fs.vertices.tolist(), "tensions": fs.tensions.tolist(),
@@ -347,34 +383,38 @@ def _winch(robot: Robot, pairs: list[tuple[str, str]] | None) -> Robot:
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     from cdpr import trajectory
-    from cdpr.simulate import ExternalWrench, SimulationWarning, simulate
+    from cdpr.simulate import ExternalWrench, InfeasiblePathError, SimulationWarning, simulate
 
     robot = _winch(load_robot(args.robot), args.winch)
     out = _output_folder(args.out, "--out")  # before the run: a bad folder fails now, not after it
     if not (args.duration > 0 and np.isfinite(args.duration)):
         raise CliError(f"--duration: expected a finite number of seconds > 0, got {args.duration}")
-    names = coordinate_names(robot.motion_pattern)
-    for flag, pose in (("--path START", args.path[0] if args.path else None), ("--path END", args.path[1] if args.path else None),
-                       ("--hold", args.hold)):
-        if pose is not None and (len(pose) != robot.dof or not np.all(np.isfinite(pose))):
-            raise CliError(f"{flag}: motion pattern {robot.motion_pattern} takes {robot.dof} finite coordinates "
-                           f"[{', '.join(names)}], got {', '.join(f'{v:g}' for v in pose)}")
     if args.path:
-        traj = trajectory.line(np.asarray(args.path[0]), np.asarray(args.path[1]), args.duration, law=args.law)
+        start, end = (_checked_pose(robot, p, f"--path {which}") for p, which in zip(args.path, ("START", "END")))
+        try:
+            traj = trajectory.line(start, end, args.duration, law=args.law)
+        except ValueError as e:
+            raise CliError(f"--path / --duration: {e}") from None
+        path_flag = "--path"
     else:
-        traj = trajectory.hold(robot.home_pose if args.hold is None else np.asarray(args.hold, float), args.duration)
-    try:
-        if args.water_jet is not None:
-            wrench = ExternalWrench.water_jet(args.water_jet, axis=args.jet_axis)
-        elif args.force is not None or args.wrench is not None:
-            wrench = ExternalWrench.constant(_wrench(robot, args))
-        else:
-            wrench = None
-    except ValueError as e:
-        raise CliError(str(e)) from None
+        hold = robot.home_pose if args.hold is None else _checked_pose(robot, args.hold, "--hold")
+        traj = trajectory.hold(hold, args.duration)
+        path_flag = "--hold" if args.hold is not None else f"robot {robot.name}'s home pose"
     if args.jet_axis is not None and args.water_jet is None:
         raise CliError("--jet-axis: goes with --water-jet")
+    if args.water_jet is not None:
+        if not (np.isfinite(args.water_jet) and args.water_jet >= 0):
+            raise CliError(f"--water-jet: expected a finite number of newtons >= 0, got {args.water_jet}")
+        try:
+            wrench = ExternalWrench.water_jet(args.water_jet, axis=args.jet_axis)
+        except ValueError as e:
+            raise CliError(f"--jet-axis: {e}") from None
+    elif args.force is not None or args.wrench is not None:
+        wrench = ExternalWrench.constant(_wrench(robot, args))
+    else:
+        wrench = None
     options = _tda_options(robot, args)
+    TensionDistribution(robot).checked_settings(args.method, options)  # an option's error names the option
     print(f"simulating {args.duration:g} s of {robot.name} ({args.method}, {args.feedback} feedback) ...", flush=True)
 
     def bar(fraction: float) -> None:  # a text progress bar on stderr
@@ -384,9 +424,18 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", SimulationWarning)
-        res = simulate(robot, traj, external_wrench=wrench, method=args.method, feedback=args.feedback,
-                       plant=args.plant, progress=bar if args.duration >= 2.0 else None,
-                       on_infeasible_path="warn" if args.run_anyway else "raise", **options)
+        try:
+            res = simulate(robot, traj, external_wrench=wrench, method=args.method, feedback=args.feedback,
+                           plant=args.plant, progress=bar if args.duration >= 2.0 else None,
+                           on_infeasible_path="warn" if args.run_anyway else "raise", **options)
+        except InfeasiblePathError as e:
+            load = [flag for key, flag in _INPUT_FLAGS[3:6] if getattr(args, key, None) is not None]
+            raise CliError(f"{path_flag}{' with ' + ' / '.join(load) if load else ''}: robot {robot.name} cannot "
+                           f"follow it: {'; '.join(e.reasons)} (--run-anyway runs it anyway)") from None
+        except ValueError as e:
+            if str(e).startswith("trajectory: its duration"):
+                raise CliError(f"--duration: {e}") from None
+            raise CliError(f"{_inputs(args)}: {e}") from None
     res.to_csv(out / "result.csv")
     res.to_npz(out / "result.npz")
     for kind in ("tensions", "pose_error", "displacement"):

@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike
 
 from cdpr import _core
 from cdpr.patterns import PATTERNS, dof
-from cdpr.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file
+from cdpr.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file, shown
 from cdpr.winch import WinchParameters
 
 __all__ = ["Robot", "RobotWarning", "ForwardGeometryResult", "load_robot", "MODELS_DIR", "shipped_models"]
@@ -112,8 +112,12 @@ class Robot:
         method = "optimally_safe" if self.redundancy >= 1 else "barycenter"
         try:
             sol = TensionDistribution(self).solve(self.home_pose, np.zeros(self.dof), method)
-        except ValueError as e:  # numbers that overflow at the home pose (limits or mass near 1e308)
-            raise RobotFileError(f"{where}: the robot's numbers overflow at its home pose ({e})") from None
+        except ValueError as e:  # numbers that overflow at the home pose (tension limits near 1e308)
+            limits = np.maximum(np.abs(self.t_min), np.abs(self.t_max))
+            i = int(np.argmax(limits))
+            field = f"cables[{i}].{'t_max' if abs(self.t_max[i]) >= abs(self.t_min[i]) else 't_min'}"
+            raise RobotFileError(f"{where}: {field if limits[i] > 1e150 else 'the robot'}: its numbers overflow at "
+                                 f"the home pose ({e})") from None
         if sol.status == "singular":
             warnings.warn(f"{where}: the home pose is singular ({sol.message.removeprefix('singular: ')}); "
                           "no tension distribution exists there", RobotWarning, stacklevel=4)
@@ -502,9 +506,17 @@ def load_robot(name_or_path: str | os.PathLike) -> Robot:
     """
     text = os.fspath(name_or_path)
     path = Path(text)
-    if not path.suffix and not path.exists():
+    if not path.suffix and not _exists(path):
         path = MODELS_DIR / f"{text}.yaml"
-        if not path.exists():
-            raise RobotFileError(f"unknown robot {text!r}: not a file, and not one of the shipped models "
+        if not _exists(path):
+            raise RobotFileError(f"unknown robot {shown(text)}: not a file, and not one of the shipped models "
                                  f"({', '.join(shipped_models())})")
     return Robot(read_robot_file(path))
+
+
+def _exists(path: Path) -> bool:
+    """Path.exists that answers False for a name the system cannot look up (too long, a NUL)."""
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False

@@ -49,6 +49,7 @@ from __future__ import annotations
 
 import os
 import re
+import reprlib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -71,6 +72,23 @@ WINCH_KEYS = set(WinchParameters.__dataclass_fields__)
 
 class RobotFileError(ValueError):
     """A robot file or robot description that cannot be used; the message names the field."""
+
+
+_SHOWN = reprlib.Repr()
+_SHOWN.maxlevel, _SHOWN.maxlist, _SHOWN.maxtuple, _SHOWN.maxdict = 3, 8, 8, 6
+_SHOWN.maxstring = _SHOWN.maxother = _SHOWN.maxlong = 60
+
+
+def shown(value: Any) -> str:
+    """A value as an error message prints it: its repr, shortened (a YAML alias can expand a
+    kilobyte file into a value of gigabytes, a nested list can be deeper than repr can go)."""
+    return _SHOWN.repr(value)
+
+
+def shown_path(path: str | os.PathLike) -> str:
+    """A path on one line: as it is, or its repr when it holds a control character."""
+    text = os.fspath(path)
+    return text if text.isprintable() else repr(text)
 
 
 @dataclass(frozen=True)
@@ -100,15 +118,18 @@ class RobotSpec:
 def _number(value: Any, where: str) -> float:
     # Whether it is finite and in range is the core's check (one place for file and arrays).
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise RobotFileError(f"{where}: expected a number, got {value!r}")
-    return float(value)
+        raise RobotFileError(f"{where}: expected a number, got {shown(value)}")
+    try:
+        return float(value)
+    except OverflowError:  # an integer beyond the double range
+        raise RobotFileError(f"{where}: {shown(value)} is beyond the range of a number (about 1.8e308)") from None
 
 
 def _vector(value: Any, size: int | tuple[int, ...], where: str) -> np.ndarray:
     sizes = (size,) if isinstance(size, int) else size
     if not isinstance(value, (list, tuple)) or len(value) not in sizes:
         want = " or ".join(str(s) for s in sizes)
-        raise RobotFileError(f"{where}: expected a list of {want} numbers, got {value!r}")
+        raise RobotFileError(f"{where}: expected a list of {want} numbers, got {shown(value)}")
     return np.array([_number(v, f"{where}[{k}]") for k, v in enumerate(value)])
 
 
@@ -123,7 +144,7 @@ def _check_keys(d: Any, allowed: set[str], where: str) -> dict:
         raise RobotFileError(f"{where}: expected a mapping, got {type(d).__name__}")
     for key in d:
         if key not in allowed:
-            raise RobotFileError(f"{where}: unknown key {key!r} (allowed: {', '.join(sorted(allowed))})")
+            raise RobotFileError(f"{where}: unknown key {shown(key)} (allowed: {', '.join(sorted(allowed))})")
     return d
 
 
@@ -170,10 +191,10 @@ def _parse(data: Any) -> RobotSpec:
             raise RobotFileError(f"{key}: required key is missing")
     name = d["name"]
     if not isinstance(name, str) or not name:
-        raise RobotFileError(f"name: expected a non-empty string, got {name!r}")
+        raise RobotFileError(f"name: expected a non-empty string, got {shown(name)}")
     pattern = d["motion_pattern"]
     if pattern not in PATTERNS:
-        raise RobotFileError(f"motion_pattern: expected one of {', '.join(PATTERNS)}, got {pattern!r}")
+        raise RobotFileError(f"motion_pattern: expected one of {', '.join(PATTERNS)}, got {shown(pattern)}")
     for key in ("description", "source"):
         if key in d and not isinstance(d[key], str):
             raise RobotFileError(f"{key}: expected text, got {type(d[key]).__name__}")
@@ -193,7 +214,7 @@ def _parse(data: Any) -> RobotSpec:
         raw = platform["inertia"]
         if isinstance(raw, (list, tuple)) and raw and isinstance(raw[0], (list, tuple)):
             if len(raw) != 3:
-                raise RobotFileError(f"platform.inertia: expected a 3x3 matrix or 3 diagonal values, got {raw!r}")
+                raise RobotFileError(f"platform.inertia: expected a 3x3 matrix or 3 diagonal values, got {shown(raw)}")
             inertia = np.array([_vector(row, 3, f"platform.inertia[{k}]") for k, row in enumerate(raw)])
         else:
             inertia = np.diag(_vector(raw, 3, "platform.inertia"))
@@ -237,7 +258,7 @@ def _parse(data: Any) -> RobotSpec:
             rows["l_extra"].append(_number(defaults.get("l_extra", 0.0), "defaults.l_extra"))
         cname = c.get("name", str(i + 1))
         if not isinstance(cname, (str, int)):
-            raise RobotFileError(f"{where}.name: expected text, got {cname!r}")
+            raise RobotFileError(f"{where}.name: expected text, got {shown(cname)}")
         rows["name"].append(str(cname))
 
     winch = _check_keys(d.get("winch", {}), WINCH_KEYS, "winch")
@@ -266,7 +287,19 @@ def _parse(data: Any) -> RobotSpec:
 
 class _Loader(yaml.SafeLoader):
     """PyYAML's safe loader with YAML 1.2 floats: PyYAML (YAML 1.1) reads 80.0e9 or 1e-6, without
-    an exponent sign or a dot, as text; robot files write numbers that way."""
+    an exponent sign or a dot, as text; robot files write numbers that way. A scalar PyYAML's
+    constructors cannot convert (a '!!bool maybe', a date out of range, an integer of 5000 digits)
+    is a YAML error with its line, not a Python exception from inside PyYAML."""
+
+    def construct_object(self, node: yaml.Node, deep: bool = False) -> Any:
+        try:
+            return super().construct_object(node, deep)
+        except (ValueError, TypeError, KeyError, AttributeError, OverflowError) as e:
+            if isinstance(e, yaml.YAMLError):
+                raise
+            value = node.value if isinstance(node, yaml.ScalarNode) else node.tag
+            raise yaml.constructor.ConstructorError(None, None, f"cannot read {shown(value)} as {node.tag.split(':')[-1]}",
+                                                    node.start_mark) from None
 
 
 _Loader.add_implicit_resolver(
@@ -286,14 +319,25 @@ def read_robot_file(path: str | os.PathLike) -> RobotSpec:
         If the file cannot be read or parsed, or fails validation (the message names the field).
     """
     p = Path(path)
+    name = shown_path(p.name)
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as e:
-        raise RobotFileError(f"{p}: cannot read the robot file ({e.strerror})") from None
+        raise RobotFileError(f"{shown_path(p)}: cannot read the robot file ({e.strerror})") from None
+    except UnicodeDecodeError as e:
+        raise RobotFileError(f"{name}: cannot read the robot file: not UTF-8 text (byte {e.start})") from None
+    except ValueError as e:  # a NUL in the path
+        raise RobotFileError(f"{shown_path(p)}: cannot read the robot file ({e})") from None
     try:
         data = yaml.load(text, Loader=_Loader)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         at = f" at line {mark.line + 1}" if mark is not None else ""
-        raise RobotFileError(f"{p.name}: not valid YAML{at}") from None
-    return parse_robot_dict(data, p.name)
+        problem = f": {e.problem}" if isinstance(e, yaml.constructor.ConstructorError) and e.problem else ""
+        raise RobotFileError(f"{name}: not valid YAML{at}{problem}") from None
+    except RecursionError:
+        raise RobotFileError(f"{name}: not valid YAML: nested too deeply") from None
+    try:
+        return parse_robot_dict(data, name)
+    except RecursionError:  # a structure built from aliases that refers to itself
+        raise RobotFileError(f"{name}: a value is nested too deeply (a recursive YAML alias?)") from None

@@ -28,13 +28,22 @@ from cdpr.solve import TensionDistribution
 from cdpr.trajectory import Trajectory
 from cdpr.winch import ROWC_WINCH, WinchParameters
 
-__all__ = ["ExternalWrench", "Fault", "PathCheck", "SimulationWarning", "WinchParameters", "default_gains",
+__all__ = ["ExternalWrench", "Fault", "InfeasiblePathError", "PathCheck", "SimulationWarning", "WinchParameters", "default_gains",
            "controller_options", "check_path", "simulate", "settle", "ROWC_WINCH"]
 
 
 class SimulationWarning(UserWarning):
     """A run that does not do what was asked: an infeasible stretch of path, motors that cannot
     give the commanded tensions, TDA failures."""
+
+
+class InfeasiblePathError(ValueError):
+    """A trajectory the robot cannot follow (``simulate(on_infeasible_path="raise")``);
+    ``reasons`` lists why (the stretches outside the workspace, beyond the winches)."""
+
+    def __init__(self, message: str, reasons: Sequence[str]):
+        super().__init__(message)
+        self.reasons = tuple(reasons)
 
 
 @dataclass(frozen=True)
@@ -436,6 +445,9 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
                                            control_rate=control_rate, friction_compensation=friction_compensation,
                                            nominal_wrench=ext.nominal(robot.motion_pattern), **tda_options)
     ticks = int(round(trajectory.duration * control_rate))
+    if ticks < 1:
+        raise ValueError(f"trajectory: its duration {trajectory.duration:g} s is shorter than half a control tick "
+                         f"(1 / control_rate = {1 / control_rate:g} s)")
     times = np.arange(ticks) / control_rate
     X, Xd, Xdd = trajectory.sample(times)
     if X.shape[1] != n:
@@ -445,7 +457,7 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     if not path.ok:
         text = f"trajectory: robot {robot.name} cannot follow it: " + "; ".join(path.reasons)
         if on_infeasible_path == "raise":
-            raise ValueError(text + " (on_infeasible_path='warn' runs it anyway)")
+            raise InfeasiblePathError(text + " (on_infeasible_path='warn' runs it anyway)", path.reasons)
         warnings.warn(text, SimulationWarning, stacklevel=2)
     options.update({"dt": float(dt), "integrator": integrator, "damping_ratio": float(damping_ratio),
                     "winches_locked": bool(winches_locked), "external": external, "faults": fault_spec,

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike
 from cdpr import _core
 from cdpr.patterns import pattern_wrench
 from cdpr.robot import Robot
+from cdpr.robot_file import shown
 
 __all__ = ["METHODS", "SOTDA_MODES", "STATUSES", "FEASIBILITY_TOLERANCE", "TdaSolution", "SotdaCandidates",
            "FeasibleSet", "TensionDistribution", "solve", "feasible_set", "feasible_polygon", "method_options"]
@@ -27,6 +28,7 @@ SOTDA_MODES: tuple[str, ...] = tuple(_core.SOTDA_MODES)
 STATUSES: tuple[str, ...] = tuple(_core.STATUSES)
 # Tensions beyond no limit by more than this times max(1 N, |t_min|, |t_max|) are feasible (tda.hpp).
 FEASIBILITY_TOLERANCE: float = float(_core.FEASIBILITY_TOLERANCE)
+_INT_MAX = 2**31 - 1  # integer options are C++ ints
 
 
 def method_options(method: str) -> tuple[str, ...]:
@@ -134,7 +136,10 @@ class FeasibleSet:
 
 
 def _vector(value: ArrayLike, size: int, name: str) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected {size} numbers, got {shown(value)}") from None
     if a.shape != (size,):
         raise ValueError(f"{name}: expected {size} values, got shape {a.shape}")
     bad = np.flatnonzero(~np.isfinite(a))
@@ -230,7 +235,7 @@ class TensionDistribution:
                 continue  # the default
             if key == "direction":
                 value = _vector(value, 3, "direction")
-                if not np.linalg.norm(value) > 0:
+                if not np.abs(value).max() > 0:
                     raise ValueError("direction: must be a non-zero vector (omit it for the default: dw_e's force)")
             elif key == "dwe":
                 value = pattern_wrench(self.robot.motion_pattern, value, "dwe")
@@ -238,20 +243,21 @@ class TensionDistribution:
                 value = _vector(value, self.robot.n_cables, key)
             elif key == "mode":
                 if value not in SOTDA_MODES:
-                    raise ValueError(f"mode: unknown SOTDA mode {value!r} (expected one of {', '.join(SOTDA_MODES)})")
-            elif key in ("grid", "max_iterations"):
-                if isinstance(value, bool) or not float(value).is_integer() or value < 1:
-                    raise ValueError(f"{key}: expected a positive integer, got {value!r}")
+                    raise ValueError(f"mode: unknown SOTDA mode {shown(value)} (expected one of {', '.join(SOTDA_MODES)})")
+            elif key in ("grid", "max_iterations"):  # a C++ int
+                if (isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating))
+                        or not float(value).is_integer() or not 1 <= value <= _INT_MAX):
+                    raise ValueError(f"{key}: expected an integer from 1 to {_INT_MAX}, got {shown(value)}")
                 value = int(value)
             elif key == "use_improved_closed_form":
                 if not isinstance(value, (bool, np.bool_)):
-                    raise ValueError(f"{key}: expected True or False, got {value!r}")
+                    raise ValueError(f"{key}: expected True or False, got {shown(value)}")
                 value = bool(value)
             else:
                 try:
                     value = float(value)
                 except (TypeError, ValueError):
-                    raise ValueError(f"{key}: expected a number, got {value!r}") from None
+                    raise ValueError(f"{key}: expected a number, got {shown(value)}") from None
             setattr(sub, key, value)
         setattr(settings, group, sub)
         return settings

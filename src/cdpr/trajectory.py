@@ -135,8 +135,17 @@ class Trajectory:
         P = _finite(poses, "poses")
         if P.ndim != 2 or P.shape[0] != t.size or P.shape[1] == 0:
             raise ValueError(f"poses: expected shape ({t.size}, n) (one pose per knot time), got {P.shape}")
+        # The law's peak acceleration is below 6 |D| / dt^2 (quintic: 10 / sqrt(3)) or |D| / (a (1 - a) dt^2)
+        # (trapezoidal): finite numbers whose velocity or acceleration overflow are no path.
+        with np.errstate(over="ignore", invalid="ignore"):
+            dt, delta = np.diff(t), np.diff(P, axis=0)
+            peak = np.abs(delta).max(axis=1) / dt / dt * max(6.0, 1.0 / (a * (1.0 - a)))
+        if not np.all(np.isfinite(peak)):
+            k = int(np.flatnonzero(~np.isfinite(peak))[0])
+            raise ValueError(f"poses: the motion from knot {k} to knot {k + 1} over {dt[k]:g} s has a velocity or "
+                             "acceleration beyond the range of a number")
         for name, value in (("_times", _readonly(t)), ("_poses", _readonly(P)), ("_law", law),
-                            ("_accel_fraction", a), ("_dt", np.diff(t)), ("_delta", np.diff(P, axis=0))):
+                            ("_accel_fraction", a), ("_dt", dt), ("_delta", delta)):
             object.__setattr__(self, name, value)
 
     def __setattr__(self, key: str, value: object) -> None:

@@ -91,7 +91,7 @@ def robot_message_problem(message: str, origin: str, n_cables: int | None = None
         return f"not one line ({len(message.splitlines())} lines)"
     if message.startswith("unknown robot "):  # load_robot(name) with a name that is neither file nor model
         return None
-    prefix = f"{origin}: "
+    prefix = f"{origin if origin.isprintable() else repr(origin)}: "  # a name with a newline is printed by repr
     if not message.startswith(prefix):
         return f"does not start with the file name {origin!r}"
     rest = message[len(prefix):]
