@@ -69,8 +69,6 @@ def test_cpp_controller_loop_example_matches_simulate(cpp_build):
     # cdpr.simulate runs the same set-up in the core's own loop: the same 1 s, the same pose.
     import re
 
-    import numpy as np
-
     import cdpr
     from cdpr import trajectory
 

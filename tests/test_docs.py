@@ -6,8 +6,6 @@ import importlib
 import pkgutil
 import re
 import runpy
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest

@@ -1,7 +1,6 @@
 """Robot files: shipped models load, and every kind of bad input gives a one-line error naming
 the field."""
 
-import copy
 
 import numpy as np
 import pytest

@@ -187,13 +187,13 @@ def test_option_values_of_the_wrong_type_are_named_errors():
 
 
 def test_a_huge_or_tiny_direction_is_a_direction():
-    # d is normalised by the core: 1e308 (whose norm overflows) and 1e-200 (whose square
-    # underflows) along x + y give the tensions of d = (1, 1, 0).
+    # d is normalised by the core: the largest double (whose norm overflows, also after Eigen's
+    # stableNormalize) and 1e-200 (whose square underflows) along x + y give the tensions of d = (1, 1, 0).
     robot = cdpr.load_robot("rowc")
     td = cdpr.TensionDistribution(robot)
     w = np.array([0.0, 12.5, 0.0, 0.0, 0.0, 0.0])
     ref = td.solve(robot.home_pose, w, "sotda", direction=[1.0, 1.0, 0.0])
-    for scale in (1e308, 1e-200):
+    for scale in (np.finfo(float).max, 1e-200):
         sol = td.solve(robot.home_pose, w, "sotda", direction=[scale, scale, 0.0])
         assert sol.status == "ok"
         np.testing.assert_allclose(sol.direction, [2**-0.5, 2**-0.5, 0.0], rtol=1e-15)

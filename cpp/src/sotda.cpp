@@ -237,7 +237,8 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   Vec3 d = s.direction.cwiseAbs().maxCoeff() > 0.0 ? s.direction
            : force.cwiseAbs().maxCoeff() > 0.0     ? force
                                                    : default_direction(robot_.pattern());
-  d.stableNormalize();  // a force of 1e300 N or of 1e-200 N has a direction too
+  d /= d.cwiseAbs().maxCoeff();  // first to the unit box: a force of 1e308 N or of 1e-200 N has a direction too
+  d.normalize();
   dtrans_.setZero();
   dtrans_.head<3>() = d.cwiseProduct(free_.head<3>());  // d^T dp, dp = translation of dX
   if (dtrans_.norm() < 1e-12) {  // d is orthogonal to every translation of the pattern (planar: y)

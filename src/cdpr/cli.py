@@ -212,7 +212,7 @@ def cmd_show(args: argparse.Namespace) -> int:
     print(f"\nWrench matrix W ({W.shape[0]} x {W.shape[1]}):")
     print(_matrix(W, "{:9.4f}"))
     print(f"\nGravity wrench w_g: {np.array2string(robot.gravity_wrench(pose), precision=4)}")
-    tension_text = f"all {t[0]:g} N" if np.ptp(t) == 0 else np.array2string(t, precision=4) + " N"
+    tension_text = f"all {t[0]:g} N" if np.all(t == t[0]) else np.array2string(t, precision=4) + " N"
     print(f"\nStiffness K = K_p + K_a + K_g at tensions {tension_text} (SI units):")
     print(_matrix(K))
     print(f"\n|K_p| = {_norm(K_p):.6g}, |K_a| = {_norm(K_a):.6g}, |K_g| = {_norm(K_g):.6g} (Frobenius norms)")

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-from cdpr.patterns import PATTERNS, dof
+from cdpr.patterns import PATTERNS
 from cdpr.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file, shown
 from cdpr.winch import WinchParameters
 

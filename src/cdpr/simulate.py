@@ -78,8 +78,9 @@ class ExternalWrench:
         spec: dict[str, Any] = {"magnitude": float(magnitude), "point": _numbers(point, "point", 3)}
         if axis is not None:
             a = _numbers(axis, "axis", 3)
-            if not np.linalg.norm(a) > 0:
+            if not np.abs(a).max() > 0:
                 raise ValueError("axis: expected a non-zero 3-vector")
+            a = a / np.abs(a).max()  # first to the unit box: an axis of 1e308 has a direction too
             spec["axis"] = a / np.linalg.norm(a)
         return cls("water_jet", spec)
 
@@ -409,9 +410,11 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
 
     Raises
     ------
+    InfeasiblePathError
+        A trajectory the robot cannot follow, with ``on_infeasible_path="raise"`` (a ValueError).
     ValueError
-        For a bad argument (named), a trajectory the robot cannot follow (see
-        ``on_infeasible_path``), or when the simulation cannot start or diverges.
+        For a bad argument (named), a trajectory shorter than half a control tick, or when the
+        simulation cannot start or diverges.
     """
     if plant not in ("builtin", "mujoco"):
         raise ValueError(f"plant: expected 'builtin' or 'mujoco', got {plant!r}")

@@ -328,6 +328,20 @@ def _cli_message_shape(message: str) -> str:
 
 # --- campaigns: keep going after a broken property, keep the smallest input of each kind ----------
 
+def run_campaign(one_input: Callable[[bytes], None]) -> None:
+    """A target's command line: libFuzzer's arguments from sys.argv; with FUZZ_FINDINGS=DIR the
+    broken properties are recorded there (see :func:`recording`) instead of stopping the run."""
+    import os
+
+    try:
+        import atheris
+    except ImportError:
+        sys.exit("atheris is not installed (pip install atheris; Linux only)")
+    folder = os.environ.get("FUZZ_FINDINGS")
+    atheris.Setup(sys.argv, recording(one_input, folder) if folder else one_input)
+    atheris.Fuzz()
+
+
 def recording(target: Callable[[bytes], None], folder: str) -> Callable[[bytes], None]:
     """``target`` that records a Violation in ``folder`` (findings.jsonl, and the smallest input of
     each signature as SHA.input with SHA.txt) instead of raising it, so that a campaign goes on."""

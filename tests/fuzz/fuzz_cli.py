@@ -231,13 +231,5 @@ def one_input(data: bytes) -> None:
     check_argv(build_argv(atheris.FuzzedDataProvider(data)))
 
 
-def main() -> None:
-    if atheris is None:
-        sys.exit("atheris is not installed (pip install atheris; Linux only)")
-    target = fuzz_checks.recording(one_input, os.environ["FUZZ_FINDINGS"]) if os.environ.get("FUZZ_FINDINGS") else one_input
-    atheris.Setup(sys.argv, target)
-    atheris.Fuzz()
-
-
 if __name__ == "__main__":
-    main()
+    fuzz_checks.run_campaign(one_input)

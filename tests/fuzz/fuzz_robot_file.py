@@ -385,11 +385,7 @@ def main() -> None:
     if "--check-file" in sys.argv:
         _child_main(sys.argv[sys.argv.index("--check-file") + 1])
         return
-    if atheris is None:
-        sys.exit("atheris is not installed (pip install atheris; Linux only)")
-    target = fuzz_checks.recording(one_input, os.environ["FUZZ_FINDINGS"]) if os.environ.get("FUZZ_FINDINGS") else one_input
-    atheris.Setup(sys.argv, target)
-    atheris.Fuzz()
+    fuzz_checks.run_campaign(one_input)
 
 
 if __name__ == "__main__":
