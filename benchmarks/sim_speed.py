@@ -11,8 +11,7 @@ import time
 import numpy as np
 
 import cdpr
-from cdpr import trajectory
-
+from cdpr.sim import trajectory
 parser = argparse.ArgumentParser()
 parser.add_argument("--repeat", type=int, default=5)
 args = parser.parse_args()

@@ -11,7 +11,7 @@ from cdpr.plots import plot_polygon
 
 robot = cdpr.load_robot("rowc")
 x0, w_e = robot.home_pose, np.array([0, 50, 0, 0, 0, 0.0])
-fp = robot.feasible_polygon(x0, w_e)
+fp = cdpr.feasible_polygon(robot, x0, w_e)
 print(f"feasible polygon: {len(fp.vertices)} vertices, area {fp.area:.0f} N^2")
 for nu in (0.0, 0.5, 0.9, 1.0):
     sol = cdpr.solve(robot, x0, w_e, "sotda", nu=nu)

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import cdpr
-from cdpr import trajectory
-from cdpr.patterns import base_wrench, pattern_wrench
+from cdpr.sim import trajectory
+from cdpr.model.patterns import base_wrench, pattern_wrench
 
 ROBOTS = ("rowc", "planar5", "point5", "spatial7", "spatial9")
 
@@ -63,8 +63,8 @@ def test_one_rule_for_wrenches(name):
     a = cdpr.solve(robot, robot.home_pose, w, "qp")
     b = cdpr.solve(robot, robot.home_pose, full, "qp")
     np.testing.assert_array_equal(a.tensions, b.tensions)  # the 6-D form is the same wrench
-    np.testing.assert_array_equal(robot.feasible_set(robot.home_pose, full).vertices,
-                                  robot.feasible_set(robot.home_pose, w).vertices)
+    np.testing.assert_array_equal(cdpr.feasible_set(robot, robot.home_pose, full).vertices,
+                                  cdpr.feasible_set(robot, robot.home_pose, w).vertices)
     for r in range(6):
         if r in keep:
             continue
@@ -130,7 +130,7 @@ def test_loading_warns_about_robots_that_cannot_work():
         robot = cdpr.Robot.from_arrays(rowc.exit_points, np.zeros((8, 3)), t_min=10, t_max=200, ES=6e4, mass=3.0,
                                        inertia=rowc.inertia, home_pose=rowc.home_pose)
     sol = cdpr.solve(robot, robot.home_pose, np.zeros(6), "barycenter")
-    fs = robot.feasible_set(robot.home_pose, np.zeros(6))
+    fs = cdpr.feasible_set(robot, robot.home_pose, np.zeros(6))
     assert sol.status == fs.status == "singular" and sol.message == fs.message
     assert np.all(sol.tensions == 0.0) and fs.is_empty
     # t_max beyond what the winches give.

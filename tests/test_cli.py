@@ -66,7 +66,7 @@ def test_displacement_map_matches_direct_computation(rowc):
     from cdpr.plots import displacement_map
 
     we = np.array([0, 50, 0, 0, 0, 0.0])
-    fp = rowc.feasible_polygon(rowc.home_pose, we)
+    fp = cdpr.feasible_polygon(rowc, rowc.home_pose, we)
     L1, L2, v = displacement_map(rowc, rowc.home_pose, fp, we, (0, 1, 0), grid=30)
     k = np.flatnonzero(np.isfinite(v.ravel()))[100]
     lam = np.array([L1.ravel()[k], L2.ravel()[k]])
@@ -178,7 +178,7 @@ def test_planar_robot_polygon_and_default_direction(capsys, tmp_path):
     # The SO point of the plot is inside the polygon (it was drawn at lam = 0, outside).
     from matplotlib.path import Path as MplPath
 
-    fp = planar.feasible_polygon(planar.home_pose, [3.0, -4.0, 0.0])
+    fp = cdpr.feasible_polygon(planar, planar.home_pose, [3.0, -4.0, 0.0])
     so = cdpr.solve(planar, planar.home_pose, [3.0, -4.0, 0.0], "sotda", nu=1.0)
     assert MplPath(fp.vertices).contains_point(so.lam_so, radius=1e-6)
     # Any redundancy: a 7-cable robot's feasible set is a segment (was: "use feasible_set").

@@ -70,8 +70,7 @@ def test_cpp_controller_loop_example_matches_simulate(cpp_build):
     import re
 
     import cdpr
-    from cdpr import trajectory
-
+    from cdpr.sim import trajectory
     run = subprocess.run([str(cpp_build / "cdpr_example_controller_loop")], capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stdout + run.stderr
     shown = float(re.search(r"y displaced ([-0-9.]+) mm", run.stdout).group(1))

@@ -28,7 +28,7 @@ import fuzz_robot_file  # noqa: E402
 from fuzz_checks import Violation  # noqa: E402
 
 import cdpr  # noqa: E402
-from cdpr.robot_file import RobotFileError, parse_robot_dict  # noqa: E402
+from cdpr.model.robot_file import RobotFileError, parse_robot_dict  # noqa: E402
 
 try:
     import atheris
@@ -104,7 +104,7 @@ def test_seed_robot_files_are_valid_robots(path):
         warnings.simplefilter("error")  # a seed is a robot that works at its home pose
         robot = cdpr.load_robot(path)
     fuzz_checks.check_robot(robot)
-    assert robot.feasible_set(robot.home_pose, np.zeros(robot.dof)).status == "ok"
+    assert cdpr.feasible_set(robot, robot.home_pose, np.zeros(robot.dof)).status == "ok"
 
 
 GOOD_COMMANDS = [

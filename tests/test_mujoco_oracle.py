@@ -9,9 +9,8 @@ import numpy as np
 import pytest
 
 import cdpr
-from cdpr import trajectory
-
-from cdpr.mujoco_plant import mjcf, set_cable_stiffness
+from cdpr.sim import trajectory
+from cdpr.sim.mujoco_plant import mjcf, set_cable_stiffness
 
 mujoco = pytest.importorskip("mujoco")  # a test dependency (pip install .[test]): never skipped in CI
 

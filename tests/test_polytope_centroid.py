@@ -48,7 +48,7 @@ def test_barycenter_is_the_volume_centroid(extra):
         robot = extra_cable_robot(base, extra, rng)
         pose = base.home_pose + np.r_[rng.uniform(-0.3, 0.3, 3), 0, 0, 0]
         wrench = np.r_[rng.uniform(-20, 20, 3), 0, 0, 0]
-        fs = robot.feasible_set(pose, wrench)
+        fs = cdpr.feasible_set(robot, pose, wrench)
         if fs.status != "ok" or len(fs.vertices) <= fs.vertices.shape[1]:
             continue
         # Qhull needs a full-dimensional set: skip flat ones (their own test is in C++).

@@ -37,7 +37,7 @@ from scipy.optimize import linprog, nnls
 
 import cdpr
 import property_robots as pr
-from cdpr.solve import FEASIBILITY_TOLERANCE as FEAS, STATUSES  # not re-exported by the cdpr package
+from cdpr.tension.solve import FEASIBILITY_TOLERANCE as FEAS, STATUSES  # not re-exported by the cdpr package
 
 EPS = np.finfo(float).eps
 ORACLE = 1e-9
@@ -411,7 +411,7 @@ def test_barycenter_is_inside_the_feasible_set(case):
     note(describe(case))
     p = Problem(case)
     assume(p.well_posed)
-    fs = case.robot.feasible_set(case.pose, case.wrench)
+    fs = cdpr.feasible_set(case.robot, case.pose, case.wrench)
     assume(fs.status == "ok")
     T = "barycenter_inside"
     count(T, "cases")
@@ -530,7 +530,7 @@ def _continuity_barycenter(data):
     scale = max(1.0, np.abs(case.robot.t_max).max())
     allowed = step_bounds(t, tm, tp, scale)
     steps = np.abs(np.diff(t, axis=0)).max(axis=1)
-    shapes = [case.robot.feasible_set(q, case.wrench).shape for q in nodes] if case.spec.r == 2 else []
+    shapes = [cdpr.feasible_set(case.robot, q, case.wrench).shape for q in nodes] if case.spec.r == 2 else []
     bad = [k for k in range(STEPS) if steps[k] > allowed[k] and not (shapes and shapes[k] != shapes[k + 1])]
     T = f"barycenter_continuity r{'>=3' if case.spec.r >= 3 else '<=2'}"
     count(T, "cases")
@@ -739,8 +739,8 @@ def test_wrench_rule(case, off_row, off_value):
         b = tda.solve(case.pose, full, method)
         assert a.status == b.status and a.residual == b.residual, method
         np.testing.assert_array_equal(a.tensions, b.tensions)
-    fa = case.robot.feasible_set(case.pose, case.wrench)
-    fb = case.robot.feasible_set(case.pose, full)
+    fa = cdpr.feasible_set(case.robot, case.pose, case.wrench)
+    fb = cdpr.feasible_set(case.robot, case.pose, full)
     np.testing.assert_array_equal(fa.barycenter_tensions, fb.barycenter_tensions)
     np.testing.assert_array_equal(fa.vertices, fb.vertices)
     if off_row in rows:
@@ -749,7 +749,7 @@ def test_wrench_rule(case, off_row, off_value):
     bad[off_row] = off_value
     name = WRENCH_NAMES[off_row]
     for call in (lambda: tda.solve(case.pose, bad, "qp" if case.spec.r else "barycenter"),
-                 lambda: case.robot.feasible_set(case.pose, bad)):
+                 lambda: cdpr.feasible_set(case.robot, case.pose, bad)):
         with pytest.raises(ValueError, match=rf"\b{name} = {off_value:g} cannot act on a {case.spec.pattern} robot"):
             call()
 

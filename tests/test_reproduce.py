@@ -47,7 +47,7 @@ def test_map_minimum_is_the_optimal_sotda_value(run):
     # and comes within its resolution of it
     from cdpr.plots import displacement_map
 
-    fp = robot.feasible_polygon(X0, [0, 50, 0, 0, 0, 0])
+    fp = cdpr.feasible_polygon(robot, X0, [0, 50, 0, 0, 0, 0])
     _, _, v = displacement_map(robot, X0, fp, [0, 50, 0, 0, 0, 0], (0, 1, 0), grid=200)
     assert np.nanmin(v) * 1e3 >= r["map"]["dpy_min_mm"] - 1e-9
     assert np.nanmin(v) * 1e3 - r["map"]["dpy_min_mm"] < 0.02 * r["map"]["range_mm"]

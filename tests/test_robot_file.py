@@ -7,12 +7,12 @@ import pytest
 import yaml
 
 import cdpr
-from cdpr.robot_file import parse_robot_dict, read_robot_file
-from cdpr.robot import MODELS_DIR
+from cdpr.model.robot_file import parse_robot_dict, read_robot_file
+from cdpr.model.robot import MODELS_DIR
 
 
 def rowc_dict() -> dict:
-    return yaml.load((MODELS_DIR / "rowc.yaml").read_text(), Loader=cdpr.robot_file._Loader)
+    return yaml.load((MODELS_DIR / "rowc.yaml").read_text(), Loader=cdpr.model.robot_file._Loader)
 
 
 def load_dict(d: dict) -> cdpr.Robot:

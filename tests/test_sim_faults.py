@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 import cdpr
-from cdpr import trajectory
-
+from cdpr.sim import trajectory
 WE = np.array([0.0, 30.0, 0.0, 0.0, 0.0, 0.0])
 
 

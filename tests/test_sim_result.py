@@ -6,7 +6,7 @@ import csv
 import numpy as np
 import pytest
 
-from cdpr.sim_result import SimulationResult, coordinate_names
+from cdpr.sim.result import SimulationResult, coordinate_names
 
 K, M, N = 50, 8, 6
 FIELDS = ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "motor_torque",

@@ -7,8 +7,7 @@ import pytest
 from scipy.optimize import least_squares
 
 import cdpr
-from cdpr import trajectory
-
+from cdpr.sim import trajectory
 WE = np.array([0.0, 30.0, 0.0, 0.0, 0.0, 0.0])
 
 
@@ -42,7 +41,7 @@ def test_locked_winches_match_the_stiffness_model(rowc_tensions):
     dy = {}
     for name, t in (("barycenter", t_bary), ("so", t_so)):
         # the tensions that hold the platform without the external force, in the same lam
-        fs = robot.feasible_set(x0, np.zeros(6))
+        fs = cdpr.feasible_set(robot, x0, np.zeros(6))
         t_rest = fs.t0 + fs.N @ (fs.N.T @ (t - fs.t0))
         settled = cdpr.settle(robot, x0, t_rest, WE, duration=4.0)
         model = np.linalg.solve(robot.stiffness(x0, t_rest), WE)
@@ -221,7 +220,7 @@ def test_reference_twists_match_finite_differences_of_the_rotation():
     R(t) = Rz Ry Rx from the trajectory's poses: w from log(R(t+h) R(t-h)^T) / 2h, alpha from w."""
     from scipy.spatial.transform import Rotation
 
-    from cdpr.simulate import _twists
+    from cdpr.sim.simulate import _twists
 
     traj = cdpr.trajectory.line([1.0, 0.3, 0.6, 0.1, -0.2, 0.3], [1.4, 0.4, 0.5, -0.3, 0.25, -0.4], 2.0)
     t = np.linspace(0.1, 1.9, 13)

@@ -27,7 +27,7 @@ def test_rowc_reference(rowc, rowc_ref):
     assert abs(sol.dpd_so) < abs(sol.dpd_bary)
     # cables 4 and 5 at t_max
     np.testing.assert_allclose(sol.tensions_so[[3, 4]], 200.0, atol=1e-9)
-    fp = rowc.feasible_polygon(x0, WE)
+    fp = cdpr.feasible_polygon(rowc, x0, WE)
     assert match(fp.tensions, np.array(rowc_ref["polygon_vertex_tensions_unordered"])) < 1e-7
     vertex_dpy = [dpy(rowc, x0, t) for t in fp.tensions]
     np.testing.assert_allclose(sorted(vertex_dpy), sorted(rowc_ref["polygon_vertex_dpy"]), rtol=1e-9)

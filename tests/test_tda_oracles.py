@@ -36,7 +36,7 @@ def match_rows(A: np.ndarray, B: np.ndarray) -> float:
 
 def test_feasible_polygon_matches_pair_enumeration(cases):
     for robot, pose, wrench, p, poly in cases:
-        fp = robot.feasible_polygon(pose, wrench)
+        fp = cdpr.feasible_polygon(robot, pose, wrench)
         scale = robot.t_max.max()
         assert fp.is_empty == (len(poly["vertices"]) == 0)
         if fp.is_empty:
@@ -153,7 +153,7 @@ def test_barycenter_for_redundancy_1_and_3(rng):
                                                home_pose=base.home_pose)
             pose = base.home_pose + np.r_[rng.uniform(-0.2, 0.2, 3), 0, 0, 0]
             p = oracle.problem(robot, pose, [0, 20, 0, 0, 0, 0])
-            fs = robot.feasible_set(pose, [0, 20, 0, 0, 0, 0])
+            fs = cdpr.feasible_set(robot, pose, [0, 20, 0, 0, 0, 0])
             assert fs.vertices.shape[1] == r
             # Oracle vertices: every choice of r active bounds, kept when feasible.
             rows = [(p["N"][i], bnd - p["t0"][i]) for i in range(m) for bnd in (5.0, 300.0)]

@@ -4,7 +4,7 @@ and input validation (pure Python)."""
 import numpy as np
 import pytest
 
-from cdpr.trajectory import Trajectory, hold, line, waypoints
+from cdpr.sim.trajectory import Trajectory, hold, line, waypoints
 
 START = np.array([0.10, -0.20, 0.50, 0.05, -0.10, 0.20])
 END = np.array([0.90, 0.35, 0.30, -0.15, 0.20, -0.40])

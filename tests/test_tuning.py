@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import cdpr
-from cdpr.tuning import _growth, ziegler_nichols
+from cdpr.sim.tuning import _growth, ziegler_nichols
 
 
 @pytest.fixture(scope="module")

@@ -4,19 +4,23 @@
 >>> robot = cdpr.load_robot("rowc")
 """
 
-from cdpr.pose import pose_from_quaternion, pose_from_rotation, rotation_matrix
-from cdpr.robot import ForwardGeometryResult, Robot, RobotWarning, load_robot, shipped_models
-from cdpr.robot_file import RobotFileError
-from cdpr import trajectory
-from cdpr import patterns
-from cdpr.sim_result import Event, SimulationResult
-from cdpr.simulate import (ExternalWrench, Fault, InfeasiblePathError, PathCheck, SimulationWarning, check_path,
-                           default_gains, settle, simulate)
-from cdpr.winch import WinchParameters
-from cdpr import tuning
-from cdpr.controller import Controller, ControllerOutput
-from cdpr.solve import (METHODS, SOTDA_MODES, FeasibleSet, SotdaCandidates, TdaSolution, TensionDistribution,
-                        feasible_polygon, feasible_set, method_options, solve)
+from cdpr.model import patterns
+from cdpr.model.pose import pose_from_quaternion, pose_from_rotation, rotation_matrix
+from cdpr.model.robot import ForwardGeometryResult, Robot, RobotWarning, load_robot, shipped_models
+from cdpr.model.robot_file import RobotFileError
+from cdpr.model.winch import WinchParameters
+from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
+from cdpr.tension.solve import METHODS, SOTDA_MODES, SotdaCandidates, TdaSolution, TensionDistribution, method_options, solve
+from cdpr.sim import trajectory, tuning
+from cdpr.sim.controller import Controller, ControllerOutput
+from cdpr.sim.external import ExternalWrench
+from cdpr.sim.faults import Fault
+from cdpr.sim.path_check import PathCheck, check_path
+from cdpr.sim.result import Event, SimulationResult
+from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, default_gains, settle, simulate
+from cdpr import _moved
+
+_moved.install()
 
 __version__ = "0.1.0"
 

@@ -33,11 +33,12 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from cdpr.patterns import coordinate_names, pattern_force, pattern_wrench
-from cdpr.robot import Robot, load_robot, shipped_models
-from cdpr.robot_file import RobotFileError
-from cdpr.solve import METHODS, SOTDA_MODES, TensionDistribution, method_options
-from cdpr.winch import WinchParameters
+from cdpr.model.patterns import coordinate_names, pattern_force, pattern_wrench
+from cdpr.model.robot import Robot, load_robot, shipped_models
+from cdpr.model.robot_file import RobotFileError
+from cdpr.tension.feasible import feasible_set
+from cdpr.tension.solve import METHODS, SOTDA_MODES, TensionDistribution, method_options
+from cdpr.model.winch import WinchParameters
 
 
 class CliError(Exception):
@@ -147,7 +148,7 @@ def _wrench(robot: Robot, args: argparse.Namespace) -> np.ndarray:
 
 def _tda_options(robot: Robot, args: argparse.Namespace) -> dict[str, Any]:
     """The method's options from --nu, --mode, --direction and --option, each checked against the
-    method's option table (cdpr.solve.method_options), the same as in Python."""
+    method's option table (cdpr.method_options), the same as in Python."""
     options: dict[str, Any] = {}
     for key in ("nu", "mode", "direction"):
         value = getattr(args, key, None)
@@ -226,6 +227,12 @@ def _norm(a: np.ndarray) -> float:
     """The Frobenius norm, scaled first so that squaring large entries does not overflow."""
     scale = float(np.abs(a).max())
     return scale * float(np.linalg.norm(a / scale)) if scale > 0 else 0.0
+
+
+def _close(fig: Any) -> None:
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
 
 
 def _table(header: Sequence[str], rows: list[Sequence[Any]]) -> str:
@@ -326,7 +333,7 @@ def cmd_polygon(args: argparse.Namespace) -> int:
     if plot is not None and robot.redundancy != 2:
         raise CliError(f"--plot: the figure is of a feasible polygon (redundancy 2); robot {robot.name} has "
                        f"{robot.n_cables} cables for {robot.dof} degrees of freedom (redundancy {robot.redundancy})")
-    fs = _solved(args, robot.feasible_set, pose, wrench)
+    fs = _solved(args, feasible_set, robot, pose, wrench)
     if args.json:
         out = {"robot": robot.name, "status": fs.status, "message": fs.message, "redundancy": robot.redundancy,
                "vertices": fs.vertices.tolist(), "tensions": fs.tensions.tolist(),
@@ -363,6 +370,7 @@ def cmd_polygon(args: argparse.Namespace) -> int:
         nu = [float(v) for v in args.nu] if args.nu else [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
         fig = plot_polygon(robot, pose, wrench, nu=nu, direction=args.direction)
         fig.savefig(plot, dpi=150)
+        _close(fig)
         print(f"saved {plot}", file=sys.stderr if args.json else sys.stdout)
     return 0 if fs.status == "ok" else 1
 
@@ -382,8 +390,9 @@ def _winch(robot: Robot, pairs: list[tuple[str, str]] | None) -> Robot:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from cdpr import trajectory
-    from cdpr.simulate import ExternalWrench, InfeasiblePathError, SimulationWarning, simulate
+    from cdpr.sim import trajectory
+    from cdpr.sim.external import ExternalWrench
+    from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, simulate
 
     robot = _winch(load_robot(args.robot), args.winch)
     out = _output_folder(args.out, "--out")  # before the run: a bad folder fails now, not after it
@@ -439,7 +448,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     res.to_csv(out / "result.csv")
     res.to_npz(out / "result.npz")
     for kind in ("tensions", "pose_error", "displacement"):
-        res.plot(kind).savefig(out / f"{kind}.png", dpi=120)
+        fig = res.plot(kind)
+        fig.savefig(out / f"{kind}.png", dpi=120)
+        _close(fig)
     problems = [str(w.message) for w in caught if issubclass(w.category, SimulationWarning)]
     summary = {"robot": robot.name, "method": args.method, "duration": args.duration, "events": res.events,
                "event_log": [asdict(e) for e in res.event_log], "problems": problems,
@@ -487,7 +498,6 @@ def cmd_models(args: argparse.Namespace) -> int:
 
 def _version() -> str:
     from cdpr import __version__
-
     return f"cdpr {__version__}"
 
 
@@ -574,6 +584,9 @@ def _show_warning(message: Any, category: type, filename: str, lineno: int, file
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    # The command line only writes figures to files: a non-interactive backend unless the user
+    # chose one (the library itself never chooses).
+    os.environ.setdefault("MPLBACKEND", "Agg")
     args = build_parser().parse_args(argv)
     previous = warnings.showwarning
     warnings.showwarning = _show_warning  # one line per warning, no source location

@@ -1,20 +1,19 @@
-"""Every figure of cdpr in one place (matplotlib, headless-safe)."""
+"""Every figure of cdpr in one place (matplotlib). The figures use whatever backend the program
+has chosen (matplotlib falls back to a non-interactive one where there is no display)."""
 
 from __future__ import annotations
 
 from typing import Any, Sequence
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.path import Path as MplPath
+from numpy.typing import ArrayLike
 
-matplotlib.use("Agg")  # figures are written to files; no screen needed
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.path import Path as MplPath  # noqa: E402
-from numpy.typing import ArrayLike  # noqa: E402
-
-from cdpr.patterns import pattern_wrench, rows  # noqa: E402
-from cdpr.robot import Robot  # noqa: E402
-from cdpr.solve import FeasibleSet, TensionDistribution, feasible_polygon  # noqa: E402
+from cdpr.model.patterns import pattern_wrench, rows
+from cdpr.model.robot import Robot
+from cdpr.tension.feasible import FeasibleSet, feasible_polygon
+from cdpr.tension.solve import TensionDistribution
 
 __all__ = ["displacement_map", "plot_polygon"]
 

@@ -32,8 +32,8 @@ from typing import Any, Callable
 import numpy as np
 
 import cdpr
-from cdpr.robot import RobotWarning
-from cdpr.robot_file import CABLE_KEYS, DEFAULT_KEYS, PLATFORM_KEYS, WINCH_KEYS, RobotFileError
+from cdpr.model.robot import RobotWarning
+from cdpr.model.robot_file import CABLE_KEYS, DEFAULT_KEYS, PLATFORM_KEYS, WINCH_KEYS, RobotFileError
 
 # A message may repeat the offending value, so it may be a few times the input's size, but not more.
 MESSAGE_BASE = 1000

@@ -42,11 +42,11 @@ except ImportError:
     atheris = None
 
 import cdpr
-import cdpr.simulate  # noqa: F401 - the module (cdpr.simulate is also the function)
+import cdpr.sim.simulate  # noqa: F401 - the module (cdpr.simulate is also the function)
 from cdpr import cli
-from cdpr.robot import shipped_models
-from cdpr.solve import METHODS, SOTDA_MODES
-from cdpr.winch import WinchParameters
+from cdpr.model.robot import shipped_models
+from cdpr.tension.solve import METHODS, SOTDA_MODES
+from cdpr.model.winch import WinchParameters
 
 import fuzz_checks
 from fuzz_checks import WouldRun
@@ -54,7 +54,7 @@ from fuzz_checks import WouldRun
 if __name__ == "__main__" and atheris is not None:
     fuzz_checks.instrument_package(atheris, "cdpr")
 
-_simulate_module = sys.modules["cdpr.simulate"]
+_simulate_module = sys.modules["cdpr.sim.simulate"]
 
 MAX_CHECKED_DURATION = 0.05  # s: longer simulations stop before the path check (50 control ticks)
 CORPUS = HERE / "corpus" / "robot_file"

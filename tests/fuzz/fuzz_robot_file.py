@@ -55,9 +55,9 @@ with atheris.instrument_imports(include=["yaml"]) if _INSTRUMENT else contextlib
     import yaml
 
     import cdpr
-    from cdpr.patterns import PATTERNS
-    from cdpr.robot import MODELS_DIR
-    from cdpr.robot_file import CABLE_KEYS, DEFAULT_KEYS, PLATFORM_KEYS, TOP_KEYS, WINCH_KEYS, _Loader, parse_robot_dict
+    from cdpr.model.patterns import PATTERNS
+    from cdpr.model.robot import MODELS_DIR
+    from cdpr.model.robot_file import CABLE_KEYS, DEFAULT_KEYS, PLATFORM_KEYS, TOP_KEYS, WINCH_KEYS, _Loader, parse_robot_dict
 
     import fuzz_checks
     from fuzz_checks import Violation

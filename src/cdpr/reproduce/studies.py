@@ -9,9 +9,10 @@ from typing import Any
 import numpy as np
 
 import cdpr
-from cdpr import trajectory
+from cdpr.sim import trajectory
 from cdpr.plots import displacement_map, plot_polygon
-from cdpr.simulate import ExternalWrench, settle, simulate
+from cdpr.sim.external import ExternalWrench
+from cdpr.sim.simulate import settle, simulate
 
 X0 = np.array([1.5, 0.35, 0.59, 0.0, 0.0, 0.0])
 W_MAP = np.array([0.0, 50.0, 0.0, 0.0, 0.0, 0.0])
@@ -53,7 +54,7 @@ def study_map(out: Path, quick: bool) -> dict:
     """Seed Fig. 4 left: dp_y over the feasible polygon at X0, w_e = dw_e = 50 N along y."""
     robot = rowc()
     grid = 40 if quick else 150
-    fp = robot.feasible_polygon(X0, W_MAP)
+    fp = cdpr.feasible_polygon(robot, X0, W_MAP)
     L1, L2, v = displacement_map(robot, X0, fp, W_MAP, (0, 1, 0), grid=grid)
     inside = np.isfinite(v)
     _csv(out / "map_grid.csv", ["lam1", "lam2", "dpy_mm"], np.c_[L1[inside], L2[inside], v[inside] * 1e3])

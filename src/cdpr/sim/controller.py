@@ -12,8 +12,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-from cdpr.robot import Robot
-from cdpr.simulate import controller_options
+from cdpr.model.robot import Robot
+from cdpr.sim.simulate import controller_options
 
 __all__ = ["Controller", "ControllerOutput"]
 

@@ -1,4 +1,5 @@
-"""Tension distribution from Python: the feasible set and every TDA method of the C++ core.
+"""Tension distribution from Python: every TDA method of the C++ core (the feasible set is
+:mod:`cdpr.tension.feasible`).
 
 ``solve(robot, pose, wrench, method="sotda", **options)`` is the one-call form;
 ``TensionDistribution(robot)`` keeps the solver's buffers between calls and solves along a path
@@ -8,16 +9,17 @@ from the robot file, and the problem solved is W t = f, f = -(w_e + w_g), t_min 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-from cdpr.patterns import pattern_wrench
-from cdpr.robot import Robot
-from cdpr.robot_file import shown
+from cdpr.model.patterns import pattern_wrench
+from cdpr.model.robot import Robot
+from cdpr._checks import shown, vector
+from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
 
 __all__ = ["METHODS", "SOTDA_MODES", "STATUSES", "FEASIBILITY_TOLERANCE", "TdaSolution", "SotdaCandidates",
            "FeasibleSet", "TensionDistribution", "solve", "feasible_set", "feasible_polygon", "method_options"]
@@ -25,7 +27,7 @@ __all__ = ["METHODS", "SOTDA_MODES", "STATUSES", "FEASIBILITY_TOLERANCE", "TdaSo
 # The method table of the C++ core (tension_distribution.hpp): names, and each method's options.
 METHODS: tuple[str, ...] = tuple(_core.METHODS)
 SOTDA_MODES: tuple[str, ...] = tuple(_core.SOTDA_MODES)
-STATUSES: tuple[str, ...] = tuple(_core.STATUSES)
+STATUSES: tuple[str, ...] = tuple(_core.STATUSES)  # by status code (solve_path returns codes)
 # Tensions beyond no limit by more than this times max(1 N, |t_min|, |t_max|) are feasible (tda.hpp).
 FEASIBILITY_TOLERANCE: float = float(_core.FEASIBILITY_TOLERANCE)
 _INT_MAX = 2**31 - 1  # integer options are C++ ints
@@ -98,108 +100,6 @@ class TdaSolution:
         return self.status == "ok"
 
 
-@dataclass(frozen=True)
-class FeasibleSet:
-    """The feasible set {lam : t_min <= t0 + N lam <= t_max} at a pose (conventions.md).
-
-    For redundancy 2 it is the feasible polygon: ``vertices`` (k, 2) counter-clockwise, starting
-    at the lowest lam_2 (then lowest lam_1); ``active`` (k, 2) the two cables (0-based) meeting at
-    each vertex and ``bounds`` (k, 2) their bounds ("min"/"max"); ``area``; ``barycenter`` the
-    area centroid. For r = 1 the two segment ends, for r = 3 and 4 the polytope's vertices and
-    its volume centroid (a flat set's: in its own affine hull). An empty set has ``is_empty`` true and status "infeasible"; its
-    ``barycenter_tensions`` are then the least-violating tensions. At a singular pose (a cable
-    of zero length, or W rank deficient) the status is "singular", with no vertices and zero
-    tensions; ``message`` says why.
-    """
-
-    status: str
-    t0: np.ndarray
-    N: np.ndarray
-    f: np.ndarray
-    vertices: np.ndarray
-    tensions: np.ndarray
-    barycenter: np.ndarray
-    barycenter_tensions: np.ndarray
-    message: str = ""  # why the status is not "ok"
-    shape: str = ""  # r = 2: "empty", "point", "segment" or "polygon"
-    area: float = float("nan")
-    active: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=int))
-    bounds: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype="<U3"))
-
-    @property
-    def is_empty(self) -> bool:
-        return len(self.vertices) == 0
-
-    def tensions_at(self, lam: ArrayLike) -> np.ndarray:
-        """t = t0 + N lam for one lam (r,) or many (k, r)."""
-        return self.t0 + np.asarray(lam, dtype=float) @ self.N.T
-
-
-def _vector(value: ArrayLike, size: int, name: str) -> np.ndarray:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected {size} numbers, got {shown(value)}") from None
-    if a.shape != (size,):
-        raise ValueError(f"{name}: expected {size} values, got shape {a.shape}")
-    bad = np.flatnonzero(~np.isfinite(a))
-    if bad.size:
-        raise ValueError(f"{name}: value {bad[0] + 1} of {size} is not a finite number ({a[bad[0]]})")
-    return a
-
-
-def feasible_set(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSet:
-    """The feasible set of tensions at ``pose`` under the external wrench ``wrench`` (n values in
-    the pattern's coordinates, or 6 in F_b: see :mod:`cdpr.patterns`).
-
-    Raises
-    ------
-    ValueError
-        For a wrong shape or non-finite numbers (a singular pose is the status "singular").
-
-    Examples
-    --------
-    >>> import cdpr
-    >>> robot = cdpr.load_robot("rowc")
-    >>> fs = cdpr.feasible_set(robot, robot.home_pose, [0, 50, 0, 0, 0, 0])
-    >>> fs.shape, len(fs.vertices)
-    ('polygon', 6)
-    """
-    q = _vector(pose, robot.dof, "pose")
-    w = pattern_wrench(robot.motion_pattern, wrench)
-    d = _core.feasible_set(robot.core, q, w)
-    if d["status"] == "invalid_input":
-        raise ValueError(f"feasible set: {d['message']}")
-    m, r = robot.n_cables, max(robot.redundancy, 0)
-    if "t0" not in d:  # no geometry at this pose
-        zeros = np.zeros(m)
-        return FeasibleSet(status=d["status"], message=d["message"], t0=zeros, N=np.zeros((m, r)),
-                           f=d["f_only"], vertices=np.zeros((0, r)), tensions=np.zeros((0, m)),
-                           barycenter=np.full(r, np.nan), barycenter_tensions=zeros)
-    names = np.array(["min", "max"])
-    extra: dict[str, Any] = {}
-    if "shape" in d:
-        extra = {"shape": d["shape"], "area": float(d["area"]), "active": np.asarray(d["cables"]),
-                 "bounds": names[np.asarray(d["bounds"])]}
-    return FeasibleSet(status=d["status"], message=d["message"], t0=d["t0"], N=d["N"], f=d["f"],
-                       vertices=d["vertices"], tensions=d["tensions"], barycenter=d["barycenter"],
-                       barycenter_tensions=d["barycenter_tensions"], **extra)
-
-
-def feasible_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSet:
-    """The feasible polygon (redundancy 2) at ``pose``; see :func:`feasible_set`.
-
-    Raises
-    ------
-    ValueError
-        If the robot's redundancy is not 2.
-    """
-    if robot.redundancy != 2:
-        raise ValueError(f"feasible polygon: robot '{robot.name}' has {robot.n_cables} cables for {robot.dof} "
-                         f"degrees of freedom (redundancy {robot.redundancy}); a polygon needs redundancy 2")
-    return feasible_set(robot, pose, wrench)
-
-
 class TensionDistribution:
     """A tension distribution solver for one robot, its buffers allocated once.
 
@@ -234,13 +134,13 @@ class TensionDistribution:
             if value is None:
                 continue  # the default
             if key == "direction":
-                value = _vector(value, 3, "direction")
+                value = vector(value, "direction", 3)
                 if not np.abs(value).max() > 0:
                     raise ValueError("direction: must be a non-zero vector (omit it for the default: dw_e's force)")
             elif key == "dwe":
                 value = pattern_wrench(self.robot.motion_pattern, value, "dwe")
             elif key == "t_ref":
-                value = _vector(value, self.robot.n_cables, key)
+                value = vector(value, key, self.robot.n_cables)
             elif key == "mode":
                 if value not in SOTDA_MODES:
                     raise ValueError(f"mode: unknown SOTDA mode {shown(value)} (expected one of {', '.join(SOTDA_MODES)})")
@@ -317,7 +217,7 @@ class TensionDistribution:
             or with NaN (the message names it).
         """
         settings = self._settings(method, options)
-        q = _vector(pose, self.robot.dof, "pose")
+        q = vector(pose, "pose", self.robot.dof)
         w = pattern_wrench(self.robot.motion_pattern, wrench)
         d = self._tda.solve(method, q, w, settings)
         self._raise_invalid(method, d)

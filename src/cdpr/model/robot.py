@@ -17,9 +17,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-from cdpr.patterns import PATTERNS
-from cdpr.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file, shown
-from cdpr.winch import WinchParameters
+from cdpr.model.patterns import PATTERNS
+from cdpr.model.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file, shown
+from cdpr.model.winch import WinchParameters
 
 __all__ = ["Robot", "RobotWarning", "ForwardGeometryResult", "load_robot", "MODELS_DIR", "shipped_models"]
 
@@ -99,8 +99,6 @@ class Robot:
         """A RobotWarning when the robot loads (its description is valid) but will not work as
         it stands: a home pose that is singular or cannot be held under gravity (solve, polygon
         and simulate fail there), or tension limits above what its winches give."""
-        from cdpr.solve import TensionDistribution
-
         where = self._spec.origin or self.name
         cap = self.winch.max_tension
         if self.t_max.max() > cap * (1 + 1e-12):
@@ -110,20 +108,22 @@ class Robot:
         # The margin LP decides feasibility for any redundancy (the feasible set's vertices only up
         # to r = 4); a square robot (r = 0) has one tension set, the barycenter's.
         method = "optimally_safe" if self.redundancy >= 1 else "barycenter"
-        try:
-            sol = TensionDistribution(self).solve(self.home_pose, np.zeros(self.dof), method)
-        except ValueError as e:  # numbers that overflow at the home pose (tension limits near 1e308)
+        # The core's solver directly: the model does not depend on the tension package above it.
+        sol = _core.TensionDistribution(self.core, 1).solve(method, self.home_pose, np.zeros(self.dof),
+                                                            _core.TdaSettings())
+        if sol["status"] == "invalid_input":  # numbers that overflow at the home pose (tension limits near 1e308)
+            e = f"{method}: {sol['message']}"
             limits = np.maximum(np.abs(self.t_min), np.abs(self.t_max))
             i = int(np.argmax(limits))
             field = f"cables[{i}].{'t_max' if abs(self.t_max[i]) >= abs(self.t_min[i]) else 't_min'}"
             raise RobotFileError(f"{where}: {field if limits[i] > 1e150 else 'the robot'}: its numbers overflow at "
-                                 f"the home pose ({e})") from None
-        if sol.status == "singular":
-            warnings.warn(f"{where}: the home pose is singular ({sol.message.removeprefix('singular: ')}); "
+                                 f"the home pose ({e})")
+        if sol["status"] == "singular":
+            warnings.warn(f"{where}: the home pose is singular ({sol['message'].removeprefix('singular: ')}); "
                           "no tension distribution exists there", RobotWarning, stacklevel=4)
-        elif sol.status == "infeasible":
+        elif sol["status"] == "infeasible":
             warnings.warn(f"{where}: no tensions within [t_min, t_max] hold the platform at its home pose under "
-                          f"gravity (the least-violating ones exceed a limit by {sol.bound_violation:.3g} N)",
+                          f"gravity (the least-violating ones exceed a limit by {sol['bound_violation']:.3g} N)",
                           RobotWarning, stacklevel=4)
 
     def __setattr__(self, key: str, value: Any) -> None:
@@ -438,18 +438,18 @@ class Robot:
         return tuple(out) if parts else out[0]
 
     def feasible_polygon(self, pose: ArrayLike, wrench: ArrayLike) -> Any:
-        """The feasible polygon (redundancy 2) at ``pose`` under the external wrench ``wrench``.
-
-        See :func:`cdpr.feasible_polygon` (``cdpr.FeasibleSet``: vertices, tensions, active cables
-        and bounds, area, barycenter, t0, N).
-        """
-        from cdpr.solve import feasible_polygon
+        """Deprecated (removed in 0.3): use :func:`cdpr.feasible_polygon` ``(robot, pose, wrench)``."""
+        warnings.warn("Robot.feasible_polygon is deprecated: use cdpr.feasible_polygon(robot, pose, wrench)",
+                      DeprecationWarning, stacklevel=2)
+        from cdpr.tension.feasible import feasible_polygon  # deprecated path: the one import upwards
 
         return feasible_polygon(self, pose, wrench)
 
     def feasible_set(self, pose: ArrayLike, wrench: ArrayLike) -> Any:
-        """The feasible set of tensions at ``pose`` for any redundancy; see :func:`cdpr.feasible_set`."""
-        from cdpr.solve import feasible_set
+        """Deprecated (removed in 0.3): use :func:`cdpr.feasible_set` ``(robot, pose, wrench)``."""
+        warnings.warn("Robot.feasible_set is deprecated: use cdpr.feasible_set(robot, pose, wrench)",
+                      DeprecationWarning, stacklevel=2)
+        from cdpr.tension.feasible import feasible_set  # deprecated path: the one import upwards
 
         return feasible_set(self, pose, wrench)
 

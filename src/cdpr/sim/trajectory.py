@@ -115,7 +115,7 @@ class Trajectory:
 
     Examples
     --------
-    >>> from cdpr.trajectory import Trajectory
+    >>> from cdpr.sim.trajectory import Trajectory
     >>> traj = Trajectory([0.0, 1.0, 3.0], [[0.0, 0.0], [1.0, 0.0], [1.0, 2.0]])
     >>> traj.duration, traj.n, traj.n_segments
     (3.0, 2, 2)
@@ -216,7 +216,7 @@ class Trajectory:
         Examples
         --------
         >>> import numpy as np
-        >>> from cdpr.trajectory import line
+        >>> from cdpr.sim.trajectory import line
         >>> traj = line([0.0, 0.0, 0.5], [0.8, 0.0, 0.5], duration=2.0)
         >>> X, Xd, Xdd = traj.sample([0.0, 1.0, 2.0])
         >>> X[:, 0].tolist(), float(Xd[1, 0])  # peak velocity 15/8 * 0.8 / 2
@@ -264,7 +264,7 @@ def hold(pose: ArrayLike, duration: float) -> Trajectory:
 
     Examples
     --------
-    >>> from cdpr.trajectory import hold
+    >>> from cdpr.sim.trajectory import hold
     >>> traj = hold([0.1, 0.2, 0.3], 1.5)
     >>> X, Xd, Xdd = traj.sample(0.7)
     >>> X.tolist(), Xd.tolist()
@@ -298,7 +298,7 @@ def line(start: ArrayLike, end: ArrayLike, duration: float, law: str = "quintic"
 
     Examples
     --------
-    >>> from cdpr.trajectory import line
+    >>> from cdpr.sim.trajectory import line
     >>> traj = line([0.0, 0.0], [0.3, 0.0], 1.0, law="trapezoidal", accel_fraction=0.25)
     >>> X, Xd, Xdd = traj.sample(0.5)
     >>> round(float(Xd[0]), 12)  # 0.3 / (1 * (1 - 0.25))
@@ -333,7 +333,7 @@ def waypoints(poses: ArrayLike, durations: ArrayLike, law: str = "quintic", *,
 
     Examples
     --------
-    >>> from cdpr.trajectory import waypoints
+    >>> from cdpr.sim.trajectory import waypoints
     >>> traj = waypoints([[0.0, 0.0], [0.2, 0.0], [0.2, 0.1]], [1.0, 0.5])
     >>> traj.duration, traj.sample(1.0)[0].tolist()
     (1.5, [0.2, 0.0])

@@ -22,7 +22,6 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-
 __all__ = ["PATTERNS", "dof", "rows", "default_direction", "coordinate_names", "wrench_names", "pattern_wrench",
            "base_wrench", "pattern_force"]
 
@@ -90,7 +89,7 @@ def base_wrench(pattern: str, wrench: ArrayLike, name: str = "wrench") -> np.nda
 
     Examples
     --------
-    >>> from cdpr.patterns import base_wrench
+    >>> from cdpr.model.patterns import base_wrench
     >>> base_wrench("1R2T", [1.0, 2.0, 0.5]).tolist()
     [1.0, 0.0, 2.0, 0.0, 0.5, 0.0]
     """
@@ -117,7 +116,7 @@ def pattern_wrench(pattern: str, wrench: ArrayLike, name: str = "wrench") -> np.
 
     Examples
     --------
-    >>> from cdpr.patterns import pattern_wrench
+    >>> from cdpr.model.patterns import pattern_wrench
     >>> pattern_wrench("1R2T", [1, 0, 2, 0, 0.5, 0]).tolist()
     [1.0, 2.0, 0.5]
     """

@@ -11,7 +11,6 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-
 __all__ = ["pose_from_rotation", "pose_from_quaternion", "rotation_matrix"]
 
 

@@ -14,22 +14,25 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from cdpr import _core, mujoco_plant
-from cdpr.patterns import base_wrench, default_direction, pattern_force, pattern_wrench, rows
-from cdpr.robot import Robot, RobotWarning
-from cdpr.sim_result import SimulationResult, event_log
-from cdpr.solve import TensionDistribution
-from cdpr.trajectory import Trajectory
-from cdpr.winch import ROWC_WINCH, WinchParameters
+from cdpr import _core
 
-__all__ = ["ExternalWrench", "Fault", "InfeasiblePathError", "PathCheck", "SimulationWarning", "WinchParameters", "default_gains",
-           "controller_options", "check_path", "simulate", "settle", "ROWC_WINCH"]
+from cdpr._checks import vector
+from cdpr.model.patterns import default_direction, pattern_wrench, rows
+from cdpr.model.robot import Robot
+from cdpr.sim import mujoco_plant
+from cdpr.sim.external import ExternalWrench
+from cdpr.sim.faults import Fault, _faults_spec
+from cdpr.sim.path_check import check_path
+from cdpr.sim.result import SimulationResult, event_log
+from cdpr.sim.trajectory import Trajectory
+from cdpr.tension.solve import TensionDistribution
+
+__all__ = ["SimulationWarning", "InfeasiblePathError", "default_gains", "controller_options", "simulate", "settle"]
 
 
 class SimulationWarning(UserWarning):
@@ -46,144 +49,6 @@ class InfeasiblePathError(ValueError):
         self.reasons = tuple(reasons)
 
 
-@dataclass(frozen=True)
-class ExternalWrench:
-    """The external wrench on the platform (at P, in F_b). Build one with the class methods; a
-    wrench is given by the rule of :mod:`cdpr.patterns` (the pattern's n coordinates, or 6 values
-    with zeros where the pattern cannot take them), checked against the robot when the simulation
-    starts."""
-
-    kind: str = "none"
-    spec: dict = field(default_factory=dict)
-
-    @classmethod
-    def constant(cls, wrench: ArrayLike) -> "ExternalWrench":
-        return cls("constant", {"wrench": _numbers(wrench, "external wrench")})
-
-    @classmethod
-    def step(cls, wrench: ArrayLike, at: float) -> "ExternalWrench":
-        """Zero before time ``at``, ``wrench`` from then on."""
-        if not math.isfinite(at):
-            raise ValueError(f"at: expected a finite time, got {at}")
-        return cls("step", {"wrench": _numbers(wrench, "external wrench"), "step_time": float(at)})
-
-    @classmethod
-    def water_jet(cls, magnitude: float, axis: ArrayLike | None = None,
-                  point: ArrayLike = (0.0, 0.0, 0.0)) -> "ExternalWrench":
-        """A force of ``magnitude`` N along a nozzle ``axis`` fixed to the platform (F_p), applied
-        at ``point`` (F_p): it turns with the platform. The axis defaults to the pattern's lateral
-        axis (y for 3R3T and 3T, x for the planar patterns); the seed's jet is 12.5 N along y."""
-        if not (math.isfinite(magnitude) and magnitude >= 0):
-            raise ValueError(f"magnitude: expected a finite number >= 0 (N), got {magnitude}")
-        spec: dict[str, Any] = {"magnitude": float(magnitude), "point": _numbers(point, "point", 3)}
-        if axis is not None:
-            a = _numbers(axis, "axis", 3)
-            if not np.abs(a).max() > 0:
-                raise ValueError("axis: expected a non-zero 3-vector")
-            a = a / np.abs(a).max()  # first to the unit box: an axis of 1e308 has a direction too
-            spec["axis"] = a / np.linalg.norm(a)
-        return cls("water_jet", spec)
-
-    @classmethod
-    def function(cls, fn: Callable[[float, np.ndarray], ArrayLike]) -> "ExternalWrench":
-        """``fn(time, state) -> wrench`` (n or 6 values, :mod:`cdpr.patterns`), called once per
-        control tick (held over the tick) and by the path check at each tick of the desired
-        trajectory. The state is the plant's [p, q (w, x, y, z), v, w, theta, theta_dot]."""
-        return cls("function", {"function": fn})
-
-    def resolve(self, pattern: str) -> dict:
-        """The wrench as the C++ core takes it (6-D values), checked against ``pattern``.
-
-        Raises
-        ------
-        ValueError
-            Naming a value that cannot act on the pattern.
-        """
-        spec = dict(self.spec)
-        if self.kind in ("constant", "step"):
-            spec["wrench"] = base_wrench(pattern, spec["wrench"], "external wrench")
-        elif self.kind == "water_jet":
-            axis = spec.get("axis", default_direction(pattern))
-            spec["axis"] = pattern_force(pattern, axis, "water jet axis")
-            force = spec["magnitude"] * spec["axis"]
-            base_wrench(pattern, np.r_[force, np.cross(spec["point"], force)], "water jet (its force at its point)")
-        elif self.kind == "function":
-            fn = spec.pop("function")
-            spec["function"] = lambda t, x: base_wrench(pattern, fn(t, np.asarray(x)), "external wrench function value")
-        elif self.kind != "none":
-            raise ValueError(f"external wrench: unknown kind {self.kind!r}")
-        return {"kind": self.kind, **spec}
-
-    def nominal(self, pattern: str) -> np.ndarray:
-        """The 6-D wrench at t = 0 in the home orientation, once a step is applied (what SOTDA's
-        dw_e defaults to)."""
-        spec = self.resolve(pattern)
-        if self.kind in ("constant", "step"):
-            return spec["wrench"]
-        if self.kind == "water_jet":
-            f = spec["magnitude"] * spec["axis"]
-            return np.r_[f, np.cross(spec["point"], f)]
-        return np.zeros(6)
-
-
-def _numbers(value: ArrayLike, name: str, size: int | None = None) -> np.ndarray:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected numbers, got {value!r}") from None
-    if a.ndim != 1 or (size is not None and a.size != size):
-        want = f"{size} values" if size else "a list of numbers"
-        raise ValueError(f"{name}: expected {want}, got shape {a.shape}")
-    bad = np.flatnonzero(~np.isfinite(a))
-    if bad.size:
-        raise ValueError(f"{name}: value {bad[0] + 1} of {a.size} is not a finite number ({a[bad[0]]})")
-    return a
-
-
-@dataclass(frozen=True)
-class Fault:
-    """A fault injected into a run (the built-in plant), on one cable (0-based index).
-
-    - ``Fault.cable_snap(cable, at)``: from time ``at`` the cable carries no tension.
-    - ``Fault.encoder_freeze(cable, at, until=inf)``: over [at, until) the controller reads the
-      winch's last length before ``at`` and a zero drum rate.
-
-    The run goes on; its events and summary say what happened (``SimulationResult.event_log``).
-    """
-
-    kind: str
-    cable: int
-    at: float
-    until: float = math.inf
-
-    @classmethod
-    def cable_snap(cls, cable: int, at: float) -> "Fault":
-        return cls("cable_snap", int(cable), float(at))
-
-    @classmethod
-    def encoder_freeze(cls, cable: int, at: float, until: float = math.inf) -> "Fault":
-        return cls("encoder_freeze", int(cable), float(at), float(until))
-
-
-def _faults_spec(robot: Robot, faults: Sequence[Fault]) -> dict:
-    m = robot.n_cables
-    snap, start, end = np.full(m, np.inf), np.full(m, np.inf), np.full(m, np.inf)
-    for k, f in enumerate(faults):
-        if not isinstance(f, Fault):
-            raise ValueError(f"faults[{k}]: expected a cdpr.Fault, got {type(f).__name__}")
-        if not 0 <= f.cable < m:
-            raise ValueError(f"faults[{k}]: cable {f.cable} does not exist (robot {robot.name} has cables 0..{m - 1})")
-        if not (math.isfinite(f.at) and f.at >= 0 and f.until > f.at):
-            raise ValueError(f"faults[{k}]: expected 0 <= at < until, got at = {f.at}, until = {f.until}")
-        if f.kind == "cable_snap":
-            snap[f.cable] = min(snap[f.cable], f.at)
-        elif f.kind == "encoder_freeze":
-            if np.isfinite(start[f.cable]):
-                raise ValueError(f"faults[{k}]: cable {f.cable} already has an encoder freeze")
-            start[f.cable], end[f.cable] = f.at, f.until
-        else:
-            raise ValueError(f"faults[{k}]: unknown fault kind {f.kind!r}")
-    return {"snap_time": snap, "freeze_start": start, "freeze_end": end}
 
 
 def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
@@ -220,8 +85,8 @@ def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: A
     if not (control_rate > 0 and math.isfinite(control_rate)):
         raise ValueError(f"control_rate: expected a finite number > 0 (Hz), got {control_rate}")
     gp, gd = default_gains(robot)
-    kp = gp if kp is None else _numbers(kp, "kp")
-    kd = gd if kd is None else _numbers(kd, "kd")
+    kp = gp if kp is None else vector(kp, "kp")
+    kd = gd if kd is None else vector(kd, "kd")
     if kp.shape != (n,) or kd.shape != (n,):
         raise ValueError(f"kp, kd: expected {n} gains each (one per coordinate of {robot.motion_pattern})")
     if method == "sotda" and tda_options.get("dwe") is None:
@@ -230,7 +95,7 @@ def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: A
             tda_options["dwe"] = nominal
         else:
             d = tda_options.get("direction")
-            d = default_direction(robot.motion_pattern) if d is None else _numbers(d, "direction", 3)
+            d = default_direction(robot.motion_pattern) if d is None else vector(d, "direction", 3)
             if not np.linalg.norm(d) > 0:
                 raise ValueError("direction: must be a non-zero vector (omit it for the default)")
             tda_options["dwe"] = pattern_wrench(robot.motion_pattern, np.r_[d / np.linalg.norm(d), 0, 0, 0], "direction")
@@ -238,88 +103,6 @@ def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: A
     options = {"control_rate": float(control_rate), "kp": kp, "kd": kd, "feedback": feedback,
                "friction_compensation": bool(friction_compensation), "method": method}
     return options, settings
-
-
-# The path check samples the desired trajectory every PATH_CHECK_PERIOD seconds (and at its last
-# tick): every tick for control rates up to 200 Hz, every 5th at 1 kHz. A stretch shorter than that
-# is a transient, which the run's own events report; the check costs ~2 ms per 10 s of path.
-PATH_CHECK_PERIOD = 5e-3
-
-
-@dataclass(frozen=True)
-class PathCheck:
-    """Where a desired trajectory leaves what the robot can do, before a run: at each sample
-    (``time``) the tensions that hold the platform on the path (the dynamics M a + b of the
-    desired motion, the external wrench and gravity) must exist within [t_min, t_max]
-    (``infeasible``, a boolean per sample), and within what the winches can give,
-    G torque_limit / r (``beyond_winches``). ``reasons`` says where, in words."""
-
-    time: np.ndarray
-    infeasible: np.ndarray
-    beyond_winches: np.ndarray
-    reasons: list[str]
-
-    @property
-    def ok(self) -> bool:
-        return not (self.infeasible.any() or self.beyond_winches.any())
-
-
-def _stretches(time: np.ndarray, flags: np.ndarray) -> str:
-    k = np.flatnonzero(flags)
-    starts = k[np.r_[True, np.diff(k) > 1]]
-    ends = k[np.r_[np.diff(k) > 1, True]]
-    parts = [f"{time[a]:.3f}-{time[b]:.3f} s" if b > a else f"{time[a]:.3f} s" for a, b in zip(starts, ends)]
-    return ", ".join(parts[:4]) + (f" and {len(parts) - 4} more" if len(parts) > 4 else "")
-
-
-def check_path(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, time: np.ndarray,
-               external: ExternalWrench, period: float = PATH_CHECK_PERIOD) -> PathCheck:
-    """Checks a sampled trajectory (ticks ``time``, poses ``X``, twists and twist rates in screw
-    form) against the robot's wrench-feasible workspace (see :class:`PathCheck`) with an exact
-    feasibility test (the minimum-norm QP; the barycenter for r = 0) every ``period`` seconds and
-    at the last tick."""
-    pattern = robot.motion_pattern
-    spec = external.resolve(pattern)
-    time = np.asarray(time, float)
-    stride = max(1, int(round(period / (time[1] - time[0])))) if len(time) > 1 else 1
-    pick = np.unique(np.r_[np.arange(0, len(time), stride), len(time) - 1])
-    X, twist, twist_rate, time = (np.ascontiguousarray(np.asarray(a)[pick]) for a in (X, twist, twist_rate, time))
-    needed = _core.platform_wrench(robot.core, X, twist, twist_rate)
-    if external.kind in ("none", "constant"):
-        w_ext = np.broadcast_to(_core.external_wrench_at(spec, 0.0, _core.plant_states(robot.core, X[:1], twist[:1])[0]),
-                                (len(X), 6))
-    else:
-        states = _core.plant_states(robot.core, X, twist)
-        w_ext = np.array([_core.external_wrench_at(spec, float(t), x) for t, x in zip(time, states)])
-    # W t + w_e + w_g = M a + b: the TDA's problem with M a + b - w_e standing for -w_e.
-    w_tda = w_ext[:, rows(pattern)] - needed
-    method = "qp" if robot.redundancy >= 1 else "barycenter"
-    out = TensionDistribution(robot).solve_path(X, w_tda, method)
-    infeasible = out["status"] != "ok"
-    reasons = []
-    if infeasible.any():
-        first = int(np.flatnonzero(infeasible)[0])
-        reasons.append(f"{int(infeasible.sum())} of {len(X)} samples (every {stride} ticks) are outside the robot's "
-                       f"wrench-feasible workspace ({_stretches(time, infeasible)}; first at t = {time[first]:.3f} s, "
-                       f"pose {np.array2string(X[first], precision=3)}: {out['message'][first]})")
-    cap = robot.winch.max_tension
-    beyond = np.zeros(len(X), dtype=bool)
-    if robot.t_max.max() > cap:
-        if robot.t_min.max() > cap:
-            beyond[:] = True
-            reasons.append(f"t_min reaches {robot.t_min.max():g} N but the winches give at most {cap:.4g} N "
-                           "(G torque_limit / r)")
-        else:
-            with warnings.catch_warnings():  # the capped robot is this one, already warned about
-                warnings.simplefilter("ignore", RobotWarning)
-                capped = robot.replace(t_max=np.minimum(robot.t_max, cap))
-            limited = TensionDistribution(capped).solve_path(X, w_tda, method)["status"] != "ok"
-            beyond = limited & ~infeasible
-            if beyond.any():
-                reasons.append(f"at {int(beyond.sum())} samples ({_stretches(time, beyond)}) the path needs more cable "
-                               f"tension than the winches give ({cap:.4g} N = G torque_limit / r, below t_max "
-                               f"{robot.t_max.max():g} N)")
-    return PathCheck(time, infeasible, beyond, reasons)
 
 
 def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -384,7 +167,7 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
         Diagonal PD gains (default: :func:`default_gains`).
     plant : {"builtin", "mujoco"}
         The C++ plant, or MuJoCo (3R3T robots; the mujoco package is needed) driven by the same
-        C++ controller one tick at a time (:mod:`cdpr.mujoco_plant` says how it differs).
+        C++ controller one tick at a time (:mod:`cdpr.sim.mujoco_plant` says how it differs).
     damping_ratio : float
         Cable damping ratio zeta (c_i = 2 zeta sqrt(k_i m)), default 0.05. With no damping at all,
         the torque-driven winch and the stiff cable form an undamped resonance (~100 rad/s for
@@ -525,8 +308,8 @@ def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, external_wrench: 
     >>> bool(0.005 < x[1] - robot.home_pose[1] < 0.03)
     True
     """
-    q = _numbers(pose, "pose", robot.dof)
-    t = _numbers(tensions, "tensions", robot.n_cables)
+    q = vector(pose, "pose", robot.dof)
+    t = vector(tensions, "tensions", robot.n_cables)
     w = pattern_wrench(robot.motion_pattern, external_wrench, "external_wrench")
     for name, value in (("duration", duration), ("dt", dt), ("damping_ratio", damping_ratio)):
         if not (math.isfinite(value) and (value >= 0 if name == "damping_ratio" else value > 0)):

@@ -13,10 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cdpr.robot import Robot
-from cdpr.patterns import rows
-from cdpr.simulate import ExternalWrench, SimulationWarning, default_gains, simulate
-from cdpr.trajectory import hold
+from cdpr.model.robot import Robot
+from cdpr.model.patterns import rows
+from cdpr.sim.external import ExternalWrench
+from cdpr.sim.simulate import SimulationWarning, default_gains, simulate
+from cdpr.sim.trajectory import hold
 
 __all__ = ["ZieglerNichols", "ziegler_nichols"]
 

@@ -57,8 +57,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from cdpr.patterns import PATTERNS, dof
-from cdpr.winch import WinchParameters
+from cdpr.model.patterns import PATTERNS, dof
+from cdpr.model.winch import WinchParameters
 
 __all__ = ["RobotFileError", "RobotSpec", "read_robot_file", "parse_robot_dict"]
 

@@ -9,7 +9,6 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 from cdpr import _core
-
 __all__ = ["WinchParameters", "ROWC_WINCH"]
 
 # ROWC's winch, the documented default: the core's defaults, read once (no core object is kept,

@@ -31,9 +31,9 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
-from .pose import rotation_matrix
-from .robot import Robot
+from cdpr import _core
+from cdpr.model.pose import rotation_matrix
+from cdpr.model.robot import Robot
 
 __all__ = ["mjcf", "carriage_offset", "set_cable_stiffness"]
 
@@ -87,7 +87,7 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     Examples
     --------
     >>> import numpy as np, cdpr
-    >>> from cdpr.mujoco_plant import mjcf
+    >>> from cdpr.sim.mujoco_plant import mjcf
     >>> robot = cdpr.load_robot("rowc")
     >>> xml = mjcf(robot, robot.home_pose, robot.cable_lengths(robot.home_pose), dt=2.5e-4, winch=None)
     >>> xml.count("<spatial ")

@@ -14,14 +14,10 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
+from numpy.typing import ArrayLike
 
-matplotlib.use("Agg")  # figures are written to files; no screen needed
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from numpy.typing import ArrayLike  # noqa: E402
-
-from cdpr.patterns import PATTERNS, coordinate_names as pattern_coordinates  # noqa: E402
+from cdpr.model.patterns import PATTERNS, coordinate_names as pattern_coordinates
 
 __all__ = ["SimulationResult", "Event", "EVENT_KINDS", "event_log", "PLOT_KINDS", "coordinate_names"]
 
@@ -109,7 +105,7 @@ def coordinate_names(n: int, motion_pattern: str | None = None) -> tuple[str, ..
 
     Examples
     --------
-    >>> from cdpr.sim_result import coordinate_names
+    >>> from cdpr.sim.result import coordinate_names
     >>> coordinate_names(3, "1R2T"), coordinate_names(2)
     (('x', 'z', 'theta'), ('x', 'z'))
     """
@@ -225,7 +221,7 @@ class SimulationResult:
     Examples
     --------
     >>> import numpy as np
-    >>> from cdpr.sim_result import SimulationResult
+    >>> from cdpr.sim.result import SimulationResult
     >>> k, m, n = 4, 8, 6
     >>> pose = np.zeros((k, n))
     >>> res = SimulationResult(
@@ -381,7 +377,7 @@ class SimulationResult:
         Examples
         --------
         >>> import numpy as np
-        >>> from cdpr.sim_result import SimulationResult, Event
+        >>> from cdpr.sim.result import SimulationResult, Event
         >>> z = np.zeros((3, 2))
         >>> res = SimulationResult([0, 1, 2], z, z, z, z + 5, z, z, z, z, ["ok"] * 3,
         ...                        event_log=[Event("slack", 1, 1.0, 2.0, 2)])
@@ -413,7 +409,7 @@ class SimulationResult:
         Examples
         --------
         >>> import numpy as np, tempfile, os
-        >>> from cdpr.sim_result import SimulationResult
+        >>> from cdpr.sim.result import SimulationResult
         >>> z = np.zeros((2, 3))
         >>> res = SimulationResult([0.0, 0.1], z, z, z, z, z, z, z, z.astype(bool), ["ok", "ok"])
         >>> path = os.path.join(tempfile.mkdtemp(), "run.npz")
@@ -466,7 +462,7 @@ class SimulationResult:
         Examples
         --------
         >>> import numpy as np, tempfile, os
-        >>> from cdpr.sim_result import SimulationResult
+        >>> from cdpr.sim.result import SimulationResult
         >>> z = np.zeros((2, 1))
         >>> res = SimulationResult([0.0, 0.1], z, z, z, z + 50, z, z, z, z.astype(bool), ["ok", "infeasible"])
         >>> path = os.path.join(tempfile.mkdtemp(), "run.csv")
@@ -512,13 +508,15 @@ class SimulationResult:
         Examples
         --------
         >>> import numpy as np
-        >>> from cdpr.sim_result import SimulationResult
+        >>> from cdpr.sim.result import SimulationResult
         >>> z = np.zeros((3, 2))
         >>> res = SimulationResult([0, 1, 2], z, z, z, z + 5, z, z, z, z, ["ok"] * 3, meta={"t_min": 1, "t_max": 9})
         >>> fig = res.plot("tensions")
         """
         if kind not in PLOT_KINDS:
             raise ValueError(f"kind: expected one of {', '.join(PLOT_KINDS)}, got {kind!r}")
+        import matplotlib.pyplot as plt  # only where a figure is drawn: `import cdpr` does not load matplotlib
+
         fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(8, 4.5))
         title = " ".join(str(self.meta[key]) for key in ("robot", "method") if key in self.meta)
         if kind == "tensions":

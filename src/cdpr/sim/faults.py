@@ -1,0 +1,59 @@
+"""Faults injected into a run of the built-in plant: a cable that snaps, an encoder that freezes."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from cdpr.model.robot import Robot
+
+__all__ = ["Fault"]
+
+
+@dataclass(frozen=True)
+class Fault:
+    """A fault injected into a run (the built-in plant), on one cable (0-based index).
+
+    - ``Fault.cable_snap(cable, at)``: from time ``at`` the cable carries no tension.
+    - ``Fault.encoder_freeze(cable, at, until=inf)``: over [at, until) the controller reads the
+      winch's last length before ``at`` and a zero drum rate.
+
+    The run goes on; its events and summary say what happened (``SimulationResult.event_log``).
+    """
+
+    kind: str
+    cable: int
+    at: float
+    until: float = math.inf
+
+    @classmethod
+    def cable_snap(cls, cable: int, at: float) -> "Fault":
+        return cls("cable_snap", int(cable), float(at))
+
+    @classmethod
+    def encoder_freeze(cls, cable: int, at: float, until: float = math.inf) -> "Fault":
+        return cls("encoder_freeze", int(cable), float(at), float(until))
+
+
+def _faults_spec(robot: Robot, faults: Sequence[Fault]) -> dict:
+    m = robot.n_cables
+    snap, start, end = np.full(m, np.inf), np.full(m, np.inf), np.full(m, np.inf)
+    for k, f in enumerate(faults):
+        if not isinstance(f, Fault):
+            raise ValueError(f"faults[{k}]: expected a cdpr.Fault, got {type(f).__name__}")
+        if not 0 <= f.cable < m:
+            raise ValueError(f"faults[{k}]: cable {f.cable} does not exist (robot {robot.name} has cables 0..{m - 1})")
+        if not (math.isfinite(f.at) and f.at >= 0 and f.until > f.at):
+            raise ValueError(f"faults[{k}]: expected 0 <= at < until, got at = {f.at}, until = {f.until}")
+        if f.kind == "cable_snap":
+            snap[f.cable] = min(snap[f.cable], f.at)
+        elif f.kind == "encoder_freeze":
+            if np.isfinite(start[f.cable]):
+                raise ValueError(f"faults[{k}]: cable {f.cable} already has an encoder freeze")
+            start[f.cable], end[f.cable] = f.at, f.until
+        else:
+            raise ValueError(f"faults[{k}]: unknown fault kind {f.kind!r}")
+    return {"snap_time": snap, "freeze_start": start, "freeze_end": end}
