@@ -18,7 +18,8 @@ from numpy.typing import ArrayLike
 
 from cdpr import _core
 from cdpr.model.patterns import PATTERNS
-from cdpr.model.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file, shown
+from cdpr._checks import shown
+from cdpr.model.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file
 from cdpr.model.winch import WinchParameters
 
 __all__ = ["Robot", "RobotWarning", "ForwardGeometryResult", "load_robot", "MODELS_DIR", "shipped_models"]

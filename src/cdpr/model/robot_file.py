@@ -49,7 +49,6 @@ from __future__ import annotations
 
 import os
 import re
-import reprlib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -57,6 +56,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from cdpr._checks import shown, shown_path
 from cdpr.model.patterns import PATTERNS, dof
 from cdpr.model.winch import WinchParameters
 
@@ -72,23 +72,6 @@ WINCH_KEYS = set(WinchParameters.__dataclass_fields__)
 
 class RobotFileError(ValueError):
     """A robot file or robot description that cannot be used; the message names the field."""
-
-
-_SHOWN = reprlib.Repr()
-_SHOWN.maxlevel, _SHOWN.maxlist, _SHOWN.maxtuple, _SHOWN.maxdict = 3, 8, 8, 6
-_SHOWN.maxstring = _SHOWN.maxother = _SHOWN.maxlong = 60
-
-
-def shown(value: Any) -> str:
-    """A value as an error message prints it: its repr, shortened (a YAML alias can expand a
-    kilobyte file into a value of gigabytes, a nested list can be deeper than repr can go)."""
-    return _SHOWN.repr(value)
-
-
-def shown_path(path: str | os.PathLike) -> str:
-    """A path on one line: as it is, or its repr when it holds a control character."""
-    text = os.fspath(path)
-    return text if text.isprintable() else repr(text)
 
 
 @dataclass(frozen=True)
