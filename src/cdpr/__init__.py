@@ -5,7 +5,7 @@
 """
 
 from cdpr.model import patterns
-from cdpr.model.pose import pose_from_quaternion, pose_from_rotation, rotation_matrix
+from cdpr.model.pose import pose_from_quaternion, pose_from_rotation, rotation_from_quaternion, rotation_matrix
 from cdpr.model.robot import ForwardGeometryResult, Robot, RobotWarning, load_robot, shipped_models
 from cdpr.model.robot_file import RobotFileError
 from cdpr.model.winch import WinchParameters
@@ -34,6 +34,7 @@ __all__ = [
     "pose_from_rotation",
     "pose_from_quaternion",
     "rotation_matrix",
+    "rotation_from_quaternion",
     "METHODS",
     "SOTDA_MODES",
     "TdaSolution",

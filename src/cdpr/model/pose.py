@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-__all__ = ["pose_from_rotation", "pose_from_quaternion", "rotation_matrix"]
+__all__ = ["pose_from_rotation", "pose_from_quaternion", "rotation_from_quaternion", "rotation_matrix"]
 
 
 def _position(position: ArrayLike) -> np.ndarray:
@@ -69,6 +69,21 @@ def pose_from_quaternion(position: ArrayLike, quaternion: ArrayLike, *, toleranc
     if abs(np.linalg.norm(q) - 1.0) > tolerance:
         raise ValueError(f"quaternion: not a unit quaternion (norm {np.linalg.norm(q):.6g})")
     return pose_from_rotation(position, _core.rotation_from_quaternion(*q))  # (it normalises q)
+
+
+def rotation_from_quaternion(quaternion: ArrayLike) -> np.ndarray:
+    """The rotation matrix of a quaternion (w, x, y, z), normalised first (conventions.md).
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> cdpr.rotation_from_quaternion([0, 0, 0, 1]).round(12).tolist()  # half a turn about z
+    [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]]
+    """
+    q = np.asarray(quaternion, dtype=float)
+    if q.shape != (4,) or not np.all(np.isfinite(q)) or not np.abs(q).max() > 0:
+        raise ValueError(f"quaternion: expected 4 finite numbers (w, x, y, z), not all zero, got {q.tolist()}")
+    return _core.rotation_from_quaternion(*q)
 
 
 def rotation_matrix(pose: ArrayLike) -> np.ndarray:

@@ -123,10 +123,7 @@ def _static(force: np.ndarray, name: str, out: Path, quick: bool, jet: bool = Fa
 
 def _jet_wrench(force: np.ndarray, state: np.ndarray) -> np.ndarray:
     """The water jet: ``force`` (F_b at rest) fixed to the platform, so it turns with it."""
-    w, x, y, z = state[3:7]
-    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                  [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                  [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    R = cdpr.rotation_from_quaternion(state[3:7])  # the plant's state: [p, q (w, x, y, z), v, w]
     return np.r_[R @ force[:3], 0.0, 0.0, 0.0]
 
 
