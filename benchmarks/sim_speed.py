@@ -23,7 +23,7 @@ line = trajectory.line([0.9, 0.35, 0.59, 0, 0, 0], [2.1, 0.35, 0.59, 0, 0, 0], 1
 times = []
 for _ in range(args.repeat):
     t0 = time.perf_counter()
-    res = cdpr.simulate(robot, line, external_wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9)
+    res = cdpr.simulate(robot, line, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9)
     times.append(time.perf_counter() - t0)
 best, median = min(times), float(np.median(times))
 print(f"ROWC line, 10 s simulated, 10000 SOTDA ticks, 40000 RK4 steps: median {median * 1e3:.1f} ms, "

@@ -36,7 +36,7 @@ def test_sotda_direction_defaults_to_the_force_of_dwe(name):
     assert sol.status == "ok", sol.message
     force = base_wrench(robot.motion_pattern, w)[:3]
     np.testing.assert_allclose(sol.direction, force / np.linalg.norm(force), atol=1e-15)
-    assert sol.dpd == pytest.approx(_dpd(robot, robot.home_pose, sol.tensions, w, sol.direction), rel=1e-9)
+    assert sol.directional_displacement == pytest.approx(_dpd(robot, robot.home_pose, sol.tensions, w, sol.direction), rel=1e-9)
     # A wrench without force (a moment, or nothing): the pattern's lateral axis.
     lateral = {"3R3T": [0, 1, 0], "3T": [0, 1, 0], "1R2T": [1, 0, 0], "2T": [1, 0, 0]}[robot.motion_pattern]
     sol0 = cdpr.solve(robot, robot.home_pose, np.zeros(robot.dof), "sotda", nu=0.5)
@@ -48,7 +48,7 @@ def test_point_mass_2t_robot():
     robot = point2t()
     sol = cdpr.solve(robot, robot.home_pose, [2.0, 0.0], "sotda", nu=1.0)
     assert sol.status == "ok" and sol.direction.tolist() == [1.0, 0.0, 0.0]
-    assert sol.dpd_so == pytest.approx(_dpd(robot, robot.home_pose, sol.tensions_so, [2.0, 0.0], sol.direction), rel=1e-9)
+    assert sol.directional_displacement_so == pytest.approx(_dpd(robot, robot.home_pose, sol.tensions_so, [2.0, 0.0], sol.direction), rel=1e-9)
 
 
 @pytest.mark.parametrize("name", ROBOTS + ("point2t",))
@@ -82,14 +82,14 @@ def test_simulate_takes_the_same_wrenches_and_the_pattern_axis(name):
     hold = trajectory.hold(robot.home_pose, 0.4)
     w = np.zeros(robot.dof)
     w[0] = 3.0
-    by_rows = cdpr.simulate(robot, hold, external_wrench=w, method="barycenter")
-    by_six = cdpr.simulate(robot, hold, external_wrench=base_wrench(robot.motion_pattern, w), method="barycenter")
+    by_rows = cdpr.simulate(robot, hold, wrench=w, method="barycenter")
+    by_six = cdpr.simulate(robot, hold, wrench=base_wrench(robot.motion_pattern, w), method="barycenter")
     np.testing.assert_array_equal(by_rows.pose, by_six.pose)
     # The water jet's default axis is the pattern's lateral axis (x for the planar robot, y else):
     # the same run as with that axis given, and the robot held by locked winches yields along it.
     axis = cdpr.patterns.default_direction(robot.motion_pattern)
-    jet = cdpr.simulate(robot, hold, external_wrench=cdpr.ExternalWrench.water_jet(5.0), method="barycenter")
-    given = cdpr.simulate(robot, hold, external_wrench=cdpr.ExternalWrench.water_jet(5.0, axis=axis), method="barycenter")
+    jet = cdpr.simulate(robot, hold, wrench=cdpr.ExternalWrench.water_jet(5.0), method="barycenter")
+    given = cdpr.simulate(robot, hold, wrench=cdpr.ExternalWrench.water_jet(5.0, axis=axis), method="barycenter")
     np.testing.assert_array_equal(jet.pose, given.pose)
     t = cdpr.solve(robot, robot.home_pose, np.zeros(robot.dof), "barycenter").tensions
     force = pattern_wrench(robot.motion_pattern, np.r_[5.0 * axis, 0, 0, 0])
@@ -99,9 +99,9 @@ def test_simulate_takes_the_same_wrenches_and_the_pattern_axis(name):
     assert along > 1e-6 and jet.events["tda_infeasible"] == 0
     if robot.motion_pattern == "1R2T":
         with pytest.raises(ValueError, match="fy = 5 cannot act on a 1R2T robot"):
-            cdpr.simulate(robot, hold, external_wrench=[0, 5, 0, 0, 0, 0])
+            cdpr.simulate(robot, hold, wrench=[0, 5, 0, 0, 0, 0])
         with pytest.raises(ValueError, match="water jet axis: fy = 1 cannot act"):
-            cdpr.simulate(robot, hold, external_wrench=cdpr.ExternalWrench.water_jet(5.0, axis=(0, 1, 0)))
+            cdpr.simulate(robot, hold, wrench=cdpr.ExternalWrench.water_jet(5.0, axis=(0, 1, 0)))
 
 
 def test_mirror_symmetric_ties_are_broken_the_same_way_at_every_pose():
@@ -119,7 +119,7 @@ def test_mirror_symmetric_ties_are_broken_the_same_way_at_every_pose():
     with warnings.catch_warnings():
         warnings.simplefilter("error", cdpr.SimulationWarning)  # no slack, no saturation
         res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0),
-                            external_wrench=cdpr.ExternalWrench.step([0.98, 0, 0], at=0.3), method="sotda", nu=0.9)
+                            wrench=cdpr.ExternalWrench.step([0.98, 0, 0], at=0.3), method="sotda", nu=0.9)
     assert res.events["slack_ticks"] == 0 and np.abs(np.diff(res.tensions_cmd, axis=0)).max() < 1.0
 
 

@@ -76,7 +76,7 @@ def test_displacement_map_matches_direct_computation(rowc):
     assert v.ravel()[k] == pytest.approx(expected, rel=1e-12)
     # the map's minimum is not below the "optimal" SOTDA value
     opt = cdpr.solve(rowc, rowc.home_pose, we, "sotda", mode="optimal")
-    assert np.nanmin(v) >= opt.dpd_so - 1e-15
+    assert np.nanmin(v) >= opt.directional_displacement_so - 1e-15
 
 
 def test_simulate_writes_logs_and_figures(tmp_path, capsys):
@@ -180,7 +180,7 @@ def test_planar_robot_polygon_and_default_direction(capsys, tmp_path):
 
     fp = cdpr.feasible_polygon(planar, planar.home_pose, [3.0, -4.0, 0.0])
     so = cdpr.solve(planar, planar.home_pose, [3.0, -4.0, 0.0], "sotda", nu=1.0)
-    assert MplPath(fp.vertices).contains_point(so.lam_so, radius=1e-6)
+    assert MplPath(fp.vertices).contains_point(so.point_so, radius=1e-6)
     # Any redundancy: a 7-cable robot's feasible set is a segment (was: "use feasible_set").
     assert main(["polygon", "point5", "--json"]) == 0
     capsys.readouterr()

@@ -138,3 +138,37 @@ def test_robot_feasible_set_is_deprecated_and_the_same():
     np.testing.assert_array_equal(old.vertices, cdpr.feasible_polygon(robot, robot.home_pose, w).vertices)
     with pytest.warns(DeprecationWarning, match="Robot.feasible_set is deprecated"):
         robot.feasible_set(robot.home_pose, w)
+
+
+def test_renamed_python_names_warn_and_agree():
+    """Python words for the paper's symbols (the C++ core keeps dpd, dwe, lam): the old names
+    still work until 0.3, with a DeprecationWarning, and give the same numbers."""
+    robot = cdpr.load_robot("rowc")
+    w = np.array([0.0, 12.5, 0.0, 0.0, 0.0, 0.0])
+    sol = cdpr.solve(robot, robot.home_pose, w, "sotda", nu=0.5, small_wrench=2 * w)
+    with pytest.warns(DeprecationWarning, match="option 'dwe' is deprecated"):
+        old = cdpr.solve(robot, robot.home_pose, w, "sotda", nu=0.5, dwe=2 * w)
+    np.testing.assert_array_equal(old.tensions, sol.tensions)
+    for name, new in (("dpd", "directional_displacement"), ("dpd_so", "directional_displacement_so"),
+                      ("lam_so", "point_so"), ("lam_bary", "point_bary")):
+        with pytest.warns(DeprecationWarning, match=f"TdaSolution.{name} is deprecated"):
+            np.testing.assert_array_equal(getattr(sol, name), getattr(sol, new))
+    with pytest.warns(DeprecationWarning, match="SotdaCandidates.dpd"):
+        np.testing.assert_array_equal(sol.candidates.dpd, sol.candidates.directional_displacements)
+    with pytest.raises(ValueError, match="small_wrench: given twice"), pytest.warns(DeprecationWarning):
+        cdpr.solve(robot, robot.home_pose, w, "sotda", dwe=w, small_wrench=w)
+    assert "small_wrench" in cdpr.method_options("sotda") and "dwe" not in cdpr.method_options("sotda")
+
+
+def test_controller_output_and_simulate_keywords_renamed():
+    robot = cdpr.load_robot("rowc")
+    ctrl = cdpr.Controller(robot)
+    ctrl.reset(robot.home_pose, np.full(8, 50.0))
+    out = ctrl.update(robot.cable_lengths(robot.home_pose), np.zeros(8), robot.home_pose)
+    with pytest.warns(DeprecationWarning, match="ControllerOutput.status is deprecated"):
+        assert out.status == out.tda_status == "ok"
+    traj = cdpr.trajectory.hold(robot.home_pose, 0.01)
+    new = cdpr.simulate(robot, traj, wrench=[0, 5, 0, 0, 0, 0])
+    with pytest.warns(DeprecationWarning, match="external_wrench=...\\) is deprecated"):
+        old = cdpr.simulate(robot, traj, external_wrench=[0, 5, 0, 0, 0, 0])
+    np.testing.assert_array_equal(old.pose, new.pose)

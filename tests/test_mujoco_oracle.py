@@ -89,7 +89,7 @@ def _locked_run(com, wrench, zeta, two_sided=False, dt=DT):
     robot = _robot(com)
     wrench = np.asarray(wrench)
     ext = cdpr.ExternalWrench.step(wrench, at=STEP_AT)
-    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, DURATION), external_wrench=ext, method="barycenter",
+    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, DURATION), wrench=ext, method="barycenter",
                         winches_locked=True, damping_ratio=zeta, dt=dt)
     poses, _ = _replay(robot, res, lambda t: wrench if t >= STEP_AT else np.zeros(6), None, zeta,
                        edit=_two_sided_springs if two_sided else None, dt=dt)
@@ -158,7 +158,7 @@ def test_free_winches_closed_loop_replay_matches_mujoco():
     ext = cdpr.ExternalWrench.step(wrench, at=0.01)
     start = robot.home_pose
     end = start + np.array([0.01, 0.0, 0.005, 0.0, 0.0, 0.01])
-    res = cdpr.simulate(robot, trajectory.line(start, end, 0.15), external_wrench=ext, method="sotda", nu=0.9)
+    res = cdpr.simulate(robot, trajectory.line(start, end, 0.15), wrench=ext, method="sotda", nu=0.9)
     poses, l0s = _replay(robot, res, lambda t: wrench if t >= 0.01 else np.zeros(6), cdpr.WinchParameters(), 0.05)
     dp, da, motion, turn = _compare(res, poses)
     winding = np.abs(res.l0 - res.l0[0]).max()
@@ -177,8 +177,8 @@ def test_simulate_with_the_mujoco_plant_matches_the_builtin_one():
     robot = _robot(com=(0.0, 0.0, 0.0))
     path = trajectory.line(robot.home_pose, robot.home_pose + np.array([0.3, 0.0, 0.1, 0.0, 0.0, 0.05]), 2.0)
     jet = cdpr.ExternalWrench.water_jet(20.0, axis=(0.0, 1.0, 0.2), point=(0.0, 0.05, 0.0))
-    a = cdpr.simulate(robot, path, external_wrench=jet, method="sotda", nu=0.9)
-    b = cdpr.simulate(robot, path, external_wrench=jet, method="sotda", nu=0.9, plant="mujoco")
+    a = cdpr.simulate(robot, path, wrench=jet, method="sotda", nu=0.9)
+    b = cdpr.simulate(robot, path, wrench=jet, method="sotda", nu=0.9, plant="mujoco")
     dp = np.abs(a.pose - b.pose).max()
     dt = np.abs(a.tensions - b.tensions).max()
     print(f"closed loop, builtin vs MuJoCo over 2 s: |dpose| {dp:.2e}, |dt| {dt:.2e} N, "

@@ -562,11 +562,11 @@ def test_barycenter_is_continuous_along_small_pose_steps_r3(data):
 
 def _continuity_sotda(data):
     case, delta, nu, dwe, d = data
-    note(describe(case) + f"\n delta={delta.tolist()} nu={nu} dwe={dwe.tolist()} d={d.tolist()}")
+    note(describe(case) + f"\n delta={delta.tolist()} nu={nu} small_wrench={dwe.tolist()} d={d.tolist()}")
     assume(interior(case, delta))
     nodes, minus, plus = path_poses(case, delta)
     tda = cdpr.TensionDistribution(case.robot)
-    opts = dict(nu=nu, dwe=dwe, direction=d)
+    opts = dict(nu=nu, small_wrench=dwe, direction=d)
     sols = [tda.solve(q, case.wrench, "sotda", **opts) for q in nodes]
     for s in sols:
         assert s.status == "ok", s.message
@@ -600,9 +600,9 @@ def _continuity_sotda(data):
             # A genuine tie of the real-time rule: the two |d^T dp| differ at k by less than
             # their first-order change over the step, plus the rule's own tie tolerance (1e-9
             # relative, sotda.cpp's kTieTolerance: "the first of least |d^T dp|").
-            gap = abs(abs(a.dpd[pred_B]) - abs(a.dpd[A]))
-            change = abs(abs(b.dpd[B]) - abs(a.dpd[pred_B])) + abs(abs(b.dpd[succ_A]) - abs(a.dpd[A]))
-            floor = 2e-9 * max(np.abs(a.dpd).max(), np.abs(b.dpd).max()) + 1e3 * EPS * np.abs(a.dpd).max()
+            gap = abs(abs(a.directional_displacement[pred_B]) - abs(a.directional_displacement[A]))
+            change = abs(abs(b.directional_displacement[B]) - abs(a.directional_displacement[pred_B])) + abs(abs(b.directional_displacement[succ_A]) - abs(a.directional_displacement[A]))
+            floor = 2e-9 * max(np.abs(a.directional_displacement).max(), np.abs(b.directional_displacement).max()) + 1e3 * EPS * np.abs(a.directional_displacement).max()
             if gap <= change + floor:
                 STATS[T]["steps excluded: tie switch (jump)"] += 1
                 continue

@@ -39,7 +39,7 @@ def test_map_minimum_is_the_optimal_sotda_value(run):
     _, r = run
     robot = cdpr.load_robot("rowc")
     opt = cdpr.solve(robot, X0, [0, 50, 0, 0, 0, 0], "sotda", mode="optimal")
-    assert r["map"]["dpy_min_mm"] == pytest.approx(opt.dpd_so * 1e3, rel=1e-9)
+    assert r["map"]["dpy_min_mm"] == pytest.approx(opt.directional_displacement_so * 1e3, rel=1e-9)
     assert r["map"]["grid_min_mm"] >= r["map"]["dpy_min_mm"] - 1e-9
     assert min(r["map"]["vertices_dpy_mm"]) >= r["map"]["dpy_min_mm"] - 1e-9
     assert r["map"]["so_cables_at_tmax"] == [4, 5]
@@ -59,7 +59,7 @@ def test_static_model_is_k_inverse_and_locked_agrees(run):
     robot = cdpr.load_robot("rowc")
     f = np.array([0, 30.0, 0, 0, 0, 0])
     for nu, model, locked in zip(s["nu"], s["model_mm"], s["locked_mm"]):
-        t = cdpr.solve(robot, X0, np.zeros(6), "sotda", nu=nu, dwe=f).tensions
+        t = cdpr.solve(robot, X0, np.zeros(6), "sotda", nu=nu, small_wrench=f).tensions
         assert model == pytest.approx(np.linalg.solve(robot.stiffness(X0, t), f)[1] * 1e3, rel=1e-9)
         assert locked == pytest.approx(model, rel=0.02)
     assert np.all(np.diff(s["reduction_pct"]) > 0) and s["reduction_pct"][0] == 0

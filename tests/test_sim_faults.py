@@ -17,7 +17,7 @@ def _run(robot, duration, faults=(), **kw):
 
 def test_a_cable_snapping_mid_run():
     robot = cdpr.load_robot("rowc")
-    res, warned = _run(robot, 1.0, [cdpr.Fault.cable_snap(3, at=0.4)], external_wrench=WE, method="qp")
+    res, warned = _run(robot, 1.0, [cdpr.Fault.cable_snap(3, at=0.4)], wrench=WE, method="qp")
     assert np.all(np.isfinite(res.pose)) and np.all(np.isfinite(res.tensions))
     # Its tension is gone from the snap on (the plant's own tension log), and not before.
     snapped = res.time >= 0.4
@@ -74,7 +74,7 @@ def test_slack_and_saturation_are_logged_with_time_and_cable():
     # A slack cable: with a zero lower limit, a hard push lets the far cables go slack.
     loose = cdpr.load_robot("rowc").replace(t_min=0.0)
     push = cdpr.ExternalWrench.step([0, 120, 0, 0, 0, 0], at=0.1)
-    res, warned = _run(loose, 0.4, external_wrench=push, method="qp", on_infeasible_path="warn")
+    res, warned = _run(loose, 0.4, wrench=push, method="qp", on_infeasible_path="warn")
     slack = [e for e in res.event_log if e.kind == "slack"]
     assert slack and "slack" in warned
     for e in slack:

@@ -63,7 +63,7 @@ def test_closed_loop_compliance_split_shrinks_with_gain():
     parts = []
     for bandwidth in (15.0, 25.0, 40.0):
         kp, kd = cdpr.default_gains(robot, bandwidth=bandwidth)
-        res = cdpr.simulate(robot, hold, external_wrench=cdpr.ExternalWrench.step(WE, at=0.2), method="barycenter",
+        res = cdpr.simulate(robot, hold, wrench=cdpr.ExternalWrench.step(WE, at=0.2), method="barycenter",
                             kp=kp, kd=kd, damping_ratio=0.05)
         assert res.events["tda_infeasible"] == 0 and res.events["slack_ticks"] == 0
         total = res.pose[-1, 1] - x0[1]
@@ -91,7 +91,7 @@ def test_motor_torques_respect_saturation_along_a_path():
     robot = cdpr.load_robot("rowc").replace(winch=winch)
     line = trajectory.line([1.3, 0.35, 0.59, 0, 0, 0], [1.7, 0.35, 0.59, 0, 0, 0], 1.0)
     with pytest.warns(cdpr.SimulationWarning, match="motor at its torque limit"):
-        res = cdpr.simulate(robot, line, external_wrench=WE, method="sotda", nu=0.9, on_infeasible_path="warn")
+        res = cdpr.simulate(robot, line, wrench=WE, method="sotda", nu=0.9, on_infeasible_path="warn")
     assert res.tensions_cmd.max() > winch.max_tension  # the TDA asked for more than the motors give
     # Saturation is an event, with its cables and times, where the command exceeded the limit.
     saturated = [e for e in res.event_log if e.kind == "motor_saturated"]
@@ -112,7 +112,7 @@ def test_motor_torques_respect_saturation_along_a_path():
 def test_halving_the_step_changes_little():
     robot = cdpr.load_robot("rowc")
     hold = trajectory.hold(robot.home_pose, 0.5)
-    runs = [cdpr.simulate(robot, hold, external_wrench=cdpr.ExternalWrench.step(WE, at=0.1), method="qp", dt=dt)
+    runs = [cdpr.simulate(robot, hold, wrench=cdpr.ExternalWrench.step(WE, at=0.1), method="qp", dt=dt)
             for dt in (2.5e-4, 1.25e-4)]
     diff = np.abs(runs[0].pose - runs[1].pose).max()
     assert diff < 1e-6, diff  # m: RK4 at 0.25 ms is converged to well below a micrometre
@@ -123,7 +123,7 @@ def test_tracking_a_line_with_sotda_in_the_loop():
     robot = cdpr.Robot.from_arrays(base.exit_points, base.anchor_points, t_min=10.0, t_max=150.0, ES=base.ES,
                                    mass=base.mass, inertia=base.inertia, home_pose=base.home_pose, name="rowc150")
     line = trajectory.line([0.9, 0.35, 0.59, 0, 0, 0], [2.1, 0.35, 0.59, 0, 0, 0], 10.0)
-    res = cdpr.simulate(robot, line, external_wrench=WE, method="sotda", nu=0.9)
+    res = cdpr.simulate(robot, line, wrench=WE, method="sotda", nu=0.9)
     assert res.events["tda_infeasible"] == 0 and res.events["tda_failed"] == 0
     assert np.all(res.tensions_cmd <= 150.0 + 1e-9) and np.all(res.tensions_cmd >= 10.0 - 1e-9)
     err = np.abs(res.pose_desired - res.pose)[:, :3].max()
@@ -140,11 +140,11 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="plant"):
         cdpr.simulate(robot, hold, plant="gazebo")
     with pytest.raises(ValueError, match=r"external wrench: a 3R3T robot takes 6 values \[fx, fy, fz, mx, my, mz\], got 2"):
-        cdpr.simulate(robot, hold, external_wrench=[0, 1])
+        cdpr.simulate(robot, hold, wrench=[0, 1])
     with pytest.raises(ValueError, match="qp: unknown option"):
         cdpr.simulate(robot, hold, method="qp", nu=0.5)  # solve rejects it too
     with pytest.raises(ValueError, match="external wrench: value 2 of 6 is not a finite number"):
-        cdpr.simulate(robot, hold, external_wrench=[0, np.nan, 0, 0, 0, 0])
+        cdpr.simulate(robot, hold, wrench=[0, np.nan, 0, 0, 0, 0])
     with pytest.raises(ValueError, match=r"trajectory: its duration 0.0004 s is shorter than half a control tick"):
         cdpr.simulate(robot, trajectory.hold(robot.home_pose, 0.0004))  # rounds to zero ticks at 1 kHz
 
@@ -157,10 +157,10 @@ def test_empty_feasible_set_is_survived_counted_and_logged():
     push = cdpr.ExternalWrench.step([0, 80, 0, 0, 0, 0], at=0.2)
     with pytest.raises(cdpr.InfeasiblePathError, match=r"161 of 201 samples \(every 5 ticks\) are outside .*\(0.200-0.999 s; "
                                                       r"first at t = 0.200 s") as raised:
-        cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), external_wrench=push, method="sotda", nu=0.5)
+        cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), wrench=push, method="sotda", nu=0.5)
     assert isinstance(raised.value, ValueError) and len(raised.value.reasons) == 1
     with pytest.warns(cdpr.SimulationWarning) as caught:
-        res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), external_wrench=push, method="sotda", nu=0.5,
+        res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), wrench=push, method="sotda", nu=0.5,
                             on_infeasible_path="warn")
     assert any("cannot follow it" in str(w.message) for w in caught)
     assert any("tension distribution infeasible" in str(w.message) for w in caught)
@@ -192,7 +192,7 @@ def test_controller_tick_from_python():
     ctrl = cdpr.Controller(robot, method="qp", feedback="true_pose")
     out = ctrl.update(robot.cable_lengths(q), np.zeros(8), q, pose=q, twist=np.zeros(6))
     expected = cdpr.solve(robot, q, np.zeros(6), "qp").tensions
-    assert out.status == "ok"
+    assert out.tda_status == "ok"
     twist = np.array([0.1, -0.2, 0.05, 0.3, 0.0, -0.1])  # with the true pose, the twist given is used
     assert np.array_equal(ctrl.update(robot.cable_lengths(q), np.zeros(8), q, pose=q, twist=twist).twist_measured, twist)
     out = ctrl.update(robot.cable_lengths(q), np.zeros(8), q, pose=q, twist=np.zeros(6))

@@ -22,9 +22,9 @@ def test_rowc_reference(rowc, rowc_ref):
     assert sol.status == "ok" and not sol.fallback_used
     np.testing.assert_allclose(sol.tensions_so, rowc_ref["sotda_vertices_tensions"], atol=1e-7)
     np.testing.assert_allclose(sol.tensions_bary, rowc_ref["barycenter_tensions"], atol=1e-7)
-    assert sol.dpd_so == pytest.approx(rowc_ref["sotda_vertices_dpy"], rel=1e-9)
-    assert sol.dpd_bary == pytest.approx(rowc_ref["barycenter_dpy"], rel=1e-9)
-    assert abs(sol.dpd_so) < abs(sol.dpd_bary)
+    assert sol.directional_displacement_so == pytest.approx(rowc_ref["sotda_vertices_dpy"], rel=1e-9)
+    assert sol.directional_displacement_bary == pytest.approx(rowc_ref["barycenter_dpy"], rel=1e-9)
+    assert abs(sol.directional_displacement_so) < abs(sol.directional_displacement_bary)
     # cables 4 and 5 at t_max
     np.testing.assert_allclose(sol.tensions_so[[3, 4]], 200.0, atol=1e-9)
     fp = cdpr.feasible_polygon(rowc, x0, WE)
@@ -44,12 +44,12 @@ def match(A, B):
 def test_intermediate_solution_is_the_blend_and_feasible(rowc):
     for nu in np.linspace(0, 1, 11):
         sol = cdpr.solve(rowc, rowc.home_pose, WE, "sotda", nu=nu)
-        np.testing.assert_allclose(sol.lam_is, sol.lam_bary + nu * (sol.lam_so - sol.lam_bary), atol=1e-12)
+        np.testing.assert_allclose(sol.point_is, sol.point_bary + nu * (sol.point_so - sol.point_bary), atol=1e-12)
         np.testing.assert_allclose(sol.tensions, sol.tensions_bary + nu * (sol.tensions_so - sol.tensions_bary),
                                    atol=1e-9)
         assert np.all(sol.tensions >= rowc.t_min) and np.all(sol.tensions <= rowc.t_max)
     # the displacement decreases monotonically from the barycenter towards the SO solution here
-    d = [cdpr.solve(rowc, rowc.home_pose, WE, "sotda", nu=nu).dpd for nu in np.linspace(0, 1, 11)]
+    d = [cdpr.solve(rowc, rowc.home_pose, WE, "sotda", nu=nu).directional_displacement for nu in np.linspace(0, 1, 11)]
     assert np.all(np.diff(d) < 0)
 
 
@@ -71,16 +71,16 @@ def test_realtime_rule_and_optimal_against_brute_force():
         at_max = np.any(poly["tensions"] >= robot.t_max - 1e-9 * robot.t_max.max(), axis=1)
         pool = values[at_max] if at_max.any() else values
         assert sol.fallback_used == (not at_max.any())
-        assert abs(sol.dpd_so) == pytest.approx(np.abs(pool).min(), rel=1e-9, abs=1e-15)
+        assert abs(sol.directional_displacement_so) == pytest.approx(np.abs(pool).min(), rel=1e-9, abs=1e-15)
         every = tda.solve(pose, wrench, "sotda", direction=d, mode="all_vertices")
-        assert abs(every.dpd_so) == pytest.approx(np.abs(values).min(), rel=1e-9, abs=1e-15)
+        assert abs(every.directional_displacement_so) == pytest.approx(np.abs(values).min(), rel=1e-9, abs=1e-15)
         opt = tda.solve(pose, wrench, "sotda", direction=d, mode="optimal")
         grid = tda.solve(pose, wrench, "sotda", direction=d, mode="grid", grid=100)
-        assert abs(opt.dpd_so) <= abs(every.dpd_so) + 1e-15  # "optimal" never worse than any vertex
-        assert abs(opt.dpd_so) <= abs(grid.dpd_so) + 1e-15   # nor than a 100 x 100 grid
-        assert abs(opt.dpd_so) <= abs(sol.dpd_so) + 1e-15
-        gaps += abs(sol.dpd_so) - abs(opt.dpd_so) > 1e-12
-        np.testing.assert_allclose(opt.dpd_so, dpy(robot, pose, opt.tensions_so, wrench, d), rtol=1e-9, atol=1e-15)
+        assert abs(opt.directional_displacement_so) <= abs(every.directional_displacement_so) + 1e-15  # "optimal" never worse than any vertex
+        assert abs(opt.directional_displacement_so) <= abs(grid.directional_displacement_so) + 1e-15   # nor than a 100 x 100 grid
+        assert abs(opt.directional_displacement_so) <= abs(sol.directional_displacement_so) + 1e-15
+        gaps += abs(sol.directional_displacement_so) - abs(opt.directional_displacement_so) > 1e-12
+        np.testing.assert_allclose(opt.directional_displacement_so, dpy(robot, pose, opt.tensions_so, wrench, d), rtol=1e-9, atol=1e-15)
         checked += 1
     assert checked > 20
 
@@ -92,7 +92,7 @@ def test_optimal_mode_on_rowc_is_not_worse_than_vertices(rowc):
         v = cdpr.solve(rowc, pose, WE, "sotda")
         o = cdpr.solve(rowc, pose, WE, "sotda", mode="optimal")
         if v.status == "ok":
-            assert abs(o.dpd_so) <= abs(v.dpd_so) + 1e-15
+            assert abs(o.directional_displacement_so) <= abs(v.directional_displacement_so) + 1e-15
 
 
 def test_tensions_are_continuous_along_a_straight_path(rowc):
@@ -149,7 +149,7 @@ def test_planar_and_point_mass_robots_against_direct_displacements():
             for mode in ("vertices", "optimal"):
                 sol = cdpr.solve(robot, robot.home_pose, w, "sotda", direction=d, nu=0.5, mode=mode)
                 assert sol.status == "ok"
-                for t, value in ((sol.tensions, sol.dpd), (sol.tensions_so, sol.dpd_so)):
+                for t, value in ((sol.tensions, sol.directional_displacement), (sol.tensions_so, sol.directional_displacement_so)):
                     dX = np.linalg.solve(robot.stiffness(robot.home_pose, t), w)
                     expected = sum(d[axis] * dX[row] for axis, row in rows.items())
                     assert value == pytest.approx(expected, rel=1e-9, abs=1e-15)
@@ -166,8 +166,8 @@ def test_planar_and_point_mass_robots():
         sol = cdpr.solve(robot, robot.home_pose, w, "sotda", direction=d, nu=1.0)
         assert sol.status == "ok"
         opt = cdpr.solve(robot, robot.home_pose, w, "sotda", direction=d, mode="optimal")
-        assert abs(opt.dpd_so) <= abs(sol.dpd_so) + 1e-15
-        assert abs(opt.dpd_so) <= abs(opt.dpd_bary) + 1e-15  # the vertex rule need not beat the barycenter
+        assert abs(opt.directional_displacement_so) <= abs(sol.directional_displacement_so) + 1e-15
+        assert abs(opt.directional_displacement_so) <= abs(opt.directional_displacement_bary) + 1e-15  # the vertex rule need not beat the barycenter
 
 
 def test_option_values_of_the_wrong_type_are_named_errors():

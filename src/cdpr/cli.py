@@ -265,7 +265,9 @@ def cmd_solve(args: argparse.Namespace) -> int:
                        direction=sol.direction.tolist(), tensions_so=sol.tensions_so.tolist(),
                        tensions_bary=sol.tensions_bary.tolist(), displacement=sol.displacement.tolist(),
                        displacement_so=sol.displacement_so.tolist(), displacement_bary=sol.displacement_bary.tolist(),
-                       dpd=sol.dpd, dpd_so=sol.dpd_so, dpd_bary=sol.dpd_bary)
+                       directional_displacement=sol.directional_displacement,
+                       directional_displacement_so=sol.directional_displacement_so,
+                       directional_displacement_bary=sol.directional_displacement_bary)
         if sol.margin is not None:
             out["margin"] = sol.margin
         _dump(out)
@@ -286,8 +288,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
                 zip(robot.cable_names, sol.tensions, sol.tensions_so, sol.tensions_bary, robot.t_min, robot.t_max)]
         print(_table(["cable", f"t_IS (nu={nu:g})", "t_SO", "t_bary", "t_min", "t_max"], rows))
         d = np.array2string(sol.direction, precision=3)
-        print(f"d^T dp along d = {d}: IS {sol.dpd * 1e3:.4f} mm, SO {sol.dpd_so * 1e3:.4f} mm, barycenter "
-              f"{sol.dpd_bary * 1e3:.4f} mm (mode {options.get('mode', 'vertices')}"
+        print(f"d^T dp along d = {d}: IS {sol.directional_displacement * 1e3:.4f} mm, SO {sol.directional_displacement_so * 1e3:.4f} mm, barycenter "
+              f"{sol.directional_displacement_bary * 1e3:.4f} mm (mode {options.get('mode', 'vertices')}"
               f"{', fallback to all vertices' if sol.fallback_used else ''})")
     if sol.margin is not None:
         print(f"margin to the nearest limit: {sol.margin:.4f} N")
@@ -434,7 +436,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", SimulationWarning)
         try:
-            res = simulate(robot, traj, external_wrench=wrench, method=args.method, feedback=args.feedback,
+            res = simulate(robot, traj, wrench=wrench, method=args.method, feedback=args.feedback,
                            plant=args.plant, progress=bar if args.duration >= 2.0 else None,
                            on_infeasible_path="warn" if args.run_anyway else "raise", **options)
         except InfeasiblePathError as e:

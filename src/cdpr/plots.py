@@ -18,7 +18,7 @@ from cdpr.tension.solve import TensionDistribution
 __all__ = ["displacement_map", "plot_polygon"]
 
 
-def displacement_map(robot: Robot, pose: ArrayLike, polygon: FeasibleSet, dwe: ArrayLike, direction: ArrayLike,
+def displacement_map(robot: Robot, pose: ArrayLike, polygon: FeasibleSet, small_wrench: ArrayLike, direction: ArrayLike,
                      grid: int = 120) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """d^T dp (m) on a grid x grid mesh over the polygon's bounding box (NaN outside), with
     dX = K(t)^-1 dw_e and t = t0 + N lam (dw_e in the pattern's coordinates, d a 3-vector in F_b):
@@ -33,7 +33,7 @@ def displacement_map(robot: Robot, pose: ArrayLike, polygon: FeasibleSet, dwe: A
         t = polygon.tensions_at(lam[inside])
         q = np.broadcast_to(np.asarray(pose, float), (len(t), robot.dof))
         K = robot.stiffness(q, t)
-        w = pattern_wrench(robot.motion_pattern, dwe, "dwe")
+        w = pattern_wrench(robot.motion_pattern, small_wrench, "small_wrench")
         dX = np.linalg.solve(K, np.broadcast_to(w, (len(t), robot.dof))[..., None])[..., 0]
         d = np.asarray(direction, float) / np.linalg.norm(direction)
         # d^T dp: the pattern's translation coordinates are the rows < 3 of a 6-D screw.
@@ -42,11 +42,11 @@ def displacement_map(robot: Robot, pose: ArrayLike, polygon: FeasibleSet, dwe: A
 
 
 def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequence[float] = (0.5,),
-                 direction: ArrayLike | None = None, dwe: ArrayLike | None = None, grid: int = 120,
+                 direction: ArrayLike | None = None, small_wrench: ArrayLike | None = None, grid: int = 120,
                  ax: Any = None) -> Any:
     """The feasible polygon in lam coordinates with the colour map of d^T dp (mm), the numbered
     vertices, the barycenter, the SO solution and the IS points for each ``nu``. ``direction``
-    and ``dwe`` are SOTDA's (default: dw_e = the wrench, d = its force's direction, else the
+    and ``small_wrench`` are SOTDA's (default: dw_e = the wrench, d = its force's direction, else the
     pattern's lateral axis; see :func:`cdpr.solve`).
 
     Returns the matplotlib Figure.
@@ -61,12 +61,12 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     fp = feasible_polygon(robot, pose, wrench)
     if fp.is_empty:
         raise ValueError("the feasible polygon is empty: no tension set within the limits holds the platform")
-    dwe = wrench if dwe is None else dwe
+    small_wrench = wrench if small_wrench is None else small_wrench
     tda = TensionDistribution(robot)
-    so = tda.solve(pose, wrench, "sotda", nu=1.0, direction=direction, dwe=dwe)
+    so = tda.solve(pose, wrench, "sotda", nu=1.0, direction=direction, small_wrench=small_wrench)
     direction = so.direction  # the d SOTDA used, so that the map and its SO point agree
     fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(7, 5.5))
-    L1, L2, values = displacement_map(robot, pose, fp, dwe, direction, grid)
+    L1, L2, values = displacement_map(robot, pose, fp, small_wrench, direction, grid)
     mesh = ax.pcolormesh(L1, L2, values * 1e3, shading="auto", cmap="viridis")
     fig.colorbar(mesh, ax=ax, label="d$^T$ dp (mm)")
     V = np.vstack([fp.vertices, fp.vertices[:1]])
@@ -75,9 +75,9 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
         ax.annotate(str(k + 1), v, textcoords="offset points", xytext=(4, 4), fontsize=9)
     ax.plot(*fp.vertices.T, "ko", ms=4)
     ax.plot(*fp.barycenter, "ws", mec="k", ms=8, label="barycenter")
-    ax.plot(*so.lam_so, "r*", mec="k", ms=14, label="SO (real-time rule)")
+    ax.plot(*so.point_so, "r*", mec="k", ms=14, label="SO (real-time rule)")
     for v in nu:
-        lam = so.lam_bary + v * (so.lam_so - so.lam_bary)
+        lam = so.point_bary + v * (so.point_so - so.point_bary)
         ax.plot(*lam, "o", color="orange", mec="k", ms=6)
         ax.annotate(f"{v:g}", lam, textcoords="offset points", xytext=(4, -10), fontsize=8)
     ax.plot([], [], "o", color="orange", mec="k", label="IS points (nu)")

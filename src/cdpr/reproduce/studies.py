@@ -64,17 +64,17 @@ def study_map(out: Path, quick: bool) -> dict:
     tda = cdpr.TensionDistribution(robot)
     vert = tda.solve(X0, W_MAP, "sotda", nu=1.0)
     opt = tda.solve(X0, W_MAP, "sotda", mode="optimal")
-    is_dpy = {f"{nu:.1f}": tda.solve(X0, W_MAP, "sotda", nu=nu).dpd * 1e3 for nu in NU}
+    is_dpy = {f"{nu:.1f}": tda.solve(X0, W_MAP, "sotda", nu=nu).directional_displacement * 1e3 for nu in NU}
     files = _save(plot_polygon(robot, X0, W_MAP, nu=NU, grid=grid), out, "fig_map")
     return {
-        "dpy_min_mm": opt.dpd_so * 1e3,  # the true minimum over the polygon ("optimal" SOTDA)
+        "dpy_min_mm": opt.directional_displacement_so * 1e3,  # the true minimum over the polygon ("optimal" SOTDA)
         "dpy_max_mm": float(max(np.nanmax(v), vertex_dpy.max()) * 1e3),
         "grid_min_mm": float(np.nanmin(v) * 1e3),
-        "range_mm": float((max(np.nanmax(v), vertex_dpy.max()) - opt.dpd_so) * 1e3),
+        "range_mm": float((max(np.nanmax(v), vertex_dpy.max()) - opt.directional_displacement_so) * 1e3),
         "vertices_dpy_mm": (vertex_dpy * 1e3).tolist(),
         "vertices_range_mm": float(np.ptp(vertex_dpy) * 1e3),
-        "so_dpy_mm": vert.dpd_so * 1e3,
-        "barycenter_dpy_mm": vert.dpd_bary * 1e3,
+        "so_dpy_mm": vert.directional_displacement_so * 1e3,
+        "barycenter_dpy_mm": vert.directional_displacement_bary * 1e3,
         "so_tensions": vert.tensions_so.tolist(),
         "so_cables_at_tmax": [int(i) + 1 for i in np.flatnonzero(vert.tensions_so >= robot.t_max - 1e-9)],
         "is_dpy_mm": is_dpy,
@@ -92,13 +92,13 @@ def _static(force: np.ndarray, name: str, out: Path, quick: bool, jet: bool = Fa
     hold = trajectory.hold(X0, 1.2 if quick else 2.5)
     for nu in NU:
         # tensions chosen before the push (no external wrench), oriented for the expected push
-        t = tda.solve(X0, np.zeros(6), "sotda", nu=nu, dwe=force).tensions
+        t = tda.solve(X0, np.zeros(6), "sotda", nu=nu, small_wrench=force).tensions
         model.append(np.linalg.solve(robot.stiffness(X0, t), force)[1])
         locked.append((settle(robot, X0, t, force, duration=2.0 if quick else 4.0) - X0)[1])
         # closed loop: the push starts at 0.2 s; the water jet's force turns with the platform
         push = ExternalWrench.function(lambda t, x, f=force: np.zeros(6) if t < 0.2 else _jet_wrench(f, x)) if jet else \
             ExternalWrench.step(force, at=0.2)
-        res = simulate(robot, hold, external_wrench=push, method="sotda", nu=nu, dwe=force)
+        res = simulate(robot, hold, wrench=push, method="sotda", nu=nu, small_wrench=force)
         closed.append(res.pose[-1, 1] - X0[1])
     model, locked, closed = (np.array(a) * 1e3 for a in (model, locked, closed))
     _csv(out / f"{name}.csv", ["nu", "model_mm", "locked_mm", "closed_loop_mm"], np.c_[NU, model, locked, closed])
@@ -148,7 +148,7 @@ def study_trajectory(out: Path, quick: bool) -> dict:
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     stats = {}
     for ax, nu in zip(axes, (0.0, 0.9)):
-        res = simulate(robot, line, external_wrench=F_STATIC, method="sotda", nu=nu)
+        res = simulate(robot, line, wrench=F_STATIC, method="sotda", nu=nu)
         key = "nu_0" if nu == 0 else "nu_0_9"
         res.to_csv(out / f"trajectory_{key}.csv")
         mean = res.tensions.mean(axis=0)
@@ -195,12 +195,12 @@ def study_realtime_rule(out: Path, quick: bool) -> dict:
     poses = trajectory.line(*PATH, 10.0).sample(np.linspace(0, 10.0, ticks))[0]
     vert = tda.solve_path(poses, F_STATIC, "sotda", nu=1.0)
     opt = tda.solve_path(poses, F_STATIC, "sotda", nu=1.0, mode="optimal")
-    gap = (np.abs(vert["dpd"]) - np.abs(opt["dpd"])) * 1e3
+    gap = (np.abs(vert["directional_displacement"]) - np.abs(opt["directional_displacement"])) * 1e3
     _csv(out / "realtime_rule.csv", ["x", "vertices_dpy_mm", "optimal_dpy_mm", "gap_mm"],
-         np.c_[poses[:, 0], vert["dpd"] * 1e3, opt["dpd"] * 1e3, gap])
+         np.c_[poses[:, 0], vert["directional_displacement"] * 1e3, opt["directional_displacement"] * 1e3, gap])
     m200 = rowc()
-    v0 = cdpr.solve(m200, X0, W_MAP, "sotda", nu=1.0).dpd_so
-    o0 = cdpr.solve(m200, X0, W_MAP, "sotda", mode="optimal").dpd_so
+    v0 = cdpr.solve(m200, X0, W_MAP, "sotda", nu=1.0).directional_displacement_so
+    o0 = cdpr.solve(m200, X0, W_MAP, "sotda", mode="optimal").directional_displacement_so
     return {"gap_mm": float((abs(v0) - abs(o0)) * 1e3), "trajectory_ticks": ticks,
             "trajectory_gap_max_mm": float(gap.max()), "trajectory_gap_mean_mm": float(gap.mean()),
             "trajectory_optimal_found_pct": float(100 * np.mean(gap < 1e-9))}

@@ -5,6 +5,7 @@ simulator (a MuJoCo model, hardware in the loop): the C++ ``cdpr::Controller`` o
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -22,17 +23,24 @@ __all__ = ["Controller", "ControllerOutput"]
 class ControllerOutput:
     """One tick's result: motor torques (N m at the motor, before saturation), the commanded
     tensions, the measured pose (pattern coordinates) and twist (screw coordinates [v; w]; with
-    encoders, the time derivative of forward geometry's fit), the TDA's status ("infeasible":
+    encoders, the time derivative of forward geometry's fit), the TDA's status ``tda_status`` ("infeasible":
     the least-violating tensions; any other failure keeps the previous command) and whether
     encoder forward geometry failed."""
 
     tau: np.ndarray
     tensions: np.ndarray
     pose_measured: np.ndarray
-    status: str
+    tda_status: str  # (C++ ControllerOutput::tda_status)
     fk_failed: bool
     twist_measured: np.ndarray
     message: str = ""  # why the status is not "ok"
+
+    @property
+    def status(self) -> str:
+        """Deprecated (removed in 0.3): ``tda_status``."""
+        warnings.warn("ControllerOutput.status is deprecated (removed in 0.3): use .tda_status", DeprecationWarning,
+                      stacklevel=2)
+        return self.tda_status
 
 
 class Controller:
@@ -52,7 +60,7 @@ class Controller:
         Ticks per second (the measured twist predicts the next forward-geometry guess).
     friction_compensation : bool
     **tda_options
-        Options of the method (``nu``, ``dwe``, ``direction``, ...; see :func:`cdpr.solve`).
+        Options of the method (``nu``, ``small_wrench``, ``direction``, ...; see :func:`cdpr.solve`).
 
     Examples
     --------
@@ -62,7 +70,7 @@ class Controller:
     >>> ctrl.reset(robot.home_pose, np.full(8, 50.0))
     >>> l0 = robot.cable_lengths(robot.home_pose)  # encoders of an unstretched robot at home
     >>> out = ctrl.update(l0, np.zeros(8), robot.home_pose)
-    >>> out.status, bool(np.allclose(out.pose_measured, robot.home_pose, atol=1e-9))
+    >>> out.tda_status, bool(np.allclose(out.pose_measured, robot.home_pose, atol=1e-9))
     ('ok', True)
     """
 
@@ -120,7 +128,7 @@ class Controller:
             raise ValueError(f"Controller.update: {r['message']}")
         return ControllerOutput(tau=np.asarray(r["tau"]), tensions=np.asarray(r["tensions"]),
                                 pose_measured=np.asarray(r["pose_measured"]),
-                                twist_measured=np.asarray(r["twist_measured"]), status=r["status"],
+                                twist_measured=np.asarray(r["twist_measured"]), tda_status=r["status"],
                                 fk_failed=bool(r["fk_failed"]), message="" if r["status"] == "ok" else r["message"])
 
     @staticmethod

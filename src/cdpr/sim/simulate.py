@@ -5,7 +5,7 @@ and the integrator run in C++ (cpp/include/cdpr/sim/); this module sets them up.
 >>> import numpy as np, cdpr
 >>> robot = cdpr.load_robot("rowc")
 >>> traj = cdpr.trajectory.hold(robot.home_pose, 0.2)
->>> res = cdpr.simulate(robot, traj, external_wrench=cdpr.ExternalWrench.water_jet(12.5))
+>>> res = cdpr.simulate(robot, traj, wrench=cdpr.ExternalWrench.water_jet(12.5))
 >>> res.time.shape, bool(res.events["tda_infeasible"] == 0)
 ((200,), True)
 """
@@ -30,7 +30,7 @@ from cdpr.sim.faults import Fault, _faults_spec
 from cdpr.sim.path_check import check_path
 from cdpr.sim.result import SimulationResult, event_log
 from cdpr.sim.trajectory import Trajectory
-from cdpr.tension.solve import TensionDistribution
+from cdpr.tension.solve import TensionDistribution, _with_words
 
 __all__ = ["SimulationWarning", "InfeasiblePathError", "default_gains", "controller_options", "simulate", "settle"]
 
@@ -89,16 +89,19 @@ def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: A
     kd = gd if kd is None else vector(kd, "kd")
     if kp.shape != (n,) or kd.shape != (n,):
         raise ValueError(f"kp, kd: expected {n} gains each (one per coordinate of {robot.motion_pattern})")
-    if method == "sotda" and tda_options.get("dwe") is None:
+    tda_options = _with_words(tda_options)
+    if method == "sotda" and tda_options.get("small_wrench") is None:
         nominal = np.asarray(nominal_wrench, float)[rows(robot.motion_pattern)]
-        if np.linalg.norm(nominal) > 0:
-            tda_options["dwe"] = nominal
+        if np.abs(nominal).max() > 0:
+            tda_options["small_wrench"] = nominal
         else:
             d = tda_options.get("direction")
             d = default_direction(robot.motion_pattern) if d is None else vector(d, "direction", 3)
-            if not np.linalg.norm(d) > 0:
+            if not np.abs(d).max() > 0:
                 raise ValueError("direction: must be a non-zero vector (omit it for the default)")
-            tda_options["dwe"] = pattern_wrench(robot.motion_pattern, np.r_[d / np.linalg.norm(d), 0, 0, 0], "direction")
+            d = d / np.abs(d).max()
+            tda_options["small_wrench"] = pattern_wrench(robot.motion_pattern, np.r_[d / np.linalg.norm(d), 0, 0, 0],
+                                                         "direction")
     settings = TensionDistribution(robot).checked_settings(method, tda_options)
     options = {"control_rate": float(control_rate), "kp": kp, "kd": kd, "feedback": feedback,
                "friction_compensation": bool(friction_compensation), "method": method}
@@ -136,7 +139,7 @@ def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tup
     return twist, rate
 
 
-def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalWrench | ArrayLike | None = None,
+def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | ArrayLike | None = None,
              method: str = "sotda", nu: float | None = None, feedback: str = "encoders", control_rate: float = 1000.0,
              dt: float = 2.5e-4, plant: str = "builtin", kp: ArrayLike | None = None, kd: ArrayLike | None = None,
              damping_ratio: float = 0.05, winches_locked: bool = False, integrator: str = "rk4",
@@ -150,13 +153,14 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
         Its winches (``robot.winch``) are the plant's and the controller's.
     trajectory : cdpr.trajectory.Trajectory
         Desired poses in the pattern's coordinates (``hold``, ``line``, ``waypoints``).
-    external_wrench : ExternalWrench, array_like (constant), or None
+    wrench : ExternalWrench, array_like (constant), or None
+        The external wrench w_e (``external_wrench`` before 0.2: deprecated, removed in 0.3).
         A wrench by the rule of :mod:`cdpr.patterns`: n values in the pattern's coordinates, or 6
         in F_b with zeros where the pattern cannot take them.
     method : str
         The TDA in the loop (any of ``cdpr.METHODS``).
     nu : float, optional
-        SOTDA's blend coefficient (default 0); an error for another method. SOTDA's ``dwe``
+        SOTDA's blend coefficient (default 0); an error for another method. SOTDA's ``small_wrench``
         defaults to the external wrench's nominal value (or 1 N along ``direction``, by default
         the pattern's lateral axis).
     feedback : {"encoders", "true_pose"}
@@ -182,7 +186,7 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     progress : callable, optional
         Called with the fraction done (0..1) every 500 control ticks and at the end.
     **tda_options
-        Options of the method (``mode``, ``direction``, ``dwe``, ...; see :func:`cdpr.solve`).
+        Options of the method (``mode``, ``direction``, ``small_wrench``, ...; see :func:`cdpr.solve`).
 
     Returns
     -------
@@ -216,12 +220,18 @@ def simulate(robot: Robot, trajectory: Trajectory, *, external_wrench: ExternalW
     steps = 1.0 / (control_rate * dt)
     if abs(steps - round(steps)) > 1e-9 * steps or round(steps) < 1:
         raise ValueError(f"dt: 1 / (control_rate dt) = {steps:g} must be a whole number of steps per tick")
-    if external_wrench is None:
+    if "external_wrench" in tda_options:
+        warnings.warn("simulate(external_wrench=...) is deprecated (removed in 0.3): use wrench=", DeprecationWarning,
+                      stacklevel=2)
+        if wrench is not None:
+            raise ValueError("wrench: given twice (as wrench and as the deprecated external_wrench)")
+        wrench = tda_options.pop("external_wrench")
+    if wrench is None:
         ext = ExternalWrench()
-    elif isinstance(external_wrench, ExternalWrench):
-        ext = external_wrench
+    elif isinstance(wrench, ExternalWrench):
+        ext = wrench
     else:
-        ext = ExternalWrench.constant(external_wrench)
+        ext = ExternalWrench.constant(wrench)
     external = ext.resolve(robot.motion_pattern)
     fault_spec = _faults_spec(robot, faults)
     n = robot.dof
@@ -292,10 +302,10 @@ def _status_names(out: dict) -> np.ndarray:
     return np.asarray(out["tda_status"])
 
 
-def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, external_wrench: ArrayLike, *, duration: float = 5.0,
+def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike, *, duration: float = 5.0,
            dt: float = 2.5e-4, damping_ratio: float = 0.5) -> np.ndarray:
     """The pose where the platform comes to rest with the winches locked at the unstrained
-    lengths that give ``tensions`` at ``pose``, under a constant ``external_wrench`` (pattern
+    lengths that give ``tensions`` at ``pose``, under a constant external ``wrench`` (pattern
     coordinates), after ``duration`` s of damped motion (cable damping ratio ``damping_ratio``: it
     changes how fast the platform comes to rest, not where).
 
@@ -310,7 +320,7 @@ def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, external_wrench: 
     """
     q = vector(pose, "pose", robot.dof)
     t = vector(tensions, "tensions", robot.n_cables)
-    w = pattern_wrench(robot.motion_pattern, external_wrench, "external_wrench")
+    w = pattern_wrench(robot.motion_pattern, wrench, "wrench")
     for name, value in (("duration", duration), ("dt", dt), ("damping_ratio", damping_ratio)):
         if not (math.isfinite(value) and (value >= 0 if name == "damping_ratio" else value > 0)):
             raise ValueError(f"{name}: expected a finite number {'>= 0' if name == 'damping_ratio' else '> 0'}, got {value}")

@@ -52,7 +52,7 @@ def _growth(robot: Robot, axis: int, kp: np.ndarray, kd: np.ndarray, duration: f
 
     with warnings.catch_warnings():  # the experiment drives the loop to instability on purpose
         warnings.simplefilter("ignore", SimulationWarning)
-        res = simulate(robot, hold(robot.home_pose, duration), external_wrench=ExternalWrench.function(wrench),
+        res = simulate(robot, hold(robot.home_pose, duration), wrench=ExternalWrench.function(wrench),
                        method="qp", kp=kp, kd=kd, **sim)
     y = res.pose[:, axis] - robot.home_pose[axis]
     t = res.time

@@ -9,6 +9,7 @@ from the robot file, and the problem solved is W t = f, f = -(w_e + w_g), t_min 
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -31,6 +32,9 @@ STATUSES: tuple[str, ...] = tuple(_core.STATUSES)  # by status code (solve_path 
 # Tensions beyond no limit by more than this times max(1 N, |t_min|, |t_max|) are feasible (tda.hpp).
 FEASIBILITY_TOLERANCE: float = float(_core.FEASIBILITY_TOLERANCE)
 _INT_MAX = 2**31 - 1  # integer options are C++ ints
+# Python's words for the options the C++ settings name by a paper symbol (the one place they map).
+_OPTION_WORDS = {"dwe": "small_wrench"}
+_CORE_NAMES = {word: symbol for symbol, word in _OPTION_WORDS.items()}
 
 
 def method_options(method: str) -> tuple[str, ...]:
@@ -44,17 +48,43 @@ def method_options(method: str) -> tuple[str, ...]:
     """
     if method not in METHODS:
         raise ValueError(f"method: unknown method {method!r} (expected one of {', '.join(METHODS)})")
-    return tuple(_core.METHOD_OPTIONS[method][1])
+    return tuple(_OPTION_WORDS.get(name, name) for name in _core.METHOD_OPTIONS[method][1])
+
+
+def _with_words(options: dict[str, Any]) -> dict[str, Any]:
+    """``options`` with the deprecated symbol names (``dwe``) replaced by their words, warning."""
+    out = dict(options)
+    for symbol, word in _OPTION_WORDS.items():
+        if symbol in out:
+            warnings.warn(f"option {symbol!r} is deprecated (removed in 0.3): use {word!r}", DeprecationWarning,
+                          stacklevel=4)
+            if word in out:
+                raise ValueError(f"{word}: given twice (as {word!r} and as the deprecated {symbol!r})")
+            out[word] = out.pop(symbol)
+    return out
+
+
+def _deprecated(old: str, new: str) -> property:
+    """A field's old name, read-only, with a DeprecationWarning (removed in 0.3)."""
+    def get(self: Any) -> Any:
+        warnings.warn(f"{type(self).__name__}.{old} is deprecated (removed in 0.3): use .{new}", DeprecationWarning,
+                      stacklevel=2)
+        return getattr(self, new)
+    return property(get, doc=f"Deprecated: {new}.")
 
 
 @dataclass(frozen=True)
 class SotdaCandidates:
-    """The candidates SOTDA evaluated: lam (k, r), tensions (k, m) and d^T dp (k,) in m."""
+    """The candidates SOTDA evaluated: their points lam of the feasible set (k, r), tensions
+    (k, m) and directional displacements d^T dp (k,) in m."""
 
-    lam: np.ndarray
+    points: np.ndarray
     tensions: np.ndarray
-    dpd: np.ndarray
+    directional_displacements: np.ndarray
     chosen: int  # index of the stiffness-oriented solution
+
+    lam = _deprecated("lam", "points")
+    dpd = _deprecated("dpd", "directional_displacements")
 
 
 @dataclass(frozen=True)
@@ -84,12 +114,12 @@ class TdaSolution:
     displacement: np.ndarray | None = None  # dX at t_IS (pattern coordinates, m and rad)
     displacement_so: np.ndarray | None = None
     displacement_bary: np.ndarray | None = None
-    dpd: float | None = None  # d^T dp at t_IS (m)
-    dpd_so: float | None = None
-    dpd_bary: float | None = None
-    lam_so: np.ndarray | None = None
-    lam_is: np.ndarray | None = None
-    lam_bary: np.ndarray | None = None
+    directional_displacement: float | None = None  # d^T dp at t_IS (m): the displacement along d
+    directional_displacement_so: float | None = None
+    directional_displacement_bary: float | None = None
+    point_so: np.ndarray | None = None  # lam of the SO, IS and barycenter points (t = t0 + N lam)
+    point_is: np.ndarray | None = None
+    point_bary: np.ndarray | None = None
     candidates: SotdaCandidates | None = None
     fallback_used: bool | None = None  # "vertices" mode found no vertex with a cable at t_max
     direction: np.ndarray | None = None  # the unit direction d used (F_b)
@@ -98,6 +128,13 @@ class TdaSolution:
     @property
     def ok(self) -> bool:
         return self.status == "ok"
+
+    dpd = _deprecated("dpd", "directional_displacement")
+    dpd_so = _deprecated("dpd_so", "directional_displacement_so")
+    dpd_bary = _deprecated("dpd_bary", "directional_displacement_bary")
+    lam_so = _deprecated("lam_so", "point_so")
+    lam_is = _deprecated("lam_is", "point_is")
+    lam_bary = _deprecated("lam_bary", "point_bary")
 
 
 class TensionDistribution:
@@ -120,6 +157,7 @@ class TensionDistribution:
     def _settings(self, method: str, options: dict[str, Any]) -> Any:
         """The C++ settings of ``method`` with ``options`` set (names and shapes checked here,
         ranges by the core at the solve)."""
+        options = _with_words(options)
         allowed = method_options(method)
         group = _core.METHOD_OPTIONS[method][0]
         unknown = sorted(set(options) - set(allowed))
@@ -137,8 +175,8 @@ class TensionDistribution:
                 value = vector(value, "direction", 3)
                 if not np.abs(value).max() > 0:
                     raise ValueError("direction: must be a non-zero vector (omit it for the default: dw_e's force)")
-            elif key == "dwe":
-                value = pattern_wrench(self.robot.motion_pattern, value, "dwe")
+            elif key == "small_wrench":
+                value = pattern_wrench(self.robot.motion_pattern, value, "small_wrench")
             elif key == "t_ref":
                 value = vector(value, key, self.robot.n_cables)
             elif key == "mode":
@@ -158,7 +196,7 @@ class TensionDistribution:
                     value = float(value)
                 except (TypeError, ValueError):
                     raise ValueError(f"{key}: expected a number, got {shown(value)}") from None
-            setattr(sub, key, value)
+            setattr(sub, _CORE_NAMES.get(key, key), value)
         setattr(settings, group, sub)
         return settings
 
@@ -198,7 +236,8 @@ class TensionDistribution:
         **options
             SOTDA: ``nu`` (in [0, 1], default 0), ``direction`` (3-vector in F_b; default: the
             direction of dw_e's force, and where dw_e has no force the pattern's axis, y_b for
-            3R3T and 3T, x_b for 1R2T and 2T), ``dwe`` (default ``wrench``), ``mode`` ("vertices"
+            3R3T and 3T, x_b for 1R2T and 2T), ``small_wrench`` (dw_e, the small change of the
+            external wrench the displacement is for; default ``wrench``), ``mode`` ("vertices"
             default, "all_vertices", "grid", "optimal"), ``grid`` (points per axis, default 50),
             ``optimal_tolerance``.
             qp / lp / optimally_safe: ``max_iterations``, ``tolerance``. dykstra:
@@ -229,8 +268,10 @@ class TensionDistribution:
             return TdaSolution(**common)
         return TdaSolution(
             **common, tensions_so=d["tensions_so"], tensions_is=d["tensions_is"], tensions_bary=d["tensions_bary"],
-            displacement=d["dX_is"], displacement_so=d["dX_so"], displacement_bary=d["dX_bary"], dpd=d["dpd_is"],
-            dpd_so=d["dpd_so"], dpd_bary=d["dpd_bary"], lam_so=d["lam_so"], lam_is=d["lam_is"], lam_bary=d["lam_bary"],
+            displacement=d["dX_is"], displacement_so=d["dX_so"], displacement_bary=d["dX_bary"],
+            directional_displacement=d["dpd_is"], directional_displacement_so=d["dpd_so"],
+            directional_displacement_bary=d["dpd_bary"], point_so=d["lam_so"], point_is=d["lam_is"],
+            point_bary=d["lam_bary"],
             candidates=SotdaCandidates(d["candidate_lam"], d["candidate_tensions"], d["candidate_dpd"], d["chosen"]),
             fallback_used=d["fallback_used"], direction=d["direction"])
 
@@ -247,8 +288,8 @@ class TensionDistribution:
         Returns
         -------
         dict with ``tensions`` (N, m), ``status`` and ``message`` (arrays of N strings),
-        ``residual`` (N,), ``bound_violation`` (N,), ``iterations`` (N,) and, for SOTDA, ``dpd``
-        (N,): d^T dp at t_IS.
+        ``residual`` (N,), ``bound_violation`` (N,), ``iterations`` (N,) and, for SOTDA,
+        ``directional_displacement`` (N,): d^T dp at t_IS (also as ``dpd``, deprecated).
         """
         settings = self._settings(method, options)
         q = np.ascontiguousarray(np.asarray(poses, dtype=float))
@@ -273,6 +314,8 @@ class TensionDistribution:
         invalid = np.flatnonzero(out["status"] == "invalid_input")
         if invalid.size:
             raise ValueError(f"{method}: {out['message'][invalid[0]]} (pose {invalid[0]})")
+        if "dpd" in out:
+            out["directional_displacement"] = out["dpd"]  # ("dpd": the old key, removed in 0.3)
         return out
 
 
