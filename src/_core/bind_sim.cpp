@@ -24,81 +24,46 @@ nb::ndarray<nb::numpy, double, nb::ndim<2>> rows_of(MatX&& columns) {
   return nb::ndarray<nb::numpy, double, nb::ndim<2>>(owned->data(), 2, shape, owner);
 }
 
-ControllerSettings controller_from(const nb::dict& o) {
-  ControllerSettings c;
-  c.kp = nb::cast<VecX>(o["kp"]);
-  c.kd = nb::cast<VecX>(o["kd"]);
-  c.feedback = nb::cast<std::string>(o["feedback"]) == "true_pose" ? Feedback::TruePose : Feedback::Encoders;
-  c.friction_compensation = nb::cast<bool>(o["friction_compensation"]);
-  return c;
+const char* feedback_name(Feedback f) { return f == Feedback::TruePose ? "true_pose" : "encoders"; }
+
+Feedback feedback_from(const std::string& name) {
+  if (name == "encoders") return Feedback::Encoders;
+  if (name == "true_pose") return Feedback::TruePose;
+  raise_value("feedback: expected 'encoders' or 'true_pose', got '" + name + "'");
 }
 
-TdaMethod method_from(const nb::dict& o) {
+const char* integrator_name(Integrator i) { return i == Integrator::Rk4 ? "rk4" : "semi_implicit_euler"; }
+
+Integrator integrator_from(const std::string& name) {
+  if (name == "rk4") return Integrator::Rk4;
+  if (name == "semi_implicit_euler") return Integrator::SemiImplicitEuler;
+  raise_value("integrator: expected 'rk4' or 'semi_implicit_euler', got '" + name + "'");
+}
+
+TdaMethod method_from(const std::string& name) {
   TdaMethod method;
-  const std::string name = nb::cast<std::string>(o["method"]);
   if (!tda_method_from_string(name.c_str(), method)) raise_value("method: unknown method '" + name + "'");
   return method;
 }
 
-ExternalWrench external_from(const nb::dict& e) {
-  ExternalWrench ext;
-  const std::string kind = nb::cast<std::string>(e["kind"]);
-  if (kind == "none") ext.kind = ExternalWrench::Kind::None;
-  else if (kind == "constant") ext.kind = ExternalWrench::Kind::Constant;
-  else if (kind == "step") ext.kind = ExternalWrench::Kind::Step;
-  else if (kind == "water_jet") ext.kind = ExternalWrench::Kind::WaterJet;
-  else if (kind == "function") ext.kind = ExternalWrench::Kind::Function;
-  else raise_value("external_wrench: unknown kind '" + kind + "'");
-  if (e.contains("wrench")) ext.wrench = nb::cast<Vec6>(e["wrench"]);
-  if (e.contains("step_time")) ext.step_time = nb::cast<double>(e["step_time"]);
-  if (e.contains("axis")) ext.axis = nb::cast<Vec3>(e["axis"]);
-  if (e.contains("point")) ext.point = nb::cast<Vec3>(e["point"]);
-  if (e.contains("magnitude")) ext.magnitude = nb::cast<double>(e["magnitude"]);
-  if (e.contains("function")) {
-    nb::callable fn = nb::cast<nb::callable>(e["function"]);
-    ext.function = [fn](double t, const VecX& state) {
-      nb::gil_scoped_acquire gil;
-      return nb::cast<Vec6>(fn(t, state));
-    };
-  }
-  return ext;
+const char* const kKinds[] = {"none", "constant", "step", "water_jet", "function"};
+
+ExternalWrench::Kind kind_from(const std::string& name) {
+  for (int k = 0; k < 5; ++k)
+    if (name == kKinds[k]) return static_cast<ExternalWrench::Kind>(k);
+  raise_value("external wrench: unknown kind '" + name + "'");
 }
 
 nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_d, const In2& twist_rate_d,
-                        const nb::dict& o, const TdaSettings& tda) {
-  SimulationSettings s;
-  s.dt = nb::cast<double>(o["dt"]);
-  s.control_rate = nb::cast<double>(o["control_rate"]);
-  const std::string integrator = nb::cast<std::string>(o["integrator"]);
-  if (integrator == "rk4") s.integrator = Integrator::Rk4;
-  else if (integrator == "semi_implicit_euler") s.integrator = Integrator::SemiImplicitEuler;
-  else raise_value("integrator: expected 'rk4' or 'semi_implicit_euler', got '" + integrator + "'");
-  s.plant.damping_ratio = nb::cast<double>(o["damping_ratio"]);
-  s.plant.winches_locked = nb::cast<bool>(o["winches_locked"]);
-  s.controller = controller_from(o);
-  s.method = method_from(o);
-  s.tda = tda;
-  if (o.contains("progress") && !o["progress"].is_none()) {
-    nb::callable fn = nb::cast<nb::callable>(o["progress"]);
-    s.progress = [fn](double fraction) {
-      nb::gil_scoped_acquire gil;
-      fn(fraction);
-    };
-  }
-
-  if (o.contains("faults")) {
-    const nb::dict f = nb::cast<nb::dict>(o["faults"]);
-    s.faults.snap_time = nb::cast<VecX>(f["snap_time"]);
-    s.faults.freeze_start = nb::cast<VecX>(f["freeze_start"]);
-    s.faults.freeze_end = nb::cast<VecX>(f["freeze_end"]);
-  }
-
-  const ExternalWrench ext = external_from(nb::cast<nb::dict>(o["external"]));
-
+                        const SimulationSettings& s, const ExternalWrench& ext) {
   Simulation sim(robot, s);
   const int ticks = static_cast<int>(pose_d.shape(0));
   SimulationLog log(robot.dof(), robot.n_cables(), ticks);
-  const Status st = sim.run(columns(pose_d), columns(twist_d), columns(twist_rate_d), ext, log);
+  Status st;
+  {
+    nb::gil_scoped_release release;  // the loop runs without the GIL (its callbacks take it back)
+    st = sim.run(columns(pose_d), columns(twist_d), columns(twist_rate_d), ext, log);
+  }
   nb::dict out;
   out["status"] = std::string(to_string(st));
   out["message"] = std::string(log.message);
@@ -135,8 +100,8 @@ nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_
 
 // The controller alone, one tick per call, for plants outside the C++ loop (MuJoCo, hardware).
 struct PyController {
-  PyController(const Robot& robot, const nb::dict& o, const TdaSettings& tda)
-      : controller(robot, controller_from(o), method_from(o), tda, 1.0 / nb::cast<double>(o["control_rate"])),
+  PyController(const Robot& robot, const SimulationSettings& s)
+      : controller(robot, s.controller, s.method, s.tda, 1.0 / s.control_rate),
         in(robot),
         out(robot) {}
   Controller controller;
@@ -152,10 +117,75 @@ struct PyWinches {
   VecX x, applied;
 };
 
+// The settings of a run, bound as classes (their fields as in C++; enums as their names).
+void bind_settings(nb::module_& m) {
+  nb::class_<ControllerSettings>(m, "ControllerSettings")
+      .def(nb::init<>())
+      .def_prop_rw("kp", [](const ControllerSettings& c) { return VecX(c.kp); },
+                   [](ControllerSettings& c, const VecX& v) { c.kp = v; })
+      .def_prop_rw("kd", [](const ControllerSettings& c) { return VecX(c.kd); },
+                   [](ControllerSettings& c, const VecX& v) { c.kd = v; })
+      .def_prop_rw("feedback", [](const ControllerSettings& c) { return std::string(feedback_name(c.feedback)); },
+                   [](ControllerSettings& c, const std::string& name) { c.feedback = feedback_from(name); })
+      .def_rw("friction_compensation", &ControllerSettings::friction_compensation);
+  nb::class_<PlantParameters>(m, "PlantParameters")
+      .def(nb::init<>())
+      .def_rw("damping_ratio", &PlantParameters::damping_ratio)
+      .def_rw("winches_locked", &PlantParameters::winches_locked);
+  nb::class_<SimulationFaults>(m, "SimulationFaults")
+      .def(nb::init<>())
+      .def_rw("snap_time", &SimulationFaults::snap_time)
+      .def_rw("freeze_start", &SimulationFaults::freeze_start)
+      .def_rw("freeze_end", &SimulationFaults::freeze_end);
+  nb::class_<SimulationSettings>(m, "SimulationSettings")
+      .def(nb::init<>())
+      .def_rw("dt", &SimulationSettings::dt)
+      .def_rw("control_rate", &SimulationSettings::control_rate)
+      .def_prop_rw("integrator", [](const SimulationSettings& s) { return std::string(integrator_name(s.integrator)); },
+                   [](SimulationSettings& s, const std::string& name) { s.integrator = integrator_from(name); })
+      .def_rw("plant", &SimulationSettings::plant)
+      .def_rw("controller", &SimulationSettings::controller)
+      .def_prop_rw("method", [](const SimulationSettings& s) { return std::string(to_string(s.method)); },
+                   [](SimulationSettings& s, const std::string& name) { s.method = method_from(name); })
+      .def_rw("tda", &SimulationSettings::tda)
+      .def_rw("faults", &SimulationSettings::faults)
+      .def_rw("progress_every", &SimulationSettings::progress_every)
+      .def_prop_rw(
+          "progress", [](const SimulationSettings& s) { return static_cast<bool>(s.progress); },
+          [](SimulationSettings& s, nb::object fn) {
+            nb::callable call = nb::cast<nb::callable>(fn);
+            s.progress = [call](double fraction) {
+              nb::gil_scoped_acquire gil;
+              call(fraction);
+            };
+          },
+          "set: a callable(fraction); get: whether one is set");
+  nb::class_<ExternalWrench>(m, "ExternalWrench")
+      .def(nb::init<>())
+      .def_prop_rw("kind", [](const ExternalWrench& e) { return std::string(kKinds[static_cast<int>(e.kind)]); },
+                   [](ExternalWrench& e, const std::string& name) { e.kind = kind_from(name); })
+      .def_rw("wrench", &ExternalWrench::wrench)
+      .def_rw("step_time", &ExternalWrench::step_time)
+      .def_rw("axis", &ExternalWrench::axis)
+      .def_rw("point", &ExternalWrench::point)
+      .def_rw("magnitude", &ExternalWrench::magnitude)
+      .def_prop_rw(
+          "function", [](const ExternalWrench& e) { return static_cast<bool>(e.function); },
+          [](ExternalWrench& e, nb::object fn) {
+            nb::callable call = nb::cast<nb::callable>(fn);
+            e.function = [call](double t, const VecX& state) {
+              nb::gil_scoped_acquire gil;
+              return nb::cast<Vec6>(call(t, state));
+            };
+          },
+          "set: a callable(time, state) -> 6-D wrench; get: whether one is set");
+}
+
 void bind_sim(nb::module_& m) {
+  bind_settings(m);
   nb::class_<PyController>(m, "Controller")
-      .def(nb::init<const Robot&, const nb::dict&, const TdaSettings&>(), nb::arg("robot"), nb::arg("options"),
-           nb::arg("tda"), nb::keep_alive<1, 2>())
+      .def(nb::init<const Robot&, const SimulationSettings&>(), nb::arg("robot"), nb::arg("settings"),
+           nb::keep_alive<1, 2>())
       .def(
           "reset", [](PyController& c, const VecX& pose, const VecX& tensions) { c.controller.reset(VecN(pose), tensions); },
           nb::arg("pose"), nb::arg("tensions"))
@@ -187,12 +217,11 @@ void bind_sim(nb::module_& m) {
   // the TDA's tensions for the wrench at t = 0), the external wrench, and the torque limits.
   m.def(
       "start_at_rest",
-      [](const Robot& robot, const nb::dict& o, const TdaSettings& tda_settings, const VecX& pose) {
+      [](const Robot& robot, const SimulationSettings& s, const ExternalWrench& external, const VecX& pose) {
         Plant plant(robot, PlantParameters{});
         TensionDistribution tda(robot);
         VecX x, tensions(robot.n_cables());
-        const Status st = start_at_rest(plant, tda, method_from(o), tda_settings, VecN(pose),
-                                        external_from(nb::cast<nb::dict>(o["external"])), x, tensions);
+        const Status st = start_at_rest(plant, tda, s.method, s.tda, VecN(pose), external, x, tensions);
         nb::dict out;
         out["status"] = std::string(to_string(st));
         out["message"] = std::string(st == Status::Ok ? "" : "the start state cannot be found at the first pose");
@@ -200,13 +229,13 @@ void bind_sim(nb::module_& m) {
         out["l0_ref"] = VecX(plant.l0_ref());
         return out;
       },
-      nb::arg("robot"), nb::arg("options"), nb::arg("tda"), nb::arg("pose"));
+      nb::arg("robot"), nb::arg("settings"), nb::arg("external"), nb::arg("pose"));
   m.def(
       "external_wrench_at",
-      [](const nb::dict& external, double time, const VecX& state) {
+      [](const ExternalWrench& external, double time, const VecX& state) {
         if (state.size() < 13) raise_value("state: expected the plant's state [p, q, v, w, theta, theta_dot]");
         const Mat3 R = rotation_from_quaternion(state(3), state(4), state(5), state(6));  // q = (w, x, y, z)
-        return Vec6(external_from(external).at(time, state, R));
+        return Vec6(external.at(time, state, R));
       },
       nb::arg("external"), nb::arg("time"), nb::arg("state"));
   nb::class_<PyWinches>(m, "Winches")
@@ -263,7 +292,7 @@ void bind_sim(nb::module_& m) {
       },
       nb::arg("robot"), nb::arg("poses"), nb::arg("twists"));
   m.def("simulate", &run_simulation, nb::arg("robot"), nb::arg("pose_d"), nb::arg("twist_d"), nb::arg("twist_rate_d"),
-        nb::arg("options"), nb::arg("tda"));
+        nb::arg("settings"), nb::arg("external"));
   m.def(
       "settle",
       [](const Robot& robot, const VecX& pose, const VecX& tensions, const VecX& w_e, double duration, double dt,

@@ -1,6 +1,6 @@
 """The winch of every cable (drum, gearbox, motor): part of a robot, from its file's ``winch``
 section, ``Robot.from_arrays(winch=...)`` or the CLI's ``--winch``. The fields and their defaults
-(ROWC's winch) are the C++ core's (``cpp/include/cdpr/winch.hpp``); the core validates them.
+(ROWC's winch) are the C++ core's (``cpp/include/cdpr/model/winch.hpp``); the core validates them.
 """
 
 from __future__ import annotations
@@ -47,8 +47,9 @@ class WinchParameters:
 
     @property
     def max_tension(self) -> float:
-        """The cable tension at which the motor saturates: G torque_limit / r (N)."""
-        return self.gear_ratio * self.torque_limit / self.drum_radius
+        """The cable tension at which the motor saturates: G torque_limit / r (N, the core's
+        ``max_tension``)."""
+        return float(self.core().max_tension)
 
     def core(self) -> Any:
         """As the C++ core's ``WinchParameters``."""

@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike
 
 from cdpr import _core
 from cdpr.model.robot import Robot
-from cdpr.sim.simulate import controller_options
+from cdpr.sim.simulate import simulation_settings
 
 __all__ = ["Controller", "ControllerOutput"]
 
@@ -79,11 +79,10 @@ class Controller:
                  friction_compensation: bool = False, **tda_options: Any):
         self.robot = robot
         self.feedback = feedback
-        options, settings = controller_options(robot, method=method, kp=kp, kd=kd, feedback=feedback,
-                                               control_rate=control_rate,
-                                               friction_compensation=friction_compensation,
-                                               nominal_wrench=np.zeros(6), **tda_options)
-        self._core = _core.Controller(robot.core, options, settings)
+        settings = simulation_settings(robot, method=method, kp=kp, kd=kd, feedback=feedback, control_rate=control_rate,
+                                       friction_compensation=friction_compensation, nominal_wrench=np.zeros(6),
+                                       **tda_options)
+        self._core = _core.Controller(robot.core, settings)
         self.reset(robot.home_pose, np.zeros(robot.n_cables))
 
     def reset(self, pose: ArrayLike, tensions: ArrayLike) -> None:

@@ -10,6 +10,7 @@ from typing import Any, Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
+from cdpr import _core
 from cdpr._checks import vector
 from cdpr.model.patterns import base_wrench, default_direction, pattern_force
 
@@ -61,14 +62,24 @@ class ExternalWrench:
         trajectory. The state is the plant's [p, q (w, x, y, z), v, w, theta, theta_dot]."""
         return cls("function", {"function": fn})
 
-    def resolve(self, pattern: str) -> dict:
-        """The wrench as the C++ core takes it (6-D values), checked against ``pattern``.
+    def resolve(self, pattern: str) -> Any:
+        """The wrench as the C++ core takes it (``_core.ExternalWrench``, 6-D values), checked
+        against ``pattern``.
 
         Raises
         ------
         ValueError
             Naming a value that cannot act on the pattern.
         """
+        spec = self._checked(pattern)
+        core = _core.ExternalWrench()
+        core.kind = self.kind
+        for key, value in spec.items():
+            setattr(core, key, value)
+        return core
+
+    def _checked(self, pattern: str) -> dict:
+        """The spec's values as 6-D wrenches and forces, checked against ``pattern``."""
         spec = dict(self.spec)
         if self.kind in ("constant", "step"):
             spec["wrench"] = base_wrench(pattern, spec["wrench"], "external wrench")
@@ -82,12 +93,12 @@ class ExternalWrench:
             spec["function"] = lambda t, x: base_wrench(pattern, fn(t, np.asarray(x)), "external wrench function value")
         elif self.kind != "none":
             raise ValueError(f"external wrench: unknown kind {self.kind!r}")
-        return {"kind": self.kind, **spec}
+        return spec
 
     def nominal(self, pattern: str) -> np.ndarray:
         """The 6-D wrench at t = 0 in the home orientation, once a step is applied (what SOTDA's
         dw_e defaults to)."""
-        spec = self.resolve(pattern)
+        spec = self._checked(pattern)
         if self.kind in ("constant", "step"):
             return spec["wrench"]
         if self.kind == "water_jet":

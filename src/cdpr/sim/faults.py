@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
+from cdpr import _core
 from cdpr.model.robot import Robot
 
 __all__ = ["Fault"]
@@ -38,7 +39,9 @@ class Fault:
         return cls("encoder_freeze", int(cable), float(at), float(until))
 
 
-def _faults_spec(robot: Robot, faults: Sequence[Fault]) -> dict:
+def _faults_spec(robot: Robot, faults: Sequence[Fault]) -> Any:
+    """The faults as the C++ core's ``SimulationFaults`` (per cable: snap time, encoder freeze
+    start and end; +inf: never), checked against the robot."""
     m = robot.n_cables
     snap, start, end = np.full(m, np.inf), np.full(m, np.inf), np.full(m, np.inf)
     for k, f in enumerate(faults):
@@ -56,4 +59,6 @@ def _faults_spec(robot: Robot, faults: Sequence[Fault]) -> dict:
             start[f.cable], end[f.cable] = f.at, f.until
         else:
             raise ValueError(f"faults[{k}]: unknown fault kind {f.kind!r}")
-    return {"snap_time": snap, "freeze_start": start, "freeze_end": end}
+    out = _core.SimulationFaults()
+    out.snap_time, out.freeze_start, out.freeze_end = snap, start, end
+    return out

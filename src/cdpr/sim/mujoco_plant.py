@@ -27,7 +27,7 @@ tensions are clamped either way); and MuJoCo's "Euler" integrator, used for
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -147,35 +147,35 @@ def set_cable_stiffness(model: Any, data: Any, robot: Robot, l0_ref: np.ndarray,
     return l0
 
 
-def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, options: dict, settings: Any) -> dict:
+def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, settings: Any, external: Any,
+        progress: Callable[[float], None] | None = None) -> dict:
     """The closed loop with MuJoCo as the plant; returns the same dictionary as ``_core.simulate``
     (called by ``cdpr.simulate(plant="mujoco")``, which checks the arguments)."""
     mujoco = _mujoco()
     if robot.motion_pattern != "3R3T":
         raise ValueError(f"plant='mujoco': only 3R3T robots, got {robot.motion_pattern}")
     m, n = robot.n_cables, robot.dof
-    dt, rate = options["dt"], options["control_rate"]
+    dt, rate = settings.dt, settings.control_rate
     steps = int(round(1.0 / (rate * dt)))
-    locked = options["winches_locked"]
-    zeta = options["damping_ratio"]
-    external = options["external"]
+    locked = settings.plant.winches_locked
+    zeta = settings.plant.damping_ratio
     winch = robot.winch
     r, G = winch.drum_radius, winch.gear_ratio
     ticks = len(X)
 
     # The built-in simulator's start: at rest at X[0], holding the TDA's tensions for the wrench at t = 0.
-    start = _core.start_at_rest(robot.core, options, settings, X[0])
+    start = _core.start_at_rest(robot.core, settings, external, X[0])
     if start["status"] != "ok":
         return {"status": start["status"], "message": f"{start['status']}: {start['message']}"}
     tensions0, l0_ref = start["tensions"], start["l0_ref"]
     model = mujoco.MjModel.from_xml_string(mjcf(robot, X[0], l0_ref, dt=dt, winch=None if locked else winch,
-                                                integrator="RK4" if options["integrator"] == "rk4" else "Euler"))
+                                                integrator="RK4" if settings.integrator == "rk4" else "Euler"))
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     platform = model.body("platform").id
     nw = 0 if locked else m  # carriage coordinates come first in qpos and qvel
     offset = 0.0 if locked else carriage_offset(robot)
-    controller = _core.Controller(robot.core, options, settings)
+    controller = _core.Controller(robot.core, settings)
     winches = _core.Winches(robot.core)
     controller.reset(X[0], tensions0)
 
@@ -187,7 +187,6 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
     out["fk_failed_at"] = np.zeros(ticks, dtype=int)
     status_log = []
     events = {"tda_infeasible": 0, "tda_failed": 0, "slack_ticks": 0, "fk_failed": 0, "saturated_ticks": 0}
-    progress = options.get("progress")
     com_offset = bool(np.any(robot.com != 0.0))
     for k in range(ticks):
         # mj_step leaves the derived quantities (xmat, tendon lengths and velocities) at its last

@@ -30,9 +30,9 @@ from cdpr.sim.faults import Fault, _faults_spec
 from cdpr.sim.path_check import check_path
 from cdpr.sim.result import SimulationResult, event_log
 from cdpr.sim.trajectory import Trajectory
-from cdpr.tension.solve import TensionDistribution, _with_words
+from cdpr.tension.solve import _with_words, tda_settings
 
-__all__ = ["SimulationWarning", "InfeasiblePathError", "default_gains", "controller_options", "simulate", "settle"]
+__all__ = ["SimulationWarning", "InfeasiblePathError", "default_gains", "simulation_settings", "simulate", "settle"]
 
 
 class SimulationWarning(UserWarning):
@@ -73,12 +73,14 @@ def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
     return (inertia * omega**2)[keep], (2 * damping * inertia * omega)[keep]
 
 
-def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: ArrayLike | None, feedback: str,
-                       control_rate: float, friction_compensation: bool, nominal_wrench: np.ndarray,
-                       **tda_options: Any) -> tuple[dict, Any]:
-    """The controller's options and TDA settings as the C++ core takes them (checked): default
-    gains, and for SOTDA dw_e defaulting to the nominal external wrench, or, when that is zero,
-    to 1 N along ``direction`` (default: the pattern's lateral axis, :mod:`cdpr.patterns`)."""
+def simulation_settings(robot: Robot, *, method: str, kp: ArrayLike | None, kd: ArrayLike | None, feedback: str,
+                        control_rate: float, friction_compensation: bool, nominal_wrench: np.ndarray,
+                        **tda_options: Any) -> Any:
+    """The C++ core's ``SimulationSettings`` with the controller's part set and checked (its
+    gains, feedback, control rate, method and TDA settings): default gains, and for SOTDA dw_e
+    defaulting to the nominal external wrench, or, when that is zero, to 1 N along ``direction``
+    (default: the pattern's lateral axis, :mod:`cdpr.patterns`). The plant's part (dt,
+    integrator, damping, faults) is the caller's."""
     n = robot.dof
     if feedback not in ("encoders", "true_pose"):
         raise ValueError(f"feedback: expected 'encoders' or 'true_pose', got {feedback!r}")
@@ -102,10 +104,14 @@ def controller_options(robot: Robot, *, method: str, kp: ArrayLike | None, kd: A
             d = d / np.abs(d).max()
             tda_options["small_wrench"] = pattern_wrench(robot.motion_pattern, np.r_[d / np.linalg.norm(d), 0, 0, 0],
                                                          "direction")
-    settings = TensionDistribution(robot).checked_settings(method, tda_options)
-    options = {"control_rate": float(control_rate), "kp": kp, "kd": kd, "feedback": feedback,
-               "friction_compensation": bool(friction_compensation), "method": method}
-    return options, settings
+    settings = _core.SimulationSettings()
+    settings.tda = tda_settings(robot, method, **tda_options)
+    settings.method = method
+    settings.control_rate = float(control_rate)
+    settings.controller.kp, settings.controller.kd = kp, kd
+    settings.controller.feedback = feedback
+    settings.controller.friction_compensation = bool(friction_compensation)
+    return settings
 
 
 def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -237,9 +243,9 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
     n = robot.dof
     if nu is not None:
         tda_options["nu"] = nu  # an error below for a method without nu
-    options, settings = controller_options(robot, method=method, kp=kp, kd=kd, feedback=feedback,
-                                           control_rate=control_rate, friction_compensation=friction_compensation,
-                                           nominal_wrench=ext.nominal(robot.motion_pattern), **tda_options)
+    settings = simulation_settings(robot, method=method, kp=kp, kd=kd, feedback=feedback, control_rate=control_rate,
+                                   friction_compensation=friction_compensation,
+                                   nominal_wrench=ext.nominal(robot.motion_pattern), **tda_options)
     ticks = int(round(trajectory.duration * control_rate))
     if ticks < 1:
         raise ValueError(f"trajectory: its duration {trajectory.duration:g} s is shorter than half a control tick "
@@ -255,14 +261,16 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
         if on_infeasible_path == "raise":
             raise InfeasiblePathError(text + " (on_infeasible_path='warn' runs it anyway)", path.reasons)
         warnings.warn(text, SimulationWarning, stacklevel=2)
-    options.update({"dt": float(dt), "integrator": integrator, "damping_ratio": float(damping_ratio),
-                    "winches_locked": bool(winches_locked), "external": external, "faults": fault_spec,
-                    "progress": progress})
+    settings.dt, settings.integrator = float(dt), integrator
+    settings.plant.damping_ratio, settings.plant.winches_locked = float(damping_ratio), bool(winches_locked)
+    settings.faults = fault_spec
     if plant == "mujoco":
-        out = mujoco_plant.run(robot, X, twist, twist_rate, options, settings)
+        out = mujoco_plant.run(robot, X, twist, twist_rate, settings, external, progress)
     else:
+        if progress is not None:
+            settings.progress = progress
         out = _core.simulate(robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist),
-                             np.ascontiguousarray(twist_rate), options, settings)
+                             np.ascontiguousarray(twist_rate), settings, external)
     if out["status"] != "ok":
         raise ValueError(f"simulation: {out['message']}")
     for key in ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "motor_torque"):

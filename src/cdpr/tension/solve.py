@@ -23,7 +23,7 @@ from cdpr._checks import shown, vector
 from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
 
 __all__ = ["METHODS", "SOTDA_MODES", "STATUSES", "FEASIBILITY_TOLERANCE", "TdaSolution", "SotdaCandidates",
-           "FeasibleSet", "TensionDistribution", "solve", "feasible_set", "feasible_polygon", "method_options"]
+           "FeasibleSet", "TensionDistribution", "solve", "tda_settings", "feasible_set", "feasible_polygon", "method_options"]
 
 # The method table of the C++ core (tension_distribution.hpp): names, and each method's options.
 METHODS: tuple[str, ...] = tuple(_core.METHODS)
@@ -215,6 +215,7 @@ class TensionDistribution:
         self._raise_invalid(method, probe)
         return settings
 
+
     def _raise_invalid(self, method: str, d: dict) -> None:
         # The inputs are checked here before the core sees them, so an invalid_input from it is an
         # option out of range (or a method this robot cannot use): an error, named by the core.
@@ -333,3 +334,16 @@ def solve(robot: Robot, pose: ArrayLike, wrench: ArrayLike, method: str = "sotda
     ('ok', True)
     """
     return TensionDistribution(robot).solve(pose, wrench, method, **options)
+
+
+def tda_settings(robot: Robot, method: str, **options: Any) -> Any:
+    """The C++ core's ``TdaSettings`` for ``method`` with ``options``, every value checked now
+    (:meth:`TensionDistribution.checked_settings`), for a caller that solves later: the
+    simulator's controller.
+
+    Raises
+    ------
+    ValueError
+        For an unknown method or option, or a value out of range, named.
+    """
+    return TensionDistribution(robot).checked_settings(method, options)
