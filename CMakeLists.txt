@@ -11,7 +11,7 @@ execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                 OUTPUT_VARIABLE nanobind_ROOT OUTPUT_STRIP_TRAILING_WHITESPACE)
 find_package(nanobind CONFIG REQUIRED)
 
-# NOMINSIZE: nanobind would otherwise build with -Os, and Eigen code runs ~1.6x slower.
+# NOMINSIZE: nanobind would otherwise build with -Os, which slows Eigen code down.
 nanobind_add_module(_core NB_STATIC NOMINSIZE
   src/_core/module.cpp
   src/_core/bind_pose.cpp

@@ -32,16 +32,18 @@ if(Python3_Interpreter_FOUND)
 endif()
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 
+# One folder a layer, each using only the ones above it (docs/architecture.md; tests/test_include_graph.py).
 set(CDPR_CORE_SOURCES
-  src/pose.cpp
-  src/robot.cpp
-  src/geometry.cpp
-  src/stiffness.cpp
-  src/tension_space.cpp
-  src/polygon.cpp
-  src/polytope.cpp
-  src/sotda.cpp
-  src/tension_distribution.cpp
+  src/core/pose.cpp
+  src/model/motion_pattern.cpp
+  src/model/winch.cpp
+  src/model/robot.cpp
+  src/kinematics/geometry.cpp
+  src/kinematics/forward_geometry.cpp
+  src/kinematics/stiffness.cpp
+  src/tension/tension_space.cpp
+  src/tension/feasible/polygon.cpp
+  src/tension/feasible/polytope.cpp
   src/tda/barycenter.cpp
   src/tda/closed_form.cpp
   src/tda/dykstra.cpp
@@ -50,6 +52,10 @@ set(CDPR_CORE_SOURCES
   src/tda/puncture.cpp
   src/tda/qp.cpp
   src/tda/simplex.cpp
+  src/tda/affine_stiffness.cpp
+  src/tda/sotda.cpp
+  src/tda/sotda_optimal.cpp
+  src/tda/tension_distribution.cpp
   src/sim/platform.cpp
   src/sim/plant.cpp
   src/sim/controller.cpp
@@ -61,8 +67,8 @@ target_include_directories(cdpr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cdpr_core PUBLIC Eigen3::Eigen)
 target_compile_features(cdpr_core PUBLIC cxx_std_17)
 # PIC so that it can be linked into a shared module (the Python extension); hidden visibility so
-# that, there, calls inside the core bind directly instead of through the PLT (~25 % on the
-# simulator loop, which makes many small calls).
+# that, there, calls inside the core bind directly instead of through the PLT (the simulator
+# loop makes many small calls).
 set_target_properties(cdpr_core PROPERTIES POSITION_INDEPENDENT_CODE ON
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -84,15 +90,15 @@ if(CDPR_SANITIZE)
   endif()
   # After the build type's flags, so these win: -O1 is fast enough and keeps the reports
   # readable; -g1 (line tables) gives every report its file:line, where full -g makes GCC's
-  # variable tracking take about 4x as long on the large test files. -fno-sanitize-recover: a UB
+  # variable tracking take much longer on the large test files. -fno-sanitize-recover: a UB
   # report aborts instead of printing and going on, so it cannot pass unnoticed (ASan always stops
   # at its first report).
   set(CDPR_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
       -O1 -g1)
   # The core itself with every check. The code that links it (the tests; the core's inline
   # headers and Eigen as instantiated there) with every check but UBSan's null and alignment
-  # ones, which are most of the compile time on the Eigen-heavy test files (43 s -> 25 s for
-  # test_polygon.cpp) and add little there: a null dereference still stops the run (ASan reports
+  # ones, which are most of the compile time on the Eigen-heavy test files (test_polygon.cpp)
+  # and add little there: a null dereference still stops the run (ASan reports
   # the SEGV), and Eigen's own assertions (Debug) check the alignment of its fixed-size objects.
   target_compile_options(cdpr_core PRIVATE ${CDPR_SANITIZE_FLAGS})
   target_compile_options(cdpr_core INTERFACE ${CDPR_SANITIZE_FLAGS} -fno-sanitize=null,alignment)

@@ -4,9 +4,9 @@
 #include <cstring>
 
 #include "bench.hpp"
-#include "cdpr/geometry.hpp"
-#include "cdpr/stiffness.hpp"
-#include "cdpr/tension_distribution.hpp"
+#include "cdpr/kinematics/forward_geometry.hpp"
+#include "cdpr/kinematics/stiffness.hpp"
+#include "cdpr/tda/tension_distribution.hpp"
 #include "../tests/test_robots.hpp"
 
 using namespace cdpr;

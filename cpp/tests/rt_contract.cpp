@@ -37,10 +37,10 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "cdpr/geometry.hpp"
+#include "cdpr/kinematics/forward_geometry.hpp"
 #include "cdpr/sim/controller.hpp"
-#include "cdpr/stiffness.hpp"
-#include "cdpr/tension_distribution.hpp"
+#include "cdpr/kinematics/stiffness.hpp"
+#include "cdpr/tda/tension_distribution.hpp"
 #include "exception_counter.hpp"
 
 using namespace cdpr;

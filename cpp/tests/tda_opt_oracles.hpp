@@ -11,9 +11,9 @@
 #include <random>
 #include <vector>
 
-#include "cdpr/status.hpp"
+#include "cdpr/core/status.hpp"
 #include "cdpr/tda/tda.hpp"
-#include "cdpr/types.hpp"
+#include "cdpr/core/types.hpp"
 #include "harness.hpp"
 
 namespace tdaopt_test {

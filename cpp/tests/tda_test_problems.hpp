@@ -2,7 +2,7 @@
 #pragma once
 #include <random>
 
-#include "cdpr/types.hpp"
+#include "cdpr/core/types.hpp"
 
 namespace cdpr_test {
 

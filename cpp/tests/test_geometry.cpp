@@ -1,7 +1,7 @@
 #include <random>
 
 #include "alloc_counter.hpp"
-#include "cdpr/geometry.hpp"
+#include "cdpr/kinematics/forward_geometry.hpp"
 #include "harness.hpp"
 #include "test_robots.hpp"
 

@@ -1,7 +1,7 @@
 // Lu6 (the fixed-size 6 x 6 LU) against Eigen's PartialPivLU and the residual A x - b.
 #include <random>
 
-#include "cdpr/lu6.hpp"
+#include "cdpr/core/lu6.hpp"
 #include "harness.hpp"
 
 using namespace cdpr;

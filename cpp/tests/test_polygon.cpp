@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "cdpr/polygon.hpp"
+#include "cdpr/tension/feasible/polygon.hpp"
 #include "harness.hpp"
 
 namespace {

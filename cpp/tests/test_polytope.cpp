@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "cdpr/geometry.hpp"
-#include "cdpr/polygon.hpp"
-#include "cdpr/polytope.hpp"
+#include "cdpr/kinematics/geometry.hpp"
+#include "cdpr/tension/feasible/polygon.hpp"
+#include "cdpr/tension/feasible/polytope.hpp"
 #include "cdpr/tda/barycenter.hpp"
 #include "harness.hpp"
 #include "tda_redundant_robots.hpp"

@@ -2,7 +2,7 @@
 #pragma once
 #include <random>
 
-#include "cdpr/robot.hpp"
+#include "cdpr/model/robot.hpp"
 
 namespace cdpr_test {
 

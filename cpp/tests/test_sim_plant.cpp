@@ -4,11 +4,11 @@
 #include <random>
 
 #include "alloc_counter.hpp"
-#include "cdpr/geometry.hpp"
+#include "cdpr/kinematics/geometry.hpp"
 #include "cdpr/sim/plant.hpp"
 #include "cdpr/sim/platform.hpp"
-#include "cdpr/stiffness.hpp"
-#include "cdpr/tension_space.hpp"
+#include "cdpr/kinematics/stiffness.hpp"
+#include "cdpr/tension/tension_space.hpp"
 #include "harness.hpp"
 #include "test_robots.hpp"
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "alloc_counter.hpp"
-#include "cdpr/sotda.hpp"
+#include "cdpr/tda/sotda.hpp"
 #include "harness.hpp"
 #include "test_robots.hpp"
 

@@ -4,7 +4,7 @@
 #include <random>
 
 #include "alloc_counter.hpp"
-#include "cdpr/stiffness.hpp"
+#include "cdpr/kinematics/stiffness.hpp"
 #include "harness.hpp"
 #include "test_robots.hpp"
 

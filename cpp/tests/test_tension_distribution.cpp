@@ -3,7 +3,7 @@
 #include <random>
 
 #include "alloc_counter.hpp"
-#include "cdpr/tension_distribution.hpp"
+#include "cdpr/tda/tension_distribution.hpp"
 #include "harness.hpp"
 #include "test_robots.hpp"
 

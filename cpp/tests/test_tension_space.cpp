@@ -3,7 +3,7 @@
 #include <random>
 
 #include "alloc_counter.hpp"
-#include "cdpr/tension_space.hpp"
+#include "cdpr/tension/tension_space.hpp"
 #include "harness.hpp"
 
 using namespace cdpr;

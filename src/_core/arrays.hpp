@@ -8,8 +8,8 @@
 #include <initializer_list>
 #include <string>
 
-#include "cdpr/status.hpp"
-#include "cdpr/types.hpp"
+#include "cdpr/core/status.hpp"
+#include "cdpr/core/types.hpp"
 
 namespace cdpr_py {
 

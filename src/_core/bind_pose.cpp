@@ -1,7 +1,7 @@
 #include <nanobind/eigen/dense.h>
 
 #include "arrays.hpp"
-#include "cdpr/pose.hpp"
+#include "cdpr/core/pose.hpp"
 
 namespace nb = nanobind;
 using namespace cdpr;

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "arrays.hpp"
-#include "cdpr/geometry.hpp"
-#include "cdpr/stiffness.hpp"
+#include "cdpr/kinematics/forward_geometry.hpp"
+#include "cdpr/kinematics/stiffness.hpp"
 
 namespace nb = nanobind;
 using namespace cdpr;

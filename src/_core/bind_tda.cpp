@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "arrays.hpp"
-#include "cdpr/tension_distribution.hpp"
+#include "cdpr/tda/tension_distribution.hpp"
 
 namespace nb = nanobind;
 using namespace cdpr;

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "cdpr/sim/platform.hpp"
-#include "cdpr/stiffness.hpp"
+#include "cdpr/kinematics/stiffness.hpp"
 
 namespace cdpr {
 

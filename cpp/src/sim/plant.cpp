@@ -1,5 +1,7 @@
 #include "cdpr/sim/plant.hpp"
 
+#include "cdpr/kinematics/cable_kernel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -64,7 +66,6 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
   // The pattern's coordinates move; the others (out-of-plane, or every rotation of a point mass)
   // are frozen: their rows and columns of M are replaced by the identity with a zero right-hand side.
   mask_ = pattern_mask(robot.pattern());
-  com_offset_ = robot.com().squaredNorm() > 0.0;
   // M(R) = T M^p T^T with T = diag(R, R) and M^p = M(I) (platform.hpp), so M(R)^-1 = T (M^p)^-1 T^T:
   // one inverse at set-up. The frozen coordinates' mask commutes with T for every pattern (3R3T:
   // none frozen; 1R2T: R about y keeps y and the x-z plane; 3T, 2T: R = I), so the masked inverse
@@ -144,32 +145,22 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
   // Every input in a local (pointers, broadcast scalars): the loop's stores cannot alias them, so
   // they stay in registers instead of being reloaded for each pair.
   auto bcast = [](double value) { return A2::Constant(value); };
-  const A2 R00 = bcast(R(0, 0)), R01 = bcast(R(0, 1)), R02 = bcast(R(0, 2)), R10 = bcast(R(1, 0)),
-           R11 = bcast(R(1, 1)), R12 = bcast(R(1, 2)), R20 = bcast(R(2, 0)), R21 = bcast(R(2, 1)),
-           R22 = bcast(R(2, 2));
-  const A2 p0 = bcast(x(kP)), p1 = bcast(x(kP + 1)), p2 = bcast(x(kP + 2));
+  const CableFrame frame(R, x(kP), x(kP + 1), x(kP + 2));
   const A2 v0 = bcast(x(kV)), v1 = bcast(x(kV + 1)), v2 = bcast(x(kV + 2));
   const Vec3 w = x.segment<3>(kW).cwiseProduct(mask_.tail<3>());  // frozen rotations do not move cables
   const A2 w0 = bcast(w(0)), w1 = bcast(w(1)), w2 = bcast(w(2));
   const double damping = damping_factor_;
-  const double *ax = c.ax.data(), *ay = c.ay.data(), *az = c.az.data(), *bpx_ = c.bpx.data(), *bpy_ = c.bpy.data(),
-               *bpz_ = c.bpz.data(), *ES = c.ES.data(), *l_extra = c.l_extra.data(), *l0_ref = c.l0_ref.data();
+  const double *ax = c.ax.data(), *ay = c.ay.data(), *az = c.az.data(), *bpx = c.bpx.data(), *bpy = c.bpy.data(),
+               *bpz = c.bpz.data(), *ES = c.ES.data(), *l_extra = c.l_extra.data(), *l0_ref = c.l0_ref.data();
   double *l_out = c.l.data(), *l0_out = c.l0.data(), *t_out = c.t.data();
   A2 F0 = A2::Zero(), F1 = A2::Zero(), F2 = A2::Zero(), M0 = A2::Zero(), M1 = A2::Zero(), M2 = A2::Zero();
   for (int i = 0; i < m2; i += 2) {
-    const In bpx(bpx_ + i), bpy(bpy_ + i), bpz(bpz_ + i);
-    const A2 b0 = R00 * bpx + R01 * bpy + R02 * bpz;  // b_i = R b_i^p
-    const A2 b1 = R10 * bpx + R11 * bpy + R12 * bpz;
-    const A2 b2 = R20 * bpx + R21 * bpy + R22 * bpz;
-    const A2 L0 = In(ax + i) - p0 - b0;  // L_i = a_i - p - b_i
-    const A2 L1 = In(ay + i) - p1 - b1;
-    const A2 L2 = In(az + i) - p2 - b2;
-    const A2 l = (L0 * L0 + L1 * L1 + L2 * L2).sqrt();  // l_i = |L_i|
-    // u_i = L_i / l_i (a cable shorter than 1e-12 m is slack, l0_i > 0, so its u_i never pulls)
-    const A2 inv = l.max(1e-12).inverse();
-    const A2 u0 = L0 * inv, u1 = L1 * inv, u2 = L2 * inv;
+    // b_i, L_i, l_i, u_i, c_i = b_i x u_i (cable_kernel.hpp). A cable shorter than 1e-12 m is
+    // slack (l0_i > 0), so its u_i never pulls.
+    const CablePair cp = cable_pair(frame, In(ax + i), In(ay + i), In(az + i), In(bpx + i), In(bpy + i),
+                                    In(bpz + i), [](const A2&, A2&) {});
+    const A2 &l = cp.l, &u0 = cp.u0, &u1 = cp.u1, &u2 = cp.u2, &c0 = cp.c0, &c1 = cp.c1, &c2 = cp.c2;
     const A2 l0 = In(l0_ref + i) - r * In(theta + i);  // l0_i = l0_ref_i - r theta_i
-    const A2 c0 = b1 * u2 - b2 * u1, c1 = b2 * u0 - b0 * u2, c2 = b0 * u1 - b1 * u0;  // c_i = b_i x u_i
     // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) = -(u_i . v + c_i . w)
     // (the speed of B_i along u_i; W's column [u_i; c_i] dotted with the twist)
     const A2 e_dot = rd * In(theta_dot + i) - ((u0 * v0 + u1 * v1 + u2 * v2) + (c0 * w0 + c1 * w1 + c2 * w2));
@@ -231,20 +222,14 @@ void Plant::derivatives(const VecX& x, const Vec6& w_e, VecX& dx) {
   const Vec3 w = x.segment<3>(kW).cwiseProduct(mask_.tail<3>());
 
   // Platform: M [a; alpha] = W t + w_e + w_g - b, frozen coordinates removed, solved as
-  // [a; alpha] = T (M^p)^-1 T^T rhs (constructor).
-  // In F_p (a^p = R^T a, ...): b^p = [m w x (w x c); w x (I w) + m c x (w x (w x c))] with w, c, I
-  // in F_p (platform.hpp), w_g^p = [m g^p; c x m g^p].
+  // [a; alpha] = T (M^p)^-1 T^T rhs (constructor), in F_p (a^p = R^T a, ...): b^p is Newton-Euler
+  // at zero acceleration with w, c, I in F_p (platform.hpp), w_g^p = [m g^p; c x m g^p].
   const Mat3 Rt = R.transpose();  // formed once: a product with it is then a sum of its columns
   const Vec3 w_p = Rt * w, mg_p = robot_.mass() * (Rt * robot_.gravity());
   const Vec6 rhs = Wt + w_e;
+  const Vec6 b_p = platform_wrench_in_platform_frame(robot_, Vec3::Zero(), Vec3::Zero(), w_p);
   Vec6 rhs_p, acc_p;
-  rhs_p << Rt * rhs.head<3>() + mg_p, Rt * rhs.tail<3>() - w_p.cross(robot_.inertia() * w_p);
-  if (com_offset_) {  // the centre-of-mass terms (zero for a centre of mass at P)
-    const Vec3 c_p = robot_.com();
-    const Vec3 centripetal = robot_.mass() * w_p.cross(w_p.cross(c_p));
-    rhs_p.head<3>() -= centripetal;
-    rhs_p.tail<3>() += c_p.cross(mg_p) - c_p.cross(centripetal);
-  }
+  rhs_p << Rt * rhs.head<3>() + mg_p - b_p.head<3>(), Rt * rhs.tail<3>() + robot_.com().cross(mg_p) - b_p.tail<3>();
   // Frozen coordinates: mask in F_p (the same as in F_b, constructor).
   acc_p.noalias() = M_inv_p_ * rhs_p.cwiseProduct(mask_);
 

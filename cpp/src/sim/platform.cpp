@@ -13,24 +13,36 @@ void platform_mass_matrix(const Robot& robot, const Mat3& R, Mat6& M) {
   M.bottomRightCorner<3, 3>() = I_c - m * C * C;           // inertia transported to P (parallel axes)
 }
 
+namespace {
+
+// Newton-Euler about P, the one place it is written (platform.hpp): the centre of mass at c from
+// P, I_c the inertia there as a map v -> I_c v, a twist rate [a; alpha] and angular velocity w,
+// all in one frame:
+//   F = m (a + alpha x c + w x (w x c)),  M_P = I_c alpha + w x (I_c w) + c x F.
+template <typename Inertia>
+Vec6 newton_euler(double m, const Vec3& c, Inertia&& I_c, const Vec3& a, const Vec3& alpha, const Vec3& w) {
+  Vec6 wrench;
+  wrench.head<3>() = m * (a + alpha.cross(c) + w.cross(w.cross(c)));  // F = m a_c
+  wrench.tail<3>() = I_c(alpha) + w.cross(I_c(w)) + c.cross(wrench.head<3>());
+  return wrench;
+}
+
+}  // namespace
+
 void platform_bias(const Robot& robot, const Mat3& R, const Vec3& w, Vec6& b) {
-  const double m = robot.mass();
-  const Vec3 c = R * robot.com();
-  const Mat3 I_c = R * robot.inertia() * R.transpose();
-  const Vec3 centripetal = w.cross(w.cross(c));            // acceleration of the com at alpha = 0, a = 0
-  b.head<3>() = m * centripetal;
-  b.tail<3>() = w.cross(I_c * w) + m * c.cross(centripetal);
+  b = platform_wrench(robot, R, Vec3::Zero(), Vec3::Zero(), w);  // b = M [0; 0] + b
 }
 
 Vec6 platform_wrench(const Robot& robot, const Mat3& R, const Vec3& a, const Vec3& alpha, const Vec3& w) {
-  const Vec3 c = R * robot.com();
   const Mat3 Rt = R.transpose();
-  Vec6 wrench;
-  wrench.head<3>() = robot.mass() * (a + alpha.cross(c) + w.cross(w.cross(c)));  // F = m a_c
   // I_c v = R I^p R^T v, as three products of vectors
-  const Vec3 I_alpha = R * (robot.inertia() * (Rt * alpha)), I_w = R * (robot.inertia() * (Rt * w));
-  wrench.tail<3>() = I_alpha + w.cross(I_w) + c.cross(wrench.head<3>());
-  return wrench;
+  auto I_c = [&](const Vec3& v) -> Vec3 { return R * (robot.inertia() * (Rt * v)); };
+  return newton_euler(robot.mass(), R * robot.com(), I_c, a, alpha, w);
+}
+
+Vec6 platform_wrench_in_platform_frame(const Robot& robot, const Vec3& a, const Vec3& alpha, const Vec3& w) {
+  auto I_p = [&](const Vec3& v) -> Vec3 { return robot.inertia() * v; };
+  return newton_euler(robot.mass(), robot.com(), I_p, a, alpha, w);
 }
 
 double platform_kinetic_energy(const Robot& robot, const Mat3& R, const Vec3& v, const Vec3& w) {

@@ -20,7 +20,7 @@ BarycenterSolver::BarycenterSolver(int n, int m)
   polygon_solver_.tolerance = segment_solver_.tolerance = polytope_solver_.tolerance = kFeasibilityTolerance;
 }
 
-Status BarycenterSolver::solve(const TdaProblem& p, const BarycenterSettings&, TdaResult& out) {
+Status BarycenterSolver::solve(const TdaProblem& p, TdaResult& out) {
   if (!tda_begin(n_, m_, p, out)) return out.status;
   const Status st = solve_checked(p, out.tensions);
   tda_measure(p, out);

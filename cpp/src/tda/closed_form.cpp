@@ -24,7 +24,7 @@ ClosedFormSolver::ClosedFormSolver(int n, int m) : n_(n), m_(m), ts_(n, m), tm_(
   space_.N.resize(m, std::max(m - n, 0));
 }
 
-Status ClosedFormSolver::solve(const TdaProblem& p, const ClosedFormSettings&, TdaResult& out) {
+Status ClosedFormSolver::solve(const TdaProblem& p, TdaResult& out) {
   if (!tda_begin(n_, m_, p, out) || !tda_tension_space(ts_, p, space_, out)) return out.status;
   // t = t_m + W^+ (f - W t_m) = t0 + (I - W^+ W) t_m = t0 + N N^T t_m.
   tm_ = 0.5 * (p.t_min + p.t_max);
@@ -40,7 +40,7 @@ ImprovedClosedFormSolver::ImprovedClosedFormSolver(int n, int m)
   space_.N.resize(m, std::max(m - n, 0));
 }
 
-Status ImprovedClosedFormSolver::solve(const TdaProblem& p, const ImprovedClosedFormSettings&, TdaResult& out) {
+Status ImprovedClosedFormSolver::solve(const TdaProblem& p, TdaResult& out) {
   if (!tda_begin(n_, m_, p, out)) return out.status;
   Wr_ = p.W;
   fr_ = p.f;

@@ -19,8 +19,8 @@
 //     previous command is kept;
 //  5. motor torque tau_i = (r t_i + friction compensation) / G.
 #pragma once
-#include "cdpr/geometry.hpp"
-#include "cdpr/tension_distribution.hpp"
+#include "cdpr/kinematics/forward_geometry.hpp"
+#include "cdpr/tda/tension_distribution.hpp"
 
 namespace cdpr {
 

@@ -20,7 +20,7 @@
 // torque that would speed the motor up beyond speed_limit). Locked winches: theta_dot = 0.
 // Platform: platform.hpp, with w_tot = W t + w_e + w_g. Point-mass patterns: w and q are frozen.
 #pragma once
-#include "cdpr/geometry.hpp"
+#include "cdpr/kinematics/geometry.hpp"
 #include "cdpr/sim/platform.hpp"
 
 namespace cdpr {
@@ -102,7 +102,6 @@ class Plant {
     Eigen::ArrayXd l0_ref, theta, theta_dot;                 // copies of l0_ref_ and the state
     Eigen::ArrayXd l, l0, t;                                 // results
   } cables_;
-  bool com_offset_ = false;  // the centre of mass is not at P
 };
 
 enum class Integrator { Rk4, SemiImplicitEuler };

@@ -13,14 +13,12 @@
 // the least relaxed set (a point, in practice).
 // The solver keeps the tension space and the feasible set it computed, for SOTDA and plots.
 #pragma once
-#include "cdpr/polygon.hpp"
-#include "cdpr/polytope.hpp"
+#include "cdpr/tension/feasible/polygon.hpp"
+#include "cdpr/tension/feasible/polytope.hpp"
 #include "cdpr/tda/tda.hpp"
-#include "cdpr/tension_space.hpp"
+#include "cdpr/tension/tension_space.hpp"
 
 namespace cdpr {
-
-struct BarycenterSettings {};
 
 class BarycenterSolver {
  public:
@@ -28,8 +26,7 @@ class BarycenterSolver {
   // Ok; Infeasible (empty set: the least-violating tensions of the feasible-set solver);
   // Singular (rank(W) < n); InvalidInput (sizes, non-finite numbers, t_min > t_max, r > 4).
   // out.message says why it is not Ok. Allocation-free.
-  Status solve(const TdaProblem& p, const BarycenterSettings& s, TdaResult& out);
-  Status solve(const TdaProblem& p, TdaResult& out) { return solve(p, BarycenterSettings{}, out); }
+  Status solve(const TdaProblem& p, TdaResult& out);
   // solve() for a problem its caller knows is valid (sizes n x m, finite, t_min <= t_max): the
   // barycenter's tensions and the status, without those checks and without measuring the
   // residual (SOTDA's path, which has checked its problem). InvalidInput only for r > 4.

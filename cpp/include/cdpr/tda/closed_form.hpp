@@ -20,19 +20,16 @@
 // satisfies the bounds exactly; a t beyond is Infeasible (this method's point is outside).
 #pragma once
 #include "cdpr/tda/tda.hpp"
-#include "cdpr/tension_space.hpp"
+#include "cdpr/tension/tension_space.hpp"
 
 namespace cdpr {
-
-struct ClosedFormSettings {};  // no settings; kept for a uniform API
 
 class ClosedFormSolver {
  public:
   ClosedFormSolver(int n, int m);
   // InvalidInput for sizes other than (n, m), non-finite data or t_min > t_max; Singular when
   // rank(W) < n; else Ok or Infeasible.
-  Status solve(const TdaProblem& p, const ClosedFormSettings& s, TdaResult& out);
-  Status solve(const TdaProblem& p, TdaResult& out) { return solve(p, ClosedFormSettings{}, out); }
+  Status solve(const TdaProblem& p, TdaResult& out);
 
  private:
   int n_, m_;
@@ -41,14 +38,12 @@ class ClosedFormSolver {
   VecX tm_, lam_;
 };
 
-struct ImprovedClosedFormSettings {};  // no settings; kept for a uniform API
 
 class ImprovedClosedFormSolver {
  public:
   ImprovedClosedFormSolver(int n, int m);
   // Statuses as ClosedFormSolver; iterations = number of cables fixed at a bound.
-  Status solve(const TdaProblem& p, const ImprovedClosedFormSettings& s, TdaResult& out);
-  Status solve(const TdaProblem& p, TdaResult& out) { return solve(p, ImprovedClosedFormSettings{}, out); }
+  Status solve(const TdaProblem& p, TdaResult& out);
 
  private:
   int n_, m_;

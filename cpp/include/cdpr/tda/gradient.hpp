@@ -19,7 +19,7 @@
 // A cable with t_min = t_max gets h_i = 1e-9 * max(1, |t_min|_inf, |t_max|_inf) instead of 0.
 #pragma once
 #include "cdpr/tda/tda.hpp"
-#include "cdpr/tension_space.hpp"
+#include "cdpr/tension/tension_space.hpp"
 
 namespace cdpr {
 

@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "cdpr/tda/tda.hpp"
-#include "cdpr/tension_space.hpp"
+#include "cdpr/tension/tension_space.hpp"
 
 namespace cdpr {
 

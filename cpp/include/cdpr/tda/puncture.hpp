@@ -19,7 +19,7 @@
 #pragma once
 #include "cdpr/tda/closed_form.hpp"
 #include "cdpr/tda/tda.hpp"
-#include "cdpr/tension_space.hpp"
+#include "cdpr/tension/tension_space.hpp"
 
 namespace cdpr {
 

@@ -29,7 +29,7 @@
 #pragma once
 #include "cdpr/tda/lp.hpp"
 #include "cdpr/tda/tda.hpp"
-#include "cdpr/tension_space.hpp"
+#include "cdpr/tension/tension_space.hpp"
 
 namespace cdpr {
 

@@ -17,7 +17,7 @@
 // {A x <= b}. (D) unbounded <=> (P) infeasible; (D) infeasible <=> (P) infeasible or unbounded.
 // The primal vertex needs no phase-1 point of its own: (D)'s phase 1 starts from the identity.
 #pragma once
-#include "cdpr/types.hpp"
+#include "cdpr/core/types.hpp"
 
 namespace cdpr {
 

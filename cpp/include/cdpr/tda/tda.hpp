@@ -15,10 +15,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cdpr/status.hpp"
-#include "cdpr/tension_limits.hpp"
-#include "cdpr/tension_space.hpp"
-#include "cdpr/types.hpp"
+#include "cdpr/core/status.hpp"
+#include "cdpr/tension/tension_limits.hpp"
+#include "cdpr/tension/tension_space.hpp"
+#include "cdpr/core/types.hpp"
 
 namespace cdpr {
 

@@ -1,10 +1,10 @@
-#include "cdpr/polytope.hpp"
+#include "cdpr/tension/feasible/polytope.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "cdpr/tension_limits.hpp"
+#include "cdpr/tension/tension_limits.hpp"
 
 namespace cdpr {
 

@@ -5,9 +5,8 @@
 // the translation part of dX and d a unit direction in F_b: by default the direction of dw_e's
 // force (dw_e defaults to w_e; the seed's d is the water jet's direction), and where dw_e has no
 // force the pattern's default_direction (robot.hpp: y_b for 3R3T and 3T, x_b for 1R2T and 2T).
-// Since K_a is linear in t and t = t0 + N lam, K(lam) = K0 + sum_j lam_j K_j with
-//     K0 = K_p + K_g + sum_i t0_i A_i,   K_j = sum_i N_ij A_i   (A_i: stiffness.hpp),
-// so a candidate costs one n x n LU. Modes (SotdaMode):
+// Since K_a is linear in t and t = t0 + N lam, K(lam) = K0 + sum_j lam_j K_j (affine_stiffness.hpp),
+// so a candidate costs one n x n LU. Modes (SotdaMode), one candidate generator each:
 //   Vertices     the seed's real-time rule: vertices where at least one cable is at t_max (the
 //                second at t_min or t_max); every vertex if none qualifies (fallback_used)
 //   AllVertices  every vertex
@@ -18,9 +17,8 @@
 // Intermediate solution: lam_IS = lam_bary + nu (lam_SO - lam_bary), feasible for nu in [0, 1] by
 // convexity. Works for any redundancy r >= 1 (Grid and Optimal: r <= 2).
 #pragma once
-#include <vector>
-
-#include "cdpr/geometry.hpp"
+#include "cdpr/kinematics/geometry.hpp"
+#include "cdpr/tda/affine_stiffness.hpp"
 #include "cdpr/tda/barycenter.hpp"
 
 namespace cdpr {
@@ -64,7 +62,6 @@ struct SotdaResult {
 };
 
 // Everything SOTDA needs at a pose, allocated once for a robot.
-
 class SotdaSolver {
  public:
   explicit SotdaSolver(const Robot& robot, int capacity = 2601);
@@ -102,17 +99,26 @@ class SotdaSolver {
     g_ = &geometry;
     return solve_prepared(Status::Ok, w_e, settings, out);
   }
-  // d^T dp and dX at lam; false if K(lam) is singular.
-  bool evaluate(const VecX& lam, double& dpd);  // dX in dX6_
-  bool evaluate(const VecX& lam, double& dpd, VecN& dX);
-  bool evaluate(const Eigen::Vector2d& lam, double& dpd);
-  // Gradient and Hessian of d^T dp at lam (r = 2); false if K is singular.
-  bool derivatives(const Eigen::Vector2d& lam, double& g, Eigen::Vector2d& grad, Eigen::Matrix2d& hess);
-  void add_candidate(const VecX& lam, SotdaResult& out);
-  bool inside(const Eigen::Vector2d& lam, double slack) const;
-  double residual(const VecN& f, const VecX& t);
+  // The steps of a solve (sotda.cpp): what is wrong with the inputs (nullptr: nothing); the
+  // direction d and dw_e as 6-D screws (false: d has no translation of the pattern); the result
+  // once the candidates are in.
+  const char* input_error(const VecN& w_e, const SotdaSettings& settings, const SotdaResult& out) const;
+  bool set_load(const VecN& w_e, const SotdaSettings& settings, Vec3& d);
+  Status finish(const VecN& f, const SotdaSettings& settings, SotdaResult& out);
+  // One candidate generator per mode: the feasible set's vertices (all, or the real-time rule's:
+  // a cable at t_max), the grid, the optimum (sotda_optimal.cpp: r = 2 and r = 1).
+  void vertex_candidates(bool at_max_only, SotdaResult& out);
+  void grid_candidates(int grid, SotdaResult& out);
   void optimal_r2(SotdaResult& out, int grid, double tol);
   void optimal_r1(SotdaResult& out, double tol);
+  // d^T dp and dX (the pattern's coordinates, zero where K is singular) at lam.
+  bool displacement(const VecX& lam, double& dpd, VecN& dX);
+  void add_candidate(const VecX& lam, SotdaResult& out);
+  void add_candidate(const Eigen::Vector2d& lam, SotdaResult& out);
+  bool inside(const Eigen::Vector2d& lam, double slack) const;
+  // The feasible polygon's bounding box (r = 2).
+  void polygon_box(Eigen::Vector2d& lo, Eigen::Vector2d& hi) const;
+  double residual(const VecN& f, const VecX& t);
 
   const Robot& robot_;
   int n_, m_, r_, capacity_;
@@ -123,16 +129,11 @@ class SotdaSolver {
   const FeasiblePolygon& polygon_;   // = feasible_.polygon() (r = 2)
   const FeasibleSegment& segment_;   // = feasible_.segment() (r = 1)
   Vec6 free_;                 // 1 for the pattern's screw coordinates
-  // K(lam) = K0 + sum_j lam_j K_j, 6 x 6 with the frozen coordinates padded (sotda.cpp).
-  Mat6 K0_;
-  std::vector<Mat6> Kj_;      // r of them
-  Mat6 K_;
-  Lu6 lu_;
-  Vec6 dwe_, dtrans_, dX6_, y_, tmp2_;  // dX6_: K^-1 dw_e at the last evaluate
-  Vec6 dX_best_;                         // dX at the best candidate so far
+  AffineStiffness stiffness_;  // K(lam) at the current solve's geometry
+  Vec6 dX_best_;               // dX at the best candidate so far
   double best_abs_dpd_ = 0.0;
-  VecX lam_, lam2_;
-  double tension_scale_ = 1.0;
+  VecX lam_;
+  double tension_scale_;       // of the robot's limits (tension_limits.hpp)
 };
 
 }  // namespace cdpr

@@ -3,7 +3,7 @@
 // Every function works on spatial 6 x 6 matrices; reduce_to_pattern() selects the pattern's rows
 // and columns. A Geometry must be up to date for the pose. None of these allocate.
 #pragma once
-#include "cdpr/geometry.hpp"
+#include "cdpr/kinematics/geometry.hpp"
 
 namespace cdpr {
 

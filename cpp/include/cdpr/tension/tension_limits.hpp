@@ -5,7 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cdpr/types.hpp"
+#include "cdpr/core/line_search.hpp"
+#include "cdpr/core/types.hpp"
 
 namespace cdpr {
 
@@ -25,15 +26,7 @@ inline double tension_scale(const VecX& t_min, const VecX& t_max) {
 // (at most 200 halvings), from above: non_empty(result) holds when non_empty(v_hi) does.
 template <typename NonEmpty>
 double least_violation(double v_hi, double resolution, NonEmpty&& non_empty) {
-  double v_lo = 0.0;
-  for (int it = 0; it < 200 && v_hi - v_lo > resolution; ++it) {
-    const double mid = 0.5 * (v_lo + v_hi);
-    if (non_empty(mid))
-      v_hi = mid;
-    else
-      v_lo = mid;
-  }
-  return v_hi;
+  return bisect_threshold(0.0, v_hi, resolution, non_empty);
 }
 
 // The largest bound violation at lam = 0, from lo = t_min - t0 and hi = t_max - t0: an upper end

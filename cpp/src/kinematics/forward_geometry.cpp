@@ -1,107 +1,12 @@
-#include "cdpr/geometry.hpp"
-
-#include "cdpr/stiffness.hpp"
+#include "cdpr/kinematics/forward_geometry.hpp"
 
 #include <cmath>
 #include <limits>
+#include <utility>
+
+#include "cdpr/kinematics/stiffness.hpp"
 
 namespace cdpr {
-
-Geometry::Geometry(const Robot& robot) {
-  const int m = robot.n_cables(), n = robot.dof();
-  b.setZero(3, m);
-  L.setZero(3, m);
-  l.setZero(m);
-  u.setZero(3, m);
-  k.setZero(m);
-  W6.setZero(6, m);
-  W.setZero(n, m);
-  wg6.setZero();
-  wg.setZero(n);
-}
-
-Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
-  if (!all_finite(pose.p) || !all_finite(pose.R)) return Status::InvalidInput;
-  const int m = robot.n_cables(), n = robot.dof();
-  const auto& idx = screw_indices(robot.pattern());
-  g.pose = pose;
-  Status status = Status::Ok;
-  // Two cables at a time in SIMD registers (an odd count repeats its last cable in the second
-  // lane and stores one), read from and written to the column-major storage entry by entry: at
-  // m ~ 8, Eigen's per-column block expressions cost more than the arithmetic (forward geometry
-  // runs this twice per control tick).
-  using A2 = Eigen::Array2d;
-  const Mat3& R = pose.R;
-  auto bcast = [](double value) { return A2::Constant(value); };
-  const A2 R00 = bcast(R(0, 0)), R01 = bcast(R(0, 1)), R02 = bcast(R(0, 2)), R10 = bcast(R(1, 0)),
-           R11 = bcast(R(1, 1)), R12 = bcast(R(1, 2)), R20 = bcast(R(2, 0)), R21 = bcast(R(2, 1)),
-           R22 = bcast(R(2, 2));
-  const A2 p0 = bcast(pose.p(0)), p1 = bcast(pose.p(1)), p2 = bcast(pose.p(2));
-  const double* bp = robot.anchor_points().data();
-  const double* ap = robot.exit_points().data();
-  const double *ES = robot.ES().data(), *l_extra = robot.l_extra().data();
-  double *b = g.b.data(), *L = g.L.data(), *u = g.u.data(), *w = g.W6.data(), *lo = g.l.data(), *ko = g.k.data();
-  for (int i = 0; i < m; i += 2) {
-    const int j = i + 1 < m ? i + 1 : i;  // the second lane's cable
-    auto pair = [&](const double* v, int stride, int r) { return A2(v[stride * i + r], v[stride * j + r]); };
-    const A2 bx = pair(bp, 3, 0), by = pair(bp, 3, 1), bz = pair(bp, 3, 2);
-    const A2 b0 = R00 * bx + R01 * by + R02 * bz;  // b_i = R b_i^p
-    const A2 b1 = R10 * bx + R11 * by + R12 * bz;
-    const A2 b2 = R20 * bx + R21 * by + R22 * bz;
-    const A2 L0 = pair(ap, 3, 0) - p0 - b0, L1 = pair(ap, 3, 1) - p1 - b1, L2 = pair(ap, 3, 2) - p2 - b2;  // L_i = a_i - p - b_i
-    const A2 l = (L0 * L0 + L1 * L1 + L2 * L2).sqrt();  // l_i = |L_i|
-    A2 inv = l.max(1e-12).inverse();
-    if (!(l(0) > 1e-12) || !(l(1) > 1e-12)) {  // a zero-length cable: no direction
-      status = Status::Singular;
-      if (!(l(0) > 1e-12)) inv(0) = 0.0;
-      if (!(l(1) > 1e-12)) inv(1) = 0.0;
-    }
-    const A2 u0 = L0 * inv, u1 = L1 * inv, u2 = L2 * inv;  // u_i = L_i / l_i
-    const A2 k = pair(ES, 1, 0) / (l + pair(l_extra, 1, 0));  // k_i = E S / (l_i + l_extra,i)
-    const A2 c0 = b1 * u2 - b2 * u1, c1 = b2 * u0 - b0 * u2, c2 = b0 * u1 - b1 * u0;  // b_i x u_i
-    const int lanes = j > i ? 2 : 1;
-    for (int lane = 0; lane < lanes; ++lane) {
-      const int c = i + lane;
-      double *bc = b + 3 * c, *Lc = L + 3 * c, *uc = u + 3 * c, *wc = w + 6 * c;
-      bc[0] = b0(lane), bc[1] = b1(lane), bc[2] = b2(lane);
-      Lc[0] = L0(lane), Lc[1] = L1(lane), Lc[2] = L2(lane);
-      uc[0] = wc[0] = u0(lane), uc[1] = wc[1] = u1(lane), uc[2] = wc[2] = u2(lane);  // W column [u_i; b_i x u_i]
-      wc[3] = c0(lane), wc[4] = c1(lane), wc[5] = c2(lane);
-      lo[c] = l(lane);
-      ko[c] = k(lane);
-    }
-  }
-  const Vec3 mg = robot.mass() * robot.gravity();
-  g.wg6.head<3>() = mg;                                                   // w_g = [m g; c x m g]
-  g.wg6.tail<3>() = (pose.R * robot.com()).cross(mg);
-  // A pose far beyond double range (|p| ~ 1e155 m and more) overflows l_i = |L_i| to inf, and
-  // u_i = L_i / l_i to 0: finite numbers that mean nothing. Such a pose is not a valid input.
-  if (!all_finite(g.l) || !all_finite(g.wg6)) status = Status::InvalidInput;
-  if (n == 6) {  // 3R3T: every row, one contiguous copy
-    g.W = g.W6;
-    g.wg = g.wg6;
-    return status;
-  }
-  for (int r = 0; r < n; ++r) {
-    g.W.row(r) = g.W6.row(idx[r]);
-    g.wg(r) = g.wg6(idx[r]);
-  }
-  return status;
-}
-
-
-Status check_geometry(const Robot& robot, const Geometry& g) {
-  const int m = robot.n_cables(), n = robot.dof();
-  if (g.W.rows() != n || g.W.cols() != m || g.wg.size() != n || g.W6.cols() != m || g.l.size() != m ||
-      !all_finite(g.W) || !all_finite(g.wg) || !all_finite(g.l))
-    return Status::InvalidInput;
-  return g.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular;
-}
-
-Status update_geometry(const Robot& robot, const VecN& q, Geometry& g) {
-  if (q.size() != robot.dof() || !all_finite(q)) return Status::InvalidInput;
-  return update_geometry(robot, pose_from_coordinates(robot.pattern(), q), g);
-}
 
 ForwardGeometry::ForwardGeometry(const Robot& robot)
     : robot_(robot), geometry_(robot), trial_(robot), r_(robot.n_cables()), r_trial_(robot.n_cables()),

@@ -1,10 +1,10 @@
-#include "cdpr/polygon.hpp"
+#include "cdpr/tension/feasible/polygon.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "cdpr/tension_limits.hpp"
+#include "cdpr/tension/tension_limits.hpp"
 
 namespace cdpr {
 
@@ -315,13 +315,14 @@ Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t
   out.message = "invalid input: tolerance must be finite and >= 0";
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) return Status::InvalidInput;
   // One pass over the cables: finiteness, t_min <= t_max, N^T N = I, scale, constraint rows
-  // (plain arrays: at m = 8, Eigen's per-expression overhead was a sizeable part of the call).
+  // (plain arrays: at these sizes, Eigen's per-expression overhead is a sizeable part of the call).
   const double* pt0 = t0.data();
   const double* pn0 = N.data();
   const double* pn1 = N.data() + m;
   const double* pmin = t_min.data();
   const double* pmax = t_max.data();
-  double g00 = 0.0, g01 = 0.0, g11 = 0.0, scale = 0.0, limits = 1.0;
+  const double limits = tension_scale(t_min, t_max);
+  double g00 = 0.0, g01 = 0.0, g11 = 0.0, scale = limits;
   double nan_probe = 0.0;  // x - x is 0 for a finite x, NaN for an infinite or NaN one
   bool disordered = false;
   for (int i = 0; i < m; ++i) {
@@ -331,8 +332,7 @@ Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t
     g00 += n0 * n0;
     g01 += n0 * n1;
     g11 += n1 * n1;
-    limits = std::max(limits, std::max(std::fabs(lo), std::fabs(hi)));
-    scale = std::max(scale, std::max(std::fabs(a), limits));
+    scale = std::max(scale, std::fabs(a));
     lo_[i] = lo - a;
     hi_[i] = hi - a;
     ax_[2 * i] = -n0;  // Min: -N_i lam <= -(t_min,i - t0,i)

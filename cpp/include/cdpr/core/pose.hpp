@@ -1,6 +1,6 @@
 // Platform pose and rotation helpers (conventions.md, "Frames and pose").
 #pragma once
-#include "cdpr/types.hpp"
+#include "cdpr/core/types.hpp"
 
 namespace cdpr {
 

@@ -1,12 +1,11 @@
 // LU factorisation with partial pivoting of a 6 x 6 matrix, P A = L U, written out for the fixed
-// size: Eigen's PartialPivLU runs its generic kernel even at fixed size, about 1.6k instructions
-// per factorisation, and the SOTDA and forward-geometry loops factorise several 6 x 6 matrices
-// per control tick. Header-only, allocation-free.
+// size: Eigen's PartialPivLU runs its generic kernel even at fixed size, and the SOTDA and
+// forward-geometry loops factorise several 6 x 6 matrices per control tick (docs/benchmarks.md). Header-only, allocation-free.
 #pragma once
 #include <cmath>
 #include <utility>
 
-#include "cdpr/types.hpp"
+#include "cdpr/core/types.hpp"
 
 namespace cdpr {
 

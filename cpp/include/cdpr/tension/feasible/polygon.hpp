@@ -55,8 +55,8 @@
 #include <Eigen/Dense>
 #include <vector>
 
-#include "cdpr/status.hpp"
-#include "cdpr/types.hpp"
+#include "cdpr/core/status.hpp"
+#include "cdpr/core/types.hpp"
 
 namespace cdpr {
 

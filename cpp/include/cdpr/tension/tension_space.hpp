@@ -7,9 +7,9 @@
 // the columns already taken has norm below 1e-6. N therefore depends only on null(W), not on the
 // factorisation, and the same W always gives the same N.
 #pragma once
-#include "cdpr/lu6.hpp"
-#include "cdpr/status.hpp"
-#include "cdpr/types.hpp"
+#include "cdpr/core/lu6.hpp"
+#include "cdpr/core/status.hpp"
+#include "cdpr/core/types.hpp"
 
 namespace cdpr {
 
@@ -20,13 +20,13 @@ struct TensionSpace {
 };
 
 // Computes t0 and N by block elimination when the first n columns W_B of W are well conditioned
-// (LU pivots within block_pivot_ratio: the usual case, about a fifth of the QR's work), else
+// (LU pivots within block_pivot_ratio: the usual case, and the cheaper one), else
 // with a Householder QR of W^T (m x n): W^T = Q R, so W = R^T Q1^T with Q1 the first n columns
 // of Q; t0 = Q1 R^-T f, and the projector onto null(W) is I - Q1 Q1^T. Both give the same t0
 // and N (the basis rule makes N independent of the method) up to the rounding of the less
 // accurate one (the QR's grows with W's condition, e.g. on badly scaled columns).
-// Both are written out for the small fixed sizes: Eigen's dynamic-size HouseholderQR spends
-// most of its time in overhead (0.7 us against ~0.15 us). Allocation-free after construction.
+// Both are written out for the small sizes: Eigen's dynamic-size HouseholderQR spends most of
+// its time there in overhead. Allocation-free after construction.
 class TensionSpaceSolver {
  public:
   TensionSpaceSolver(int n, int m);

@@ -1,4 +1,4 @@
-#include "cdpr/pose.hpp"
+#include "cdpr/core/pose.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "cdpr/stiffness.hpp"
+#include "cdpr/kinematics/stiffness.hpp"
 
 namespace cdpr {
 
@@ -30,8 +30,8 @@ namespace {
 //   sum_i c_i A_i = -sum_i alpha_i w_i w_i^T
 //                   + [[sigma I, -[beta]x], [[beta]x, delta I - sum_i b_i (alpha_i b_i + c_i u_i)^T]]
 // with sigma = sum alpha_i, beta = sum alpha_i b_i, delta = sum alpha_i |b_i|^2 + c_i u_i.b_i;
-// the first term joins the passive part as one weighted Gram matrix. About a third of the work
-// of forming the m matrices A_i and summing them; SOTDA runs it three times per solve.
+// the first term joins the passive part as one weighted Gram matrix. Less work than forming the m
+// matrices A_i and summing them; SOTDA runs it three times per solve.
 // The Gram block's own weights: none, k_i (K_p) or 1 (W W^T).
 enum class Gram { None, Passive, Unit };
 

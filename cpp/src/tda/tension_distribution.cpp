@@ -1,4 +1,4 @@
-#include "cdpr/tension_distribution.hpp"
+#include "cdpr/tda/tension_distribution.hpp"
 
 #include <cmath>
 #include <cstring>

@@ -11,7 +11,7 @@
 // The problem solved is W t = f, f = -(w_e + w_g) (conventions.md), t_min <= t <= t_max from the
 // robot. For SOTDA, result.tensions is the intermediate solution t_IS; sotda() holds the details.
 #pragma once
-#include "cdpr/sotda.hpp"
+#include "cdpr/tda/sotda.hpp"
 #include "cdpr/tda/barycenter.hpp"
 #include "cdpr/tda/closed_form.hpp"
 #include "cdpr/tda/dykstra.hpp"

@@ -1,9 +1,37 @@
-#include "cdpr/tension_space.hpp"
+#include "cdpr/tension/tension_space.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace cdpr {
+
+namespace {
+
+// The Gram-Schmidt step of every basis here: a (len entries) minus its projections on the first
+// `count` columns of B (unit columns, `ld` apart), twice (the second pass re-orthogonalises).
+void orthogonalise(double* a, int len, const double* B, int ld, int count) {
+  for (int pass = 0; pass < 2; ++pass)
+    for (int c = 0; c < count; ++c) {
+      const double* bc = B + c * ld;
+      double d = 0.0;
+      for (int i = 0; i < len; ++i) d += bc[i] * a[i];
+      for (int i = 0; i < len; ++i) a[i] -= d * bc[i];
+    }
+}
+
+// The basis rule (header) after orthogonalise: a / |a| becomes column `taken` of B, unless
+// |a| < 1e-6 (a direction the columns already taken span).
+bool take_if_independent(const double* a, int len, double* B, int ld, int& taken) {
+  double nn = 0.0;
+  for (int i = 0; i < len; ++i) nn += a[i] * a[i];
+  const double norm = std::sqrt(nn);
+  if (norm < 1e-6) return false;
+  for (int i = 0; i < len; ++i) B[i + taken * ld] = a[i] / norm;
+  ++taken;
+  return true;
+}
+
+}  // namespace
 
 TensionSpaceSolver::TensionSpaceSolver(int n, int m)
     : n_(n),
@@ -53,13 +81,7 @@ bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, Tension
   // Z -> an orthonormal basis Q of null(W) (Gram-Schmidt, twice), in place.
   for (int j = 0; j < r; ++j) {
     double* zj = Z + j * m;
-    for (int pass = 0; pass < 2; ++pass)
-      for (int c = 0; c < j; ++c) {
-        const double* zc = Z + c * m;
-        double d = 0.0;
-        for (int i = 0; i < m; ++i) d += zc[i] * zj[i];
-        for (int i = 0; i < m; ++i) zj[i] -= d * zc[i];
-      }
+    orthogonalise(zj, m, Z, m, j);
     double nn = 0.0;
     for (int i = 0; i < m; ++i) nn += zj[i] * zj[i];
     const double inv = 1.0 / std::sqrt(nn);  // |z_j| >= 1: z_j contains e_{n+j}
@@ -72,18 +94,8 @@ bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, Tension
   int taken = 0;
   for (int j = 0; j < m && taken < r; ++j) {
     for (int k = 0; k < r; ++k) a[k] = Z[j + k * m];
-    for (int pass = 0; pass < 2; ++pass)
-      for (int c = 0; c < taken; ++c) {
-        double d = 0.0;
-        for (int k = 0; k < r; ++k) d += G[k + c * r] * a[k];
-        for (int k = 0; k < r; ++k) a[k] -= d * G[k + c * r];
-      }
-    double nn = 0.0;
-    for (int k = 0; k < r; ++k) nn += a[k] * a[k];
-    const double norm = std::sqrt(nn);
-    if (norm < 1e-6) continue;
-    for (int k = 0; k < r; ++k) G[k + taken * r] = a[k] / norm;
-    ++taken;
+    orthogonalise(a, r, G, r, taken);
+    take_if_independent(a, r, G, r, taken);
   }
   if (taken < r) return false;
   double* N = out.N.data();
@@ -170,7 +182,7 @@ Status TensionSpaceSolver::compute(const MatX& W, const VecN& f, TensionSpace& o
     y_(i) = s / A_(i, i);
   }
   out.t0.noalias() = Q1_ * y_;
-  // Canonical basis: Gram-Schmidt on the projections (I - Q1 Q1^T) e_j onto null(W) (header).
+  // The basis rule (header) on the projections (I - Q1 Q1^T) e_j onto null(W).
   int taken = 0;
   for (int j = 0; j < m_ && taken < r; ++j) {
     for (int i = 0; i < m_; ++i) {
@@ -178,11 +190,8 @@ Status TensionSpaceSolver::compute(const MatX& W, const VecN& f, TensionSpace& o
       for (int c = 0; c < n_; ++c) s += Q1_(i, c) * Q1_(j, c);
       v_(i) = (i == j ? 1.0 : 0.0) - s;
     }
-    for (int pass = 0; pass < 2; ++pass)  // twice: re-orthogonalisation
-      for (int c = 0; c < taken; ++c) v_ -= out.N.col(c).dot(v_) * out.N.col(c);
-    const double norm = v_.norm();
-    if (norm < 1e-6) continue;
-    out.N.col(taken++) = v_ / norm;
+    orthogonalise(v_.data(), m_, out.N.data(), m_, taken);
+    take_if_independent(v_.data(), m_, out.N.data(), m_, taken);
   }
   return taken == r ? Status::Ok : Status::Singular;
 }

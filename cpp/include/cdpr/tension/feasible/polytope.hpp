@@ -44,9 +44,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "cdpr/polygon.hpp"
-#include "cdpr/status.hpp"
-#include "cdpr/types.hpp"
+#include "cdpr/tension/feasible/polygon.hpp"
+#include "cdpr/core/status.hpp"
+#include "cdpr/core/types.hpp"
 
 namespace cdpr {
 

@@ -1,0 +1,36 @@
+// Geometry at a pose (Pinocchio's "Data"): cable vectors, lengths, unit vectors, the wrench
+// matrix W and the gravity wrench (conventions.md, "Cables" and "Statics"; the formulas are the
+// cable kernel's, cable_kernel.hpp). Forward geometry is forward_geometry.hpp. All buffers are
+// sized once for a robot; the update functions never allocate.
+#pragma once
+#include "cdpr/core/status.hpp"
+#include "cdpr/model/robot.hpp"
+
+namespace cdpr {
+
+struct Geometry {
+  explicit Geometry(const Robot& robot);
+
+  Pose pose;
+  Mat3X b;   // b_i = R b_i^p (from P to B_i, in F_b)
+  Mat3X L;   // L_i = a_i - p - b_i
+  VecX l;    // l_i = |L_i|
+  Mat3X u;   // u_i = L_i / l_i (from B_i towards A_i)
+  VecX k;    // cable stiffness k_i = E S / (l_i + l_extra,i)
+  Mat6X W6;  // spatial wrench matrix, column i = [u_i; b_i x u_i] (moments about P)
+  MatX W;    // the rows of W6 of the motion pattern's coordinates: n x m
+  Vec6 wg6;  // gravity wrench [m g; c x m g], c = R c^p
+  VecN wg;   // its pattern rows
+};
+
+// Inverse geometry at q (the pattern's coordinates). Returns InvalidInput for a wrong size, a
+// non-finite coordinate or a pose so far away that the lengths overflow, Singular if a cable has
+// zero length (its direction is undefined).
+Status update_geometry(const Robot& robot, const VecN& q, Geometry& geometry);
+// The same at a pose given as position and rotation (for 3R3T, any rotation matrix).
+Status update_geometry(const Robot& robot, const Pose& pose, Geometry& geometry);
+// Whether a geometry computed elsewhere can be used for robot: InvalidInput if its sizes are not
+// robot's or W, w_g are not finite, Singular for a zero-length cable, Ok otherwise.
+Status check_geometry(const Robot& robot, const Geometry& geometry);
+
+}  // namespace cdpr

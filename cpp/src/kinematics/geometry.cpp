@@ -1,0 +1,89 @@
+#include "cdpr/kinematics/geometry.hpp"
+
+#include "cdpr/kinematics/cable_kernel.hpp"
+
+namespace cdpr {
+
+Geometry::Geometry(const Robot& robot) {
+  const int m = robot.n_cables(), n = robot.dof();
+  b.setZero(3, m);
+  L.setZero(3, m);
+  l.setZero(m);
+  u.setZero(3, m);
+  k.setZero(m);
+  W6.setZero(6, m);
+  W.setZero(n, m);
+  wg6.setZero();
+  wg.setZero(n);
+}
+
+Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
+  if (!all_finite(pose.p) || !all_finite(pose.R)) return Status::InvalidInput;
+  const int m = robot.n_cables(), n = robot.dof();
+  const auto& idx = screw_indices(robot.pattern());
+  g.pose = pose;
+  Status status = Status::Ok;
+  // Two cables at a time (cable_kernel.hpp; an odd count repeats its last cable in the second
+  // lane and stores one), read from and written to the column-major storage entry by entry.
+  using A2 = CableLanes;
+  const CableFrame frame(pose.R, pose.p(0), pose.p(1), pose.p(2));
+  const double* bp = robot.anchor_points().data();
+  const double* ap = robot.exit_points().data();
+  const double *ES = robot.ES().data(), *l_extra = robot.l_extra().data();
+  double *b = g.b.data(), *L = g.L.data(), *u = g.u.data(), *w = g.W6.data(), *lo = g.l.data(), *ko = g.k.data();
+  for (int i = 0; i < m; i += 2) {
+    const int j = i + 1 < m ? i + 1 : i;  // the second lane's cable
+    auto pair = [&](const double* v, int stride, int r) { return A2(v[stride * i + r], v[stride * j + r]); };
+    const CablePair cp = cable_pair(frame, pair(ap, 3, 0), pair(ap, 3, 1), pair(ap, 3, 2), pair(bp, 3, 0),
+                                    pair(bp, 3, 1), pair(bp, 3, 2), [&](const A2& l, A2& inv) {
+                                      if (!(l(0) > 1e-12) || !(l(1) > 1e-12)) {  // a zero-length cable: no direction
+                                        status = Status::Singular;
+                                        if (!(l(0) > 1e-12)) inv(0) = 0.0;
+                                        if (!(l(1) > 1e-12)) inv(1) = 0.0;
+                                      }
+                                    });
+    const A2 k = pair(ES, 1, 0) / (cp.l + pair(l_extra, 1, 0));  // k_i = E S / (l_i + l_extra,i)
+    const int lanes = j > i ? 2 : 1;
+    for (int lane = 0; lane < lanes; ++lane) {
+      const int c = i + lane;
+      double *bc = b + 3 * c, *Lc = L + 3 * c, *uc = u + 3 * c, *wc = w + 6 * c;
+      bc[0] = cp.b0(lane), bc[1] = cp.b1(lane), bc[2] = cp.b2(lane);
+      Lc[0] = cp.L0(lane), Lc[1] = cp.L1(lane), Lc[2] = cp.L2(lane);
+      uc[0] = wc[0] = cp.u0(lane), uc[1] = wc[1] = cp.u1(lane), uc[2] = wc[2] = cp.u2(lane);  // W column [u_i; b_i x u_i]
+      wc[3] = cp.c0(lane), wc[4] = cp.c1(lane), wc[5] = cp.c2(lane);
+      lo[c] = cp.l(lane);
+      ko[c] = k(lane);
+    }
+  }
+  const Vec3 mg = robot.mass() * robot.gravity();
+  g.wg6.head<3>() = mg;                                                   // w_g = [m g; c x m g]
+  g.wg6.tail<3>() = (pose.R * robot.com()).cross(mg);
+  // A pose far beyond double range (|p| ~ 1e155 m and more) overflows l_i = |L_i| to inf, and
+  // u_i = L_i / l_i to 0: finite numbers that mean nothing. Such a pose is not a valid input.
+  if (!all_finite(g.l) || !all_finite(g.wg6)) status = Status::InvalidInput;
+  if (n == 6) {  // 3R3T: every row, one contiguous copy
+    g.W = g.W6;
+    g.wg = g.wg6;
+    return status;
+  }
+  for (int r = 0; r < n; ++r) {
+    g.W.row(r) = g.W6.row(idx[r]);
+    g.wg(r) = g.wg6(idx[r]);
+  }
+  return status;
+}
+
+Status check_geometry(const Robot& robot, const Geometry& g) {
+  const int m = robot.n_cables(), n = robot.dof();
+  if (g.W.rows() != n || g.W.cols() != m || g.wg.size() != n || g.W6.cols() != m || g.l.size() != m ||
+      !all_finite(g.W) || !all_finite(g.wg) || !all_finite(g.l))
+    return Status::InvalidInput;
+  return g.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular;
+}
+
+Status update_geometry(const Robot& robot, const VecN& q, Geometry& g) {
+  if (q.size() != robot.dof() || !all_finite(q)) return Status::InvalidInput;
+  return update_geometry(robot, pose_from_coordinates(robot.pattern(), q), g);
+}
+
+}  // namespace cdpr
