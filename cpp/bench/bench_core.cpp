@@ -7,6 +7,7 @@
 #include "cdpr/kinematics/forward_geometry.hpp"
 #include "cdpr/kinematics/stiffness.hpp"
 #include "cdpr/tda/tension_distribution.hpp"
+#include "../tests/tda_redundant_robots.hpp"
 #include "../tests/test_robots.hpp"
 
 using namespace cdpr;
@@ -73,6 +74,48 @@ int main(int argc, char** argv) {
     measure(name, [&] {
       tda.solve(TdaMethod::Sotda, x0, we, settings, res);
       keep(res.tensions);
+    });
+  }
+  // The tension space and the feasible set (barycenter TDA) on robots of other sizes: what the
+  // size-specific code paths (tension_space.cpp, polygon.cpp) are measured against.
+  RobotDescription rowc7 = cdpr_test::rowc_description();  // ROWC without its last cable (r = 1)
+  rowc7.name = "rowc7";
+  rowc7.exit_points.conservativeResize(3, 7);
+  rowc7.anchor_points.conservativeResize(3, 7);
+  for (VecX* v : {&rowc7.t_min, &rowc7.t_max, &rowc7.ES, &rowc7.l_extra}) v->conservativeResize(7);
+  RobotDescription planar5 = cdpr_test::planar4_description();  // a fifth cable on top (r = 2)
+  planar5.name = "planar5";
+  planar5.exit_points.conservativeResize(3, 5);
+  planar5.anchor_points.conservativeResize(3, 5);
+  planar5.exit_points.col(4) << 1.5, 0.0, 1.5;
+  planar5.anchor_points.col(4) << 0.0, 0.0, 0.15;
+  for (VecX* v : {&planar5.t_min, &planar5.t_max, &planar5.ES, &planar5.l_extra}) v->conservativeResize(5);
+  planar5.t_min(4) = 10.0;
+  planar5.t_max(4) = 200.0;
+  planar5.ES(4) = 6e4;
+  planar5.l_extra(4) = 0.0;
+  for (const RobotDescription& d : {cdpr_test::rowc_description(), rowc7, cdpr_test::rowc_extra_cables_description(1),
+                                    cdpr_test::rowc_extra_cables_description(2), planar5}) {
+    const Robot other(d);
+    const int n = other.dof(), m = other.n_cables();
+    Geometry og(other);
+    update_geometry(other, other.home_pose(), og);
+    const VecN f = -og.wg;
+    TensionSpaceSolver solver(n, m);
+    TensionSpace s{VecX(m), MatX(m, m - n), 0};
+    char name[96];
+    std::snprintf(name, sizeof name, "%-8s tension space (geometry given)", d.name.c_str());
+    measure(name, [&] {
+      solver.compute(og.W, f, s);
+      keep(s.t0);
+    });
+    TensionDistribution otda(other);
+    TdaResult ores(m);
+    const VecN zero = VecN::Zero(n);
+    std::snprintf(name, sizeof name, "%-8s tda barycenter (pose -> tensions)", d.name.c_str());
+    measure(name, [&] {
+      otda.solve(TdaMethod::Barycenter, other.home_pose(), zero, settings, ores);
+      keep(ores.tensions);
     });
   }
   return 0;

@@ -46,10 +46,8 @@ TensionSpaceSolver::TensionSpaceSolver(int n, int m)
       G_(MatX::Zero(std::max(m - n, 0), std::max(m - n, 0))),
       a_(VecX::Zero(std::max(m - n, 0))) {}
 
-template <int Nc, int Mc>
 bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, TensionSpace& out) {
-  // Nc, Mc > 0: n and m known at compile time (the loops below unroll), else n_, m_.
-  const int n = Nc > 0 ? Nc : n_, r = (Mc > 0 ? Mc : m_) - n;
+  const int n = n_, r = m_ - n;
   if (n > 6 || r < 1) return false;
   // W = [W_B W_F] with W_B the first n columns (padded to 6 x 6 with the identity):
   //   Z = [-W_B^-1 W_F; I_r] spans null(W),  t_p = [W_B^-1 f; 0] solves W t = f.
@@ -66,7 +64,7 @@ bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, Tension
   if (!(pmin > block_pivot_ratio * pmax)) return false;
   // Plain loops on column-major storage below: at these sizes (m ~ 8, r ~ 2) Eigen's dynamic
   // block expressions cost more than their arithmetic.
-  const int m = Mc > 0 ? Mc : m_;
+  const int m = m_;
   double* Z = Z_.data();  // column j at Z + j m
   Vec6 rhs = Vec6::Zero();
   for (int j = 0; j < r; ++j) {
@@ -126,8 +124,9 @@ Status TensionSpaceSolver::compute(const MatX& W, const VecN& f, TensionSpace& o
   if (W.rows() != n_ || W.cols() != m_ || f.size() != n_ || out.t0.size() != m_ || out.N.rows() != m_ ||
       out.N.cols() != r || !all_finite(W) || !all_finite(f))
     return Status::InvalidInput;
-  // Six degrees of freedom and eight cables (redundancy 2, as ROWC) with sizes fixed at compile time.
-  if (n_ == 6 && m_ == 8 ? block_elimination<6, 8>(W, f, out) : block_elimination<0, 0>(W, f, out)) return Status::Ok;
+  // One code path for every n and m: a copy with the sizes fixed at compile time pays off only
+  // for that one robot (ROWC's 6 x 8), never for the others (cpp/bench, docs/benchmarks.md).
+  if (block_elimination(W, f, out)) return Status::Ok;
   A_ = W.transpose();
   // Householder QR, W^T = H_0 ... H_{n-1} R: H_k zeroes column k below the diagonal.
   double* a = A_.data();

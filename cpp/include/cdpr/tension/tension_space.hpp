@@ -39,7 +39,6 @@ class TensionSpaceSolver {
 
  private:
   // The fast path (file comment); false when W_B is ill-conditioned or n > 6.
-  template <int Nc, int Mc>
   bool block_elimination(const MatX& W, const VecN& f, TensionSpace& out);
   int n_, m_;
   MatX A_;    // m x n: W^T, overwritten by R (upper triangle) during the factorisation

@@ -78,9 +78,8 @@ PolygonSolver::PolygonSolver(int m)
   last_edges_.assign(2 * std::max(m, 1), 0);
 }
 
-template <int Mc>
 bool PolygonSolver::from_edges(const int* edges, int k) {
-  const int n_constraints = 2 * (Mc > 0 ? Mc : m_);
+  const int n_constraints = 2 * m_;
   if (k < 3 || k > n_constraints) return false;
   int first = 0;
   for (int j = 0; j < k; ++j) {
@@ -291,21 +290,16 @@ bool PolygonSolver::clip_all(double relax) {
   return true;
 }
 
+// One code path for every cable count: a copy with m fixed at compile time pays off only for
+// that one count (ROWC's eight), never for the other robots (cpp/bench, docs/benchmarks.md).
 Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max,
                               FeasiblePolygon& out) {
-  // Eight cables (ROWC's count) with the size known at compile time: the loops unroll.
-  return m_ == 8 ? compute_sized<8>(t0, N, t_min, t_max, out) : compute_sized<0>(t0, N, t_min, t_max, out);
-}
-
-template <int Mc>
-Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max,
-                                    FeasiblePolygon& out) {
   out.shape = PolygonShape::Empty;
   out.count = 0;
   out.area = 0.0;
   reused_ = false;
   out.barycenter.setZero();
-  const int m = Mc > 0 ? Mc : m_;
+  const int m = m_;
   out.message = "invalid input: t0, N, the limits or the result do not have the solver's sizes (N: m x 2)";
   if (m < 2 || t0.size() != m || N.rows() != m || N.cols() != 2 || t_min.size() != m || t_max.size() != m ||
       out.tensions.rows() != m || out.tensions.cols() != 2 * m || out.vertices.cols() != 2 * m ||
@@ -352,7 +346,7 @@ Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t
   scale_ = scale;   // >= 1: the size of the coordinates, for rounding margins
   tol_ = tolerance * limits;  // the verdict's tolerance: relative to tension_scale(t_min, t_max)
   // The last call's polygon structure, else clipping (file comment).
-  bool exact = reused_ = from_edges<Mc>(last_edges_.data(), last_count_);
+  bool exact = reused_ = from_edges(last_edges_.data(), last_count_);
   last_count_ = 0;
   out.message = "not converged: the polygon clipping broke down (more vertices than its capacity)";
   if (!exact && !clip_all(0.0)) return Status::NotConverged;
@@ -389,7 +383,7 @@ Status PolygonSolver::compute_sized(const VecX& t0, const MatX& N, const VecX& t
   if (!exact && !relaxed && buf_[cur_].k >= 3) {  // the clipped cycle, output from its line intersections if it passes
     const Vertex* c = buf_[cur_].v.data();
     for (int j = 0; j < buf_[cur_].k; ++j) edges_[j] = c[j].edge;
-    exact = from_edges<Mc>(edges_.data(), buf_[cur_].k);
+    exact = from_edges(edges_.data(), buf_[cur_].k);
   }
   const Vertex* v = exact ? exact_.v.data() : buf_[cur_].v.data();
   const int k = exact ? exact_.k : buf_[cur_].k;

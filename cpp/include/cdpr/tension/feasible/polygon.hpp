@@ -140,10 +140,7 @@ class PolygonSolver {
   // Vertices of the cycle of edge constraints edges[0..k) (edge j from vertex j to j + 1) into
   // exact_, rotated to start at the lowest id; false unless it is the feasible polygon with
   // margin (file comment).
-  template <int Mc>
   bool from_edges(const int* edges, int k);
-  template <int Mc>  // Mc > 0: m known at compile time
-  Status compute_sized(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, FeasiblePolygon& out);
   // True when vertex i is within tol_ of the segment joining its two neighbours.
   bool removable(const Poly& q, int i) const;
   void remove_vertex(Poly& q, int i) const;
