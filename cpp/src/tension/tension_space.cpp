@@ -1,9 +1,37 @@
-#include "cdpr/tension_space.hpp"
+#include "cdpr/tension/tension_space.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace cdpr {
+
+namespace {
+
+// The Gram-Schmidt step of every basis here: a (len entries) minus its projections on the first
+// `count` columns of B (unit columns, `ld` apart), twice (the second pass re-orthogonalises).
+void orthogonalise(double* a, int len, const double* B, int ld, int count) {
+  for (int pass = 0; pass < 2; ++pass)
+    for (int c = 0; c < count; ++c) {
+      const double* bc = B + c * ld;
+      double d = 0.0;
+      for (int i = 0; i < len; ++i) d += bc[i] * a[i];
+      for (int i = 0; i < len; ++i) a[i] -= d * bc[i];
+    }
+}
+
+// The basis rule (header) after orthogonalise: a / |a| becomes column `taken` of B, unless
+// |a| < 1e-6 (a direction the columns already taken span).
+bool take_if_independent(const double* a, int len, double* B, int ld, int& taken) {
+  double nn = 0.0;
+  for (int i = 0; i < len; ++i) nn += a[i] * a[i];
+  const double norm = std::sqrt(nn);
+  if (norm < 1e-6) return false;
+  for (int i = 0; i < len; ++i) B[i + taken * ld] = a[i] / norm;
+  ++taken;
+  return true;
+}
+
+}  // namespace
 
 TensionSpaceSolver::TensionSpaceSolver(int n, int m)
     : n_(n),
@@ -18,10 +46,8 @@ TensionSpaceSolver::TensionSpaceSolver(int n, int m)
       G_(MatX::Zero(std::max(m - n, 0), std::max(m - n, 0))),
       a_(VecX::Zero(std::max(m - n, 0))) {}
 
-template <int Nc, int Mc>
 bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, TensionSpace& out) {
-  // Nc, Mc > 0: n and m known at compile time (the loops below unroll), else n_, m_.
-  const int n = Nc > 0 ? Nc : n_, r = (Mc > 0 ? Mc : m_) - n;
+  const int n = n_, r = m_ - n;
   if (n > 6 || r < 1) return false;
   // W = [W_B W_F] with W_B the first n columns (padded to 6 x 6 with the identity):
   //   Z = [-W_B^-1 W_F; I_r] spans null(W),  t_p = [W_B^-1 f; 0] solves W t = f.
@@ -38,7 +64,7 @@ bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, Tension
   if (!(pmin > block_pivot_ratio * pmax)) return false;
   // Plain loops on column-major storage below: at these sizes (m ~ 8, r ~ 2) Eigen's dynamic
   // block expressions cost more than their arithmetic.
-  const int m = Mc > 0 ? Mc : m_;
+  const int m = m_;
   double* Z = Z_.data();  // column j at Z + j m
   Vec6 rhs = Vec6::Zero();
   for (int j = 0; j < r; ++j) {
@@ -53,13 +79,7 @@ bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, Tension
   // Z -> an orthonormal basis Q of null(W) (Gram-Schmidt, twice), in place.
   for (int j = 0; j < r; ++j) {
     double* zj = Z + j * m;
-    for (int pass = 0; pass < 2; ++pass)
-      for (int c = 0; c < j; ++c) {
-        const double* zc = Z + c * m;
-        double d = 0.0;
-        for (int i = 0; i < m; ++i) d += zc[i] * zj[i];
-        for (int i = 0; i < m; ++i) zj[i] -= d * zc[i];
-      }
+    orthogonalise(zj, m, Z, m, j);
     double nn = 0.0;
     for (int i = 0; i < m; ++i) nn += zj[i] * zj[i];
     const double inv = 1.0 / std::sqrt(nn);  // |z_j| >= 1: z_j contains e_{n+j}
@@ -72,18 +92,8 @@ bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, Tension
   int taken = 0;
   for (int j = 0; j < m && taken < r; ++j) {
     for (int k = 0; k < r; ++k) a[k] = Z[j + k * m];
-    for (int pass = 0; pass < 2; ++pass)
-      for (int c = 0; c < taken; ++c) {
-        double d = 0.0;
-        for (int k = 0; k < r; ++k) d += G[k + c * r] * a[k];
-        for (int k = 0; k < r; ++k) a[k] -= d * G[k + c * r];
-      }
-    double nn = 0.0;
-    for (int k = 0; k < r; ++k) nn += a[k] * a[k];
-    const double norm = std::sqrt(nn);
-    if (norm < 1e-6) continue;
-    for (int k = 0; k < r; ++k) G[k + taken * r] = a[k] / norm;
-    ++taken;
+    orthogonalise(a, r, G, r, taken);
+    take_if_independent(a, r, G, r, taken);
   }
   if (taken < r) return false;
   double* N = out.N.data();
@@ -114,8 +124,9 @@ Status TensionSpaceSolver::compute(const MatX& W, const VecN& f, TensionSpace& o
   if (W.rows() != n_ || W.cols() != m_ || f.size() != n_ || out.t0.size() != m_ || out.N.rows() != m_ ||
       out.N.cols() != r || !all_finite(W) || !all_finite(f))
     return Status::InvalidInput;
-  // Six degrees of freedom and eight cables (redundancy 2, as ROWC) with sizes fixed at compile time.
-  if (n_ == 6 && m_ == 8 ? block_elimination<6, 8>(W, f, out) : block_elimination<0, 0>(W, f, out)) return Status::Ok;
+  // One code path for every n and m: a copy with the sizes fixed at compile time pays off only
+  // for that one robot (ROWC's 6 x 8), never for the others (cpp/bench, docs/benchmarks.md).
+  if (block_elimination(W, f, out)) return Status::Ok;
   A_ = W.transpose();
   // Householder QR, W^T = H_0 ... H_{n-1} R: H_k zeroes column k below the diagonal.
   double* a = A_.data();
@@ -170,7 +181,7 @@ Status TensionSpaceSolver::compute(const MatX& W, const VecN& f, TensionSpace& o
     y_(i) = s / A_(i, i);
   }
   out.t0.noalias() = Q1_ * y_;
-  // Canonical basis: Gram-Schmidt on the projections (I - Q1 Q1^T) e_j onto null(W) (header).
+  // The basis rule (header) on the projections (I - Q1 Q1^T) e_j onto null(W).
   int taken = 0;
   for (int j = 0; j < m_ && taken < r; ++j) {
     for (int i = 0; i < m_; ++i) {
@@ -178,11 +189,8 @@ Status TensionSpaceSolver::compute(const MatX& W, const VecN& f, TensionSpace& o
       for (int c = 0; c < n_; ++c) s += Q1_(i, c) * Q1_(j, c);
       v_(i) = (i == j ? 1.0 : 0.0) - s;
     }
-    for (int pass = 0; pass < 2; ++pass)  // twice: re-orthogonalisation
-      for (int c = 0; c < taken; ++c) v_ -= out.N.col(c).dot(v_) * out.N.col(c);
-    const double norm = v_.norm();
-    if (norm < 1e-6) continue;
-    out.N.col(taken++) = v_ / norm;
+    orthogonalise(v_.data(), m_, out.N.data(), m_, taken);
+    take_if_independent(v_.data(), m_, out.N.data(), m_, taken);
   }
   return taken == r ? Status::Ok : Status::Singular;
 }
