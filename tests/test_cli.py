@@ -67,13 +67,16 @@ def test_displacement_map_matches_direct_computation(rowc):
 
     we = np.array([0, 50, 0, 0, 0, 0.0])
     fp = cdpr.feasible_polygon(rowc, rowc.home_pose, we)
-    L1, L2, v = displacement_map(rowc, rowc.home_pose, fp, we, (0, 1, 0), grid=30)
-    k = np.flatnonzero(np.isfinite(v.ravel()))[100]
-    lam = np.array([L1.ravel()[k], L2.ravel()[k]])
-    t = fp.tensions_at(lam)
-    assert np.all(t >= rowc.t_min - 1e-9) and np.all(t <= rowc.t_max + 1e-9)
-    expected = np.linalg.solve(rowc.stiffness(rowc.home_pose, t), we)[1]
-    assert v.ravel()[k] == pytest.approx(expected, rel=1e-12)
+    L1, L2, v = displacement_map(rowc, rowc.home_pose, we, direction=(0, 1, 0), grid=30)
+    inside = np.isfinite(v.ravel())
+    assert 300 < inside.sum() < 900  # the polygon fills part of its bounding box
+    # every node inside, against K(t)^-1 dw_e from the (finite-difference-tested) stiffness; the
+    # map's K(lam) is the same sum assembled in another order: agreement to rounding
+    for k in np.flatnonzero(inside)[::7]:
+        t = fp.tensions_at([L1.ravel()[k], L2.ravel()[k]])
+        assert np.all(t >= rowc.t_min - 1e-9) and np.all(t <= rowc.t_max + 1e-9)
+        expected = np.linalg.solve(rowc.stiffness(rowc.home_pose, t), we)[1]
+        assert v.ravel()[k] == pytest.approx(expected, rel=1e-11)
     # the map's minimum is not below the "optimal" SOTDA value
     opt = cdpr.solve(rowc, rowc.home_pose, we, "sotda", mode="optimal")
     assert np.nanmin(v) >= opt.directional_displacement_so - 1e-15

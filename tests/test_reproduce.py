@@ -45,10 +45,16 @@ def test_map_minimum_is_the_optimal_sotda_value(run):
     assert r["map"]["so_cables_at_tmax"] == [4, 5]
     # independently: a dense grid of the polygon, computed here, never goes below the minimum
     # and comes within its resolution of it
-    from cdpr.plots import displacement_map
+    from matplotlib.path import Path
 
-    fp = cdpr.feasible_polygon(robot, X0, [0, 50, 0, 0, 0, 0])
-    _, _, v = displacement_map(robot, X0, fp, [0, 50, 0, 0, 0, 0], (0, 1, 0), grid=200)
+    w = np.array([0, 50, 0, 0, 0, 0.0])
+    fp = cdpr.feasible_polygon(robot, X0, w)
+    lo, hi = fp.vertices.min(axis=0), fp.vertices.max(axis=0)
+    lam = np.stack(np.meshgrid(np.linspace(lo[0], hi[0], 200), np.linspace(lo[1], hi[1], 200)), -1).reshape(-1, 2)
+    lam = lam[Path(fp.vertices).contains_points(lam)]
+    t = fp.tensions_at(lam)
+    K = robot.stiffness(np.broadcast_to(X0, (len(t), 6)), t)
+    v = np.linalg.solve(K, np.broadcast_to(w, (len(t), 6))[..., None])[:, 1, 0]  # dp_y = e_y^T K^-1 dw_e
     assert np.nanmin(v) * 1e3 >= r["map"]["dpy_min_mm"] - 1e-9
     assert np.nanmin(v) * 1e3 - r["map"]["dpy_min_mm"] < 0.02 * r["map"]["range_mm"]
 

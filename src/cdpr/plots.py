@@ -7,38 +7,52 @@ from typing import Any, Sequence
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.path import Path as MplPath
 from numpy.typing import ArrayLike
 
-from cdpr.model.patterns import pattern_wrench, rows
 from cdpr.model.robot import Robot
-from cdpr.tension.feasible import FeasibleSet, feasible_polygon
+from cdpr.tension.feasible import feasible_polygon
 from cdpr.tension.solve import TensionDistribution
 
 __all__ = ["displacement_map", "plot_polygon"]
 
 
-def displacement_map(robot: Robot, pose: ArrayLike, polygon: FeasibleSet, small_wrench: ArrayLike, direction: ArrayLike,
-                     grid: int = 120) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """d^T dp (m) on a grid x grid mesh over the polygon's bounding box (NaN outside), with
-    dX = K(t)^-1 dw_e and t = t0 + N lam (dw_e in the pattern's coordinates, d a 3-vector in F_b):
-    returns (lam1 mesh, lam2 mesh, values)."""
-    V = polygon.vertices
-    lo, hi = V.min(axis=0), V.max(axis=0)
-    L1, L2 = np.meshgrid(np.linspace(lo[0], hi[0], grid), np.linspace(lo[1], hi[1], grid))
-    lam = np.c_[L1.ravel(), L2.ravel()]
-    inside = MplPath(V).contains_points(lam, radius=1e-9 * max(1.0, np.ptp(V)))
-    values = np.full(lam.shape[0], np.nan)
-    if inside.any():
-        t = polygon.tensions_at(lam[inside])
-        q = np.broadcast_to(np.asarray(pose, float), (len(t), robot.dof))
-        K = robot.stiffness(q, t)
-        w = pattern_wrench(robot.motion_pattern, small_wrench, "small_wrench")
-        dX = np.linalg.solve(K, np.broadcast_to(w, (len(t), robot.dof))[..., None])[..., 0]
-        d = np.asarray(direction, float) / np.linalg.norm(direction)
-        # d^T dp: the pattern's translation coordinates are the rows < 3 of a 6-D screw.
-        values[inside] = sum(d[r] * dX[:, c] for c, r in enumerate(rows(robot.motion_pattern)) if r < 3)
-    return L1, L2, values.reshape(L1.shape)
+def displacement_map(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, small_wrench: ArrayLike | None = None,
+                     direction: ArrayLike | None = None, grid: int = 120) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """d^T dp (m) on a grid x grid mesh over the feasible polygon's bounding box (NaN outside the
+    polygon), dX = K(t)^-1 dw_e at t = t0 + N lam: the core's SOTDA "grid" candidates (its
+    K(lam) = K0 + sum lam_j K_j), for the robot at ``pose`` under the external ``wrench``.
+    ``small_wrench`` (dw_e, default ``wrench``) and ``direction`` (d) are SOTDA's.
+
+    Returns
+    -------
+    lam1, lam2, values : ndarray, shape (grid, grid)
+        The mesh (lam1 along the columns) and d^T dp at each node (m).
+
+    Raises
+    ------
+    ValueError
+        If the robot's redundancy is not 2, or the polygon is empty or the pose singular.
+    """
+    if robot.redundancy != 2:
+        raise ValueError(f"displacement map: robot '{robot.name}' has redundancy {robot.redundancy}; the map is of a "
+                         "feasible polygon (redundancy 2)")
+    fp = feasible_polygon(robot, pose, wrench)
+    if fp.is_empty:
+        raise ValueError(f"displacement map: no feasible polygon ({fp.message or fp.status})")
+    tda = TensionDistribution(robot, sotda_capacity=grid * grid)
+    sol = tda.solve(pose, wrench, "sotda", mode="grid", grid=grid, nu=1.0, direction=direction,
+                    small_wrench=wrench if small_wrench is None else small_wrench)
+    lo, hi = fp.vertices.min(axis=0), fp.vertices.max(axis=0)
+    steps = np.arange(grid)
+    # the nodes as the core places them: lo + (hi - lo) g / (grid - 1), the same operations
+    L1, L2 = np.meshgrid(lo[0] + (hi[0] - lo[0]) * steps / (grid - 1), lo[1] + (hi[1] - lo[1]) * steps / (grid - 1))
+    values = np.full(L1.shape, np.nan)
+    if not sol.fallback_used:  # (a polygon thinner than the mesh has no node inside: the vertices were used)
+        c = sol.candidates
+        gx = np.rint((c.points[:, 0] - lo[0]) / (hi[0] - lo[0]) * (grid - 1)).astype(int)
+        gy = np.rint((c.points[:, 1] - lo[1]) / (hi[1] - lo[1]) * (grid - 1)).astype(int)
+        values[gy, gx] = c.directional_displacements
+    return L1, L2, values
 
 
 def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequence[float] = (0.5,),
@@ -66,7 +80,7 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     so = tda.solve(pose, wrench, "sotda", nu=1.0, direction=direction, small_wrench=small_wrench)
     direction = so.direction  # the d SOTDA used, so that the map and its SO point agree
     fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(7, 5.5))
-    L1, L2, values = displacement_map(robot, pose, fp, small_wrench, direction, grid)
+    L1, L2, values = displacement_map(robot, pose, wrench, small_wrench=small_wrench, direction=direction, grid=grid)
     mesh = ax.pcolormesh(L1, L2, values * 1e3, shading="auto", cmap="viridis")
     fig.colorbar(mesh, ax=ax, label="d$^T$ dp (mm)")
     V = np.vstack([fp.vertices, fp.vertices[:1]])

@@ -1,7 +1,7 @@
 """Motion patterns and the one rule for wrenches, forces and directions.
 
 The pattern facts (names, degrees of freedom, which rows of a 6-D screw or wrench a pattern keeps,
-its default lateral axis) come from the C++ core (``cdpr._core.PATTERNS``, robot.hpp).
+its default lateral axis) come from the C++ core (``cdpr._core.PATTERNS``, model/motion_pattern.hpp).
 
 **Wrenches.** Everywhere (``solve``, ``feasible_set``, ``simulate``, ``settle``, the CLI's
 ``--wrench``), a wrench is given either
@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-__all__ = ["PATTERNS", "dof", "rows", "default_direction", "coordinate_names", "wrench_names", "pattern_wrench",
+__all__ = ["PATTERNS", "dof", "rows", "is_planar", "is_point_mass", "default_direction", "coordinate_names", "wrench_names", "pattern_wrench",
            "base_wrench", "pattern_force"]
 
 PATTERNS: tuple[str, ...] = tuple(_core.PATTERNS)
@@ -47,6 +47,16 @@ def dof(pattern: str) -> int:
 def rows(pattern: str) -> list[int]:
     """The rows of a 6-D screw [dp; dphi] or wrench [f; m] that are the pattern's coordinates."""
     return list(_info(pattern)["rows"])
+
+
+def is_planar(pattern: str) -> bool:
+    """Whether the pattern moves in the x-z plane (it has no y translation): 1R2T and 2T."""
+    return 1 not in rows(pattern)
+
+
+def is_point_mass(pattern: str) -> bool:
+    """Whether the pattern has no rotation (every cable anchored at P): 3T and 2T."""
+    return max(rows(pattern)) < 3
 
 
 def default_direction(pattern: str) -> np.ndarray:

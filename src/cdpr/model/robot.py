@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-from cdpr.model.patterns import PATTERNS
+from cdpr.model.patterns import PATTERNS, rows
 from cdpr._checks import shown
 from cdpr.model.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file
 from cdpr.model.winch import WinchParameters
@@ -202,7 +202,8 @@ class Robot:
             raise RobotFileError(f"anchor_points: expected shape {a.shape} (one per exit point), got {b.shape}")
         if home_pose is None:
             c = a.mean(axis=0) if m else np.zeros(3)
-            home_pose = {"3R3T": [*c, 0, 0, 0], "1R2T": [c[0], c[2], 0], "3T": list(c), "2T": [c[0], c[2]]}[motion_pattern]
+            # the centre of the exit points, not turned: the pattern's rows of the screw [c; 0]
+            home_pose = np.r_[c, 0.0, 0.0, 0.0][rows(motion_pattern)].tolist()
         per = {key: _per_cable(value, m, key).tolist() for key, value in
                (("t_min", t_min), ("t_max", t_max), ("EA", ES), ("l_extra", l_extra))}
         cables = []

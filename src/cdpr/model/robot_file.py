@@ -57,7 +57,7 @@ import numpy as np
 import yaml
 
 from cdpr._checks import shown, shown_path
-from cdpr.model.patterns import PATTERNS, dof
+from cdpr.model.patterns import PATTERNS, dof, is_planar, is_point_mass
 from cdpr.model.winch import WinchParameters
 
 __all__ = ["RobotFileError", "RobotSpec", "read_robot_file", "parse_robot_dict"]
@@ -117,7 +117,7 @@ def _vector(value: Any, size: int | tuple[int, ...], where: str) -> np.ndarray:
 
 
 def _point(value: Any, pattern: str, where: str) -> np.ndarray:
-    planar = pattern in ("1R2T", "2T")
+    planar = is_planar(pattern)
     v = _vector(value, (3, 2) if planar else 3, where)
     return np.array([v[0], 0.0, v[1]]) if v.size == 2 else v
 
@@ -192,7 +192,7 @@ def _parse(data: Any) -> RobotSpec:
         raise RobotFileError("platform.mass: required key is missing")
     mass = _number(platform["mass"], "platform.mass")
     com = _vector(platform["com"], 3, "platform.com") if "com" in platform else np.zeros(3)
-    point_mass = pattern in ("3T", "2T")
+    point_mass = is_point_mass(pattern)
     if "inertia" in platform:
         raw = platform["inertia"]
         if isinstance(raw, (list, tuple)) and raw and isinstance(raw[0], (list, tuple)):

@@ -55,7 +55,7 @@ def study_map(out: Path, quick: bool) -> dict:
     robot = rowc()
     grid = 40 if quick else 150
     fp = cdpr.feasible_polygon(robot, X0, W_MAP)
-    L1, L2, v = displacement_map(robot, X0, fp, W_MAP, (0, 1, 0), grid=grid)
+    L1, L2, v = displacement_map(robot, X0, W_MAP, direction=(0, 1, 0), grid=grid)
     inside = np.isfinite(v)
     _csv(out / "map_grid.csv", ["lam1", "lam2", "dpy_mm"], np.c_[L1[inside], L2[inside], v[inside] * 1e3])
     vertex_dpy = np.array([np.linalg.solve(robot.stiffness(X0, t), W_MAP)[1] for t in fp.tensions])

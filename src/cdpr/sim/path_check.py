@@ -20,7 +20,7 @@ __all__ = ["PathCheck", "check_path", "PATH_CHECK_PERIOD"]
 
 # The path check samples the desired trajectory every PATH_CHECK_PERIOD seconds (and at its last
 # tick): every tick for control rates up to 200 Hz, every 5th at 1 kHz. A stretch shorter than that
-# is a transient, which the run's own events report; the check costs ~2 ms per 10 s of path.
+# is a transient, which the run's own events report.
 PATH_CHECK_PERIOD = 5e-3
 
 

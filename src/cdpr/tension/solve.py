@@ -25,11 +25,11 @@ from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
 __all__ = ["METHODS", "SOTDA_MODES", "STATUSES", "FEASIBILITY_TOLERANCE", "TdaSolution", "SotdaCandidates",
            "FeasibleSet", "TensionDistribution", "solve", "tda_settings", "feasible_set", "feasible_polygon", "method_options"]
 
-# The method table of the C++ core (tension_distribution.hpp): names, and each method's options.
+# The method table of the C++ core (tda/tension_distribution.hpp): names, and each method's options.
 METHODS: tuple[str, ...] = tuple(_core.METHODS)
 SOTDA_MODES: tuple[str, ...] = tuple(_core.SOTDA_MODES)
 STATUSES: tuple[str, ...] = tuple(_core.STATUSES)  # by status code (solve_path returns codes)
-# Tensions beyond no limit by more than this times max(1 N, |t_min|, |t_max|) are feasible (tda.hpp).
+# Tensions beyond no limit by more than this times max(1 N, |t_min|, |t_max|) are feasible (tda/tda.hpp).
 FEASIBILITY_TOLERANCE: float = float(_core.FEASIBILITY_TOLERANCE)
 _INT_MAX = 2**31 - 1  # integer options are C++ ints
 # Python's words for the options the C++ settings name by a paper symbol (the one place they map).
