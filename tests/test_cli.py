@@ -66,17 +66,20 @@ def test_displacement_map_matches_direct_computation(rowc):
     from cdpr.plots import displacement_map
 
     we = np.array([0, 50, 0, 0, 0, 0.0])
-    fp = rowc.feasible_polygon(rowc.home_pose, we)
-    L1, L2, v = displacement_map(rowc, rowc.home_pose, fp, we, (0, 1, 0), grid=30)
-    k = np.flatnonzero(np.isfinite(v.ravel()))[100]
-    lam = np.array([L1.ravel()[k], L2.ravel()[k]])
-    t = fp.tensions_at(lam)
-    assert np.all(t >= rowc.t_min - 1e-9) and np.all(t <= rowc.t_max + 1e-9)
-    expected = np.linalg.solve(rowc.stiffness(rowc.home_pose, t), we)[1]
-    assert v.ravel()[k] == pytest.approx(expected, rel=1e-12)
+    fp = cdpr.feasible_polygon(rowc, rowc.home_pose, we)
+    L1, L2, v = displacement_map(rowc, rowc.home_pose, we, direction=(0, 1, 0), grid=30)
+    inside = np.isfinite(v.ravel())
+    assert 300 < inside.sum() < 900  # the polygon fills part of its bounding box
+    # every node inside, against K(t)^-1 dw_e from the (finite-difference-tested) stiffness; the
+    # map's K(lam) is the same sum assembled in another order: agreement to rounding
+    for k in np.flatnonzero(inside)[::7]:
+        t = fp.tensions_at([L1.ravel()[k], L2.ravel()[k]])
+        assert np.all(t >= rowc.t_min - 1e-9) and np.all(t <= rowc.t_max + 1e-9)
+        expected = np.linalg.solve(rowc.stiffness(rowc.home_pose, t), we)[1]
+        assert v.ravel()[k] == pytest.approx(expected, rel=1e-11)
     # the map's minimum is not below the "optimal" SOTDA value
     opt = cdpr.solve(rowc, rowc.home_pose, we, "sotda", mode="optimal")
-    assert np.nanmin(v) >= opt.dpd_so - 1e-15
+    assert np.nanmin(v) >= opt.directional_displacement_so - 1e-15
 
 
 def test_simulate_writes_logs_and_figures(tmp_path, capsys):
@@ -178,9 +181,9 @@ def test_planar_robot_polygon_and_default_direction(capsys, tmp_path):
     # The SO point of the plot is inside the polygon (it was drawn at lam = 0, outside).
     from matplotlib.path import Path as MplPath
 
-    fp = planar.feasible_polygon(planar.home_pose, [3.0, -4.0, 0.0])
+    fp = cdpr.feasible_polygon(planar, planar.home_pose, [3.0, -4.0, 0.0])
     so = cdpr.solve(planar, planar.home_pose, [3.0, -4.0, 0.0], "sotda", nu=1.0)
-    assert MplPath(fp.vertices).contains_point(so.lam_so, radius=1e-6)
+    assert MplPath(fp.vertices).contains_point(so.point_so, radius=1e-6)
     # Any redundancy: a 7-cable robot's feasible set is a segment (was: "use feasible_set").
     assert main(["polygon", "point5", "--json"]) == 0
     capsys.readouterr()

@@ -1,0 +1,62 @@
+// Robot: the immutable description of a cable-driven parallel robot (Pinocchio's "Model").
+// Everything that changes with the pose lives in Geometry (geometry.hpp), never here.
+#pragma once
+#include <string>
+
+#include "cdpr/core/pose.hpp"
+#include "cdpr/core/types.hpp"
+#include "cdpr/model/motion_pattern.hpp"
+#include "cdpr/model/winch.hpp"
+
+namespace cdpr {
+
+// Plain data as a robot file holds it (per-cable vectors already expanded).
+struct RobotDescription {
+  std::string name;
+  MotionPattern pattern = MotionPattern::Spatial3R3T;
+  Mat3X exit_points;    // a_i in F_b, 3 x m
+  Mat3X anchor_points;  // b_i^p in F_p, 3 x m (zero for point-mass patterns)
+  VecX t_min, t_max;    // tension limits (N), m each
+  VecX ES;              // axial stiffness E S of each cable (N)
+  VecX l_extra;         // extra length from drum to exit point (m), m each
+  double mass = 0.0;    // platform mass (kg)
+  Vec3 com = Vec3::Zero();          // centre of mass c^p in F_p (m)
+  Mat3 inertia = Mat3::Zero();      // inertia at the centre of mass, in F_p (kg m^2)
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);
+  VecN home_pose;       // in the pattern's coordinates
+  WinchParameters winch;  // every cable's winch and motor (default: ROWC's, winch.hpp)
+};
+
+// The validated, immutable model. Construction checks the description and throws
+// std::invalid_argument with a one-line message naming the field and the reason (set-up only).
+// Fields are named as in a robot file (docs/robot-files.md): "platform.mass", "cables[2].t_min"
+// (0-based, as the file's list), "winch.drum_radius", so that a file and Robot.from_arrays report
+// the same problem the same way.
+class Robot {
+ public:
+  explicit Robot(RobotDescription description);
+
+  const RobotDescription& description() const { return d_; }
+  const std::string& name() const { return d_.name; }
+  MotionPattern pattern() const { return d_.pattern; }
+  int n_cables() const { return static_cast<int>(d_.exit_points.cols()); }
+  int dof() const { return cdpr::dof(d_.pattern); }
+  int redundancy() const { return n_cables() - dof(); }
+  const Mat3X& exit_points() const { return d_.exit_points; }
+  const Mat3X& anchor_points() const { return d_.anchor_points; }
+  const VecX& t_min() const { return d_.t_min; }
+  const VecX& t_max() const { return d_.t_max; }
+  const VecX& ES() const { return d_.ES; }
+  const VecX& l_extra() const { return d_.l_extra; }
+  double mass() const { return d_.mass; }
+  const Vec3& com() const { return d_.com; }
+  const Mat3& inertia() const { return d_.inertia; }
+  const Vec3& gravity() const { return d_.gravity; }
+  const VecN& home_pose() const { return d_.home_pose; }
+  const WinchParameters& winch() const { return d_.winch; }
+
+ private:
+  RobotDescription d_;
+};
+
+}  // namespace cdpr

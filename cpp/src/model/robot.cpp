@@ -1,0 +1,137 @@
+#include "cdpr/model/robot.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace cdpr {
+
+namespace {
+
+[[noreturn]] void invalid(const std::string& message) { throw std::invalid_argument(message); }
+
+std::string cable_field(Eigen::Index i, const char* field) {
+  return "cables[" + std::to_string(i) + "]" + (field[0] == ':' ? "" : ".") + field;
+}
+
+// A per-cable quantity (a column per cable, or one entry per cable) must be finite.
+template <typename Derived>
+void require_finite_per_cable(const Eigen::MatrixBase<Derived>& x, const char* field) {
+  const bool columns = x.rows() > 1 && x.cols() > 1;
+  for (Eigen::Index j = 0; j < x.cols(); ++j)
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+      if (!std::isfinite(x(i, j))) {
+        std::ostringstream s;
+        s << cable_field(columns || x.rows() == 1 ? j : i, field) << ": not a finite number (" << x(i, j) << ")";
+        invalid(s.str());
+      }
+}
+
+template <typename Derived>
+void require_finite(const Eigen::MatrixBase<Derived>& x, const std::string& field) {
+  for (Eigen::Index j = 0; j < x.cols(); ++j)
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+      if (!std::isfinite(x(i, j))) {
+        std::ostringstream s;
+        s << field << ": not a finite number (" << x(i, j) << ")";
+        invalid(s.str());
+      }
+}
+
+void require_size(const VecX& v, Eigen::Index m, const std::string& field) {
+  if (v.size() != m) {
+    std::ostringstream s;
+    s << field << ": expected " << m << " values (one per cable), got " << v.size();
+    invalid(s.str());
+  }
+}
+
+}  // namespace
+
+Robot::Robot(RobotDescription d) : d_(std::move(d)) {
+  const Eigen::Index m = d_.exit_points.cols();
+  const int n = cdpr::dof(d_.pattern);
+  if (d_.anchor_points.cols() != m) {
+    std::ostringstream s;
+    s << "anchor_points: expected " << m << " points (one per exit point), got " << d_.anchor_points.cols();
+    invalid(s.str());
+  }
+  if (m < n) {
+    std::ostringstream s;
+    s << "cables: " << m << " cables cannot control the " << n << " degrees of freedom of motion pattern "
+      << to_string(d_.pattern) << " (need at least " << n << ")";
+    invalid(s.str());
+  }
+  require_size(d_.t_min, m, "t_min");
+  require_size(d_.t_max, m, "t_max");
+  require_size(d_.ES, m, "ES");
+  require_size(d_.l_extra, m, "l_extra");
+  require_finite_per_cable(d_.exit_points, "exit_point");
+  require_finite_per_cable(d_.anchor_points, "anchor_point");
+  require_finite_per_cable(d_.t_min, "t_min");
+  require_finite_per_cable(d_.t_max, "t_max");
+  require_finite_per_cable(d_.ES, ": E S");
+  require_finite_per_cable(d_.l_extra, "l_extra");
+  require_finite(d_.com, "platform.com");
+  require_finite(d_.inertia, "platform.inertia");
+  require_finite(d_.gravity, "gravity");
+  if (d_.home_pose.size() != n) {
+    std::ostringstream s;
+    s << "home_pose: motion pattern " << to_string(d_.pattern) << " has " << n << " coordinates, got "
+      << d_.home_pose.size();
+    invalid(s.str());
+  }
+  require_finite(d_.home_pose, "home_pose");
+  if (!std::isfinite(d_.mass) || d_.mass < 0.0) {
+    std::ostringstream s;
+    s << "platform.mass: must be a finite number >= 0 (kg), got " << d_.mass;
+    invalid(s.str());
+  }
+  for (Eigen::Index i = 0; i < m; ++i) {
+    std::ostringstream s;
+    if (d_.t_min(i) < 0.0) invalid(cable_field(i, "t_min") + ": must be >= 0 (cables can only pull)");
+    if (d_.t_min(i) > d_.t_max(i)) {
+      s << cable_field(i, "t_min") << ": t_min = " << d_.t_min(i) << " > t_max = " << d_.t_max(i);
+      invalid(s.str());
+    }
+    if (d_.ES(i) <= 0.0) invalid(cable_field(i, ": E S must be > 0"));
+    if (d_.l_extra(i) < 0.0) invalid(cable_field(i, "l_extra") + ": must be >= 0");
+  }
+  if (const char* why = winch_error(d_.winch)) invalid(why);
+  if (!std::isfinite(d_.mass * d_.gravity.norm()) || !std::isfinite((d_.mass * d_.gravity).norm()))
+    invalid("platform.mass: its weight, mass x gravity, overflows");
+  // The gravity moment c x m g (the wrench w_g's moment part) must be finite too.
+  if (!std::isfinite(d_.com.cross(d_.mass * d_.gravity).norm()) || !std::isfinite(d_.com.norm()))
+    invalid("platform.com: overflows (|com| beyond 1e150 m, or the gravity moment com x mass x gravity)");
+  const bool point_mass = d_.pattern == MotionPattern::Point3T || d_.pattern == MotionPattern::Point2T;
+  if (point_mass)
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (d_.anchor_points.col(i).cwiseAbs().maxCoeff() > 0.0)
+        invalid(cable_field(i, "anchor_point") + ": a point-mass pattern (" + to_string(d_.pattern) +
+                ") has every cable anchored at P; anchor points must be zero");
+  if (d_.pattern == MotionPattern::Planar1R2T || d_.pattern == MotionPattern::Point2T) {
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (d_.exit_points(1, i) != 0.0 || d_.anchor_points(1, i) != 0.0)
+        invalid(cable_field(i, d_.exit_points(1, i) != 0.0 ? "exit_point" : "anchor_point") +
+                ": a planar pattern (" + to_string(d_.pattern) + ") moves in the x-z plane; every point must have y = 0");
+    if (d_.gravity.y() != 0.0) invalid("gravity: a planar pattern moves in the x-z plane; gravity must have y = 0");
+    if (d_.com.y() != 0.0)
+      invalid("platform.com: a planar pattern moves in the x-z plane; the centre of mass must have y = 0");
+  }
+  if (d_.inertia.cwiseAbs().maxCoeff() > 0.0 && (d_.inertia - d_.inertia.transpose()).cwiseAbs().maxCoeff() >
+                                                     1e-12 * d_.inertia.cwiseAbs().maxCoeff())
+    invalid("platform.inertia: must be symmetric");
+  if (Eigen::SelfAdjointEigenSolver<Mat3>(d_.inertia, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() <
+      -1e-12 * std::fmax(d_.inertia.cwiseAbs().maxCoeff(), 1e-300))
+    invalid("platform.inertia: must be positive semi-definite (an inertia has no negative principal moment)");
+  const Pose home = pose_from_coordinates(d_.pattern, d_.home_pose);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double l = (d_.exit_points.col(i) - home.p - home.R * d_.anchor_points.col(i)).norm();
+    if (!std::isfinite(l))
+      invalid(cable_field(i, ": its length at the home pose overflows (coordinates beyond 1e150 m)"));
+    if (l < 1e-9)
+      invalid(cable_field(i, ": zero length at the home pose (exit point coincides with the anchor point)"));
+  }
+}
+
+}  // namespace cdpr

@@ -1,0 +1,524 @@
+"""The Robot: an immutable cable-driven parallel robot model with its geometry and stiffness.
+
+Every per-pose function takes a pose in the motion pattern's coordinates, either one pose
+(shape (n,)) or a batch (shape (N, n)); batches are looped over in C++, and the result gains a
+leading axis of size N.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cdpr import _core
+from cdpr.model.patterns import PATTERNS, rows
+from cdpr._checks import shown
+from cdpr.model.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file
+from cdpr.model.winch import WinchParameters
+
+__all__ = ["Robot", "RobotWarning", "ForwardGeometryResult", "load_robot", "MODELS_DIR", "shipped_models"]
+
+
+class RobotWarning(UserWarning):
+    """A robot that loads but will not work as it stands (singular or infeasible at its home pose)."""
+
+MODELS_DIR = Path(__file__).parent / "models"
+
+
+def shipped_models() -> list[str]:
+    """Names of the robot models shipped with cdpr (loadable by ``load_robot(name)``)."""
+    return sorted(p.stem for p in MODELS_DIR.glob("*.yaml"))
+
+
+def _plain(value: Any, name: str) -> Any:
+    """A number as the file format holds it (numpy scalars become Python numbers)."""
+    return value.item() if isinstance(value, np.generic) else value
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    a = np.array(a, dtype=float)
+    a.setflags(write=False)
+    return a
+
+
+def _per_cable(value: ArrayLike, m: int, name: str) -> np.ndarray:
+    a = _array(value, name)
+    if a.ndim == 0:
+        return np.full(m, float(a))
+    if a.shape != (m,):
+        raise ValueError(f"{name}: expected a scalar or {m} values (one per cable), got shape {a.shape}")
+    return a.copy()
+
+
+def _array(value: ArrayLike, name: str) -> np.ndarray:
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected numbers, got {value!r}") from None
+
+
+@dataclass(frozen=True)
+class ForwardGeometryResult:
+    """Result of :meth:`Robot.forward_geometry`."""
+
+    pose: np.ndarray
+    status: str  # "ok", "not_converged" or "singular"
+    iterations: int
+    residual: float  # |l(pose) - lengths| (m)
+    message: str = ""  # why the status is not "ok"
+
+
+class Robot:
+    """A cable-driven parallel robot (immutable).
+
+    Build one with :func:`load_robot` (a shipped model name or a YAML file) or
+    :meth:`Robot.from_arrays`. Attributes are read-only arrays.
+    """
+
+    __slots__ = ("_model", "_spec")
+
+    def __init__(self, spec: RobotSpec):
+        try:
+            model = _core.Robot(
+                spec.name, spec.motion_pattern, np.ascontiguousarray(spec.exit_points), np.ascontiguousarray(spec.anchor_points),
+                spec.t_min, spec.t_max, spec.ES, spec.l_extra, float(spec.mass), spec.com, spec.inertia,
+                spec.gravity, spec.home_pose, spec.winch.core(),
+            )
+        except ValueError as e:
+            raise RobotFileError(f"{spec.origin or spec.name}: {e}") from None
+        object.__setattr__(self, "_model", model)
+        object.__setattr__(self, "_spec", spec)
+        self._warn_if_unusable()
+
+    def _warn_if_unusable(self) -> None:
+        """A RobotWarning when the robot loads (its description is valid) but will not work as
+        it stands: a home pose that is singular or cannot be held under gravity (solve, polygon
+        and simulate fail there), or tension limits above what its winches give."""
+        where = self._spec.origin or self.name
+        cap = self.winch.max_tension
+        if self.t_max.max() > cap * (1 + 1e-12):
+            warnings.warn(f"{where}: t_max reaches {self.t_max.max():g} N but the winches give at most {cap:.4g} N "
+                          "(G torque_limit / r): tensions above that are commanded but not delivered; give the "
+                          "robot its winch (robot file 'winch' section)", RobotWarning, stacklevel=4)
+        # The margin LP decides feasibility for any redundancy (the feasible set's vertices only up
+        # to r = 4); a square robot (r = 0) has one tension set, the barycenter's.
+        method = "optimally_safe" if self.redundancy >= 1 else "barycenter"
+        # The core's solver directly: the model does not depend on the tension package above it.
+        sol = _core.TensionDistribution(self.core, 1).solve(method, self.home_pose, np.zeros(self.dof),
+                                                            _core.TdaSettings())
+        if sol["status"] == "invalid_input":  # numbers that overflow at the home pose (tension limits near 1e308)
+            e = f"{method}: {sol['message']}"
+            limits = np.maximum(np.abs(self.t_min), np.abs(self.t_max))
+            i = int(np.argmax(limits))
+            field = f"cables[{i}].{'t_max' if abs(self.t_max[i]) >= abs(self.t_min[i]) else 't_min'}"
+            raise RobotFileError(f"{where}: {field if limits[i] > 1e150 else 'the robot'}: its numbers overflow at "
+                                 f"the home pose ({e})")
+        if sol["status"] == "singular":
+            warnings.warn(f"{where}: the home pose is singular ({sol['message'].removeprefix('singular: ')}); "
+                          "no tension distribution exists there", RobotWarning, stacklevel=4)
+        elif sol["status"] == "infeasible":
+            warnings.warn(f"{where}: no tensions within [t_min, t_max] hold the platform at its home pose under "
+                          f"gravity (the least-violating ones exceed a limit by {sol['bound_violation']:.3g} N)",
+                          RobotWarning, stacklevel=4)
+
+    def __setattr__(self, key: str, value: Any) -> None:
+        raise AttributeError("a Robot is immutable; build a new one instead")
+
+    # --- construction -------------------------------------------------------------------------
+    @classmethod
+    def from_arrays(
+        cls,
+        exit_points: ArrayLike,
+        anchor_points: ArrayLike | None,
+        *,
+        t_min: ArrayLike,
+        t_max: ArrayLike,
+        ES: ArrayLike,
+        mass: float,
+        com: ArrayLike = (0.0, 0.0, 0.0),
+        inertia: ArrayLike | None = None,
+        gravity: ArrayLike = (0.0, 0.0, -9.81),
+        motion_pattern: str = "3R3T",
+        home_pose: ArrayLike | None = None,
+        l_extra: ArrayLike = 0.0,
+        winch: WinchParameters | None = None,
+        name: str = "robot",
+        cable_names: tuple[str, ...] | None = None,
+    ) -> "Robot":
+        """A robot from arrays, by the rules of the robot file format (docs/robot-files.md): the
+        arguments become a robot file's fields and go through the same checks, and errors name
+        those fields (``platform.mass``, ``cables[2].t_min``, ``winch.drum_radius``).
+
+        Parameters
+        ----------
+        exit_points : array_like, shape (m, 3)
+            Cable exit points a_i in F_b (m).
+        anchor_points : array_like, shape (m, 3), or None
+            Anchor points b_i^p in F_p (m); None for point-mass patterns (all at P).
+        t_min, t_max, ES : float or array_like, shape (m,)
+            Tension limits (N) and axial stiffness E S (N), a scalar applying to every cable.
+        mass : float
+            Platform mass (kg), required (as in a robot file).
+        com, inertia, gravity
+            Centre of mass in F_p (m), inertia at the centre of mass in F_p (3x3 matrix or its 3
+            diagonal values, kg m^2; required except for the point-mass patterns 3T and 2T) and
+            gravity (m/s^2).
+        motion_pattern : {"3R3T", "1R2T", "3T", "2T"}
+        home_pose : array_like, optional
+            In the pattern's coordinates; default: the centroid of the exit points, no rotation.
+        l_extra : float or array_like
+            Extra cable length from drum to exit point (m), in k_i = E S / (l_i + l_extra,i).
+        winch : WinchParameters, optional
+            Every cable's winch and motor (default: ROWC's, :class:`cdpr.WinchParameters`).
+
+        Raises
+        ------
+        RobotFileError
+            A ValueError naming the field and the problem (shape, non-finite number, limits, ...).
+
+        Examples
+        --------
+        >>> import numpy as np, cdpr
+        >>> a = [[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1], [0.5, 0.5, 0]]
+        >>> r = cdpr.Robot.from_arrays(a, None, t_min=1, t_max=100, ES=1e4, mass=1.0,
+        ...                            motion_pattern="3T", home_pose=[0.5, 0.4, 0.5])
+        >>> r.n_cables, r.dof
+        (5, 3)
+        """
+        if motion_pattern not in PATTERNS:
+            raise RobotFileError(f"motion_pattern: expected one of {', '.join(PATTERNS)}, got {motion_pattern!r}")
+        a = _array(exit_points, "exit_points")
+        if a.ndim != 2 or a.shape[1] != 3:
+            raise RobotFileError(f"exit_points: expected an (m, 3) array, got shape {a.shape}")
+        m = a.shape[0]
+        b = None if anchor_points is None else _array(anchor_points, "anchor_points")
+        if b is not None and b.shape != a.shape:
+            raise RobotFileError(f"anchor_points: expected shape {a.shape} (one per exit point), got {b.shape}")
+        if home_pose is None:
+            c = a.mean(axis=0) if m else np.zeros(3)
+            # the centre of the exit points, not turned: the pattern's rows of the screw [c; 0]
+            home_pose = np.r_[c, 0.0, 0.0, 0.0][rows(motion_pattern)].tolist()
+        per = {key: _per_cable(value, m, key).tolist() for key, value in
+               (("t_min", t_min), ("t_max", t_max), ("EA", ES), ("l_extra", l_extra))}
+        cables = []
+        for i in range(m):
+            cable: dict[str, Any] = {"exit_point": a[i].tolist(), **{key: per[key][i] for key in per}}
+            if b is not None:
+                cable["anchor_point"] = b[i].tolist()
+            if cable_names is not None:
+                cable["name"] = cable_names[i]
+            cables.append(cable)
+        platform: dict[str, Any] = {"mass": _plain(mass, "mass"), "com": _array(com, "com").tolist()}
+        if inertia is not None:
+            platform["inertia"] = _array(inertia, "inertia").tolist()
+        data = {"name": name, "motion_pattern": motion_pattern, "home_pose": _array(home_pose, "home_pose").tolist(),
+                "gravity": _array(gravity, "gravity").tolist(), "platform": platform, "cables": cables,
+                "winch": (winch or WinchParameters()).as_dict()}
+        return cls(parse_robot_dict(data, "Robot.from_arrays"))
+
+    def replace(self, **changes: Any) -> "Robot":
+        """A new robot with some fields changed (checked as at construction): any of
+        ``exit_points``, ``anchor_points``, ``t_min``, ``t_max``, ``ES``, ``l_extra``, ``mass``,
+        ``com``, ``inertia``, ``gravity``, ``home_pose``, ``winch``, ``name``.
+
+        Examples
+        --------
+        >>> import cdpr
+        >>> rowc = cdpr.load_robot("rowc")
+        >>> float(rowc.replace(t_max=300.0).t_max[0])
+        300.0
+        """
+        fields = {"exit_points": self.exit_points, "anchor_points": self.anchor_points, "t_min": self.t_min,
+                  "t_max": self.t_max, "ES": self.ES, "l_extra": self.l_extra, "mass": self.mass, "com": self.com,
+                  "inertia": self.inertia, "gravity": self.gravity, "home_pose": self.home_pose, "winch": self.winch,
+                  "name": self.name}
+        unknown = sorted(set(changes) - set(fields))
+        if unknown:
+            raise ValueError(f"replace: unknown field(s) {', '.join(unknown)} (allowed: {', '.join(fields)})")
+        fields.update(changes)
+        new = Robot.from_arrays(fields.pop("exit_points"), fields.pop("anchor_points"),
+                                motion_pattern=self.motion_pattern, cable_names=self.cable_names, **fields)
+        spec = replace(new._spec, description=self.description, source=self.source)
+        return Robot.__new__(Robot)._init_from(new._model, spec)
+
+    def _init_from(self, model: Any, spec: RobotSpec) -> "Robot":
+        object.__setattr__(self, "_model", model)
+        object.__setattr__(self, "_spec", spec)
+        return self
+
+    # --- description --------------------------------------------------------------------------
+    @property
+    def name(self) -> str:
+        return self._spec.name
+
+    @property
+    def description(self) -> str:
+        return self._spec.description
+
+    @property
+    def source(self) -> str:
+        return self._spec.source
+
+    @property
+    def motion_pattern(self) -> str:
+        return self._spec.motion_pattern
+
+    @property
+    def n_cables(self) -> int:
+        return self._model.n_cables
+
+    @property
+    def dof(self) -> int:
+        return self._model.dof
+
+    @property
+    def redundancy(self) -> int:
+        return self.n_cables - self.dof
+
+    @property
+    def home_pose(self) -> np.ndarray:
+        return _readonly(self._spec.home_pose)
+
+    @property
+    def exit_points(self) -> np.ndarray:
+        return _readonly(self._spec.exit_points)
+
+    @property
+    def anchor_points(self) -> np.ndarray:
+        return _readonly(self._spec.anchor_points)
+
+    @property
+    def t_min(self) -> np.ndarray:
+        return _readonly(self._spec.t_min)
+
+    @property
+    def t_max(self) -> np.ndarray:
+        return _readonly(self._spec.t_max)
+
+    @property
+    def ES(self) -> np.ndarray:
+        return _readonly(self._spec.ES)
+
+    @property
+    def l_extra(self) -> np.ndarray:
+        return _readonly(self._spec.l_extra)
+
+    @property
+    def mass(self) -> float:
+        return self._spec.mass
+
+    @property
+    def com(self) -> np.ndarray:
+        return _readonly(self._spec.com)
+
+    @property
+    def inertia(self) -> np.ndarray:
+        return _readonly(self._spec.inertia)
+
+    @property
+    def gravity(self) -> np.ndarray:
+        return _readonly(self._spec.gravity)
+
+    @property
+    def winch(self) -> WinchParameters:
+        """Every cable's winch and motor (its ``max_tension`` is what a motor can hold, N)."""
+        return self._spec.winch
+
+    @property
+    def cable_names(self) -> tuple[str, ...]:
+        return self._spec.cable_names or tuple(str(i + 1) for i in range(self.n_cables))
+
+    @property
+    def core(self) -> Any:
+        """The C++ model (cdpr._core.Robot), for the other bindings."""
+        return self._model
+
+    def __repr__(self) -> str:
+        t_lo, t_hi = self._spec.t_min, self._spec.t_max
+        limits = (f"{t_lo[0]:g} to {t_hi[0]:g} N" if np.ptp(t_lo) == 0 and np.ptp(t_hi) == 0
+                  else f"{t_lo.min():g}..{t_lo.max():g} to {t_hi.min():g}..{t_hi.max():g} N (per cable)")
+        es = self._spec.ES
+        es_text = f"{es[0]:g} N" if np.ptp(es) == 0 else f"{es.min():g}..{es.max():g} N"
+        lines = [
+            f"Robot '{self.name}': {self.n_cables} cables, motion pattern {self.motion_pattern} "
+            f"(n = {self.dof}, redundancy {self.redundancy})",
+            f"  platform: mass {self.mass:g} kg, centre of mass {np.array2string(self._spec.com, precision=4)} m in F_p",
+            f"  tensions: {limits}; E S: {es_text}",
+            f"  home pose: {np.array2string(self._spec.home_pose, precision=4)}",
+        ]
+        if self.description:
+            lines.append("  " + self.description.splitlines()[0])
+        return "\n".join(lines)
+
+    # --- geometry at a pose -------------------------------------------------------------------
+    def _poses(self, pose: ArrayLike) -> tuple[np.ndarray, bool]:
+        q = np.asarray(pose, dtype=float)
+        batched = q.ndim == 2
+        if q.ndim not in (1, 2) or q.shape[-1] != self.dof:
+            raise ValueError(
+                f"pose: motion pattern {self.motion_pattern} takes {self.dof} coordinates per pose "
+                f"(shape ({self.dof},) or (N, {self.dof})), got shape {q.shape}")
+        return np.ascontiguousarray(q.reshape(-1, self.dof)), batched
+
+    def _per_pose(self, fn: Any, pose: ArrayLike) -> np.ndarray:
+        q, batched = self._poses(pose)
+        out = fn(self._model, q)
+        return out if batched else out[0]
+
+    def cable_lengths(self, pose: ArrayLike) -> np.ndarray:
+        """Cable lengths l_i = |a_i - p - R b_i^p| (m): shape (m,), or (N, m) for N poses.
+
+        Examples
+        --------
+        >>> import cdpr
+        >>> r = cdpr.load_robot("rowc")
+        >>> r.cable_lengths(r.home_pose).round(4)
+        array([1.7633, 1.7633, 1.5916, 1.5916, 1.5916, 1.5916, 1.7633, 1.7633])
+        """
+        return self._per_pose(_core.cable_lengths, pose)
+
+    def cable_vectors(self, pose: ArrayLike) -> np.ndarray:
+        """Cable vectors L_i = a_i - p - b_i in F_b: shape (m, 3), or (N, m, 3)."""
+        return self._per_pose(_core.cable_vectors, pose)
+
+    def unit_vectors(self, pose: ArrayLike) -> np.ndarray:
+        """Unit vectors u_i = L_i / l_i (from the anchor towards the exit point): (m, 3) or (N, m, 3)."""
+        return self._per_pose(_core.unit_vectors, pose)
+
+    def cable_stiffness(self, pose: ArrayLike) -> np.ndarray:
+        """Cable stiffness k_i = E S / (l_i + l_extra,i) (N/m): (m,) or (N, m)."""
+        return self._per_pose(_core.cable_stiffness, pose)
+
+    def wrench_matrix(self, pose: ArrayLike) -> np.ndarray:
+        """Wrench matrix W, column i = [u_i; b_i x u_i] (pattern rows): (n, m) or (N, n, m)."""
+        return self._per_pose(_core.wrench_matrix, pose)
+
+    def gravity_wrench(self, pose: ArrayLike) -> np.ndarray:
+        """Gravity wrench w_g = [m g; c x m g], c = R c^p (pattern rows): (n,) or (N, n)."""
+        return self._per_pose(_core.gravity_wrench, pose)
+
+    def stiffness(self, pose: ArrayLike, tensions: ArrayLike, *, parts: bool = False) -> Any:
+        """Stiffness K = dw_e/dX = K_p + K_a + K_g (conventions.md), not symmetric in general.
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+        tensions : array_like, shape (m,) or (N, m)
+            Cable tensions (N); one set is used for every pose of a batch.
+        parts : bool
+            If True, return the tuple (K_p, K_a, K_g) instead of their sum.
+
+        Returns
+        -------
+        ndarray, shape (n, n) or (N, n, n), or a tuple of three of them.
+
+        Examples
+        --------
+        >>> import numpy as np, cdpr
+        >>> r = cdpr.load_robot("rowc")
+        >>> K = r.stiffness(r.home_pose, np.full(8, 100.0))
+        >>> K.shape, bool(K[0, 0] > K[1, 1])
+        ((6, 6), True)
+        """
+        q, batched = self._poses(pose)
+        t = np.asarray(tensions, dtype=float)
+        if t.ndim == 1:
+            t = np.broadcast_to(t, (q.shape[0], t.shape[0]))
+        if t.ndim != 2 or t.shape != (q.shape[0], self.n_cables):
+            raise ValueError(f"tensions: expected shape ({self.n_cables},) or ({q.shape[0]}, {self.n_cables}), "
+                             f"got {np.shape(tensions)}")
+        t = np.ascontiguousarray(t)
+        names = ("passive", "active", "gravity") if parts else ("total",)
+        out = [_core.stiffness(self._model, q, t, name) for name in names]
+        out = out if batched else [k[0] for k in out]
+        return tuple(out) if parts else out[0]
+
+    def feasible_polygon(self, pose: ArrayLike, wrench: ArrayLike) -> Any:
+        """Deprecated (removed in 0.3): use :func:`cdpr.feasible_polygon` ``(robot, pose, wrench)``."""
+        warnings.warn("Robot.feasible_polygon is deprecated: use cdpr.feasible_polygon(robot, pose, wrench)",
+                      DeprecationWarning, stacklevel=2)
+        from cdpr.tension.feasible import feasible_polygon  # deprecated path: the one import upwards
+
+        return feasible_polygon(self, pose, wrench)
+
+    def feasible_set(self, pose: ArrayLike, wrench: ArrayLike) -> Any:
+        """Deprecated (removed in 0.3): use :func:`cdpr.feasible_set` ``(robot, pose, wrench)``."""
+        warnings.warn("Robot.feasible_set is deprecated: use cdpr.feasible_set(robot, pose, wrench)",
+                      DeprecationWarning, stacklevel=2)
+        from cdpr.tension.feasible import feasible_set  # deprecated path: the one import upwards
+
+        return feasible_set(self, pose, wrench)
+
+    def forward_geometry(self, lengths: ArrayLike, guess: ArrayLike | None = None, *,
+                         max_iterations: int = 100, tolerance: float = 1e-13) -> ForwardGeometryResult:
+        """The pose whose cable lengths are ``lengths`` (Levenberg-Marquardt from ``guess``).
+
+        Parameters
+        ----------
+        lengths : array_like, shape (m,)
+        guess : array_like, shape (n,), optional
+            Initial pose (default: the home pose). The solution found is the one near the guess.
+
+        Returns
+        -------
+        ForwardGeometryResult
+            ``status`` is "ok" when the lengths are reproduced to 1e-9 m, else "not_converged".
+
+        Examples
+        --------
+        >>> import numpy as np, cdpr
+        >>> r = cdpr.load_robot("rowc")
+        >>> x = np.array([1.4, 0.3, 0.7, 0.05, -0.02, 0.1])
+        >>> res = r.forward_geometry(r.cable_lengths(x))
+        >>> res.status, bool(np.abs(res.pose - x).max() < 1e-9)
+        ('ok', True)
+        """
+        l = np.asarray(lengths, dtype=float)
+        if l.shape != (self.n_cables,):
+            raise ValueError(f"lengths: expected {self.n_cables} values, got shape {l.shape}")
+        g = self._spec.home_pose if guess is None else np.asarray(guess, dtype=float)
+        if g.shape != (self.dof,) or not np.all(np.isfinite(g)):
+            raise ValueError(f"guess: expected {self.dof} finite coordinates, got shape {g.shape}")
+        status, pose, iterations, residual, message = _core.forward_geometry(self._model, l, g, int(max_iterations),
+                                                                             float(tolerance))
+        if status == "invalid_input":
+            raise ValueError(f"forward geometry: {message}")
+        return ForwardGeometryResult(np.asarray(pose), status, iterations, residual, message)
+
+
+def load_robot(name_or_path: str | os.PathLike) -> Robot:
+    """Loads a shipped model by name (``"rowc"``, ``"cogiro"``, ...) or a robot YAML file by path.
+
+    Raises
+    ------
+    RobotFileError
+        If the name is unknown or the file is invalid (the message names the field).
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> cdpr.load_robot("rowc").n_cables
+    8
+    """
+    text = os.fspath(name_or_path)
+    path = Path(text)
+    if not path.suffix and not _exists(path):
+        path = MODELS_DIR / f"{text}.yaml"
+        if not _exists(path):
+            raise RobotFileError(f"unknown robot {shown(text)}: not a file, and not one of the shipped models "
+                                 f"({', '.join(shipped_models())})")
+    return Robot(read_robot_file(path))
+
+
+def _exists(path: Path) -> bool:
+    """Path.exists that answers False for a name the system cannot look up (too long, a NUL)."""
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False

@@ -1,0 +1,245 @@
+"""MuJoCo as a second plant: the same robot, integrated by MuJoCo, driven by the same C++
+controller (``cdpr._core.Controller``) one control tick at a time. ``simulate(plant="mujoco")``
+runs it; `mjcf` alone exports the robot as an MJCF model.
+
+The model:
+
+- the platform is a free body (mass, centre of mass, full inertia of the robot file);
+- each cable is a spatial tendon with a dead-band spring (no force below its unstrained length,
+  so it cannot push) and a damper;
+- each winch is a carriage on a slide joint behind the cable's exit point. The tendon runs
+  carriage -> exit point -> platform anchor, so moving the carriage by s away from the exit point
+  shortens the unstrained length by s, exactly as a drum turned by theta = s / r does
+  (l0 = l0_ref - r theta). The carriage's mass is the winch inertia seen at the cable, J / r^2;
+  its motor force is G tau / r and its viscous damping b / r^2.
+
+Where it differs from the built-in plant (``docs/simulation.md``): MuJoCo's tendon stiffness and
+damping are constants of the model, so k_i = E S / (l0_i + l_extra,i) and c_i = 2 zeta sqrt(k_i m)
+are refreshed once per control tick; the motor's speed limit is applied once per tick; Coulomb
+friction is MuJoCo's dry friction (``frictionloss``) instead of the tanh law; the cable damper:
+the built-in plant's tension is max(0, k e + c de/dt), while MuJoCo 3.14 and later treat a
+dead-band tendon as a cable and saturate its damper smoothly, k e + c de/dt x / sqrt(1 + x^2)
+with x = k e / (c |de/dt|) (never negative; the same to within c |de/dt| / (2 x^2)), and older
+MuJoCo applies c de/dt on both sides (a cable whose k e + c de/dt is negative pushes; the logged
+tensions are clamped either way); and MuJoCo's "Euler" integrator, used for
+``integrator="semi_implicit_euler"``, is MuJoCo's own semi-implicit scheme, not the built-in one.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import numpy as np
+
+from cdpr import _core
+from cdpr.model.pose import rotation_matrix
+from cdpr.model.robot import Robot
+
+__all__ = ["mjcf", "carriage_offset", "set_cable_stiffness"]
+
+
+def carriage_offset(robot: Robot) -> float:
+    """Distance (m) from a winch's carriage to its exit point at s = 0: more than any cable can
+    pay out (twice the frame's diameter plus 1 m), so that a carriage never reaches its exit
+    point."""
+    a = robot.exit_points
+    return float(2.0 * np.max(np.linalg.norm(a[:, None, :] - a[None, :, :], axis=2)) + 1.0)
+
+
+def _mujoco() -> Any:
+    try:
+        import mujoco
+    except ImportError as error:  # an optional dependency
+        raise ImportError("plant='mujoco' needs the mujoco package: pip install mujoco") from error
+    return mujoco
+
+
+def _vec(v: Any) -> str:
+    return " ".join(f"{x:.17g}" for x in np.ravel(v))
+
+
+def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch: Any | None,
+         integrator: str = "RK4") -> str:
+    """The robot as an MJCF model.
+
+    Parameters
+    ----------
+    robot : Robot
+        A 3R3T robot.
+    pose : array_like (6,)
+        The platform's pose in the model (its reference configuration).
+    l0_ref : array_like (m,)
+        Unstrained cable lengths with every carriage at s = 0.
+    dt : float
+        MuJoCo's time step.
+    winch : cdpr.WinchParameters or None
+        The winches (``robot.winch``), or None to lock them: the tendons then run from the exit
+        points, with no carriage.
+    integrator : str
+        MuJoCo's integrator ("RK4" or "Euler").
+
+    Returns
+    -------
+    str
+        The MJCF text. Tendon stiffness and damping are 1 and 0 in it:
+        set them with `set_cable_stiffness` after loading.
+
+    Examples
+    --------
+    >>> import numpy as np, cdpr
+    >>> from cdpr.sim.mujoco_plant import mjcf
+    >>> robot = cdpr.load_robot("rowc")
+    >>> xml = mjcf(robot, robot.home_pose, robot.cable_lengths(robot.home_pose), dt=2.5e-4, winch=None)
+    >>> xml.count("<spatial ")
+    8
+    """
+    if robot.motion_pattern != "3R3T":
+        raise ValueError(f"mjcf: only 3R3T robots, got {robot.motion_pattern}")
+    pose = np.asarray(pose, float)
+    l0_ref = np.asarray(l0_ref, float)
+    u = robot.unit_vectors(pose)  # (m, 3), from B_i towards A_i
+    q = _core.quaternion_from_rotation(rotation_matrix(pose))
+    I = robot.inertia
+    m = robot.n_cables
+    offset = carriage_offset(robot) if winch is not None else 0.0
+    parts = [f'<mujoco model="{robot.name}">',
+             f'<option timestep="{dt:.17g}" integrator="{integrator}" gravity="{_vec(robot.gravity)}"/>',
+             "<worldbody>"]
+    for i in range(m):
+        a = robot.exit_points[i]
+        parts.append(f'<site name="exit{i}" pos="{_vec(a)}"/>')
+        if winch is not None:
+            d = -u[i]  # from the exit point away from the platform
+            J = winch.drum_inertia + winch.gear_ratio**2 * winch.rotor_inertia
+            r = winch.drum_radius
+            parts.append(
+                f'<body name="carriage{i}" pos="{_vec(a + offset * d)}" gravcomp="1">'
+                f'<joint name="winch{i}" type="slide" axis="{_vec(d)}" damping="{winch.viscous_friction / r**2:.17g}" '
+                f'frictionloss="{winch.coulomb_friction / r:.17g}"/>'
+                f'<inertial pos="0 0 0" mass="{J / r**2:.17g}" diaginertia="1e-6 1e-6 1e-6"/>'
+                f'<site name="carriage_site{i}" pos="0 0 0"/></body>')
+    parts.append(f'<body name="platform" pos="{_vec(pose[:3])}" quat="{_vec(q)}"><freejoint/>'
+                 f'<inertial pos="{_vec(robot.com)}" mass="{robot.mass:.17g}" '
+                 f'fullinertia="{I[0, 0]:.17g} {I[1, 1]:.17g} {I[2, 2]:.17g} {I[0, 1]:.17g} {I[0, 2]:.17g} {I[1, 2]:.17g}"/>')
+    for i in range(m):
+        parts.append(f'<site name="anchor{i}" pos="{_vec(robot.anchor_points[i])}"/>')
+    parts.append("</body></worldbody><tendon>")
+    for i in range(m):
+        start = f'<site site="carriage_site{i}"/>' if winch is not None else ""
+        parts.append(f'<spatial name="cable{i}" springlength="0 {l0_ref[i] + offset:.17g}" stiffness="1" damping="0">'
+                     f'{start}<site site="exit{i}"/><site site="anchor{i}"/></spatial>')
+    parts.append("</tendon>")
+    if winch is not None:
+        parts.append("<actuator>" + "".join(f'<motor joint="winch{i}" gear="1"/>' for i in range(m)) + "</actuator>")
+    parts.append("</mujoco>")
+    return "".join(parts)
+
+
+def set_cable_stiffness(model: Any, data: Any, robot: Robot, l0_ref: np.ndarray, winch: Any | None,
+                        damping_ratio: float) -> np.ndarray:
+    """Sets k_i = E S / (l0_i + l_extra,i) and c_i = 2 zeta sqrt(k_i m) at the current carriage
+    positions (l0_i = l0_ref_i - s_i) and returns l0."""
+    s = data.qpos[:robot.n_cables] if winch is not None else np.zeros(robot.n_cables)
+    l0 = l0_ref - s
+    k = robot.ES / (l0 + robot.l_extra)
+    model.tendon_stiffness[:] = k
+    model.tendon_damping[:] = 2.0 * damping_ratio * np.sqrt(k * robot.mass)
+    return l0
+
+
+def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, settings: Any, external: Any,
+        progress: Callable[[float], None] | None = None) -> dict:
+    """The closed loop with MuJoCo as the plant; returns the same dictionary as ``_core.simulate``
+    (called by ``cdpr.simulate(plant="mujoco")``, which checks the arguments)."""
+    mujoco = _mujoco()
+    if robot.motion_pattern != "3R3T":
+        raise ValueError(f"plant='mujoco': only 3R3T robots, got {robot.motion_pattern}")
+    m, n = robot.n_cables, robot.dof
+    dt, rate = settings.dt, settings.control_rate
+    steps = int(round(1.0 / (rate * dt)))
+    locked = settings.plant.winches_locked
+    zeta = settings.plant.damping_ratio
+    winch = robot.winch
+    r, G = winch.drum_radius, winch.gear_ratio
+    ticks = len(X)
+
+    # The built-in simulator's start: at rest at X[0], holding the TDA's tensions for the wrench at t = 0.
+    start = _core.start_at_rest(robot.core, settings, external, X[0])
+    if start["status"] != "ok":
+        return {"status": start["status"], "message": f"{start['status']}: {start['message']}"}
+    tensions0, l0_ref = start["tensions"], start["l0_ref"]
+    model = mujoco.MjModel.from_xml_string(mjcf(robot, X[0], l0_ref, dt=dt, winch=None if locked else winch,
+                                                integrator="RK4" if settings.integrator == "rk4" else "Euler"))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    platform = model.body("platform").id
+    nw = 0 if locked else m  # carriage coordinates come first in qpos and qvel
+    offset = 0.0 if locked else carriage_offset(robot)
+    controller = _core.Controller(robot.core, settings)
+    winches = _core.Winches(robot.core)
+    controller.reset(X[0], tensions0)
+
+    out = {k: np.zeros((ticks, m)) for k in ("tensions", "tensions_cmd", "l0", "motor_torque")}
+    out.update({k: np.zeros((ticks, n)) for k in ("pose", "pose_desired", "pose_measured")})
+    out["time"] = np.arange(ticks) / rate
+    for key in ("slack", "saturated", "speed_limited"):
+        out[key] = np.zeros((ticks, m), dtype=int)
+    out["fk_failed_at"] = np.zeros(ticks, dtype=int)
+    status_log = []
+    events = {"tda_infeasible": 0, "tda_failed": 0, "slack_ticks": 0, "fk_failed": 0, "saturated_ticks": 0}
+    com_offset = bool(np.any(robot.com != 0.0))
+    for k in range(ticks):
+        # mj_step leaves the derived quantities (xmat, tendon lengths and velocities) at its last
+        # stage: recompute them at the state it reached.
+        mujoco.mj_forward(model, data)
+        l0 = set_cable_stiffness(model, data, robot, l0_ref, None if locked else winch, zeta)
+        theta = data.qpos[:nw] / r if nw else np.zeros(m)
+        theta_dot = data.qvel[:nw] / r if nw else np.zeros(m)
+        p = data.qpos[nw:nw + 3].copy()
+        quat = data.qpos[nw + 3:nw + 7].copy()
+        R = data.xmat[platform].reshape(3, 3).copy()
+        v = data.qvel[nw:nw + 3].copy()
+        w = R @ data.qvel[nw + 3:nw + 6]  # MuJoCo's free-joint angular velocity is in the body frame
+        pose = np.concatenate((p, _core.rpy_from_rotation(R)))  # MuJoCo's R is orthonormal
+        result = controller.update(l0, theta_dot, pose, np.concatenate((v, w)), X[k], twist[k], twist_rate[k])
+        if result["status"] == "infeasible":
+            events["tda_infeasible"] += 1
+        elif result["status"] != "ok":
+            events["tda_failed"] += 1
+        events["fk_failed"] += int(result["fk_failed"])
+        out["fk_failed_at"][k] = int(result["fk_failed"])
+        applied = winches.applied_torques(theta_dot, result["tau"])
+        beyond = np.abs(result["tau"]) > winch.torque_limit  # the simulator's rules (simulation.cpp)
+        held = np.where(beyond, np.copysign(winch.torque_limit, result["tau"]), result["tau"])
+        out["saturated"][k], out["speed_limited"][k] = beyond, applied != held
+        events["saturated_ticks"] += int(beyond.any())
+        # Cable tensions: the dead-band spring plus the damper, as MuJoCo applies them.
+        stretch = np.maximum(0.0, data.ten_length - (l0_ref + offset))
+        t = model.tendon_stiffness * stretch + model.tendon_damping * data.ten_velocity
+        t = np.where(stretch > 0.0, np.maximum(t, 0.0), 0.0)
+        out["pose"][k], out["pose_desired"][k], out["pose_measured"][k] = pose, X[k], result["pose_measured"]
+        out["tensions"][k], out["tensions_cmd"][k], out["l0"][k], out["motor_torque"][k] = t, result["tensions"], l0, applied
+        out["slack"][k] = t <= 0.0
+        events["slack_ticks"] += int(np.any(t <= 0.0))
+        status_log.append(result["status"])
+        # External wrench (at P, held over the tick), applied by MuJoCo at the centre of mass.
+        state = np.concatenate((p, quat, v, w, theta, theta_dot))
+        we = _core.external_wrench_at(external, float(out["time"][k]), state)
+        data.xfrc_applied[platform, :3] = we[:3]
+        if com_offset:
+            c, f = R @ robot.com, we[:3]
+            we = we.copy()
+            we[3:] -= (c[1] * f[2] - c[2] * f[1], c[2] * f[0] - c[0] * f[2], c[0] * f[1] - c[1] * f[0])  # c x F
+        data.xfrc_applied[platform, 3:] = we[3:]
+        if nw:
+            data.ctrl[:] = G * applied / r  # the motor force on the carriage
+        for _ in range(steps):
+            mujoco.mj_step(model, data)
+        if not np.all(np.isfinite(data.qpos)):
+            return {"status": "not_converged", "message": "not converged: MuJoCo's state stopped being finite"}
+        if progress is not None and ((k + 1) % 500 == 0 or k + 1 == ticks):
+            progress((k + 1) / ticks)
+    out.update(events)
+    out["status"], out["message"] = "ok", ""
+    out["tda_status"] = status_log
+    return out

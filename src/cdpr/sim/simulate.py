@@ -1,0 +1,341 @@
+"""Closed-loop simulation of a CDPR (the seed's Fig. 3): PD + dynamic feedforward, the tension
+distribution in the loop, torque-controlled winches, elastic cables, a rigid platform. The loop
+and the integrator run in C++ (cpp/include/cdpr/sim/); this module sets them up.
+
+>>> import numpy as np, cdpr
+>>> robot = cdpr.load_robot("rowc")
+>>> traj = cdpr.trajectory.hold(robot.home_pose, 0.2)
+>>> res = cdpr.simulate(robot, traj, wrench=cdpr.ExternalWrench.water_jet(12.5))
+>>> res.time.shape, bool(res.events["tda_infeasible"] == 0)
+((200,), True)
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Any, Callable, Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cdpr import _core
+
+from cdpr._checks import vector
+from cdpr.model.patterns import default_direction, pattern_wrench, rows
+from cdpr.model.robot import Robot
+from cdpr.sim import mujoco_plant
+from cdpr.sim.external import ExternalWrench
+from cdpr.sim.faults import Fault, _faults_spec
+from cdpr.sim.path_check import check_path
+from cdpr.sim.result import SimulationResult, event_log
+from cdpr.sim.trajectory import Trajectory
+from cdpr.tension.solve import _with_words, tda_settings
+
+__all__ = ["SimulationWarning", "InfeasiblePathError", "default_gains", "simulation_settings", "simulate", "settle"]
+
+
+class SimulationWarning(UserWarning):
+    """A run that does not do what was asked: an infeasible stretch of path, motors that cannot
+    give the commanded tensions, TDA failures."""
+
+
+class InfeasiblePathError(ValueError):
+    """A trajectory the robot cannot follow (``simulate(on_infeasible_path="raise")``);
+    ``reasons`` lists why (the stretches outside the workspace, beyond the winches)."""
+
+    def __init__(self, message: str, reasons: Sequence[str]):
+        super().__init__(message)
+        self.reasons = tuple(reasons)
+
+
+
+
+def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
+                  rotation_bandwidth: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Diagonal PD gains placing each axis at a bandwidth omega (rad/s) with damping ratio
+    ``damping`` on the rigid platform: kp = I omega^2, kd = 2 zeta I omega, with I the mass
+    (translations, omega = ``bandwidth``) or the principal inertia (rotations, omega =
+    ``rotation_bandwidth``, default 3 x ``bandwidth``: a small platform inertia would otherwise
+    give rotational gains too weak against the moments that cable tension errors make).
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> kp, kd = cdpr.default_gains(cdpr.load_robot("rowc"))
+    >>> float(kp[1]), float(kd[1])
+    (1875.0, 150.0)
+    """
+    w_rot = 3.0 * bandwidth if rotation_bandwidth is None else rotation_bandwidth
+    inertia = np.r_[np.full(3, robot.mass), np.maximum(np.diag(robot.inertia), 1e-6)]
+    omega = np.r_[np.full(3, bandwidth), np.full(3, w_rot)]
+    keep = rows(robot.motion_pattern)
+    return (inertia * omega**2)[keep], (2 * damping * inertia * omega)[keep]
+
+
+def simulation_settings(robot: Robot, *, method: str, kp: ArrayLike | None, kd: ArrayLike | None, feedback: str,
+                        control_rate: float, friction_compensation: bool, nominal_wrench: np.ndarray,
+                        **tda_options: Any) -> Any:
+    """The C++ core's ``SimulationSettings`` with the controller's part set and checked (its
+    gains, feedback, control rate, method and TDA settings): default gains, and for SOTDA dw_e
+    defaulting to the nominal external wrench, or, when that is zero, to 1 N along ``direction``
+    (default: the pattern's lateral axis, :mod:`cdpr.patterns`). The plant's part (dt,
+    integrator, damping, faults) is the caller's."""
+    n = robot.dof
+    if feedback not in ("encoders", "true_pose"):
+        raise ValueError(f"feedback: expected 'encoders' or 'true_pose', got {feedback!r}")
+    if not (control_rate > 0 and math.isfinite(control_rate)):
+        raise ValueError(f"control_rate: expected a finite number > 0 (Hz), got {control_rate}")
+    gp, gd = default_gains(robot)
+    kp = gp if kp is None else vector(kp, "kp")
+    kd = gd if kd is None else vector(kd, "kd")
+    if kp.shape != (n,) or kd.shape != (n,):
+        raise ValueError(f"kp, kd: expected {n} gains each (one per coordinate of {robot.motion_pattern})")
+    tda_options = _with_words(tda_options)
+    if method == "sotda" and tda_options.get("small_wrench") is None:
+        nominal = np.asarray(nominal_wrench, float)[rows(robot.motion_pattern)]
+        if np.abs(nominal).max() > 0:
+            tda_options["small_wrench"] = nominal
+        else:
+            d = tda_options.get("direction")
+            d = default_direction(robot.motion_pattern) if d is None else vector(d, "direction", 3)
+            if not np.abs(d).max() > 0:
+                raise ValueError("direction: must be a non-zero vector (omit it for the default)")
+            d = d / np.abs(d).max()
+            tda_options["small_wrench"] = pattern_wrench(robot.motion_pattern, np.r_[d / np.linalg.norm(d), 0, 0, 0],
+                                                         "direction")
+    settings = _core.SimulationSettings()
+    settings.tda = tda_settings(robot, method, **tda_options)
+    settings.method = method
+    settings.control_rate = float(control_rate)
+    settings.controller.kp, settings.controller.kd = kp, kd
+    settings.controller.feedback = feedback
+    settings.controller.friction_compensation = bool(friction_compensation)
+    return settings
+
+
+def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Twist [v; w] and its rate [a; alpha] (pattern rows) from pose-coordinate derivatives.
+
+    For R = Rz(psi) Ry(theta) Rx(phi), w = E(rpy) rpy_dot with E's columns
+    e_phi = [c_psi c_theta, s_psi c_theta, -s_theta], e_theta = [-s_psi, c_psi, 0], e_psi = z, and
+    alpha = E rpy_ddot + E_dot rpy_dot; written out per component (no (N, 3, 3) arrays).
+    """
+    if pattern != "3R3T":
+        return Xd, Xdd  # translations and the planar rotation angle are their own screw coordinates
+    if not (Xd[:, 3:].any() or Xdd[:, 3:].any()):
+        return Xd, Xdd  # the angles at rest: w = E rpy_dot = 0 and alpha = 0, whatever the angles
+    th, ps = X[:, 4], X[:, 5]
+    fd, thd, psd = Xd[:, 3], Xd[:, 4], Xd[:, 5]
+    fdd, thdd, psdd = Xdd[:, 3], Xdd[:, 4], Xdd[:, 5]
+    ct, st, cp, sp = np.cos(th), np.sin(th), np.cos(ps), np.sin(ps)
+    twist = np.empty_like(Xd)
+    rate = np.empty_like(Xdd)
+    twist[:, :3] = Xd[:, :3]
+    rate[:, :3] = Xdd[:, :3]
+    twist[:, 3] = cp * ct * fd - sp * thd
+    twist[:, 4] = sp * ct * fd + cp * thd
+    twist[:, 5] = -st * fd + psd
+    # d/dt of e_phi = [-s_psi c_theta psi_dot - c_psi s_theta theta_dot,
+    #                  c_psi c_theta psi_dot - s_psi s_theta theta_dot, -c_theta theta_dot],
+    # d/dt of e_theta = [-c_psi psi_dot, -s_psi psi_dot, 0]
+    rate[:, 3] = cp * ct * fdd - sp * thdd + (-sp * ct * psd - cp * st * thd) * fd - cp * psd * thd
+    rate[:, 4] = sp * ct * fdd + cp * thdd + (cp * ct * psd - sp * st * thd) * fd - sp * psd * thd
+    rate[:, 5] = -st * fdd + psdd - ct * thd * fd
+    return twist, rate
+
+
+def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | ArrayLike | None = None,
+             method: str = "sotda", nu: float | None = None, feedback: str = "encoders", control_rate: float = 1000.0,
+             dt: float = 2.5e-4, plant: str = "builtin", kp: ArrayLike | None = None, kd: ArrayLike | None = None,
+             damping_ratio: float = 0.05, winches_locked: bool = False, integrator: str = "rk4",
+             friction_compensation: bool = False, faults: Sequence[Fault] = (), on_infeasible_path: str = "raise",
+             progress: Callable[[float], None] | None = None, **tda_options: Any) -> SimulationResult:
+    """Simulates the closed loop along ``trajectory``.
+
+    Parameters
+    ----------
+    robot : Robot
+        Its winches (``robot.winch``) are the plant's and the controller's.
+    trajectory : cdpr.trajectory.Trajectory
+        Desired poses in the pattern's coordinates (``hold``, ``line``, ``waypoints``).
+    wrench : ExternalWrench, array_like (constant), or None
+        The external wrench w_e (``external_wrench`` before 0.2: deprecated, removed in 0.3).
+        A wrench by the rule of :mod:`cdpr.patterns`: n values in the pattern's coordinates, or 6
+        in F_b with zeros where the pattern cannot take them.
+    method : str
+        The TDA in the loop (any of ``cdpr.METHODS``).
+    nu : float, optional
+        SOTDA's blend coefficient (default 0); an error for another method. SOTDA's ``small_wrench``
+        defaults to the external wrench's nominal value (or 1 N along ``direction``, by default
+        the pattern's lateral axis).
+    feedback : {"encoders", "true_pose"}
+        Encoders: the pose from forward geometry of the winch lengths (stretch unseen).
+    control_rate, dt : float
+        Control rate (Hz) and integration step (s); 1 / (control_rate dt) must be a whole number.
+    kp, kd : array_like (n,), optional
+        Diagonal PD gains (default: :func:`default_gains`).
+    plant : {"builtin", "mujoco"}
+        The C++ plant, or MuJoCo (3R3T robots; the mujoco package is needed) driven by the same
+        C++ controller one tick at a time (:mod:`cdpr.sim.mujoco_plant` says how it differs).
+    damping_ratio : float
+        Cable damping ratio zeta (c_i = 2 zeta sqrt(k_i m)), default 0.05. With no damping at all,
+        the torque-driven winch and the stiff cable form an undamped resonance (~100 rad/s for
+        ROWC) that the PD loop can excite.
+    integrator : {"rk4", "semi_implicit_euler"}
+    faults : sequence of Fault
+        Faults to inject (built-in plant): a cable snapping, an encoder freezing.
+    on_infeasible_path : {"raise", "warn"}
+        Before running, the trajectory is checked at every tick (:func:`check_path`): where no
+        tensions within the limits (or within what the winches give) hold the platform on it,
+        "raise" (default) raises ValueError, "warn" runs anyway with a :class:`SimulationWarning`.
+    progress : callable, optional
+        Called with the fraction done (0..1) every 500 control ticks and at the end.
+    **tda_options
+        Options of the method (``mode``, ``direction``, ``small_wrench``, ...; see :func:`cdpr.solve`).
+
+    Returns
+    -------
+    SimulationResult
+        Logs at the control ticks; ``events`` counts, ``event_log`` lists each event (kind, cable,
+        start and end times), ``summary()`` says what happened. A run whose motors saturate or
+        whose TDA fails also gives a :class:`SimulationWarning`.
+
+    Raises
+    ------
+    InfeasiblePathError
+        A trajectory the robot cannot follow, with ``on_infeasible_path="raise"`` (a ValueError).
+    ValueError
+        For a bad argument (named), a trajectory shorter than half a control tick, or when the
+        simulation cannot start or diverges.
+    """
+    if plant not in ("builtin", "mujoco"):
+        raise ValueError(f"plant: expected 'builtin' or 'mujoco', got {plant!r}")
+    if plant == "mujoco" and robot.motion_pattern != "3R3T":
+        raise ValueError(f"plant='mujoco': only 3R3T robots, got {robot.motion_pattern}")
+    if plant == "mujoco" and faults:
+        raise ValueError("faults: the MuJoCo plant does not inject faults; use plant='builtin'")
+    if on_infeasible_path not in ("raise", "warn"):
+        raise ValueError(f"on_infeasible_path: expected 'raise' or 'warn', got {on_infeasible_path!r}")
+    if integrator not in ("rk4", "semi_implicit_euler"):
+        raise ValueError(f"integrator: expected 'rk4' or 'semi_implicit_euler', got {integrator!r}")
+    if not (dt > 0 and math.isfinite(dt) and control_rate > 0 and math.isfinite(control_rate)):
+        raise ValueError(f"dt and control_rate: expected finite numbers > 0, got {dt}, {control_rate}")
+    if not (damping_ratio >= 0 and math.isfinite(damping_ratio)):
+        raise ValueError(f"damping_ratio: expected a finite number >= 0, got {damping_ratio}")
+    steps = 1.0 / (control_rate * dt)
+    if abs(steps - round(steps)) > 1e-9 * steps or round(steps) < 1:
+        raise ValueError(f"dt: 1 / (control_rate dt) = {steps:g} must be a whole number of steps per tick")
+    if "external_wrench" in tda_options:
+        warnings.warn("simulate(external_wrench=...) is deprecated (removed in 0.3): use wrench=", DeprecationWarning,
+                      stacklevel=2)
+        if wrench is not None:
+            raise ValueError("wrench: given twice (as wrench and as the deprecated external_wrench)")
+        wrench = tda_options.pop("external_wrench")
+    if wrench is None:
+        ext = ExternalWrench()
+    elif isinstance(wrench, ExternalWrench):
+        ext = wrench
+    else:
+        ext = ExternalWrench.constant(wrench)
+    external = ext.resolve(robot.motion_pattern)
+    fault_spec = _faults_spec(robot, faults)
+    n = robot.dof
+    if nu is not None:
+        tda_options["nu"] = nu  # an error below for a method without nu
+    settings = simulation_settings(robot, method=method, kp=kp, kd=kd, feedback=feedback, control_rate=control_rate,
+                                   friction_compensation=friction_compensation,
+                                   nominal_wrench=ext.nominal(robot.motion_pattern), **tda_options)
+    ticks = int(round(trajectory.duration * control_rate))
+    if ticks < 1:
+        raise ValueError(f"trajectory: its duration {trajectory.duration:g} s is shorter than half a control tick "
+                         f"(1 / control_rate = {1 / control_rate:g} s)")
+    times = np.arange(ticks) / control_rate
+    X, Xd, Xdd = trajectory.sample(times)
+    if X.shape[1] != n:
+        raise ValueError(f"trajectory: {X.shape[1]} coordinates, robot {robot.name} ({robot.motion_pattern}) has {n}")
+    twist, twist_rate = _twists(robot.motion_pattern, X, Xd, Xdd)
+    path = check_path(robot, X, twist, twist_rate, times, ext)
+    if not path.ok:
+        text = f"trajectory: robot {robot.name} cannot follow it: " + "; ".join(path.reasons)
+        if on_infeasible_path == "raise":
+            raise InfeasiblePathError(text + " (on_infeasible_path='warn' runs it anyway)", path.reasons)
+        warnings.warn(text, SimulationWarning, stacklevel=2)
+    settings.dt, settings.integrator = float(dt), integrator
+    settings.plant.damping_ratio, settings.plant.winches_locked = float(damping_ratio), bool(winches_locked)
+    settings.faults = fault_spec
+    if plant == "mujoco":
+        out = mujoco_plant.run(robot, X, twist, twist_rate, settings, external, progress)
+    else:
+        if progress is not None:
+            settings.progress = progress
+        out = _core.simulate(robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist),
+                             np.ascontiguousarray(twist_rate), settings, external)
+    if out["status"] != "ok":
+        raise ValueError(f"simulation: {out['message']}")
+    for key in ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "motor_torque"):
+        out[key] = _read_only(out[key])  # owned here: SimulationResult keeps them without a copy
+    tda_status = _read_only(_status_names(out))
+    log = event_log(out["time"], slack=out["slack"], saturated=out["saturated"], speed_limited=out["speed_limited"],
+                    tda_status=tda_status, fk_failed=out["fk_failed_at"], faults=faults)
+    events = {"tda_infeasible": out["tda_infeasible"], "tda_failed": out["tda_failed"],
+              "slack_ticks": out["slack_ticks"], "fk_failed": out["fk_failed"], "saturated_ticks": out["saturated_ticks"],
+              "speed_limited_ticks": int(np.any(out["speed_limited"], axis=1).sum()),
+              "path_infeasible_samples": int(path.infeasible.sum()),
+              "path_beyond_winches_samples": int(path.beyond_winches.sum())}
+    meta = {"robot": robot.name, "motion_pattern": robot.motion_pattern, "method": method,
+            "nu": float(tda_options.get("nu") or 0.0), "dt": float(dt), "control_rate": float(control_rate),
+            "feedback": feedback, "plant": plant, "cable_names": list(robot.cable_names), "t_min": robot.t_min.tolist(),
+            "t_max": robot.t_max.tolist(), "max_motor_tension": robot.winch.max_tension, "path_check": path.reasons}
+    res = SimulationResult(time=out["time"], pose=out["pose"], pose_desired=out["pose_desired"],
+                           pose_measured=out["pose_measured"], tensions=out["tensions"], tensions_cmd=out["tensions_cmd"],
+                           l0=out["l0"], motor_torque=out["motor_torque"], slack=out["slack"].astype(bool),
+                           tda_status=tda_status, events=events, meta=meta, event_log=log)
+    problems = res.problems()
+    if problems:
+        warnings.warn(f"simulation of {robot.name}: " + "; ".join(problems), SimulationWarning, stacklevel=2)
+    return res
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a = np.asarray(a)
+    a.setflags(write=False)
+    return a
+
+
+def _status_names(out: dict) -> np.ndarray:
+    """The per-tick TDA statuses as names (the C++ loop returns codes and the names)."""
+    if "status_names" in out:
+        return np.asarray(out["status_names"])[np.asarray(out["tda_status"])]
+    return np.asarray(out["tda_status"])
+
+
+def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike, *, duration: float = 5.0,
+           dt: float = 2.5e-4, damping_ratio: float = 0.5) -> np.ndarray:
+    """The pose where the platform comes to rest with the winches locked at the unstrained
+    lengths that give ``tensions`` at ``pose``, under a constant external ``wrench`` (pattern
+    coordinates), after ``duration`` s of damped motion (cable damping ratio ``damping_ratio``: it
+    changes how fast the platform comes to rest, not where).
+
+    Examples
+    --------
+    >>> import numpy as np, cdpr
+    >>> robot = cdpr.load_robot("rowc")
+    >>> t = cdpr.solve(robot, robot.home_pose, np.zeros(6), "barycenter").tensions
+    >>> x = cdpr.settle(robot, robot.home_pose, t, [0, 30, 0, 0, 0, 0], duration=2.0)
+    >>> bool(0.005 < x[1] - robot.home_pose[1] < 0.03)
+    True
+    """
+    q = vector(pose, "pose", robot.dof)
+    t = vector(tensions, "tensions", robot.n_cables)
+    w = pattern_wrench(robot.motion_pattern, wrench, "wrench")
+    for name, value in (("duration", duration), ("dt", dt), ("damping_ratio", damping_ratio)):
+        if not (math.isfinite(value) and (value >= 0 if name == "damping_ratio" else value > 0)):
+            raise ValueError(f"{name}: expected a finite number {'>= 0' if name == 'damping_ratio' else '> 0'}, got {value}")
+    status, settled = _core.settle(robot.core, q, t, w, float(duration), float(dt), float(damping_ratio))
+    if status == "singular":
+        raise ValueError("settle: a cable has zero length at the pose")
+    if status != "ok":
+        raise ValueError(f"settle: the motion did not stay finite ({status}); a tension beyond E S, or a platform "
+                         "that falls out of its cables' reach")
+    return np.asarray(settled)

@@ -1,0 +1,349 @@
+"""Tension distribution from Python: every TDA method of the C++ core (the feasible set is
+:mod:`cdpr.tension.feasible`).
+
+``solve(robot, pose, wrench, method="sotda", **options)`` is the one-call form;
+``TensionDistribution(robot)`` keeps the solver's buffers between calls and solves along a path
+without a Python loop (``solve_path``). ``wrench`` is the external wrench w_e; gravity is added
+from the robot file, and the problem solved is W t = f, f = -(w_e + w_g), t_min <= t <= t_max.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cdpr import _core
+from cdpr.model.patterns import pattern_wrench
+from cdpr.model.robot import Robot
+from cdpr._checks import shown, vector
+from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
+
+__all__ = ["METHODS", "SOTDA_MODES", "STATUSES", "FEASIBILITY_TOLERANCE", "TdaSolution", "SotdaCandidates",
+           "FeasibleSet", "TensionDistribution", "solve", "tda_settings", "feasible_set", "feasible_polygon", "method_options"]
+
+# The method table of the C++ core (tda/tension_distribution.hpp): names, and each method's options.
+METHODS: tuple[str, ...] = tuple(_core.METHODS)
+SOTDA_MODES: tuple[str, ...] = tuple(_core.SOTDA_MODES)
+STATUSES: tuple[str, ...] = tuple(_core.STATUSES)  # by status code (solve_path returns codes)
+# Tensions beyond no limit by more than this times max(1 N, |t_min|, |t_max|) are feasible (tda/tda.hpp).
+FEASIBILITY_TOLERANCE: float = float(_core.FEASIBILITY_TOLERANCE)
+_INT_MAX = 2**31 - 1  # integer options are C++ ints
+# Python's words for the options the C++ settings name by a paper symbol (the one place they map).
+_OPTION_WORDS = {"dwe": "small_wrench"}
+_CORE_NAMES = {word: symbol for symbol, word in _OPTION_WORDS.items()}
+
+
+def method_options(method: str) -> tuple[str, ...]:
+    """The options ``method`` takes (the fields of its C++ settings struct), e.g. ``('p',
+    'max_iterations', 'tolerance')`` for "gradient".
+
+    Raises
+    ------
+    ValueError
+        For an unknown method.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method: unknown method {method!r} (expected one of {', '.join(METHODS)})")
+    return tuple(_OPTION_WORDS.get(name, name) for name in _core.METHOD_OPTIONS[method][1])
+
+
+def _with_words(options: dict[str, Any]) -> dict[str, Any]:
+    """``options`` with the deprecated symbol names (``dwe``) replaced by their words, warning."""
+    out = dict(options)
+    for symbol, word in _OPTION_WORDS.items():
+        if symbol in out:
+            warnings.warn(f"option {symbol!r} is deprecated (removed in 0.3): use {word!r}", DeprecationWarning,
+                          stacklevel=4)
+            if word in out:
+                raise ValueError(f"{word}: given twice (as {word!r} and as the deprecated {symbol!r})")
+            out[word] = out.pop(symbol)
+    return out
+
+
+def _deprecated(old: str, new: str) -> property:
+    """A field's old name, read-only, with a DeprecationWarning (removed in 0.3)."""
+    def get(self: Any) -> Any:
+        warnings.warn(f"{type(self).__name__}.{old} is deprecated (removed in 0.3): use .{new}", DeprecationWarning,
+                      stacklevel=2)
+        return getattr(self, new)
+    return property(get, doc=f"Deprecated: {new}.")
+
+
+@dataclass(frozen=True)
+class SotdaCandidates:
+    """The candidates SOTDA evaluated: their points lam of the feasible set (k, r), tensions
+    (k, m) and directional displacements d^T dp (k,) in m."""
+
+    points: np.ndarray
+    tensions: np.ndarray
+    directional_displacements: np.ndarray
+    chosen: int  # index of the stiffness-oriented solution
+
+    lam = _deprecated("lam", "points")
+    dpd = _deprecated("dpd", "directional_displacements")
+
+
+@dataclass(frozen=True)
+class TdaSolution:
+    """Result of :func:`solve`.
+
+    ``tensions`` are the method's tensions (for SOTDA the intermediate solution t_IS);
+    ``status`` is "ok", "infeasible" (then ``tensions`` are the least-violating ones the method
+    gives; for the heuristic methods closed_form, improved_closed_form, puncture and gradient it
+    means their point is outside the limits, not that no feasible set exists), "singular" (then
+    ``tensions`` are zero) or "not_converged"; ``message`` says why whenever the status is not
+    "ok". Bad input (shapes, non-finite numbers, options out of range) raises ValueError instead.
+    ``residual`` is |W t - f| and ``bound_violation`` the largest excess over a tension limit (N).
+    """
+
+    method: str
+    status: str
+    tensions: np.ndarray
+    residual: float
+    bound_violation: float
+    iterations: int
+    message: str = ""  # why the status is not "ok" ("" when it is)
+    # SOTDA only (None otherwise): SO, IS and barycenter tensions and displacements dX = K^-1 dw_e.
+    tensions_so: np.ndarray | None = None
+    tensions_is: np.ndarray | None = None
+    tensions_bary: np.ndarray | None = None
+    displacement: np.ndarray | None = None  # dX at t_IS (pattern coordinates, m and rad)
+    displacement_so: np.ndarray | None = None
+    displacement_bary: np.ndarray | None = None
+    directional_displacement: float | None = None  # d^T dp at t_IS (m): the displacement along d
+    directional_displacement_so: float | None = None
+    directional_displacement_bary: float | None = None
+    point_so: np.ndarray | None = None  # lam of the SO, IS and barycenter points (t = t0 + N lam)
+    point_is: np.ndarray | None = None
+    point_bary: np.ndarray | None = None
+    candidates: SotdaCandidates | None = None
+    fallback_used: bool | None = None  # "vertices" mode found no vertex with a cable at t_max
+    direction: np.ndarray | None = None  # the unit direction d used (F_b)
+    margin: float | None = None  # optimally_safe only: distance to the nearest limit (N)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    dpd = _deprecated("dpd", "directional_displacement")
+    dpd_so = _deprecated("dpd_so", "directional_displacement_so")
+    dpd_bary = _deprecated("dpd_bary", "directional_displacement_bary")
+    lam_so = _deprecated("lam_so", "point_so")
+    lam_is = _deprecated("lam_is", "point_is")
+    lam_bary = _deprecated("lam_bary", "point_bary")
+
+
+class TensionDistribution:
+    """A tension distribution solver for one robot, its buffers allocated once.
+
+    Examples
+    --------
+    >>> import numpy as np, cdpr
+    >>> robot = cdpr.load_robot("rowc")
+    >>> tda = cdpr.TensionDistribution(robot)
+    >>> sol = tda.solve(robot.home_pose, [0, 50, 0, 0, 0, 0], method="sotda", nu=1.0)
+    >>> sol.status, np.round(sol.tensions[[3, 4]], 6)
+    ('ok', array([200., 200.]))
+    """
+
+    def __init__(self, robot: Robot, *, sotda_capacity: int = 2601):
+        self.robot = robot
+        self._tda = _core.TensionDistribution(robot.core, int(sotda_capacity))
+
+    def _settings(self, method: str, options: dict[str, Any]) -> Any:
+        """The C++ settings of ``method`` with ``options`` set (names and shapes checked here,
+        ranges by the core at the solve)."""
+        options = _with_words(options)
+        allowed = method_options(method)
+        group = _core.METHOD_OPTIONS[method][0]
+        unknown = sorted(set(options) - set(allowed))
+        if unknown:
+            raise ValueError(f"{method}: unknown option(s) {', '.join(map(repr, unknown))} "
+                             f"(allowed: {', '.join(allowed) or 'none'})")
+        settings = _core.TdaSettings()
+        if not group:
+            return settings
+        sub = getattr(settings, group)
+        for key, value in options.items():
+            if value is None:
+                continue  # the default
+            if key == "direction":
+                value = vector(value, "direction", 3)
+                if not np.abs(value).max() > 0:
+                    raise ValueError("direction: must be a non-zero vector (omit it for the default: dw_e's force)")
+            elif key == "small_wrench":
+                value = pattern_wrench(self.robot.motion_pattern, value, "small_wrench")
+            elif key == "t_ref":
+                value = vector(value, key, self.robot.n_cables)
+            elif key == "mode":
+                if value not in SOTDA_MODES:
+                    raise ValueError(f"mode: unknown SOTDA mode {shown(value)} (expected one of {', '.join(SOTDA_MODES)})")
+            elif key in ("grid", "max_iterations"):  # a C++ int
+                if (isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating))
+                        or not float(value).is_integer() or not 1 <= value <= _INT_MAX):
+                    raise ValueError(f"{key}: expected an integer from 1 to {_INT_MAX}, got {shown(value)}")
+                value = int(value)
+            elif key == "use_improved_closed_form":
+                if not isinstance(value, (bool, np.bool_)):
+                    raise ValueError(f"{key}: expected True or False, got {shown(value)}")
+                value = bool(value)
+            else:
+                try:
+                    value = float(value)
+                except (TypeError, ValueError):
+                    raise ValueError(f"{key}: expected a number, got {shown(value)}") from None
+            setattr(sub, _CORE_NAMES.get(key, key), value)
+        setattr(settings, group, sub)
+        return settings
+
+    def checked_settings(self, method: str, options: dict[str, Any]) -> Any:
+        """The C++ settings of ``method`` with ``options``, every value checked now (the core
+        checks ranges when it solves: one solve at the home pose lets it), for a caller that
+        solves later (the simulator's controller).
+
+        Raises
+        ------
+        ValueError
+            For an unknown option or a value out of range, named.
+        """
+        settings = self._settings(method, options)
+        probe = self._tda.solve(method, self.robot.home_pose, np.zeros(self.robot.dof), settings)
+        self._raise_invalid(method, probe)
+        return settings
+
+
+    def _raise_invalid(self, method: str, d: dict) -> None:
+        # The inputs are checked here before the core sees them, so an invalid_input from it is an
+        # option out of range (or a method this robot cannot use): an error, named by the core.
+        if d["status"] == "invalid_input":
+            raise ValueError(f"{method}: {d['message']}")
+
+    def solve(self, pose: ArrayLike, wrench: ArrayLike, method: str = "sotda", **options: Any) -> TdaSolution:
+        """Cable tensions that hold the platform at ``pose`` under the external wrench ``wrench``.
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,)
+        wrench : array_like, shape (n,) or (6,)
+            External wrench w_e: n values in the pattern's coordinates, or 6 in F_b with zeros
+            where the pattern cannot take them (:mod:`cdpr.patterns`). Gravity is added from the
+            robot.
+        method : str
+            One of ``METHODS``.
+        **options
+            SOTDA: ``nu`` (in [0, 1], default 0), ``direction`` (3-vector in F_b; default: the
+            direction of dw_e's force, and where dw_e has no force the pattern's axis, y_b for
+            3R3T and 3T, x_b for 1R2T and 2T), ``small_wrench`` (dw_e, the small change of the
+            external wrench the displacement is for; default ``wrench``), ``mode`` ("vertices"
+            default, "all_vertices", "grid", "optimal"), ``grid`` (points per axis, default 50),
+            ``optimal_tolerance``.
+            qp / lp / optimally_safe: ``max_iterations``, ``tolerance``. dykstra:
+            ``max_iterations``, ``tolerance``, ``feasibility_tolerance``, ``t_ref`` (default 0).
+            gradient: ``p`` (default 4), ``max_iterations``, ``tolerance``. puncture:
+            ``use_improved_closed_form``.
+
+        Returns
+        -------
+        TdaSolution
+
+        Raises
+        ------
+        ValueError
+            For an unknown method or option, an option out of range, or arrays of the wrong shape
+            or with NaN (the message names it).
+        """
+        settings = self._settings(method, options)
+        q = vector(pose, "pose", self.robot.dof)
+        w = pattern_wrench(self.robot.motion_pattern, wrench)
+        d = self._tda.solve(method, q, w, settings)
+        self._raise_invalid(method, d)
+        common = dict(method=method, status=d["status"], tensions=d["tensions"], residual=d["residual"],
+                      bound_violation=d["bound_violation"], iterations=d["iterations"], message=d["message"])
+        if method == "optimally_safe":
+            return TdaSolution(**common, margin=d["margin"])
+        if method != "sotda" or "tensions_so" not in d:
+            return TdaSolution(**common)
+        return TdaSolution(
+            **common, tensions_so=d["tensions_so"], tensions_is=d["tensions_is"], tensions_bary=d["tensions_bary"],
+            displacement=d["dX_is"], displacement_so=d["dX_so"], displacement_bary=d["dX_bary"],
+            directional_displacement=d["dpd_is"], directional_displacement_so=d["dpd_so"],
+            directional_displacement_bary=d["dpd_bary"], point_so=d["lam_so"], point_is=d["lam_is"],
+            point_bary=d["lam_bary"],
+            candidates=SotdaCandidates(d["candidate_lam"], d["candidate_tensions"], d["candidate_dpd"], d["chosen"]),
+            fallback_used=d["fallback_used"], direction=d["direction"])
+
+    def solve_path(self, poses: ArrayLike, wrenches: ArrayLike, method: str = "sotda", **options: Any) -> dict:
+        """One method at every pose of a path (looped in C++).
+
+        Parameters
+        ----------
+        poses : array_like, shape (N, n)
+        wrenches : array_like, shape (N, n) or (n,), or (N, 6) or (6,)
+            The external wrench at each pose (one wrench is used for every pose), by the rule of
+            :mod:`cdpr.patterns`.
+
+        Returns
+        -------
+        dict with ``tensions`` (N, m), ``status`` and ``message`` (arrays of N strings),
+        ``residual`` (N,), ``bound_violation`` (N,), ``iterations`` (N,) and, for SOTDA,
+        ``directional_displacement`` (N,): d^T dp at t_IS (also as ``dpd``, deprecated).
+        """
+        settings = self._settings(method, options)
+        q = np.ascontiguousarray(np.asarray(poses, dtype=float))
+        if q.ndim != 2 or q.shape[1] != self.robot.dof:
+            raise ValueError(f"poses: expected an (N, {self.robot.dof}) array, got shape {q.shape}")
+        w = np.asarray(wrenches, dtype=float)
+        if w.ndim == 1:
+            w = np.broadcast_to(pattern_wrench(self.robot.motion_pattern, w, "wrenches"), q.shape)
+        elif w.ndim == 2 and w.shape[0] == q.shape[0] and w.shape[1] in (self.robot.dof, 6):
+            w = np.array([pattern_wrench(self.robot.motion_pattern, row, f"wrenches[{k}]") for k, row in enumerate(w)]) \
+                if w.shape[1] != self.robot.dof else w
+        else:
+            raise ValueError(f"wrenches: expected shape ({q.shape[0]}, {self.robot.dof}) or ({self.robot.dof},), "
+                             f"got {np.shape(wrenches)}")
+        w = np.ascontiguousarray(w)
+        bad = np.flatnonzero(~(np.all(np.isfinite(q), axis=1) & np.all(np.isfinite(w), axis=1)))
+        if bad.size:
+            raise ValueError(f"poses/wrenches: row {bad[0]} has a non-finite value")
+        out = self._tda.solve_path(method, q, w, settings)
+        out["status"] = np.array(STATUSES)[out.pop("status_code")]
+        out["message"] = np.array(out.pop("messages") or [""])[out.pop("message_code")]
+        invalid = np.flatnonzero(out["status"] == "invalid_input")
+        if invalid.size:
+            raise ValueError(f"{method}: {out['message'][invalid[0]]} (pose {invalid[0]})")
+        if "dpd" in out:
+            out["directional_displacement"] = out["dpd"]  # ("dpd": the old key, removed in 0.3)
+        return out
+
+
+def solve(robot: Robot, pose: ArrayLike, wrench: ArrayLike, method: str = "sotda", **options: Any) -> TdaSolution:
+    """Cable tensions at ``pose`` under the external wrench ``wrench`` by ``method``.
+
+    The one-call form of :meth:`TensionDistribution.solve` (which see for the options).
+
+    Examples
+    --------
+    >>> import numpy as np, cdpr
+    >>> robot = cdpr.load_robot("rowc")
+    >>> sol = cdpr.solve(robot, robot.home_pose, [0, 50, 0, 0, 0, 0], method="qp")
+    >>> sol.status, bool(sol.residual < 1e-9)
+    ('ok', True)
+    """
+    return TensionDistribution(robot).solve(pose, wrench, method, **options)
+
+
+def tda_settings(robot: Robot, method: str, **options: Any) -> Any:
+    """The C++ core's ``TdaSettings`` for ``method`` with ``options``, every value checked now
+    (:meth:`TensionDistribution.checked_settings`), for a caller that solves later: the
+    simulator's controller.
+
+    Raises
+    ------
+    ValueError
+        For an unknown method or option, or a value out of range, named.
+    """
+    return TensionDistribution(robot).checked_settings(method, options)
