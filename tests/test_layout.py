@@ -79,7 +79,7 @@ def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
 
 def test_the_import_graph_has_no_cycle():
     graph = import_graph()
-    assert len(graph) > 20 and "cdpr.tension.solve" in graph["cdpr.sim.simulate"]  # the graph is read at all
+    assert len(graph) > 20 and "cdpr.tension.solve" in graph["cdpr.sim.controller"]  # the graph is read at all
     assert _cycle(graph) is None, " -> ".join(_cycle(graph))
 
 

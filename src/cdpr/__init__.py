@@ -12,12 +12,12 @@ from cdpr.model.winch import WinchParameters
 from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
 from cdpr.tension.solve import METHODS, SOTDA_MODES, SotdaCandidates, TdaSolution, TensionDistribution, method_options, solve
 from cdpr.sim import trajectory, tuning
-from cdpr.sim.controller import Controller, ControllerOutput
+from cdpr.sim.controller import Controller, ControllerOutput, default_gains
 from cdpr.sim.external import ExternalWrench
 from cdpr.sim.faults import Fault
 from cdpr.sim.path_check import PathCheck, check_path
 from cdpr.sim.result import Event, SimulationResult
-from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, default_gains, settle, simulate
+from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, settle, simulate
 from cdpr import _moved
 
 _moved.install()

@@ -20,19 +20,18 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-
 from cdpr._checks import vector
-from cdpr.model.patterns import default_direction, pattern_wrench, rows
+from cdpr.model.patterns import pattern_wrench
 from cdpr.model.robot import Robot
 from cdpr.sim import mujoco_plant
+from cdpr.sim.controller import simulation_settings
 from cdpr.sim.external import ExternalWrench
 from cdpr.sim.faults import Fault, _faults_spec
 from cdpr.sim.path_check import check_path
 from cdpr.sim.result import SimulationResult, event_log
 from cdpr.sim.trajectory import Trajectory
-from cdpr.tension.solve import _with_words, tda_settings
 
-__all__ = ["SimulationWarning", "InfeasiblePathError", "default_gains", "simulation_settings", "simulate", "settle"]
+__all__ = ["SimulationWarning", "InfeasiblePathError", "simulate", "settle"]
 
 
 class SimulationWarning(UserWarning):
@@ -49,69 +48,6 @@ class InfeasiblePathError(ValueError):
         self.reasons = tuple(reasons)
 
 
-
-
-def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
-                  rotation_bandwidth: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Diagonal PD gains placing each axis at a bandwidth omega (rad/s) with damping ratio
-    ``damping`` on the rigid platform: kp = I omega^2, kd = 2 zeta I omega, with I the mass
-    (translations, omega = ``bandwidth``) or the principal inertia (rotations, omega =
-    ``rotation_bandwidth``, default 3 x ``bandwidth``: a small platform inertia would otherwise
-    give rotational gains too weak against the moments that cable tension errors make).
-
-    Examples
-    --------
-    >>> import cdpr
-    >>> kp, kd = cdpr.default_gains(cdpr.load_robot("rowc"))
-    >>> float(kp[1]), float(kd[1])
-    (1875.0, 150.0)
-    """
-    w_rot = 3.0 * bandwidth if rotation_bandwidth is None else rotation_bandwidth
-    inertia = np.r_[np.full(3, robot.mass), np.maximum(np.diag(robot.inertia), 1e-6)]
-    omega = np.r_[np.full(3, bandwidth), np.full(3, w_rot)]
-    keep = rows(robot.motion_pattern)
-    return (inertia * omega**2)[keep], (2 * damping * inertia * omega)[keep]
-
-
-def simulation_settings(robot: Robot, *, method: str, kp: ArrayLike | None, kd: ArrayLike | None, feedback: str,
-                        control_rate: float, friction_compensation: bool, nominal_wrench: np.ndarray,
-                        **tda_options: Any) -> Any:
-    """The C++ core's ``SimulationSettings`` with the controller's part set and checked (its
-    gains, feedback, control rate, method and TDA settings): default gains, and for SOTDA dw_e
-    defaulting to the nominal external wrench, or, when that is zero, to 1 N along ``direction``
-    (default: the pattern's lateral axis, :mod:`cdpr.patterns`). The plant's part (dt,
-    integrator, damping, faults) is the caller's."""
-    n = robot.dof
-    if feedback not in ("encoders", "true_pose"):
-        raise ValueError(f"feedback: expected 'encoders' or 'true_pose', got {feedback!r}")
-    if not (control_rate > 0 and math.isfinite(control_rate)):
-        raise ValueError(f"control_rate: expected a finite number > 0 (Hz), got {control_rate}")
-    gp, gd = default_gains(robot)
-    kp = gp if kp is None else vector(kp, "kp")
-    kd = gd if kd is None else vector(kd, "kd")
-    if kp.shape != (n,) or kd.shape != (n,):
-        raise ValueError(f"kp, kd: expected {n} gains each (one per coordinate of {robot.motion_pattern})")
-    tda_options = _with_words(tda_options)
-    if method == "sotda" and tda_options.get("small_wrench") is None:
-        nominal = np.asarray(nominal_wrench, float)[rows(robot.motion_pattern)]
-        if np.abs(nominal).max() > 0:
-            tda_options["small_wrench"] = nominal
-        else:
-            d = tda_options.get("direction")
-            d = default_direction(robot.motion_pattern) if d is None else vector(d, "direction", 3)
-            if not np.abs(d).max() > 0:
-                raise ValueError("direction: must be a non-zero vector (omit it for the default)")
-            d = d / np.abs(d).max()
-            tda_options["small_wrench"] = pattern_wrench(robot.motion_pattern, np.r_[d / np.linalg.norm(d), 0, 0, 0],
-                                                         "direction")
-    settings = _core.SimulationSettings()
-    settings.tda = tda_settings(robot, method, **tda_options)
-    settings.method = method
-    settings.control_rate = float(control_rate)
-    settings.controller.kp, settings.controller.kd = kp, kd
-    settings.controller.feedback = feedback
-    settings.controller.friction_compensation = bool(friction_compensation)
-    return settings
 
 
 def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

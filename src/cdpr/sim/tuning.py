@@ -16,7 +16,8 @@ import numpy as np
 from cdpr.model.robot import Robot
 from cdpr.model.patterns import rows
 from cdpr.sim.external import ExternalWrench
-from cdpr.sim.simulate import SimulationWarning, default_gains, simulate
+from cdpr.sim.controller import default_gains
+from cdpr.sim.simulate import SimulationWarning, simulate
 from cdpr.sim.trajectory import hold
 
 __all__ = ["ZieglerNichols", "ziegler_nichols"]
