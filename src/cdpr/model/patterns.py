@@ -65,9 +65,8 @@ def default_direction(pattern: str) -> np.ndarray:
 
 
 def coordinate_names(pattern: str) -> list[str]:
-    """Names of the pose coordinates, e.g. ``['x', 'z', 'theta']`` for 1R2T."""
-    if pattern == "1R2T":
-        return ["x", "z", "theta"]
+    """Names of the pose coordinates, e.g. ``['x', 'z', 'theta']`` for 1R2T (the pattern's rows
+    of [x, y, z, phi, theta, psi]: the 1R2T rotation is about y, theta)."""
     return [_POSE[r] for r in rows(pattern)]
 
 
