@@ -230,6 +230,22 @@ void bind_sim(nb::module_& m) {
         return out;
       },
       nb::arg("robot"), nb::arg("settings"), nb::arg("external"), nb::arg("pose"));
+  // The unstrained lengths l0 at which the cables carry `tensions` at `pose` (winches at rest):
+  // the plant's rule k_i (l_i - l0_i) = t_i, k_i = E S / (l0_i + l_extra,i).
+  m.def(
+      "unstrained_lengths",
+      [](const Robot& robot, const VecX& pose, const VecX& tensions) {
+        PlantParameters locked;
+        locked.winches_locked = true;
+        Plant plant(robot, locked);
+        VecX x;
+        const Status st = plant.initial_state(VecN(pose), tensions, x);
+        if (st == Status::Singular) raise_value("pose: a cable has zero length (singular)");
+        if (st != Status::Ok)
+          raise_value("pose, tensions: one pose of the pattern and one finite tension per cable, each above -E S");
+        return VecX(plant.l0_ref());
+      },
+      nb::arg("robot"), nb::arg("pose"), nb::arg("tensions"));
   m.def(
       "external_wrench_at",
       [](const ExternalWrench& external, double time, const VecX& state) {

@@ -12,6 +12,8 @@
                   [--method M] [--nu NU] [--option KEY=VALUE ...] [--winch KEY=VALUE,...] [--run-anyway] --out DIR
                                              closed-loop simulation, logs and figures
     cdpr reproduce [--out DIR] [--study S] [--quick]
+    cdpr convert IN OUT [--from F] [--to F] [--cables XML] [--pose ...] [--winches]
+                                             a robot between robot files, CASPR, WireX and MuJoCo (MJCF)
 
 Wrenches follow one rule (cdpr.patterns): ``--wrench`` takes the pattern's n coordinates or 6
 values [fx, fy, fz, mx, my, mz] with zeros where the pattern cannot take them; ``--force`` takes
@@ -488,6 +490,58 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+# Formats by file name: what `cdpr convert` reads and writes (--from / --to override).
+_READ_BY_SUFFIX = {".yaml": "yaml", ".yml": "yaml", ".wcrfx": "wirex", ".xml": "caspr"}
+_WRITE_BY_SUFFIX = {".yaml": "yaml", ".yml": "yaml", ".xml": "mjcf"}
+
+
+def _format(path: str, given: str | None, table: dict[str, str], flag: str) -> str:
+    if given is not None:
+        return given
+    suffix = Path(path).suffix.lower()
+    if not suffix and flag == "--from":
+        return "yaml"  # a shipped model's name
+    if suffix not in table:
+        raise CliError(f"{flag}: cannot tell the format of {path!r} from its extension "
+                       f"({', '.join(sorted(table))}); give {flag}")
+    return table[suffix]
+
+
+def _read_robot(path: str, fmt: str, cables: str | None) -> Robot:
+    if fmt == "yaml":
+        return load_robot(path)
+    from cdpr import io
+
+    if fmt == "wirex":
+        return io.load_wirex(path)
+    if cables is None:
+        raise CliError("--cables: a CASPR model is two files: give the cables XML with --cables (IN is the bodies XML)")
+    return io.load_caspr(path, cables)
+
+
+def cmd_convert(args: argparse.Namespace) -> int:
+    source = _format(args.input, args.from_format, _READ_BY_SUFFIX, "--from")
+    target = _format(args.output, args.to_format, _WRITE_BY_SUFFIX, "--to")
+    if args.cables is not None and source != "caspr":
+        raise CliError("--cables: goes with a CASPR model (--from caspr)")
+    robot = _read_robot(args.input, source, args.cables)
+    out = _writable_file(args.output, "OUT")
+    if target == "yaml":
+        from cdpr import io
+
+        io.save_yaml(robot, out)
+    else:
+        from cdpr.mujoco import to_mjcf
+
+        pose = _pose(robot, args)
+        try:
+            out.write_text(to_mjcf(robot, pose, winches=args.winches) + "\n")
+        except ValueError as e:
+            raise CliError(f"OUT {args.output}: {e}") from None
+    print(f"wrote {out} ({robot.name}, {source} -> {target})")
+    return 0
+
+
 def cmd_models(args: argparse.Namespace) -> int:
     for name in shipped_models():
         with warnings.catch_warnings():
@@ -576,6 +630,18 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run only this study (repeatable)")
     p.add_argument("--quick", action="store_true", help="reduced grids and durations (for tests)")
     p.set_defaults(func=cmd_reproduce)
+    p = sub.add_parser("convert", help="a robot from one format to another: robot files, CASPR, WireX, MuJoCo (MJCF)")
+    p.add_argument("input", metavar="IN", help="a robot file (.yaml) or shipped model name, a WireX file (.wcrfx), or "
+                   "CASPR's bodies XML (.xml, with --cables)")
+    p.add_argument("output", metavar="OUT", help="a robot file (.yaml) or a MuJoCo model (.xml)")
+    p.add_argument("--from", dest="from_format", choices=("yaml", "wirex", "caspr"), help="IN's format (default: "
+                   "from its extension)")
+    p.add_argument("--to", dest="to_format", choices=("yaml", "mjcf"), help="OUT's format (default: from its extension)")
+    p.add_argument("--cables", help="CASPR's cables XML")
+    p.add_argument("--pose", type=_floats, help="MJCF: the platform's pose (default: the home pose)")
+    p.add_argument("--winches", action="store_true", help="MJCF: winch carriages driven by motors (default: the "
+                   "cables run from the exit points, winches locked)")
+    p.set_defaults(func=cmd_convert)
     p = sub.add_parser("models", help="list the shipped robot models")
     p.set_defaults(func=cmd_models)
     return parser

@@ -59,7 +59,7 @@ def _vec(v: Any) -> str:
 
 
 def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch: Any | None,
-         integrator: str = "RK4") -> str:
+         integrator: str = "RK4", stiffness: np.ndarray | None = None, damping: np.ndarray | None = None) -> str:
     """The robot as an MJCF model.
 
     Parameters
@@ -77,12 +77,15 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
         points, with no carriage.
     integrator : str
         MuJoCo's integrator ("RK4" or "Euler").
+    stiffness, damping : array_like (m,), optional
+        Each tendon's stiffness (N/m) and damping (N s/m); 1 and 0 by default, for a caller that
+        sets them after loading (`set_cable_stiffness`, once per control tick).
 
     Returns
     -------
     str
-        The MJCF text. Tendon stiffness and damping are 1 and 0 in it:
-        set them with `set_cable_stiffness` after loading.
+        The MJCF text: one actuator per cable (the carriage's motor, or with locked winches a
+        motor along the tendon that adds tension).
 
     Examples
     --------
@@ -101,6 +104,8 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     q = _core.quaternion_from_rotation(rotation_matrix(pose))
     I = robot.inertia
     m = robot.n_cables
+    k = np.ones(m) if stiffness is None else np.asarray(stiffness, float)
+    c = np.zeros(m) if damping is None else np.asarray(damping, float)
     offset = carriage_offset(robot) if winch is not None else 0.0
     parts = [f'<mujoco model="{robot.name}">',
              f'<option timestep="{dt:.17g}" integrator="{integrator}" gravity="{_vec(robot.gravity)}"/>',
@@ -126,11 +131,13 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     parts.append("</body></worldbody><tendon>")
     for i in range(m):
         start = f'<site site="carriage_site{i}"/>' if winch is not None else ""
-        parts.append(f'<spatial name="cable{i}" springlength="0 {l0_ref[i] + offset:.17g}" stiffness="1" damping="0">'
-                     f'{start}<site site="exit{i}"/><site site="anchor{i}"/></spatial>')
-    parts.append("</tendon>")
-    if winch is not None:
-        parts.append("<actuator>" + "".join(f'<motor joint="winch{i}" gear="1"/>' for i in range(m)) + "</actuator>")
+        parts.append(f'<spatial name="cable{i}" springlength="0 {l0_ref[i] + offset:.17g}" stiffness="{k[i]:.17g}" '
+                     f'damping="{c[i]:.17g}">{start}<site site="exit{i}"/><site site="anchor{i}"/></spatial>')
+    parts.append("</tendon><actuator>")
+    for i in range(m):  # a tendon motor's positive force lengthens the tendon: gear -1 pulls
+        parts.append(f'<motor name="winch{i}" joint="winch{i}" gear="1"/>' if winch is not None else
+                     f'<motor name="cable{i}" tendon="cable{i}" gear="-1"/>')
+    parts.append("</actuator>")
     parts.append("</mujoco>")
     return "".join(parts)
 

@@ -1,0 +1,90 @@
+"""The robot as a MuJoCo model (MJCF): to simulate it in MuJoCo, or to check a tension set there.
+
+:func:`to_mjcf` writes the robot at a pose with its cables carrying given tensions: the frame's
+exit points as world sites, the platform as a free body (the robot's mass, centre of mass and
+inertia), one spatial tendon per cable (a dead-band spring, so that it cannot push) whose
+stiffness k_i = E S / (l0_i + l_extra,i) and spring length l0_i make it carry t_i at the pose
+(k_i (l_i - l0_i) = t_i), and one actuator per cable. ``cdpr convert robot.yaml robot.xml``
+writes the same model from the command line. (``cdpr.simulate(plant="mujoco")`` drives such a
+model with the C++ controller; ``cdpr.sim.mujoco_plant`` says how it differs from the built-in
+plant.) Writing the model needs no mujoco package; loading it does.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from cdpr import _core
+from cdpr._checks import vector
+from cdpr.model.robot import Robot
+from cdpr.sim.mujoco_plant import mjcf
+from cdpr.tension.solve import solve
+
+__all__ = ["to_mjcf"]
+
+
+def to_mjcf(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | None = None, *,
+            winches: bool = False, damping_ratio: float = 0.0, dt: float = 2.5e-4, integrator: str = "RK4") -> str:
+    """The robot at ``pose`` with its cables carrying ``tensions``, as an MJCF model.
+
+    Parameters
+    ----------
+    robot : Robot
+        A 3R3T robot (MuJoCo's platform is a free body).
+    pose : array_like (6,), optional
+        The platform's pose [x, y, z, phi, theta, psi] (default: the home pose).
+    tensions : array_like (m,), optional
+        The cable tensions at that pose (N; default: the barycenter's, which hold the platform
+        there under gravity). Each tendon's spring length is set so that it carries its tension.
+    winches : bool
+        False: the cables run from the exit points (winches locked), each with a motor along the
+        tendon that adds tension (``data.ctrl`` in N). True: each cable starts at a carriage on a
+        slide joint behind its exit point (the winch seen at the cable: mass J / r^2, viscous
+        damping b / r^2), driven by a motor (``data.ctrl``: the force G tau / r on the carriage,
+        N); with the carriages at rest the motors must hold the tensions.
+    damping_ratio : float
+        Each tendon's damping c_i = 2 zeta sqrt(k_i m) (m the platform's mass).
+    dt : float
+        MuJoCo's time step (s).
+    integrator : {"RK4", "Euler", "implicit", "implicitfast"}
+        MuJoCo's integrator.
+
+    Returns
+    -------
+    str
+        The MJCF text (``mujoco.MjModel.from_xml_string``).
+
+    Raises
+    ------
+    ValueError
+        For a robot that is not 3R3T, a singular pose, tensions of the wrong size or not finite,
+        a negative damping ratio or time step.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> from cdpr.mujoco import to_mjcf
+    >>> robot = cdpr.load_robot("rowc")
+    >>> xml = to_mjcf(robot)                  # at home, holding the barycenter's tensions
+    >>> xml.count("<spatial "), xml.count("<motor ")
+    (8, 8)
+    """
+    if robot.motion_pattern != "3R3T":
+        raise ValueError(f"to_mjcf: MuJoCo's platform is a free body: a 3R3T robot, got {robot.motion_pattern}")
+    q = robot.home_pose if pose is None else vector(pose, "pose", 6)
+    if tensions is None:
+        sol = solve(robot, q, np.zeros(6), "barycenter")
+        if sol.status != "ok":
+            raise ValueError(f"tensions: no default at this pose ({sol.message}); give the tensions")
+        t = sol.tensions
+    else:
+        t = vector(tensions, "tensions", robot.n_cables)
+    if not (damping_ratio >= 0 and np.isfinite(damping_ratio)):
+        raise ValueError(f"damping_ratio: expected a finite number >= 0, got {damping_ratio}")
+    if not (dt > 0 and np.isfinite(dt)):
+        raise ValueError(f"dt: expected a finite time step > 0 (s), got {dt}")
+    l0 = _core.unstrained_lengths(robot.core, q, t)
+    k = robot.ES / (l0 + robot.l_extra)  # k_i = E S / (l0_i + l_extra,i), as the plant's
+    return mjcf(robot, q, l0, dt=dt, winch=robot.winch if winches else None, integrator=integrator, stiffness=k,
+                damping=2.0 * damping_ratio * np.sqrt(k * robot.mass))

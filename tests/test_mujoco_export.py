@@ -1,0 +1,74 @@
+"""cdpr.mujoco.to_mjcf against MuJoCo's physics: the exported model holds the platform still at
+its pose with the given tensions, and under a static push it settles where the stiffness model
+says (issue 15: ROWC at X0, 30 N along y, barycenter and SO tensions)."""
+
+import numpy as np
+import pytest
+
+import cdpr
+from cdpr.mujoco import to_mjcf
+
+mujoco = pytest.importorskip("mujoco", reason="the MuJoCo export check needs the mujoco package")
+
+F = np.array([0.0, 30.0, 0.0, 0.0, 0.0, 0.0])
+
+
+def _settle(xml: str, pose: np.ndarray, force: np.ndarray, seconds: float) -> tuple[np.ndarray, np.ndarray]:
+    """The platform's displacement from ``pose`` after ``seconds`` at rest, then after
+    ``seconds`` under ``force`` (applied at the centre of mass, here P)."""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    steps = int(round(seconds / model.opt.timestep))
+    mujoco.mj_step(model, data, nstep=steps)
+    rest = data.qpos[:3] - pose[:3]
+    data.xfrc_applied[model.body("platform").id, :3] = force[:3]
+    mujoco.mj_step(model, data, nstep=steps)
+    return rest, data.qpos[:3] - pose[:3]
+
+
+@pytest.fixture(scope="module")
+def rowc():
+    return cdpr.load_robot("rowc")
+
+
+def test_the_model_holds_its_pose_and_settles_as_k_inverse_says(rowc):
+    x0 = rowc.home_pose
+    assert np.all(rowc.com == 0)  # xfrc_applied acts at the centre of mass: P for ROWC
+    td = cdpr.TensionDistribution(rowc)
+    moved = {}
+    for nu, name in ((0.0, "barycenter"), (1.0, "SO")):
+        t = td.solve(x0, np.zeros(6), "sotda", nu=nu, small_wrench=F).tensions
+        rest, dp = _settle(to_mjcf(rowc, x0, t, damping_ratio=1.0), x0, F, seconds=2.0)
+        # The spring lengths make the tendons carry t at x0, which holds the platform under
+        # gravity: it does not move (a wrong l0 of 1 um would move it by about that much).
+        assert np.abs(rest).max() < 1e-9, (name, rest)
+        # Under 30 N it settles at K(t)^-1 dw_e to first order: the 2 % bound covers the
+        # second-order terms (dp is ~1 % of the cable lengths) and the slowest mode's remainder.
+        model = np.linalg.solve(rowc.stiffness(x0, t), F)[:3]
+        assert dp[1] == pytest.approx(model[1], rel=0.02), name
+        moved[name] = dp[1]
+    assert moved["SO"] < moved["barycenter"]  # the stiffness-oriented set moves less, as the model says
+
+
+def test_export_options_and_errors(rowc):
+    xml = to_mjcf(rowc, winches=True, damping_ratio=0.5)
+    model = mujoco.MjModel.from_xml_string(xml)
+    assert model.nu == rowc.n_cables and model.ntendon == rowc.n_cables and model.njnt == rowc.n_cables + 1
+    with pytest.raises(ValueError, match="a 3R3T robot, got 1R2T"):
+        to_mjcf(cdpr.load_robot("planar5"))
+    with pytest.raises(ValueError, match="tensions: expected 8 values"):
+        to_mjcf(rowc, rowc.home_pose, [1.0, 2.0])
+    with pytest.raises(ValueError, match="damping_ratio"):
+        to_mjcf(rowc, damping_ratio=-1.0)
+
+
+def test_cdpr_convert_writes_the_same_model(rowc, tmp_path, capsys):
+    from cdpr.cli import main
+
+    out = tmp_path / "rowc.xml"
+    assert main(["convert", "rowc", str(out)]) == 0
+    assert out.read_text().strip() == to_mjcf(rowc)
+    assert main(["convert", "planar5", str(tmp_path / "p.xml")]) == 2
+    assert "a 3R3T robot, got 1R2T" in capsys.readouterr().err
+    assert main(["convert", "rowc", str(tmp_path / "x.txt")]) == 2
+    assert "--to: cannot tell the format" in capsys.readouterr().err
