@@ -205,3 +205,29 @@ def test_a_pose_whose_lengths_overflow_is_named_so():
     robot = cdpr.load_robot("rowc")
     with pytest.raises(ValueError, match="cable lengths overflow"):
         cdpr.TensionDistribution(robot).solve([1e291, 0.35, 0.59, 0, 0, 0], np.zeros(6), "qp")
+
+
+def test_cdpr_solve_keeps_a_solver_per_robot_and_thread_without_state_between_calls():
+    import threading
+
+    from cdpr.tension import solve as solve_module
+
+    robot = cdpr.load_robot("rowc")
+    x0, w = robot.home_pose, np.array([0.0, 12.5, 0.0, 0.0, 0.0, 0.0])
+    fresh = cdpr.TensionDistribution(robot).solve(x0, w, "sotda", nu=0.4)
+    first = cdpr.solve(robot, x0, w, "sotda", nu=0.4)
+    cdpr.solve(robot, x0, 4 * w, "qp")  # another method and wrench through the same solver
+    again = cdpr.solve(robot, x0, w, "sotda", nu=0.4)
+    for sol in (first, again):
+        np.testing.assert_array_equal(sol.tensions, fresh.tensions)
+        np.testing.assert_array_equal(sol.candidates.points, fresh.candidates.points)
+    mine = solve_module._solver(robot)
+    assert solve_module._solver(robot) is mine
+    other = []
+    thread = threading.Thread(target=lambda: other.append(solve_module._solver(robot)))
+    thread.start()
+    thread.join()
+    assert other[0] is not mine  # each thread its own (a solver's buffers are not shared)
+    for _ in range(2 * solve_module._SOLVERS_KEPT):
+        cdpr.solve(cdpr.load_robot("planar5"), [1.0, 0.7, 0.05], np.zeros(3), "qp")
+    assert len(solve_module._SOLVERS.by_robot) == solve_module._SOLVERS_KEPT

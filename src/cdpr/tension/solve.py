@@ -9,7 +9,9 @@ from the robot file, and the problem solved is W t = f, f = -(w_e + w_g), t_min 
 
 from __future__ import annotations
 
+import threading
 import warnings
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
@@ -323,7 +325,9 @@ class TensionDistribution:
 def solve(robot: Robot, pose: ArrayLike, wrench: ArrayLike, method: str = "sotda", **options: Any) -> TdaSolution:
     """Cable tensions at ``pose`` under the external wrench ``wrench`` by ``method``.
 
-    The one-call form of :meth:`TensionDistribution.solve` (which see for the options).
+    The one-call form of :meth:`TensionDistribution.solve` (which see for the options). The
+    solvers of the last few robots are kept between calls (one per thread), so a loop of
+    ``solve`` calls does not rebuild one each time.
 
     Examples
     --------
@@ -333,7 +337,26 @@ def solve(robot: Robot, pose: ArrayLike, wrench: ArrayLike, method: str = "sotda
     >>> sol.status, bool(sol.residual < 1e-9)
     ('ok', True)
     """
-    return TensionDistribution(robot).solve(pose, wrench, method, **options)
+    return _solver(robot).solve(pose, wrench, method, **options)
+
+
+_SOLVERS = threading.local()  # per thread (a solver is not shared by threads): robot -> its TensionDistribution
+_SOLVERS_KEPT = 8  # the robots most recently solved for keep their solvers (and stay alive)
+
+
+def _solver(robot: Robot) -> "TensionDistribution":
+    """``robot``'s solver in this thread, built on first use and kept for the last few robots."""
+    cache = getattr(_SOLVERS, "by_robot", None)
+    if cache is None:
+        cache = _SOLVERS.by_robot = OrderedDict()
+    solver = cache.get(robot)
+    if solver is None:
+        solver = cache[robot] = TensionDistribution(robot)
+        if len(cache) > _SOLVERS_KEPT:
+            cache.popitem(last=False)
+    else:
+        cache.move_to_end(robot)
+    return solver
 
 
 def tda_settings(robot: Robot, method: str, **options: Any) -> Any:
