@@ -105,6 +105,17 @@ def test_imports_flow_down_the_layers():
     assert upward == []
 
 
+def test_io_imports_only_the_model():
+    """cdpr.io (importers and the YAML writer) sits beside tension, on the model alone."""
+    graph = import_graph()
+    io = {a: deps for a, deps in graph.items() if a == "cdpr.io" or a.startswith("cdpr.io.")}
+    assert "cdpr.io.caspr" in io
+    allowed = ("cdpr._core", "cdpr._checks", "cdpr.model", "cdpr.io")
+    outside = [(a, b) for a, deps in io.items() for b in deps
+               if not any(b == p or b.startswith(p + ".") for p in allowed)]
+    assert outside == []
+
+
 def test_import_cdpr_loads_neither_matplotlib_nor_mujoco():
     code = "import sys, cdpr; print(sorted(m for m in ('matplotlib', 'mujoco') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout

@@ -20,7 +20,7 @@ def load_dict(d: dict) -> cdpr.Robot:
 
 
 def test_shipped_models_load_with_the_documented_values():
-    assert cdpr.shipped_models() == ["caroca", "cogiro", "planar5", "point5", "rowc", "spatial7", "spatial9"]
+    assert cdpr.shipped_models() == ["caroca", "cogiro", "ipanema", "planar5", "point5", "rowc", "spatial7", "spatial9"]
     rowc = cdpr.load_robot("rowc")
     assert (rowc.n_cables, rowc.dof, rowc.motion_pattern) == (8, 6, "3R3T")
     np.testing.assert_allclose(rowc.ES, 80e9 * 0.75e-6)
