@@ -223,6 +223,7 @@ def test_save_yaml_round_trips_every_shipped_model(name, tmp_path):
     assert_same_robot(back, robot)
 
 
+@pytest.mark.filterwarnings("ignore::cdpr.RobotWarning")  # odd robots on purpose: not all hold themselves at home
 def test_save_yaml_round_trips_imported_and_odd_robots(tmp_path):
     robots = [quiet(load_caspr, CASPR / "small_planar_bodies.xml", CASPR / "small_planar_cables.xml"),
               load_wirex(WIREX / "small_planar.wcrfx"),
