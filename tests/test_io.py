@@ -234,3 +234,29 @@ def test_save_yaml_round_trips_imported_and_odd_robots(tmp_path):
                                      gravity=[0, 0, -9.80665], cable_names=("a", "b", "c", "d"))]
     for k, robot in enumerate(robots):
         assert_same_robot(cdpr.load_robot(save_yaml(robot, tmp_path / f"r{k}.yaml")), robot)
+
+
+def test_cdpr_convert_between_formats(tmp_path, capsys):
+    """`cdpr convert` reads by extension (or --from) and writes what the Python functions write."""
+    import warnings
+
+    from cdpr.cli import main
+
+    data = Path(__file__).resolve().parent / "data"
+    out = tmp_path / "cogiro.yaml"
+    assert main(["convert", str(data / "caspr" / "CoGiRo_bodies.xml"), str(out), "--cables",
+                 str(data / "caspr" / "CoGiRo_cables.xml")]) == 0
+    a = cdpr.load_robot(out)
+    b = cdpr.io.load_caspr(data / "caspr" / "CoGiRo_bodies.xml", data / "caspr" / "CoGiRo_cables.xml")
+    np.testing.assert_array_equal(a.exit_points, b.exit_points)
+    np.testing.assert_array_equal(a.t_max, b.t_max)
+    out = tmp_path / "ipanema.yaml"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cdpr.RobotWarning)  # WireX's placeholder platform (docs/import.md)
+        assert main(["convert", str(data / "wirex" / "IPAnema.wcrfx"), str(out)]) == 0
+        np.testing.assert_array_equal(cdpr.load_robot(out).exit_points,
+                                      cdpr.io.load_wirex(data / "wirex" / "IPAnema.wcrfx").exit_points)
+    assert main(["convert", "planar5", str(tmp_path / "p.yml")]) == 0  # a shipped model round trip
+    assert cdpr.load_robot(tmp_path / "p.yml").motion_pattern == "1R2T"
+    assert main(["convert", str(data / "caspr" / "CoGiRo_bodies.xml"), str(tmp_path / "x.yaml")]) == 2
+    assert "--cables: a CASPR model is two files" in capsys.readouterr().err
