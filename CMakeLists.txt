@@ -4,6 +4,7 @@ project(cdpr LANGUAGES CXX)
 
 set(CDPR_BUILD_TESTS OFF CACHE BOOL "" FORCE)
 set(CDPR_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+set(CDPR_INSTALL OFF CACHE BOOL "" FORCE)  # the wheel holds the Python package only, not the C++ package
 add_subdirectory(cpp)
 
 find_package(Python 3.10 COMPONENTS Interpreter Development.Module REQUIRED)

@@ -1,8 +1,12 @@
 # The cdpr C++ core: a library of its own (target cdpr::core), usable without Python.
 #   cmake -S cpp -B build/cpp -DCMAKE_BUILD_TYPE=Release && cmake --build build/cpp
-# builds the library, the C++ tests (cdpr_core_tests) and the benchmarks (cdpr_bench).
+# builds the library, the C++ tests (cdpr_core_tests) and the benchmarks (cdpr_bench);
+#   cmake --install build/cpp --prefix <dir>
+# installs the headers, the library and a CMake package (find_package(cdpr), target cdpr::core;
+# docs/cpp.md).
 cmake_minimum_required(VERSION 3.18)
-project(cdpr_core LANGUAGES CXX)
+# The version is the Python package's (pyproject.toml; tests/test_cpp_install.py checks they agree).
+project(cdpr_core VERSION 0.1.0 LANGUAGES CXX)
 
 # Tests and benchmarks by default when this is the top-level project (PROJECT_IS_TOP_LEVEL needs
 # CMake 3.21; this works from 3.18 on).
@@ -13,6 +17,9 @@ else()
 endif()
 option(CDPR_BUILD_TESTS "Build the C++ tests" ${CDPR_TOP_LEVEL})
 option(CDPR_BUILD_BENCHMARKS "Build the C++ benchmarks" ${CDPR_TOP_LEVEL})
+# Install rules for the headers, the library and the CMake package. Off inside the Python build
+# (the top-level CMakeLists.txt), so that the wheel holds only the Python package and _core.
+option(CDPR_INSTALL "Install the C++ core (headers, library, CMake package config)" ${CDPR_TOP_LEVEL})
 # A second build type for the tests: AddressSanitizer + UndefinedBehaviorSanitizer on the library
 # and everything that links it (-O1 -g1, any report aborts the run). See docs/testing.md.
 option(CDPR_SANITIZE "Build with -fsanitize=address,undefined (tests only; not for the Python module)" OFF)
@@ -63,14 +70,17 @@ set(CDPR_CORE_SOURCES
 )
 add_library(cdpr_core STATIC ${CDPR_CORE_SOURCES})
 add_library(cdpr::core ALIAS cdpr_core)
-target_include_directories(cdpr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+include(GNUInstallDirs)
+target_include_directories(cdpr_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cdpr_core PUBLIC Eigen3::Eigen)
 target_compile_features(cdpr_core PUBLIC cxx_std_17)
 # PIC so that it can be linked into a shared module (the Python extension); hidden visibility so
 # that, there, calls inside the core bind directly instead of through the PLT (the simulator
 # loop makes many small calls).
 set_target_properties(cdpr_core PROPERTIES POSITION_INDEPENDENT_CODE ON
-                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                      EXPORT_NAME core)  # cdpr::core when installed, as the alias above
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(cdpr_core PRIVATE -Wall -Wextra)
 endif()
@@ -154,4 +164,24 @@ if(CDPR_BUILD_TESTS)
     target_sources(cdpr_rt_contract PRIVATE tests/alloc_counter.cpp)
   endif()
   target_link_libraries(cdpr_rt_contract PRIVATE cdpr::core ${CMAKE_DL_LIBS})  # dlsym
+endif()
+
+# The installed package: <prefix>/include/cdpr/**, <prefix>/lib/libcdpr_core.a and, in
+# <prefix>/lib/cmake/cdpr/, cdprConfig.cmake (finds Eigen 3.4 itself), cdprConfigVersion.cmake
+# and cdprTargets*.cmake (the imported target cdpr::core). Everything in the component cdpr_dev.
+if(CDPR_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(CDPR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cdpr)
+  install(TARGETS cdpr_core EXPORT cdprTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT cdpr_dev)
+  install(DIRECTORY include/cdpr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT cdpr_dev
+          FILES_MATCHING PATTERN "*.hpp")
+  install(EXPORT cdprTargets NAMESPACE cdpr:: DESTINATION ${CDPR_CMAKE_DIR} COMPONENT cdpr_dev)
+  configure_package_config_file(cmake/cdprConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/cdprConfig.cmake
+                                INSTALL_DESTINATION ${CDPR_CMAKE_DIR})
+  # 0.x: a new minor version may change the API, so only the same minor version is compatible.
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cdprConfigVersion.cmake
+                                   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cdprConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cdprConfigVersion.cmake
+          DESTINATION ${CDPR_CMAKE_DIR} COMPONENT cdpr_dev)
 endif()
