@@ -7,12 +7,12 @@
 
 #include "cdpr/sim/controller.hpp"
 #include "cdpr/sim/plant.hpp"
-#include "../tests/test_robots.hpp"
+#include "rowc.hpp"
 
 int main() {
-  // ROWC (src/cdpr/models/rowc.yaml; the description is built in cpp/tests/test_robots.hpp):
+  // ROWC (src/cdpr/model/models/rowc.yaml, written out in rowc.hpp next to this file):
   // 8 cables, 3 kg platform, E S = 60 kN, here with t_max = 150 N.
-  cdpr::RobotDescription d = cdpr_test::rowc_description();
+  cdpr::RobotDescription d = cdpr_examples::rowc_description();
   d.t_max = cdpr::VecX::Constant(8, 150.0);
   const cdpr::Robot robot(d);  // validated once; throws std::invalid_argument naming a bad field
 

@@ -1,32 +1,14 @@
-// Robots used by the C++ tests, built from literal numbers (the same as the shipped ROWC file).
+// Robots used by the C++ tests, built from literal numbers (ROWC: the shipped file's, cpp/examples/rowc.hpp).
 #pragma once
 #include <random>
 
 #include "cdpr/model/robot.hpp"
+#include "../examples/rowc.hpp"
 
 namespace cdpr_test {
 
-inline cdpr::RobotDescription rowc_description() {
-  cdpr::RobotDescription d;
-  d.name = "rowc";
-  d.exit_points.resize(3, 8);
-  d.exit_points << 3.0, 3.0, 3.0, 3.0, 0.0, 0.0, 0.0, 0.0,  //
-      0.14, 0.56, 0.56, 0.14, 0.14, 0.56, 0.56, 0.14,        //
-      1.5, 1.5, 0.0, 0.0, 0.0, 0.0, 1.5, 1.5;
-  d.anchor_points.resize(3, 8);
-  d.anchor_points << 0.1, 0.1, 0.1, 0.1, -0.1, -0.1, -0.1, -0.1,  //
-      -0.05, 0.05, 0.05, -0.05, -0.05, 0.05, 0.05, -0.05,          //
-      -0.15, -0.15, 0.15, 0.15, 0.15, 0.15, -0.15, -0.15;
-  d.t_min = cdpr::VecX::Constant(8, 10.0);
-  d.t_max = cdpr::VecX::Constant(8, 200.0);
-  d.ES = cdpr::VecX::Constant(8, 80e9 * 0.75e-6);
-  d.l_extra = cdpr::VecX::Zero(8);
-  d.mass = 3.0;
-  d.inertia = cdpr::Vec3(0.025, 0.0325, 0.0125).asDiagonal();
-  d.home_pose.resize(6);
-  d.home_pose << 1.5, 0.35, 0.59, 0.0, 0.0, 0.0;
-  return d;
-}
+// ROWC: the examples' description (cpp/examples/rowc.hpp), so that the C++ code has one copy.
+inline cdpr::RobotDescription rowc_description() { return cdpr_examples::rowc_description(); }
 
 // ROWC with an offset centre of mass and per-cable extra lengths, so K_g and l_extra are exercised.
 inline cdpr::RobotDescription rowc_offset_description() {
