@@ -115,6 +115,30 @@ if(CDPR_SANITIZE)
   target_link_options(cdpr_core PUBLIC -fsanitize=address,undefined)
 endif()
 
+# Robot files read from C++ (cdpr/model/robot_file.hpp): a library of its own, cdpr::robot_files,
+# built when yaml-cpp is found (a robot controller's usual dependency); the core, the Python
+# module and the installed package do not need it.
+option(CDPR_ROBOT_FILES "Build cdpr::robot_files (cdpr::load_robot_file; needs yaml-cpp)" ${CDPR_TOP_LEVEL})
+if(CDPR_ROBOT_FILES AND NOT CDPR_SANITIZE)
+  find_package(yaml-cpp CONFIG QUIET)
+  if(yaml-cpp_FOUND)
+    add_library(cdpr_robot_files STATIC src/model/robot_file.cpp)
+    add_library(cdpr::robot_files ALIAS cdpr_robot_files)
+    if(TARGET yaml-cpp::yaml-cpp)
+      target_link_libraries(cdpr_robot_files PUBLIC cdpr_core PRIVATE yaml-cpp::yaml-cpp)
+    else()
+      target_link_libraries(cdpr_robot_files PUBLIC cdpr_core PRIVATE yaml-cpp)
+    endif()
+    if(CDPR_BUILD_TESTS)
+      add_executable(cdpr_robot_file_dump tools/robot_file_dump.cpp)
+      target_link_libraries(cdpr_robot_file_dump PRIVATE cdpr::robot_files)
+    endif()
+  else()
+    message(STATUS "cdpr: yaml-cpp not found: cdpr::robot_files (cdpr::load_robot_file) is not built "
+                   "(install yaml-cpp, e.g. apt install libyaml-cpp-dev)")
+  endif()
+endif()
+
 if(CDPR_BUILD_TESTS)
   add_executable(cdpr_core_tests
     tests/test_main.cpp
@@ -177,6 +201,12 @@ if(CDPR_INSTALL)
   install(DIRECTORY include/cdpr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT cdpr_dev
           FILES_MATCHING PATTERN "*.hpp")
   install(EXPORT cdprTargets NAMESPACE cdpr:: DESTINATION ${CDPR_CMAKE_DIR} COMPONENT cdpr_dev)
+  if(TARGET cdpr_robot_files)  # cdpr::robot_files, with yaml-cpp found by the package's config
+    set_target_properties(cdpr_robot_files PROPERTIES EXPORT_NAME robot_files)
+    install(TARGETS cdpr_robot_files EXPORT cdprRobotFilesTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT cdpr_dev)
+    install(EXPORT cdprRobotFilesTargets NAMESPACE cdpr:: DESTINATION ${CDPR_CMAKE_DIR} COMPONENT cdpr_dev)
+  endif()
   configure_package_config_file(cmake/cdprConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/cdprConfig.cmake
                                 INSTALL_DESTINATION ${CDPR_CMAKE_DIR})
   # 0.x: a new minor version may change the API, so only the same minor version is compatible.

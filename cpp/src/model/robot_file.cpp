@@ -1,0 +1,219 @@
+#include "cdpr/model/robot_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <stdexcept>
+#include <vector>
+
+namespace cdpr {
+namespace {
+
+// The keys of each section (docs/robot-files.md); any other key is an error, as in Python.
+const std::set<std::string> kTopKeys = {"name",     "description", "source",   "motion_pattern", "gravity",
+                                        "home_pose", "defaults",    "platform", "cables",         "winch"};
+const std::set<std::string> kDefaultKeys = {"t_min", "t_max", "E", "S", "EA", "l_extra"};
+const std::set<std::string> kPlatformKeys = {"mass", "com", "inertia"};
+const std::set<std::string> kCableKeys = {"name", "exit_point", "anchor_point", "t_min", "t_max", "E", "S", "EA", "l_extra"};
+const std::set<std::string> kWinchKeys = {"drum_radius",      "gear_ratio",        "rotor_inertia",
+                                          "drum_inertia",     "viscous_friction",  "coulomb_friction",
+                                          "coulomb_smoothing", "torque_limit",      "speed_limit"};
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw std::invalid_argument(where + ": " + what);
+}
+
+void check_keys(const YAML::Node& node, const std::set<std::string>& allowed, const std::string& where) {
+  if (!node.IsMap()) fail(where, "expected a mapping");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (!allowed.count(key)) fail(where, "unknown key '" + key + "'");
+  }
+}
+
+double number(const YAML::Node& node, const std::string& where) {
+  if (!node.IsScalar()) fail(where, "expected a number");
+  const std::string text = node.Scalar();
+  if (text == "true" || text == "false" || text == "True" || text == "False") fail(where, "expected a number, got " + text);
+  try {
+    return node.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(where, "expected a number, got '" + text + "'");
+  }
+}
+
+std::vector<double> numbers(const YAML::Node& node, const std::vector<size_t>& sizes, const std::string& where) {
+  bool size_ok = node.IsSequence();
+  if (size_ok) {
+    size_ok = false;
+    for (size_t s : sizes) size_ok = size_ok || node.size() == s;
+  }
+  if (!size_ok) {
+    std::string want;
+    for (size_t k = 0; k < sizes.size(); ++k) want += (k ? " or " : "") + std::to_string(sizes[k]);
+    fail(where, "expected a list of " + want + " numbers");
+  }
+  std::vector<double> out;
+  for (size_t k = 0; k < node.size(); ++k) out.push_back(number(node[k], where + "[" + std::to_string(k) + "]"));
+  return out;
+}
+
+bool planar(MotionPattern p) { return p == MotionPattern::Planar1R2T || p == MotionPattern::Point2T; }
+bool point_mass(MotionPattern p) { return p == MotionPattern::Point3T || p == MotionPattern::Point2T; }
+
+// A point: 3 coordinates, or [x, z] (y = 0) for the planar patterns.
+Vec3 point(const YAML::Node& node, MotionPattern pattern, const std::string& where) {
+  const std::vector<double> v = numbers(node, planar(pattern) ? std::vector<size_t>{3, 2} : std::vector<size_t>{3}, where);
+  return v.size() == 2 ? Vec3(v[0], 0.0, v[1]) : Vec3(v[0], v[1], v[2]);
+}
+
+// E S from a mapping with E and S, or EA; NaN when it has neither.
+double axial_stiffness(const YAML::Node& node, const std::string& where) {
+  const bool has_es = node["E"] || node["S"];
+  if (has_es && node["EA"]) fail(where, "give either E and S or EA, not both");
+  if (node["EA"]) return number(node["EA"], where + ".EA");
+  if (has_es) {
+    if (!node["E"] || !node["S"]) fail(where, std::string("E and S go together (missing ") + (node["E"] ? "S" : "E") + ")");
+    return number(node["E"], where + ".E") * number(node["S"], where + ".S");
+  }
+  return std::nan("");
+}
+
+RobotDescription parse(const YAML::Node& d) {
+  check_keys(d, kTopKeys, "top level");
+  for (const char* key : {"name", "motion_pattern", "home_pose", "platform", "cables"})
+    if (!d[key]) fail(key, "required key is missing");
+  RobotDescription r;
+  if (!d["name"].IsScalar() || d["name"].Scalar().empty()) fail("name", "expected a non-empty string");
+  r.name = d["name"].Scalar();
+  const std::string pattern = d["motion_pattern"].IsScalar() ? d["motion_pattern"].Scalar() : "";
+  if (!motion_pattern_from_string(pattern, r.pattern)) fail("motion_pattern", "expected one of 3R3T, 1R2T, 3T, 2T");
+  if (d["gravity"]) {
+    const std::vector<double> g = numbers(d["gravity"], {3}, "gravity");
+    r.gravity = Vec3(g[0], g[1], g[2]);
+  }
+  const int n = dof(r.pattern);
+  const std::vector<double> home = numbers(d["home_pose"], {static_cast<size_t>(n)},
+                                           "home_pose (" + std::string(to_string(r.pattern)) + " coordinates)");
+  r.home_pose = Eigen::Map<const VecX>(home.data(), n);
+
+  const YAML::Node defaults = d["defaults"] ? d["defaults"] : YAML::Node(YAML::NodeType::Map);
+  check_keys(defaults, kDefaultKeys, "defaults");
+  const double default_es = axial_stiffness(defaults, "defaults");
+
+  const YAML::Node platform = d["platform"];
+  check_keys(platform, kPlatformKeys, "platform");
+  if (!platform["mass"]) fail("platform.mass", "required key is missing");
+  r.mass = number(platform["mass"], "platform.mass");
+  if (platform["com"]) {
+    const std::vector<double> c = numbers(platform["com"], {3}, "platform.com");
+    r.com = Vec3(c[0], c[1], c[2]);
+  }
+  if (platform["inertia"]) {
+    const YAML::Node in = platform["inertia"];
+    if (in.IsSequence() && in.size() > 0 && in[0].IsSequence()) {
+      if (in.size() != 3) fail("platform.inertia", "expected a 3x3 matrix or 3 diagonal values");
+      for (int k = 0; k < 3; ++k) {
+        const std::vector<double> row = numbers(in[k], {3}, "platform.inertia[" + std::to_string(k) + "]");
+        r.inertia.row(k) << row[0], row[1], row[2];
+      }
+    } else {
+      const std::vector<double> diag = numbers(in, {3}, "platform.inertia");
+      r.inertia = Vec3(diag[0], diag[1], diag[2]).asDiagonal();
+    }
+  } else if (!point_mass(r.pattern)) {
+    fail("platform.inertia", "required for motion pattern " + std::string(to_string(r.pattern)));
+  }
+
+  const YAML::Node cables = d["cables"];
+  if (!cables.IsSequence() || cables.size() == 0) fail("cables", "expected a non-empty list of cables");
+  const Eigen::Index m = static_cast<Eigen::Index>(cables.size());
+  r.exit_points.resize(3, m);
+  r.anchor_points.setZero(3, m);
+  r.t_min.resize(m);
+  r.t_max.resize(m);
+  r.ES.resize(m);
+  r.l_extra.resize(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const std::string where = "cables[" + std::to_string(i) + "]";
+    const YAML::Node c = cables[static_cast<size_t>(i)];
+    check_keys(c, kCableKeys, where);
+    if (!c["exit_point"]) fail(where + ".exit_point", "required key is missing");
+    r.exit_points.col(i) = point(c["exit_point"], r.pattern, where + ".exit_point");
+    if (c["anchor_point"]) r.anchor_points.col(i) = point(c["anchor_point"], r.pattern, where + ".anchor_point");
+    else if (!point_mass(r.pattern))
+      fail(where + ".anchor_point", "required for motion pattern " + std::string(to_string(r.pattern)));
+    for (const char* key : {"t_min", "t_max"}) {
+      double value;
+      if (c[key]) value = number(c[key], where + "." + key);
+      else if (defaults[key]) value = number(defaults[key], std::string("defaults.") + key);
+      else fail(where + "." + key, std::string("not given, and defaults has no ") + key);
+      (std::string(key) == "t_min" ? r.t_min : r.t_max)(i) = value;
+    }
+    double es = axial_stiffness(c, where);
+    if (std::isnan(es)) {
+      if (std::isnan(default_es)) fail(where, "no axial stiffness (E and S, or EA), and defaults has none");
+      es = default_es;
+    }
+    r.ES(i) = es;
+    r.l_extra(i) = c["l_extra"]       ? number(c["l_extra"], where + ".l_extra")
+                   : defaults["l_extra"] ? number(defaults["l_extra"], "defaults.l_extra")
+                                         : 0.0;
+    if (c["name"] && !c["name"].IsScalar()) fail(where + ".name", "expected text");
+  }
+
+  if (d["winch"]) {
+    const YAML::Node w = d["winch"];
+    check_keys(w, kWinchKeys, "winch");
+    const std::pair<const char*, double WinchParameters::*> fields[] = {
+        {"drum_radius", &WinchParameters::drum_radius},
+        {"gear_ratio", &WinchParameters::gear_ratio},
+        {"rotor_inertia", &WinchParameters::rotor_inertia},
+        {"drum_inertia", &WinchParameters::drum_inertia},
+        {"viscous_friction", &WinchParameters::viscous_friction},
+        {"coulomb_friction", &WinchParameters::coulomb_friction},
+        {"coulomb_smoothing", &WinchParameters::coulomb_smoothing},
+        {"torque_limit", &WinchParameters::torque_limit},
+        {"speed_limit", &WinchParameters::speed_limit}};
+    for (const auto& f : fields)
+      if (w[f.first]) r.winch.*(f.second) = number(w[f.first], std::string("winch.") + f.first);
+  }
+  return r;
+}
+
+std::string file_name(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+RobotDescription read_robot_file(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::invalid_argument(path + ": cannot read the robot file");
+  } catch (const YAML::ParserException& e) {
+    throw std::invalid_argument(file_name(path) + ": not valid YAML at line " + std::to_string(e.mark.line + 1));
+  }
+  try {
+    return parse(root);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file_name(path) + ": " + e.what());
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(file_name(path) + ": " + e.msg);
+  }
+}
+
+Robot load_robot_file(const std::string& path) {
+  RobotDescription d = read_robot_file(path);
+  try {
+    return Robot(std::move(d));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file_name(path) + ": " + e.what());
+  }
+}
+
+}  // namespace cdpr

@@ -1,0 +1,58 @@
+// Reads a robot file with cdpr::load_robot_file and prints the validated description as JSON
+// (numbers in full precision), or the error on stderr with exit status 2: what
+// tests/test_cpp_robot_files.py compares with Python's loader.
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "cdpr/model/robot_file.hpp"
+
+namespace {
+
+void print_numbers(const double* v, long n) {
+  std::printf("[");
+  for (long k = 0; k < n; ++k) std::printf("%s%.17g", k ? ", " : "", v[k]);
+  std::printf("]");
+}
+
+template <typename M>
+void field(const char* name, const M& m, bool last = false) {
+  std::printf("\"%s\": ", name);
+  const cdpr::MatX copy = m;  // column-major: points are columns
+  print_numbers(copy.data(), static_cast<long>(copy.size()));
+  std::printf(last ? "\n" : ",\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: cdpr_robot_file_dump ROBOT.yaml\n");
+    return 2;
+  }
+  try {
+    const cdpr::Robot robot = cdpr::load_robot_file(argv[1]);
+    const cdpr::RobotDescription& d = robot.description();
+    const cdpr::WinchParameters& w = d.winch;
+    std::printf("{\"name\": \"%s\", \"motion_pattern\": \"%s\",\n", d.name.c_str(), cdpr::to_string(d.pattern));
+    field("exit_points", d.exit_points);
+    field("anchor_points", d.anchor_points);
+    field("t_min", d.t_min);
+    field("t_max", d.t_max);
+    field("ES", d.ES);
+    field("l_extra", d.l_extra);
+    field("mass", cdpr::VecX::Constant(1, d.mass));
+    field("com", d.com);
+    field("inertia", d.inertia);
+    field("gravity", d.gravity);
+    field("home_pose", cdpr::VecX(d.home_pose));
+    const double winch[] = {w.drum_radius,      w.gear_ratio,        w.rotor_inertia, w.drum_inertia, w.viscous_friction,
+                            w.coulomb_friction, w.coulomb_smoothing, w.torque_limit,  w.speed_limit};
+    field("winch", Eigen::Map<const cdpr::VecX>(winch, 9), true);
+    std::printf("}\n");
+    return 0;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,83 @@
+"""Robot files read from C++ (cdpr::load_robot_file, built where CMake finds yaml-cpp) give the
+same robot as Python's loader, for every shipped model, and reject bad files naming the field."""
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import cdpr
+from cdpr.model.robot import MODELS_DIR
+
+ROOT = Path(__file__).resolve().parents[1]
+BUILD = ROOT / "build" / "cpp-tests"  # tests/test_cpp_core.py's build, configured the same way
+
+
+@pytest.fixture(scope="session")
+def dump() -> Path:
+    cmake = shutil.which("cmake")
+    assert cmake, "cmake not found: install the test extras (pip install .[test])"
+    generator = ["-G", "Ninja"] if shutil.which("ninja") and not (BUILD / "Makefile").exists() else []
+    configure = subprocess.run([cmake, "-S", str(ROOT / "cpp"), "-B", str(BUILD), "-DCMAKE_BUILD_TYPE=Release",
+                                f"-DPython3_EXECUTABLE={sys.executable}", *generator], capture_output=True, text=True)
+    assert configure.returncode == 0, configure.stdout[-3000:] + configure.stderr[-3000:]
+    if "yaml-cpp not found" in configure.stdout:
+        pytest.skip("yaml-cpp is not installed (e.g. apt install libyaml-cpp-dev): cdpr::load_robot_file is not built")
+    build = subprocess.run([cmake, "--build", str(BUILD), "--target", "cdpr_robot_file_dump"], capture_output=True,
+                           text=True)
+    assert build.returncode == 0, build.stdout[-4000:] + build.stderr[-4000:]
+    return BUILD / "cdpr_robot_file_dump"
+
+
+def _read(dump: Path, path: Path) -> subprocess.CompletedProcess:
+    return subprocess.run([str(dump), str(path)], capture_output=True, text=True, timeout=60)
+
+
+@pytest.mark.parametrize("name", cdpr.shipped_models())
+def test_cpp_reads_every_shipped_model_as_python_does(dump, name):
+    run = _read(dump, MODELS_DIR / f"{name}.yaml")
+    assert run.returncode == 0, run.stderr
+    cpp = json.loads(run.stdout)
+    robot = cdpr.load_robot(name)
+    assert cpp["name"] == robot.name and cpp["motion_pattern"] == robot.motion_pattern
+    # The same decimal text parsed by two parsers (yaml-cpp, PyYAML) into doubles: equal bits.
+    m = robot.n_cables
+    np.testing.assert_array_equal(np.reshape(cpp["exit_points"], (m, 3)), robot.exit_points)
+    np.testing.assert_array_equal(np.reshape(cpp["anchor_points"], (m, 3)), robot.anchor_points)
+    for key in ("t_min", "t_max", "l_extra", "com", "gravity", "home_pose"):
+        np.testing.assert_array_equal(cpp[key], getattr(robot, key), err_msg=key)
+    # E S = E x S in both (one multiplication of the same doubles), or EA as written.
+    np.testing.assert_array_equal(cpp["ES"], robot.ES)
+    assert cpp["mass"] == [robot.mass]
+    np.testing.assert_array_equal(np.reshape(cpp["inertia"], (3, 3)), robot.inertia)
+    w = robot.winch
+    np.testing.assert_array_equal(cpp["winch"], [w.drum_radius, w.gear_ratio, w.rotor_inertia, w.drum_inertia,
+                                                 w.viscous_friction, w.coulomb_friction, w.coulomb_smoothing,
+                                                 w.torque_limit, w.speed_limit])
+
+
+BAD = {
+    # a change to rowc.yaml -> the field both loaders name
+    "unknown-key": (lambda t: t.replace("platform:", "colour: red\nplatform:", 1), "top level"),
+    "mass-missing": (lambda t: t.replace("  mass:", "  weight:", 1), "platform"),
+    "negative-t-min": (lambda t: t.replace("t_min: 10.0", "t_min: -1.0", 1), "t_min"),
+    "pose-too-short": (lambda t: t.replace("home_pose: [1.5, 0.35, 0.59, 0.0, 0.0, 0.0]", "home_pose: [1.5, 0.35]"),
+                       "home_pose"),
+    "not-yaml": (lambda t: t + "\n  - : [\n", "not valid YAML"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_cpp_rejects_what_python_rejects_naming_the_field(dump, case, tmp_path):
+    change, field = BAD[case]
+    path = tmp_path / "bad.yaml"
+    path.write_text(change((MODELS_DIR / "rowc.yaml").read_text()))
+    with pytest.raises(cdpr.RobotFileError) as python:
+        cdpr.load_robot(path)
+    run = _read(dump, path)
+    assert run.returncode == 2 and run.stderr.startswith("bad.yaml: "), run.stderr
+    assert field in run.stderr and field in str(python.value), (run.stderr, str(python.value))
