@@ -168,7 +168,13 @@ if(CDPR_BUILD_TESTS)
     target_sources(cdpr_core_tests PRIVATE tests/alloc_counter_sanitizer.cpp)
   endif()
   add_executable(cdpr_example_controller_loop examples/controller_loop.cpp)  # run by the tests
-  target_link_libraries(cdpr_example_controller_loop PRIVATE cdpr::core)
+  if(TARGET cdpr_robot_files)  # the robot from the shipped robot file
+    target_link_libraries(cdpr_example_controller_loop PRIVATE cdpr::robot_files)
+    target_compile_definitions(cdpr_example_controller_loop PRIVATE
+                               CDPR_ROBOT_FILE="${CMAKE_CURRENT_SOURCE_DIR}/../src/cdpr/model/models/rowc.yaml")
+  else()
+    target_link_libraries(cdpr_example_controller_loop PRIVATE cdpr::core)
+  endif()
 endif()
 
 if(CDPR_BUILD_BENCHMARKS)

@@ -81,3 +81,29 @@ def test_cpp_rejects_what_python_rejects_naming_the_field(dump, case, tmp_path):
     run = _read(dump, path)
     assert run.returncode == 2 and run.stderr.startswith("bad.yaml: "), run.stderr
     assert field in run.stderr and field in str(python.value), (run.stderr, str(python.value))
+
+
+def test_an_outside_project_reads_a_robot_file_through_the_installed_package(dump, tmp_path):
+    """find_package(cdpr) gives cdpr::robot_files where it was built; its config finds yaml-cpp."""
+    cmake = shutil.which("cmake")
+    prefix = tmp_path / "prefix"
+    subprocess.run([cmake, "--install", str(BUILD), "--prefix", str(prefix)], check=True, capture_output=True)
+    project = tmp_path / "app"
+    project.mkdir()
+    (project / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.18)\nproject(app CXX)\nfind_package(cdpr REQUIRED)\n"
+        "add_executable(app main.cpp)\ntarget_link_libraries(app PRIVATE cdpr::robot_files)\n")
+    (project / "main.cpp").write_text(
+        "#include <cdpr/model/robot_file.hpp>\n#include <cstdio>\n"
+        "int main(int, char** argv) {\n  const cdpr::Robot robot = cdpr::load_robot_file(argv[1]);\n"
+        "  std::printf(\"%d %.17g\\n\", robot.n_cables(), robot.description().ES(0));\n}\n")
+    eigen = [str(Path(p) / "cmeel.prefix") for p in sys.path if (Path(p) / "cmeel.prefix").is_dir()]
+    generator = ["-G", "Ninja"] if shutil.which("ninja") else []
+    for args in ([cmake, "-S", str(project), "-B", str(project / "build"), f"-DCMAKE_PREFIX_PATH={';'.join([str(prefix), *eigen])}",
+                  *generator], [cmake, "--build", str(project / "build")]):
+        run = subprocess.run(args, capture_output=True, text=True)
+        assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    out = subprocess.run([str(project / "build" / "app"), str(MODELS_DIR / "rowc.yaml")], capture_output=True,
+                         text=True, check=True).stdout.split()
+    robot = cdpr.load_robot("rowc")
+    assert int(out[0]) == robot.n_cables and float(out[1]) == robot.ES[0]

@@ -2,17 +2,35 @@
 // cdpr::Controller (forward geometry, PD plus dynamic feedforward, SOTDA), send motor torques.
 // Here the "robot" is the core's own plant (cdpr::Plant), holding ROWC's home pose while a 30 N
 // push along y arrives at t = 0.2 s; on hardware, the two plant lines are the drive interface.
-//   cdpr_example_controller_loop
+//   cdpr_example_controller_loop [ROBOT.yaml]
 #include <cstdio>
+#include <stdexcept>
 
 #include "cdpr/sim/controller.hpp"
 #include "cdpr/sim/plant.hpp"
+#ifdef CDPR_ROBOT_FILE  // built with cdpr::robot_files (yaml-cpp): the robot from its file
+#include "cdpr/model/robot_file.hpp"
+#else
 #include "rowc.hpp"
+#endif
 
-int main() {
-  // ROWC (src/cdpr/model/models/rowc.yaml, written out in rowc.hpp next to this file):
-  // 8 cables, 3 kg platform, E S = 60 kN, here with t_max = 150 N.
+int main(int argc, char** argv) {
+  // ROWC: 8 cables, 3 kg platform, E S = 60 kN, here with t_max = 150 N. From the shipped robot
+  // file (src/cdpr/model/models/rowc.yaml) where the robot-file reader is built, else from
+  // rowc.hpp next to this file (the same numbers, written out).
+#ifdef CDPR_ROBOT_FILE
+  cdpr::RobotDescription d;
+  try {
+    d = cdpr::read_robot_file(argc > 1 ? argv[1] : CDPR_ROBOT_FILE);
+  } catch (const std::invalid_argument& e) {  // set-up: a bad file is reported, naming the field
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+#else
+  (void)argc;
+  (void)argv;
   cdpr::RobotDescription d = cdpr_examples::rowc_description();
+#endif
   d.t_max = cdpr::VecX::Constant(8, 150.0);
   const cdpr::Robot robot(d);  // validated once; throws std::invalid_argument naming a bad field
 
