@@ -81,7 +81,8 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     direction = so.direction  # the d SOTDA used, so that the map and its SO point agree
     fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(7, 5.5))
     L1, L2, values = displacement_map(robot, pose, wrench, small_wrench=small_wrench, direction=direction, grid=grid)
-    mesh = ax.pcolormesh(L1, L2, values * 1e3, shading="auto", cmap="viridis")
+    # rasterised inside a vector file (SVG, PDF): the mesh has grid^2 cells; the lines stay vectors
+    mesh = ax.pcolormesh(L1, L2, values * 1e3, shading="auto", cmap="viridis", rasterized=True)
     fig.colorbar(mesh, ax=ax, label="d$^T$ dp (mm)")
     V = np.vstack([fp.vertices, fp.vertices[:1]])
     ax.plot(V[:, 0], V[:, 1], "k-", lw=1.2)
