@@ -150,3 +150,41 @@ def test_path_check_on_other_robots(name):
     far[0] += 20.0  # far outside any of these frames
     with pytest.raises(ValueError, match="cannot follow it"):
         cdpr.simulate(robot, trajectory.line(robot.home_pose, far, 0.5), method="qp")
+
+
+@pytest.mark.parametrize("name", ["planar5", "spatial7"])
+def test_displacement_map_defaults_on_other_robots(name):
+    """plots.displacement_map's defaults (dw_e = the wrench, d = its force's direction) on a
+    planar robot and a 7-cable one: every node inside is d^T K(t)^-1 dw_e from the stiffness; a
+    robot whose feasible set is no polygon (r = 1) is an error that says so."""
+    from cdpr.plots import displacement_map
+
+    robot = cdpr.load_robot(name)
+    if robot.redundancy != 2:
+        with pytest.raises(ValueError, match="redundancy 1"):
+            displacement_map(robot, robot.home_pose, np.zeros(robot.dof))
+        return
+    w = np.array([1.5, -2.0, 0.0])  # fx, fz, my: a push in the plane
+    L1, L2, v = displacement_map(robot, robot.home_pose, w, grid=25)
+    fp = cdpr.feasible_polygon(robot, robot.home_pose, w)
+    d = np.r_[w[0], 0.0, w[1]] / np.hypot(w[0], w[1])  # the force's direction in F_b
+    inside = np.flatnonzero(np.isfinite(v.ravel()))
+    assert inside.size > 50
+    for k in inside[::11]:
+        t = fp.tensions_at([L1.ravel()[k], L2.ravel()[k]])
+        dX = np.linalg.solve(robot.stiffness(robot.home_pose, t), w)  # [x, z, theta]
+        assert v.ravel()[k] == pytest.approx(d[0] * dX[0] + d[2] * dX[1], rel=1e-10)
+
+
+@pytest.mark.parametrize("pattern, expected", [("3R3T", [0.5, 0.25, 0.5, 0, 0, 0]), ("1R2T", [0.5, 0.58, 0]),
+                                               ("3T", [0.5, 0.25, 0.5]), ("2T", [0.5, 0.58])])
+def test_from_arrays_default_home_pose_is_the_exit_points_centre(pattern, expected):
+    planar = pattern in ("1R2T", "2T")
+    a = np.array([[0, 0, 0], [1, 0, 0], [1, 0, 1], [0, 0, 1.0], [0.5, 0, 0.9]]) if planar else \
+        np.array([[0, 0, 0], [1, 0, 0], [1, 0.5, 1], [0, 0.5, 1.0], [0.5, 0.5, 0], [0.5, 0, 1]])
+    b = None if pattern in ("3T", "2T") else np.zeros_like(a) + [0.01, 0.0, 0.02]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cdpr.RobotWarning)  # a made-up robot: only its home pose matters here
+        robot = cdpr.Robot.from_arrays(a, b, t_min=0.0, t_max=100.0, ES=1e4, mass=0.1, inertia=[1e-3] * 3,
+                                       motion_pattern=pattern)
+    np.testing.assert_allclose(robot.home_pose, expected, atol=1e-15)

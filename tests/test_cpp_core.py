@@ -33,16 +33,8 @@ LSAN_UNAVAILABLE = ("LeakSanitizer has encountered a fatal error", "LeakSanitize
 
 
 @pytest.fixture(scope="session")
-def cpp_build() -> Path:
-    cmake = shutil.which("cmake")
-    assert cmake, "cmake not found: install the test extras (pip install .[test])"
-    generator = ["-G", "Ninja"] if shutil.which("ninja") and not (BUILD / "Makefile").exists() else []
-    subprocess.run([cmake, "-S", str(ROOT / "cpp"), "-B", str(BUILD), "-DCMAKE_BUILD_TYPE=Release",
-                    f"-DPython3_EXECUTABLE={sys.executable}", *generator], check=True, capture_output=True, text=True)
-    build = subprocess.run([cmake, "--build", str(BUILD), "--parallel", str(os.cpu_count() or 2)],
-                           capture_output=True, text=True)
-    assert build.returncode == 0, build.stdout[-4000:] + build.stderr[-4000:]
-    return BUILD
+def cpp_build(cpp_tests_build) -> Path:
+    return cpp_tests_build.build()
 
 
 def test_cpp_core_tests(cpp_build):

@@ -2,7 +2,6 @@
 project (tests/data/cpp_consumer, the one docs/cpp.md shows) configured with find_package(cdpr)
 against that prefix only, built and run; its tensions must be cdpr.solve's for the same robot."""
 
-import os
 import re
 import shutil
 import subprocess
@@ -16,8 +15,8 @@ import cdpr
 
 ROOT = Path(__file__).resolve().parents[1]
 CONSUMER = ROOT / "tests" / "data" / "cpp_consumer"
-# The same build directory, configured the same way, as tests/test_cpp_core.py's cpp_build: after
-# that fixture the library is up to date and nothing is compiled again here.
+# The build directory of every C++ test module (conftest.py cpp_tests_build): after tests/test_cpp_core.py
+# has built it, the library is up to date and nothing is compiled again here.
 BUILD = ROOT / "build" / "cpp-tests"
 
 
@@ -44,10 +43,8 @@ def cmake() -> str:
 
 
 @pytest.fixture(scope="session")
-def installed_core(cmake, tmp_path_factory) -> Path:
-    _run([cmake, "-S", ROOT / "cpp", "-B", BUILD, "-DCMAKE_BUILD_TYPE=Release", f"-DPython3_EXECUTABLE={sys.executable}",
-          *_generator(BUILD)])
-    _run([cmake, "--build", BUILD, "--target", "cdpr_core", "--parallel", str(os.cpu_count() or 2)])
+def installed_core(cmake, cpp_tests_build, tmp_path_factory) -> Path:
+    cpp_tests_build.build("cdpr_core")
     prefix = tmp_path_factory.mktemp("cdpr-prefix")
     _run([cmake, "--install", BUILD, "--prefix", prefix])
     return prefix

@@ -18,19 +18,10 @@ BUILD = ROOT / "build" / "cpp-tests"  # tests/test_cpp_core.py's build, configur
 
 
 @pytest.fixture(scope="session")
-def dump() -> Path:
-    cmake = shutil.which("cmake")
-    assert cmake, "cmake not found: install the test extras (pip install .[test])"
-    generator = ["-G", "Ninja"] if shutil.which("ninja") and not (BUILD / "Makefile").exists() else []
-    configure = subprocess.run([cmake, "-S", str(ROOT / "cpp"), "-B", str(BUILD), "-DCMAKE_BUILD_TYPE=Release",
-                                f"-DPython3_EXECUTABLE={sys.executable}", *generator], capture_output=True, text=True)
-    assert configure.returncode == 0, configure.stdout[-3000:] + configure.stderr[-3000:]
-    if "yaml-cpp not found" in configure.stdout:
+def dump(cpp_tests_build) -> Path:
+    if "yaml-cpp not found" in cpp_tests_build.configure_output:  # .ci/run installs it where apt allows
         pytest.skip("yaml-cpp is not installed (e.g. apt install libyaml-cpp-dev): cdpr::load_robot_file is not built")
-    build = subprocess.run([cmake, "--build", str(BUILD), "--target", "cdpr_robot_file_dump"], capture_output=True,
-                           text=True)
-    assert build.returncode == 0, build.stdout[-4000:] + build.stderr[-4000:]
-    return BUILD / "cdpr_robot_file_dump"
+    return cpp_tests_build.build("cdpr_robot_file_dump") / "cdpr_robot_file_dump"
 
 
 def _read(dump: Path, path: Path) -> subprocess.CompletedProcess:

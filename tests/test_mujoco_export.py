@@ -72,3 +72,20 @@ def test_cdpr_convert_writes_the_same_model(rowc, tmp_path, capsys):
     assert "a 3R3T robot, got 1R2T" in capsys.readouterr().err
     assert main(["convert", "rowc", str(tmp_path / "x.txt")]) == 2
     assert "--to: cannot tell the format" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", ["spatial7", "spatial9", "cogiro"])
+def test_default_export_holds_other_robots_at_home(name):
+    """The defaults (home pose, the barycenter's tensions) on robots of redundancy 1 and 3 and a
+    large frame: the exported model stays at home under gravity, its tendons carrying the
+    barycenter's tensions (MuJoCo's own tendon forces, k_i (L_i - l0_i))."""
+    robot = cdpr.load_robot(name)
+    xml = to_mjcf(robot, damping_ratio=1.0)
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    t = cdpr.solve(robot, robot.home_pose, np.zeros(6), "barycenter").tensions
+    force = model.tendon_stiffness * (data.ten_length - model.tendon_lengthspring[:, 1])
+    np.testing.assert_allclose(force, t, rtol=1e-9, atol=1e-9 * robot.t_max.max())  # rounding of l0 and L
+    mujoco.mj_step(model, data, nstep=2000)
+    assert np.abs(data.qpos[:3] - robot.home_pose[:3]).max() < 1e-8
