@@ -7,6 +7,7 @@
 
 #include "arrays.hpp"
 #include "cdpr/kinematics/forward_geometry.hpp"
+#include "cdpr/model/robot_file_keys.hpp"
 #include "cdpr/kinematics/stiffness.hpp"
 
 namespace nb = nanobind;
@@ -114,6 +115,18 @@ void bind_robot(nb::module_& m) {
   field("speed_limit", &WinchParameters::speed_limit);
   winch.def_prop_ro("max_tension", [](const WinchParameters& w) { return max_tension(w); });
   m.attr("WINCH_FIELDS") = nb::tuple(winch_fields);
+  // The keys of a robot file's sections (robot_file_keys.hpp), for Python's loader.
+  nb::dict keys;
+  auto key_tuple = [](const auto& list) {
+    nb::list out;
+    for (const char* key : list) out.append(key);
+    return nb::tuple(out);
+  };
+  keys["top"] = key_tuple(robot_file_keys::kTop);
+  keys["defaults"] = key_tuple(robot_file_keys::kDefaults);
+  keys["platform"] = key_tuple(robot_file_keys::kPlatform);
+  keys["cables"] = key_tuple(robot_file_keys::kCable);
+  m.attr("ROBOT_FILE_KEYS") = keys;
 
   nb::class_<Robot>(m, "Robot", "The immutable robot model of the C++ core (see cdpr.Robot)")
       .def(nb::new_(&make_robot), nb::arg("name"), nb::arg("motion_pattern"), nb::arg("exit_points"),

@@ -1,8 +1,11 @@
 #include "cdpr/model/robot_file.hpp"
 
+#include "cdpr/model/robot_file_keys.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 #include <vector>
@@ -10,12 +13,16 @@
 namespace cdpr {
 namespace {
 
-// The keys of each section (docs/robot-files.md); any other key is an error, as in Python.
-const std::set<std::string> kTopKeys = {"name",     "description", "source",   "motion_pattern", "gravity",
-                                        "home_pose", "defaults",    "platform", "cables",         "winch"};
-const std::set<std::string> kDefaultKeys = {"t_min", "t_max", "E", "S", "EA", "l_extra"};
-const std::set<std::string> kPlatformKeys = {"mass", "com", "inertia"};
-const std::set<std::string> kCableKeys = {"name", "exit_point", "anchor_point", "t_min", "t_max", "E", "S", "EA", "l_extra"};
+template <size_t N>
+std::set<std::string> key_set(const char* const (&keys)[N]) {
+  return {std::begin(keys), std::end(keys)};
+}
+
+// The keys of each section (robot_file_keys.hpp); any other key is an error, as in Python.
+const std::set<std::string> kTopKeys = key_set(robot_file_keys::kTop);
+const std::set<std::string> kDefaultKeys = key_set(robot_file_keys::kDefaults);
+const std::set<std::string> kPlatformKeys = key_set(robot_file_keys::kPlatform);
+const std::set<std::string> kCableKeys = key_set(robot_file_keys::kCable);
 const std::set<std::string> kWinchKeys = {"drum_radius",      "gear_ratio",        "rotor_inertia",
                                           "drum_inertia",     "viscous_friction",  "coulomb_friction",
                                           "coulomb_smoothing", "torque_limit",      "speed_limit"};

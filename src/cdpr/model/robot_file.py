@@ -56,17 +56,18 @@ from typing import Any
 import numpy as np
 import yaml
 
+from cdpr import _core
 from cdpr._checks import shown, shown_path
 from cdpr.model.patterns import PATTERNS, dof, is_planar, is_point_mass
 from cdpr.model.winch import WinchParameters
 
 __all__ = ["RobotFileError", "RobotSpec", "read_robot_file", "parse_robot_dict"]
 
-TOP_KEYS = {"name", "description", "source", "motion_pattern", "gravity", "home_pose", "defaults", "platform", "cables",
-            "winch"}
-DEFAULT_KEYS = {"t_min", "t_max", "E", "S", "EA", "l_extra"}
-PLATFORM_KEYS = {"mass", "com", "inertia"}
-CABLE_KEYS = {"name", "exit_point", "anchor_point"} | DEFAULT_KEYS
+# The keys of each section: the core's list (robot_file_keys.hpp), which its C++ loader reads too.
+TOP_KEYS = set(_core.ROBOT_FILE_KEYS["top"])
+DEFAULT_KEYS = set(_core.ROBOT_FILE_KEYS["defaults"])
+PLATFORM_KEYS = set(_core.ROBOT_FILE_KEYS["platform"])
+CABLE_KEYS = set(_core.ROBOT_FILE_KEYS["cables"])
 WINCH_KEYS = set(WinchParameters.__dataclass_fields__)
 
 
