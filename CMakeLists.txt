@@ -19,6 +19,7 @@ nanobind_add_module(_core NB_STATIC NOMINSIZE
   src/_core/bind_robot.cpp
   src/_core/bind_tda.cpp
   src/_core/bind_sim.cpp
+  src/_core/bind_workspace.cpp
 )
 target_link_libraries(_core PRIVATE cdpr::core)
 install(TARGETS _core LIBRARY DESTINATION cdpr)

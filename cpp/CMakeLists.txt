@@ -63,6 +63,7 @@ set(CDPR_CORE_SOURCES
   src/tda/sotda.cpp
   src/tda/sotda_optimal.cpp
   src/tda/tension_distribution.cpp
+  src/workspace/workspace.cpp
   src/sim/platform.cpp
   src/sim/plant.cpp
   src/sim/controller.cpp

@@ -6,7 +6,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1] / "cpp"
 INCLUDE = ROOT / "include"
-LAYERS = ["core", "model", "kinematics", "tension", "tda", "sim"]
+LAYERS = ["core", "model", "kinematics", "tension", "tda", "workspace", "sim"]
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"(cdpr/[^"]+)"', re.M)
 
 

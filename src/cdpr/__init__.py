@@ -11,6 +11,7 @@ from cdpr.model.robot_file import RobotFileError
 from cdpr.model.winch import WinchParameters
 from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
 from cdpr.tension.solve import METHODS, SOTDA_MODES, SotdaCandidates, TdaSolution, TensionDistribution, method_options, solve
+from cdpr.analysis import Boundary, Grid, Workspace, workspace, workspace_boundary
 from cdpr.sim import trajectory, tuning
 from cdpr.sim.controller import Controller, ControllerOutput, default_gains
 from cdpr.sim.external import ExternalWrench
@@ -62,4 +63,9 @@ __all__ = [
     "default_gains",
     "SimulationResult",
     "tuning",
+    "Grid",
+    "Workspace",
+    "workspace",
+    "Boundary",
+    "workspace_boundary",
 ]

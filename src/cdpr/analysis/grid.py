@@ -1,0 +1,89 @@
+"""Grids of platform positions: the pattern's translations over a box."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from cdpr.model import patterns
+from cdpr.model.robot import Robot
+from cdpr._checks import shown
+
+__all__ = ["Grid", "translation_names"]
+
+
+def translation_names(pattern: str) -> list[str]:
+    """The pattern's translation coordinates: ``['x', 'y', 'z']`` (3R3T, 3T) or ``['x', 'z']``."""
+    return [name for name in patterns.coordinate_names(pattern) if name in ("x", "y", "z")]
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A regular grid of positions: ``points[j]`` values from ``lower[j]`` to ``upper[j]`` along
+    each translation of the pattern (m), in the order of :func:`translation_names`.
+
+    Examples
+    --------
+    >>> g = Grid(lower=(0.0, 0.0), upper=(1.0, 2.0), points=(3, 5))
+    >>> g.positions.shape
+    (15, 2)
+    """
+
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+    points: tuple[int, ...]
+
+    def __post_init__(self) -> None:
+        lo, hi = np.asarray(self.lower, dtype=float), np.asarray(self.upper, dtype=float)
+        pts = np.asarray(self.points)
+        if not (lo.ndim == hi.ndim == pts.ndim == 1 and lo.size == hi.size == pts.size and 1 <= lo.size <= 3):
+            raise ValueError(f"grid: lower, upper and points need one value per translation, got "
+                             f"{shown(self.lower)}, {shown(self.upper)}, {shown(self.points)}")
+        if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))) or np.any(lo > hi):
+            raise ValueError(f"grid: lower and upper must be finite with lower <= upper, got {shown(self.lower)}, "
+                             f"{shown(self.upper)}")
+        if not all(isinstance(p, (int, np.integer)) and not isinstance(p, bool) and p >= 1 for p in self.points):
+            raise ValueError(f"grid: points must be positive integers, got {shown(self.points)}")
+        object.__setattr__(self, "lower", tuple(map(float, lo)))
+        object.__setattr__(self, "upper", tuple(map(float, hi)))
+        object.__setattr__(self, "points", tuple(map(int, self.points)))
+
+    @classmethod
+    def over_frame(cls, robot: Robot, points: int | Sequence[int], *, inset: float = 0.0) -> "Grid":
+        """A grid over the box the exit points span (the frame), shrunk by ``inset`` m per side."""
+        names = translation_names(robot.motion_pattern)
+        rows = ["xyz".index(n) for n in names]
+        a = np.asarray(robot.exit_points)[:, rows]
+        pts = (points,) * len(names) if isinstance(points, (int, np.integer)) else tuple(points)
+        return cls(tuple(a.min(axis=0) + inset), tuple(a.max(axis=0) - inset), pts)
+
+    @classmethod
+    def from_spec(cls, spec: Mapping[str, Any], name: str = "grid") -> "Grid":
+        """A grid from ``{"lower": [...], "upper": [...], "points": [...] or n}`` (a study file)."""
+        if not isinstance(spec, Mapping) or set(spec) != {"lower", "upper", "points"}:
+            raise ValueError(f"{name}: expected the keys lower, upper and points, got {shown(spec)}")
+        lower = tuple(np.atleast_1d(np.asarray(spec["lower"], dtype=float)))
+        pts = spec["points"]
+        points = (pts,) * len(lower) if isinstance(pts, (int, np.integer)) else tuple(pts)
+        return cls(lower, tuple(np.atleast_1d(np.asarray(spec["upper"], dtype=float))), points)
+
+    @property
+    def axes(self) -> list[np.ndarray]:
+        """The values along each translation."""
+        return [np.linspace(lo, hi, n) for lo, hi, n in zip(self.lower, self.upper, self.points)]
+
+    @property
+    def positions(self) -> np.ndarray:
+        """(N, k) positions, the last translation varying fastest (C order of ``points``)."""
+        mesh = np.meshgrid(*self.axes, indexing="ij")
+        return np.stack([m.ravel() for m in mesh], axis=1)
+
+    @property
+    def cell_volume(self) -> float:
+        """The volume (area in the plane) each grid point stands for: the product of the spacings
+        (a single-point axis counts 1)."""
+        return float(np.prod([(hi - lo) / (n - 1) if n > 1 else 1.0
+                              for lo, hi, n in zip(self.lower, self.upper, self.points)]))
