@@ -88,7 +88,7 @@ def test_the_cycle_check_finds_a_cycle():
     assert _cycle({"a": {"b"}, "b": set()}) is None
 
 
-LAYERS = ["cdpr._core", "cdpr._checks", "cdpr.model", "cdpr.tension", "cdpr.analysis", "cdpr.sim"]
+LAYERS = ["cdpr._core", "cdpr._checks", "cdpr.model", "cdpr.tension", "cdpr.analysis", "cdpr.sim", "cdpr.studies"]
 
 
 def _layer(module: str) -> int | None:

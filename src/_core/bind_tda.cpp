@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "arrays.hpp"
@@ -86,8 +87,8 @@ nb::dict feasible_set(const Robot& robot, const VecX& pose, const VecX& w_e) {
     vertices.row(v) = lam.transpose();
     for (int i = 0; i < m; ++i) tensions(v, i) = solver.vertex_tension(v, i);
   }
-  out["vertices"] = vertices;
-  out["tensions"] = tensions;
+  out["vertices"] = nb::cast(std::move(vertices));
+  out["tensions"] = nb::cast(std::move(tensions));
   if (r == 2) {
     const FeasiblePolygon& p = solver.polygon();
     out["shape"] = std::string(to_string(p.shape));
@@ -97,8 +98,8 @@ nb::dict feasible_set(const Robot& robot, const VecX& pose, const VecX& w_e) {
       cables.row(v) = p.cables.col(v).transpose();
       bounds.row(v) = p.bounds.col(v).transpose();
     }
-    out["cables"] = cables;
-    out["bounds"] = bounds;
+    out["cables"] = nb::cast(std::move(cables));
+    out["bounds"] = nb::cast(std::move(bounds));
   }
   return out;
 }
@@ -268,10 +269,10 @@ void bind_tda(nb::module_& m) {
         out["bound_violation"] = violation;
         out["iterations"] = iterations;
         out["dpd"] = dpd;
-        out["status_code"] = status;
+        out["status_code"] = nb::cast(std::move(status));
         nb::list texts;
         for (const char* m : messages) texts.append(std::string(m));
-        out["message_code"] = message_code;
+        out["message_code"] = nb::cast(std::move(message_code));
         out["messages"] = texts;
         return out;
       });

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "arrays.hpp"
@@ -63,10 +64,10 @@ nb::dict evaluate(PyWorkspace& self, const In2& poses, const In2& wrenches, cons
   }
   nb::dict result;
   for (size_t q = 0; q < kCount; ++q) result[kQuantities[q]] = arrays[q];
-  result["feasible"] = feasible;
-  result["status_code"] = status;
-  result["limiting_wrench"] = limiting;
-  result["message_code"] = message_code;
+  result["feasible"] = nb::cast(std::move(feasible));
+  result["status_code"] = nb::cast(std::move(status));
+  result["limiting_wrench"] = nb::cast(std::move(limiting));
+  result["message_code"] = nb::cast(std::move(message_code));
   nb::list texts;
   for (const char* m : messages) texts.append(std::string(m));
   result["messages"] = texts;

@@ -14,6 +14,11 @@
     cdpr reproduce [--out DIR] [--study S] [--quick]
     cdpr convert IN OUT [--from F] [--to F] [--cables XML] [--pose ...] [--winches]
                                              a robot between robot files, CASPR, WireX and MuJoCo (MJCF)
+    cdpr workspace ROBOT [--points N | --grid NX,NY,NZ] [--wrench W | --force F | --box LO HI]
+                   [--quantity Q ...] [--scheduler S] [--table FILE] --out DIR
+                                             the wrench-feasible workspace and maps of its quantities
+    cdpr study CONFIG.yaml [--scheduler S] [--threads N] [--table FILE] --out DIR
+                                             a study: a product of axes, on every core or a Dask cluster
 
 Wrenches follow one rule (cdpr.patterns): ``--wrench`` takes the pattern's n coordinates or 6
 values [fx, fy, fz, mx, my, mz] with zeros where the pattern cannot take them; ``--force`` takes
@@ -35,28 +40,13 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from cdpr.model.patterns import coordinate_names, pattern_force, pattern_wrench
+from cdpr.model.patterns import coordinate_names
 from cdpr.model.robot import Robot, load_robot, shipped_models
 from cdpr.model.robot_file import RobotFileError
 from cdpr.tension.feasible import feasible_set
 from cdpr.tension.solve import METHODS, SOTDA_MODES, TensionDistribution, method_options
 from cdpr.model.winch import WinchParameters
-
-
-class CliError(Exception):
-    """A usage error: printed as one line, exit status 2."""
-
-
-def _floats(text: str) -> list[float]:
-    """Numbers separated by commas or spaces ("1,2 3"); 'nan' and 'inf' parse, and are rejected
-    by the check of the value they give (which names it)."""
-    parts = [p for p in text.replace(",", " ").split() if p]
-    if not parts:
-        raise argparse.ArgumentTypeError(f"expected numbers separated by commas or spaces, got {text!r}")
-    try:
-        return [float(v) for v in parts]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected numbers separated by commas or spaces, got {text!r}") from None
+from cdpr._cli_base import CliError, _floats, _output_folder, _wrench
 
 
 def _assignments(text: str) -> list[tuple[str, str]]:
@@ -133,19 +123,6 @@ def _solved(args: argparse.Namespace, solve: Any, *call: Any, **options: Any) ->
         return solve(*call, **options)
     except ValueError as e:
         raise CliError(f"{_inputs(args)}: {e}") from None
-
-
-def _wrench(robot: Robot, args: argparse.Namespace) -> np.ndarray:
-    """The external wrench of --wrench or --force, in the pattern's coordinates."""
-    try:
-        if getattr(args, "force", None) is not None:
-            return pattern_wrench(robot.motion_pattern, np.r_[pattern_force(robot.motion_pattern, args.force, "--force"),
-                                                              0.0, 0.0, 0.0], "--force")
-        if args.wrench is not None:
-            return pattern_wrench(robot.motion_pattern, args.wrench, "--wrench")
-    except ValueError as e:
-        raise CliError(str(e)) from None
-    return np.zeros(robot.dof)
 
 
 def _tda_options(robot: Robot, args: argparse.Namespace) -> dict[str, Any]:
@@ -311,22 +288,6 @@ def _writable_file(path: str, flag: str) -> Path:
         raise CliError(f"{flag} {path}: {parent} is a file, not a folder")
     if not os.access(parent, os.W_OK):
         raise CliError(f"{flag} {path}: folder {parent} is not writable")
-    return p
-
-
-def _output_folder(path: str, flag: str) -> Path:
-    p = Path(path)
-    try:
-        p.mkdir(parents=True, exist_ok=True)
-        probe = p / ".cdpr-write-test"
-        probe.write_text("")
-        probe.unlink()
-    except FileExistsError:
-        raise CliError(f"{flag} {path}: a file is in the way (not a folder)") from None
-    except NotADirectoryError:
-        raise CliError(f"{flag} {path}: part of the path is a file, not a folder") from None
-    except OSError as e:
-        raise CliError(f"{flag} {path}: cannot write there ({e.strerror})") from None
     return p
 
 
@@ -552,6 +513,12 @@ def cmd_models(args: argparse.Namespace) -> int:
     return 0
 
 
+def _reproduce_studies() -> list[str]:
+    from cdpr.reproduce import STUDIES
+
+    return list(STUDIES)
+
+
 def _version() -> str:
     from cdpr import __version__
     return f"cdpr {__version__}"
@@ -626,7 +593,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_simulate)
     p = sub.add_parser("reproduce", help="the seed study's experiments on ROWC, with figures and a report")
     p.add_argument("--out", default="reproduction", help="output folder (default: reproduction/)")
-    p.add_argument("--study", action="append", choices=("map", "static", "trajectory", "water_jet", "realtime_rule"),
+    p.add_argument("--study", action="append", choices=tuple(_reproduce_studies()),
                    help="run only this study (repeatable)")
     p.add_argument("--quick", action="store_true", help="reduced grids and durations (for tests)")
     p.set_defaults(func=cmd_reproduce)
@@ -642,6 +609,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--winches", action="store_true", help="MJCF: winch carriages driven by motors (default: the "
                    "cables run from the exit points, winches locked)")
     p.set_defaults(func=cmd_convert)
+    from cdpr.cli_studies import add_commands
+
+    add_commands(sub, robot_help, _floats, wrench_options)
     p = sub.add_parser("models", help="list the shipped robot models")
     p.set_defaults(func=cmd_models)
     return parser

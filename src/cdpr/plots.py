@@ -13,7 +13,7 @@ from cdpr.model.robot import Robot
 from cdpr.tension.feasible import feasible_polygon
 from cdpr.tension.solve import TensionDistribution
 
-__all__ = ["displacement_map", "plot_polygon"]
+__all__ = ["displacement_map", "plot_polygon", "workspace_slices", "workspace_cloud"]
 
 
 def displacement_map(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, small_wrench: ArrayLike | None = None,
@@ -102,4 +102,137 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     ax.legend(loc="best", fontsize=8)
     ax.set_aspect("equal", adjustable="datalim")
     fig.tight_layout()
+    return fig
+
+
+def _workspace_data(data: Any, robot: Robot | None) -> tuple[Any, Robot]:
+    """A workspace's dataset and robot, from a Workspace or from a Dataset with its robot."""
+    from cdpr.analysis.workspace import Workspace
+
+    if isinstance(data, Workspace):
+        return data.dataset, data.robot
+    if robot is None:
+        raise ValueError("workspace figure: a Dataset needs its robot (robot=...)")
+    return data, robot
+
+
+def workspace_slices(data: Any, quantity: str = "margin", *, robot: Robot | None = None, axis: str | None = None,
+                     count: int = 3, title: str | None = None) -> Any:
+    """Slices of a workspace on a grid, coloured by ``quantity`` (inside the feasible region; the
+    margin everywhere, on a scale centred at 0), with the feasible region's boundary, the exit
+    points (projected) and the frame's outline.
+
+    Parameters
+    ----------
+    data : Workspace or xarray.Dataset
+        A grid workspace (:func:`cdpr.workspace` with a :class:`cdpr.Grid`), or a dataset with
+        x, (y,) z dimensions, e.g. one parameter value of a study (``ds.sel(t_max=200)``).
+    quantity : str
+        The variable to colour by.
+    robot : Robot, optional
+        Needed with a Dataset.
+    axis : str, optional
+        The axis across the slices for 3-D grids (default: the one with the fewest points).
+    count : int
+        Number of slices (evenly spread along ``axis``).
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        For a dataset without a grid's dimensions, an unknown quantity or axis.
+    """
+    ds, robot = _workspace_data(data, robot)
+    if quantity not in ds:
+        raise ValueError(f"quantity: {quantity!r} is not in the workspace (it has {', '.join(map(str, ds.data_vars))})")
+    dims = [d for d in ("x", "y", "z") if d in ds[quantity].dims]
+    if len(dims) not in (2, 3) or set(ds[quantity].dims) != set(dims):
+        raise ValueError(f"workspace figure: expected a grid with dimensions x, (y,) z only, got {ds[quantity].dims}")
+    if len(dims) == 3:
+        axis = min(dims, key=lambda d: ds.sizes[d]) if axis is None else axis
+        if axis not in dims:
+            raise ValueError(f"axis: expected one of {', '.join(dims)}, got {axis!r}")
+        picks = np.unique(np.linspace(0, ds.sizes[axis] - 1, count).round().astype(int))
+        slices = [(f"{axis} = {float(ds[axis][i]):.3g} m", ds.isel({axis: i})) for i in picks]
+    else:
+        axis, slices = None, [("", ds)]
+    plane = [d for d in dims if d != axis]
+    a = np.asarray(robot.exit_points)
+    h, v = "xyz".index(plane[0]), "xyz".index(plane[1])
+    values = ds[quantity].values.astype(float)
+    diverging = quantity.endswith("margin")
+    if diverging:
+        top = float(np.nanmax(np.abs(values))) or 1.0
+        limits = {"vmin": -top, "vmax": top, "cmap": "RdBu"}
+    else:
+        shown_values = np.where(ds["feasible"].values, values, np.nan)
+        finite = shown_values[np.isfinite(shown_values)]
+        lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+        limits = {"vmin": lo, "vmax": hi if hi > lo else lo + 1.0, "cmap": "viridis"}
+    fig, axes = plt.subplots(1, len(slices), figsize=(4.6 * len(slices) + 0.8, 4.2), squeeze=False, constrained_layout=True)
+    mesh = None
+    for ax, (label, part) in zip(axes[0], slices):
+        grid = part[quantity].transpose(plane[1], plane[0]).values.astype(float)
+        feasible = part["feasible"].transpose(plane[1], plane[0]).values
+        if not diverging:
+            grid = np.where(feasible, grid, np.nan)
+        X, Y = part[plane[0]].values, part[plane[1]].values
+        mesh = ax.pcolormesh(X, Y, grid, shading="nearest", rasterized=True, **limits)
+        if feasible.any() and not feasible.all():
+            ax.contour(X, Y, feasible.astype(float), levels=[0.5], colors="k", linewidths=1.0)
+        ax.plot(a[:, h], a[:, v], "k^", ms=6, label="exit points")
+        ax.plot([a[:, h].min(), a[:, h].max(), a[:, h].max(), a[:, h].min(), a[:, h].min()],
+                [a[:, v].min(), a[:, v].min(), a[:, v].max(), a[:, v].max(), a[:, v].min()], "k:", lw=0.8, label="frame")
+        ax.set_xlabel(f"{plane[0]} (m)")
+        ax.set_ylabel(f"{plane[1]} (m)")
+        ax.set_aspect("equal")
+        ax.set_title(label, fontsize=10)
+    units = ds[quantity].attrs.get("units", "")
+    fig.colorbar(mesh, ax=axes[0].tolist(), label=f"{quantity} ({units})" if units else quantity, shrink=0.9)
+    fig.legend(*axes[0][0].get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=8, frameon=False)
+    fig.suptitle(title or f"{robot.name}: {quantity} over the workspace (black line: its boundary)")
+    return fig
+
+
+def workspace_cloud(data: Any, quantity: str | None = None, *, robot: Robot | None = None, title: str | None = None) -> Any:
+    """The feasible points of a workspace in 3-D (coloured by ``quantity`` if given), with the
+    exit points.
+
+    Parameters
+    ----------
+    data : Workspace or xarray.Dataset
+        A workspace of a spatial pattern (x, y, z).
+    quantity : str, optional
+    robot : Robot, optional
+        Needed with a Dataset.
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    ds, robot = _workspace_data(data, robot)
+    if not all(d in ds.coords for d in ("x", "y", "z")):
+        raise ValueError("workspace cloud: the workspace has no x, y and z (a spatial pattern is needed)")
+    flat = ds.to_dataframe().reset_index()
+    inside = flat[flat["feasible"].astype(bool)]
+    fig = plt.figure(figsize=(6.4, 5.2))
+    ax = fig.add_subplot(projection="3d")
+    colour = inside[quantity].to_numpy() if quantity else None
+    dots = ax.scatter(inside["x"], inside["y"], inside["z"], c=colour, s=4, alpha=0.6, cmap="viridis",
+                      label="feasible positions")
+    a = np.asarray(robot.exit_points)
+    ax.scatter(a[:, 0], a[:, 1], a[:, 2], marker="^", color="k", s=30, label="exit points")
+    if quantity:
+        units = ds[quantity].attrs.get("units", "")
+        fig.colorbar(dots, ax=ax, shrink=0.7, label=f"{quantity} ({units})" if units else quantity)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(title or f"{robot.name}: feasible positions ({len(inside)} of {len(flat)})")
     return fig

@@ -207,15 +207,9 @@ class Workspace:
         """Every result as an ``xarray.Dataset``: dimensions the grid's axes (x, y, z) or
         ``point``, variables feasible, margin, status and each quantity, with units in attrs.
 
-        Raises
-        ------
-        ImportError
-            Without xarray (``pip install 'cdpr[studies]'``).
         """
-        try:
-            import xarray as xr
-        except ImportError as e:  # pragma: no cover - the studies extra is installed in CI
-            raise ImportError("Workspace.dataset needs xarray: pip install 'cdpr[studies]'") from e
+        import xarray as xr  # (imported here: `import cdpr` stays light)
+
         names = translation_names(self.robot.motion_pattern)
         variables = {"feasible": self.feasible, "margin": self.margin, "status": self.status.astype(str),
                      "limiting_wrench": self.limiting_wrench, **self.quantities}

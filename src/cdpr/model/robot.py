@@ -96,6 +96,10 @@ class Robot:
         object.__setattr__(self, "_spec", spec)
         self._warn_if_unusable()
 
+    def __reduce__(self) -> tuple:
+        """Pickled as its description (a study's robot crosses to Dask workers this way)."""
+        return (_unpickle_robot, (self._spec,))
+
     def _warn_if_unusable(self) -> None:
         """A RobotWarning when the robot loads (its description is valid) but will not work as
         it stands: a home pose that is singular or cannot be held under gravity (solve, polygon
@@ -490,6 +494,13 @@ class Robot:
         if status == "invalid_input":
             raise ValueError(f"forward geometry: {message}")
         return ForwardGeometryResult(np.asarray(pose), status, iterations, residual, message)
+
+
+def _unpickle_robot(spec: RobotSpec) -> Robot:
+    """A robot rebuilt from its description, without the load-time warnings (given once already)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RobotWarning)
+        return Robot(spec)
 
 
 def load_robot(name_or_path: str | os.PathLike) -> Robot:

@@ -2,7 +2,7 @@
 
 >>> from cdpr.reproduce import STUDIES
 >>> sorted(STUDIES)
-['map', 'realtime_rule', 'static', 'trajectory', 'water_jet']
+['map', 'prototype_gap', 'realtime_rule', 'sensitivity', 'static', 'trajectory', 'water_jet', 'workspace']
 """
 
 from __future__ import annotations
@@ -13,7 +13,11 @@ from pathlib import Path
 from typing import Sequence
 
 from cdpr.reproduce.report import write_report
-from cdpr.reproduce.studies import STUDIES
+from cdpr.reproduce import design_studies, studies
+
+# Every study of the report, in its order: the seed's, then the shipped design studies.
+STUDIES = {**studies.STUDIES, "workspace": design_studies.study_workspace,
+           "sensitivity": design_studies.study_sensitivity, "prototype_gap": design_studies.study_prototype_gap}
 
 __all__ = ["STUDIES", "run"]
 

@@ -36,6 +36,91 @@ def _static_section(results: dict, key: str, title: str, seed_rows: list) -> lis
     return lines
 
 
+def _design_sections(results: dict) -> list:
+    """The shipped design studies (cdpr/studies/shipped/*.yaml; `cdpr study NAME` runs one alone)."""
+    lines = []
+    if "workspace" in results:
+        w = results["workspace"]
+        lines += ["## 6. Workspace and where the stiffness-oriented choice pays off (study `rowc_workspace`)", "",
+                  f"A grid of {' x '.join(map(str, w['grid_points']))} positions over the frame's box, platform level; "
+                  "a position is in the workspace when tensions within [t_min, t_max] hold the platform against gravity "
+                  "and the load; the SO gain is 100 (|dp_bary| - |dp_SO|) / |dp_bary| with w_e = dw_e = the load "
+                  "(nu = 1, the real-time rule).", "",
+                  _row("load along y", "workspace volume (m^3)", "of the frame's box (%)", "mean SO gain (%)",
+                       "largest SO gain (%)", "positions where SO is worse than the barycenter (%)",
+                       "SO gain at the grid point nearest X0 (%)"), _row(*["---"] * 7)]
+        for key, label in (("fy_12.5", "12.5 N (water jet)"), ("fy_50", "50 N")):
+            c = w[key]
+            lines.append(_row(label, _fmt(c["volume_m3"], 3), _fmt(c["frame_fraction_pct"], 1), _fmt(c["gain_mean_pct"]),
+                              _fmt(c["gain_max_pct"]), _fmt(c["gain_negative_pct"], 1), _fmt(c["gain_at_x0_pct"])))
+        lines += ["", f"- Gravity alone (the static workspace): {_fmt(w['static_volume_m3'], 3)} m^3.",
+                  "- The gain is largest in the middle of the workspace and falls towards its boundary, where the "
+                  "feasible polygon shrinks and the SO point and the barycenter come together. Near the boundary "
+                  "the real-time rule, which looks only at the vertices with a cable at t_max, can end less stiff "
+                  "along y than the barycenter (the negative gains): none of those vertices beats it there.", "",
+                  *[f"![{f}]({f})" for f in w["figures"] if f.endswith(".png")], ""]
+    if "sensitivity" in results:
+        s = results["sensitivity"]
+        cut = s["cut"]
+
+        def span(name: str) -> str:
+            c = cut[name]
+            return (f"{_fmt(min(c['gain_pct']), 1)} to {_fmt(max(c['gain_pct']), 1)} % over "
+                    f"{c['values'][0]:g} to {c['values'][-1]:g}")
+
+        lines += ["## 7. Sensitivity of the SO gain at X0 (study `rowc_sensitivity`)", "",
+                  "The platform holds X0 with no external wrench and the tensions are oriented for the water jet "
+                  "(dw_e = 12.5 N along y); the gain is the model estimate's (K^-1 dw_e, SO against the barycenter). "
+                  f"{s['cases']} cases (the product of the axes); each curve below moves one parameter through the "
+                  "model's values.", "",
+                  f"- t_max: {span('t_max')} N: a higher upper limit leaves room for stiffer tensions.",
+                  f"- t_min: {span('t_min')} N.",
+                  f"- E S: {span('ES_scale')} times the model's: the softer the cables, the more the active "
+                  "stiffness (which the TDA chooses) counts against the passive one.",
+                  f"- Frame depth (exit points' spread along y): {span('exit_spread_y')} times the model's.",
+                  f"- Over the whole product: {_fmt(s['gain_min_pct'], 1)} to {_fmt(s['gain_max_pct'], 1)} %; the "
+                  f"real-time rule's largest gap to the optimum: {s['rule_gap_max_mm']:.3g} mm.", "",
+                  f"![sensitivity]({s['figures'][0]})", ""]
+    if "prototype_gap" in results:
+        g = results["prototype_gap"]
+        inside = g["inside_measured"]
+        lines += ["## 8. What would explain the prototype's measurements? (study `rowc_prototype_gap`)", "",
+                  "The prototype moved 26 to 36 mm under the 30 N push and the SO tensions reduced that by up to "
+                  "24.8 %; the model gives much less of both. The closed loop (encoders, PD + feedforward, SOTDA) was "
+                  f"run at X0 with the 30 N push over E S, the compliance of winch, drum and pulleys (as extra cable "
+                  f"length), the proportional gains and t_max: {g['cases']} cases, {g['events_cases']} of which had "
+                  "events (saturation or slack: the loop is unstable or the winches run out of torque) and are left "
+                  "out.", "",
+                  f"![prototype gap]({g['figures'][0]})", ""]
+        if g["model_cables_max_reduction_pct"] is not None:
+            lines.append(f"- With the model's cables (E S as modelled, no extra compliance), the gains and t_max move the "
+                         f"displacement up to {_fmt(g['model_cables_max_bary_mm'], 1)} mm but the reduction stays at "
+                         f"or below {_fmt(g['model_cables_max_reduction_pct'], 1)} %: the controller can explain the "
+                         "displacement, not the reduction.")
+        if inside:
+            lo = min(c["stiffness_factor"] for c in inside)
+            hi = max(c["stiffness_factor"] for c in inside)
+            es = sorted({c["ES_scale"] for c in inside})
+            extra = sorted({c["l_extra_m"] for c in inside})
+            lines += [f"- {len(inside)} case(s) give both the measured displacement (26 to 36 mm) and a reduction of at "
+                      f"least 20 %; every one has cables {_fmt(lo, 2)} to {_fmt(hi, 2)} times as stiff as the model's "
+                      f"(E S {', '.join(f'{v:g}' for v in es)} times the model's, with "
+                      f"{', '.join(f'{v:g}' for v in extra)} m of equivalent extra length in winches and pulleys):", "",
+                      _row("E S / model", "extra length (m)", "kp / default", "t_max (N)", "cable stiffness / model",
+                           "nu = 0 (mm)", f"nu = {g['nu']:g} (mm)", "reduction (%)"), _row(*["---"] * 8)]
+            lines += [_row(_fmt(c["ES_scale"]), _fmt(c["l_extra_m"], 1), _fmt(c["kp_scale"], 1), f"{c['t_max_N']:g}",
+                           _fmt(c["stiffness_factor"]), _fmt(c["bary_mm"], 1), _fmt(c["so_mm"], 1),
+                           _fmt(c["reduction_pct"], 1)) for c in inside]
+            lines += ["", f"- What could explain the measurements: cables {_fmt(lo, 2)} to {_fmt(hi, 2)} times as stiff as "
+                      "the model's (a lower E S than the seed's, or compliance in series with the cables), with the "
+                      "controller's gains and t_max placing the displacement within the measured range. What could "
+                      "not: the controller's gains or t_max with the model's cables.", ""]
+        else:
+            lines += ["- No case gives both the measured displacement and a reduction of 20 % or more within these "
+                      "axes.", ""]
+    return lines
+
+
 def markdown(results: dict) -> str:
     lines = ["# Reproduction of the stiffness-oriented tension distribution study (ROWC model)", "",
              "Generated by `cdpr reproduce`" + (" (quick mode: reduced grids and durations)" if results["quick"] else "") + ".",
@@ -88,6 +173,7 @@ def markdown(results: dict) -> str:
                   f"- Along the trajectory ({r['trajectory_ticks']} poses): largest gap {_fmt(r['trajectory_gap_max_mm'], 6)} mm, "
                   f"mean {_fmt(r['trajectory_gap_mean_mm'], 6)} mm; the rule finds the optimum at "
                   f"{_fmt(r['trajectory_optimal_found_pct'], 1)} % of the poses.", ""]
+    lines += _design_sections(results)
     lines += ["## Against the seed's published values", "", _row("quantity", "seed", "this reproduction"),
               _row("---", "---", "---"), *seed_rows, "",
               "## Why the numbers differ", "",

@@ -1,0 +1,154 @@
+"""The ``cdpr workspace`` and ``cdpr study`` commands (registered by cli.py).
+
+    cdpr workspace ROBOT [--points N | --grid NX,NY,NZ] [--lower ...] [--upper ...] [--inset M]
+                   [--orientation ...] [--wrench W | --force F | --box LOWER UPPER] [--quantity Q ...]
+                   [--scheduler S] [--threads N] [--table FILE] [--overwrite] --out DIR
+    cdpr study CONFIG.yaml [--scheduler S] [--threads N] [--table FILE] [--overwrite] --out DIR
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def _run(study: Any, args: argparse.Namespace, out: Path, name: str) -> Any:
+    from cdpr.studies import run_study
+
+    scheduler = None if args.scheduler in (None, "threads") else args.scheduler
+    return run_study(study, out / f"{name}.zarr", scheduler=scheduler, threads=args.threads,
+                     progress=not args.quiet, overwrite=args.overwrite)
+
+
+def _summary(result: Any, study: Any) -> dict:
+    ds = result.dataset
+    feasible = np.asarray(ds.feasible.values)
+    return {"robot": study.robot.name, "cases": int(feasible.size), "feasible_cases": int(feasible.sum()),
+            "chunks": result.chunks, "computed": result.computed, "skipped": result.skipped,
+            "store": str(result.path)}
+
+
+def _report(args: argparse.Namespace, out: Path, summary: dict, text: str) -> int:
+    """summary.json in ``out``, and the summary printed (as JSON with --json)."""
+    (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    print(json.dumps(summary, indent=1) if args.json else text)
+    return 0
+
+
+def cmd_workspace(args: argparse.Namespace) -> int:
+    from cdpr.analysis import Grid, translation_names
+    from cdpr._cli_base import CliError, _output_folder, _wrench
+    from cdpr.model.robot import load_robot
+    from cdpr.studies import Study, StudyError
+
+    robot = load_robot(args.robot)
+    out = _output_folder(args.out, "--out")
+    names = translation_names(robot.motion_pattern)
+    k = len(names)
+    if args.grid is not None and args.points is not None:
+        raise CliError("--grid / --points: give one")
+    points: Any = args.grid if args.grid is not None else [args.points or 25] * k
+    if len(points) != k or any(p < 1 or p != int(p) for p in points):
+        raise CliError(f"--grid: expected {k} positive whole numbers ({', '.join(names)}), got {points}")
+    try:
+        frame = Grid.over_frame(robot, [int(p) for p in points], inset=args.inset)
+        lower = frame.lower if args.lower is None else tuple(args.lower)
+        upper = frame.upper if args.upper is None else tuple(args.upper)
+        grid = Grid(lower, upper, tuple(int(p) for p in points))
+    except ValueError as e:
+        raise CliError(f"--lower / --upper / --grid / --inset: {e}") from None
+    if args.box is not None:
+        wrenches: Any = {"lower": args.box[0], "upper": args.box[1]}
+    elif args.wrench is not None or args.force is not None:
+        wrenches = _wrench(robot, args)
+    else:
+        wrenches = None
+    try:
+        study = Study(robot, grid, wrenches=wrenches, orientation=args.orientation, quantities=args.quantity or [],
+                      options={} if args.nu is None else {"nu": args.nu})
+    except StudyError as e:
+        raise CliError(str(e).replace("wrenches", "--box" if args.box is not None else "--wrench", 1)) from None
+    result = _run(study, args, out, "workspace")
+    ds = result.dataset.drop_vars("chunk_done").compute()
+    summary = _summary(result, study)
+    cell = grid.cell_volume
+    a = np.asarray(robot.exit_points)[:, ["xyz".index(n) for n in names]]
+    volume = summary["feasible_cases"] * cell
+    summary.update(volume=volume, volume_unit="m^3" if k == 3 else "m^2",
+                   frame_fraction=volume / float(np.prod(a.max(axis=0) - a.min(axis=0))),
+                   fraction=summary["feasible_cases"] / summary["cases"])
+    if args.table:
+        summary["table"] = str(result.to_table(args.table))
+    from cdpr.plots import workspace_slices
+    import matplotlib.pyplot as plt
+
+    figures = []
+    for q in ["margin", *[q for q in ds.data_vars if q not in ("feasible", "margin", "status_code", "limiting_wrench",
+                                                               "static_feasible")]]:
+        fig = workspace_slices(ds, q, robot=robot)
+        fig.savefig(out / f"workspace_{q}.png", dpi=120)
+        plt.close(fig)
+        figures.append(f"workspace_{q}.png")
+    summary["figures"] = figures
+    return _report(args, out, summary, f"{robot.name}: {summary['feasible_cases']} of {summary['cases']} positions "
+                   f"feasible ({100 * summary['fraction']:.1f} %), volume {volume:.4g} {summary['volume_unit']} "
+                   f"({100 * summary['frame_fraction']:.1f} % of the frame's box); wrote {result.path}, "
+                   f"{', '.join(figures)} and summary.json in {out}")
+
+
+def cmd_study(args: argparse.Namespace) -> int:
+    from cdpr._cli_base import CliError, _output_folder
+    from cdpr.studies import StudyError, load_study
+
+    try:
+        study = load_study(args.config)  # (its errors name the file)
+        out = _output_folder(args.out, "--out")
+        result = _run(study, args, out, "study")
+    except StudyError as e:
+        raise CliError(str(e)) from None
+    summary = _summary(result, study)
+    if args.table:
+        summary["table"] = str(result.to_table(args.table))
+    return _report(args, out, summary, f"{study.robot.name}: {summary['cases']} cases ({summary['feasible_cases']} "
+                   f"feasible) in {summary['chunks']} chunks ({summary['computed']} computed, {summary['skipped']} "
+                   f"already done); wrote {result.path}")
+
+
+def add_commands(sub: Any, robot_help: str, floats: Any, wrench_options: Any) -> None:
+    """Registers the two commands on the ``cdpr`` parser's subcommands."""
+    from cdpr.analysis import QUANTITIES
+
+    def common(p: argparse.ArgumentParser) -> None:
+        p.add_argument("--scheduler", help="threads (default), dask (a local cluster) or a Dask scheduler's address "
+                       "(tcp://host:8786)")
+        p.add_argument("--threads", type=int, help="threads or local Dask workers (default: every core)")
+        p.add_argument("--table", help="also write the results as a table (.parquet or .csv)")
+        p.add_argument("--overwrite", action="store_true", help="replace an output store holding another study")
+        p.add_argument("--quiet", action="store_true", help="no progress bar")
+        p.add_argument("--json", action="store_true", help="print the summary as JSON")
+        p.add_argument("--out", required=True, help="output folder")
+
+    p = sub.add_parser("workspace", help="the wrench-feasible workspace over a grid, with maps of its quantities")
+    p.add_argument("robot", help=robot_help)
+    p.add_argument("--points", type=int, help="grid points along each translation (default 25)")
+    p.add_argument("--grid", type=floats, help="grid points per translation, e.g. 40,8,30")
+    p.add_argument("--lower", type=floats, help="the grid's lower corner (default: the frame's box)")
+    p.add_argument("--upper", type=floats, help="the grid's upper corner (default: the frame's box)")
+    p.add_argument("--inset", type=float, default=0.0, help="shrink the frame's box by this much per side (m)")
+    p.add_argument("--orientation", type=floats, help="the platform's rotation coordinates (default: home)")
+    g = p.add_mutually_exclusive_group()
+    wrench_options(p, g)
+    g.add_argument("--box", nargs=2, type=floats, metavar=("LOWER", "UPPER"),
+                   help="a box of external wrenches (every one must be balanced)")
+    p.add_argument("--quantity", action="append", choices=QUANTITIES, help="a quantity to map (repeatable)")
+    p.add_argument("--nu", type=float, help="SOTDA's nu for the directional_displacement_is quantity")
+    common(p)
+    p.set_defaults(func=cmd_workspace)
+    p = sub.add_parser("study", help="a study from a YAML file: a product of axes, on every core or a Dask cluster")
+    p.add_argument("config", help="the study file (docs/studies.md)")
+    common(p)
+    p.set_defaults(func=cmd_study)

@@ -1,0 +1,218 @@
+"""Studies: every parameter axis against the robot it stands for evaluated directly, the same
+results on 1 and 2 threads and on a local Dask cluster, an interrupted (and a killed) study that
+resumes with identical results, and the study file's errors."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+import warnings
+
+import numpy as np
+import pytest
+
+import xarray as xr
+
+import cdpr
+from cdpr.sim import trajectory
+from cdpr.sim.external import ExternalWrench
+from cdpr.studies import ClosedLoop, Study, StudyError, load_study, run_study
+
+JET = [0.0, 12.5, 0.0, 0.0, 0.0, 0.0]
+X0 = [1.5, 0.35, 0.59]
+
+
+def _quiet(robot: cdpr.Robot, **changes) -> cdpr.Robot:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cdpr.RobotWarning)
+        return robot.replace(**changes)
+
+
+def test_parameter_axes_equal_the_robots_they_stand_for(rowc):
+    pos = np.array([X0, [1.0, 0.33, 0.9], [2.2, 0.37, 0.3]])
+    axes = {"t_max": [150.0, 300.0], "ES_scale": [0.5, 2.0], "exit_spread_y": [0.5, 1.5], "l_extra": [0.0, 1.0]}
+    ds = run_study(Study(rowc, pos, axes=axes, wrenches=JET, quantities=["so_gain", "k_min"], chunk_cases=5)).dataset
+    assert ds.so_gain.dims == ("t_max", "ES_scale", "exit_spread_y", "l_extra", "point")
+    c = rowc.exit_points.mean(axis=0)
+    for t_max in axes["t_max"]:
+        for es in axes["ES_scale"]:
+            for spread in axes["exit_spread_y"]:
+                for extra in axes["l_extra"]:
+                    a = rowc.exit_points.copy()
+                    a[:, 1] = c[1] + spread * (a[:, 1] - c[1])
+                    robot = _quiet(rowc, t_max=np.full(8, t_max), ES=rowc.ES * es, exit_points=a,
+                                   l_extra=np.full(8, extra))
+                    ws = cdpr.workspace(robot, pos, wrenches=JET, quantities=["so_gain", "k_min"])
+                    case = ds.sel(t_max=t_max, ES_scale=es, exit_spread_y=spread, l_extra=extra)
+                    np.testing.assert_array_equal(case.feasible.values, ws.feasible)
+                    np.testing.assert_array_equal(case.margin.values, ws.margin)
+                    np.testing.assert_array_equal(case.so_gain.values, ws.quantities["so_gain"])
+                    np.testing.assert_array_equal(case.k_min.values, ws.quantities["k_min"])
+    # physics, as a second check: a stiffer cable raises K's smallest eigenvalue
+    stiff, soft = ds.k_min.sel(ES_scale=2.0).values, ds.k_min.sel(ES_scale=0.5).values
+    both = np.isfinite(stiff) & np.isfinite(soft)  # NaN where the load cannot be held
+    assert both.sum() > 10 and np.all(stiff[both] > soft[both])
+
+
+def test_wrench_and_nu_axes(rowc):
+    ds = run_study(Study(rowc, [X0], axes={"fy": [5.0, 50.0], "nu": [0.0, 0.5]}, wrenches=JET,
+                         quantities=["directional_displacement_is"])).dataset
+    for fy in (5.0, 50.0):
+        for nu in (0.0, 0.5):
+            s = cdpr.solve(rowc, rowc.home_pose, [0, fy, 0, 0, 0, 0], "sotda", nu=nu)
+            assert ds.directional_displacement_is.sel(fy=fy, nu=nu).item() == s.directional_displacement
+
+
+def test_closed_loop_quantity_equals_the_simulation(rowc):
+    cl = ClosedLoop(duration=0.6, push_at=0.1)
+    ds = run_study(Study(rowc, [X0], axes={"kp_scale": [1.0, 2.0]}, wrenches=JET, quantities=["closed_loop"],
+                         closed_loop=cl, options={"nu": 1.0})).dataset
+    kp, kd = cdpr.default_gains(rowc)
+    for scale in (1.0, 2.0):
+        for nu, name in ((0.0, "closed_loop_displacement_bary"), (1.0, "closed_loop_displacement_is")):
+            res = cdpr.simulate(rowc, trajectory.hold(rowc.home_pose, 0.6), wrench=ExternalWrench.step(JET, at=0.1),
+                                method="sotda", nu=nu, kp=kp * scale, kd=kd)
+            assert ds[name].sel(kp_scale=scale).item() == pytest.approx(res.pose[-1, 1] - X0[1], rel=1e-12, abs=1e-15)
+    bary = ds.closed_loop_displacement_bary.values
+    so = ds.closed_loop_displacement_is.values
+    np.testing.assert_allclose(ds.closed_loop_reduction.values, 100 * (1 - np.abs(so) / np.abs(bary)))
+
+
+def _grid_study(rowc, chunk_cases=700):
+    return Study(rowc, cdpr.Grid.over_frame(rowc, (20, 3, 12), inset=0.05), axes={"t_max": [150.0, 250.0]},
+                 wrenches=JET, quantities=["so_gain", "closure"], chunk_cases=chunk_cases)
+
+
+def test_threads_and_a_local_dask_cluster_give_identical_datasets(rowc, tmp_path):
+    distributed = pytest.importorskip("distributed", reason="the studies extra (dask.distributed) is not installed")
+    study = _grid_study(rowc)
+    one = run_study(study, threads=1).dataset
+    two = run_study(study, tmp_path / "two.zarr", threads=2).dataset.drop_vars("chunk_done").compute()
+    xr.testing.assert_identical(one, two)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        on_dask = run_study(study, scheduler=client).dataset
+        by_address = run_study(study, scheduler=cluster.scheduler_address).dataset
+    xr.testing.assert_identical(one, on_dask)
+    xr.testing.assert_identical(one, by_address)
+
+
+def test_an_interrupted_study_resumes_and_skips_finished_chunks(rowc, tmp_path):
+    study = _grid_study(rowc)
+    whole = run_study(study, threads=1).dataset
+    store = tmp_path / "s.zarr"
+
+    def stop_after_three(done: int, total: int) -> None:
+        if done == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_study(study, store, threads=1, progress=stop_after_three)
+    resumed = run_study(study, store, threads=2)
+    assert resumed.skipped == 3 and resumed.computed == resumed.chunks - 3 > 0
+    xr.testing.assert_identical(whole, resumed.dataset.drop_vars("chunk_done").compute())
+    again = run_study(study, store)
+    assert again.computed == 0 and again.skipped == again.chunks
+    with pytest.raises(StudyError, match="holds another study"):
+        run_study(_grid_study(rowc.replace(t_min=np.full(8, 5.0))), store)
+    assert run_study(_grid_study(rowc), store, overwrite=True).skipped == resumed.chunks
+
+
+def test_a_killed_study_resumes(tmp_path):
+    config = tmp_path / "study.yaml"
+    config.write_text("robot: rowc\npositions: {frame: {points: [24, 4, 16], inset: 0.05}}\n"
+                      "axes: {t_max: [150, 200, 250, 300]}\nwrenches: [0, 12.5, 0, 0, 0, 0]\n"
+                      "quantities: [rule_gap]\nchunk_cases: 64\n")
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "cdpr", "study", str(config), "--out", str(out), "--threads", "1", "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    store = out / "study.zarr"
+    deadline = time.monotonic() + 120
+    done = 0
+    while time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.1)
+        try:
+            done = int(xr.open_zarr(store, consolidated=False).chunk_done.values.sum())
+        except Exception:  # noqa: BLE001 - the store is being created
+            continue
+        if done >= 2:
+            proc.send_signal(signal.SIGKILL)
+            break
+    proc.wait()
+    assert done >= 2 and proc.returncode == -signal.SIGKILL, "the study finished before it could be killed"
+    finished = subprocess.run([*cmd[:-1], "--json"], capture_output=True, text=True, check=True)
+    import json
+
+    summary = json.loads(finished.stdout[finished.stdout.index("{"):])  # (an editable install may print its rebuild first)
+    assert summary["skipped"] >= done and summary["computed"] == summary["chunks"] - summary["skipped"] > 0
+    fresh = run_study(load_study(config), threads=2).dataset
+    xr.testing.assert_identical(fresh, xr.open_zarr(store, consolidated=False).drop_vars("chunk_done").compute())
+
+
+def test_tables(rowc, tmp_path):
+    res = run_study(Study(rowc, [X0, [1.2, 0.35, 0.7]], axes={"t_max": [150.0, 200.0, 250.0]}, wrenches=JET,
+                          quantities=["so_gain"]))
+    import pandas as pd
+
+    for name in ("t.parquet", "t.csv"):
+        path = res.to_table(tmp_path / name)
+        table = pd.read_parquet(path) if name.endswith("parquet") else pd.read_csv(path)
+        assert len(table) == 6 and {"t_max", "x", "y", "z", "feasible", "margin", "so_gain"} <= set(table.columns)
+        row = table[(table.t_max == 200.0) & (table.point == 0)].iloc[0]
+        assert row.so_gain == pytest.approx(res.dataset.so_gain.sel(t_max=200.0).values[0], rel=1e-12)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("positions: {points: [[0, 0, 0]]}\n", "robot: missing"),
+    ("robot: rowc\npositions: {points: [[1.5, 0.35, 0.59]]}\nspeed: 1\n", "unknown key.*speed"),
+    ("robot: rowc\npositions: {points: [[1.5, 0.35, 0.59]]}\naxes: {t_maxx: [1]}\n", "axes: unknown parameter 't_maxx'"),
+    ("robot: rowc\npositions: {points: [[1.5, 0.35, 0.59]]}\naxes: {t_max: []}\n", "axes.t_max: expected a non-empty"),
+    ("robot: rowc\npositions: {points: [[1.5, 0.35, 0.59]]}\naxes: {t_max: [1, 1]}\n", "axes.t_max: values repeat"),
+    ("robot: rowc\npositions: {points: [[1.5, 0.35]]}\n", r"positions: expected an \(N, 3\)"),
+    ("robot: rowc\npositions: {grid: {lower: [0, 0, 0], upper: [1, 1]}}\n", "positions.grid: expected the keys"),
+    ("robot: rowc\npositions: {points: [[1.5, 0.35, 0.59]]}\nwrenches: {lower: [0,0,0,0,0,0], upper: [1,1,0,0,0,0]}\n"
+     "axes: {fy: [1, 2]}\n", "axes.fy: a wrench component axis needs a single wrench"),
+    ("robot: planar5\npositions: {points: [[0.5, 0.5]]}\naxes: {fy: [1, 2]}\n", "axes: the 1R2T pattern has no fy"),
+    ("robot: rowc\npositions: {points: [[1.5, 0.35, 0.59]]}\naxes: {kp_scale: [1, 2]}\n",
+     "axes.kp_scale: a controller axis needs the closed_loop quantity"),
+    ("robot: rowc\npositions: {points: [[1.5, 0.35, 0.59]]}\nquantities: [so_gainn]\n", "quantities: unknown 'so_gainn'"),
+    ("robot: nosuchrobot\npositions: {points: [[0, 0, 0]]}\n", "robot: unknown robot"),
+    ("robot: rowc\npositions: {points: [[1.5, 0.35, 0.59]]}\nclosed_loop: {duration: 1, push_at: 2}\n"
+     "quantities: [closed_loop]\n", "closed_loop: expected 0 <= push_at < duration"),
+    ("robot: [rowc\n", "not valid YAML"),
+])
+def test_study_file_errors_are_named(tmp_path, text, message):
+    path = tmp_path / "s.yaml"
+    path.write_text(text)
+    with pytest.raises(StudyError, match=message):
+        load_study(path)
+
+
+def test_study_file_reads_a_robot_file_beside_it(tmp_path):
+    from cdpr.io import save_yaml
+
+    save_yaml(cdpr.load_robot("planar5"), tmp_path / "mine.yaml")
+    (tmp_path / "s.yaml").write_text("robot: mine.yaml\npositions: {frame: {points: 3}}\n")
+    s = load_study(tmp_path / "s.yaml")
+    assert s.robot.n_cables == 5 and s.shape == (3, 3)
+
+
+def test_cli_workspace_and_study(tmp_path):
+    from cdpr.cli import main
+
+    out = tmp_path / "ws"
+    assert main(["workspace", "rowc", "--grid", "12,3,8", "--inset", "0.05", "--force", "0,12.5,0",
+                 "--quantity", "so_gain", "--quiet", "--table", str(tmp_path / "ws.csv"), "--out", str(out)]) == 0
+    assert (out / "workspace.zarr").is_dir() and (out / "workspace_so_gain.png").is_file()
+    import json
+
+    summary = json.loads((out / "summary.json").read_text())
+    ws = cdpr.workspace(cdpr.load_robot("rowc"), cdpr.Grid.over_frame(cdpr.load_robot("rowc"), (12, 3, 8), inset=0.05),
+                        wrenches=JET)
+    assert summary["feasible_cases"] == int(ws.feasible.sum()) and summary["volume"] == pytest.approx(ws.volume)
+    (tmp_path / "s.yaml").write_text("robot: point5\npositions: {frame: {points: 4}}\naxes: {t_max: [20, 60]}\n")
+    assert main(["study", str(tmp_path / "s.yaml"), "--quiet", "--out", str(tmp_path / "st")]) == 0
+    assert main(["study", str(tmp_path / "missing.yaml"), "--out", str(tmp_path / "st2")]) == 2
+    assert main(["workspace", "planar5", "--grid", "3,3,3", "--out", str(tmp_path / "w2")]) == 2
