@@ -98,7 +98,7 @@ def evaluate_poses(robot: Robot, poses: np.ndarray, wrenches: np.ndarray, load: 
     """The core's workspace outputs at every pose, in batches over ``threads`` threads (default:
     every core). The result does not depend on the number of threads: every pose is evaluated
     on its own, by the same code."""
-    threads = os.cpu_count() or 1 if threads is None else int(threads)
+    threads = (os.cpu_count() or 1) if threads is None else int(threads)
     if threads < 1:
         raise ValueError(f"threads: expected at least 1, got {threads}")
     N = poses.shape[0]

@@ -153,6 +153,13 @@ class Study:
 
     def fingerprint(self) -> str:
         """A hash of everything that determines the results (a restarted study must match it)."""
+        cached = self.__dict__.get("_fingerprint")
+        if cached is None:
+            cached = self._hash()
+            object.__setattr__(self, "_fingerprint", cached)
+        return cached
+
+    def _hash(self) -> str:
         from cdpr.io.yaml_format import robot_to_dict
 
         def plain(v: Any) -> Any:

@@ -41,7 +41,7 @@ def output_variables(study: Study) -> list[str]:
 
 
 def _robot(study: Study, values: dict[str, float]) -> Robot:
-    key = (id(study.robot), *sorted((k, v) for k, v in values.items() if PARAMETERS[k].kind == "robot"))
+    key = (study.fingerprint(), *sorted((k, v) for k, v in values.items() if PARAMETERS[k].kind == "robot"))
     robot = _ROBOTS.get(key)
     if robot is None:
         robot = apply_robot_parameters(study.robot, values)  # (its warnings: see evaluate_region)
