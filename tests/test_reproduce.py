@@ -93,3 +93,32 @@ def test_two_runs_are_byte_identical(run, tmp_path):
     assert main(["reproduce", "--quick", "--out", str(again)]) == 0
     assert (again / "results.json").read_bytes() == (out / "results.json").read_bytes()
     assert (again / "trajectory_nu_0_9.csv").read_bytes() == (out / "trajectory_nu_0_9.csv").read_bytes()
+
+
+def test_a_rerun_of_one_study_removes_the_other_studies_files(tmp_path):
+    mine = tmp_path / "notes.txt"
+    mine.write_text("the user's own file")
+    assert main(["reproduce", "--quick", "--out", str(tmp_path), "--study", "map", "--study", "static"]) == 0
+    assert (tmp_path / "static.csv").is_file()
+    assert main(["reproduce", "--quick", "--out", str(tmp_path), "--study", "map"]) == 0
+    assert not (tmp_path / "static.csv").exists() and not (tmp_path / "fig_static.png").exists()
+    assert (tmp_path / "map_grid.csv").is_file() and mine.read_text() == "the user's own file"
+    report = (tmp_path / "report.md").read_text()
+    assert "Static experiment" not in report and "Displacement map" in report
+
+
+def test_the_design_studies_are_reported(run):
+    out, r = run
+    assert r["workspace"]["fy_12.5"]["volume_m3"] > r["workspace"]["fy_50"]["volume_m3"] > 0  # more load, less room
+    assert len(r["sensitivity"]["cut"]["t_max"]["gain_pct"]) == len(r["sensitivity"]["cut"]["t_max"]["values"])
+    assert r["prototype_gap"]["ok_cases"] + r["prototype_gap"]["events_cases"] == r["prototype_gap"]["cases"]
+    report = (out / "report.md").read_text()
+    for heading in ("## 6. Workspace", "## 7. Sensitivity", "## 8. What would explain"):
+        assert heading in report
+    # the workspace volume equals a direct evaluation of the same grid
+    ds = __import__("xarray").open_zarr(out / "rowc_workspace.zarr", consolidated=False)
+    robot = cdpr.load_robot("rowc")
+    grid = cdpr.Grid.over_frame(robot, tuple(r["workspace"]["grid_points"]))
+    ws = cdpr.workspace(robot, grid, wrenches=[0, 12.5, 0, 0, 0, 0])
+    assert int(ds.feasible.sel(fy=12.5).values.sum()) == int(ws.feasible.sum())
+    assert r["workspace"]["fy_12.5"]["volume_m3"] == pytest.approx(ws.volume, rel=1e-9)

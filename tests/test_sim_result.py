@@ -212,3 +212,13 @@ def test_unknown_plot_kind(result):
 def test_inconsistent_fields_raise_naming_the_field(name, value, match):
     with pytest.raises(ValueError, match=match):
         SimulationResult(**synthetic(**{name: value}))
+
+
+def test_csv_every_kth_tick(result, tmp_path):
+    full, every = tmp_path / "full.csv", tmp_path / "every.csv"
+    result.to_csv(full)
+    result.to_csv(every, every=3)
+    rows = full.read_text().splitlines()
+    assert every.read_text().splitlines() == [rows[0], *rows[1::3]]
+    with pytest.raises(ValueError, match="every: expected a whole number"):
+        result.to_csv(every, every=0)

@@ -8,6 +8,8 @@
                                              cable tensions by a tension distribution method
     cdpr polygon ROBOT [--pose ...] [--wrench W | --force F] [--plot FILE.png|.svg] [--json]
                                              the feasible set (polygon: vertices, barycenter, SO point)
+    cdpr view ROBOT [--pose ...] [--wrench W | --force F] [--method M] [--no-tensions] [--out FIG]
+                                             the robot in 3-D, cables coloured by tension
     cdpr simulate ROBOT [--path START END | --hold POSE] --duration T [--wrench W | --force F | --water-jet N]
                   [--method M] [--nu NU] [--option KEY=VALUE ...] [--winch KEY=VALUE,...] [--run-anyway] --out DIR
                                              closed-loop simulation, logs and figures
@@ -480,6 +482,29 @@ def _read_robot(path: str, fmt: str, cables: str | None) -> Robot:
     return io.load_caspr(path, cables)
 
 
+def cmd_view(args: argparse.Namespace) -> int:
+    robot = load_robot(args.robot)
+    pose, wrench = _pose(robot, args), _wrench(robot, args)
+    out = _writable_file(args.out or f"{robot.name}.png", "--out")
+    tensions, note, code = None, "cables grey (--no-tensions)", 0
+    if not args.no_tensions:
+        options = _tda_options(robot, args)
+        tda = TensionDistribution(robot)
+        tda.checked_settings(args.method, options)
+        sol = _solved(args, tda.solve, pose, wrench, args.method, **options)
+        if sol.status == "ok":
+            tensions, note = sol.tensions, f"tensions by {args.method}, {sol.tensions.min():.1f} to {sol.tensions.max():.1f} N"
+        else:
+            _not_ok(robot, pose, sol.status, sol.message)
+            note, code = f"cables grey: {sol.status}", 1
+    from cdpr.plots import robot_3d
+
+    fig = robot_3d(robot, pose, tensions)
+    fig.savefig(out, dpi=130, metadata={"Date": None} if out.suffix == ".svg" else None)
+    print(f"wrote {out} ({robot.name}, {note})")
+    return code
+
+
 def cmd_convert(args: argparse.Namespace) -> int:
     source = _format(args.input, args.from_format, _READ_BY_SUFFIX, "--from")
     target = _format(args.output, args.to_format, _WRITE_BY_SUFFIX, "--to")
@@ -569,6 +594,14 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument("--plot", help="save a figure (.png or .svg) with the d^T dp colour map")
             p.add_argument("--nu", type=_floats, help="IS points to mark (default 0, 0.1, ..., 0.9)")
             p.set_defaults(func=cmd_polygon)
+    p = sub.add_parser("view", help="a 3-D figure of the robot at a pose, cables coloured by tension")
+    p.add_argument("robot", help=robot_help)
+    p.add_argument("--pose", type=_floats, help="pose in the pattern's coordinates (default: home pose)")
+    wrench_options(p, p.add_mutually_exclusive_group())
+    method_arguments(p)
+    p.add_argument("--no-tensions", action="store_true", help="draw the cables grey, without solving")
+    p.add_argument("--out", help="the figure (.png, .svg or .pdf; default ROBOT.png)")
+    p.set_defaults(func=cmd_view)
     p = sub.add_parser("simulate", help="closed-loop simulation (PD + feedforward + TDA + winches)")
     p.add_argument("robot", help=robot_help)
     g = p.add_mutually_exclusive_group()

@@ -13,7 +13,7 @@ from cdpr.model.robot import Robot
 from cdpr.tension.feasible import feasible_polygon
 from cdpr.tension.solve import TensionDistribution
 
-__all__ = ["displacement_map", "plot_polygon", "workspace_slices", "workspace_cloud"]
+__all__ = ["displacement_map", "plot_polygon", "robot_3d", "workspace_slices", "workspace_cloud"]
 
 
 def displacement_map(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, small_wrench: ArrayLike | None = None,
@@ -79,30 +79,66 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     tda = TensionDistribution(robot)
     so = tda.solve(pose, wrench, "sotda", nu=1.0, direction=direction, small_wrench=small_wrench)
     direction = so.direction  # the d SOTDA used, so that the map and its SO point agree
-    fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(7, 5.5))
+    fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(7.2, 6.2), constrained_layout=True)
     L1, L2, values = displacement_map(robot, pose, wrench, small_wrench=small_wrench, direction=direction, grid=grid)
+    # Grid nodes just outside the polygon are NaN; filled from their inside neighbours and clipped
+    # to the polygon itself, the colours reach its edges (no white notches along them).
+    from matplotlib.patches import Polygon
+
+    outline = Polygon(fp.vertices, closed=True, facecolor="none", edgecolor="k", lw=1.2, zorder=3)
+    ax.add_patch(outline)
     # rasterised inside a vector file (SVG, PDF): the mesh has grid^2 cells; the lines stay vectors
-    mesh = ax.pcolormesh(L1, L2, values * 1e3, shading="auto", cmap="viridis", rasterized=True)
+    mesh = ax.pcolormesh(L1, L2, _fill_outside(values) * 1e3, shading="nearest", cmap="viridis", rasterized=True,
+                         vmin=np.nanmin(values) * 1e3, vmax=np.nanmax(values) * 1e3)
+    mesh.set_clip_path(outline)
     fig.colorbar(mesh, ax=ax, label="d$^T$ dp (mm)")
-    V = np.vstack([fp.vertices, fp.vertices[:1]])
-    ax.plot(V[:, 0], V[:, 1], "k-", lw=1.2)
-    for k, v in enumerate(fp.vertices):
-        ax.annotate(str(k + 1), v, textcoords="offset points", xytext=(4, 4), fontsize=9)
-    ax.plot(*fp.vertices.T, "ko", ms=4)
-    ax.plot(*fp.barycenter, "ws", mec="k", ms=8, label="barycenter")
-    ax.plot(*so.point_so, "r*", mec="k", ms=14, label="SO (real-time rule)")
+    centre = fp.vertices.mean(axis=0)
+    for k, v in enumerate(fp.vertices):  # the vertex numbers outside the polygon, clear of the markers
+        out = (v - centre) / max(float(np.linalg.norm(v - centre)), 1e-12)
+        ax.annotate(str(k + 1), v, textcoords="offset points", xytext=tuple(10 * out), fontsize=9,
+                    ha="center", va="center")
+    ax.plot(*fp.vertices.T, "ko", ms=4, zorder=4)
+    ax.plot(*fp.barycenter, "ws", mec="k", ms=9, label="barycenter (= IS at nu = 0)", zorder=6)
+    ax.plot(*so.point_so, "r*", mec="k", ms=14, label="SO (real-time rule)", zorder=5)
     for v in nu:
         lam = so.point_bary + v * (so.point_so - so.point_bary)
-        ax.plot(*lam, "o", color="orange", mec="k", ms=6)
-        ax.annotate(f"{v:g}", lam, textcoords="offset points", xytext=(4, -10), fontsize=8)
-    ax.plot([], [], "o", color="orange", mec="k", label="IS points (nu)")
+        ax.plot(*lam, "o", color="orange", mec="k", ms=6, zorder=5)
+    ax.plot([], [], "o", color="orange", mec="k", label=f"IS points, nu = {', '.join(f'{v:g}' for v in nu)}")
     ax.set_xlabel(r"$\lambda_1$ (N)")
     ax.set_ylabel(r"$\lambda_2$ (N)")
-    ax.set_title(f"{robot.name}: feasible polygon, d = {np.round(np.asarray(direction, float), 3).tolist()}")
-    ax.legend(loc="best", fontsize=8)
+    ax.set_title(f"{robot.name}: d$^T$ dp over the feasible polygon, w$_e$ = {_wrench_text(robot, wrench)}, "
+                 f"dw$_e$ = {_wrench_text(robot, small_wrench)}\nd = {np.round(np.asarray(direction, float), 3).tolist()}",
+                 fontsize=10)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=8, frameon=False)
     ax.set_aspect("equal", adjustable="datalim")
-    fig.tight_layout()
     return fig
+
+
+def _fill_outside(values: np.ndarray, steps: int = 3) -> np.ndarray:
+    """NaN nodes next to finite ones take the mean of their finite neighbours, ``steps`` times."""
+    out = values.copy()
+    for _ in range(steps):
+        nan = ~np.isfinite(out)
+        if not nan.any():
+            break
+        padded = np.pad(out, 1, constant_values=np.nan)
+        neigh = np.stack([padded[1 + di:padded.shape[0] - 1 + di, 1 + dj:padded.shape[1] - 1 + dj]
+                          for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj])
+        finite = np.isfinite(neigh)
+        count = finite.sum(axis=0)
+        total = np.where(finite, neigh, 0.0).sum(axis=0)
+        out = np.where(nan & (count > 0), total / np.maximum(count, 1), out)
+    return out
+
+
+def _wrench_text(robot: Robot, wrench: ArrayLike) -> str:
+    """The non-zero components of a wrench, e.g. "fy 50 N"."""
+    from cdpr.model import patterns
+
+    w = patterns.pattern_wrench(robot.motion_pattern, wrench)
+    parts = [f"{name} {value:g} {'N' if name.startswith('f') else 'N m'}"
+             for name, value in zip(patterns.wrench_names(robot.motion_pattern), w) if value != 0]
+    return ", ".join(parts) or "0"
 
 
 def _workspace_data(data: Any, robot: Robot | None) -> tuple[Any, Robot]:
@@ -235,4 +271,120 @@ def workspace_cloud(data: Any, quantity: str | None = None, *, robot: Robot | No
     ax.set_zlabel("z (m)")
     ax.legend(loc="upper left", fontsize=8)
     ax.set_title(title or f"{robot.name}: feasible positions ({len(inside)} of {len(flat)})")
+    return fig
+
+
+def _full_pose(robot: Robot, pose: ArrayLike) -> np.ndarray:
+    """The pattern's pose as [x, y, z, phi, theta, psi] (zeros where the pattern has none)."""
+    from cdpr.model import patterns
+
+    q = np.asarray(pose, dtype=float)
+    if q.shape != (robot.dof,) or not np.all(np.isfinite(q)):
+        raise ValueError(f"pose: expected {robot.dof} finite values ({', '.join(patterns.coordinate_names(robot.motion_pattern))}), "
+                         f"got {np.asarray(pose).tolist()!r}")
+    full = np.zeros(6)
+    full[patterns.rows(robot.motion_pattern)] = q
+    return full
+
+
+def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | None = None, *,
+             path: ArrayLike | None = None, ax: Any = None, title: str | None = None) -> Any:
+    """The robot in 3-D: the frame (exit points and their bounding box), the platform (its
+    anchor points' box, at the pose), the cables coloured by tension with a colour bar from
+    t_min to t_max, and optionally a path of the platform's reference point.
+
+    Parameters
+    ----------
+    robot : Robot
+    pose : array_like, optional
+        In the pattern's coordinates (default: the home pose).
+    tensions : array_like (m,), optional
+        Cable tensions (N); without them the cables are drawn grey.
+    path : array_like (k, 3) or (k, n), optional
+        Positions (x, y, z) or poses of the platform to draw as a line.
+    ax : a 3-D matplotlib Axes, optional
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        For a pose or tensions of the wrong size or not finite.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> from cdpr.plots import robot_3d
+    >>> rowc = cdpr.load_robot("rowc")
+    >>> t = cdpr.solve(rowc, rowc.home_pose, [0, 12.5, 0, 0, 0, 0], "sotda", nu=0.5).tensions
+    >>> fig = robot_3d(rowc, rowc.home_pose, t)
+    """
+    from matplotlib import cm, colors
+
+    from cdpr.model.pose import rotation_matrix
+
+    pose = np.asarray(robot.home_pose if pose is None else pose, dtype=float)
+    full = _full_pose(robot, pose)
+    R, p = rotation_matrix(full), full[:3]
+    a = np.asarray(robot.exit_points, dtype=float)
+    anchors = a - np.asarray(robot.cable_vectors(pose))  # B_i = a_i - L_i = p + R b_i^p
+    if ax is None:
+        fig = plt.figure(figsize=(7.2, 5.6))
+        ax = fig.add_subplot(projection="3d")
+    fig = ax.figure
+    lo, hi = a.min(axis=0), a.max(axis=0)
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    for i in range(8):  # the frame's box: edges between corners differing in one coordinate
+        for j in range(i + 1, 8):
+            if np.count_nonzero(corners[i] != corners[j]) == 1:
+                ax.plot(*corners[[i, j]].T, color="0.6", lw=0.7, ls=":")
+    ax.scatter(*a.T, marker="^", color="k", s=28, label="exit points", depthshade=False)
+    b = np.asarray(robot.anchor_points, dtype=float)
+    blo, bhi = b.min(axis=0), b.max(axis=0)
+    if np.any(bhi > blo):  # the platform: its anchor points' box in F_p, placed at the pose
+        box = np.array([[x, y, z] for x in (blo[0], bhi[0]) for y in (blo[1], bhi[1]) for z in (blo[2], bhi[2])])
+        world = p + box @ R.T
+        for i in range(8):
+            for j in range(i + 1, 8):
+                differs = box[i] != box[j]
+                if np.count_nonzero(differs) == 1:
+                    ax.plot(*world[[i, j]].T, color="tab:blue", lw=1.2)
+    ax.scatter(*p, color="tab:blue", s=30, label="platform (P)", depthshade=False)
+    t_lo, t_hi = float(np.min(robot.t_min)), float(np.max(robot.t_max))
+    norm = colors.Normalize(vmin=t_lo, vmax=t_hi)
+    cmap = plt.get_cmap("plasma")
+    if tensions is not None:
+        t = np.asarray(tensions, dtype=float)
+        if t.shape != (robot.n_cables,) or not np.all(np.isfinite(t)):
+            raise ValueError(f"tensions: expected {robot.n_cables} finite values, got shape {t.shape}")
+    for i in range(robot.n_cables):
+        colour = "0.45" if tensions is None else cmap(norm(t[i]))
+        ax.plot(*np.stack([a[i], anchors[i]]).T, color=colour, lw=1.8)
+        ax.text(*a[i], f" {i + 1}", fontsize=8)
+    if tensions is not None:
+        bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, shrink=0.65, pad=0.12)
+        bar.set_label(f"tension (N), from t_min {t_lo:g} to t_max {t_hi:g}")
+    if path is not None:
+        q = np.asarray(path, dtype=float)
+        xyz = q if q.ndim == 2 and q.shape[1] == 3 and robot.dof != 3 else np.array([_full_pose(robot, r)[:3] for r in q])
+        ax.plot(*xyz.T, color="tab:red", lw=2, label="path")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    # true proportions, but no axis thinner than 0.3 of the longest (a flat frame stays readable)
+    centre, half = (lo + hi) / 2, np.maximum((hi - lo) / 2, 0.15 * float(np.max(hi - lo)))
+    ax.set_xlim(centre[0] - half[0], centre[0] + half[0])
+    ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
+    ax.set_zlim(centre[2] - half[2], centre[2] + half[2])
+    ax.set_box_aspect(half)
+    from matplotlib.ticker import MaxNLocator
+
+    for axis, k in ((ax.xaxis, 7), (ax.yaxis, 4), (ax.zaxis, 5)):
+        axis.set_major_locator(MaxNLocator(k))
+    ax.view_init(elev=22, azim=-68)
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(title or f"{robot.name} at pose {np.round(pose, 3).tolist()}", fontsize=10)
     return fig

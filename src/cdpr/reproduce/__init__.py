@@ -48,10 +48,36 @@ def run(out: str | os.PathLike, studies: Sequence[str] | None = None, *, quick: 
         raise ValueError(f"study: unknown {', '.join(unknown)} (expected {', '.join(STUDIES)})")
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
+    _remove_previous(folder)
+    before = set(os.listdir(folder))  # the user's own files: never touched
     results = {"quick": quick}
     for name in names:
         results[name] = STUDIES[name](folder, quick)
     results = _clean(results)
     (folder / "results.json").write_text(json.dumps(results, indent=1, sort_keys=True) + "\n", encoding="utf-8")
     write_report(folder, results)
+    written = sorted(set(os.listdir(folder)) - before - {_MANIFEST})
+    (folder / _MANIFEST).write_text("".join(f"{name}\n" for name in written), encoding="utf-8")
     return results
+
+
+_MANIFEST = ".cdpr-reproduce-files"  # what the last run wrote, removed by the next one
+
+
+def _remove_previous(folder: Path) -> None:
+    """Removes the files (and Zarr stores) the previous run wrote into ``folder``, so that a run
+    of some studies leaves no other study's old files beside its report."""
+    import shutil
+
+    manifest = folder / _MANIFEST
+    if not manifest.is_file():
+        return
+    for name in manifest.read_text(encoding="utf-8").split("\n"):
+        path = folder / name
+        if not name or path.parent != folder:  # one name per line, inside the folder only
+            continue
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path)
+        elif path.exists() or path.is_symlink():
+            path.unlink()
+    manifest.unlink()

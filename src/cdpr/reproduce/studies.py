@@ -104,16 +104,17 @@ def _static(force: np.ndarray, name: str, out: Path, quick: bool, jet: bool = Fa
     _csv(out / f"{name}.csv", ["nu", "model_mm", "locked_mm", "closed_loop_mm"], np.c_[NU, model, locked, closed])
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for values, label, marker in ((model, "model K$^{-1}$ dw$_e$", "o"), (locked, "simulated, winches locked", "s"),
-                                  (closed, "simulated, closed loop (encoders)", "^")):
-        ax.plot(NU, values, marker=marker, label=label)
-    ax.set_xlabel(r"$\nu$")
+    fig, ax = plt.subplots(figsize=(6.4, 4.6), constrained_layout=True)
+    # the model and the locked-winch simulation nearly coincide: the model on top, as a dashed line
+    # with filled markers, the simulation as larger hollow squares beneath it
+    ax.plot(NU, locked, "s", ms=9, mfc="none", mew=1.4, color="tab:orange", label="simulated, winches locked", zorder=2)
+    ax.plot(NU, model, "o--", ms=4, lw=1.4, color="tab:blue", label="model K$^{-1}$ dw$_e$", zorder=3)
+    ax.plot(NU, closed, "^-", ms=6, color="tab:green", label="simulated, closed loop (encoders)", zorder=2)
+    ax.set_xlabel(r"$\nu$ (0: barycenter, towards the SO solution)")
     ax.set_ylabel("displacement along y (mm)")
-    ax.set_title(f"ROWC at X0, {force[1]:g} N along y")
+    ax.set_title(f"ROWC at X0, {force[1]:g} N along y: displacement against SOTDA's nu = 0 ... {NU[-1]:g}", fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False)
     files = _save(fig, out, f"fig_{name}")
     pct = lambda a: (100 * (1 - a / a[0])).tolist()  # reduction against nu = 0 (barycenter)
     return {"force_N": float(force[1]), "nu": NU, "model_mm": model.tolist(), "locked_mm": locked.tolist(),
@@ -145,12 +146,12 @@ def study_trajectory(out: Path, quick: bool) -> dict:
     line = trajectory.line(*PATH, duration)
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True, layout="constrained")
     stats = {}
     for ax, nu in zip(axes, (0.0, 0.9)):
         res = simulate(robot, line, wrench=F_STATIC, method="sotda", nu=nu)
         key = "nu_0" if nu == 0 else "nu_0_9"
-        res.to_csv(out / f"trajectory_{key}.csv")
+        res.to_csv(out / f"trajectory_{key}.csv", every=10)  # 100 Hz of the 1 kHz log
         mean = res.tensions.mean(axis=0)
         top2 = [int(i) + 1 for i in np.argsort(-mean, kind="stable")[:2]]
         stats[key] = {"nu": nu, "mean_tension": float(res.tensions.mean()), "mean_tension_per_cable": mean.tolist(),
@@ -166,22 +167,22 @@ def study_trajectory(out: Path, quick: bool) -> dict:
                       "events": res.events}
         for i in range(robot.n_cables):
             ax.plot(res.time, res.tensions[:, i], lw=1, label=f"cable {i + 1}")
-        for limit in (10.0, 150.0):
+        for limit, name in ((10.0, "t_min"), (150.0, "t_max")):
             ax.axhline(limit, color="k", ls="--", lw=0.8)
-        ax.set_title(rf"$\nu$ = {nu:g}")
+            ax.annotate(f"{name} = {limit:g} N", (res.time[-1], limit), xytext=(-4, 3), textcoords="offset points",
+                        ha="right", va="bottom", fontsize=8)
+        ax.set_title(rf"SOTDA, $\nu$ = {nu:g}: 30 N along y, x from 0.9 to 2.1 m", fontsize=10)
         ax.set_xlabel("time (s)")
+        if nu:
+            mid = len(res.time) // 2
+            mid_state = (res.pose_desired[mid], res.tensions[mid])
     axes[0].set_ylabel("tension (N)")
-    axes[1].legend(fontsize=7, ncol=2)
-    fig.tight_layout()
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=8, fontsize=8, frameon=False)
     files = _save(fig, out, "fig_trajectory_tensions")
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.plot(robot.exit_points[:, 0], robot.exit_points[:, 2], "ks", label="exit points (x, z)")
-    ax.plot([PATH[0][0], PATH[1][0]], [PATH[0][2], PATH[1][2]], "r-", lw=2, label="path")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("z (m)")
-    ax.set_aspect("equal")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
+    from cdpr.plots import robot_3d
+
+    fig = robot_3d(robot, mid_state[0], mid_state[1], path=line.sample(np.linspace(0, duration, 50))[0],
+                   title=f"ROWC (t_max 150 N) halfway along the path, nu = 0.9: cables coloured by tension")
     files += _save(fig, out, "fig_trajectory_path")
     return {**stats, "t_max_N": 150.0, "duration_s": duration, "figures": files}
 

@@ -453,8 +453,9 @@ class SimulationResult:
                 *(f"t_{i}" for i in r), *(f"t_cmd_{i}" for i in r), *(f"l0_{i}" for i in r),
                 *(f"tau_{i}" for i in r), *(f"slack_{i}" for i in r), "tda_status"]
 
-    def to_csv(self, path: str | Path) -> None:
-        """Writes one row per tick under a header row (:meth:`csv_header`), in SI units.
+    def to_csv(self, path: str | Path, every: int = 1) -> None:
+        """Writes one row per tick (or every ``every``-th tick, from the first) under a header row
+        (:meth:`csv_header`), in SI units.
 
         Floats are written with "%.9g", slack as 0/1, so the same result always gives the same
         bytes (Unix line ends, UTF-8).
@@ -472,12 +473,14 @@ class SimulationResult:
         0,0,0,0,50,0,0,0,0,ok
         0.1,0,0,0,50,0,0,0,0,infeasible
         """
+        if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
+            raise ValueError(f"every: expected a whole number of ticks >= 1, got {every!r}")
         floats = np.hstack([self.time[:, None], self.pose, self.pose_desired, self.pose_measured, self.tensions,
-                            self.tensions_cmd, self.l0, self.motor_torque])
+                            self.tensions_cmd, self.l0, self.motor_torque])[::every]
         buf = io.StringIO()
         writer = csv.writer(buf, lineterminator="\n")
         writer.writerow(self.csv_header())
-        for row, slack, status in zip(floats, self.slack, self.tda_status):
+        for row, slack, status in zip(floats, self.slack[::every], self.tda_status[::every]):
             writer.writerow([*(_FLOAT_FORMAT % v for v in row), *("1" if s else "0" for s in slack), str(status)])
         Path(path).write_bytes(buf.getvalue().encode("utf-8"))
 
