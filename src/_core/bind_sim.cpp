@@ -67,7 +67,7 @@ nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_
   nb::dict out;
   out["status"] = std::string(to_string(st));
   out["message"] = std::string(log.message);
-  out["time"] = log.time;
+  out["time"] = VecX(log.time);  // a copy: older nanobind casts an Eigen lvalue as a view of this local
   // The logs are n x ticks column-major, the memory of (ticks, n) C-ordered arrays: handed over
   // without a copy.
   out["pose"] = rows_of(std::move(log.pose));
@@ -204,8 +204,8 @@ void bind_sim(nb::module_& m) {
             nb::dict r;
             r["status"] = std::string(to_string(st));
             r["message"] = std::string(c.out.message);
-            r["tau"] = c.out.tau;
-            r["tensions"] = c.out.tensions;
+            r["tau"] = VecX(c.out.tau);  // copies: the controller reuses these buffers
+            r["tensions"] = VecX(c.out.tensions);
             r["pose_measured"] = VecX(c.out.pose_measured);
             r["twist_measured"] = VecX(c.out.twist_measured);
             r["fk_failed"] = c.out.fk_failed;
