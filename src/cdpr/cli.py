@@ -10,6 +10,8 @@
                                              the feasible set (polygon: vertices, barycenter, SO point)
     cdpr view ROBOT [--pose ...] [--wrench W | --force F] [--method M] [--no-tensions] [--out FIG]
                                              the robot in 3-D, cables coloured by tension
+    cdpr explore [ROBOT] [--host H] [--port N] [--open]
+                                             a local web page: the robot, polygon and tensions, live
     cdpr simulate ROBOT [--path START END | --hold POSE] --duration T [--wrench W | --force F | --water-jet N]
                   [--method M] [--nu NU] [--option KEY=VALUE ...] [--winch KEY=VALUE,...] [--run-anyway] --out DIR
                                              closed-loop simulation, logs and figures
@@ -505,6 +507,20 @@ def cmd_view(args: argparse.Namespace) -> int:
     return code
 
 
+def cmd_explore(args: argparse.Namespace) -> int:
+    robot = load_robot(args.robot)
+    if not 0 <= args.port <= 65535:
+        raise CliError(f"--port: expected 0 to 65535, got {args.port}")
+    try:
+        from cdpr.explore.server import serve
+        serve(robot, args.host, args.port, open_browser=args.open)
+    except ImportError as e:
+        raise CliError(str(e)) from None
+    except KeyboardInterrupt:
+        pass
+    return 0
+
+
 def cmd_convert(args: argparse.Namespace) -> int:
     source = _format(args.input, args.from_format, _READ_BY_SUFFIX, "--from")
     target = _format(args.output, args.to_format, _WRITE_BY_SUFFIX, "--to")
@@ -602,6 +618,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-tensions", action="store_true", help="draw the cables grey, without solving")
     p.add_argument("--out", help="the figure (.png, .svg or .pdf; default ROBOT.png)")
     p.set_defaults(func=cmd_view)
+    p = sub.add_parser("explore", help="a local web page to explore a robot's tension distribution live")
+    p.add_argument("robot", nargs="?", default="rowc", help=robot_help + " (default rowc)")
+    p.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1: this machine only)")
+    p.add_argument("--port", type=int, default=8050, help="port (default 8050)")
+    p.add_argument("--open", action="store_true", help="open the page in a browser")
+    p.set_defaults(func=cmd_explore)
     p = sub.add_parser("simulate", help="closed-loop simulation (PD + feedforward + TDA + winches)")
     p.add_argument("robot", help=robot_help)
     g = p.add_mutually_exclusive_group()
