@@ -1,6 +1,8 @@
 """The seed study's displacement map on ROWC: the feasible polygon at X0 under 50 N along y, the
-stiffness-oriented solution against the barycenter, and the figure (written to a temp folder)."""
+stiffness-oriented solution against the barycenter, and the figure (into $CDPR_FIGURES, or a
+temporary folder)."""
 
+import os
 import tempfile
 from pathlib import Path
 
@@ -19,6 +21,6 @@ for nu in (0.0, 0.5, 0.9, 1.0):
 rule = cdpr.solve(robot, x0, w_e, "sotda", mode="vertices")
 opt = cdpr.solve(robot, x0, w_e, "sotda", mode="optimal")
 print(f"SO solution: real-time rule {rule.directional_displacement_so * 1e3:.4f} mm, optimal {opt.directional_displacement_so * 1e3:.4f} mm")
-out = Path(tempfile.mkdtemp()) / "rowc_polygon.png"
+out = Path(os.environ.get("CDPR_FIGURES") or tempfile.mkdtemp()) / "sotda_rowc.png"
 plot_polygon(robot, x0, w_e, nu=np.arange(0, 1.0, 0.1), grid=60).savefig(out, dpi=100)
 print(f"figure: {out}")

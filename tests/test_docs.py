@@ -13,11 +13,14 @@ import pytest
 import cdpr
 
 ROOT = Path(__file__).resolve().parents[1]
-DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 
 
 def python_blocks(path: Path) -> list[str]:
-    return re.findall(r"```python\n(.*?)```", path.read_text(), flags=re.S)
+    """The page's Python blocks, but for those that include an examples/ script (`--8<--`, the
+    site's snippets), which test_examples_run runs."""
+    blocks = re.findall(r"```python\n(.*?)```", path.read_text(), flags=re.S)
+    return [b for b in blocks if not b.lstrip().startswith("--8<--")]
 
 
 @pytest.mark.parametrize("path", DOCS, ids=lambda p: p.name)
