@@ -182,7 +182,12 @@ def test_the_page_in_a_browser(server, tmp_path, record_property):
             move("#pose-0-value", x, count)
         count += 1
         move("#wrench-1-value", 12.5, count)
-        shown = np.array([float(page.get_attribute(f"#tension-{i + 1}", "data-value")) for i in range(8)])
+        # idle, with the final state drawn (a change can queue one more request), read at once
+        page.wait_for_function("!window.cdprBusy() && window.cdprLastRequest.wrench[1] === 12.5 && "
+                               "window.cdprLastRequest.pose[0] === 1.6 && window.cdprLastRequest.nu === 0.9",
+                               timeout=60_000)
+        shown = np.array(page.evaluate("Array.from({length: 8}, (_, i) => "
+                                       "parseFloat(document.getElementById(`tension-${i + 1}`).dataset.value))"))
         pose = rowc.home_pose.copy()
         pose[0] = 1.6
         w = np.array([0, 12.5, 0, 0, 0, 0.0])

@@ -23,6 +23,22 @@ def displacement_map(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, small_
     K(lam) = K0 + sum lam_j K_j), for the robot at ``pose`` under the external ``wrench``.
     ``small_wrench`` (dw_e, default ``wrench``) and ``direction`` (d) are SOTDA's.
 
+    Parameters
+    ----------
+    robot : Robot
+        A robot of redundancy 2.
+    pose : array_like, shape (n,)
+        The pose in the pattern's coordinates (m, rad).
+    wrench : array_like, shape (n,) or (6,)
+        The external wrench w_e (N, N m); gravity is added from the robot.
+    small_wrench : array_like, optional
+        dw_e, the small change of the external wrench the displacement is for (default:
+        ``wrench``).
+    direction : array_like, shape (3,), optional
+        d in F_b (default: SOTDA's, the direction of dw_e's force).
+    grid : int, default 120
+        Nodes per axis of the mesh.
+
     Returns
     -------
     lam1, lam2, values : ndarray, shape (grid, grid)
@@ -32,6 +48,15 @@ def displacement_map(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, small_
     ------
     ValueError
         If the robot's redundancy is not 2, or the polygon is empty or the pose singular.
+
+    Examples
+    --------
+    >>> import numpy as np, cdpr
+    >>> from cdpr.plots import displacement_map
+    >>> robot = cdpr.load_robot("rowc")
+    >>> lam1, lam2, values = displacement_map(robot, robot.home_pose, [0, 50, 0, 0, 0, 0], grid=20)
+    >>> values.shape, bool(np.isnan(values).any()), round(float(np.nanmin(values)) * 1e3, 1)
+    ((20, 20), True, 15.6)
     """
     if robot.redundancy != 2:
         raise ValueError(f"displacement map: robot '{robot.name}' has redundancy {robot.redundancy}; the map is of a "
@@ -63,14 +88,46 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     and ``small_wrench`` are SOTDA's (default: dw_e = the wrench, d = its force's direction, else the
     pattern's lateral axis; see :func:`cdpr.solve`).
 
-    Returns the matplotlib Figure.
+    Parameters
+    ----------
+    robot : Robot
+        A robot of redundancy 2.
+    pose : array_like, shape (n,)
+        The pose in the pattern's coordinates (m, rad).
+    wrench : array_like, shape (n,) or (6,)
+        The external wrench w_e (N, N m); gravity is added from the robot.
+    nu : sequence of float, default (0.5,)
+        The values of nu whose IS points are drawn.
+    direction : array_like, shape (3,), optional
+        SOTDA's d in F_b.
+    small_wrench : array_like, optional
+        SOTDA's dw_e (default: ``wrench``).
+    grid : int, default 120
+        Nodes per axis of the colour map (:func:`displacement_map`).
+    ax : matplotlib Axes, optional
+        The axes to draw in (default: a new figure).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn in (``ax``'s when given).
+
+    Raises
+    ------
+    ValueError
+        If the robot's redundancy is not 2, the feasible polygon is empty, or the pose or
+        wrench is of the wrong shape or not finite.
 
     Examples
     --------
     >>> import cdpr
+    >>> import matplotlib.pyplot as plt
     >>> from cdpr.plots import plot_polygon
     >>> robot = cdpr.load_robot("rowc")
     >>> fig = plot_polygon(robot, robot.home_pose, [0, 50, 0, 0, 0, 0], nu=[0.5, 0.9], grid=40)
+    >>> type(fig).__name__, fig.axes[1].get_ylabel()  # the colour bar's
+    ('Figure', 'd$^T$ dp (mm)')
+    >>> plt.close(fig)
     """
     fp = feasible_polygon(robot, pose, wrench)
     if fp.is_empty:
@@ -180,7 +237,20 @@ def workspace_slices(data: Any, quantity: str = "margin", *, robot: Robot | None
     Raises
     ------
     ValueError
-        For a dataset without a grid's dimensions, an unknown quantity or axis.
+        For a dataset without a grid's dimensions, an unknown quantity or axis, or a dataset
+        without ``robot``.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> import matplotlib.pyplot as plt
+    >>> from cdpr.plots import workspace_slices
+    >>> rowc = cdpr.load_robot("rowc")
+    >>> ws = cdpr.workspace(rowc, cdpr.Grid(lower=(0.5, 0.15, 0.2), upper=(2.5, 0.55, 1.3), points=(5, 3, 4)))
+    >>> fig = workspace_slices(ws, count=2)
+    >>> [ax.get_title() for ax in fig.axes[:2]]
+    ['y = 0.15 m', 'y = 0.55 m']
+    >>> plt.close(fig)
     """
     ds, robot = _workspace_data(data, robot)
     if quantity not in ds:
@@ -250,6 +320,23 @@ def workspace_cloud(data: Any, quantity: str | None = None, *, robot: Robot | No
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        For a workspace without x, y and z (a planar pattern's), or a dataset without ``robot``.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> import matplotlib.pyplot as plt
+    >>> from cdpr.plots import workspace_cloud
+    >>> rowc = cdpr.load_robot("rowc")
+    >>> ws = cdpr.workspace(rowc, cdpr.Grid(lower=(0.5, 0.15, 0.2), upper=(2.5, 0.55, 1.3), points=(5, 3, 4)))
+    >>> fig = workspace_cloud(ws, "margin")
+    >>> fig.axes[0].get_title() == f"rowc: feasible positions ({int(ws.feasible.sum())} of 60)"
+    True
+    >>> plt.close(fig)
     """
     ds, robot = _workspace_data(data, robot)
     if not all(d in ds.coords for d in ("x", "y", "z")):

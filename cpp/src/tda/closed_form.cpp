@@ -25,9 +25,16 @@ ClosedFormSolver::ClosedFormSolver(int n, int m) : n_(n), m_(m), ts_(n, m), tm_(
 }
 
 Status ClosedFormSolver::solve(const TdaProblem& p, TdaResult& out) {
-  if (!tda_begin(n_, m_, p, out) || !tda_tension_space(ts_, p, space_, out)) return out.status;
-  // t = t_m + W^+ (f - W t_m) = t0 + (I - W^+ W) t_m = t0 + N N^T t_m.
+  if (!tda_begin(n_, m_, p, out)) return out.status;
+  // t = t_m + W^+ (f - W t_m) = t0 + (I - W^+ W) t_m = t0 + N N^T t_m: by the normal equations
+  // (min_norm.hpp) when W is well conditioned, else through the QR tension space.
   tm_ = 0.5 * (p.t_min + p.t_max);
+  const Status st = projector_.factor(p.W);
+  if (st == Status::Ok && projector_.well_conditioned()) {
+    projector_.project(p.W, p.f, tm_, out.tensions);
+    return tda_verdict(p, out, kClosedFormOutside);
+  }
+  if (!tda_tension_space(ts_, p, space_, out)) return out.status;
   lam_.noalias() = space_.N.transpose() * tm_;
   out.tensions = space_.t0;
   out.tensions.noalias() += space_.N * lam_;
@@ -53,7 +60,10 @@ Status ImprovedClosedFormSolver::solve(const TdaProblem& p, TdaResult& out) {
     // Closed form on the free cables. With the fixed columns zeroed, (W D)^+ has zero rows for them,
     // so t0' + N' N'^T (D t_m) is t_m,R + W_R^+ (f' - W_R t_m,R) on the free cables and 0 elsewhere.
     for (int j = 0; j < m_; ++j) t_(j) = free_(j) ? tm_(j) : 0.0;
-    const Status ts = ts_.compute(Wr_, fr_, space_);
+    // the normal equations when W_R is well conditioned (min_norm.hpp), else the QR tension space
+    Status ts = projector_.factor(Wr_);
+    const bool normal = ts == Status::Ok && projector_.well_conditioned();
+    if (!normal) ts = ts_.compute(Wr_, fr_, space_);
     if (ts != Status::Ok) {
       if (out.iterations == 0) {  // W itself is rank deficient
         out.tensions.setZero();
@@ -67,9 +77,15 @@ Status ImprovedClosedFormSolver::solve(const TdaProblem& p, TdaResult& out) {
       tda_measure(p, out);
       return out.status;
     }
-    lam_.noalias() = space_.N.transpose() * t_;
-    for (int j = 0; j < m_; ++j)
-      if (free_(j)) out.tensions(j) = space_.t0(j) + space_.N.row(j).dot(lam_);
+    if (normal) {
+      projector_.project(Wr_, fr_, t_, t_);  // the fixed cables' zero columns leave their entries 0
+      for (int j = 0; j < m_; ++j)
+        if (free_(j)) out.tensions(j) = t_(j);
+    } else {
+      lam_.noalias() = space_.N.transpose() * t_;
+      for (int j = 0; j < m_; ++j)
+        if (free_(j)) out.tensions(j) = space_.t0(j) + space_.N.row(j).dot(lam_);
+    }
     // The free cable with the largest violation (0 when all are within bounds).
     int worst = -1;
     double worst_v = 0.0;

@@ -10,13 +10,22 @@ constexpr const char* kPunctureOutside = "infeasible: the puncture point violate
 }  // namespace
 
 PunctureSolver::PunctureSolver(int n, int m)
-    : n_(n), m_(m), ts_(n, m), icf_(n, m), target_(m), tm_(m), lam_(std::max(m - n, 0)), d_(m) {
+    : n_(n), m_(m), ts_(n, m), icf_(n, m), target_(m), tm_(m), lam_(std::max(m - n, 0)), d_(m),
+      zero_(VecX::Zero(std::max(m, 0))) {
   space_.t0.resize(m);
   space_.N.resize(m, std::max(m - n, 0));
 }
 
 Status PunctureSolver::solve(const TdaProblem& p, const PunctureSettings& s, TdaResult& out) {
-  if (!tda_begin(n_, m_, p, out) || !tda_tension_space(ts_, p, space_, out)) return out.status;
+  if (!tda_begin(n_, m_, p, out)) return out.status;
+  // t0 = W^+ f: by the normal equations when W is well conditioned, else the QR tension space
+  const Status st = projector_.factor(p.W);
+  const bool normal = st == Status::Ok && projector_.well_conditioned();
+  if (normal) {
+    projector_.project(p.W, p.f, zero_, space_.t0);
+  } else if (!tda_tension_space(ts_, p, space_, out)) {
+    return out.status;
+  }
   const double snap = feasibility_tolerance(p);  // the shared verdict (tda.hpp)
   const VecX& t0 = space_.t0;
   if (bound_violation(p, t0) <= snap) {  // the minimum-norm solution is feasible
@@ -33,9 +42,13 @@ Status PunctureSolver::solve(const TdaProblem& p, const PunctureSettings& s, Tda
     }
   } else {
     tm_ = 0.5 * (p.t_min + p.t_max);
-    lam_.noalias() = space_.N.transpose() * tm_;
-    target_.tensions = t0;
-    target_.tensions.noalias() += space_.N * lam_;
+    if (normal) {
+      projector_.project(p.W, p.f, tm_, target_.tensions);
+    } else {
+      lam_.noalias() = space_.N.transpose() * tm_;
+      target_.tensions = t0;
+      target_.tensions.noalias() += space_.N * lam_;
+    }
   }
   if (bound_violation(p, target_.tensions) > snap) {
     out.tensions = target_.tensions;

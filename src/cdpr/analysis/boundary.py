@@ -20,7 +20,34 @@ __all__ = ["Boundary", "workspace_boundary", "ray_directions"]
 
 def ray_directions(dimension: int, count: int) -> np.ndarray:
     """``count`` unit directions spread evenly: on the circle (dimension 2, equal angles) or the
-    sphere (dimension 3, a Fibonacci lattice); dimension 1 gives -1 and +1."""
+    sphere (dimension 3, a Fibonacci lattice); dimension 1 gives -1 and +1.
+
+    Parameters
+    ----------
+    dimension : int
+        1, 2 or 3: the number of translations (any other value gives the sphere's directions).
+    count : int
+        The number of directions (ignored for dimension 1).
+
+    Returns
+    -------
+    ndarray, shape (count, dimension)
+        Unit vectors; (2, 1) for dimension 1. On the circle the first is +x, then
+        counter-clockwise.
+
+    Raises
+    ------
+    ValueError
+        If ``count`` is less than 1 (dimension 2 or 3).
+
+    Examples
+    --------
+    >>> from cdpr.analysis import ray_directions
+    >>> (ray_directions(2, 4).round(12) + 0.0).tolist()
+    [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]]
+    >>> ray_directions(3, 10).shape, ray_directions(1, 10).ravel().tolist()
+    ((10, 3), [-1.0, 1.0])
+    """
     if dimension == 1:
         return np.array([[-1.0], [1.0]])
     if count < 1:
@@ -97,7 +124,16 @@ def workspace_boundary(robot: Robot, centre: ArrayLike, directions: ArrayLike | 
     Raises
     ------
     ValueError
-        For a centre that is not feasible, zero directions or bad sizes.
+        For a centre that is not feasible, zero or non-finite directions, bad sizes, a
+        ``max_distance`` or ``tolerance`` that is not a positive number, or ``samples`` below 1.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> rowc = cdpr.load_robot("rowc")
+    >>> b = cdpr.workspace_boundary(rowc, [1.5, 0.35, 0.59], [[1, 0, 0], [0, 0, 1]], tolerance=1e-3)
+    >>> b.reached.tolist(), b.distance.round(2).tolist()
+    ([True, True], [1.35, 0.95])
     """
     c = np.atleast_1d(np.asarray(centre, dtype=float))
     k = c.size

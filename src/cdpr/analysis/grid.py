@@ -16,7 +16,29 @@ __all__ = ["Grid", "translation_names"]
 
 
 def translation_names(pattern: str) -> list[str]:
-    """The pattern's translation coordinates: ``['x', 'y', 'z']`` (3R3T, 3T) or ``['x', 'z']``."""
+    """The pattern's translation coordinates: ``['x', 'y', 'z']`` (3R3T, 3T) or ``['x', 'z']``.
+
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T".
+
+    Returns
+    -------
+    list of str
+        ``['x', 'y', 'z']`` for 3R3T and 3T, ``['x', 'z']`` for the planar 1R2T and 2T.
+
+    Raises
+    ------
+    ValueError
+        For an unknown pattern.
+
+    Examples
+    --------
+    >>> from cdpr.analysis import translation_names
+    >>> translation_names("1R2T"), translation_names("3T")
+    (['x', 'z'], ['x', 'y', 'z'])
+    """
     return [name for name in patterns.coordinate_names(pattern) if name in ("x", "y", "z")]
 
 

@@ -40,38 +40,190 @@ def _info(pattern: str) -> dict:
 
 
 def dof(pattern: str) -> int:
-    """Number of degrees of freedom n of a pattern."""
+    """Number of degrees of freedom n of a pattern.
+
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T" (:data:`PATTERNS`).
+
+    Returns
+    -------
+    int
+        n: 6, 3, 3 or 2.
+
+    Raises
+    ------
+    ValueError
+        For an unknown pattern.
+
+    Examples
+    --------
+    >>> from cdpr.model.patterns import dof
+    >>> dof("3R3T"), dof("1R2T")
+    (6, 3)
+    """
     return int(_info(pattern)["dof"])
 
 
 def rows(pattern: str) -> list[int]:
-    """The rows of a 6-D screw [dp; dphi] or wrench [f; m] that are the pattern's coordinates."""
+    """The rows of a 6-D screw [dp; dphi] or wrench [f; m] that are the pattern's coordinates.
+
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T" (:data:`PATTERNS`).
+
+    Returns
+    -------
+    list of int
+        The n row indices (0 to 5), increasing.
+
+    Raises
+    ------
+    ValueError
+        For an unknown pattern.
+
+    Examples
+    --------
+    >>> from cdpr.model.patterns import rows
+    >>> rows("1R2T")
+    [0, 2, 4]
+    """
     return list(_info(pattern)["rows"])
 
 
 def is_planar(pattern: str) -> bool:
-    """Whether the pattern moves in the x-z plane (it has no y translation): 1R2T and 2T."""
+    """Whether the pattern moves in the x-z plane (it has no y translation): 1R2T and 2T.
+
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T" (:data:`PATTERNS`).
+
+    Returns
+    -------
+    bool
+
+    Raises
+    ------
+    ValueError
+        For an unknown pattern.
+
+    Examples
+    --------
+    >>> from cdpr.model.patterns import is_planar
+    >>> is_planar("1R2T"), is_planar("3T")
+    (True, False)
+    """
     return 1 not in rows(pattern)
 
 
 def is_point_mass(pattern: str) -> bool:
-    """Whether the pattern has no rotation (every cable anchored at P): 3T and 2T."""
+    """Whether the pattern has no rotation (every cable anchored at P): 3T and 2T.
+
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T" (:data:`PATTERNS`).
+
+    Returns
+    -------
+    bool
+
+    Raises
+    ------
+    ValueError
+        For an unknown pattern.
+
+    Examples
+    --------
+    >>> from cdpr.model.patterns import is_point_mass
+    >>> is_point_mass("3T"), is_point_mass("1R2T")
+    (True, False)
+    """
     return max(rows(pattern)) < 3
 
 
 def default_direction(pattern: str) -> np.ndarray:
-    """The pattern's default lateral axis in F_b: y_b for 3R3T and 3T, x_b for 1R2T and 2T."""
+    """The pattern's default lateral axis in F_b: y_b for 3R3T and 3T, x_b for 1R2T and 2T.
+
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T" (:data:`PATTERNS`).
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        The unit axis in F_b (a new array).
+
+    Raises
+    ------
+    ValueError
+        For an unknown pattern.
+
+    Examples
+    --------
+    >>> from cdpr.model.patterns import default_direction
+    >>> default_direction("3R3T").tolist(), default_direction("2T").tolist()
+    ([0.0, 1.0, 0.0], [1.0, 0.0, 0.0])
+    """
     return np.array(_info(pattern)["default_direction"], dtype=float)
 
 
 def coordinate_names(pattern: str) -> list[str]:
     """Names of the pose coordinates, e.g. ``['x', 'z', 'theta']`` for 1R2T (the pattern's rows
-    of [x, y, z, phi, theta, psi]: the 1R2T rotation is about y, theta)."""
+    of [x, y, z, phi, theta, psi]: the 1R2T rotation is about y, theta).
+
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T" (:data:`PATTERNS`).
+
+    Returns
+    -------
+    list of str
+        The n names, in the order of the pattern's pose.
+
+    Raises
+    ------
+    ValueError
+        For an unknown pattern.
+
+    Examples
+    --------
+    >>> from cdpr.model.patterns import coordinate_names
+    >>> coordinate_names("1R2T")
+    ['x', 'z', 'theta']
+    """
     return [_POSE[r] for r in rows(pattern)]
 
 
 def wrench_names(pattern: str) -> list[str]:
-    """Names of the wrench coordinates, e.g. ``['fx', 'fz', 'my']`` for 1R2T."""
+    """Names of the wrench coordinates, e.g. ``['fx', 'fz', 'my']`` for 1R2T.
+
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T" (:data:`PATTERNS`).
+
+    Returns
+    -------
+    list of str
+        The n names, in the order of the pattern's wrench.
+
+    Raises
+    ------
+    ValueError
+        For an unknown pattern.
+
+    Examples
+    --------
+    >>> from cdpr.model.patterns import wrench_names
+    >>> wrench_names("3T")
+    ['fx', 'fy', 'fz']
+    """
     return [_WRENCH[r] for r in rows(pattern)]
 
 
@@ -91,10 +243,25 @@ def _finite(value: ArrayLike, name: str) -> np.ndarray:
 def base_wrench(pattern: str, wrench: ArrayLike, name: str = "wrench") -> np.ndarray:
     """The 6-D wrench [fx, fy, fz, mx, my, mz] (F_b, at P) of ``wrench`` given by the rule above.
 
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T" (:data:`PATTERNS`).
+    wrench : array_like
+        n values in the pattern's coordinates, or 6 values [fx, fy, fz, mx, my, mz] (N, N m).
+    name : str, default "wrench"
+        The argument's name, for the error messages.
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        The wrench in F_b at P, zero in the components the pattern cannot take (a new array).
+
     Raises
     ------
     ValueError
-        For a count other than n or 6, a non-finite value, or a component the pattern cannot take.
+        For an unknown pattern, a wrench that is not a 1-D list of finite numbers, a count
+        other than n or 6, or a component the pattern cannot take.
 
     Examples
     --------
@@ -123,6 +290,26 @@ def base_wrench(pattern: str, wrench: ArrayLike, name: str = "wrench") -> np.nda
 def pattern_wrench(pattern: str, wrench: ArrayLike, name: str = "wrench") -> np.ndarray:
     """The wrench in the pattern's coordinates (n values) of ``wrench`` given by the rule above.
 
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T" (:data:`PATTERNS`).
+    wrench : array_like
+        n values in the pattern's coordinates, or 6 values [fx, fy, fz, mx, my, mz] (N, N m).
+    name : str, default "wrench"
+        The argument's name, for the error messages.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The wrench's rows :func:`rows` of the pattern.
+
+    Raises
+    ------
+    ValueError
+        As :func:`base_wrench`: an unknown pattern, a wrench that is not a 1-D list of finite
+        numbers, a count other than n or 6, or a component the pattern cannot take.
+
     Examples
     --------
     >>> from cdpr.model.patterns import pattern_wrench
@@ -133,7 +320,38 @@ def pattern_wrench(pattern: str, wrench: ArrayLike, name: str = "wrench") -> np.
 
 
 def pattern_force(pattern: str, force: ArrayLike, name: str = "force") -> np.ndarray:
-    """A force [fx, fy, fz] in F_b, checked against the pattern's translations (1R2T and 2T: fy = 0)."""
+    """A force [fx, fy, fz] in F_b, checked against the pattern's translations (1R2T and 2T: fy = 0).
+
+    Parameters
+    ----------
+    pattern : str
+        The motion pattern: "3R3T", "1R2T", "3T" or "2T" (:data:`PATTERNS`).
+    force : array_like, shape (3,)
+        [fx, fy, fz] in F_b, N.
+    name : str, default "force"
+        The argument's name, for the error messages.
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        The force as floats.
+
+    Raises
+    ------
+    ValueError
+        For an unknown pattern, a force that is not a 1-D list of finite numbers, a count other
+        than 3, or a component the pattern cannot take (fy for 1R2T and 2T).
+
+    Examples
+    --------
+    >>> from cdpr.model.patterns import pattern_force
+    >>> pattern_force("2T", [1, 0, 2]).tolist()
+    [1.0, 0.0, 2.0]
+    >>> pattern_force("2T", [1, 1, 2])
+    Traceback (most recent call last):
+    ...
+    ValueError: force: fy = 1 cannot act on a 2T robot (it is a point mass in the x-z plane): give [fx, fz], or set fy, mx, my, mz to 0
+    """
     f = _finite(force, name)
     if f.size != 3:
         raise ValueError(f"{name}: expected 3 values [fx, fy, fz] in F_b, got {f.size}")

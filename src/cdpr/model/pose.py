@@ -27,13 +27,21 @@ def pose_from_rotation(position: ArrayLike, rotation: ArrayLike, *, tolerance: f
     Parameters
     ----------
     position : array_like, shape (3,)
+        [x, y, z], m.
     rotation : array_like, shape (3, 3)
         A rotation matrix (orthonormal, determinant +1, to ``tolerance``).
+    tolerance : float, default 1e-9
+        The largest entry of |R^T R - I| accepted.
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        [x, y, z, phi, theta, psi], m and rad, with R = Rz(psi) Ry(theta) Rx(phi).
 
     Raises
     ------
     ValueError
-        If the matrix is not a rotation.
+        If the matrix is not a finite 3x3 rotation, or the position not 3 finite numbers.
 
     Examples
     --------
@@ -52,10 +60,25 @@ def pose_from_rotation(position: ArrayLike, rotation: ArrayLike, *, tolerance: f
 def pose_from_quaternion(position: ArrayLike, quaternion: ArrayLike, *, tolerance: float = 1e-9) -> np.ndarray:
     """The pose [x, y, z, phi, theta, psi] of a position and a unit quaternion (w, x, y, z).
 
+    Parameters
+    ----------
+    position : array_like, shape (3,)
+        [x, y, z], m.
+    quaternion : array_like, shape (4,)
+        The unit quaternion (w, x, y, z) of the rotation.
+    tolerance : float, default 1e-9
+        The largest accepted difference of the quaternion's norm from 1.
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        [x, y, z, phi, theta, psi], m and rad.
+
     Raises
     ------
     ValueError
-        If the quaternion's norm differs from 1 by more than ``tolerance``.
+        If the quaternion is not 4 finite numbers or its norm differs from 1 by more than
+        ``tolerance``, or the position is not 3 finite numbers.
 
     Examples
     --------
@@ -74,6 +97,21 @@ def pose_from_quaternion(position: ArrayLike, quaternion: ArrayLike, *, toleranc
 def rotation_from_quaternion(quaternion: ArrayLike) -> np.ndarray:
     """The rotation matrix of a quaternion (w, x, y, z), normalised first (conventions.md).
 
+    Parameters
+    ----------
+    quaternion : array_like, shape (4,)
+        (w, x, y, z), any non-zero norm.
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        The rotation matrix.
+
+    Raises
+    ------
+    ValueError
+        If the quaternion is not 4 finite numbers or is all zero.
+
     Examples
     --------
     >>> import cdpr
@@ -87,7 +125,29 @@ def rotation_from_quaternion(quaternion: ArrayLike) -> np.ndarray:
 
 
 def rotation_matrix(pose: ArrayLike) -> np.ndarray:
-    """R = Rz(psi) Ry(theta) Rx(phi) of a 3R3T pose [x, y, z, phi, theta, psi]."""
+    """R = Rz(psi) Ry(theta) Rx(phi) of a 3R3T pose [x, y, z, phi, theta, psi].
+
+    Parameters
+    ----------
+    pose : array_like, shape (6,)
+        [x, y, z, phi, theta, psi], m and rad (the position is not used).
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        The rotation matrix of F_p in F_b.
+
+    Raises
+    ------
+    ValueError
+        If the pose does not have 6 values.
+
+    Examples
+    --------
+    >>> import numpy as np, cdpr
+    >>> (cdpr.rotation_matrix([0, 0, 0, 0, 0, np.pi / 2]).round(12) + 0.0).tolist()  # a quarter turn about z
+    [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
+    """
     x = np.asarray(pose, dtype=float)
     if x.shape != (6,):
         raise ValueError(f"pose: expected [x, y, z, phi, theta, psi], got shape {x.shape}")

@@ -32,7 +32,19 @@ MODELS_DIR = Path(__file__).parent / "models"
 
 
 def shipped_models() -> list[str]:
-    """Names of the robot models shipped with cdpr (loadable by ``load_robot(name)``)."""
+    """Names of the robot models shipped with cdpr (loadable by ``load_robot(name)``).
+
+    Returns
+    -------
+    list of str
+        The names, sorted.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> "rowc" in cdpr.shipped_models()
+    True
+    """
     return sorted(p.stem for p in MODELS_DIR.glob("*.yaml"))
 
 
@@ -181,10 +193,25 @@ class Robot:
         winch : WinchParameters, optional
             Every cable's winch and motor (default: ROWC's, :class:`cdpr.WinchParameters`).
 
+        name : str, default "robot"
+            The robot's name (in messages and its repr).
+        cable_names : tuple of str, optional
+            One name per cable (default: "1", "2", ...).
+
+        Returns
+        -------
+        Robot
+
         Raises
         ------
         RobotFileError
             A ValueError naming the field and the problem (shape, non-finite number, limits, ...).
+
+        Warns
+        -----
+        RobotWarning
+            If the home pose is singular or cannot be held under gravity, or t_max exceeds what
+            the winches give.
 
         Examples
         --------
@@ -230,6 +257,24 @@ class Robot:
         """A new robot with some fields changed (checked as at construction): any of
         ``exit_points``, ``anchor_points``, ``t_min``, ``t_max``, ``ES``, ``l_extra``, ``mass``,
         ``com``, ``inertia``, ``gravity``, ``home_pose``, ``winch``, ``name``.
+
+        Parameters
+        ----------
+        **changes
+            The new values, by field name, as :meth:`from_arrays` takes them (``ES`` for the axial
+            stiffness). The motion pattern, cable names, description and source are kept.
+
+        Returns
+        -------
+        Robot
+            The new robot; this one is unchanged.
+
+        Raises
+        ------
+        ValueError
+            For an unknown field name.
+        RobotFileError
+            If a new value fails the robot file's checks (the message names the field).
 
         Examples
         --------
@@ -378,6 +423,21 @@ class Robot:
     def cable_lengths(self, pose: ArrayLike) -> np.ndarray:
         """Cable lengths l_i = |a_i - p - R b_i^p| (m): shape (m,), or (N, m) for N poses.
 
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+            One pose or N poses in the motion pattern's coordinates (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (m,) or (N, m)
+            The lengths, m.
+
+        Raises
+        ------
+        ValueError
+            If the pose does not have n coordinates (shape (n,) or (N, n)).
+
         Examples
         --------
         >>> import cdpr
@@ -388,23 +448,142 @@ class Robot:
         return self._per_pose(_core.cable_lengths, pose)
 
     def cable_vectors(self, pose: ArrayLike) -> np.ndarray:
-        """Cable vectors L_i = a_i - p - b_i in F_b: shape (m, 3), or (N, m, 3)."""
+        """Cable vectors L_i = a_i - p - b_i in F_b: shape (m, 3), or (N, m, 3).
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+            One pose or N poses in the motion pattern's coordinates (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (m, 3) or (N, m, 3)
+            L_i, from the anchor point B_i to the exit point A_i, m.
+
+        Raises
+        ------
+        ValueError
+            If the pose does not have n coordinates (shape (n,) or (N, n)).
+
+        Examples
+        --------
+        >>> import cdpr
+        >>> r = cdpr.load_robot("rowc")
+        >>> r.cable_vectors(r.home_pose)[0].round(4).tolist()
+        [1.4, -0.16, 1.06]
+        >>> r.cable_vectors([r.home_pose, r.home_pose]).shape
+        (2, 8, 3)
+        """
         return self._per_pose(_core.cable_vectors, pose)
 
     def unit_vectors(self, pose: ArrayLike) -> np.ndarray:
-        """Unit vectors u_i = L_i / l_i (from the anchor towards the exit point): (m, 3) or (N, m, 3)."""
+        """Unit vectors u_i = L_i / l_i (from the anchor towards the exit point): (m, 3) or (N, m, 3).
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+            One pose or N poses in the motion pattern's coordinates (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (m, 3) or (N, m, 3)
+            The unit vectors in F_b.
+
+        Raises
+        ------
+        ValueError
+            If the pose does not have n coordinates (shape (n,) or (N, n)).
+
+        Examples
+        --------
+        >>> import numpy as np, cdpr
+        >>> r = cdpr.load_robot("rowc")
+        >>> u = r.unit_vectors(r.home_pose)
+        >>> u.shape, bool(np.allclose(np.linalg.norm(u, axis=1), 1.0))
+        ((8, 3), True)
+        """
         return self._per_pose(_core.unit_vectors, pose)
 
     def cable_stiffness(self, pose: ArrayLike) -> np.ndarray:
-        """Cable stiffness k_i = E S / (l_i + l_extra,i) (N/m): (m,) or (N, m)."""
+        """Cable stiffness k_i = E S / (l_i + l_extra,i) (N/m): (m,) or (N, m).
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+            One pose or N poses in the motion pattern's coordinates (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (m,) or (N, m)
+            The axial stiffness of each cable, N/m.
+
+        Raises
+        ------
+        ValueError
+            If the pose does not have n coordinates (shape (n,) or (N, n)).
+
+        Examples
+        --------
+        >>> import cdpr
+        >>> r = cdpr.load_robot("rowc")
+        >>> [int(k) for k in r.cable_stiffness(r.home_pose)[:3]]
+        [34027, 34027, 37698]
+        """
         return self._per_pose(_core.cable_stiffness, pose)
 
     def wrench_matrix(self, pose: ArrayLike) -> np.ndarray:
-        """Wrench matrix W, column i = [u_i; b_i x u_i] (pattern rows): (n, m) or (N, n, m)."""
+        """Wrench matrix W, column i = [u_i; b_i x u_i] (pattern rows): (n, m) or (N, n, m).
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+            One pose or N poses in the motion pattern's coordinates (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (n, m) or (N, n, m)
+            W, with W t the wrench the cable tensions t exert on the platform.
+
+        Raises
+        ------
+        ValueError
+            If the pose does not have n coordinates (shape (n,) or (N, n)).
+
+        Examples
+        --------
+        >>> import cdpr
+        >>> point5 = cdpr.load_robot("point5")
+        >>> W = point5.wrench_matrix(point5.home_pose)
+        >>> W.shape, W[:, 4].round(6).tolist()
+        ((3, 5), [0.0, 0.0, -1.0])
+        """
         return self._per_pose(_core.wrench_matrix, pose)
 
     def gravity_wrench(self, pose: ArrayLike) -> np.ndarray:
-        """Gravity wrench w_g = [m g; c x m g], c = R c^p (pattern rows): (n,) or (N, n)."""
+        """Gravity wrench w_g = [m g; c x m g], c = R c^p (pattern rows): (n,) or (N, n).
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+            One pose or N poses in the motion pattern's coordinates (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (n,) or (N, n)
+            The wrench of gravity on the platform at P (N, N m).
+
+        Raises
+        ------
+        ValueError
+            If the pose does not have n coordinates (shape (n,) or (N, n)).
+
+        Examples
+        --------
+        >>> import cdpr
+        >>> r = cdpr.load_robot("rowc")
+        >>> r.mass, round(float(r.gravity_wrench(r.home_pose)[2]), 2)
+        (3.0, -29.43)
+        """
         return self._per_pose(_core.gravity_wrench, pose)
 
     def stiffness(self, pose: ArrayLike, tensions: ArrayLike, *, parts: bool = False) -> Any:
@@ -444,7 +623,41 @@ class Robot:
         return tuple(out) if parts else out[0]
 
     def feasible_polygon(self, pose: ArrayLike, wrench: ArrayLike) -> Any:
-        """Deprecated (removed in 0.3): use :func:`cdpr.feasible_polygon` ``(robot, pose, wrench)``."""
+        """Deprecated (removed in 0.3): use :func:`cdpr.feasible_polygon` ``(robot, pose, wrench)``.
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,)
+            The pose in the pattern's coordinates.
+        wrench : array_like
+            The external wrench: n values in the pattern's coordinates, or 6 in F_b.
+
+        Returns
+        -------
+        FeasibleSet
+            As :func:`cdpr.feasible_polygon`.
+
+        Raises
+        ------
+        ValueError
+            As :func:`cdpr.feasible_polygon` (the redundancy is not 2, a wrong shape, non-finite
+            numbers).
+
+        Warns
+        -----
+        DeprecationWarning
+            Always.
+
+        Examples
+        --------
+        >>> import warnings, cdpr
+        >>> r = cdpr.load_robot("rowc")
+        >>> with warnings.catch_warnings(record=True) as caught:
+        ...     warnings.simplefilter("always")
+        ...     fp = r.feasible_polygon(r.home_pose, [0, 0, 0, 0, 0, 0])
+        >>> caught[0].category.__name__, fp.shape
+        ('DeprecationWarning', 'polygon')
+        """
         warnings.warn("Robot.feasible_polygon is deprecated: use cdpr.feasible_polygon(robot, pose, wrench)",
                       DeprecationWarning, stacklevel=2)
         from cdpr.tension.feasible import feasible_polygon  # deprecated path: the one import upwards
@@ -452,7 +665,40 @@ class Robot:
         return feasible_polygon(self, pose, wrench)
 
     def feasible_set(self, pose: ArrayLike, wrench: ArrayLike) -> Any:
-        """Deprecated (removed in 0.3): use :func:`cdpr.feasible_set` ``(robot, pose, wrench)``."""
+        """Deprecated (removed in 0.3): use :func:`cdpr.feasible_set` ``(robot, pose, wrench)``.
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,)
+            The pose in the pattern's coordinates.
+        wrench : array_like
+            The external wrench: n values in the pattern's coordinates, or 6 in F_b.
+
+        Returns
+        -------
+        FeasibleSet
+            As :func:`cdpr.feasible_set`.
+
+        Raises
+        ------
+        ValueError
+            As :func:`cdpr.feasible_set` (a wrong shape or non-finite numbers).
+
+        Warns
+        -----
+        DeprecationWarning
+            Always.
+
+        Examples
+        --------
+        >>> import warnings, cdpr
+        >>> r = cdpr.load_robot("rowc")
+        >>> with warnings.catch_warnings(record=True) as caught:
+        ...     warnings.simplefilter("always")
+        ...     fs = r.feasible_set(r.home_pose, [0, 0, 0, 0, 0, 0])
+        >>> caught[0].category.__name__, fs.status
+        ('DeprecationWarning', 'ok')
+        """
         warnings.warn("Robot.feasible_set is deprecated: use cdpr.feasible_set(robot, pose, wrench)",
                       DeprecationWarning, stacklevel=2)
         from cdpr.tension.feasible import feasible_set  # deprecated path: the one import upwards
@@ -505,6 +751,16 @@ def _unpickle_robot(spec: RobotSpec) -> Robot:
 
 def load_robot(name_or_path: str | os.PathLike) -> Robot:
     """Loads a shipped model by name (``"rowc"``, ``"cogiro"``, ...) or a robot YAML file by path.
+
+    Parameters
+    ----------
+    name_or_path : str or os.PathLike
+        A shipped model's name (:func:`shipped_models`; tried when the path has no suffix and
+        is not a file) or the path of a robot file (docs/robot-files.md).
+
+    Returns
+    -------
+    Robot
 
     Raises
     ------

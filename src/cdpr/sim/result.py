@@ -350,7 +350,28 @@ class SimulationResult:
     def problems(self) -> list[str]:
         """One line per kind of event that did occur (the run did not do what was asked): the
         cables, how many ticks in how many stretches, and when; empty for a clean run. (One event
-        of a kind is described in full.)"""
+        of a kind is described in full.)
+
+        Returns
+        -------
+        list of str
+            One line per kind of event in :attr:`event_log`, in the order of ``EVENT_KINDS``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from cdpr.sim.result import SimulationResult, Event
+        >>> z = np.zeros((4, 2))
+        >>> res = SimulationResult([0, 1, 2, 3], z, z, z, z + 5, z, z, z, z, ["ok"] * 4,
+        ...                        event_log=[Event("slack", 1, 0.0, 1.0, 2), Event("slack", 1, 3.0, 3.0, 1),
+        ...                                   Event("fk_failed", None, 2.0, 2.0, 1)])
+        >>> for line in res.problems():
+        ...     print(line)
+        slack (no tension) on cable 2: 3 cable-ticks in 2 stretches, 0.000-3.000 s
+        encoder forward geometry failed, 2.000 s
+        >>> SimulationResult([0, 1], z[:2], z[:2], z[:2], z[:2], z[:2], z[:2], z[:2], z[:2], ["ok"] * 2).problems()
+        []
+        """
         lines = []
         labels = [c if c.startswith("cable") else f"cable {c}" for c in self.cable_names]
         for kind, what in EVENT_KINDS.items():
@@ -373,6 +394,11 @@ class SimulationResult:
         """What the run did, in a few lines: duration, largest position error and tensions, the
         path check's findings, and one line per kind of event (:meth:`problems`; every event is
         in :attr:`event_log`).
+
+        Returns
+        -------
+        str
+            The lines, joined by newlines (no final newline).
 
         Examples
         --------
@@ -406,6 +432,11 @@ class SimulationResult:
         """Writes every field to a NumPy ``.npz`` file (``events`` and ``meta`` as JSON), read back
         exactly by :meth:`from_npz`.
 
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The file to write (replaced if it exists; no ".npz" is appended).
+
         Examples
         --------
         >>> import numpy as np, tempfile, os
@@ -427,10 +458,35 @@ class SimulationResult:
     def from_npz(cls, path: str | Path) -> "SimulationResult":
         """Reads a file written by :meth:`to_npz`.
 
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            A file written by :meth:`to_npz` (format version 1 or 2; version 1 has no event log).
+
+        Returns
+        -------
+        SimulationResult
+            Equal in every field to the one written.
+
         Raises
         ------
         ValueError
-            If the file is not a SimulationResult file (missing fields, unknown version).
+            If the file is not a SimulationResult file (missing fields, unknown version), or its
+            fields are inconsistent (as at construction).
+
+        Examples
+        --------
+        >>> import numpy as np, tempfile, os
+        >>> from cdpr.sim.result import SimulationResult, Event
+        >>> z = np.zeros((2, 3))
+        >>> res = SimulationResult([0.0, 0.1], z, z, z, z + 7, z, z, z, z.astype(bool), ["ok", "ok"],
+        ...                        events={"slack_ticks": 1}, meta={"robot": "demo"},
+        ...                        event_log=[Event("slack", 0, 0.1, 0.1, 1)])
+        >>> path = os.path.join(tempfile.mkdtemp(), "run.npz")
+        >>> res.to_npz(path)
+        >>> back = SimulationResult.from_npz(path)
+        >>> back.events, back.meta["robot"], back.event_log[0].kind, float(back.tensions[1, 2])
+        ({'slack_ticks': 1}, 'demo', 'slack', 7.0)
         """
         with np.load(path, allow_pickle=False) as data:
             missing = [name for name in (*cls._ARRAYS, "events", "meta", "format_version") if name not in data.files]
@@ -447,7 +503,23 @@ class SimulationResult:
 
     def csv_header(self) -> list[str]:
         """The CSV column names: time, the pose (x, y, ...), the desired pose (x_d, ...), the measured
-        pose (x_m, ...), then per cable t_i, t_cmd_i, l0_i, tau_i, slack_i (i = 1..m), tda_status."""
+        pose (x_m, ...), then per cable t_i, t_cmd_i, l0_i, tau_i, slack_i (i = 1..m), tda_status.
+
+        Returns
+        -------
+        list of str
+            1 + 3 n + 5 m + 1 names, the pose coordinates named as :attr:`coordinates`.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from cdpr.sim.result import SimulationResult
+        >>> z = np.zeros((2, 2))
+        >>> res = SimulationResult([0.0, 0.1], z, z, z, z, z, z, z, z, ["ok", "ok"])
+        >>> res.csv_header()
+        ['time', 'x', 'z', 'x_d', 'z_d', 'x_m', 'z_m', 't_1', 't_2', 't_cmd_1', 't_cmd_2', 'l0_1', 'l0_2',
+         'tau_1', 'tau_2', 'slack_1', 'slack_2', 'tda_status']
+        """
         c, r = self.coordinates, range(1, self.n_cables + 1)
         return ["time", *c, *(f"{q}_d" for q in c), *(f"{q}_m" for q in c),
                 *(f"t_{i}" for i in r), *(f"t_cmd_{i}" for i in r), *(f"l0_{i}" for i in r),
@@ -459,6 +531,18 @@ class SimulationResult:
 
         Floats are written with "%.9g", slack as 0/1, so the same result always gives the same
         bytes (Unix line ends, UTF-8).
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The file to write (replaced if it exists).
+        every : int, default 1
+            Write every ``every``-th tick, starting with the first.
+
+        Raises
+        ------
+        ValueError
+            If ``every`` is not a whole number >= 1.
 
         Examples
         --------

@@ -59,6 +59,19 @@ def feasible_set(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSe
     """The feasible set of tensions at ``pose`` under the external wrench ``wrench`` (n values in
     the pattern's coordinates, or 6 in F_b: see :mod:`cdpr.patterns`).
 
+    Parameters
+    ----------
+    robot : Robot
+    pose : array_like, shape (n,)
+        The pose in the pattern's coordinates (m, rad).
+    wrench : array_like, shape (n,) or (6,)
+        The external wrench w_e (N, N m); gravity is added from the robot.
+
+    Returns
+    -------
+    FeasibleSet
+        Its status is "ok", "infeasible" (empty) or "singular".
+
     Raises
     ------
     ValueError
@@ -96,10 +109,39 @@ def feasible_set(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSe
 def feasible_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSet:
     """The feasible polygon (redundancy 2) at ``pose``; see :func:`feasible_set`.
 
+    Parameters
+    ----------
+    robot : Robot
+        A robot of redundancy 2 (m = n + 2).
+    pose : array_like, shape (n,)
+        The pose in the pattern's coordinates (m, rad).
+    wrench : array_like, shape (n,) or (6,)
+        The external wrench w_e (N, N m); gravity is added from the robot.
+
+    Returns
+    -------
+    FeasibleSet
+        The polygon: ``vertices`` (k, 2), ``area``, ``shape`` ("empty", "point", "segment" or
+        "polygon").
+
     Raises
     ------
     ValueError
-        If the robot's redundancy is not 2.
+        If the robot's redundancy is not 2, or as :func:`feasible_set` (a wrong shape or
+        non-finite numbers).
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> robot = cdpr.load_robot("rowc")
+    >>> fp = cdpr.feasible_polygon(robot, robot.home_pose, [0, 50, 0, 0, 0, 0])
+    >>> fp.shape, fp.vertices.shape
+    ('polygon', (6, 2))
+    >>> spatial7 = cdpr.load_robot("spatial7")
+    >>> cdpr.feasible_polygon(spatial7, spatial7.home_pose, [0, 0, 0, 0, 0, 0])
+    Traceback (most recent call last):
+    ...
+    ValueError: feasible polygon: robot 'spatial7' has 7 cables for 6 degrees of freedom (redundancy 1); a polygon needs redundancy 2
     """
     if robot.redundancy != 2:
         raise ValueError(f"feasible polygon: robot '{robot.name}' has {robot.n_cables} cables for {robot.dof} "

@@ -43,10 +43,28 @@ def method_options(method: str) -> tuple[str, ...]:
     """The options ``method`` takes (the fields of its C++ settings struct), e.g. ``('p',
     'max_iterations', 'tolerance')`` for "gradient".
 
+    Parameters
+    ----------
+    method : str
+        One of :data:`METHODS`.
+
+    Returns
+    -------
+    tuple of str
+        The option names, as :func:`solve` takes them (empty for a method without options).
+
     Raises
     ------
     ValueError
         For an unknown method.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> cdpr.method_options("gradient")
+    ('p', 'max_iterations', 'tolerance')
+    >>> "nu" in cdpr.method_options("sotda")
+    True
     """
     if method not in METHODS:
         raise ValueError(f"method: unknown method {method!r} (expected one of {', '.join(METHODS)})")
@@ -207,10 +225,39 @@ class TensionDistribution:
         checks ranges when it solves: one solve at the home pose lets it), for a caller that
         solves later (the simulator's controller).
 
+        Parameters
+        ----------
+        method : str
+            One of :data:`METHODS`.
+        options : dict
+            The method's options by name, as :meth:`solve` takes them (None: the default).
+
+        Returns
+        -------
+        cdpr._core.TdaSettings
+            The core's settings, to pass to the core's solver.
+
         Raises
         ------
         ValueError
-            For an unknown option or a value out of range, named.
+            For an unknown method or option or a value out of range, named.
+
+        Warns
+        -----
+        DeprecationWarning
+            For the deprecated option name ``dwe`` (use ``small_wrench``).
+
+        Examples
+        --------
+        >>> import cdpr
+        >>> robot = cdpr.load_robot("rowc")
+        >>> tda = cdpr.TensionDistribution(robot)
+        >>> tda.checked_settings("sotda", {"nu": 0.5}).sotda.nu
+        0.5
+        >>> tda.checked_settings("sotda", {"nu": 2.0})
+        Traceback (most recent call last):
+        ...
+        ValueError: sotda: invalid input: nu must be in [0, 1]
         """
         settings = self._settings(method, options)
         probe = self._tda.solve(method, self.robot.home_pose, np.zeros(self.robot.dof), settings)
@@ -257,6 +304,17 @@ class TensionDistribution:
         ValueError
             For an unknown method or option, an option out of range, or arrays of the wrong shape
             or with NaN (the message names it).
+
+        Examples
+        --------
+        >>> import cdpr
+        >>> robot = cdpr.load_robot("rowc")
+        >>> tda = cdpr.TensionDistribution(robot)
+        >>> sol = tda.solve(robot.home_pose, [0, 50, 0, 0, 0, 0])
+        >>> sol.method, sol.status, sol.tensions.shape
+        ('sotda', 'ok', (8,))
+        >>> bool(sol.directional_displacement_so <= sol.directional_displacement)
+        True
         """
         settings = self._settings(method, options)
         q = vector(pose, "pose", self.robot.dof)
@@ -288,11 +346,32 @@ class TensionDistribution:
             The external wrench at each pose (one wrench is used for every pose), by the rule of
             :mod:`cdpr.patterns`.
 
+        method : str
+            One of ``METHODS``.
+        **options
+            The method's options, as :meth:`solve` takes them.
+
         Returns
         -------
         dict with ``tensions`` (N, m), ``status`` and ``message`` (arrays of N strings),
         ``residual`` (N,), ``bound_violation`` (N,), ``iterations`` (N,) and, for SOTDA,
         ``directional_displacement`` (N,): d^T dp at t_IS (also as ``dpd``, deprecated).
+
+        Raises
+        ------
+        ValueError
+            For an unknown method or option, an option out of range, poses or wrenches of the
+            wrong shape or with a non-finite value.
+
+        Examples
+        --------
+        >>> import numpy as np, cdpr
+        >>> robot = cdpr.load_robot("rowc")
+        >>> tda = cdpr.TensionDistribution(robot)
+        >>> poses = np.array([robot.home_pose, robot.home_pose + [0.1, 0, 0, 0, 0, 0]])
+        >>> out = tda.solve_path(poses, [0, 50, 0, 0, 0, 0])
+        >>> out["status"].tolist(), out["tensions"].shape, out["directional_displacement"].shape
+        (['ok', 'ok'], (2, 8), (2,))
         """
         settings = self._settings(method, options)
         q = np.ascontiguousarray(np.asarray(poses, dtype=float))
@@ -328,6 +407,29 @@ def solve(robot: Robot, pose: ArrayLike, wrench: ArrayLike, method: str = "sotda
     The one-call form of :meth:`TensionDistribution.solve` (which see for the options). The
     solvers of the last few robots are kept between calls (one per thread), so a loop of
     ``solve`` calls does not rebuild one each time.
+
+    Parameters
+    ----------
+    robot : Robot
+    pose : array_like, shape (n,)
+        The pose in the pattern's coordinates (m, rad).
+    wrench : array_like, shape (n,) or (6,)
+        External wrench w_e: n values in the pattern's coordinates, or 6 in F_b
+        (:mod:`cdpr.patterns`). Gravity is added from the robot.
+    method : str, default "sotda"
+        One of ``METHODS``.
+    **options
+        The method's options (:meth:`TensionDistribution.solve`, :func:`method_options`).
+
+    Returns
+    -------
+    TdaSolution
+
+    Raises
+    ------
+    ValueError
+        For an unknown method or option, an option out of range, or arrays of the wrong shape
+        or with NaN (the message names it).
 
     Examples
     --------

@@ -20,6 +20,7 @@
 // satisfies the bounds exactly; a t beyond is Infeasible (this method's point is outside).
 #pragma once
 #include "cdpr/tda/tda.hpp"
+#include "cdpr/tension/min_norm.hpp"
 #include "cdpr/tension/tension_space.hpp"
 
 namespace cdpr {
@@ -33,7 +34,8 @@ class ClosedFormSolver {
 
  private:
   int n_, m_;
-  TensionSpaceSolver ts_;
+  MinNormProjector projector_;  // the normal equations (the usual path)
+  TensionSpaceSolver ts_;       // the QR path, for an ill-conditioned W
   TensionSpace space_;
   VecX tm_, lam_;
 };
@@ -47,6 +49,7 @@ class ImprovedClosedFormSolver {
 
  private:
   int n_, m_;
+  MinNormProjector projector_;
   TensionSpaceSolver ts_;
   TensionSpace space_;
   MatX Wr_;                                 // W with the fixed cables' columns zeroed

@@ -37,11 +37,12 @@ class PunctureSolver {
 
  private:
   int n_, m_;
-  TensionSpaceSolver ts_;
+  MinNormProjector projector_;  // t0 and the closed form by the normal equations (min_norm.hpp)
+  TensionSpaceSolver ts_;       // the QR path, for an ill-conditioned W
   TensionSpace space_;
   ImprovedClosedFormSolver icf_;
   TdaResult target_;
-  VecX tm_, lam_, d_;
+  VecX tm_, lam_, d_, zero_;
 };
 
 }  // namespace cdpr

@@ -9,7 +9,9 @@
 // that plotly does not recompute the heatmap.
 const state = { info: null, pending: false, queued: null, changedAt: null, mapKey: null, map: null };
 window.cdprTimings = [];
-window.cdprLast = null;
+window.cdprLast = null;         // the last answer drawn, and the request it answered
+window.cdprLastRequest = null;
+window.cdprBusy = () => state.pending || Boolean(state.queued);
 
 function el(tag, attrs = {}, children = []) {
   const e = document.createElement(tag);
@@ -72,6 +74,7 @@ async function send(startedAt) {
       const ms = performance.now() - startedAt;
       window.cdprTimings.push(ms);
       window.cdprLast = data;
+      window.cdprLastRequest = body;
       document.getElementById("timing").textContent =
         `updated in ${ms.toFixed(1)} ms (server ${data.compute_ms.toFixed(1)} ms)`;
     }
