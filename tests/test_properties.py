@@ -600,9 +600,9 @@ def _continuity_sotda(data):
             # A genuine tie of the real-time rule: the two |d^T dp| differ at k by less than
             # their first-order change over the step, plus the rule's own tie tolerance (1e-9
             # relative, sotda.cpp's kTieTolerance: "the first of least |d^T dp|").
-            gap = abs(abs(a.directional_displacement[pred_B]) - abs(a.directional_displacement[A]))
-            change = abs(abs(b.directional_displacement[B]) - abs(a.directional_displacement[pred_B])) + abs(abs(b.directional_displacement[succ_A]) - abs(a.directional_displacement[A]))
-            floor = 2e-9 * max(np.abs(a.directional_displacement).max(), np.abs(b.directional_displacement).max()) + 1e3 * EPS * np.abs(a.directional_displacement).max()
+            gap = abs(abs(a.directional_displacements[pred_B]) - abs(a.directional_displacements[A]))
+            change = abs(abs(b.directional_displacements[B]) - abs(a.directional_displacements[pred_B])) + abs(abs(b.directional_displacements[succ_A]) - abs(a.directional_displacements[A]))
+            floor = 2e-9 * max(np.abs(a.directional_displacements).max(), np.abs(b.directional_displacements).max()) + 1e3 * EPS * np.abs(a.directional_displacements).max()
             if gap <= change + floor:
                 STATS[T]["steps excluded: tie switch (jump)"] += 1
                 continue

@@ -2,6 +2,8 @@
 //   cdpr_bench [--quick]
 // Every TDA figure includes the geometry (W, w_g) and the tension space at the pose.
 #include <cstring>
+#include <random>
+#include <string>
 
 #include "bench.hpp"
 #include "cdpr/kinematics/forward_geometry.hpp"
@@ -117,6 +119,55 @@ int main(int argc, char** argv) {
       otda.solve(TdaMethod::Barycenter, other.home_pose(), zero, settings, ores);
       keep(ores.tensions);
     });
+  }
+  // The closed-form family against the number of cables (geometry given): random spatial robots
+  // (exit points on a 3 x 2 x 2 m box, anchors on a 0.3 m platform), beside the QR path it
+  // replaced (the tension space t0, N, then t0 + N N^T t_m), measured in the same run.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int m : {7, 8, 10, 12, 16}) {
+    RobotDescription d = cdpr_test::rowc_description();
+    d.name = "random" + std::to_string(m);
+    d.exit_points.resize(3, m);
+    d.anchor_points.resize(3, m);
+    for (int i = 0; i < m; ++i) {
+      d.exit_points.col(i) << 1.5 + 1.5 * unit(rng), 1.0 + 1.0 * unit(rng), 1.0 + 1.0 * unit(rng);
+      d.anchor_points.col(i) << 0.15 * unit(rng), 0.15 * unit(rng), 0.15 * unit(rng);
+    }
+    d.t_min = VecX::Constant(m, 5.0);
+    d.t_max = VecX::Constant(m, 500.0);
+    d.ES = VecX::Constant(m, 6e4);
+    d.l_extra = VecX::Zero(m);
+    d.home_pose = VecN::Zero(6);
+    d.home_pose.head(3) << 1.5, 1.0, 1.0;
+    const Robot other(d);
+    Geometry og(other);
+    update_geometry(other, other.home_pose(), og);
+    const VecN f = -og.wg;
+    const TdaProblem problem{og.W, f, other.t_min(), other.t_max()};
+    TdaResult r(m);
+    ClosedFormSolver cf(6, m);
+    ImprovedClosedFormSolver icf(6, m);
+    PunctureSolver pu(6, m);
+    TensionSpaceSolver qr(6, m);
+    TensionSpace s{VecX(m), MatX(m, m - 6), 0};
+    const VecX tm = 0.5 * (other.t_min() + other.t_max());
+    VecX lam(m - 6), t(m);
+    char name[96];
+    std::snprintf(name, sizeof name, "m = %2d  closed form (geometry given)", m);
+    measure(name, [&] { cf.solve(problem, r); keep(r.tensions); });
+    std::snprintf(name, sizeof name, "m = %2d  closed form by the QR tension space", m);
+    measure(name, [&] {
+      qr.compute(og.W, f, s);
+      lam.noalias() = s.N.transpose() * tm;
+      t = s.t0;
+      t.noalias() += s.N * lam;
+      keep(t);
+    });
+    std::snprintf(name, sizeof name, "m = %2d  improved closed form (geometry given)", m);
+    measure(name, [&] { icf.solve(problem, r); keep(r.tensions); });
+    std::snprintf(name, sizeof name, "m = %2d  puncture (geometry given)", m);
+    measure(name, [&] { pu.solve(problem, r); keep(r.tensions); });
   }
   return 0;
 }

@@ -47,6 +47,19 @@ class Grid:
     """A regular grid of positions: ``points[j]`` values from ``lower[j]`` to ``upper[j]`` along
     each translation of the pattern (m), in the order of :func:`translation_names`.
 
+    Parameters
+    ----------
+    lower, upper : sequence of float
+        The box's corners, one value per translation (1 to 3), m; finite, lower <= upper.
+    points : sequence of int
+        The number of grid values along each translation (>= 1).
+
+    Raises
+    ------
+    ValueError
+        For sizes that differ or are not 1 to 3, non-finite or crossed bounds, or points that
+        are not positive integers.
+
     Examples
     --------
     >>> g = Grid(lower=(0.0, 0.0), upper=(1.0, 2.0), points=(3, 5))

@@ -52,7 +52,24 @@ def _list(a: np.ndarray | None, digits: int = 9) -> Any:
 
 class Explorer:
     """The state behind one explorer page: a robot, and the robots with changed tension limits
-    that the page asked for (the last few kept)."""
+    that the page asked for (the last few kept).
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot the page shows.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> from cdpr.explore import Explorer
+    >>> explorer = Explorer(cdpr.load_robot("rowc"))
+    >>> explorer.info()["coordinates"]
+    ['x', 'y', 'z', 'phi', 'theta', 'psi']
+    >>> answer = explorer.solve({"wrench": [0, 12.5, 0, 0, 0, 0], "map": False})
+    >>> answer["status"], len(answer["tensions"]), answer["polygon"]
+    ('ok', 8, None)
+    """
 
     def __init__(self, robot: Robot) -> None:
         self.robot = robot

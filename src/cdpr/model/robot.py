@@ -91,6 +91,31 @@ class Robot:
 
     Build one with :func:`load_robot` (a shipped model name or a YAML file) or
     :meth:`Robot.from_arrays`. Attributes are read-only arrays.
+
+    Parameters
+    ----------
+    spec : RobotSpec
+        A checked robot description (what :mod:`cdpr.model.robot_file` reads from a robot file).
+
+    Raises
+    ------
+    RobotFileError
+        If the C++ core refuses the description, or its numbers overflow at the home pose.
+
+    Warns
+    -----
+    RobotWarning
+        If the home pose is singular or cannot be held under gravity, or t_max exceeds what the
+        winches give.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> rowc = cdpr.load_robot("rowc")
+    >>> rowc.name, rowc.motion_pattern, rowc.n_cables, rowc.dof, rowc.redundancy
+    ('rowc', '3R3T', 8, 6, 2)
+    >>> rowc.exit_points.shape, rowc.exit_points.flags.writeable
+    ((8, 3), False)
     """
 
     __slots__ = ("_model", "_spec")
@@ -526,7 +551,7 @@ class Robot:
         --------
         >>> import cdpr
         >>> r = cdpr.load_robot("rowc")
-        >>> [int(k) for k in r.cable_stiffness(r.home_pose)[:3]]
+        >>> r.cable_stiffness(r.home_pose)[:3].round().astype(int).tolist()
         [34027, 34027, 37698]
         """
         return self._per_pose(_core.cable_stiffness, pose)

@@ -26,6 +26,31 @@ class WinchParameters:
     With encoder feedback a much lighter winch destabilises the loop (the D term sees
     cable-stretch changes as fast motion).
 
+    The values are checked when a robot is built with the winch (a RobotFileError naming the
+    field: r, G, speed_limit and coulomb_smoothing > 0; inertias, frictions and torque_limit
+    >= 0; all finite), not here.
+
+    Parameters
+    ----------
+    drum_radius : float, default 0.045
+        r, m.
+    gear_ratio : float, default 5.0
+        G: motor turns per drum turn.
+    rotor_inertia : float, default 1.5e-4
+        At the motor, kg m^2.
+    drum_inertia : float, default 5e-4
+        At the drum, kg m^2.
+    viscous_friction : float, default 0.0
+        At the drum, N m s/rad.
+    coulomb_friction : float, default 0.0
+        At the drum, N m.
+    coulomb_smoothing : float, default 0.01
+        The tanh width of the Coulomb term, rad/s.
+    torque_limit : float, default 2.6
+        At the motor, N m.
+    speed_limit : float, default 219.9 (2100 rpm)
+        At the motor, rad/s.
+
     Examples
     --------
     >>> import cdpr

@@ -31,6 +31,22 @@ def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
     ``rotation_bandwidth``, default 3 x ``bandwidth``: a small platform inertia would otherwise
     give rotational gains too weak against the moments that cable tension errors make).
 
+    Parameters
+    ----------
+    robot : Robot
+        Its mass and the diagonal of its inertia (at least 1e-6 kg m^2) are used.
+    bandwidth : float, default 25.0
+        omega of the translations, rad/s.
+    damping : float, default 1.0
+        The damping ratio zeta of every axis.
+    rotation_bandwidth : float, optional
+        omega of the rotations, rad/s (default: 3 x ``bandwidth``).
+
+    Returns
+    -------
+    kp, kd : ndarray, shape (n,)
+        The gains of the pattern's coordinates: kp in N/m (N m/rad), kd in N s/m (N m s/rad).
+
     Examples
     --------
     >>> import cdpr

@@ -22,7 +22,23 @@ class ExternalWrench:
     """The external wrench on the platform (at P, in F_b). Build one with the class methods; a
     wrench is given by the rule of :mod:`cdpr.patterns` (the pattern's n coordinates, or 6 values
     with zeros where the pattern cannot take them), checked against the robot when the simulation
-    starts."""
+    starts.
+
+    Parameters
+    ----------
+    kind : {"none", "constant", "step", "water_jet", "function"}, default "none"
+        What the wrench is; ``ExternalWrench()`` is no external wrench.
+    spec : dict
+        The kind's values, as the class methods set them.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> cdpr.ExternalWrench().kind, cdpr.ExternalWrench.constant([0, 12.5, 0, 0, 0, 0]).kind
+    ('none', 'constant')
+    >>> cdpr.ExternalWrench.water_jet(12.5).nominal("3R3T").tolist()  # along y_b at the home pose
+    [0.0, 12.5, 0.0, 0.0, 0.0, 0.0]
+    """
 
     kind: str = "none"
     spec: dict = field(default_factory=dict)

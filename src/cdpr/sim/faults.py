@@ -23,6 +23,25 @@ class Fault:
       winch's last length before ``at`` and a zero drum rate.
 
     The run goes on; its events and summary say what happened (``SimulationResult.event_log``).
+    The values are checked against the robot when the simulation starts (a ValueError there).
+
+    Parameters
+    ----------
+    kind : {"cable_snap", "encoder_freeze"}
+    cable : int
+        The cable, 0-based.
+    at : float
+        When the fault starts, s.
+    until : float, default inf
+        When an encoder freeze ends, s.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> cdpr.Fault.cable_snap(2, 0.1)
+    Fault(kind='cable_snap', cable=2, at=0.1, until=inf)
+    >>> cdpr.Fault.encoder_freeze(0, 0.05, until=0.1).until
+    0.1
     """
 
     kind: str

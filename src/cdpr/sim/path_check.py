@@ -55,7 +55,48 @@ def check_path(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.nd
     """Checks a sampled trajectory (ticks ``time``, poses ``X``, twists and twist rates in screw
     form) against the robot's wrench-feasible workspace (see :class:`PathCheck`) with an exact
     feasibility test (the minimum-norm QP; the barycenter for r = 0) every ``period`` seconds and
-    at the last tick."""
+    at the last tick.
+
+    Parameters
+    ----------
+    robot : Robot
+    X : ndarray, shape (k, n)
+        The desired poses at the ticks, in the pattern's coordinates (m, rad).
+    twist, twist_rate : ndarray, shape (k, n)
+        The desired twists [v; w] and their rates [a; alpha] (the pattern's rows), m/s and
+        rad/s, m/s^2 and rad/s^2.
+    time : ndarray, shape (k,)
+        The tick times, s, evenly spaced.
+    external : ExternalWrench
+        The external wrench during the run (evaluated at every sample when it is a step or a
+        function).
+    period : float, default PATH_CHECK_PERIOD
+        The sampling period of the check, s (rounded to a whole number of ticks, at least one).
+
+    Returns
+    -------
+    PathCheck
+        The samples' times and flags, and the reasons in words (``ok`` when none is flagged).
+
+    Raises
+    ------
+    ValueError
+        If the external wrench cannot act on the robot's pattern, or the poses, twists or
+        wrenches have the wrong shape or non-finite values.
+
+    Examples
+    --------
+    >>> import numpy as np, cdpr
+    >>> robot = cdpr.load_robot("rowc")
+    >>> time = np.arange(50) / 1000.0
+    >>> X, still = np.tile(robot.home_pose, (50, 1)), np.zeros((50, 6))
+    >>> check = cdpr.check_path(robot, X, still, still, time, cdpr.ExternalWrench.water_jet(12.5))
+    >>> check.ok, check.time.shape
+    (True, (11,))
+    >>> check = cdpr.check_path(robot, X, still, still, time, cdpr.ExternalWrench.constant([0, 2000, 0, 0, 0, 0]))
+    >>> check.ok, int(check.infeasible.sum()), len(check.reasons)
+    (False, 11, 1)
+    """
     pattern = robot.motion_pattern
     spec = external.resolve(pattern)
     time = np.asarray(time, float)

@@ -41,7 +41,15 @@ class SimulationWarning(UserWarning):
 
 class InfeasiblePathError(ValueError):
     """A trajectory the robot cannot follow (``simulate(on_infeasible_path="raise")``);
-    ``reasons`` lists why (the stretches outside the workspace, beyond the winches)."""
+    ``reasons`` lists why (the stretches outside the workspace, beyond the winches).
+
+    Parameters
+    ----------
+    message : str
+        The error's message.
+    reasons : sequence of str
+        The path check's reasons (:attr:`PathCheck.reasons`), kept as the tuple ``reasons``.
+    """
 
     def __init__(self, message: str, reasons: Sequence[str]):
         super().__init__(message)
@@ -144,6 +152,17 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
     ValueError
         For a bad argument (named), a trajectory shorter than half a control tick, or when the
         simulation cannot start or diverges.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> robot = cdpr.load_robot("rowc")
+    >>> traj = cdpr.trajectory.line(robot.home_pose, robot.home_pose + [0.1, 0, 0, 0, 0, 0], 0.2)
+    >>> res = cdpr.simulate(robot, traj, wrench=[0, 12.5, 0, 0, 0, 0], control_rate=500.0)
+    >>> res.time.shape, res.tensions.shape, res.problems()
+    ((100,), (100, 8), [])
+    >>> bool(res.position_error_norm[-1] < 0.02)
+    True
     """
     if plant not in ("builtin", "mujoco"):
         raise ValueError(f"plant: expected 'builtin' or 'mujoco', got {plant!r}")
@@ -252,6 +271,34 @@ def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike
     lengths that give ``tensions`` at ``pose``, under a constant external ``wrench`` (pattern
     coordinates), after ``duration`` s of damped motion (cable damping ratio ``damping_ratio``: it
     changes how fast the platform comes to rest, not where).
+
+    Parameters
+    ----------
+    robot : Robot
+    pose : array_like, shape (n,)
+        The pose (pattern coordinates, m, rad) where the cables have ``tensions``.
+    tensions : array_like, shape (m,)
+        The cable tensions (N) that fix the locked unstrained lengths.
+    wrench : array_like, shape (n,) or (6,)
+        The constant external wrench (N, N m), by the rule of :mod:`cdpr.patterns`.
+    duration : float, default 5.0
+        Simulated time, s (> 0).
+    dt : float, default 2.5e-4
+        Integration step, s (> 0).
+    damping_ratio : float, default 0.5
+        Cable damping ratio zeta (>= 0).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The pose at the end of ``duration``.
+
+    Raises
+    ------
+    ValueError
+        For a pose, tensions or wrench of the wrong size or not finite, a ``duration``, ``dt`` or
+        ``damping_ratio`` out of range, a cable of zero length at the pose, or a motion that does
+        not stay finite.
 
     Examples
     --------

@@ -257,6 +257,11 @@ def hold(pose: ArrayLike, duration: float) -> Trajectory:
     duration : float
         Positive (s).
 
+    Returns
+    -------
+    Trajectory
+        One segment from ``pose`` to ``pose``.
+
     Raises
     ------
     ValueError
@@ -289,6 +294,11 @@ def line(start: ArrayLike, end: ArrayLike, duration: float, law: str = "quintic"
     accel_fraction : float
         Trapezoidal law only: fraction of ``duration`` spent accelerating (and decelerating),
         in (0, 0.5].
+
+    Returns
+    -------
+    Trajectory
+        One segment, from ``start`` at time 0 to ``end`` at ``duration``.
 
     Raises
     ------
@@ -324,6 +334,11 @@ def waypoints(poses: ArrayLike, durations: ArrayLike, law: str = "quintic", *,
         The rest-to-rest law of every segment.
     accel_fraction : float
         Trapezoidal law only, as in :func:`line`.
+
+    Returns
+    -------
+    Trajectory
+        s segments, the knot times the cumulative sums of ``durations`` from 0.
 
     Raises
     ------

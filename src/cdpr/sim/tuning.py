@@ -72,10 +72,49 @@ def ziegler_nichols(robot: Robot, axis: int = 1, *, low: float | None = None, hi
     gain that decays (``low``) and one that grows (``high``), on the full simulated closed loop
     (encoder feedback, winches, cables), and returns the Ziegler-Nichols PD gains.
 
+    Each trial holds the home pose for ``duration`` s with kd = 0 on ``axis`` and a push from
+    0.05 to 0.07 s, and compares the late to the early oscillation amplitude after 0.1 s; a run
+    takes ``iterations`` + 2 or 3 simulations.
+
+    Parameters
+    ----------
+    robot : Robot
+    axis : int, default 1
+        The pattern coordinate to tune (0-based; 1 is y for 3R3T).
+    low, high : float, optional
+        Proportional gains that bracket the ultimate gain (N/m, or N m/rad for a rotation);
+        default: the axis' :func:`default_gains` gain and 50 times it.
+    duration : float, default 1.5
+        Simulated time of each trial, s (the oscillation must show in the window after 0.1 s).
+    push : float, default 5.0
+        The push along the axis' row of the wrench (N, or N m for a rotation).
+    iterations : int, default 14
+        Bisection steps (on a log scale) between ``low`` and ``high``.
+    **sim
+        Further arguments of :func:`cdpr.simulate` (``control_rate``, ``dt``, ``plant``, ...);
+        the method is "qp".
+
+    Returns
+    -------
+    ZieglerNichols
+        K_u (the geometric mean of the final bracket), T_u (s), kp = 0.8 K_u and
+        kd = kp T_u / 8 on ``axis`` (the others at their defaults), and the number of trials.
+
     Raises
     ------
     ValueError
-        If ``low`` does not decay or ``high`` does not grow (no ultimate gain between them).
+        If ``low`` does not decay or ``high`` does not grow (no ultimate gain between them); a
+        trial whose simulation fails counts as growing.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> from cdpr.sim.tuning import ziegler_nichols
+    >>> robot = cdpr.load_robot("rowc")
+    >>> ziegler_nichols(robot, axis=1, low=1e5, duration=0.2)
+    Traceback (most recent call last):
+    ...
+    ValueError: low: gain 100000 on axis 1 does not decay; give a smaller one
     """
     kp, kd = default_gains(robot)
     lo = kp[axis] if low is None else float(low)

@@ -41,7 +41,33 @@ class ClosedLoop:
     1); the displacement is d^T (p_end - p_desired) along SOTDA's direction d (default: the
     push's force direction). A run with events (saturation, slack, a failed solve: see
     :meth:`SimulationResult.problems`) has no steady displacement: NaN, and ``closed_loop_ok``
-    False."""
+    False.
+
+    Parameters
+    ----------
+    duration : float, default 2.5
+        The run's duration, s.
+    push_at : float, default 0.2
+        When the push starts, s (0 <= push_at < duration).
+    push : tuple of float, optional
+        The push's wrench, by the rule of :mod:`cdpr.patterns` (default: the study's load).
+
+    Raises
+    ------
+    StudyError
+        If not 0 <= push_at < duration (both finite).
+
+    Examples
+    --------
+    >>> from cdpr.studies import ClosedLoop, StudyError
+    >>> ClosedLoop(duration=1.0, push_at=0.1)
+    ClosedLoop(duration=1.0, push_at=0.1, push=None)
+    >>> try:
+    ...     ClosedLoop(duration=0.1, push_at=0.2)
+    ... except StudyError as e:
+    ...     print(e)
+    closed_loop: expected 0 <= push_at < duration, got 0.2, 0.1
+    """
 
     duration: float = 2.5
     push_at: float = 0.2
@@ -77,6 +103,16 @@ class Study:
     StudyError
         For an unknown axis or quantity, an empty axis, a wrench axis with a wrench set, or any
         value :func:`cdpr.workspace` refuses, named.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> from cdpr.studies import Study
+    >>> rowc = cdpr.load_robot("rowc")
+    >>> study = Study(rowc, cdpr.Grid(lower=(1.0, 0.35, 0.4), upper=(2.0, 0.35, 0.8), points=(3, 1, 2)),
+    ...               axes={"t_max": [150.0, 200.0]}, quantities=["so_gain"])
+    >>> study.dims, study.shape, study.cases
+    (['t_max', 'x', 'y', 'z'], (2, 3, 1, 2), 12)
     """
 
     robot: Robot
@@ -152,7 +188,27 @@ class Study:
         return int(np.prod(self.shape))
 
     def fingerprint(self) -> str:
-        """A hash of everything that determines the results (a restarted study must match it)."""
+        """A hash of everything that determines the results (a restarted study must match it).
+
+        It covers the robot (as its robot file), the positions, axes, quantities, wrenches,
+        orientation, load, options and closed-loop experiment; not ``chunk_cases`` or the
+        description. Computed once per study.
+
+        Returns
+        -------
+        str
+            16 hexadecimal digits (the start of a SHA-256).
+
+        Examples
+        --------
+        >>> from cdpr.studies import load_study
+        >>> spec = {"robot": "planar5", "positions": {"frame": {"points": 4}}, "axes": {"t_max": [100, 200]}}
+        >>> fp = load_study(spec).fingerprint()
+        >>> len(fp), fp == load_study(spec).fingerprint()
+        (16, True)
+        >>> fp == load_study({**spec, "axes": {"t_max": [100, 300]}}).fingerprint()
+        False
+        """
         cached = self.__dict__.get("_fingerprint")
         if cached is None:
             cached = self._hash()
@@ -210,7 +266,19 @@ SHIPPED = Path(__file__).parent / "shipped"
 
 
 def shipped_studies() -> list[str]:
-    """The names of the studies that ship with cdpr (``load_study(name)`` reads one)."""
+    """The names of the studies that ship with cdpr (``load_study(name)`` reads one).
+
+    Returns
+    -------
+    list of str
+        The names, sorted.
+
+    Examples
+    --------
+    >>> from cdpr.studies import shipped_studies
+    >>> "rowc_workspace" in shipped_studies()
+    True
+    """
     return sorted(p.stem for p in SHIPPED.glob("*.yaml"))
 
 
@@ -224,6 +292,17 @@ def load_study(source: str | os.PathLike | Mapping[str, Any]) -> Study:
     ``quantities``, ``wrenches``, ``orientation``, ``load``, ``options``, ``closed_loop``
     (``{duration, push_at, push}``), ``chunk_cases`` and ``description``.
 
+    Parameters
+    ----------
+    source : str, os.PathLike or mapping
+        A study file's path, a shipped study's name (tried when the path has no suffix and does
+        not exist), or the study as a dict (robot file paths then relative to the current
+        directory).
+
+    Returns
+    -------
+    Study
+
     Raises
     ------
     StudyError
@@ -234,6 +313,12 @@ def load_study(source: str | os.PathLike | Mapping[str, Any]) -> Study:
     >>> s = load_study({"robot": "planar5", "positions": {"frame": {"points": 4}}, "axes": {"t_max": [100, 200]}})
     >>> s.dims, s.shape
     (['t_max', 'x', 'z'], (2, 4, 4))
+    >>> from cdpr.studies import StudyError
+    >>> try:
+    ...     load_study({"robot": "planar5"})
+    ... except StudyError as e:
+    ...     print(e)
+    positions: missing (a study needs a robot and positions)
     """
     if isinstance(source, Mapping):
         return _study_from(source, Path("."))

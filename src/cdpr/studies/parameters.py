@@ -30,7 +30,28 @@ def _scaled_spread(robot: Robot, factor: float, axes: tuple[int, ...]) -> dict[s
 @dataclass(frozen=True)
 class Parameter:
     """One sweepable parameter: its kind ("robot", "wrench", "controller", "sotda"), unit,
-    description and, for robot parameters, the :meth:`Robot.replace` fields for a value."""
+    description and, for robot parameters, the :meth:`Robot.replace` fields for a value.
+
+    Parameters
+    ----------
+    kind : {"robot", "wrench", "controller", "sotda"}
+    unit : str
+        The value's unit ("1" for a factor).
+    description : str
+    change : callable, optional
+        Robot parameters: ``change(robot, value)`` gives the :meth:`Robot.replace` keyword
+        arguments for ``value``.
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> from cdpr.studies import PARAMETERS
+    >>> p = PARAMETERS["t_max"]
+    >>> p.kind, p.unit
+    ('robot', 'N')
+    >>> p.change(cdpr.load_robot("rowc"), 300.0)["t_max"].tolist()
+    [300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 300.0]
+    """
 
     kind: str
     unit: str

@@ -30,7 +30,26 @@ _TARGET_SECONDS = 0.3  # work per chunk: long enough to hide the scheduling, sho
 
 def chunk_shape(shape: tuple[int, ...], cases: int) -> tuple[int, ...]:
     """The chunk: whole trailing dimensions while they hold at most ``cases`` cases, part of the
-    next one, 1 along the rest (so every chunk is a rectangular region of the study)."""
+    next one, 1 along the rest (so every chunk is a rectangular region of the study).
+
+    Parameters
+    ----------
+    shape : tuple of int
+        The study's shape (:attr:`Study.shape`).
+    cases : int
+        The most cases a chunk should hold (a chunk holds at least one).
+
+    Returns
+    -------
+    tuple of int
+        The chunk's size along each dimension of ``shape``.
+
+    Examples
+    --------
+    >>> from cdpr.studies import chunk_shape
+    >>> chunk_shape((2, 4, 4), 10), chunk_shape((2, 4, 4), 100), chunk_shape((2, 4, 4), 1)
+    ((1, 2, 4), (2, 4, 4), (1, 1, 1))
+    """
     out = [1] * len(shape)
     inner = 1
     for d in range(len(shape) - 1, -1, -1):

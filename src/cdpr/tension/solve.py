@@ -160,6 +160,13 @@ class TdaSolution:
 class TensionDistribution:
     """A tension distribution solver for one robot, its buffers allocated once.
 
+    Parameters
+    ----------
+    robot : Robot
+    sotda_capacity : int, default 2601
+        The most SOTDA candidates the buffers hold: SOTDA's "grid" and "optimal" modes need
+        grid^2 <= sotda_capacity (2601 = 51^2), else the solve raises ValueError.
+
     Examples
     --------
     >>> import numpy as np, cdpr
