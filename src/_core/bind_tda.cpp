@@ -4,6 +4,7 @@
 #include <nanobind/stl/vector.h>
 
 #include <algorithm>
+#include <chrono>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -234,6 +235,29 @@ void bind_tda(nb::module_& m) {
              if (tm == TdaMethod::Sotda) store_sotda(self.tda.sotda(), out);
              if (tm == TdaMethod::OptimallySafe) out["margin"] = self.tda.optimally_safe_solver().margin();
              return out;
+           })
+      // The time per call of `calls` solves in a C++ loop (s), the GIL released: what the call
+      // costs without Python (cdpr bench's "cdpr-cpp" records).
+      .def("time_solve",
+           [](PyTda& self, const std::string& method, const VecX& pose, const VecX& w_e, const TdaSettings& s,
+              int calls) {
+             const TdaMethod tm = method_from(method);
+             check_size(pose, self.robot.dof(), "pose");
+             check_size(w_e, self.robot.dof(), "wrench");
+             if (calls < 1) raise_value("calls: expected at least 1");
+             const VecN q(pose), w(w_e);
+             TdaResult res(self.robot.n_cables());
+             double sink = 0.0;
+             nb::gil_scoped_release release;
+             const auto start = std::chrono::steady_clock::now();
+             for (int k = 0; k < calls; ++k) {
+               self.tda.solve(tm, q, w, s, res);
+               sink += res.tensions(0);
+             }
+             const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+             volatile double keep = sink;  // the loop's results are used
+             (void)keep;
+             return elapsed.count() / calls;
            })
       // One method along a path: poses (N, n) and wrenches (N, n); returns tensions (N, m),
       // residuals, bound violations, iterations and statuses, and for SOTDA d^T dp at t_IS.

@@ -10,6 +10,8 @@
                                              the feasible set (polygon: vertices, barycenter, SO point)
     cdpr view ROBOT [--pose ...] [--wrench W | --force F] [--method M] [--no-tensions] [--out FIG]
                                              the robot in 3-D, cables coloured by tension
+    cdpr bench [--quick] [--json FILE] [--markdown FILE]
+                                             every solver timed beside generic QP/LP solvers
     cdpr explore [ROBOT] [--host H] [--port N] [--open]
                                              a local web page: the robot, polygon and tensions, live
     cdpr simulate ROBOT [--path START END | --hold POSE] --duration T [--wrench W | --force F | --water-jet N]
@@ -507,6 +509,21 @@ def cmd_view(args: argparse.Namespace) -> int:
     return code
 
 
+def cmd_bench(args: argparse.Namespace) -> int:
+    from cdpr.bench import markdown_table, run
+
+    json_out = _writable_file(args.json, "--json") if args.json else None
+    md_out = _writable_file(args.markdown, "--markdown") if args.markdown else None
+    result = run(quick=args.quick, progress=lambda text: print(f"cdpr bench: {text}", file=sys.stderr, flush=True))
+    table = markdown_table(result)
+    print(table)
+    if json_out is not None:
+        json_out.write_text(json.dumps(_strict(result), indent=1) + "\n")
+    if md_out is not None:
+        md_out.write_text(table + "\n")
+    return 0
+
+
 def cmd_explore(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     if not 0 <= args.port <= 65535:
@@ -618,6 +635,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-tensions", action="store_true", help="draw the cables grey, without solving")
     p.add_argument("--out", help="the figure (.png, .svg or .pdf; default ROBOT.png)")
     p.set_defaults(func=cmd_view)
+    p = sub.add_parser("bench", help="every solver timed beside the generic solvers a user would call instead")
+    p.add_argument("--quick", action="store_true", help="fewer cases and rounds (a smoke run)")
+    p.add_argument("--json", help="also write every record as JSON")
+    p.add_argument("--markdown", help="also write the table as Markdown")
+    p.set_defaults(func=cmd_bench)
     p = sub.add_parser("explore", help="a local web page to explore a robot's tension distribution live")
     p.add_argument("robot", nargs="?", default="rowc", help=robot_help + " (default rowc)")
     p.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1: this machine only)")
