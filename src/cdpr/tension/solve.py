@@ -12,7 +12,7 @@ from __future__ import annotations
 import threading
 import warnings
 from collections import OrderedDict
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, MISSING
 from typing import Any
 
 import numpy as np
@@ -157,6 +157,22 @@ class TdaSolution:
     lam_bary = _deprecated("lam_bary", "point_bary")
 
 
+_SOLUTION_DEFAULTS = {f.name: f.default for f in fields(TdaSolution) if f.default is not MISSING}
+
+
+def _solution(common: dict, **more: Any) -> TdaSolution:
+    """A TdaSolution built without the dataclass's __init__ (frozen: one object.__setattr__ per
+    field): the same object, a few microseconds sooner, for solve()'s common case."""
+    sol = object.__new__(TdaSolution)
+    sol.__dict__.update(_SOLUTION_DEFAULTS, **common, **more)
+    return sol
+
+
+def _plain(value: Any, n: int) -> bool:
+    """A float64 numpy vector of n entries: what the core takes without conversion."""
+    return type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (n,)
+
+
 class TensionDistribution:
     """A tension distribution solver for one robot, its buffers allocated once.
 
@@ -225,6 +241,23 @@ class TensionDistribution:
                     raise ValueError(f"{key}: expected a number, got {shown(value)}") from None
             setattr(sub, _CORE_NAMES.get(key, key), value)
         setattr(settings, group, sub)
+        return settings
+
+    def _cached_settings(self, method: str, options: dict[str, Any]) -> Any:
+        """_settings for solve(), kept for options of plain values (the same call in a loop
+        builds them once); the core only reads them."""
+        try:
+            key = (method, *sorted(options.items()))
+            hash(key)
+        except TypeError:  # an array option: built each time
+            return self._settings(method, options)
+        cache = self.__dict__.setdefault("_settings_cache", {})
+        settings = cache.get(key)
+        if settings is None:
+            settings = self._settings(method, options)
+            if len(cache) >= 32:
+                cache.clear()
+            cache[key] = settings
         return settings
 
     def checked_settings(self, method: str, options: dict[str, Any]) -> Any:
@@ -323,17 +356,26 @@ class TensionDistribution:
         >>> bool(sol.directional_displacement_so <= sol.directional_displacement)
         True
         """
-        settings = self._settings(method, options)
-        q = vector(pose, "pose", self.robot.dof)
-        w = pattern_wrench(self.robot.motion_pattern, wrench)
-        d = self._tda.solve(method, q, w, settings)
+        settings = self._cached_settings(method, options)
+        n = self.robot.dof
+        if _plain(pose, n) and _plain(wrench, n):
+            # the fast path: float arrays of the right size go to the core as they are; it checks
+            # that they are finite, and if it refuses them, the checks below say why, as always
+            d = self._tda.solve(method, pose, wrench, settings)
+            if d["status"] == "invalid_input":
+                vector(pose, "pose", n)
+                pattern_wrench(self.robot.motion_pattern, wrench)
+        else:
+            q = vector(pose, "pose", n)
+            w = pattern_wrench(self.robot.motion_pattern, wrench)
+            d = self._tda.solve(method, q, w, settings)
         self._raise_invalid(method, d)
         common = dict(method=method, status=d["status"], tensions=d["tensions"], residual=d["residual"],
                       bound_violation=d["bound_violation"], iterations=d["iterations"], message=d["message"])
         if method == "optimally_safe":
-            return TdaSolution(**common, margin=d["margin"])
+            return _solution(common, margin=d["margin"])
         if method != "sotda" or "tensions_so" not in d:
-            return TdaSolution(**common)
+            return _solution(common)
         return TdaSolution(
             **common, tensions_so=d["tensions_so"], tensions_is=d["tensions_is"], tensions_bary=d["tensions_bary"],
             displacement=d["dX_is"], displacement_so=d["dX_so"], displacement_bary=d["dX_bary"],
