@@ -346,8 +346,9 @@ def workspace_cloud(data: Any, quantity: str | None = None, *, robot: Robot | No
     fig = plt.figure(figsize=(6.4, 5.2))
     ax = fig.add_subplot(projection="3d")
     colour = inside[quantity].to_numpy() if quantity else None
+    # rasterised inside a vector file: thousands of dots (the axes and labels stay vectors)
     dots = ax.scatter(inside["x"], inside["y"], inside["z"], c=colour, s=4, alpha=0.6, cmap="viridis",
-                      label="feasible positions")
+                      label="feasible positions", rasterized=True)
     a = np.asarray(robot.exit_points)
     ax.scatter(a[:, 0], a[:, 1], a[:, 2], marker="^", color="k", s=30, label="exit points")
     if quantity:
@@ -473,5 +474,7 @@ def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | 
         axis.set_major_locator(MaxNLocator(k))
     ax.view_init(elev=22, azim=-68)
     ax.legend(loc="upper left", fontsize=8)
-    ax.set_title(title or f"{robot.name} at pose {np.round(pose, 3).tolist()}", fontsize=10)
+    import textwrap
+
+    ax.set_title(textwrap.fill(title or f"{robot.name} at pose {np.round(pose, 3).tolist()}", 64), fontsize=10)
     return fig
