@@ -16,8 +16,11 @@ from cdpr.bench.generic import closed_form_numpy, lp_solvers, qp_solvers
 from cdpr.cli import main
 
 
-@pytest.mark.parametrize("case", cases(quick=True), ids=lambda c: c.name)
-def test_generic_solvers_find_cdprs_tensions(case):
+# By index, not by case: robots held by pytest's parameters until the interpreter exits are
+# reported by nanobind as leaked at shutdown.
+@pytest.mark.parametrize("index", range(6))
+def test_generic_solvers_find_cdprs_tensions(index):
+    case = cases(quick=True)[index]
     robot = case.robot
     W = robot.wrench_matrix(case.pose)
     f = -(case.wrench + robot.gravity_wrench(case.pose))
