@@ -310,6 +310,10 @@ def _run_study(study: Study, out: str | os.PathLike | None = None, *, scheduler:
         done = np.zeros(len(regions), dtype=bool)
         if path is not None:
             _template(study, chunk, regions, sample).to_zarr(path, compute=False, mode="w", consolidated=False)
+            # chunk_done written out now: a Zarr 2 array without a fill value reads its unwritten
+            # chunks as whatever memory held, which a restart would take for finished chunks
+            xr.Dataset({"chunk_done": (("chunk",), np.zeros(len(regions), dtype=np.int8))}).to_zarr(
+                path, region={"chunk": slice(0, len(regions))}, mode="r+", consolidated=False)
     todo = [(i, r) for i, r in enumerate(regions) if not done[i]]
     skipped = len(regions) - len(todo)
     bar = _Progress(len(regions), skipped) if progress is True else None
