@@ -73,7 +73,6 @@ def _solver_records(case: Case, rounds: int, cpp_calls: int) -> list[dict]:
         ref = tda.solve(case.pose, case.wrench, method)
         settings = tda._settings(method, {})
         calls: dict[str, Callable[[], Any]] = {
-            "cdpr-cpp": lambda: tda._tda.time_solve(method, case.pose, case.wrench, settings, cpp_calls),
             "cdpr-python": lambda: tda.solve(case.pose, case.wrench, method),
             "cdpr.solve": lambda: solve(robot, case.pose, case.wrench, method),
         }
@@ -99,9 +98,14 @@ def _solver_records(case: Case, rounds: int, cpp_calls: int) -> list[dict]:
             else:
                 agrees[name] = _agree(t, ref.tensions, scale) and ref.status == "ok"
             calls[name] = call
-        times = _interleaved(calls, rounds)
-        times["cdpr-cpp"] = np.array([tda._tda.time_solve(method, case.pose, case.wrench, settings, cpp_calls) * 1e6
-                                      for _ in range(max(5, rounds // 20))])
+        # the C++ loop: batches of about 2 ms each (the per-call time of a batch is one sample)
+        once = tda._tda.time_solve(method, case.pose, case.wrench, settings, 10)
+        batch = int(np.clip(2e-3 / max(once, 1e-9), 10, cpp_calls))
+        cpp = np.array([tda._tda.time_solve(method, case.pose, case.wrench, settings, batch) * 1e6
+                        for _ in range(max(5, rounds // 20))])
+        per_call = max(float(np.median(_interleaved(calls, 3)[name])) for name in calls)
+        times = _interleaved(calls, int(np.clip(2.0e6 / max(per_call, 1.0), 20, rounds)))  # about 2 s per row at most
+        times["cdpr-cpp"] = cpp
         for name, us in times.items():
             implementation = "cdpr-python" if name == "cdpr.solve" else name
             rec = _record(method, case, implementation, us, agrees.get(name), status=ref.status,
