@@ -127,9 +127,10 @@ void store_sotda(const SotdaResult& s, nb::dict& out) {
 }
 
 struct PyTda {
-  PyTda(const Robot& robot, int capacity) : robot(robot), tda(robot, capacity) {}
+  PyTda(const Robot& robot, int capacity) : robot(robot), tda(robot, capacity), result(robot.n_cables()) {}
   const Robot& robot;
   TensionDistribution tda;
+  TdaResult result;  // solve_tuple's (its tensions are copied out)
 };
 
 }  // namespace
@@ -235,6 +236,22 @@ void bind_tda(nb::module_& m) {
              if (tm == TdaMethod::Sotda) store_sotda(self.tda.sotda(), out);
              if (tm == TdaMethod::OptimallySafe) out["margin"] = self.tda.optimally_safe_solver().margin();
              return out;
+           })
+      // The same solve, answered as a tuple (status code, message, tensions, residual, bound
+      // violation, iterations, margin or NaN) for a caller that needs no SOTDA details: no dict
+      // to build (TensionDistribution.solve's path for every method but SOTDA).
+      .def("solve_tuple",
+           [](PyTda& self, int method, const Eigen::Ref<const VecX>& pose, const Eigen::Ref<const VecX>& w_e,
+              const TdaSettings& s) {  // method: its index in METHODS; Ref: numpy's memory, no copy
+             if (method < 0 || method >= kTdaMethodCount) raise_value("method: index out of range");
+             const TdaMethod tm = static_cast<TdaMethod>(method);
+             if (pose.size() != self.robot.dof() || w_e.size() != self.robot.dof())
+               raise_value("pose and wrench: expected " + std::to_string(self.robot.dof()) + " values each");
+             TdaResult& res = self.result;
+             self.tda.solve(tm, VecN(pose), VecN(w_e), s, res);
+             const double margin = tm == TdaMethod::OptimallySafe ? self.tda.optimally_safe_solver().margin() : std::nan("");
+             return nb::make_tuple(static_cast<int>(res.status), res.message, VecX(res.tensions), res.residual,
+                                   res.bound_violation, res.iterations, margin);
            })
       // The time per call of `calls` solves in a C++ loop (s), the GIL released: what the call
       // costs without Python (cdpr bench's "cdpr-cpp" records).

@@ -168,6 +168,10 @@ def _solution(common: dict, **more: Any) -> TdaSolution:
     return sol
 
 
+_STATUSES = tuple(_core.STATUSES)  # the core's status codes, in enum order
+_METHOD_INDEX = {name: k for k, name in enumerate(_core.METHODS)}  # (METHODS is in the core's enum order)
+
+
 def _plain(value: Any, n: int) -> bool:
     """A float64 numpy vector of n entries: what the core takes without conversion."""
     return type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (n,)
@@ -246,6 +250,12 @@ class TensionDistribution:
     def _cached_settings(self, method: str, options: dict[str, Any]) -> Any:
         """_settings for solve(), kept for options of plain values (the same call in a loop
         builds them once); the core only reads them."""
+        if not options:
+            plain = self.__dict__.setdefault("_plain_settings", {})
+            settings = plain.get(method)
+            if settings is None:
+                settings = plain[method] = self._settings(method, {})
+            return settings
         try:
             key = (method, *sorted(options.items()))
             hash(key)
@@ -358,6 +368,22 @@ class TensionDistribution:
         """
         settings = self._cached_settings(method, options)
         n = self.robot.dof
+        if method != "sotda" and _plain(pose, n) and _plain(wrench, n):
+            # the leanest path: no SOTDA details, so the core answers with a tuple
+            code, message, tensions, residual, violation, iterations, margin = self._tda.solve_tuple(
+                _METHOD_INDEX[method], pose, wrench, settings)
+            status = _STATUSES[code]
+            if status == "invalid_input":
+                vector(pose, "pose", n)
+                pattern_wrench(self.robot.motion_pattern, wrench)
+                raise ValueError(f"{method}: {message}")
+            # the other fields keep their defaults, which a dataclass holds as class attributes
+            sol = object.__new__(TdaSolution)
+            sol.__dict__.update(method=method, status=status, tensions=tensions, residual=residual,
+                                bound_violation=violation, iterations=iterations, message=message)
+            if method == "optimally_safe":
+                sol.__dict__["margin"] = margin
+            return sol
         if _plain(pose, n) and _plain(wrench, n):
             # the fast path: float arrays of the right size go to the core as they are; it checks
             # that they are finite, and if it refuses them, the checks below say why, as always
