@@ -183,3 +183,12 @@ def test_controller_output_and_simulate_keywords_renamed():
     with pytest.warns(DeprecationWarning, match="external_wrench=...\\) is deprecated"):
         old = cdpr.simulate(robot, traj, external_wrench=[0, 5, 0, 0, 0, 0])
     np.testing.assert_array_equal(old.pose, new.pose)
+
+
+def test_the_command_line_parser_loads_neither_matplotlib_nor_xarray():
+    """Every command builds the parser: it must stay light (matplotlib and xarray load only where
+    a command draws a figure or runs a study)."""
+    code = ("import sys, cdpr.cli; cdpr.cli.build_parser(); "
+            "print(sorted(m for m in ('matplotlib', 'xarray', 'dask', 'mujoco') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "[]"

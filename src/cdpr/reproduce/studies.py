@@ -10,7 +10,6 @@ import numpy as np
 
 import cdpr
 from cdpr.sim import trajectory
-from cdpr.plots import displacement_map, plot_polygon
 from cdpr.sim.external import ExternalWrench
 from cdpr.sim.simulate import settle, simulate
 
@@ -52,6 +51,8 @@ def _save(fig: Any, out: Path, name: str) -> list[str]:
 
 def study_map(out: Path, quick: bool) -> dict:
     """Seed Fig. 4 left: dp_y over the feasible polygon at X0, w_e = dw_e = 50 N along y."""
+    from cdpr.plots import displacement_map, plot_polygon  # (matplotlib: only when a study runs)
+
     robot = rowc()
     grid = 40 if quick else 150
     fp = cdpr.feasible_polygon(robot, X0, W_MAP)
