@@ -122,3 +122,9 @@ def test_the_design_studies_are_reported(run):
     ws = cdpr.workspace(robot, grid, wrenches=[0, 12.5, 0, 0, 0, 0])
     assert int(ds.feasible.sel(fy=12.5).values.sum()) == int(ws.feasible.sum())
     assert r["workspace"]["fy_12.5"]["volume_m3"] == pytest.approx(ws.volume, rel=1e-9)
+
+
+def test_an_unknown_study_is_named(tmp_path, capsys):
+    assert main(["reproduce", "--quick", "--out", str(tmp_path), "--study", "mapp"]) == 2
+    err = capsys.readouterr().err
+    assert "--study: unknown 'mapp'" in err and "prototype_gap" in err

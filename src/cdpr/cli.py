@@ -438,8 +438,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 def cmd_reproduce(args: argparse.Namespace) -> int:
     import time
 
-    from cdpr.reproduce import run
+    from cdpr.reproduce import STUDIES, run
 
+    unknown = [s for s in args.study or [] if s not in STUDIES]
+    if unknown:  # (checked here, not by argparse: building the parser must not import the studies)
+        raise CliError(f"--study: unknown {', '.join(map(repr, unknown))} (expected one of {', '.join(STUDIES)})")
     _output_folder(args.out, "--out")
     start = time.perf_counter()
     studies = args.study or None
@@ -571,12 +574,6 @@ def cmd_models(args: argparse.Namespace) -> int:
     return 0
 
 
-def _reproduce_studies() -> list[str]:
-    from cdpr.reproduce import STUDIES
-
-    return list(STUDIES)
-
-
 def _version() -> str:
     from cdpr import __version__
     return f"cdpr {__version__}"
@@ -670,8 +667,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_simulate)
     p = sub.add_parser("reproduce", help="the seed study's experiments on ROWC, with figures and a report")
     p.add_argument("--out", default="reproduction", help="output folder (default: reproduction/)")
-    p.add_argument("--study", action="append", choices=tuple(_reproduce_studies()),
-                   help="run only this study (repeatable)")
+    p.add_argument("--study", action="append", metavar="STUDY",
+                   help="run only this study (repeatable; the studies: docs/reproduction.md)")
     p.add_argument("--quick", action="store_true", help="reduced grids and durations (for tests)")
     p.set_defaults(func=cmd_reproduce)
     p = sub.add_parser("convert", help="a robot from one format to another: robot files, CASPR, WireX, MuJoCo (MJCF)")
