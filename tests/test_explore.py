@@ -205,3 +205,18 @@ def test_the_page_in_a_browser(server, tmp_path, record_property):
         page.wait_for_function("document.getElementById('status').textContent === 'error'", timeout=60_000)
         assert "t_min exceeds t_max" in page.text_content("#message")
         browser.close()
+
+
+@pytest.mark.parametrize("name", ["planar5", "point5", "spatial7", "spatial9"])
+def test_api_default_small_wrench_without_a_wrench(name):
+    """With no external wrench, SOTDA's dw_e is 1 N along the pattern's lateral axis (x for the
+    planar patterns, y otherwise), on every kind of robot."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cdpr.RobotWarning)
+        robot = cdpr.load_robot(name)
+    d = Explorer(robot).solve({"nu": 1.0})
+    axis = cdpr.patterns.default_direction(robot.motion_pattern)
+    small = cdpr.patterns.pattern_wrench(robot.motion_pattern, np.r_[axis, 0, 0, 0])
+    sol = cdpr.solve(robot, robot.home_pose, np.zeros(robot.dof), "sotda", nu=1.0, small_wrench=small)
+    np.testing.assert_allclose(d["tensions"], sol.tensions, rtol=1e-9)
+    assert len(d["platform"]) == robot.n_cables + 1  # the anchors' closed loop (point masses: all at P)

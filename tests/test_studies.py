@@ -216,3 +216,19 @@ def test_cli_workspace_and_study(tmp_path):
     assert main(["study", str(tmp_path / "s.yaml"), "--quiet", "--out", str(tmp_path / "st")]) == 0
     assert main(["study", str(tmp_path / "missing.yaml"), "--out", str(tmp_path / "st2")]) == 2
     assert main(["workspace", "planar5", "--grid", "3,3,3", "--out", str(tmp_path / "w2")]) == 2
+
+
+def test_closed_loop_default_direction_on_a_planar_robot():
+    """planar5 (1R2T): the push along x, the displacement along the pattern's x (its default
+    direction), equal to the simulation's."""
+    robot = cdpr.load_robot("planar5")
+    push = [3.0, 0.0, 0.0]
+    cl = ClosedLoop(duration=0.5, push_at=0.1)
+    ds = run_study(Study(robot, [robot.home_pose[:2]], wrenches=push, load=[0, 0, 0], quantities=["closed_loop"],
+                         closed_loop=ClosedLoop(duration=0.5, push_at=0.1, push=tuple(push)),
+                         options={"nu": 1.0})).dataset
+    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, cl.duration), wrench=ExternalWrench.step(push, at=0.1),
+                        method="sotda", nu=1.0)
+    assert ds.closed_loop_ok.item()
+    assert ds.closed_loop_displacement_is.item() == pytest.approx(res.pose[-1, 0] - robot.home_pose[0], rel=1e-12,
+                                                                  abs=1e-15)

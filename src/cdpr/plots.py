@@ -375,6 +375,14 @@ def _full_pose(robot: Robot, pose: ArrayLike) -> np.ndarray:
     return full
 
 
+def _box_edges(lo: np.ndarray, hi: np.ndarray) -> list[np.ndarray]:
+    """The edges (2 x 3 each) of the axis-aligned box [lo, hi]: the corner pairs that differ in
+    one coordinate (a flat box's coincident corners give no edge)."""
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    return [corners[[i, j]] for i in range(8) for j in range(i + 1, 8)
+            if np.count_nonzero(corners[i] != corners[j]) == 1]
+
+
 def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | None = None, *,
              path: ArrayLike | None = None, ax: Any = None, title: str | None = None) -> Any:
     """The robot in 3-D: the frame (exit points and their bounding box), the platform (its
@@ -424,22 +432,13 @@ def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | 
         ax = fig.add_subplot(projection="3d")
     fig = ax.figure
     lo, hi = a.min(axis=0), a.max(axis=0)
-    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
-    for i in range(8):  # the frame's box: edges between corners differing in one coordinate
-        for j in range(i + 1, 8):
-            if np.count_nonzero(corners[i] != corners[j]) == 1:
-                ax.plot(*corners[[i, j]].T, color="0.6", lw=0.7, ls=":")
+    for edge in _box_edges(lo, hi):  # the frame's box
+        ax.plot(*edge.T, color="0.6", lw=0.7, ls=":")
     ax.scatter(*a.T, marker="^", color="k", s=28, label="exit points", depthshade=False)
     b = np.asarray(robot.anchor_points, dtype=float)
-    blo, bhi = b.min(axis=0), b.max(axis=0)
-    if np.any(bhi > blo):  # the platform: its anchor points' box in F_p, placed at the pose
-        box = np.array([[x, y, z] for x in (blo[0], bhi[0]) for y in (blo[1], bhi[1]) for z in (blo[2], bhi[2])])
-        world = p + box @ R.T
-        for i in range(8):
-            for j in range(i + 1, 8):
-                differs = box[i] != box[j]
-                if np.count_nonzero(differs) == 1:
-                    ax.plot(*world[[i, j]].T, color="tab:blue", lw=1.2)
+    if np.any(b.max(axis=0) > b.min(axis=0)):  # the platform: its anchor points' box in F_p, at the pose
+        for edge in _box_edges(b.min(axis=0), b.max(axis=0)):
+            ax.plot(*(p + edge @ R.T).T, color="tab:blue", lw=1.2)
     ax.scatter(*p, color="tab:blue", s=30, label="platform (P)", depthshade=False)
     t_lo, t_hi = float(np.min(robot.t_min)), float(np.max(robot.t_max))
     norm = colors.Normalize(vmin=t_lo, vmax=t_hi)

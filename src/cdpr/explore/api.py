@@ -151,18 +151,11 @@ class Explorer:
         out = {"status": sol.status, "message": sol.message, "method": method, "nu": float(nu),
                "tensions": _list(sol.tensions), "t_min": _list(t_min), "t_max": _list(t_max),
                "lengths": _list(lengths), "exit_points": _list(a), "anchors": _list(anchors),
-               "platform": _list(self._platform_box(robot, pose, anchors)), "polygon": None}
+               "platform": _list(np.vstack([anchors, anchors[:1]])), "polygon": None}  # (a closed loop; point masses: P)
         if robot.redundancy == 2 and request.get("map", True):
             out["polygon"] = self._polygon(robot, tda, pose, wrench, small, float(nu))
         out["compute_ms"] = (time.perf_counter() - start) * 1e3
         return out
-
-    @staticmethod
-    def _platform_box(robot: Robot, pose: np.ndarray, anchors: np.ndarray) -> np.ndarray:
-        """The platform drawn as the anchors' closed loop around P (point masses: P alone)."""
-        full = np.zeros(6)
-        full[patterns.rows(robot.motion_pattern)] = pose
-        return np.vstack([anchors, anchors[:1]]) if np.ptp(anchors, axis=0).max() > 0 else full[None, :3]
 
     @staticmethod
     def _polygon(robot: Robot, tda: TensionDistribution, pose: np.ndarray, wrench: np.ndarray, small: np.ndarray,

@@ -146,10 +146,9 @@ def _evaluate_region(study: Study, region: Region) -> dict[str, np.ndarray]:
         options = dict(study.options)
         if "nu" in values:
             options["nu"] = values["nu"]
-        ws_options = {k: v for k, v in options.items() if ws_quantities and k in ("nu", "direction", "small_wrench")}
+        sotda = {k: v for k, v in options.items() if k in ("nu", "direction", "small_wrench")}  # (the workspace's)
         ws = workspace(robot, positions, wrenches=wrenches, orientation=study.orientation, load=load,
-                       quantities=ws_quantities, options=ws_options if any(
-                           q not in ("static", "closure") for q in ws_quantities) else None, threads=1)
+                       quantities=ws_quantities, options=sotda, threads=1)
         out["feasible"][row] = ws.feasible
         out["margin"][row] = ws.margin
         out["status_code"][row] = [codes[s] for s in ws.status]

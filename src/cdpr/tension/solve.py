@@ -12,7 +12,7 @@ from __future__ import annotations
 import threading
 import warnings
 from collections import OrderedDict
-from dataclasses import dataclass, fields, MISSING
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -157,14 +157,12 @@ class TdaSolution:
     lam_bary = _deprecated("lam_bary", "point_bary")
 
 
-_SOLUTION_DEFAULTS = {f.name: f.default for f in fields(TdaSolution) if f.default is not MISSING}
-
-
 def _solution(common: dict, **more: Any) -> TdaSolution:
     """A TdaSolution built without the dataclass's __init__ (frozen: one object.__setattr__ per
-    field): the same object, a few microseconds sooner, for solve()'s common case."""
+    field): the same object, a few microseconds sooner, for solve()'s common case. The fields not
+    given keep their defaults, which a dataclass holds as class attributes."""
     sol = object.__new__(TdaSolution)
-    sol.__dict__.update(_SOLUTION_DEFAULTS, **common, **more)
+    sol.__dict__.update(common, **more)
     return sol
 
 
@@ -368,39 +366,32 @@ class TensionDistribution:
         """
         settings = self._cached_settings(method, options)
         n = self.robot.dof
-        if method != "sotda" and _plain(pose, n) and _plain(wrench, n):
-            # the leanest path: no SOTDA details, so the core answers with a tuple
+        checked = not (_plain(pose, n) and _plain(wrench, n))
+        if checked:  # float arrays of the right size go to the core as they are: it checks that
+            pose = vector(pose, "pose", n)  # they are finite, and if it refuses them, the checks
+            wrench = pattern_wrench(self.robot.motion_pattern, wrench)  # below say why, as always
+
+        def refused(message: str) -> ValueError:
+            if not checked:
+                vector(pose, "pose", n)
+                pattern_wrench(self.robot.motion_pattern, wrench)
+            return ValueError(f"{method}: {message}")
+
+        if method != "sotda":  # no SOTDA details: the core answers with a tuple
             code, message, tensions, residual, violation, iterations, margin = self._tda.solve_tuple(
                 _METHOD_INDEX[method], pose, wrench, settings)
             status = _STATUSES[code]
             if status == "invalid_input":
-                vector(pose, "pose", n)
-                pattern_wrench(self.robot.motion_pattern, wrench)
-                raise ValueError(f"{method}: {message}")
-            # the other fields keep their defaults, which a dataclass holds as class attributes
-            sol = object.__new__(TdaSolution)
-            sol.__dict__.update(method=method, status=status, tensions=tensions, residual=residual,
-                                bound_violation=violation, iterations=iterations, message=message)
-            if method == "optimally_safe":
-                sol.__dict__["margin"] = margin
-            return sol
-        if _plain(pose, n) and _plain(wrench, n):
-            # the fast path: float arrays of the right size go to the core as they are; it checks
-            # that they are finite, and if it refuses them, the checks below say why, as always
-            d = self._tda.solve(method, pose, wrench, settings)
-            if d["status"] == "invalid_input":
-                vector(pose, "pose", n)
-                pattern_wrench(self.robot.motion_pattern, wrench)
-        else:
-            q = vector(pose, "pose", n)
-            w = pattern_wrench(self.robot.motion_pattern, wrench)
-            d = self._tda.solve(method, q, w, settings)
-        self._raise_invalid(method, d)
+                raise refused(message)
+            return _solution(dict(method=method, status=status, tensions=tensions, residual=residual,
+                                  bound_violation=violation, iterations=iterations, message=message),
+                             **({"margin": margin} if method == "optimally_safe" else {}))
+        d = self._tda.solve(method, pose, wrench, settings)
+        if d["status"] == "invalid_input":
+            raise refused(d["message"])
         common = dict(method=method, status=d["status"], tensions=d["tensions"], residual=d["residual"],
                       bound_violation=d["bound_violation"], iterations=d["iterations"], message=d["message"])
-        if method == "optimally_safe":
-            return _solution(common, margin=d["margin"])
-        if method != "sotda" or "tensions_so" not in d:
+        if "tensions_so" not in d:
             return _solution(common)
         return TdaSolution(
             **common, tensions_so=d["tensions_so"], tensions_is=d["tensions_is"], tensions_bary=d["tensions_bary"],
