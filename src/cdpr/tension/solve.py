@@ -245,6 +245,14 @@ class TensionDistribution:
         setattr(settings, group, sub)
         return settings
 
+    def _refused(self, method: str, message: str, unchecked: tuple | None) -> ValueError:
+        """The error for an input the core refused: the argument checks' own (which name it) for
+        inputs passed unchecked, else the core's message."""
+        if unchecked is not None:
+            vector(unchecked[0], "pose", self.robot.dof)
+            pattern_wrench(self.robot.motion_pattern, unchecked[1])
+        return ValueError(f"{method}: {message}")
+
     def _cached_settings(self, method: str, options: dict[str, Any]) -> Any:
         """_settings for solve(), kept for options of plain values (the same call in a loop
         builds them once); the core only reads them."""
@@ -371,24 +379,18 @@ class TensionDistribution:
             pose = vector(pose, "pose", n)  # they are finite, and if it refuses them, the checks
             wrench = pattern_wrench(self.robot.motion_pattern, wrench)  # below say why, as always
 
-        def refused(message: str) -> ValueError:
-            if not checked:
-                vector(pose, "pose", n)
-                pattern_wrench(self.robot.motion_pattern, wrench)
-            return ValueError(f"{method}: {message}")
-
         if method != "sotda":  # no SOTDA details: the core answers with a tuple
             code, message, tensions, residual, violation, iterations, margin = self._tda.solve_tuple(
                 _METHOD_INDEX[method], pose, wrench, settings)
             status = _STATUSES[code]
             if status == "invalid_input":
-                raise refused(message)
+                raise self._refused(method, message, None if checked else (pose, wrench))
             return _solution(dict(method=method, status=status, tensions=tensions, residual=residual,
                                   bound_violation=violation, iterations=iterations, message=message),
                              **({"margin": margin} if method == "optimally_safe" else {}))
         d = self._tda.solve(method, pose, wrench, settings)
         if d["status"] == "invalid_input":
-            raise refused(d["message"])
+            raise self._refused(method, d["message"], None if checked else (pose, wrench))
         common = dict(method=method, status=d["status"], tensions=d["tensions"], residual=d["residual"],
                       bound_violation=d["bound_violation"], iterations=d["iterations"], message=d["message"])
         if "tensions_so" not in d:
