@@ -21,5 +21,5 @@ nanobind_add_module(_core NB_STATIC NOMINSIZE
   src/_core/bind_sim.cpp
   src/_core/bind_workspace.cpp
 )
-target_link_libraries(_core PRIVATE cdpr::core)
+target_link_libraries(_core PRIVATE cdpr::core ${CMAKE_DL_LIBS})  # dlopen: MuJoCo's library (bind_sim.cpp)
 install(TARGETS _core LIBRARY DESTINATION cdpr)

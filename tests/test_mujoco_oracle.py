@@ -189,6 +189,61 @@ def test_simulate_with_the_mujoco_plant_matches_the_builtin_one():
     assert b.meta["plant"] == "mujoco"
 
 
+@pytest.mark.parametrize("locked", [False, True], ids=["free winches", "locked winches"])
+def test_mujoco_plant_with_an_offset_centre_of_mass_and_a_callable_wrench(locked):
+    # The loop in C++ against MuJoCo's C API: an offset centre of mass (the moment moved to it), a
+    # wrench from a Python callable of the state (called from the C++ loop, GIL retaken), locked
+    # and free winches, the progress callback; the built-in plant is the oracle.
+    robot = _robot()
+    path = trajectory.line(robot.home_pose, robot.home_pose + np.array([0.1, 0.0, 0.05, 0.0, 0.0, 0.02]), 0.5)
+    wrench = cdpr.ExternalWrench.function(lambda t, state: [0.0, 15.0 + 20.0 * t, 0.0, 0.0, 0.0, 0.5 * state[1]])
+    runs, calls = {}, {}
+    for plant in ("builtin", "mujoco"):
+        calls[plant] = []
+        runs[plant] = cdpr.simulate(robot, path, wrench=wrench, method="sotda", nu=0.5, plant=plant,
+                                    winches_locked=locked, progress=calls[plant].append)
+    a, b = runs["builtin"], runs["mujoco"]
+    dp, dt = np.abs(a.pose - b.pose).max(), np.abs(a.tensions - b.tensions).max()
+    print(f"locked={locked}: |dpose| {dp:.2e}, |dt| {dt:.2e} N, motion {np.abs(a.pose - a.pose[0]).max():.3f}")
+    assert np.abs(a.pose - a.pose_desired).max() > 1e-3  # the wrench displaces the platform
+    # The plants differ by the stiffness refreshed per tick and the damper's smooth saturation
+    # (mujoco_plant's docstring): far below the motion, as over 2 s in the test above.
+    assert dp < 1e-5 and dt < 0.1
+    assert a.events == b.events and calls["mujoco"] == calls["builtin"] and calls["mujoco"][-1] == 1.0
+    assert np.array_equal(b.l0, np.broadcast_to(b.l0[0], b.l0.shape)) == locked
+
+
+def test_mujoco_loop_refuses_arrays_that_are_not_the_models():
+    from cdpr import _core
+    from cdpr.sim.controller import simulation_settings
+    from cdpr.sim.mujoco_plant import carriage_offset, library
+
+    robot = cdpr.load_robot("rowc")
+    settings = simulation_settings(robot, method="barycenter", kp=None, kd=None, feedback="encoders",
+                                   control_rate=1000.0, friction_compensation=False, nominal_wrench=np.zeros(6))
+    settings.dt = DT
+    start = _core.start_at_rest(robot.core, settings, cdpr.ExternalWrench().resolve("3R3T"), robot.home_pose)
+    model = mujoco.MjModel.from_xml_string(mjcf(robot, robot.home_pose, start["l0_ref"], dt=DT, winch=robot.winch))
+    data = mujoco.MjData(model)
+    X = np.tile(robot.home_pose, (3, 1))
+    args = dict(robot=robot.core, pose_d=X, twist_d=np.zeros_like(X), twist_rate_d=np.zeros_like(X),
+                settings=settings, external=cdpr.ExternalWrench().resolve("3R3T"), library=library(mujoco),
+                model=model._address, data=data._address, qpos=data.qpos, qvel=data.qvel, xmat=data.xmat[1],
+                ten_length=data.ten_length, ten_velocity=data.ten_velocity, tendon_stiffness=model.tendon_stiffness,
+                tendon_damping=model.tendon_damping, xfrc_applied=data.xfrc_applied[1], ctrl=data.ctrl,
+                l0_ref=start["l0_ref"], tensions0=start["tensions"], winches_locked=False,
+                carriage_offset=carriage_offset(robot))
+    assert _core.simulate_mujoco(**args)["status"] == "ok"
+    with pytest.raises(ValueError, match="8 cables"):
+        _core.simulate_mujoco(**{**args, "ten_length": data.ten_length[:7]})
+    with pytest.raises(TypeError):  # a copy (float32 converted) would not be the model's memory
+        _core.simulate_mujoco(**{**args, "tendon_stiffness": model.tendon_stiffness.astype(np.float32)})
+    with pytest.raises(ValueError, match="cannot load MuJoCo's library"):
+        _core.simulate_mujoco(**{**args, "library": "/nonexistent/libmujoco.so"})
+    bad = _core.simulate_mujoco(**{**args, "tensions0": np.full(8, np.nan)})
+    assert bad["status"] == "invalid_input" and "tensions0" in bad["message"]
+
+
 def test_mujoco_plant_needs_a_spatial_robot():
     planar = cdpr.load_robot("planar5")
     with pytest.raises(ValueError, match="3R3T"):

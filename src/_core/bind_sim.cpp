@@ -5,6 +5,11 @@
 #include <nanobind/stl/string.h>
 
 #include "arrays.hpp"
+#include <dlfcn.h>
+
+#include <cstdint>
+
+#include "cdpr/sim/mujoco_loop.hpp"
 #include "cdpr/sim/simulation.hpp"
 
 namespace nb = nanobind;
@@ -54,16 +59,8 @@ ExternalWrench::Kind kind_from(const std::string& name) {
   raise_value("external wrench: unknown kind '" + name + "'");
 }
 
-nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_d, const In2& twist_rate_d,
-                        const SimulationSettings& s, const ExternalWrench& ext) {
-  Simulation sim(robot, s);
-  const int ticks = static_cast<int>(pose_d.shape(0));
-  SimulationLog log(robot.dof(), robot.n_cables(), ticks);
-  Status st;
-  {
-    nb::gil_scoped_release release;  // the loop runs without the GIL (its callbacks take it back)
-    st = sim.run(columns(pose_d), columns(twist_d), columns(twist_rate_d), ext, log);
-  }
+// A run's logs and counts as the dictionary simulate() reads (the logs handed over without a copy).
+nb::dict log_dict(Status st, SimulationLog& log, double max_motor_tension) {
   nb::dict out;
   out["status"] = std::string(to_string(st));
   out["message"] = std::string(log.message);
@@ -92,8 +89,76 @@ nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_
   out["slack_ticks"] = log.slack_ticks;
   out["fk_failed"] = log.fk_failed;
   out["saturated_ticks"] = log.saturated_ticks;
-  out["max_motor_tension"] = sim.plant().max_motor_tension();
+  out["max_motor_tension"] = max_motor_tension;
   return out;
+}
+
+nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_d, const In2& twist_rate_d,
+                        const SimulationSettings& s, const ExternalWrench& ext) {
+  Simulation sim(robot, s);
+  const int ticks = static_cast<int>(pose_d.shape(0));
+  SimulationLog log(robot.dof(), robot.n_cables(), ticks);
+  Status st;
+  {
+    nb::gil_scoped_release release;  // the loop runs without the GIL (its callbacks take it back)
+    st = sim.run(columns(pose_d), columns(twist_d), columns(twist_rate_d), ext, log);
+  }
+  return log_dict(st, log, sim.plant().max_motor_tension());
+}
+
+// MuJoCo's mj_step and mj_forward from the library the mujoco package loaded (found by its path;
+// loaded here if it was not). Raises if the library or a function cannot be found.
+std::pair<MujocoPlant::Function, MujocoPlant::Function> mujoco_functions(const std::string& library) {
+  void* handle = dlopen(library.c_str(), RTLD_NOW | RTLD_NOLOAD);
+  if (!handle) handle = dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);  // kept loaded: never closed
+  if (!handle) raise_value("plant='mujoco': cannot load MuJoCo's library " + library + ": " + dlerror());
+  auto step = reinterpret_cast<MujocoPlant::Function>(dlsym(handle, "mj_step"));
+  auto forward = reinterpret_cast<MujocoPlant::Function>(dlsym(handle, "mj_forward"));
+  if (!step || !forward) raise_value("plant='mujoco': " + library + " has no mj_step or mj_forward");
+  return {step, forward};
+}
+
+using Out1 = nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+
+// The loop with MuJoCo as the plant (mujoco_loop.hpp): the model and data by address, their
+// arrays as numpy views into them (mujoco_plant.py passes both; they outlive the call): never
+// converted, since a copy would not be the model's memory.
+nb::dict run_mujoco(const Robot& robot, const In2& pose_d, const In2& twist_d, const In2& twist_rate_d,
+                    const SimulationSettings& s, const ExternalWrench& ext, const std::string& library,
+                    std::uintptr_t model, std::uintptr_t data, const In1& qpos, const In1& qvel, const In1& xmat,
+                    const In1& ten_length, const In1& ten_velocity, Out1 tendon_stiffness, Out1 tendon_damping,
+                    Out1 xfrc_applied, Out1 ctrl, const VecX& l0_ref, const VecX& tensions0, bool winches_locked,
+                    double carriage_offset) {
+  const size_t m = robot.n_cables(), nw = winches_locked ? 0 : m;
+  if (qpos.shape(0) < nw + 7 || qvel.shape(0) < nw + 6 || xmat.shape(0) != 9 || ten_length.shape(0) != m ||
+      ten_velocity.shape(0) != m || tendon_stiffness.shape(0) != m || tendon_damping.shape(0) != m ||
+      xfrc_applied.shape(0) != 6 || ctrl.shape(0) != nw)
+    raise_value("plant='mujoco': the model's arrays do not match the robot's " + std::to_string(m) + " cables");
+  const auto [step, forward] = mujoco_functions(library);
+  MujocoPlant mj;
+  mj.step = step;
+  mj.forward = forward;
+  mj.model = reinterpret_cast<const void*>(model);
+  mj.data = reinterpret_cast<void*>(data);
+  mj.qpos = qpos.data();
+  mj.qvel = qvel.data();
+  mj.xmat = xmat.data();
+  mj.ten_length = ten_length.data();
+  mj.ten_velocity = ten_velocity.data();
+  mj.tendon_stiffness = tendon_stiffness.data();
+  mj.tendon_damping = tendon_damping.data();
+  mj.xfrc_applied = xfrc_applied.data();
+  mj.ctrl = nw ? ctrl.data() : nullptr;
+  mj.winches_locked = winches_locked;
+  mj.carriage_offset = carriage_offset;
+  SimulationLog log(robot.dof(), robot.n_cables(), static_cast<int>(pose_d.shape(0)));
+  Status st;
+  {
+    nb::gil_scoped_release release;  // the loop runs without the GIL (its callbacks take it back)
+    st = run_mujoco_loop(robot, s, mj, l0_ref, tensions0, columns(pose_d), columns(twist_d), columns(twist_rate_d),
+                         ext, log);
+  }
+  return log_dict(st, log, max_tension(robot.winch()));
 }
 
 }  // namespace
@@ -309,6 +374,12 @@ void bind_sim(nb::module_& m) {
       nb::arg("robot"), nb::arg("poses"), nb::arg("twists"));
   m.def("simulate", &run_simulation, nb::arg("robot"), nb::arg("pose_d"), nb::arg("twist_d"), nb::arg("twist_rate_d"),
         nb::arg("settings"), nb::arg("external"));
+  m.def("simulate_mujoco", &run_mujoco, nb::arg("robot"), nb::arg("pose_d"), nb::arg("twist_d"),
+        nb::arg("twist_rate_d"), nb::arg("settings"), nb::arg("external"), nb::arg("library"), nb::arg("model"),
+        nb::arg("data"), nb::arg("qpos").noconvert(), nb::arg("qvel").noconvert(), nb::arg("xmat").noconvert(), nb::arg("ten_length").noconvert(),
+        nb::arg("ten_velocity").noconvert(), nb::arg("tendon_stiffness").noconvert(), nb::arg("tendon_damping").noconvert(), nb::arg("xfrc_applied").noconvert(),
+        nb::arg("ctrl").noconvert(), nb::arg("l0_ref"), nb::arg("tensions0"), nb::arg("winches_locked"),
+        nb::arg("carriage_offset"));
   m.def(
       "settle",
       [](const Robot& robot, const VecX& pose, const VecX& tensions, const VecX& w_e, double duration, double dt,

@@ -21,6 +21,33 @@ Vec6 ExternalWrench::at(double time, const VecX& state, const Mat3& R) const {
   return Vec6::Zero();
 }
 
+const char* check_run(const Robot& robot, const SimulationSettings& s, const Simulation::Columns& pose_d,
+                      const Simulation::Columns& twist_d, const Simulation::Columns& twist_rate_d,
+                      const SimulationLog& log) {
+  const int n = robot.dof(), m = robot.n_cables();
+  const auto ticks = pose_d.cols();
+  const double steps_real = 1.0 / (s.control_rate * s.dt);
+  const long steps = std::lround(steps_real);
+  if (ticks < 1) return "invalid input: the trajectory has no ticks";
+  if (pose_d.rows() != n || twist_d.rows() != n || twist_rate_d.rows() != n || twist_d.cols() != ticks ||
+      twist_rate_d.cols() != ticks)
+    return "invalid input: the trajectory's poses, twists and twist rates need n rows and one column per tick";
+  if (!pose_d.allFinite() || !twist_d.allFinite() || !twist_rate_d.allFinite())
+    return "invalid input: the trajectory has a non-finite value";
+  if (!(s.dt > 0.0) || !(s.control_rate > 0.0) || steps < 1 || std::fabs(steps_real - steps) > 1e-9 * steps)
+    return "invalid input: dt and control_rate must be > 0 with 1 / (control_rate dt) a whole number";
+  if (log.time.size() != ticks || log.pose.rows() != n || log.tensions.rows() != m || log.saturated.cols() != ticks)
+    return "invalid input: the log was not built for this robot and trajectory";
+  return nullptr;
+}
+
+void report_progress(const SimulationSettings& s, Eigen::Index k, Eigen::Index ticks) {
+  if (!s.progress) return;
+  const bool due = s.progress_every > 0 && (k + 1) % s.progress_every == 0;
+  const bool last = k + 1 == ticks && !(s.progress_every > 0 && ticks % s.progress_every == 0);
+  if (due || last) s.progress(static_cast<double>(k + 1) / static_cast<double>(ticks));
+}
+
 SimulationLog::SimulationLog(int n, int m, int ticks)
     : time(VecX::Zero(ticks)),
       pose(MatX::Zero(n, ticks)),
@@ -50,28 +77,18 @@ Simulation::Simulation(const Robot& robot, const SimulationSettings& settings)
 
 Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Columns& twist_rate_d,
                        const ExternalWrench& w_e, SimulationLog& log) {
-  const int n = robot_.dof(), m = robot_.n_cables();
+  const int m = robot_.n_cables();
   const auto ticks = pose_d.cols();
   const MotionPattern pat = robot_.pattern();
   const double T = 1.0 / s_.control_rate;
-  const double steps_real = T / s_.dt;
-  const int steps = static_cast<int>(std::lround(steps_real));
+  const int steps = static_cast<int>(std::lround(T / s_.dt));
   auto invalid = [&](const char* why) {
     log.message = why;
     return Status::InvalidInput;
   };
   const SimulationFaults& faults = s_.faults;
   auto fault_size_ok = [m](const VecX& v) { return v.size() == 0 || v.size() == m; };
-  if (ticks < 1) return invalid("invalid input: the trajectory has no ticks");
-  if (pose_d.rows() != n || twist_d.rows() != n || twist_rate_d.rows() != n || twist_d.cols() != ticks ||
-      twist_rate_d.cols() != ticks)
-    return invalid("invalid input: the trajectory's poses, twists and twist rates need n rows and one column per tick");
-  if (!pose_d.allFinite() || !twist_d.allFinite() || !twist_rate_d.allFinite())
-    return invalid("invalid input: the trajectory has a non-finite value");
-  if (!(s_.dt > 0.0) || !(s_.control_rate > 0.0) || steps < 1 || std::fabs(steps_real - steps) > 1e-9 * steps)
-    return invalid("invalid input: dt and control_rate must be > 0 with 1 / (control_rate dt) a whole number");
-  if (log.time.size() != ticks || log.pose.rows() != n || log.tensions.rows() != m || log.saturated.cols() != ticks)
-    return invalid("invalid input: the log was not built for this robot and trajectory");
+  if (const char* why = check_run(robot_, s_, pose_d, twist_d, twist_rate_d, log)) return invalid(why);
   if (!fault_size_ok(faults.snap_time) || !fault_size_ok(faults.freeze_start) || !fault_size_ok(faults.freeze_end) ||
       faults.freeze_start.size() != faults.freeze_end.size())
     return invalid("invalid input: faults need one time per cable (or none)");
@@ -158,10 +175,8 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
       log.message = "not converged: the state stopped being finite (the integration diverged)";
       return Status::NotConverged;
     }
-    if (s_.progress && s_.progress_every > 0 && (k + 1) % s_.progress_every == 0)
-      s_.progress(static_cast<double>(k + 1) / static_cast<double>(ticks));
+    report_progress(s_, k, ticks);
   }
-  if (s_.progress && (s_.progress_every <= 0 || ticks % s_.progress_every != 0)) s_.progress(1.0);
   log.message = kNoMessage;
   return Status::Ok;
 }

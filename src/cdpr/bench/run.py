@@ -8,6 +8,7 @@ from __future__ import annotations
 import os
 import platform
 import time
+import warnings
 from datetime import date
 from typing import Any, Callable
 
@@ -137,29 +138,34 @@ def _path_records(rounds: int) -> list[dict]:
 
 
 def _simulation_records(quick: bool) -> list[dict]:
-    """The closed loop's real-time factor: the built-in plant on ROWC's 10 s line, and MuJoCo as the
-    plant (1 s) where installed."""
+    """The closed loop's real-time factor on ROWC's 10 s line: the built-in plant, and MuJoCo as
+    the plant (where installed) with RK4 and with its semi-implicit Euler."""
     import cdpr
     from cdpr.sim import trajectory
 
     rowc = cdpr.load_robot("rowc").replace(t_max=np.full(8, 150.0))
+    duration = 1.0 if quick else 10.0
+    line = trajectory.line([0.9, 0.35, 0.59, 0, 0, 0], [2.1, 0.35, 0.59, 0, 0, 0], duration)
     out = []
-    for plant, duration in (("builtin", 2.0 if quick else 10.0), ("mujoco", 0.5 if quick else 1.0)):
-        line = trajectory.line([0.9, 0.35, 0.59, 0, 0, 0], [2.1, 0.35, 0.59, 0, 0, 0], duration)
+    for plant, integrator in (("builtin", "rk4"), ("mujoco", "rk4"), ("mujoco", "semi_implicit_euler")):
         runs = []
         for _ in range(1 if quick else 3):
             start = time.perf_counter()
             try:
-                cdpr.simulate(rowc, line, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9, plant=plant)
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", cdpr.SimulationWarning)  # the speed limit, briefly
+                    cdpr.simulate(rowc, line, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9, plant=plant,
+                                  integrator=integrator)
             except ImportError:
                 break
             runs.append(time.perf_counter() - start)
         if not runs:
             continue
         wall = float(np.median(runs))
-        case = Case(f"rowc line, {duration:g} s closed loop", rowc, rowc.home_pose, np.zeros(6))
+        case = Case(f"rowc line, {duration:g} s closed loop, {integrator}", rowc, rowc.home_pose, np.zeros(6))
         out.append(_record("simulate", case, "cdpr-cpp" if plant == "builtin" else "mujoco",
-                           np.array(runs) / (duration * 1000) * 1e6, api=f"cdpr.simulate(plant='{plant}') per control tick",
+                           np.array(runs) / (duration * 1000) * 1e6,
+                           api=f"cdpr.simulate(plant='{plant}', integrator='{integrator}') per control tick",
                            real_time_factor=duration / wall))
     return out
 

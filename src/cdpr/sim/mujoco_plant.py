@@ -1,6 +1,6 @@
 """MuJoCo as a second plant: the same robot, integrated by MuJoCo, driven by the same C++
-controller (``cdpr._core.Controller``) one control tick at a time. ``simulate(plant="mujoco")``
-runs it; `mjcf` alone exports the robot as an MJCF model.
+controller, the loop in C++ calling MuJoCo's C API (cpp/include/cdpr/sim/mujoco_loop.hpp).
+``simulate(plant="mujoco")`` runs it; `mjcf` alone exports the robot as an MJCF model.
 
 The model:
 
@@ -27,6 +27,8 @@ tensions are clamped either way); and MuJoCo's "Euler" integrator, used for
 
 from __future__ import annotations
 
+import glob
+import os
 from typing import Any, Callable
 
 import numpy as np
@@ -154,99 +156,39 @@ def set_cable_stiffness(model: Any, data: Any, robot: Robot, l0_ref: np.ndarray,
     return l0
 
 
+def library(mujoco: Any) -> str:
+    """The path of the MuJoCo library the mujoco package loaded (its C API runs the loop)."""
+    folder = os.path.dirname(mujoco.__file__)
+    names = sorted(glob.glob(os.path.join(folder, "libmujoco.so*")) + glob.glob(os.path.join(folder, "libmujoco*.dylib")))
+    if not names:
+        raise ImportError(f"plant='mujoco': no MuJoCo library (libmujoco) beside the mujoco package in {folder}")
+    return names[0]
+
+
 def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, settings: Any, external: Any,
         progress: Callable[[float], None] | None = None) -> dict:
     """The closed loop with MuJoCo as the plant; returns the same dictionary as ``_core.simulate``
-    (called by ``cdpr.simulate(plant="mujoco")``, which checks the arguments)."""
+    (called by ``cdpr.simulate(plant="mujoco")``, which checks the arguments). The loop runs in C++
+    (cpp/include/cdpr/sim/mujoco_loop.hpp), calling MuJoCo's mj_step and mj_forward on the model
+    built here."""
     mujoco = _mujoco()
     if robot.motion_pattern != "3R3T":
         raise ValueError(f"plant='mujoco': only 3R3T robots, got {robot.motion_pattern}")
-    m, n = robot.n_cables, robot.dof
-    dt, rate = settings.dt, settings.control_rate
-    steps = int(round(1.0 / (rate * dt)))
     locked = settings.plant.winches_locked
-    zeta = settings.plant.damping_ratio
-    winch = robot.winch
-    r, G = winch.drum_radius, winch.gear_ratio
-    ticks = len(X)
-
     # The built-in simulator's start: at rest at X[0], holding the TDA's tensions for the wrench at t = 0.
     start = _core.start_at_rest(robot.core, settings, external, X[0])
     if start["status"] != "ok":
         return {"status": start["status"], "message": f"{start['status']}: {start['message']}"}
-    tensions0, l0_ref = start["tensions"], start["l0_ref"]
-    model = mujoco.MjModel.from_xml_string(mjcf(robot, X[0], l0_ref, dt=dt, winch=None if locked else winch,
+    model = mujoco.MjModel.from_xml_string(mjcf(robot, X[0], start["l0_ref"], dt=settings.dt,
+                                                winch=None if locked else robot.winch,
                                                 integrator="RK4" if settings.integrator == "rk4" else "Euler"))
     data = mujoco.MjData(model)
-    mujoco.mj_forward(model, data)
     platform = model.body("platform").id
-    nw = 0 if locked else m  # carriage coordinates come first in qpos and qvel
-    offset = 0.0 if locked else carriage_offset(robot)
-    controller = _core.Controller(robot.core, settings)
-    winches = _core.Winches(robot.core)
-    controller.reset(X[0], tensions0)
-
-    out = {k: np.zeros((ticks, m)) for k in ("tensions", "tensions_cmd", "l0", "motor_torque")}
-    out.update({k: np.zeros((ticks, n)) for k in ("pose", "pose_desired", "pose_measured")})
-    out["time"] = np.arange(ticks) / rate
-    for key in ("slack", "saturated", "speed_limited"):
-        out[key] = np.zeros((ticks, m), dtype=int)
-    out["fk_failed_at"] = np.zeros(ticks, dtype=int)
-    status_log = []
-    events = {"tda_infeasible": 0, "tda_failed": 0, "slack_ticks": 0, "fk_failed": 0, "saturated_ticks": 0}
-    com_offset = bool(np.any(robot.com != 0.0))
-    for k in range(ticks):
-        # mj_step leaves the derived quantities (xmat, tendon lengths and velocities) at its last
-        # stage: recompute them at the state it reached.
-        mujoco.mj_forward(model, data)
-        l0 = set_cable_stiffness(model, data, robot, l0_ref, None if locked else winch, zeta)
-        theta = data.qpos[:nw] / r if nw else np.zeros(m)
-        theta_dot = data.qvel[:nw] / r if nw else np.zeros(m)
-        p = data.qpos[nw:nw + 3].copy()
-        quat = data.qpos[nw + 3:nw + 7].copy()
-        R = data.xmat[platform].reshape(3, 3).copy()
-        v = data.qvel[nw:nw + 3].copy()
-        w = R @ data.qvel[nw + 3:nw + 6]  # MuJoCo's free-joint angular velocity is in the body frame
-        pose = np.concatenate((p, _core.rpy_from_rotation(R)))  # MuJoCo's R is orthonormal
-        result = controller.update(l0, theta_dot, pose, np.concatenate((v, w)), X[k], twist[k], twist_rate[k])
-        if result["status"] == "infeasible":
-            events["tda_infeasible"] += 1
-        elif result["status"] != "ok":
-            events["tda_failed"] += 1
-        events["fk_failed"] += int(result["fk_failed"])
-        out["fk_failed_at"][k] = int(result["fk_failed"])
-        applied = winches.applied_torques(theta_dot, result["tau"])
-        beyond = np.abs(result["tau"]) > winch.torque_limit  # the simulator's rules (simulation.cpp)
-        held = np.where(beyond, np.copysign(winch.torque_limit, result["tau"]), result["tau"])
-        out["saturated"][k], out["speed_limited"][k] = beyond, applied != held
-        events["saturated_ticks"] += int(beyond.any())
-        # Cable tensions: the dead-band spring plus the damper, as MuJoCo applies them.
-        stretch = np.maximum(0.0, data.ten_length - (l0_ref + offset))
-        t = model.tendon_stiffness * stretch + model.tendon_damping * data.ten_velocity
-        t = np.where(stretch > 0.0, np.maximum(t, 0.0), 0.0)
-        out["pose"][k], out["pose_desired"][k], out["pose_measured"][k] = pose, X[k], result["pose_measured"]
-        out["tensions"][k], out["tensions_cmd"][k], out["l0"][k], out["motor_torque"][k] = t, result["tensions"], l0, applied
-        out["slack"][k] = t <= 0.0
-        events["slack_ticks"] += int(np.any(t <= 0.0))
-        status_log.append(result["status"])
-        # External wrench (at P, held over the tick), applied by MuJoCo at the centre of mass.
-        state = np.concatenate((p, quat, v, w, theta, theta_dot))
-        we = _core.external_wrench_at(external, float(out["time"][k]), state)
-        data.xfrc_applied[platform, :3] = we[:3]
-        if com_offset:
-            c, f = R @ robot.com, we[:3]
-            we = we.copy()
-            we[3:] -= (c[1] * f[2] - c[2] * f[1], c[2] * f[0] - c[0] * f[2], c[0] * f[1] - c[1] * f[0])  # c x F
-        data.xfrc_applied[platform, 3:] = we[3:]
-        if nw:
-            data.ctrl[:] = G * applied / r  # the motor force on the carriage
-        for _ in range(steps):
-            mujoco.mj_step(model, data)
-        if not np.all(np.isfinite(data.qpos)):
-            return {"status": "not_converged", "message": "not converged: MuJoCo's state stopped being finite"}
-        if progress is not None and ((k + 1) % 500 == 0 or k + 1 == ticks):
-            progress((k + 1) / ticks)
-    out.update(events)
-    out["status"], out["message"] = "ok", ""
-    out["tda_status"] = status_log
-    return out
+    if progress is not None:
+        settings.progress = progress
+    return _core.simulate_mujoco(
+        robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist), np.ascontiguousarray(twist_rate), settings,
+        external, library(mujoco), model._address, data._address, data.qpos, data.qvel, data.xmat[platform],
+        data.ten_length, data.ten_velocity, model.tendon_stiffness, model.tendon_damping, data.xfrc_applied[platform],
+        data.ctrl if not locked else np.zeros(0), start["l0_ref"], start["tensions"], bool(locked),
+        0.0 if locked else carriage_offset(robot))

@@ -97,6 +97,15 @@ class Simulation {
   VecX x_, tmp_m_;
 };
 
+// The checks every loop makes before its first tick (Simulation::run, run_mujoco_loop): nullptr,
+// or why the trajectory, dt and control rate, or the log are invalid input.
+const char* check_run(const Robot& robot, const SimulationSettings& settings, const Simulation::Columns& pose_d,
+                      const Simulation::Columns& twist_d, const Simulation::Columns& twist_rate_d,
+                      const SimulationLog& log);
+// Calls settings.progress after tick k (of ticks) when one is due: every progress_every ticks,
+// and after the last.
+void report_progress(const SimulationSettings& settings, Eigen::Index k, Eigen::Index ticks);
+
 // The simulator's start: x at rest at `pose` (pattern coordinates), its cables carrying the
 // tensions the TDA gives for the external wrench at t = 0 (also written to `tensions`), so that
 // the plant starts in equilibrium. Set-up only (allocates); InvalidInput, Singular or Infeasible

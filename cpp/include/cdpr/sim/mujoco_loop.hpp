@@ -1,0 +1,54 @@
+// The closed loop with MuJoCo as the plant (Python: simulate(plant="mujoco")): the controller of
+// controller.hpp, the winch torque limits and the logs of simulation.hpp, and MuJoCo integrating
+// a model the caller built (src/cdpr/sim/mujoco_plant.py writes it: a free platform body, one
+// spatial tendon per cable, and with free winches one carriage on a slide joint per cable, the
+// carriages first in qpos and qvel). No control tick goes through Python.
+//
+// MuJoCo is reached through its C API's mj_step and mj_forward, passed as function pointers,
+// and through the arrays of the caller's mjModel and mjData: the core needs no MuJoCo header or
+// library to build, and runs against the MuJoCo the caller loaded.
+//
+// Control tick k: mj_forward (the derived quantities at the state mj_step reached); the tendon
+// stiffness k_i = E S / (l0_i + l_extra,i) and damping c_i = 2 zeta sqrt(k_i m) at the carriage
+// positions (l0_i = l0_ref_i - s_i); the controller reads l0, theta_dot = s_dot / r and the true
+// pose and twist; the motor force on each carriage is G tau_applied / r (tau_applied: the
+// winch's torque and speed limits, Plant::applied_torques); the external wrench, held over the
+// tick, goes to the platform's xfrc_applied (force at the centre of mass, moment minus c x F);
+// then T / dt calls of mj_step.
+#pragma once
+#include "cdpr/sim/simulation.hpp"
+
+namespace cdpr {
+
+struct MujocoPlant {
+  using Function = void (*)(const void* model, void* data);  // mj_step, mj_forward
+  Function step = nullptr, forward = nullptr;
+  const void* model = nullptr;  // mjModel*
+  void* data = nullptr;         // mjData*
+  // Views into the model and data: qpos (nq), qvel (nv), the platform body's rows of xmat (9) and
+  // xfrc_applied (6), the tendons' ten_length, ten_velocity, tendon_stiffness, tendon_damping
+  // (m each), and ctrl (m; unused with locked winches).
+  const double* qpos = nullptr;
+  const double* qvel = nullptr;
+  const double* xmat = nullptr;
+  const double* ten_length = nullptr;
+  const double* ten_velocity = nullptr;
+  double* tendon_stiffness = nullptr;
+  double* tendon_damping = nullptr;
+  double* xfrc_applied = nullptr;
+  double* ctrl = nullptr;
+  bool winches_locked = false;  // true: no carriages, the tendons start at the exit points
+  double carriage_offset = 0.0; // carriage to exit point at s = 0 (0 when locked)
+};
+
+// Runs the loop (arguments as Simulation::run; the robot must be 3R3T). `l0_ref` are the
+// unstrained lengths with every carriage at s = 0 and `tensions0` the command the start state
+// holds (start_at_rest gives both; the caller built MuJoCo's model from them).
+// InvalidInput for sizes, non-finite numbers, dt or rate out of range or a plant with a missing
+// pointer; NotConverged if MuJoCo's state stops being finite. log.message says why.
+Status run_mujoco_loop(const Robot& robot, const SimulationSettings& settings, const MujocoPlant& plant,
+                       const VecX& l0_ref, const VecX& tensions0, const Simulation::Columns& pose_d,
+                       const Simulation::Columns& twist_d, const Simulation::Columns& twist_rate_d,
+                       const ExternalWrench& w_e, SimulationLog& log);
+
+}  // namespace cdpr
