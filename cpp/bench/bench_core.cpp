@@ -8,6 +8,7 @@
 #include "bench.hpp"
 #include "cdpr/kinematics/forward_geometry.hpp"
 #include "cdpr/kinematics/stiffness.hpp"
+#include "cdpr/tension/feasible/polytope.hpp"
 #include "cdpr/tda/tension_distribution.hpp"
 #include "../tests/tda_redundant_robots.hpp"
 #include "../tests/test_robots.hpp"
@@ -119,6 +120,33 @@ int main(int argc, char** argv) {
       otda.solve(TdaMethod::Barycenter, other.home_pose(), zero, settings, ores);
       keep(ores.tensions);
     });
+    if (m - n < 3) continue;
+    // r = 3, 4: the feasible polytope by the edge walk and by every combination, at home under
+    // gravity (a symmetric, degenerate set) and off centre under a lateral force (a simple one).
+    for (bool centred : {true, false}) {
+      VecN pose = other.home_pose();
+      VecN fc = f;
+      if (!centred) {
+        pose(0) += 0.3;
+        pose(1) += 0.05;
+        update_geometry(other, pose, og);
+        fc = -og.wg;
+        fc(1) -= 20.0;
+      }
+      solver.compute(og.W, fc, s);
+      for (bool walk : {true, false}) {
+        PolytopeSolver ps(m, m - n);
+        ps.walk_edges = walk;
+        FeasiblePolytope P(m, m - n);
+        ps.compute(s.t0, s.N, other.t_min(), other.t_max(), P);
+        std::snprintf(name, sizeof name, "%-8s %s polytope (%2d vertices), %s", d.name.c_str(),
+                      centred ? "home  " : "offset", P.count, walk ? "edge walk" : "every combination");
+        measure(name, [&] {
+          ps.compute(s.t0, s.N, other.t_min(), other.t_max(), P);
+          keep(P.centroid);
+        });
+      }
+    }
   }
   // The closed-form family against the number of cables (geometry given): random spatial robots
   // (exit points on a 3 x 2 x 2 m box, anchors on a 0.3 m platform), beside the QR path it

@@ -13,6 +13,7 @@
 #include "cdpr/kinematics/geometry.hpp"
 #include "cdpr/tension/feasible/polygon.hpp"
 #include "cdpr/tension/feasible/polytope.hpp"
+#include "cdpr/tension/tension_space.hpp"
 #include "cdpr/tda/barycenter.hpp"
 #include "harness.hpp"
 #include "tda_redundant_robots.hpp"
@@ -349,6 +350,79 @@ TEST_CASE("polytope: r = 3, 4 vertices valid and hull holds rejection-sampled fe
   }
   CHECK(cases_ok >= 55);
   CHECK(samples_total > 2000);
+}
+
+// The same polytope from both vertex searches: the edge walk against every combination of
+// cables and bounds (an exhaustive search that shares no code with the walk but the first vertex).
+void pt_same_as_every_combination(const PCase& c, int& walked, int& degenerate) {
+  const int m = static_cast<int>(c.t0.size()), r = static_cast<int>(c.N.cols());
+  const double scale = pt_scale(c);
+  PolytopeSolver walk(m, r), all(m, r);
+  all.walk_edges = false;
+  FeasiblePolytope P(m, r), Q(m, r);
+  const Status a = walk.compute(c.t0, c.N, c.t_min, c.t_max, P);
+  const Status b = all.compute(c.t0, c.N, c.t_min, c.t_max, Q);
+  CHECK(a == b);
+  CHECK(P.count == Q.count);
+  CHECK(P.dimension == Q.dimension);
+  if (a != b || P.count != Q.count) return;
+  bool same_bounds = true;
+  double dv = 0.0;
+  for (int k = 0; k < P.count; ++k) {
+    dv = std::max(dv, (P.vertices.col(k) - Q.vertices.col(k)).cwiseAbs().maxCoeff());
+    same_bounds = same_bounds && P.cables.col(k) == Q.cables.col(k) && P.bounds.col(k) == Q.bounds.col(k);
+  }
+  CHECK(same_bounds);
+  CHECK(dv <= 1e-9 * scale);  // vertices by steps along edges against r x r solves: round-off only
+  CHECK(std::fabs(P.volume - Q.volume) <= 1e-9 * std::max(1.0, Q.volume));
+  CHECK((P.centroid - Q.centroid).cwiseAbs().maxCoeff() <= 1e-9 * scale);
+  CHECK((P.centroid_tensions - Q.centroid_tensions).cwiseAbs().maxCoeff() <= 1e-9 * scale);
+  walked += P.walked;
+  CHECK(!Q.walked);
+  int active_max = 0;
+  for (int k = 0; k < P.count; ++k) {
+    int active = 0;
+    const VecX t = c.t0 + c.N * P.vertices.col(k);
+    for (int i = 0; i < m; ++i)
+      active += (std::fabs(t(i) - c.t_min(i)) <= 1e-9 * scale) + (std::fabs(t(i) - c.t_max(i)) <= 1e-9 * scale);
+    active_max = std::max(active_max, active);
+  }
+  degenerate += active_max > r;
+}
+
+TEST_CASE("polytope: walking the edges finds what every combination finds (random; degenerate ROWC9, ROWC10)") {
+  std::mt19937 rng(2026);
+  int walked = 0, degenerate = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const int r = 3 + trial % 2;
+    const int m = r + 3 + trial % 9;
+    pt_same_as_every_combination(pt_random(rng, m, r, 0.0), walked, degenerate);
+  }
+  CHECK(walked >= 110);  // the walk itself, not its fallback to the combinations
+  // Symmetric robots at symmetric poses: vertices with up to r + 4 active bounds (ROWC with one and
+  // two extra cables, r = 3 and 4, under gravity and under a lateral force).
+  int symmetric = 0;
+  for (int extra : {1, 2}) {
+    const cdpr::Robot robot(cdpr_test::rowc_extra_cables_description(extra));
+    const int n = robot.dof(), m = robot.n_cables();
+    cdpr::Geometry g(robot);
+    cdpr::TensionSpaceSolver space_solver(n, m);
+    cdpr::TensionSpace space{VecX(m), MatX(m, m - n), 0};
+    for (double fy : {0.0, 12.5, 50.0}) {
+      for (double dx : {0.0, 0.3, -0.2}) {
+        cdpr::VecN pose = robot.home_pose();
+        pose(0) += dx;
+        cdpr::update_geometry(robot, pose, g);
+        cdpr::VecN f = -g.wg;
+        f(1) -= fy;
+        if (space_solver.compute(g.W, f, space) != Status::Ok) continue;
+        PCase c{space.t0, robot.t_min(), robot.t_max(), space.N, MatX::Identity(m - n, m - n)};
+        pt_same_as_every_combination(c, symmetric, degenerate);
+      }
+    }
+  }
+  CHECK(symmetric >= 15);
+  CHECK(degenerate >= 4);  // the degenerate vertices were met (and walked through)
 }
 
 TEST_CASE("polytope: cube with a zero row, a plane through a corner, equal limits, infeasible") {

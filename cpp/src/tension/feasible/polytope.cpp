@@ -31,6 +31,90 @@ const char* input_error(const VecX& t0, const MatX& N, const VecX& t_min, const 
   return nullptr;
 }
 
+// The inverse of the r x r matrix a (r <= 4; a is overwritten) by Gauss-Jordan elimination with
+// full pivoting. False when a pivot is not above threshold times the first (largest) one: the
+// rank rule of a full-pivoting LU with that relative threshold.
+bool invert_full_pivot(int r, double a[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], double threshold,
+                       double inv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy]) {
+  int swapped[kMaxPolytopeRedundancy];
+  for (int i = 0; i < r; ++i)
+    for (int j = 0; j < r; ++j) inv[i][j] = i == j ? 1.0 : 0.0;
+  double first = 0.0;
+  for (int k = 0; k < r; ++k) {
+    int p = k, q = k;
+    double best = -1.0;
+    for (int i = k; i < r; ++i)
+      for (int j = k; j < r; ++j)
+        if (std::fabs(a[i][j]) > best) {
+          best = std::fabs(a[i][j]);
+          p = i;
+          q = j;
+        }
+    if (k == 0) first = best;
+    if (!(best > threshold * first) || !(best > 0.0)) return false;
+    for (int j = 0; j < r; ++j) {
+      std::swap(a[k][j], a[p][j]);
+      std::swap(inv[k][j], inv[p][j]);
+    }
+    for (int i = 0; i < r; ++i) std::swap(a[i][k], a[i][q]);  // A Q: the unknowns k and q trade places
+    swapped[k] = q;
+    const double scale = 1.0 / a[k][k];
+    for (int j = 0; j < r; ++j) {
+      a[k][j] *= scale;
+      inv[k][j] *= scale;
+    }
+    for (int i = 0; i < r; ++i) {
+      const double f = a[i][k];
+      if (i == k || f == 0.0) continue;
+      for (int j = 0; j < r; ++j) {
+        a[i][j] -= f * a[k][j];
+        inv[i][j] -= f * inv[k][j];
+      }
+    }
+  }
+  for (int k = r - 1; k >= 0; --k)  // A^-1 = Q (A Q)^-1: the unknowns back in their places
+    if (swapped[k] != k)
+      for (int j = 0; j < r; ++j) std::swap(inv[k][j], inv[swapped[k]][j]);
+  return true;
+}
+
+// The unit direction d orthogonal to the r - 1 rows u, v, w (r <= 4; the first r - 1 of them are
+// used) of length r: the generalised cross product, d_a = (-1)^a det(the rows without column a),
+// normalised. False when the rows are dependent (|d| <= 1e-9 times the product of their norms,
+// which bounds |d|).
+bool null_direction(int r, const double* u, const double* v, const double* w, double* d) {
+  auto norm2 = [r](const double* x) {
+    double s = 0.0;
+    for (int a = 0; a < r; ++a) s += x[a] * x[a];
+    return s;
+  };
+  double bound2 = 1.0;
+  if (r == 2) {
+    d[0] = u[1];
+    d[1] = -u[0];
+    bound2 = norm2(u);
+  } else if (r == 3) {
+    d[0] = u[1] * v[2] - u[2] * v[1];
+    d[1] = u[2] * v[0] - u[0] * v[2];
+    d[2] = u[0] * v[1] - u[1] * v[0];
+    bound2 = norm2(u) * norm2(v);
+  } else {
+    // 2 x 2 minors of v and w (columns a < b), then cofactor expansion along u
+    const double m01 = v[0] * w[1] - v[1] * w[0], m02 = v[0] * w[2] - v[2] * w[0], m03 = v[0] * w[3] - v[3] * w[0];
+    const double m12 = v[1] * w[2] - v[2] * w[1], m13 = v[1] * w[3] - v[3] * w[1], m23 = v[2] * w[3] - v[3] * w[2];
+    d[0] = u[1] * m23 - u[2] * m13 + u[3] * m12;
+    d[1] = -(u[0] * m23 - u[2] * m03 + u[3] * m02);
+    d[2] = u[0] * m13 - u[1] * m03 + u[3] * m01;
+    d[3] = -(u[0] * m12 - u[1] * m02 + u[2] * m01);
+    bound2 = norm2(u) * norm2(v) * norm2(w);
+  }
+  const double length2 = norm2(d);
+  if (!(length2 > 1e-18 * bound2) || !(bound2 > 0.0)) return false;
+  const double unit = 1.0 / std::sqrt(length2);
+  for (int a = 0; a < r; ++a) d[a] *= unit;
+  return true;
+}
+
 }  // namespace
 
 // ---- r = 1 -------------------------------------------------------------------------------------
@@ -164,28 +248,31 @@ PolytopeSolver::PolytopeSolver(int m, int r)
   plane_.assign(3 * static_cast<std::size_t>(capacity_), 0.0);
   g_.assign(static_cast<std::size_t>(m_) * r, 0.0);
   order_.assign(capacity_, 0);
+  rank_.assign(capacity_, 0);
+  int slots = 64;
+  while (slots < 2 * capacity_ && slots < (1 << 16)) slots *= 2;
+  seen_key_.assign(slots, 0);
+  walk_active_.assign(capacity_, 0);
+  seen_stamp_.assign(slots, 0);
 }
 
 int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, FeasiblePolytope& out) {
   const int r = r_, m = m_;
   int idx[kMaxPolytopeRedundancy];
   for (int k = 0; k < r; ++k) idx[k] = k;
-  MatR M(r, r), Minv(r, r);
+  double M[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], Minv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
   double* G = g_.data();  // m x r, column-major: N M^-1, so t_i - t0_i = G_i rhs at the candidate
   int count = 0;
   for (;;) {
     for (int k = 0; k < r; ++k)
-      for (int j = 0; j < r; ++j) M(k, j) = N(idx[k], j);
-    lu_.setThreshold(1e-9);
-    lu_.compute(M);
-    if (lu_.rank() == r) {
+      for (int j = 0; j < r; ++j) M[k][j] = N(idx[k], j);
+    if (invert_full_pivot(r, M, 1e-9, Minv)) {
       // One inverse per combination, then 2^r candidates of r x r and m x r products each (the
       // rows of the combination's cables reproduce their bounds).
-      Minv = lu_.inverse();
       for (int j = 0; j < r; ++j)
         for (int i = 0; i < m; ++i) {
           double g = 0.0;
-          for (int k = 0; k < r; ++k) g += N(i, k) * Minv(k, j);
+          for (int k = 0; k < r; ++k) g += N(i, k) * Minv[k][j];
           G[i + j * m] = g;
         }
       for (int mask = 0; mask < (1 << r); ++mask) {
@@ -201,11 +288,10 @@ int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, F
           active += (std::fabs(s_min) <= tol_) + (std::fabs(s_max) <= tol_);
         }
         if (!feasible) continue;
-        if (stop_at_first) return 1;
         double lam[kMaxPolytopeRedundancy];
         for (int a = 0; a < r; ++a) {
           lam[a] = 0.0;
-          for (int k = 0; k < r; ++k) lam[a] += Minv(a, k) * rhs[k];
+          for (int k = 0; k < r; ++k) lam[a] += Minv[a][k] * rhs[k];
         }
         if (active > r) {  // degenerate: the same vertex may already be stored
           bool dup = false;
@@ -225,6 +311,7 @@ int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, F
         }
         degenerate_(count) = active > r ? 1 : 0;
         ++count;
+        if (stop_at_first) return count;
       }
     }
     // Next combination of r cables in lexicographic order.
@@ -233,6 +320,226 @@ int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, F
     if (k < 0) break;
     ++idx[k];
     for (int j = k + 1; j < r; ++j) idx[j] = idx[j - 1] + 1;
+  }
+  return count;
+}
+
+int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
+  const int r = r_, m = m_;
+  if (r < 3 || m > 32) return -1;  // active bounds as a 64-bit set: bit 2 i + bound
+  if (enumerate(N, 0.0, true, out) == 0) return 0;  // a first vertex, by combinations
+  const auto slots = static_cast<std::uint32_t>(seen_key_.size());
+  if (++stamp_ == 0) {  // wrapped around: forget every stamp
+    std::fill(seen_stamp_.begin(), seen_stamp_.end(), 0u);
+    stamp_ = 1;
+  }
+  auto insert = [&](std::uint64_t key) {  // false when key was there already
+    for (auto h = static_cast<std::uint32_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & (slots - 1);;
+         h = (h + 1) & (slots - 1)) {
+      if (seen_stamp_[h] != stamp_) {
+        seen_stamp_[h] = stamp_;
+        seen_key_[h] = key;
+        return true;
+      }
+      if (seen_key_[h] == key) return false;
+    }
+  };
+  double* t = g_.data();          // m: t_i - t0_i = N_i lam at the vertex being left
+  double* t_next = t + m;          // m: the same at a neighbour
+  double* rates = t_next + m;      // m: N_i d along an edge (g_ holds m r >= 3 m entries for r >= 3)
+  // The bounds active at tensions - t0 = ts (within the tolerance); 0 when they are outside the
+  // limits or a cable has both bounds active (a flat set: left to the combinations).
+  auto bounds_at = [&](const double* ts) {
+    std::uint64_t set = 0;
+    for (int i = 0; i < m; ++i) {
+      const double d = ts[i];
+      const bool at_min = std::fabs(lo_(i) - d) <= tol_, at_max = std::fabs(d - hi_(i)) <= tol_;
+      if (lo_(i) - d > tol_ || d - hi_(i) > tol_ || (at_min && at_max)) return std::uint64_t{0};
+      set |= (std::uint64_t{at_min} << (2 * i)) | (std::uint64_t{at_max} << (2 * i + 1));
+    }
+    return set;
+  };
+  const double* column[kMaxPolytopeRedundancy];  // N's columns (column-major: contiguous)
+  for (int a = 0; a < r; ++a) column[a] = N.data() + static_cast<std::size_t>(a) * m;
+  auto active_bounds = [&](const double* lam, double* ts) {
+    for (int i = 0; i < m; ++i) ts[i] = lam[0] * column[0][i];
+    for (int a = 1; a < r; ++a)
+      for (int i = 0; i < m; ++i) ts[i] += lam[a] * column[a][i];
+    return bounds_at(ts);
+  };
+  double lam[kMaxPolytopeRedundancy];
+  for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, 0);
+  if ((walk_active_[0] = active_bounds(lam, t)) == 0) return -1;
+  insert(walk_active_[0]);
+  int* arrived = order_.data();  // the bound each vertex was reached by (-1: the first vertex)
+  arrived[0] = -1;
+  int count = 1;
+  constexpr int kMaxActive = kMaxPolytopeRedundancy + 4;  // more active bounds: left to the combinations
+  for (int v = 0; v < count; ++v) {
+    for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, v);
+    active_bounds(lam, t);
+    // The active bounds' outward normals a_j (N_i at a maximum, -N_i at a minimum).
+    int code[kMaxActive], ns = 0;
+    double normal[kMaxActive][kMaxPolytopeRedundancy];
+    for (std::uint64_t set = walk_active_[v]; set; set &= set - 1) {
+      if (ns == r + 4) return -1;
+      code[ns] = __builtin_ctzll(set);
+      for (int a = 0; a < r; ++a) normal[ns][a] = (code[ns] & 1 ? 1.0 : -1.0) * N(code[ns] >> 1, a);
+      ++ns;
+    }
+    // Each edge keeps r - 1 of the active bounds (a subset of rank r - 1) and every other active
+    // bound; at a degenerate vertex several subsets give one edge, walked once (edges_seen).
+    std::uint32_t edges_seen[64];
+    int edges = 0;
+    int pick[kMaxPolytopeRedundancy];
+    for (int k = 0; k < r - 1; ++k) pick[k] = k;
+    for (;;) {
+      // The direction d orthogonal to the picked normals: their generalised cross product.
+      double d[kMaxPolytopeRedundancy];
+      const bool independent = null_direction(r, normal[pick[0]], normal[pick[r > 2 ? 1 : 0]],
+                                              normal[pick[r > 3 ? 2 : 0]], d);
+      // The sign that keeps every active bound (a_j d <= 0) and leaves at least one; the bounds
+      // it keeps name the edge.
+      int sign = 0;
+      std::uint32_t kept = 0;
+      if (independent) {
+        bool plus = true, minus = true, moves = false;
+        for (int j = 0; j < ns; ++j) {
+          double ad = 0.0;
+          for (int a = 0; a < r; ++a) ad += normal[j][a] * d[a];
+          plus = plus && ad <= 1e-12;
+          minus = minus && ad >= -1e-12;
+          moves = moves || std::fabs(ad) > 1e-12;
+          kept |= std::uint32_t{std::fabs(ad) <= 1e-12} << j;
+        }
+        sign = !moves ? 0 : plus ? 1 : minus ? -1 : 0;
+      }
+      for (int e = 0; e < edges && sign != 0; ++e) sign = edges_seen[e] == kept ? 0 : sign;
+      // At a simple vertex the edge back along the bound it was reached by leads where it came from.
+      if (sign != 0 && ns == r && arrived[v] >= 0) {
+        int missing = r * (r - 1) / 2;
+        for (int k = 0; k < r - 1; ++k) missing -= pick[k];
+        sign = code[missing] == arrived[v] ? 0 : sign;
+      }
+      if (sign != 0) {
+        edges_seen[edges++] = kept;
+        // The ratio test: the first inactive bound met along the edge, the smallest slack / rate
+        // (compared as slack_i rate_best < slack_best rate_i: one division in all).
+        double slack = 1.0, rate = 0.0;  // the best so far: none (an infinite step)
+        int entering = -1;
+        for (int i = 0; i < m; ++i) rates[i] = sign * d[0] * column[0][i];  // N d, column by column
+        for (int a = 1; a < r; ++a)
+          for (int i = 0; i < m; ++i) rates[i] += sign * d[a] * column[a][i];
+        for (int i = 0; i < m; ++i) {
+          const double nd = rates[i];
+          const int c = 2 * i + (nd > 0.0 ? 1 : 0);
+          if (std::fabs(nd) <= 1e-12 || (walk_active_[v] >> c & 1)) continue;
+          const double s_i = nd > 0.0 ? hi_(i) - t[i] : t[i] - lo_(i), r_i = std::fabs(nd);
+          if (s_i * rate < slack * r_i) {
+            slack = s_i;
+            rate = r_i;
+            entering = c;
+          }
+        }
+        if (!(rate > 0.0)) return -1;  // unbounded: not a set of tensions within limits
+        const double step = slack / rate;
+        double next[kMaxPolytopeRedundancy];
+        for (int a = 0; a < r; ++a) next[a] = lam[a] + step * sign * d[a];
+        for (int i = 0; i < m; ++i) t_next[i] = t[i] + step * rates[i];
+        const std::uint64_t set = bounds_at(t_next);
+        if (set == 0) return -1;  // round-off left the set, or a flat set
+        if (insert(set)) {
+          if (count >= capacity_ || 2 * static_cast<std::uint32_t>(count) >= slots) return -1;
+          for (int a = 0; a < r; ++a) out.vertices(a, count) = next[a];
+          arrived[count] = entering;
+          walk_active_[count++] = set;
+        }
+      }
+      // Next subset of r - 1 active bounds.
+      int k = r - 2;
+      while (k >= 0 && pick[k] == ns - (r - 1) + k) --k;
+      if (k < 0) break;
+      ++pick[k];
+      for (int j = k + 1; j < r - 1; ++j) pick[j] = pick[j - 1] + 1;
+    }
+  }
+  // Each vertex's cables and bounds: the first independent r of its active bounds (by cable,
+  // greedily: the first combination the enumeration would have found it by).
+  for (int v = 0; v < count; ++v) {
+    double q[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
+    int k = 0;
+    const bool simple = __builtin_popcountll(walk_active_[v]) == r;  // r active bounds at a vertex: independent
+    for (std::uint64_t set = walk_active_[v]; set && k < r; set &= set - 1) {
+      if (simple) {
+        const int c = __builtin_ctzll(set);
+        out.cables(k, v) = c >> 1;
+        out.bounds(k, v) = c & 1;
+        ++k;
+        continue;
+      }
+      const int c = __builtin_ctzll(set);
+      double norm2 = 0.0, row2 = 0.0;
+      for (int a = 0; a < r; ++a) {
+        q[k][a] = N(c >> 1, a);
+        row2 += q[k][a] * q[k][a];
+      }
+      for (int j = 0; j < k; ++j) {
+        double dot = 0.0;
+        for (int a = 0; a < r; ++a) dot += q[j][a] * q[k][a];
+        for (int a = 0; a < r; ++a) q[k][a] -= dot * q[j][a];
+      }
+      for (int a = 0; a < r; ++a) norm2 += q[k][a] * q[k][a];
+      if (!(norm2 > 1e-18 * row2 && row2 > 0.0)) continue;
+      const double inverse = 1.0 / std::sqrt(norm2);
+      for (int a = 0; a < r; ++a) q[k][a] *= inverse;
+      out.cables(k, v) = c >> 1;
+      out.bounds(k, v) = c & 1;
+      ++k;
+    }
+    if (k < r) return -1;  // not a vertex: fewer than r independent bounds
+    degenerate_(v) = simple ? 0 : 1;
+  }
+  // The enumeration's order (cable combinations in lexicographic order, then bound patterns in
+  // binary order), so that both paths give the same result.
+  for (int v = 0; v < count; ++v) {
+    std::uint64_t key = 0, mask = 0;
+    for (int k = 0; k < r; ++k) key = (key << 8) | static_cast<std::uint64_t>(out.cables(k, v));
+    for (int k = r - 1; k >= 0; --k) mask = (mask << 1) | static_cast<std::uint64_t>(out.bounds(k, v));
+    rank_[v] = (key << kMaxPolytopeRedundancy) | mask;
+    order_[v] = v;
+  }
+  std::sort(order_.begin(), order_.begin() + count, [&](int x, int y) { return rank_[x] < rank_[y]; });
+  for (int v = 0; v < count; ++v) {  // position v takes vertex order_[v]: permuted cycle by cycle
+    if (order_[v] < 0) continue;
+    double keep_lam[kMaxPolytopeRedundancy];
+    int keep_cable[kMaxPolytopeRedundancy], keep_bound[kMaxPolytopeRedundancy];
+    const int keep_degenerate = degenerate_(v);
+    const std::uint64_t keep_active = walk_active_[v];
+    for (int a = 0; a < r; ++a) {
+      keep_lam[a] = out.vertices(a, v);
+      keep_cable[a] = out.cables(a, v);
+      keep_bound[a] = out.bounds(a, v);
+    }
+    for (int at = v;;) {
+      const int from = order_[at];
+      order_[at] = -1;
+      if (from == v) {
+        for (int a = 0; a < r; ++a) {
+          out.vertices(a, at) = keep_lam[a];
+          out.cables(a, at) = keep_cable[a];
+          out.bounds(a, at) = keep_bound[a];
+        }
+        degenerate_(at) = keep_degenerate;
+        walk_active_[at] = keep_active;
+        break;
+      }
+      out.vertices.col(at) = out.vertices.col(from);
+      out.cables.col(at) = out.cables.col(from);
+      out.bounds.col(at) = out.bounds.col(from);
+      degenerate_(at) = degenerate_(from);
+      walk_active_[at] = walk_active_[from];
+      at = from;
+    }
   }
   return count;
 }
@@ -395,17 +702,23 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, int level, int 
         if (sub[x]) lowest = 64 * x + __builtin_ctzll(sub[x]);
       if (lowest != b) continue;
       Basis qf;
-      if (affine_basis(out, facet, nf, k - 1, qf) != k - 1) continue;  // a lower-dimensional face
-      // h: distance from the apex to the facet's affine hull (in the face's own hull).
-      double e[kMaxPolytopeRedundancy];
+      double e[kMaxPolytopeRedundancy], normal[kMaxPolytopeRedundancy], h2 = 0.0;
       for (int a = 0; a < r; ++a) e[a] = o[a] - V(a, facet[0]);
-      for (int d = 0; d < k - 1; ++d) {
-        double p = 0.0;
-        for (int a = 0; a < r; ++a) p += qf[d][a] * e[a];
-        for (int a = 0; a < r; ++a) e[a] -= p * qf[d][a];
+      if (simple_ && facet_basis(q, k, b >> 1, qf, normal)) {
+        // h: the apex's distance to the facet's hull along the facet's normal in the face.
+        double h = 0.0;
+        for (int a = 0; a < r; ++a) h += normal[a] * e[a];
+        h2 = h * h;
+      } else {
+        if (affine_basis(out, facet, nf, k - 1, qf) != k - 1) continue;  // a lower-dimensional face
+        // h: distance from the apex to the facet's affine hull (in the face's own hull).
+        for (int d = 0; d < k - 1; ++d) {
+          double p = 0.0;
+          for (int a = 0; a < r; ++a) p += qf[d][a] * e[a];
+          for (int a = 0; a < r; ++a) e[a] -= p * qf[d][a];
+        }
+        for (int a = 0; a < r; ++a) h2 += e[a] * e[a];
       }
-      double h2 = 0.0;
-      for (int a = 0; a < r; ++a) h2 += e[a] * e[a];
       double cf[kMaxPolytopeRedundancy];
       const double vf = face_moments(out, level + 1, k - 1, nf, qf, cf);
       // The pyramid over the facet with apex o: volume h vol / k, centroid o + k / (k + 1) (c_f - o).
@@ -416,6 +729,59 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, int level, int 
   }
   for (int a = 0; a < r; ++a) c[a] = volume > 0.0 ? moment[a] / volume : o[a];
   return volume;
+}
+
+bool PolytopeSolver::facet_basis(const Basis& q, int k, int cable, Basis& qf, double* normal) const {
+  const int r = r_;
+  const MatX& N = *N_;
+  // normal: N_cable projected on the face's directions q[0..k), normalised.
+  double row2 = 0.0, length2 = 0.0;
+  for (int a = 0; a < r; ++a) {
+    normal[a] = 0.0;
+    row2 += N(cable, a) * N(cable, a);
+  }
+  for (int d = 0; d < k; ++d) {
+    double c = 0.0;
+    for (int a = 0; a < r; ++a) c += q[d][a] * N(cable, a);
+    for (int a = 0; a < r; ++a) normal[a] += c * q[d][a];
+  }
+  for (int a = 0; a < r; ++a) length2 += normal[a] * normal[a];
+  if (!(length2 > 1e-18 * row2)) return false;  // the bound is parallel to the face
+  const double unit = 1.0 / std::sqrt(length2);
+  for (int a = 0; a < r; ++a) normal[a] *= unit;
+  // The facet's directions: the face's, less their normal component, orthonormalised by pivoted
+  // Gram-Schmidt (the k - 1 largest residuals; the one left out is the most aligned with normal).
+  double y[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
+  for (int d = 0; d < k; ++d) {
+    double c = 0.0;
+    for (int a = 0; a < r; ++a) c += q[d][a] * normal[a];
+    for (int a = 0; a < r; ++a) y[d][a] = q[d][a] - c * normal[a];
+  }
+  bool used[kMaxPolytopeRedundancy] = {false, false, false, false};
+  for (int f = 0; f < k - 1; ++f) {
+    int best = -1;
+    double best2 = 1e-18;
+    for (int d = 0; d < k; ++d) {
+      if (used[d]) continue;
+      double n2 = 0.0;
+      for (int a = 0; a < r; ++a) n2 += y[d][a] * y[d][a];
+      if (n2 > best2) {
+        best2 = n2;
+        best = d;
+      }
+    }
+    if (best < 0) return false;
+    used[best] = true;
+    const double inverse = 1.0 / std::sqrt(best2);
+    for (int a = 0; a < r; ++a) qf[f][a] = y[best][a] * inverse;
+    for (int d = 0; d < k; ++d) {  // the others less their qf[f] component
+      if (used[d]) continue;
+      double c = 0.0;
+      for (int a = 0; a < r; ++a) c += qf[f][a] * y[d][a];
+      for (int a = 0; a < r; ++a) y[d][a] -= c * qf[f][a];
+    }
+  }
+  return true;
 }
 
 void PolytopeSolver::finish(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double relax,
@@ -429,7 +795,16 @@ void PolytopeSolver::finish(const VecX& t0, const MatX& N, const VecX& t_min, co
     for (int v = 0; v < count; ++v) all[v] = v;
     Basis q;
     out.dimension = affine_basis(out, all, count, r, q);
-    if (out.dimension >= 3) mark_active(N, relax, out);
+    if (out.dimension >= 3 && out.walked && words_ == 1) {
+      for (int v = 0; v < count; ++v) active_[v] = walk_active_[v];  // the walk's, same tolerance
+    } else if (out.dimension >= 3) {
+      mark_active(N, relax, out);
+    }
+    // Simple (r independent bounds at every vertex) and full-dimensional: every bound active on a
+    // face's vertex cuts it in a facet whose directions follow from the bound's normal.
+    simple_ = out.dimension == r;
+    for (int v = 0; v < count && simple_; ++v) simple_ = degenerate_(v) == 0;
+    N_ = &N;
     double c[kMaxPolytopeRedundancy];
     out.volume = face_moments(out, 0, out.dimension, count, q, c);
     for (int a = 0; a < r; ++a) out.centroid(a) = c[a];
@@ -449,6 +824,7 @@ Status PolytopeSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min,
   out.count = 0;
   out.dimension = -1;
   out.volume = 0.0;
+  out.walked = false;
   const int m = m_, r = r_;
   out.message = "invalid input: the polytope solver needs 1 <= r <= 4 and at most 100000 vertex candidates";
   if (!valid()) return Status::InvalidInput;
@@ -466,7 +842,12 @@ Status PolytopeSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min,
     lo_(i) = t_min(i) - t0(i);
     hi_(i) = t_max(i) - t0(i);
   }
-  out.count = enumerate(N, 0.0, false, out);
+  // Walking the edges from a first vertex finds a simple polytope's vertices at a fraction of the
+  // cost of trying every combination; a degenerate set (more than r bounds at a vertex) is left
+  // to the combinations.
+  out.count = walk_edges ? walk(N, out) : -1;
+  out.walked = out.count > 0;
+  if (out.count < 0) out.count = enumerate(N, 0.0, false, out);
   if (out.count > 0) {
     finish(t0, N, t_min, t_max, 0.0, true, out);
     out.message = kNoMessage;

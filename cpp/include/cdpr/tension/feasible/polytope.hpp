@@ -14,8 +14,10 @@
 // (t_min,i - t0,i) / N_i and (t_max,i - t0,i) / N_i; F is the intersection of these intervals, O(m).
 // A zero row keeps F whole or empties it.
 //
-// r >= 3 (PolytopeSolver): vertex enumeration by combinations. Every choice of r distinct cables
-// whose rows of N are linearly independent (full-pivoting LU, relative pivot threshold 1e-9),
+// r >= 3 (PolytopeSolver): the vertices by walking the edges from a first vertex (PolytopeSolver::walk)
+// when the set is simple, otherwise by combinations, which the first vertex also comes from: Every choice of r distinct cables
+// whose rows of N are linearly independent (Gauss-Jordan with full pivoting, relative pivot
+// threshold 1e-9),
 // and of a bound for each (2^r choices, one inverse), gives a candidate lam; it is a vertex when every
 // cable's tension is within the limits (to the tolerance). Cost O(C(m, r) 2^r m). A vertex
 // where more than r bounds are active (degenerate: several hyperplanes through it, t_min = t_max)
@@ -104,6 +106,7 @@ struct FeasiblePolytope {
   VecX centroid;            // r: the centroid (file comment); least-violating lam when Infeasible
   VecX centroid_tensions;   // m: clamped when Ok, the least-violating tensions when Infeasible
   const char* message = kNoMessage;  // why the last compute was not Ok (status.hpp)
+  bool walked = false;      // the vertices came from the edge walk (false: from every combination)
   bool is_empty() const { return count == 0; }
   int capacity() const { return static_cast<int>(vertices.cols()); }
 };
@@ -120,14 +123,24 @@ class PolytopeSolver {
   // Allocation-free.
   Status compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, FeasiblePolytope& out);
   double tolerance = 1e-9;  // on tension bounds (N), relative to tension_scale(t_min, t_max)
+  // Walk the edges (walk()) where the set allows; false: try every combination of cables and
+  // bounds (the reference the walk is tested against).
+  bool walk_edges = true;
 
  private:
-  using MatR = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPolytopeRedundancy, kMaxPolytopeRedundancy>;
   using VecR = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPolytopeRedundancy, 1>;
   using Basis = double[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];  // rows: orthonormal directions
   // Enumerates the vertices of the set relaxed by relax into out (stop_at_first: only tells
   // whether one exists). Returns the number of vertices stored.
   int enumerate(const MatX& N, double relax, bool stop_at_first, FeasiblePolytope& out);
+  // The vertices of the set (relax 0) by walking its edges from a first vertex: from each vertex,
+  // along every edge (a direction keeping r - 1 of its active bounds, of rank r - 1, and every
+  // other active bound) to the first bound met (a ratio test), each vertex kept once (a hash of
+  // its active bounds). Degenerate vertices (more than r active bounds) are walked through.
+  // Returns the number of vertices, in the enumeration's order; 0 when the set is empty; -1 for
+  // what it leaves to enumerate: r < 3, a flat set (a cable at both bounds), more than 32
+  // cables, more than r + 4 bounds at one vertex.
+  int walk(const MatX& N, FeasiblePolytope& out);
   // Fills out's tensions (clamped), dimension, volume, centroid and centroid_tensions (clamped
   // when clamp) from its count vertices, those of the set relaxed by relax.
   void finish(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double relax, bool clamp,
@@ -143,6 +156,11 @@ class PolytopeSolver {
   // face_[level][0..n) and whose directions are q's first k rows (file comment: facet pyramids
   // about the mean of the vertices; an edge from its extremes, a polygon by polygon_moments).
   double face_moments(const FeasiblePolytope& out, int level, int k, int n, const Basis& q, double* c);
+  // The directions qf[0..k-1) of the facet of a k-face (directions q[0..k)) on the bound of cable
+  // `cable`, and its unit normal in the face: N_cable projected on q. For a simple polytope, where
+  // that facet exists whenever the bound is active on one of the face's vertices. False when the
+  // bound is parallel to the face.
+  bool facet_basis(const Basis& q, int k, int cable, Basis& qf, double* normal) const;
   // Area and area centroid of a 2-face (vertices face[0..n), plane directions q[0], q[1], vertex
   // mean o): the vertices in angular order about o, then the shoelace formula.
   double polygon_moments(const FeasiblePolytope& out, const int* face, int n, const double* o, const Basis& q,
@@ -153,14 +171,19 @@ class PolytopeSolver {
   VecX lo_, hi_;
   Eigen::VectorXi degenerate_;  // 1 when vertex k has more than r active bounds
   double tol_ = 0.0;
-  Eigen::FullPivLU<MatR> lu_;
   int words_ = 0;                      // 64-bit words per active set (2m bits), 0 for r = 1
   std::vector<std::uint64_t> active_;  // capacity x words_
   std::vector<std::uint64_t> masks_;   // (r + 1) x 2 words_: per level, bounds active on the whole face, and scratch
   std::vector<int> face_;              // (r + 1) x capacity: per level, the face's vertex indices
   MatX residual_;                      // r x capacity: affine_basis's residuals
   std::vector<double> plane_;          // 3 x capacity: polygon_moments' plane coordinates and keys
-  std::vector<int> order_;             // capacity: polygon_moments' angular order
+  std::vector<int> order_;             // capacity: polygon_moments' angular order, walk's sort
+  std::vector<std::uint64_t> rank_;    // capacity: walk's sort keys
+  std::vector<std::uint64_t> seen_key_, walk_active_;  // walk's hash set, and each vertex's active bounds
+  std::vector<std::uint32_t> seen_stamp_;              // the call that filled each slot of the hash set
+  std::uint32_t stamp_ = 0;
+  bool simple_ = false;       // finish(): the set is simple and full-dimensional (facet_basis applies)
+  const MatX* N_ = nullptr;   // finish(): the N of the call, for facet_basis
   std::vector<double> g_;              // m x r: enumerate's N M^-1 for one combination of cables
 };
 
