@@ -181,9 +181,10 @@ if(CDPR_BUILD_TESTS)
 endif()
 
 if(CDPR_BUILD_BENCHMARKS)
-  add_executable(cdpr_bench bench/bench_core.cpp)
+  # Each measured call's heap allocations are counted (tests/alloc_counter.cpp interposes malloc).
+  add_executable(cdpr_bench bench/bench_core.cpp tests/alloc_counter.cpp)
   target_link_libraries(cdpr_bench PRIVATE cdpr::core)
-  add_executable(cdpr_bench_sim bench/bench_sim.cpp)
+  add_executable(cdpr_bench_sim bench/bench_sim.cpp tests/alloc_counter.cpp)
   target_link_libraries(cdpr_bench_sim PRIVATE cdpr::core)
 endif()
 

@@ -197,5 +197,5 @@ int main(int argc, char** argv) {
     std::snprintf(name, sizeof name, "m = %2d  puncture (geometry given)", m);
     measure(name, [&] { pu.solve(problem, r); keep(r.tensions); });
   }
-  return 0;
+  return cdpr_bench::finish();
 }

@@ -122,5 +122,5 @@ int main(int argc, char** argv) {
   std::printf("%-58s %9.1f ms (median) %9.1f (best) -> %.0fx real time (median)\n",
               "ROWC line, 10 s, SOTDA every 1 ms tick, RK4 0.25 ms", med * 1e3, seconds.front() * 1e3, 10.0 / med);
   std::printf("%-58s %9.3f us\n", "  per control tick", med / ticks * 1e6);
-  return 0;
+  return cdpr_bench::finish();
 }
