@@ -240,19 +240,26 @@ void bind_tda(nb::module_& m) {
       // The same solve, answered as a tuple (status code, message, tensions, residual, bound
       // violation, iterations, margin or NaN) for a caller that needs no SOTDA details: no dict
       // to build (TensionDistribution.solve's path for every method but SOTDA).
+      // The tensions go into `tensions`, a new float64 array of m values the caller made (numpy
+      // makes one faster than a conversion from Eigen does).
       .def("solve_tuple",
            [](PyTda& self, int method, const Eigen::Ref<const VecX>& pose, const Eigen::Ref<const VecX>& w_e,
-              const TdaSettings& s) {  // method: its index in METHODS; Ref: numpy's memory, no copy
+              const TdaSettings& s, nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu> tensions) {
+             // method: its index in METHODS; Ref: numpy's memory, no copy
              if (method < 0 || method >= kTdaMethodCount) raise_value("method: index out of range");
              const TdaMethod tm = static_cast<TdaMethod>(method);
              if (pose.size() != self.robot.dof() || w_e.size() != self.robot.dof())
                raise_value("pose and wrench: expected " + std::to_string(self.robot.dof()) + " values each");
+             if (tensions.shape(0) != static_cast<size_t>(self.robot.n_cables()))
+               raise_value("tensions: expected an array of " + std::to_string(self.robot.n_cables()) + " values");
              TdaResult& res = self.result;
              self.tda.solve(tm, VecN(pose), VecN(w_e), s, res);
+             Eigen::Map<VecX>(tensions.data(), self.robot.n_cables()) = res.tensions;
              const double margin = tm == TdaMethod::OptimallySafe ? self.tda.optimally_safe_solver().margin() : std::nan("");
-             return nb::make_tuple(static_cast<int>(res.status), res.message, VecX(res.tensions), res.residual,
-                                   res.bound_violation, res.iterations, margin);
-           })
+             return nb::make_tuple(static_cast<int>(res.status), res.message, res.residual, res.bound_violation,
+                                   res.iterations, margin);
+           },
+           nb::arg("method"), nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"), nb::arg("tensions").noconvert())
       // The time per call of `calls` solves in a C++ loop (s), the GIL released: what the call
       // costs without Python (cdpr bench's "cdpr-cpp" records).
       .def("time_solve",

@@ -157,12 +157,13 @@ class TdaSolution:
     lam_bary = _deprecated("lam_bary", "point_bary")
 
 
-def _solution(common: dict, **more: Any) -> TdaSolution:
+def _solution(fields: dict) -> TdaSolution:
     """A TdaSolution built without the dataclass's __init__ (frozen: one object.__setattr__ per
-    field): the same object, a few microseconds sooner, for solve()'s common case. The fields not
-    given keep their defaults, which a dataclass holds as class attributes."""
+    field): the same object, a few microseconds sooner, for solve()'s common case. ``fields``
+    becomes its __dict__; the fields not given keep their defaults, which a dataclass holds as
+    class attributes."""
     sol = object.__new__(TdaSolution)
-    sol.__dict__.update(common, **more)
+    object.__setattr__(sol, "__dict__", fields)
     return sol
 
 
@@ -170,9 +171,12 @@ _STATUSES = tuple(_core.STATUSES)  # the core's status codes, in enum order
 _METHOD_INDEX = {name: k for k, name in enumerate(_core.METHODS)}  # (METHODS is in the core's enum order)
 
 
+_FLOAT64 = np.dtype(np.float64)  # numpy's built-in dtypes are singletons: compared by identity
+
+
 def _plain(value: Any, n: int) -> bool:
     """A float64 numpy vector of n entries: what the core takes without conversion."""
-    return type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (n,)
+    return type(value) is np.ndarray and value.dtype is _FLOAT64 and value.shape == (n,)
 
 
 class TensionDistribution:
@@ -380,14 +384,17 @@ class TensionDistribution:
             wrench = pattern_wrench(self.robot.motion_pattern, wrench)  # below say why, as always
 
         if method != "sotda":  # no SOTDA details: the core answers with a tuple
-            code, message, tensions, residual, violation, iterations, margin = self._tda.solve_tuple(
-                _METHOD_INDEX[method], pose, wrench, settings)
+            tensions = np.empty(self.robot.n_cables)
+            code, message, residual, violation, iterations, margin = self._tda.solve_tuple(
+                _METHOD_INDEX[method], pose, wrench, settings, tensions)
             status = _STATUSES[code]
             if status == "invalid_input":
                 raise self._refused(method, message, None if checked else (pose, wrench))
-            return _solution(dict(method=method, status=status, tensions=tensions, residual=residual,
-                                  bound_violation=violation, iterations=iterations, message=message),
-                             **({"margin": margin} if method == "optimally_safe" else {}))
+            fields = {"method": method, "status": status, "tensions": tensions, "residual": residual,
+                      "bound_violation": violation, "iterations": iterations, "message": message}
+            if method == "optimally_safe":
+                fields["margin"] = margin
+            return _solution(fields)
         d = self._tda.solve(method, pose, wrench, settings)
         if d["status"] == "invalid_input":
             raise self._refused(method, d["message"], None if checked else (pose, wrench))
