@@ -105,27 +105,6 @@ nb::dict feasible_set(const Robot& robot, const VecX& pose, const VecX& w_e) {
   return out;
 }
 
-void store_sotda(const SotdaResult& s, nb::dict& out) {
-  out["tensions_so"] = VecX(s.tensions_so);
-  out["tensions_is"] = VecX(s.tensions_is);
-  out["tensions_bary"] = VecX(s.tensions_bary);
-  out["lam_so"] = VecX(s.lam_so);
-  out["lam_is"] = VecX(s.lam_is);
-  out["lam_bary"] = VecX(s.lam_bary);
-  out["dX_so"] = VecX(s.dX_so);
-  out["dX_is"] = VecX(s.dX_is);
-  out["dX_bary"] = VecX(s.dX_bary);
-  out["dpd_so"] = s.dpd_so;
-  out["dpd_is"] = s.dpd_is;
-  out["dpd_bary"] = s.dpd_bary;
-  out["candidate_lam"] = RowMatX(s.candidate_lam.leftCols(s.count).transpose());
-  out["candidate_tensions"] = RowMatX(s.candidate_tensions.leftCols(s.count).transpose());
-  out["candidate_dpd"] = VecX(s.candidate_dpd.head(s.count));
-  out["chosen"] = s.chosen;
-  out["fallback_used"] = s.fallback_used;
-  out["direction"] = Vec3(s.direction);
-}
-
 struct PyTda {
   PyTda(const Robot& robot, int capacity) : robot(robot), tda(robot, capacity), result(robot.n_cables()) {}
   const Robot& robot;
@@ -219,27 +198,9 @@ void bind_tda(nb::module_& m) {
 
   nb::class_<PyTda>(m, "TensionDistribution")
       .def(nb::init<const Robot&, int>(), nb::arg("robot"), nb::arg("sotda_capacity"), nb::keep_alive<1, 2>())
-      .def("solve",
-           [](PyTda& self, const std::string& method, const VecX& pose, const VecX& w_e, const TdaSettings& s) {
-             const TdaMethod tm = method_from(method);
-             check_size(pose, self.robot.dof(), "pose");
-             check_size(w_e, self.robot.dof(), "wrench");
-             TdaResult res(self.robot.n_cables());
-             self.tda.solve(tm, VecN(pose), VecN(w_e), s, res);
-             nb::dict out;
-             out["status"] = std::string(to_string(res.status));
-             out["message"] = std::string(res.message);
-             out["tensions"] = VecX(res.tensions);
-             out["iterations"] = res.iterations;
-             out["residual"] = res.residual;
-             out["bound_violation"] = res.bound_violation;
-             if (tm == TdaMethod::Sotda) store_sotda(self.tda.sotda(), out);
-             if (tm == TdaMethod::OptimallySafe) out["margin"] = self.tda.optimally_safe_solver().margin();
-             return out;
-           })
-      // The same solve, answered as a tuple (status code, message, tensions, residual, bound
-      // violation, iterations, margin or NaN) for a caller that needs no SOTDA details: no dict
-      // to build (TensionDistribution.solve's path for every method but SOTDA).
+      // One solve, answered as a tuple (status code, message, residual, bound violation,
+      // iterations, margin or NaN), the tensions written into an array: for a caller that needs no
+      // SOTDA details (TensionDistribution.solve's path for every method but SOTDA).
       // The tensions go into `tensions`, a new float64 array of m values the caller made (numpy
       // makes one faster than a conversion from Eigen does).
       .def("solve_tuple",
@@ -260,6 +221,49 @@ void bind_tda(nb::module_& m) {
                                    res.iterations, margin);
            },
            nb::arg("method"), nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"), nb::arg("tensions").noconvert())
+      // SOTDA answered without a dict: the fixed-size arrays written one after another into
+      // `fixed` (a float64 array of 4 m + 3 r + 3 n + 3 values the caller made: tensions, SO, IS and
+      // barycenter tensions, their points lam, their dX, the direction d), the rest as a tuple
+      // (status code, message, residual, bound violation, iterations, d^T dp at SO, IS and the
+      // barycenter, chosen, fallback_used, and the candidates as one (k, r + m + 1) array: lam,
+      // tensions, d^T dp).
+      .def("solve_sotda",
+           [](PyTda& self, const Eigen::Ref<const VecX>& pose, const Eigen::Ref<const VecX>& w_e, const TdaSettings& s,
+              nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu> fixed) {
+             const int n = self.robot.dof(), m = self.robot.n_cables(), r = m - n;
+             if (pose.size() != n || w_e.size() != n)
+               raise_value("pose and wrench: expected " + std::to_string(n) + " values each");
+             if (fixed.shape(0) != static_cast<size_t>(4 * m + 3 * r + 3 * n + 3))
+               raise_value("fixed: expected an array of 4 m + 3 r + 3 n + 3 values");
+             TdaResult& res = self.result;
+             self.tda.solve(TdaMethod::Sotda, VecN(pose), VecN(w_e), s, res);
+             const SotdaResult& so = self.tda.sotda();
+             double* o = fixed.data();
+             auto put = [&o](const auto& v, int size) {  // NaN where the solver left a vector unsized
+               for (int i = 0; i < size; ++i) *o++ = i < v.size() ? v(i) : std::nan("");
+             };
+             put(res.tensions, m);
+             put(so.tensions_so, m);
+             put(so.tensions_is, m);
+             put(so.tensions_bary, m);
+             put(so.lam_so, r);
+             put(so.lam_is, r);
+             put(so.lam_bary, r);
+             put(so.dX_so, n);
+             put(so.dX_is, n);
+             put(so.dX_bary, n);
+             put(so.direction, 3);
+             RowMatX candidates(so.count, r + m + 1);
+             for (int k = 0; k < so.count; ++k) {
+               candidates.row(k).head(r) = so.candidate_lam.col(k).transpose();
+               candidates.row(k).segment(r, m) = so.candidate_tensions.col(k).transpose();
+               candidates(k, r + m) = so.candidate_dpd(k);
+             }
+             return nb::make_tuple(static_cast<int>(res.status), res.message, res.residual, res.bound_violation,
+                                   res.iterations, so.dpd_so, so.dpd_is, so.dpd_bary, so.chosen, so.fallback_used,
+                                   std::move(candidates));
+           },
+           nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"), nb::arg("fixed").noconvert())
       // The time per call of `calls` solves in a C++ loop (s), the GIL released: what the call
       // costs without Python (cdpr bench's "cdpr-cpp" records).
       .def("time_solve",

@@ -151,21 +151,23 @@ class Robot:
         # to r = 4); a square robot (r = 0) has one tension set, the barycenter's.
         method = "optimally_safe" if self.redundancy >= 1 else "barycenter"
         # The core's solver directly: the model does not depend on the tension package above it.
-        sol = _core.TensionDistribution(self.core, 1).solve(method, self.home_pose, np.zeros(self.dof),
-                                                            _core.TdaSettings())
-        if sol["status"] == "invalid_input":  # numbers that overflow at the home pose (tension limits near 1e308)
-            e = f"{method}: {sol['message']}"
+        code, message, _, violation, _, _ = _core.TensionDistribution(self.core, 1).solve_tuple(
+            _core.METHODS.index(method), np.array(self.home_pose, dtype=float), np.zeros(self.dof), _core.TdaSettings(),
+            np.empty(self.n_cables))
+        status = _core.STATUSES[code]
+        if status == "invalid_input":  # numbers that overflow at the home pose (tension limits near 1e308)
+            e = f"{method}: {message}"
             limits = np.maximum(np.abs(self.t_min), np.abs(self.t_max))
             i = int(np.argmax(limits))
             field = f"cables[{i}].{'t_max' if abs(self.t_max[i]) >= abs(self.t_min[i]) else 't_min'}"
             raise RobotFileError(f"{where}: {field if limits[i] > 1e150 else 'the robot'}: its numbers overflow at "
                                  f"the home pose ({e})")
-        if sol["status"] == "singular":
-            warnings.warn(f"{where}: the home pose is singular ({sol['message'].removeprefix('singular: ')}); "
+        if status == "singular":
+            warnings.warn(f"{where}: the home pose is singular ({message.removeprefix('singular: ')}); "
                           "no tension distribution exists there", RobotWarning, stacklevel=4)
-        elif sol["status"] == "infeasible":
+        elif status == "infeasible":
             warnings.warn(f"{where}: no tensions within [t_min, t_max] hold the platform at its home pose under "
-                          f"gravity (the least-violating ones exceed a limit by {sol['bound_violation']:.3g} N)",
+                          f"gravity (the least-violating ones exceed a limit by {violation:.3g} N)",
                           RobotWarning, stacklevel=4)
 
     def __setattr__(self, key: str, value: Any) -> None:

@@ -320,16 +320,13 @@ class TensionDistribution:
         ValueError: sotda: invalid input: nu must be in [0, 1]
         """
         settings = self._settings(method, options)
-        probe = self._tda.solve(method, self.robot.home_pose, np.zeros(self.robot.dof), settings)
-        self._raise_invalid(method, probe)
-        return settings
-
-
-    def _raise_invalid(self, method: str, d: dict) -> None:
-        # The inputs are checked here before the core sees them, so an invalid_input from it is an
+        # The inputs are checked before the core sees them, so an invalid_input from it is an
         # option out of range (or a method this robot cannot use): an error, named by the core.
-        if d["status"] == "invalid_input":
-            raise ValueError(f"{method}: {d['message']}")
+        code, message, *_ = self._tda.solve_tuple(_METHOD_INDEX[method], np.array(self.robot.home_pose, dtype=float),
+                                                   np.zeros(self.robot.dof), settings, np.empty(self.robot.n_cables))
+        if _STATUSES[code] == "invalid_input":
+            raise ValueError(f"{method}: {message}")
+        return settings
 
     def solve(self, pose: ArrayLike, wrench: ArrayLike, method: str = "sotda", **options: Any) -> TdaSolution:
         """Cable tensions that hold the platform at ``pose`` under the external wrench ``wrench``.
@@ -395,21 +392,38 @@ class TensionDistribution:
             if method == "optimally_safe":
                 fields["margin"] = margin
             return _solution(fields)
-        d = self._tda.solve(method, pose, wrench, settings)
-        if d["status"] == "invalid_input":
-            raise self._refused(method, d["message"], None if checked else (pose, wrench))
-        common = dict(method=method, status=d["status"], tensions=d["tensions"], residual=d["residual"],
-                      bound_violation=d["bound_violation"], iterations=d["iterations"], message=d["message"])
-        if "tensions_so" not in d:
-            return _solution(common)
-        return TdaSolution(
-            **common, tensions_so=d["tensions_so"], tensions_is=d["tensions_is"], tensions_bary=d["tensions_bary"],
-            displacement=d["dX_is"], displacement_so=d["dX_so"], displacement_bary=d["dX_bary"],
-            directional_displacement=d["dpd_is"], directional_displacement_so=d["dpd_so"],
-            directional_displacement_bary=d["dpd_bary"], point_so=d["lam_so"], point_is=d["lam_is"],
-            point_bary=d["lam_bary"],
-            candidates=SotdaCandidates(d["candidate_lam"], d["candidate_tensions"], d["candidate_dpd"], d["chosen"]),
-            fallback_used=d["fallback_used"], direction=d["direction"])
+        m, n = self.robot.n_cables, self.robot.dof
+        fixed = np.empty(4 * m + 3 * (m - n) + 3 * n + 3)
+        code, message, residual, violation, iterations, dpd_so, dpd_is, dpd_bary, chosen, fallback, candidates = \
+            self._tda.solve_sotda(pose, wrench, settings, fixed)
+        status = _STATUSES[code]
+        if status == "invalid_input":
+            raise self._refused(method, message, None if checked else (pose, wrench))
+        t, t_so, t_is, t_bary, lam_so, lam_is, lam_bary, dx_so, dx_is, dx_bary, direction = [
+            fixed[part] for part in self._sotda_parts]
+        r = m - n
+        found = object.__new__(SotdaCandidates)  # as _solution does, without the frozen __init__
+        object.__setattr__(found, "__dict__", {"points": candidates[:, :r], "tensions": candidates[:, r:r + m],
+                                               "directional_displacements": candidates[:, r + m],
+                                               "chosen": chosen})
+        return _solution({
+            "method": method, "status": status, "tensions": t, "residual": residual, "bound_violation": violation,
+            "iterations": iterations, "message": message, "tensions_so": t_so, "tensions_is": t_is,
+            "tensions_bary": t_bary, "displacement": dx_is, "displacement_so": dx_so, "displacement_bary": dx_bary,
+            "directional_displacement": dpd_is, "directional_displacement_so": dpd_so,
+            "directional_displacement_bary": dpd_bary, "point_so": lam_so, "point_is": lam_is, "point_bary": lam_bary,
+            "candidates": found,
+            "fallback_used": fallback, "direction": direction})
+
+    @property
+    def _sotda_parts(self) -> list[slice]:
+        """The slices of solve_sotda's fixed array that are its eleven vectors."""
+        parts = self.__dict__.get("_sotda_slices")
+        if parts is None:
+            m, n = self.robot.n_cables, self.robot.dof
+            ends = np.cumsum([0, m, m, m, m, m - n, m - n, m - n, n, n, n, 3]).tolist()
+            parts = self.__dict__["_sotda_slices"] = [slice(a, b) for a, b in zip(ends[:-1], ends[1:])]
+        return parts
 
     def solve_path(self, poses: ArrayLike, wrenches: ArrayLike, method: str = "sotda", **options: Any) -> dict:
         """One method at every pose of a path (looped in C++).
