@@ -213,12 +213,13 @@ def test_mujoco_plant_with_an_offset_centre_of_mass_and_a_callable_wrench(locked
     assert np.array_equal(b.l0, np.broadcast_to(b.l0[0], b.l0.shape)) == locked
 
 
-def test_mujoco_loop_refuses_arrays_that_are_not_the_models():
+def _loop_arguments(robot):
+    """_core.simulate_mujoco's arguments for 3 ticks at home (barycenter), and the model and data
+    they point into (kept alive by the caller)."""
     from cdpr import _core
     from cdpr.sim.controller import simulation_settings
     from cdpr.sim.mujoco_plant import carriage_offset, library
 
-    robot = cdpr.load_robot("rowc")
     settings = simulation_settings(robot, method="barycenter", kp=None, kd=None, feedback="encoders",
                                    control_rate=1000.0, friction_compensation=False, nominal_wrench=np.zeros(6))
     settings.dt = DT
@@ -228,11 +229,19 @@ def test_mujoco_loop_refuses_arrays_that_are_not_the_models():
     X = np.tile(robot.home_pose, (3, 1))
     args = dict(robot=robot.core, pose_d=X, twist_d=np.zeros_like(X), twist_rate_d=np.zeros_like(X),
                 settings=settings, external=cdpr.ExternalWrench().resolve("3R3T"), library=library(mujoco),
-                model=model._address, data=data._address, qpos=data.qpos, qvel=data.qvel, xmat=data.xmat[1],
-                ten_length=data.ten_length, ten_velocity=data.ten_velocity, tendon_stiffness=model.tendon_stiffness,
-                tendon_damping=model.tendon_damping, xfrc_applied=data.xfrc_applied[1], ctrl=data.ctrl,
-                l0_ref=start["l0_ref"], tensions0=start["tensions"], winches_locked=False,
-                carriage_offset=carriage_offset(robot))
+                version=mujoco.mj_version(), model=model._address, data=data._address, qpos=data.qpos,
+                qvel=data.qvel, xmat=data.xmat[1], ten_length=data.ten_length, ten_velocity=data.ten_velocity,
+                tendon_stiffness=model.tendon_stiffness, tendon_damping=model.tendon_damping,
+                xfrc_applied=data.xfrc_applied[1], ctrl=data.ctrl, l0_ref=start["l0_ref"], tensions0=start["tensions"],
+                winches_locked=False, carriage_offset=carriage_offset(robot))
+    return args, model, data
+
+
+def test_mujoco_loop_refuses_arrays_that_are_not_the_models():
+    from cdpr import _core
+
+    robot = cdpr.load_robot("rowc")
+    args, model, data = _loop_arguments(robot)
     assert _core.simulate_mujoco(**args)["status"] == "ok"
     with pytest.raises(ValueError, match="8 cables"):
         _core.simulate_mujoco(**{**args, "ten_length": data.ten_length[:7]})
@@ -240,8 +249,36 @@ def test_mujoco_loop_refuses_arrays_that_are_not_the_models():
         _core.simulate_mujoco(**{**args, "tendon_stiffness": model.tendon_stiffness.astype(np.float32)})
     with pytest.raises(ValueError, match="cannot load MuJoCo's library"):
         _core.simulate_mujoco(**{**args, "library": "/nonexistent/libmujoco.so"})
+    with pytest.raises(ValueError, match="not the mujoco package's"):
+        _core.simulate_mujoco(**{**args, "version": mujoco.mj_version() + 1})
     bad = _core.simulate_mujoco(**{**args, "tensions0": np.full(8, np.nan)})
     assert bad["status"] == "invalid_input" and "tensions0" in bad["message"]
+
+
+def test_an_error_inside_mujoco_ends_the_run_not_the_process():
+    # MuJoCo's default error handler exits the process; the loop catches an error (here a
+    # control callback of the mujoco package that raises, which MuJoCo turns into mju_error) and
+    # the callback's exception reaches the caller, after which MuJoCo and the loop work as before.
+    from cdpr import _core
+
+    robot = cdpr.load_robot("rowc")
+    args, model, data = _loop_arguments(robot)
+    calls = []
+
+    def failing_control(m, d):
+        calls.append(d.time)
+        raise RuntimeError("planted control failure")
+
+    mujoco.set_mjcb_control(failing_control)
+    try:
+        with pytest.raises(RuntimeError, match="planted control failure"):
+            _core.simulate_mujoco(**args)
+    finally:
+        mujoco.set_mjcb_control(None)
+    assert len(calls) == 1  # the run stopped at the first error
+    assert _core.simulate_mujoco(**args)["status"] == "ok"
+    path = trajectory.hold(robot.home_pose, 0.05)
+    assert cdpr.simulate(robot, path, method="barycenter", plant="mujoco").time.shape == (50,)
 
 
 def test_mujoco_plant_needs_a_spatial_robot():

@@ -423,6 +423,25 @@ TEST_CASE("polytope: walking the edges finds what every combination finds (rando
   }
   CHECK(symmetric >= 15);
   CHECK(degenerate >= 4);  // the degenerate vertices were met (and walked through)
+  // Two sets the walk must leave to the combinations (found by a review): a cable whose row of N
+  // is round-off (1e-14: its tension sits at its bound whatever lam, the enumeration's pivot rule
+  // drops it), and two bounds within 1e-6 of parallel to an edge, cutting it 1e-2 apart (both ends
+  // share their active bounds within the tolerance).
+  auto qr_case = [](const MatX& A, const VecX& lo, const VecX& hi) {
+    const int m = static_cast<int>(A.rows()), r = static_cast<int>(A.cols());
+    Eigen::HouseholderQR<MatX> qr(A);
+    return PCase{VecX::Zero(m), lo, hi, MatX(qr.householderQ() * MatX::Identity(m, r)), MatX::Identity(r, r)};
+  };
+  int unused = 0, unused_degenerate = 0;
+  MatX tiny(4, 3);
+  tiny << 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 1e-14, -2e-14;
+  pt_same_as_every_combination(qr_case(tiny, VecX::Zero(4), VecX::Ones(4)), unused, unused_degenerate);
+  const double eps = 1e-6, gap = 1e-2;
+  MatX parallel(5, 3);
+  parallel << 1, 0, 0, 0, 1, 0, 0, 0, 1, -eps, 1, 1, eps, 1, 1;
+  VecX lo(5), hi = VecX::Constant(5, 10.0);
+  lo << 0, 0, 0, -eps * (5 + gap / 2), eps * (5 - gap / 2);
+  pt_same_as_every_combination(qr_case(parallel, lo, hi), unused, unused_degenerate);
 }
 
 TEST_CASE("polytope: cube with a zero row, a plane through a corner, equal limits, infeasible") {

@@ -7,7 +7,10 @@
 #include "arrays.hpp"
 #include <dlfcn.h>
 
+#include <csetjmp>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 
 #include "cdpr/sim/mujoco_loop.hpp"
 #include "cdpr/sim/simulation.hpp"
@@ -106,16 +109,60 @@ nb::dict run_simulation(const Robot& robot, const In2& pose_d, const In2& twist_
   return log_dict(st, log, sim.plant().max_motor_tension());
 }
 
-// MuJoCo's mj_step and mj_forward from the library the mujoco package loaded (found by its path;
-// loaded here if it was not). Raises if the library or a function cannot be found.
-std::pair<MujocoPlant::Function, MujocoPlant::Function> mujoco_functions(const std::string& library) {
+// MuJoCo's C API, from the library the mujoco package loaded (found by its path; loaded here if
+// it was not), its errors caught: MuJoCo's mju_error calls mju_user_error, which (set for the run)
+// jumps back to the guarded call, so that an error ends the run with a message instead of
+// MuJoCo's default, which exits the process. Only MuJoCo's C frames lie between the setjmp and
+// the longjmp.
+using RawFunction = void (*)(const void*, void*);
+struct MujocoApi {
+  RawFunction step = nullptr, forward = nullptr;
+  void (**user_error)(const char*) = nullptr;  // MuJoCo's global error handler
+  int (*version)() = nullptr;
+};
+MujocoApi g_mujoco;  // one MuJoCo library per process
+thread_local std::jmp_buf* t_jump = nullptr;
+thread_local char t_error[512] = "";
+
+void on_mujoco_error(const char* message) {
+  std::snprintf(t_error, sizeof t_error, "not converged: MuJoCo reported an error: %s", message);
+  if (t_jump) std::longjmp(*t_jump, 1);
+  std::fprintf(stderr, "MuJoCo error outside a cdpr run: %s\n", message);  // never expected: the handler is
+  std::abort();                                                             // only set during a run
+}
+
+int guarded(RawFunction call, const void* model, void* data) {
+  std::jmp_buf here;
+  t_jump = &here;
+  if (setjmp(here) != 0) {
+    t_jump = nullptr;
+    return 1;
+  }
+  call(model, data);
+  t_jump = nullptr;
+  return 0;
+}
+int guarded_step(const void* model, void* data) { return guarded(g_mujoco.step, model, data); }
+int guarded_forward(const void* model, void* data) { return guarded(g_mujoco.forward, model, data); }
+const char* mujoco_error() { return t_error; }
+
+// The library's functions, checked against the version the mujoco package reports. Raises if the
+// library or a function cannot be found, or if the versions differ.
+void load_mujoco(const std::string& library, int version) {
   void* handle = dlopen(library.c_str(), RTLD_NOW | RTLD_NOLOAD);
   if (!handle) handle = dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);  // kept loaded: never closed
   if (!handle) raise_value("plant='mujoco': cannot load MuJoCo's library " + library + ": " + dlerror());
-  auto step = reinterpret_cast<MujocoPlant::Function>(dlsym(handle, "mj_step"));
-  auto forward = reinterpret_cast<MujocoPlant::Function>(dlsym(handle, "mj_forward"));
-  if (!step || !forward) raise_value("plant='mujoco': " + library + " has no mj_step or mj_forward");
-  return {step, forward};
+  MujocoApi api;
+  api.step = reinterpret_cast<RawFunction>(dlsym(handle, "mj_step"));
+  api.forward = reinterpret_cast<RawFunction>(dlsym(handle, "mj_forward"));
+  api.user_error = reinterpret_cast<void (**)(const char*)>(dlsym(handle, "mju_user_error"));
+  api.version = reinterpret_cast<int (*)()>(dlsym(handle, "mj_version"));
+  if (!api.step || !api.forward || !api.user_error || !api.version)
+    raise_value("plant='mujoco': " + library + " lacks mj_step, mj_forward, mju_user_error or mj_version");
+  if (api.version() != version)
+    raise_value("plant='mujoco': " + library + " is MuJoCo " + std::to_string(api.version()) +
+                ", not the mujoco package's " + std::to_string(version));
+  g_mujoco = api;
 }
 
 using Out1 = nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
@@ -124,7 +171,7 @@ using Out1 = nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 // arrays as numpy views into them (mujoco_plant.py passes both; they outlive the call): never
 // converted, since a copy would not be the model's memory.
 nb::dict run_mujoco(const Robot& robot, const In2& pose_d, const In2& twist_d, const In2& twist_rate_d,
-                    const SimulationSettings& s, const ExternalWrench& ext, const std::string& library,
+                    const SimulationSettings& s, const ExternalWrench& ext, const std::string& library, int version,
                     std::uintptr_t model, std::uintptr_t data, const In1& qpos, const In1& qvel, const In1& xmat,
                     const In1& ten_length, const In1& ten_velocity, Out1 tendon_stiffness, Out1 tendon_damping,
                     Out1 xfrc_applied, Out1 ctrl, const VecX& l0_ref, const VecX& tensions0, bool winches_locked,
@@ -134,10 +181,11 @@ nb::dict run_mujoco(const Robot& robot, const In2& pose_d, const In2& twist_d, c
       ten_velocity.shape(0) != m || tendon_stiffness.shape(0) != m || tendon_damping.shape(0) != m ||
       xfrc_applied.shape(0) != 6 || ctrl.shape(0) != nw)
     raise_value("plant='mujoco': the model's arrays do not match the robot's " + std::to_string(m) + " cables");
-  const auto [step, forward] = mujoco_functions(library);
+  load_mujoco(library, version);
   MujocoPlant mj;
-  mj.step = step;
-  mj.forward = forward;
+  mj.step = guarded_step;
+  mj.forward = guarded_forward;
+  mj.error = mujoco_error;
   mj.model = reinterpret_cast<const void*>(model);
   mj.data = reinterpret_cast<void*>(data);
   mj.qpos = qpos.data();
@@ -155,9 +203,15 @@ nb::dict run_mujoco(const Robot& robot, const In2& pose_d, const In2& twist_d, c
   Status st;
   {
     nb::gil_scoped_release release;  // the loop runs without the GIL (its callbacks take it back)
+    void (*previous)(const char*) = *g_mujoco.user_error;
+    *g_mujoco.user_error = on_mujoco_error;
     st = run_mujoco_loop(robot, s, mj, l0_ref, tensions0, columns(pose_d), columns(twist_d), columns(twist_rate_d),
                          ext, log);
+    *g_mujoco.user_error = previous;
   }
+  // A Python callback of MuJoCo's (mujoco.set_mjcb_control, ...) that raised left its exception
+  // set: raised here, as the mujoco package would.
+  if (PyErr_Occurred()) throw nb::python_error();
   return log_dict(st, log, max_tension(robot.winch()));
 }
 
@@ -375,7 +429,8 @@ void bind_sim(nb::module_& m) {
   m.def("simulate", &run_simulation, nb::arg("robot"), nb::arg("pose_d"), nb::arg("twist_d"), nb::arg("twist_rate_d"),
         nb::arg("settings"), nb::arg("external"));
   m.def("simulate_mujoco", &run_mujoco, nb::arg("robot"), nb::arg("pose_d"), nb::arg("twist_d"),
-        nb::arg("twist_rate_d"), nb::arg("settings"), nb::arg("external"), nb::arg("library"), nb::arg("model"),
+        nb::arg("twist_rate_d"), nb::arg("settings"), nb::arg("external"), nb::arg("library"), nb::arg("version"),
+        nb::arg("model"),
         nb::arg("data"), nb::arg("qpos").noconvert(), nb::arg("qvel").noconvert(), nb::arg("xmat").noconvert(), nb::arg("ten_length").noconvert(),
         nb::arg("ten_velocity").noconvert(), nb::arg("tendon_stiffness").noconvert(), nb::arg("tendon_damping").noconvert(), nb::arg("xfrc_applied").noconvert(),
         nb::arg("ctrl").noconvert(), nb::arg("l0_ref"), nb::arg("tensions0"), nb::arg("winches_locked"),

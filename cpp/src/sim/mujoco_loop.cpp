@@ -16,7 +16,7 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
     return Status::InvalidInput;
   };
   if (robot.pattern() != MotionPattern::Spatial3R3T) return invalid("invalid input: the MuJoCo plant needs a 3R3T robot");
-  if (!mj.step || !mj.forward || !mj.model || !mj.data || !mj.qpos || !mj.qvel || !mj.xmat || !mj.ten_length ||
+  if (!mj.step || !mj.forward || !mj.error || !mj.model || !mj.data || !mj.qpos || !mj.qvel || !mj.xmat || !mj.ten_length ||
       !mj.ten_velocity || !mj.tendon_stiffness || !mj.tendon_damping || !mj.xfrc_applied ||
       (!mj.winches_locked && !mj.ctrl))
     return invalid("invalid input: the MuJoCo plant is missing a function or an array");
@@ -43,7 +43,10 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
     const double time = k * T;
     // mj_step leaves the derived quantities (xmat, tendon lengths and velocities) at its last
     // stage: recompute them at the state it reached.
-    mj.forward(mj.model, mj.data);
+    if (mj.forward(mj.model, mj.data) != 0) {
+      log.message = mj.error();
+      return Status::NotConverged;
+    }
     for (int i = 0; i < m; ++i) {
       const double s_i = nw ? mj.qpos[i] : 0.0;
       in.l0(i) = l0_ref(i) - s_i;
@@ -103,7 +106,11 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
     if (com_offset) we.tail<3>() -= (R * robot.com()).cross(we.head<3>());  // moment about the centre of mass
     Eigen::Map<Vec6>(mj.xfrc_applied) = we;
     for (int i = 0; i < nw; ++i) mj.ctrl[i] = G * applied(i) / r;  // the motor force on the carriage
-    for (int step = 0; step < steps; ++step) mj.step(mj.model, mj.data);
+    for (int step = 0; step < steps; ++step)
+      if (mj.step(mj.model, mj.data) != 0) {
+        log.message = mj.error();
+        return Status::NotConverged;
+      }
     for (int i = 0; i < nw + 7; ++i)
       if (!std::isfinite(mj.qpos[i])) {
         log.message = "not converged: MuJoCo's state stopped being finite";

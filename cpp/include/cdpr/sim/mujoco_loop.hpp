@@ -21,8 +21,11 @@
 namespace cdpr {
 
 struct MujocoPlant {
-  using Function = void (*)(const void* model, void* data);  // mj_step, mj_forward
+  // mj_step and mj_forward, guarded by the caller: 0 when MuJoCo reported no error, else nonzero
+  // with `error` saying what MuJoCo said (the run then stops, NotConverged).
+  using Function = int (*)(const void* model, void* data);
   Function step = nullptr, forward = nullptr;
+  const char* (*error)() = nullptr;
   const void* model = nullptr;  // mjModel*
   void* data = nullptr;         // mjData*
   // Views into the model and data: qpos (nq), qvel (nv), the platform body's rows of xmat (9) and
@@ -45,7 +48,8 @@ struct MujocoPlant {
 // unstrained lengths with every carriage at s = 0 and `tensions0` the command the start state
 // holds (start_at_rest gives both; the caller built MuJoCo's model from them).
 // InvalidInput for sizes, non-finite numbers, dt or rate out of range or a plant with a missing
-// pointer; NotConverged if MuJoCo's state stops being finite. log.message says why.
+// pointer; NotConverged if MuJoCo's state stops being finite or MuJoCo reports an error.
+// log.message says why.
 Status run_mujoco_loop(const Robot& robot, const SimulationSettings& settings, const MujocoPlant& plant,
                        const VecX& l0_ref, const VecX& tensions0, const Simulation::Columns& pose_d,
                        const Simulation::Columns& twist_d, const Simulation::Columns& twist_rate_d,

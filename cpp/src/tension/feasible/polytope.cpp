@@ -252,6 +252,7 @@ PolytopeSolver::PolytopeSolver(int m, int r)
   int slots = 64;
   while (slots < 2 * capacity_ && slots < (1 << 16)) slots *= 2;
   seen_key_.assign(slots, 0);
+  seen_index_.assign(slots, 0);
   walk_active_.assign(capacity_, 0);
   seen_stamp_.assign(slots, 0);
 }
@@ -333,16 +334,33 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
     std::fill(seen_stamp_.begin(), seen_stamp_.end(), 0u);
     stamp_ = 1;
   }
-  auto insert = [&](std::uint64_t key) {  // false when key was there already
+  // The vertex already stored under key, or -1 after storing `index` under it.
+  auto insert = [&](std::uint64_t key, int index) {
     for (auto h = static_cast<std::uint32_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & (slots - 1);;
          h = (h + 1) & (slots - 1)) {
       if (seen_stamp_[h] != stamp_) {
         seen_stamp_[h] = stamp_;
         seen_key_[h] = key;
-        return true;
+        seen_index_[h] = index;
+        return -1;
       }
-      if (seen_key_[h] == key) return false;
+      if (seen_key_[h] == key) return seen_index_[h];
     }
+  };
+  // A row of N below the enumeration's pivot threshold (1e-9 of the largest row): a bound of that
+  // cable hardly moves with lam, and the walk leaves such sets to the combinations.
+  double row_max2 = 0.0;
+  for (int i = 0; i < m; ++i) {
+    double row2 = 0.0;
+    for (int a = 0; a < r; ++a) row2 += N(i, a) * N(i, a);
+    row_max2 = std::max(row_max2, row2);
+  }
+  // Whether the rows of N of r cables are independent by the enumeration's rule.
+  auto independent_rows = [&](const int* cables) {
+    double A[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], Ainv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
+    for (int k = 0; k < r; ++k)
+      for (int a = 0; a < r; ++a) A[k][a] = N(cables[k], a);
+    return invert_full_pivot(r, A, 1e-9, Ainv);
   };
   double* t = g_.data();          // m: t_i - t0_i = N_i lam at the vertex being left
   double* t_next = t + m;          // m: the same at a neighbour
@@ -370,7 +388,7 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
   double lam[kMaxPolytopeRedundancy];
   for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, 0);
   if ((walk_active_[0] = active_bounds(lam, t)) == 0) return -1;
-  insert(walk_active_[0]);
+  insert(walk_active_[0], 0);
   int* arrived = order_.data();  // the bound each vertex was reached by (-1: the first vertex)
   arrived[0] = -1;
   int count = 1;
@@ -384,9 +402,15 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
     for (std::uint64_t set = walk_active_[v]; set; set &= set - 1) {
       if (ns == r + 4) return -1;
       code[ns] = __builtin_ctzll(set);
-      for (int a = 0; a < r; ++a) normal[ns][a] = (code[ns] & 1 ? 1.0 : -1.0) * N(code[ns] >> 1, a);
+      double row2 = 0.0;
+      for (int a = 0; a < r; ++a) {
+        normal[ns][a] = (code[ns] & 1 ? 1.0 : -1.0) * N(code[ns] >> 1, a);
+        row2 += normal[ns][a] * normal[ns][a];
+      }
+      if (!(row2 > 1e-18 * row_max2)) return -1;  // a near-zero row (see row_max2)
       ++ns;
     }
+    if (ns < r) return -1;  // fewer than r active bounds: not a vertex (a zero tolerance's round-off)
     // Each edge keeps r - 1 of the active bounds (a subset of rank r - 1) and every other active
     // bound; at a degenerate vertex several subsets give one edge, walked once (edges_seen).
     std::uint32_t edges_seen[64];
@@ -448,7 +472,12 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
         for (int i = 0; i < m; ++i) t_next[i] = t[i] + step * rates[i];
         const std::uint64_t set = bounds_at(t_next);
         if (set == 0) return -1;  // round-off left the set, or a flat set
-        if (insert(set)) {
+        const int seen = insert(set, count);
+        if (seen >= 0) {  // the same active bounds: the same vertex, or bounds so close to parallel
+          double d2 = 0.0;  // that two vertices share them (then left to the combinations)
+          for (int a = 0; a < r; ++a) d2 += (out.vertices(a, seen) - next[a]) * (out.vertices(a, seen) - next[a]);
+          if (d2 > tol_ * tol_) return -1;
+        } else {
           if (count >= capacity_ || 2 * static_cast<std::uint32_t>(count) >= slots) return -1;
           for (int a = 0; a < r; ++a) out.vertices(a, count) = next[a];
           arrived[count] = entering;
@@ -496,7 +525,9 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
       out.bounds(k, v) = c & 1;
       ++k;
     }
-    if (k < r) return -1;  // not a vertex: fewer than r independent bounds
+    int chosen[kMaxPolytopeRedundancy];
+    for (int a = 0; a < k; ++a) chosen[a] = out.cables(a, v);
+    if (k < r || !independent_rows(chosen)) return -1;  // not a vertex by the enumeration's rule
     degenerate_(v) = simple ? 0 : 1;
   }
   // The enumeration's order (cable combinations in lexicographic order, then bound patterns in

@@ -139,7 +139,8 @@ class PolytopeSolver {
   // its active bounds). Degenerate vertices (more than r active bounds) are walked through.
   // Returns the number of vertices, in the enumeration's order; 0 when the set is empty; -1 for
   // what it leaves to enumerate: r < 3, a flat set (a cable at both bounds), more than 32
-  // cables, more than r + 4 bounds at one vertex.
+  // cables, more than r + 4 bounds at one vertex, a row of N below 1e-9 of the largest, two
+  // vertices with the same active bounds (bounds within the tolerance of parallel to an edge).
   int walk(const MatX& N, FeasiblePolytope& out);
   // Fills out's tensions (clamped), dimension, volume, centroid and centroid_tensions (clamped
   // when clamp) from its count vertices, those of the set relaxed by relax.
@@ -181,6 +182,7 @@ class PolytopeSolver {
   std::vector<std::uint64_t> rank_;    // capacity: walk's sort keys
   std::vector<std::uint64_t> seen_key_, walk_active_;  // walk's hash set, and each vertex's active bounds
   std::vector<std::uint32_t> seen_stamp_;              // the call that filled each slot of the hash set
+  std::vector<int> seen_index_;                        // the vertex each slot holds
   std::uint32_t stamp_ = 0;
   bool simple_ = false;       // finish(): the set is simple and full-dimensional (facet_basis applies)
   const MatX* N_ = nullptr;   // finish(): the N of the call, for facet_basis
