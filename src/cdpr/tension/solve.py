@@ -202,6 +202,8 @@ class TensionDistribution:
     def __init__(self, robot: Robot, *, sotda_capacity: int = 2601):
         self.robot = robot
         self._tda = _core.TensionDistribution(robot.core, int(sotda_capacity))
+        self._n, self._m = robot.dof, robot.n_cables  # read on every solve
+        self._plain_settings: dict[str, Any] = {}      # settings without options, per method
 
     def _settings(self, method: str, options: dict[str, Any]) -> Any:
         """The C++ settings of ``method`` with ``options`` set (names and shapes checked here,
@@ -261,10 +263,9 @@ class TensionDistribution:
         """_settings for solve(), kept for options of plain values (the same call in a loop
         builds them once); the core only reads them."""
         if not options:
-            plain = self.__dict__.setdefault("_plain_settings", {})
-            settings = plain.get(method)
+            settings = self._plain_settings.get(method)
             if settings is None:
-                settings = plain[method] = self._settings(method, {})
+                settings = self._plain_settings[method] = self._settings(method, {})
             return settings
         try:
             key = (method, *sorted(options.items()))
@@ -373,15 +374,15 @@ class TensionDistribution:
         >>> bool(sol.directional_displacement_so <= sol.directional_displacement)
         True
         """
-        settings = self._cached_settings(method, options)
-        n = self.robot.dof
+        settings = (self._plain_settings.get(method) if not options else None) or self._cached_settings(method, options)
+        n = self._n
         checked = not (_plain(pose, n) and _plain(wrench, n))
         if checked:  # float arrays of the right size go to the core as they are: it checks that
             pose = vector(pose, "pose", n)  # they are finite, and if it refuses them, the checks
             wrench = pattern_wrench(self.robot.motion_pattern, wrench)  # below say why, as always
 
         if method != "sotda":  # no SOTDA details: the core answers with a tuple
-            tensions = np.empty(self.robot.n_cables)
+            tensions = np.empty(self._m)
             code, message, residual, violation, iterations, margin = self._tda.solve_tuple(
                 _METHOD_INDEX[method], pose, wrench, settings, tensions)
             status = _STATUSES[code]
@@ -392,7 +393,7 @@ class TensionDistribution:
             if method == "optimally_safe":
                 fields["margin"] = margin
             return _solution(fields)
-        m, n = self.robot.n_cables, self.robot.dof
+        m = self._m
         fixed = np.empty(4 * m + 3 * (m - n) + 3 * n + 3)
         code, message, residual, violation, iterations, dpd_so, dpd_is, dpd_bary, chosen, fallback, candidates = \
             self._tda.solve_sotda(pose, wrench, settings, fixed)
