@@ -181,10 +181,16 @@ if(CDPR_BUILD_TESTS)
 endif()
 
 if(CDPR_BUILD_BENCHMARKS)
-  # Each measured call's heap allocations are counted (tests/alloc_counter.cpp interposes malloc).
-  add_executable(cdpr_bench bench/bench_core.cpp tests/alloc_counter.cpp)
+  # Each measured call's heap allocations are counted (tests/alloc_counter.cpp interposes malloc;
+  # under the sanitizers, their allocation hook counts instead).
+  if(CDPR_SANITIZE)
+    set(CDPR_BENCH_COUNTER tests/alloc_counter_sanitizer.cpp)
+  else()
+    set(CDPR_BENCH_COUNTER tests/alloc_counter.cpp)
+  endif()
+  add_executable(cdpr_bench bench/bench_core.cpp ${CDPR_BENCH_COUNTER})
   target_link_libraries(cdpr_bench PRIVATE cdpr::core)
-  add_executable(cdpr_bench_sim bench/bench_sim.cpp tests/alloc_counter.cpp)
+  add_executable(cdpr_bench_sim bench/bench_sim.cpp ${CDPR_BENCH_COUNTER})
   target_link_libraries(cdpr_bench_sim PRIVATE cdpr::core)
 endif()
 
