@@ -72,14 +72,15 @@ def random_spatial_robot(m: int, seed: int = 7) -> Robot:
 
 def cases(quick: bool = False) -> list[Case]:
     """ROWC at X0 (50 N along y), CoGiRo and IPAnema at home (gravity only), and random spatial
-    robots with 7, 8, 10, 12 and 16 cables (gravity only; 7, 8 and 16 with ``quick``)."""
+    robots with 7, 8, 9, 10, 12 and 16 cables (gravity only; 7, 8 and 16 with ``quick``): r = 1 to
+    10, with r = 3 and 4 at 9 and 10 cables for the polytope's barycenter."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RobotWarning)
         rowc, cogiro, ipanema = (load_robot(n) for n in ("rowc", "cogiro", "ipanema"))
     out = [Case("rowc X0, 50 N along y", rowc, rowc.home_pose, np.array([0, 50.0, 0, 0, 0, 0])),
            Case("cogiro home", cogiro, cogiro.home_pose, np.zeros(6)),
            Case("ipanema home", ipanema, ipanema.home_pose, np.zeros(6))]
-    for m in ((7, 8, 16) if quick else (7, 8, 10, 12, 16)):
+    for m in ((7, 8, 16) if quick else (7, 8, 9, 10, 12, 16)):
         robot = random_spatial_robot(m)
         out.append(Case(f"random, {m} cables", robot, robot.home_pose, np.zeros(6)))
     return out

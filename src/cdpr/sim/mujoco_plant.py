@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import glob
 import os
+import re
 from typing import Any, Callable
 
 import numpy as np
@@ -157,11 +158,21 @@ def set_cable_stiffness(model: Any, data: Any, robot: Robot, l0_ref: np.ndarray,
 
 
 def library(mujoco: Any) -> str:
-    """The path of the MuJoCo library the mujoco package loaded (its C API runs the loop)."""
-    folder = os.path.dirname(mujoco.__file__)
-    names = sorted(glob.glob(os.path.join(folder, "libmujoco.so*")) + glob.glob(os.path.join(folder, "libmujoco*.dylib")))
+    """The path of the MuJoCo library the mujoco package loaded (its C API runs the loop): the one
+    mapped into this process (Linux), else the one in the package's folders."""
+    try:
+        with open("/proc/self/maps") as maps:
+            loaded = sorted({line.split(None, 5)[5].strip() for line in maps
+                             if re.search(r"/libmujoco\.so[.0-9]*$", line.strip())})
+    except OSError:  # not Linux
+        loaded = []
+    if loaded:
+        return loaded[0]
+    folders = list(getattr(mujoco, "__path__", [os.path.dirname(mujoco.__file__)]))
+    names = sorted(name for folder in folders for name in glob.glob(os.path.join(folder, "libmujoco*"))
+                   if re.search(r"libmujoco(\.[0-9.]+)?\.(so|dylib)", name))
     if not names:
-        raise ImportError(f"plant='mujoco': no MuJoCo library (libmujoco) beside the mujoco package in {folder}")
+        raise ImportError(f"plant='mujoco': no MuJoCo library (libmujoco) loaded or in {folders}")
     return names[0]
 
 
