@@ -44,6 +44,39 @@ def test_sotda_direction_defaults_to_the_force_of_dwe(name):
     np.testing.assert_array_equal(cdpr.patterns.default_direction(robot.motion_pattern), lateral)
 
 
+@pytest.mark.parametrize("name", ROBOTS)
+def test_every_sotda_field_is_its_own_quantity(name):
+    # TensionDistribution.solve reads SOTDA's vectors out of one array the core fills: each field
+    # against an independent number (r = 2, 2, 1, 3 off ROWC): the points through t0 + N lam of
+    # cdpr.feasible_set, the barycenter point, dX = K(t)^-1 dw_e from Robot.stiffness, d^T dp.
+    robot = cdpr.load_robot(name)
+    w = np.zeros(robot.dof)
+    w[0], w[1] = 3.0, 4.0
+    sol = cdpr.TensionDistribution(robot).solve(robot.home_pose, w, "sotda", nu=0.5)
+    assert sol.status == "ok", sol.message
+    fs = cdpr.feasible_set(robot, robot.home_pose, w)
+    scale = float(np.max(robot.t_max))
+    np.testing.assert_array_equal(sol.tensions, sol.tensions_is)
+    for point, tensions in ((sol.point_so, sol.tensions_so), (sol.point_is, sol.tensions_is),
+                            (sol.point_bary, sol.tensions_bary)):
+        assert point.shape == (robot.redundancy,) and tensions.shape == (robot.n_cables,)
+        np.testing.assert_allclose(fs.t0 + fs.N @ point, tensions, atol=1e-9 * scale)
+    np.testing.assert_allclose(sol.point_bary, fs.barycenter, atol=1e-9 * scale)
+    np.testing.assert_allclose(sol.point_is, 0.5 * sol.point_so + 0.5 * sol.point_bary, atol=1e-9 * scale)
+    for dx, dpd, tensions in ((sol.displacement, sol.directional_displacement, sol.tensions_is),
+                              (sol.displacement_so, sol.directional_displacement_so, sol.tensions_so),
+                              (sol.displacement_bary, sol.directional_displacement_bary, sol.tensions_bary)):
+        expected = np.linalg.solve(robot.stiffness(robot.home_pose, tensions), w)
+        np.testing.assert_allclose(dx, expected, rtol=1e-9, atol=1e-12 * np.abs(expected).max())
+        assert dpd == pytest.approx(_dpd(robot, robot.home_pose, tensions, w, sol.direction), rel=1e-9)
+    c = sol.candidates
+    assert c.points.shape == (len(c.tensions), robot.redundancy) and c.tensions.shape[1] == robot.n_cables
+    np.testing.assert_allclose(c.tensions[c.chosen], sol.tensions_so, atol=1e-9 * scale)
+    np.testing.assert_allclose(c.points[c.chosen], sol.point_so, atol=1e-9 * scale)
+    assert c.directional_displacements[c.chosen] == pytest.approx(sol.directional_displacement_so, rel=1e-9)
+    assert sol.direction.shape == (3,) and np.linalg.norm(sol.direction) == pytest.approx(1.0)
+
+
 def test_point_mass_2t_robot():
     robot = point2t()
     sol = cdpr.solve(robot, robot.home_pose, [2.0, 0.0], "sotda", nu=1.0)

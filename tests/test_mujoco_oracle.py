@@ -213,6 +213,20 @@ def test_mujoco_plant_with_an_offset_centre_of_mass_and_a_callable_wrench(locked
     assert np.array_equal(b.l0, np.broadcast_to(b.l0[0], b.l0.shape)) == locked
 
 
+@pytest.mark.parametrize("name", ["spatial7", "spatial9"])
+def test_mujoco_plant_matches_the_builtin_one_on_7_and_9_cables(name):
+    # The C++ MuJoCo loop sized by the robot (r = 1 and 3): the built-in plant is the oracle, with
+    # the tolerance of the ROWC test above (per-tick stiffness refresh, smooth damper saturation).
+    robot = cdpr.load_robot(name)
+    path = trajectory.line(robot.home_pose, robot.home_pose + np.array([0.05, 0.02, 0.03, 0.0, 0.0, 0.02]), 0.5)
+    jet = cdpr.ExternalWrench.water_jet(5.0, axis=(0.0, 1.0, 0.2))
+    a = cdpr.simulate(robot, path, wrench=jet, method="sotda", nu=0.5)
+    b = cdpr.simulate(robot, path, wrench=jet, method="sotda", nu=0.5, plant="mujoco")
+    assert np.abs(a.pose - a.pose_desired).max() > 5e-3  # the path and the jet move the platform
+    assert np.abs(a.pose - b.pose).max() < 1e-5 and np.abs(a.tensions - b.tensions).max() < 0.1
+    assert a.events == b.events and b.tensions.shape == (500, robot.n_cables)
+
+
 def _loop_arguments(robot):
     """_core.simulate_mujoco's arguments for 3 ticks at home (barycenter), and the model and data
     they point into (kept alive by the caller)."""
