@@ -430,11 +430,11 @@ void bind_sim(nb::module_& m) {
         nb::arg("settings"), nb::arg("external"));
   m.def("simulate_mujoco", &run_mujoco, nb::arg("robot"), nb::arg("pose_d"), nb::arg("twist_d"),
         nb::arg("twist_rate_d"), nb::arg("settings"), nb::arg("external"), nb::arg("library"), nb::arg("version"),
-        nb::arg("model"),
-        nb::arg("data"), nb::arg("qpos").noconvert(), nb::arg("qvel").noconvert(), nb::arg("xmat").noconvert(), nb::arg("ten_length").noconvert(),
-        nb::arg("ten_velocity").noconvert(), nb::arg("tendon_stiffness").noconvert(), nb::arg("tendon_damping").noconvert(), nb::arg("xfrc_applied").noconvert(),
-        nb::arg("ctrl").noconvert(), nb::arg("l0_ref"), nb::arg("tensions0"), nb::arg("winches_locked"),
-        nb::arg("carriage_offset"));
+        nb::arg("model"), nb::arg("data"), nb::arg("qpos").noconvert(), nb::arg("qvel").noconvert(),
+        nb::arg("xmat").noconvert(), nb::arg("ten_length").noconvert(), nb::arg("ten_velocity").noconvert(),
+        nb::arg("tendon_stiffness").noconvert(), nb::arg("tendon_damping").noconvert(),
+        nb::arg("xfrc_applied").noconvert(), nb::arg("ctrl").noconvert(), nb::arg("l0_ref"), nb::arg("tensions0"),
+        nb::arg("winches_locked"), nb::arg("carriage_offset"));
   m.def(
       "settle",
       [](const Robot& robot, const VecX& pose, const VecX& tensions, const VecX& w_e, double duration, double dt,

@@ -105,6 +105,12 @@ nb::dict feasible_set(const Robot& robot, const VecX& pose, const VecX& w_e) {
   return out;
 }
 
+// solve_tuple's and solve_sotda's pose and wrench, read in place: n values each.
+void check_pose_and_wrench(const Robot& robot, const Eigen::Ref<const VecX>& pose, const Eigen::Ref<const VecX>& w_e) {
+  if (pose.size() != robot.dof() || w_e.size() != robot.dof())
+    raise_value("pose and wrench: expected " + std::to_string(robot.dof()) + " values each");
+}
+
 struct PyTda {
   PyTda(const Robot& robot, int capacity) : robot(robot), tda(robot, capacity), result(robot.n_cables()) {}
   const Robot& robot;
@@ -209,8 +215,7 @@ void bind_tda(nb::module_& m) {
              // method: its index in METHODS; Ref: numpy's memory, no copy
              if (method < 0 || method >= kTdaMethodCount) raise_value("method: index out of range");
              const TdaMethod tm = static_cast<TdaMethod>(method);
-             if (pose.size() != self.robot.dof() || w_e.size() != self.robot.dof())
-               raise_value("pose and wrench: expected " + std::to_string(self.robot.dof()) + " values each");
+             check_pose_and_wrench(self.robot, pose, w_e);
              if (tensions.shape(0) != static_cast<size_t>(self.robot.n_cables()))
                raise_value("tensions: expected an array of " + std::to_string(self.robot.n_cables()) + " values");
              TdaResult& res = self.result;
@@ -231,8 +236,7 @@ void bind_tda(nb::module_& m) {
            [](PyTda& self, const Eigen::Ref<const VecX>& pose, const Eigen::Ref<const VecX>& w_e, const TdaSettings& s,
               nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu> fixed) {
              const int n = self.robot.dof(), m = self.robot.n_cables(), r = m - n;
-             if (pose.size() != n || w_e.size() != n)
-               raise_value("pose and wrench: expected " + std::to_string(n) + " values each");
+             check_pose_and_wrench(self.robot, pose, w_e);
              if (fixed.shape(0) != static_cast<size_t>(4 * m + 3 * r + 3 * n + 3))
                raise_value("fixed: expected an array of 4 m + 3 r + 3 n + 3 values");
              TdaResult& res = self.result;

@@ -15,9 +15,10 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
     log.message = why;
     return Status::InvalidInput;
   };
-  if (robot.pattern() != MotionPattern::Spatial3R3T) return invalid("invalid input: the MuJoCo plant needs a 3R3T robot");
-  if (!mj.step || !mj.forward || !mj.error || !mj.model || !mj.data || !mj.qpos || !mj.qvel || !mj.xmat || !mj.ten_length ||
-      !mj.ten_velocity || !mj.tendon_stiffness || !mj.tendon_damping || !mj.xfrc_applied ||
+  if (robot.pattern() != MotionPattern::Spatial3R3T)
+    return invalid("invalid input: the MuJoCo plant needs a 3R3T robot");
+  if (!mj.step || !mj.forward || !mj.error || !mj.model || !mj.data || !mj.qpos || !mj.qvel || !mj.xmat ||
+      !mj.ten_length || !mj.ten_velocity || !mj.tendon_stiffness || !mj.tendon_damping || !mj.xfrc_applied ||
       (!mj.winches_locked && !mj.ctrl))
     return invalid("invalid input: the MuJoCo plant is missing a function or an array");
   if (const char* why = check_run(robot, s, pose_d, twist_d, twist_rate_d, log)) return invalid(why);
@@ -51,7 +52,7 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
       const double s_i = nw ? mj.qpos[i] : 0.0;
       in.l0(i) = l0_ref(i) - s_i;
       stiffness(i) = robot.ES()(i) / (in.l0(i) + robot.l_extra()(i));  // k_i = E S / (l0_i + l_extra,i)
-      damping(i) = 2.0 * s.plant.damping_ratio * std::sqrt(stiffness(i) * robot.mass());
+      damping(i) = 2.0 * s.plant.damping_ratio * std::sqrt(stiffness(i) * robot.mass());  // c_i = 2 zeta sqrt(k_i m)
       mj.tendon_stiffness[i] = stiffness(i);
       mj.tendon_damping[i] = damping(i);
       in.theta_dot(i) = nw ? mj.qvel[i] / r : 0.0;

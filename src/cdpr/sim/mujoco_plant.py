@@ -199,7 +199,8 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
         settings.progress = progress
     return _core.simulate_mujoco(
         robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist), np.ascontiguousarray(twist_rate), settings,
-        external, library(mujoco), mujoco.mj_version(), model._address, data._address, data.qpos, data.qvel, data.xmat[platform],
-        data.ten_length, data.ten_velocity, model.tendon_stiffness, model.tendon_damping, data.xfrc_applied[platform],
+        external, library(mujoco), mujoco.mj_version(), model._address, data._address, data.qpos, data.qvel,
+        data.xmat[platform], data.ten_length, data.ten_velocity, model.tendon_stiffness, model.tendon_damping,
+        data.xfrc_applied[platform],
         data.ctrl if not locked else np.zeros(0), start["l0_ref"], start["tensions"], bool(locked),
         0.0 if locked else carriage_offset(robot))

@@ -157,14 +157,14 @@ class TdaSolution:
     lam_bary = _deprecated("lam_bary", "point_bary")
 
 
-def _solution(fields: dict) -> TdaSolution:
-    """A TdaSolution built without the dataclass's __init__ (frozen: one object.__setattr__ per
-    field): the same object, a few microseconds sooner, for solve()'s common case. ``fields``
-    becomes its __dict__; the fields not given keep their defaults, which a dataclass holds as
-    class attributes."""
-    sol = object.__new__(TdaSolution)
-    object.__setattr__(sol, "__dict__", fields)
-    return sol
+def _frozen(cls: type, fields: dict) -> Any:
+    """An instance of the frozen dataclass ``cls`` built without its __init__ (one
+    object.__setattr__ per field): the same object, a few microseconds sooner, for solve().
+    ``fields`` becomes its __dict__; the fields not given keep their defaults, which a dataclass
+    holds as class attributes."""
+    obj = object.__new__(cls)
+    object.__setattr__(obj, "__dict__", fields)
+    return obj
 
 
 _STATUSES = tuple(_core.STATUSES)  # the core's status codes, in enum order
@@ -374,7 +374,7 @@ class TensionDistribution:
         >>> bool(sol.directional_displacement_so <= sol.directional_displacement)
         True
         """
-        settings = (self._plain_settings.get(method) if not options else None) or self._cached_settings(method, options)
+        settings = self._cached_settings(method, options)
         n = self._n
         checked = not (_plain(pose, n) and _plain(wrench, n))
         if checked:  # float arrays of the right size go to the core as they are: it checks that
@@ -392,22 +392,20 @@ class TensionDistribution:
                       "bound_violation": violation, "iterations": iterations, "message": message}
             if method == "optimally_safe":
                 fields["margin"] = margin
-            return _solution(fields)
-        m = self._m
-        fixed = np.empty(4 * m + 3 * (m - n) + 3 * n + 3)
+            return _frozen(TdaSolution, fields)
+        m, parts = self._m, self._sotda_parts
+        fixed = np.empty(parts[-1].stop)
         code, message, residual, violation, iterations, dpd_so, dpd_is, dpd_bary, chosen, fallback, candidates = \
             self._tda.solve_sotda(pose, wrench, settings, fixed)
         status = _STATUSES[code]
         if status == "invalid_input":
             raise self._refused(method, message, None if checked else (pose, wrench))
         t, t_so, t_is, t_bary, lam_so, lam_is, lam_bary, dx_so, dx_is, dx_bary, direction = [
-            fixed[part] for part in self._sotda_parts]
+            fixed[part] for part in parts]
         r = m - n
-        found = object.__new__(SotdaCandidates)  # as _solution does, without the frozen __init__
-        object.__setattr__(found, "__dict__", {"points": candidates[:, :r], "tensions": candidates[:, r:r + m],
-                                               "directional_displacements": candidates[:, r + m],
-                                               "chosen": chosen})
-        return _solution({
+        found = _frozen(SotdaCandidates, {"points": candidates[:, :r], "tensions": candidates[:, r:r + m],
+                                          "directional_displacements": candidates[:, r + m], "chosen": chosen})
+        return _frozen(TdaSolution, {
             "method": method, "status": status, "tensions": t, "residual": residual, "bound_violation": violation,
             "iterations": iterations, "message": message, "tensions_so": t_so, "tensions_is": t_is,
             "tensions_bary": t_bary, "displacement": dx_is, "displacement_so": dx_so, "displacement_bary": dx_bary,
