@@ -673,7 +673,8 @@ double PolytopeSolver::polygon_moments(const FeasiblePolytope& out, const int* f
   return 0.5 * std::fabs(a2);
 }
 
-double PolytopeSolver::face_moments(const FeasiblePolytope& out, int level, int k, int n, const Basis& q, double* c) {
+double PolytopeSolver::face_moments(const FeasiblePolytope& out, const MatX& N, int level, int k, int n, const Basis& q,
+                                    double* c) {
   const int r = r_;
   const MatX& V = out.vertices;
   const int* face = face_.data() + static_cast<std::size_t>(level) * capacity_;
@@ -735,7 +736,7 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, int level, int 
       Basis qf;
       double e[kMaxPolytopeRedundancy], normal[kMaxPolytopeRedundancy], h2 = 0.0;
       for (int a = 0; a < r; ++a) e[a] = o[a] - V(a, facet[0]);
-      if (simple_ && facet_basis(q, k, b >> 1, qf, normal)) {
+      if (simple_ && facet_basis(N, q, k, b >> 1, qf, normal)) {
         // h: the apex's distance to the facet's hull along the facet's normal in the face.
         double h = 0.0;
         for (int a = 0; a < r; ++a) h += normal[a] * e[a];
@@ -751,7 +752,7 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, int level, int 
         for (int a = 0; a < r; ++a) h2 += e[a] * e[a];
       }
       double cf[kMaxPolytopeRedundancy];
-      const double vf = face_moments(out, level + 1, k - 1, nf, qf, cf);
+      const double vf = face_moments(out, N, level + 1, k - 1, nf, qf, cf);
       // The pyramid over the facet with apex o: volume h vol / k, centroid o + k / (k + 1) (c_f - o).
       const double pv = std::sqrt(h2) * vf / k;
       volume += pv;
@@ -762,9 +763,8 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, int level, int 
   return volume;
 }
 
-bool PolytopeSolver::facet_basis(const Basis& q, int k, int cable, Basis& qf, double* normal) const {
+bool PolytopeSolver::facet_basis(const MatX& N, const Basis& q, int k, int cable, Basis& qf, double* normal) const {
   const int r = r_;
-  const MatX& N = *N_;
   // normal: N_cable projected on the face's directions q[0..k), normalised.
   double row2 = 0.0, length2 = 0.0;
   for (int a = 0; a < r; ++a) {
@@ -835,9 +835,8 @@ void PolytopeSolver::finish(const VecX& t0, const MatX& N, const VecX& t_min, co
     // face's vertex cuts it in a facet whose directions follow from the bound's normal.
     simple_ = out.dimension == r;
     for (int v = 0; v < count && simple_; ++v) simple_ = degenerate_(v) == 0;
-    N_ = &N;
     double c[kMaxPolytopeRedundancy];
-    out.volume = face_moments(out, 0, out.dimension, count, q, c);
+    out.volume = face_moments(out, N, 0, out.dimension, count, q, c);
     for (int a = 0; a < r; ++a) out.centroid(a) = c[a];
   }
   for (int v = 0; v < count; ++v) {

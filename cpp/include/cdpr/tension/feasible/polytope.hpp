@@ -128,7 +128,6 @@ class PolytopeSolver {
   bool walk_edges = true;
 
  private:
-  using VecR = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPolytopeRedundancy, 1>;
   using Basis = double[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];  // rows: orthonormal directions
   // Enumerates the vertices of the set relaxed by relax into out (stop_at_first: only tells
   // whether one exists). Returns the number of vertices stored.
@@ -156,12 +155,12 @@ class PolytopeSolver {
   // k-volume and centroid (into c, r entries) of the k-dimensional face whose vertices are
   // face_[level][0..n) and whose directions are q's first k rows (file comment: facet pyramids
   // about the mean of the vertices; an edge from its extremes, a polygon by polygon_moments).
-  double face_moments(const FeasiblePolytope& out, int level, int k, int n, const Basis& q, double* c);
+  double face_moments(const FeasiblePolytope& out, const MatX& N, int level, int k, int n, const Basis& q, double* c);
   // The directions qf[0..k-1) of the facet of a k-face (directions q[0..k)) on the bound of cable
   // `cable`, and its unit normal in the face: N_cable projected on q. For a simple polytope, where
   // that facet exists whenever the bound is active on one of the face's vertices. False when the
   // bound is parallel to the face.
-  bool facet_basis(const Basis& q, int k, int cable, Basis& qf, double* normal) const;
+  bool facet_basis(const MatX& N, const Basis& q, int k, int cable, Basis& qf, double* normal) const;
   // Area and area centroid of a 2-face (vertices face[0..n), plane directions q[0], q[1], vertex
   // mean o): the vertices in angular order about o, then the shoelace formula.
   double polygon_moments(const FeasiblePolytope& out, const int* face, int n, const double* o, const Basis& q,
@@ -185,7 +184,6 @@ class PolytopeSolver {
   std::vector<int> seen_index_;                        // the vertex each slot holds
   std::uint32_t stamp_ = 0;
   bool simple_ = false;       // finish(): the set is simple and full-dimensional (facet_basis applies)
-  const MatX* N_ = nullptr;   // finish(): the N of the call, for facet_basis
   std::vector<double> g_;              // m x r: enumerate's N M^-1 for one combination of cables
 };
 
