@@ -213,3 +213,66 @@ TEST_CASE("closed forms: solve allocates nothing after construction") {
   std::printf("  improved closed form (6 x 12): %d cables fixed on the feasible case, %d on the other\n", it,
               res.iterations);
 }
+
+TEST_CASE("improved closed form: every fixing step against a pseudo-inverse solved from scratch") {
+  // The solver downdates W_R W_R^T by each fixed cable's column (min_norm.hpp); the oracle forms
+  // W_R^+ by SVD at each step: the same cables fixed in the same order, and the same tensions to
+  // the normal equations' accuracy (cond(W_R)^2 eps, with cond(W_R) below 1e3 here).
+  std::mt19937 rng(5005);
+  int steps = 0, cases = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 3 + trial % 4, m = n + 3 + trial % 8;
+    CfCase c = cf_random_case(rng, n, m, trial % 2 == 0, trial % 2 == 1);
+    ImprovedClosedFormSolver icf(n, m);
+    TdaResult res(m);
+    const Status st = icf.solve({c.W, c.f, c.t_min, c.t_max}, res);
+    // The oracle: fix the worst violation among the free cables until none exceeds 1e-9 scale.
+    const double tol = 1e-9 * std::max({1.0, c.t_min.cwiseAbs().maxCoeff(), c.t_max.cwiseAbs().maxCoeff()});
+    std::vector<bool> free(m, true);
+    VecX t = VecX::Zero(m), tm = 0.5 * (c.t_min + c.t_max);
+    int fixed = 0;
+    Status expected = Status::Ok;
+    bool conditioned = true;  // every W_R's cond below 1e3 (else the case is skipped)
+    for (;;) {
+      MatX WR = c.W;
+      VecX fr = c.f, tmR = tm;
+      for (int j = 0; j < m; ++j)
+        if (!free[j]) {
+          fr -= c.W.col(j) * t(j);
+          WR.col(j).setZero();
+          tmR(j) = 0.0;
+        }
+      Eigen::JacobiSVD<MatX> svd(WR);
+      conditioned = svd.singularValues()(n - 1) >= 1e-3 * svd.singularValues()(0);
+      if (!conditioned) break;
+      const VecX tR = tmR + cf_pinv(WR) * (fr - WR * tmR);
+      int worst = -1;
+      double worst_v = 0.0, bound = 0.0;
+      for (int j = 0; j < m; ++j) {
+        if (!free[j]) continue;
+        t(j) = tR(j);
+        if (c.t_min(j) - tR(j) > worst_v) { worst_v = c.t_min(j) - tR(j); worst = j; bound = c.t_min(j); }
+        if (tR(j) - c.t_max(j) > worst_v) { worst_v = tR(j) - c.t_max(j); worst = j; bound = c.t_max(j); }
+      }
+      if (worst_v <= tol) break;
+      if (m - fixed <= n) {
+        expected = Status::Infeasible;
+        break;
+      }
+      t(worst) = bound;
+      free[worst] = false;
+      ++fixed;
+    }
+    if (!conditioned) continue;
+    ++cases;
+    steps += fixed;
+    CHECK(st == expected);
+    CHECK(res.iterations == fixed);
+    VecX oracle = t;
+    if (expected == Status::Ok) oracle = oracle.cwiseMax(c.t_min).cwiseMin(c.t_max);
+    CHECK((res.tensions - oracle).norm() <= 1e-8 * std::max(1.0, oracle.norm()));
+  }
+  std::printf("  improved closed form vs SVD at every step: %d cases, %d cables fixed in all\n", cases, steps);
+  CHECK(cases > 150);
+  CHECK(steps > 3 * cases);
+}

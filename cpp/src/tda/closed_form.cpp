@@ -6,14 +6,6 @@ namespace cdpr {
 
 namespace {
 
-// The shared verdict (tda.hpp) on t: true, with t clamped into the box, when it is outside by no
-// more than feasibility_tolerance(p).
-bool cf_snap_into_box(const TdaProblem& p, VecX& t) {
-  if (bound_violation(p, t) > feasibility_tolerance(p)) return false;
-  clamp_to_limits(p, t);
-  return true;
-}
-
 constexpr const char* kClosedFormOutside =
     "infeasible: the closed-form tensions violate a limit (the feasible set may still be non-empty)";
 
@@ -53,6 +45,7 @@ Status ImprovedClosedFormSolver::solve(const TdaProblem& p, TdaResult& out) {
   fr_ = p.f;
   free_.setConstant(true);
   tm_ = 0.5 * (p.t_min + p.t_max);
+  const double tolerance = feasibility_tolerance(p);
   int n_free = m_;
   int last_fixed = -1;      // the cable fixed last, and its closed-form value before fixing,
   double last_value = 0.0;  // to restore an equilibrium iterate if the next solve loses rank
@@ -60,8 +53,10 @@ Status ImprovedClosedFormSolver::solve(const TdaProblem& p, TdaResult& out) {
     // Closed form on the free cables. With the fixed columns zeroed, (W D)^+ has zero rows for them,
     // so t0' + N' N'^T (D t_m) is t_m,R + W_R^+ (f' - W_R t_m,R) on the free cables and 0 elsewhere.
     for (int j = 0; j < m_; ++j) t_(j) = free_(j) ? tm_(j) : 0.0;
-    // the normal equations when W_R is well conditioned (min_norm.hpp), else the QR tension space
-    Status ts = projector_.factor(Wr_);
+    // the normal equations when W_R is well conditioned (min_norm.hpp), else the QR tension space;
+    // after a cable is fixed, W_R W_R^T is the previous Gram matrix less that cable's column
+    Status ts = out.iterations == 0 ? projector_.factor(Wr_)
+                                    : projector_.remove_column(p.W.col(last_fixed).data());
     const bool normal = ts == Status::Ok && projector_.well_conditioned();
     if (!normal) ts = ts_.compute(Wr_, fr_, space_);
     if (ts != Status::Ok) {
@@ -96,7 +91,8 @@ Status ImprovedClosedFormSolver::solve(const TdaProblem& p, TdaResult& out) {
       if (lo > worst_v) { worst_v = lo; worst = j; at_max = false; }
       if (hi > worst_v) { worst_v = hi; worst = j; at_max = true; }
     }
-    if (worst < 0 || cf_snap_into_box(p, out.tensions)) {
+    // The fixed cables sit on their bounds, so worst_v is the shared verdict's bound violation.
+    if (worst_v <= tolerance) {
       clamp_to_limits(p, out.tensions);
       tda_fail(out, Status::Ok, kNoMessage);
       break;

@@ -58,8 +58,8 @@ bool TensionSpaceSolver::block_elimination(const MatX& W, const VecN& f, Tension
   // padding's pivots are 1 (it is decoupled, so never pivoted in): W_B's own are the first n.
   double pmin = lu_.pivot(0), pmax = pmin;
   for (int k = 1; k < n; ++k) {
-    pmin = std::fmin(pmin, lu_.pivot(k));
-    pmax = std::fmax(pmax, lu_.pivot(k));
+    pmin = std::min(pmin, lu_.pivot(k));  // std::min, max: inlined (fmin and fmax are libm calls)
+    pmax = std::max(pmax, lu_.pivot(k));
   }
   if (!(pmin > block_pivot_ratio * pmax)) return false;
   // Plain loops on column-major storage below: at these sizes (m ~ 8, r ~ 2) Eigen's dynamic
@@ -151,7 +151,7 @@ Status TensionSpaceSolver::compute(const MatX& W, const VecN& f, TensionSpace& o
       s *= tau_(k);
       for (int i = k; i < m_; ++i) aj[i] -= s * vk[i];
     }
-    rmax = std::fmax(rmax, std::fabs(alpha));
+    rmax = std::max(rmax, std::fabs(alpha));
   }
   out.rank = 0;
   for (int k = 0; k < n_; ++k)
