@@ -20,14 +20,23 @@ using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
 using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxDof>;
 
 // Whether every entry is finite, in one branch-free pass: x - x is 0 for a finite x and NaN
-// otherwise, so the sum is 0 exactly when all are finite. At these sizes Eigen's allFinite()
-// costs several times more; the real-time path validates its inputs with this.
+// otherwise, so the sum is 0 exactly when all are finite. Four sums side by side, so that the
+// additions do not wait on each other. At these sizes Eigen's allFinite() costs several times
+// more; the real-time path validates its inputs with this.
 template <typename Derived>
 inline bool all_finite(const Eigen::PlainObjectBase<Derived>& a) {
   const double* x = a.data();
-  double probe = 0.0;
-  for (Eigen::Index i = 0; i < a.size(); ++i) probe += x[i] - x[i];
-  return probe == 0.0;
+  const Eigen::Index n = a.size();
+  double p0 = 0.0, p1 = 0.0, p2 = 0.0, p3 = 0.0;
+  for (Eigen::Index b = 0; b < n / 4; ++b) {
+    const double* y = x + 4 * b;
+    p0 += y[0] - y[0];
+    p1 += y[1] - y[1];
+    p2 += y[2] - y[2];
+    p3 += y[3] - y[3];
+  }
+  for (Eigen::Index i = n / 4 * 4; i < n; ++i) p0 += x[i] - x[i];
+  return (p0 + p1) + (p2 + p3) == 0.0;
 }
 
 }  // namespace cdpr

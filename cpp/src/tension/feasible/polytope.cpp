@@ -32,13 +32,15 @@ const char* input_error(const VecX& t0, const MatX& N, const VecX& t_min, const 
 }
 
 // The inverse of the r x r matrix a (r <= 4; a is overwritten) by Gauss-Jordan elimination with
-// full pivoting. False when a pivot is not above threshold times the first (largest) one: the
-// rank rule of a full-pivoting LU with that relative threshold.
+// full pivoting, into inv unless it is null (then only the verdict, by the same pivots). False
+// when a pivot is not above threshold times the first (largest) one: the rank rule of a
+// full-pivoting LU with that relative threshold.
 bool invert_full_pivot(int r, double a[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], double threshold,
-                       double inv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy]) {
+                       double (*inv)[kMaxPolytopeRedundancy]) {
   int swapped[kMaxPolytopeRedundancy];
-  for (int i = 0; i < r; ++i)
-    for (int j = 0; j < r; ++j) inv[i][j] = i == j ? 1.0 : 0.0;
+  if (inv)
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < r; ++j) inv[i][j] = i == j ? 1.0 : 0.0;
   double first = 0.0;
   for (int k = 0; k < r; ++k) {
     int p = k, q = k;
@@ -52,29 +54,27 @@ bool invert_full_pivot(int r, double a[kMaxPolytopeRedundancy][kMaxPolytopeRedun
         }
     if (k == 0) first = best;
     if (!(best > threshold * first) || !(best > 0.0)) return false;
-    for (int j = 0; j < r; ++j) {
-      std::swap(a[k][j], a[p][j]);
-      std::swap(inv[k][j], inv[p][j]);
-    }
+    for (int j = 0; j < r; ++j) std::swap(a[k][j], a[p][j]);
+    if (inv)
+      for (int j = 0; j < r; ++j) std::swap(inv[k][j], inv[p][j]);
     for (int i = 0; i < r; ++i) std::swap(a[i][k], a[i][q]);  // A Q: the unknowns k and q trade places
     swapped[k] = q;
     const double scale = 1.0 / a[k][k];
-    for (int j = 0; j < r; ++j) {
-      a[k][j] *= scale;
-      inv[k][j] *= scale;
-    }
+    for (int j = 0; j < r; ++j) a[k][j] *= scale;
+    if (inv)
+      for (int j = 0; j < r; ++j) inv[k][j] *= scale;
     for (int i = 0; i < r; ++i) {
       const double f = a[i][k];
       if (i == k || f == 0.0) continue;
-      for (int j = 0; j < r; ++j) {
-        a[i][j] -= f * a[k][j];
-        inv[i][j] -= f * inv[k][j];
-      }
+      for (int j = k; j < r; ++j) a[i][j] -= f * a[k][j];  // columns j < k are already eliminated
+      if (inv)
+        for (int j = 0; j < r; ++j) inv[i][j] -= f * inv[k][j];
     }
   }
-  for (int k = r - 1; k >= 0; --k)  // A^-1 = Q (A Q)^-1: the unknowns back in their places
-    if (swapped[k] != k)
-      for (int j = 0; j < r; ++j) std::swap(inv[k][j], inv[swapped[k]][j]);
+  if (inv)
+    for (int k = r - 1; k >= 0; --k)  // A^-1 = Q (A Q)^-1: the unknowns back in their places
+      if (swapped[k] != k)
+        for (int j = 0; j < r; ++j) std::swap(inv[k][j], inv[swapped[k]][j]);
   return true;
 }
 
@@ -357,10 +357,10 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
   }
   // Whether the rows of N of r cables are independent by the enumeration's rule.
   auto independent_rows = [&](const int* cables) {
-    double A[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], Ainv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
+    double A[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
     for (int k = 0; k < r; ++k)
       for (int a = 0; a < r; ++a) A[k][a] = N(cables[k], a);
-    return invert_full_pivot(r, A, 1e-9, Ainv);
+    return invert_full_pivot(r, A, 1e-9, nullptr);
   };
   double* t = g_.data();          // m: t_i - t0_i = N_i lam at the vertex being left
   double* t_next = t + m;          // m: the same at a neighbour
@@ -389,8 +389,11 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
   for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, 0);
   if ((walk_active_[0] = active_bounds(lam, t)) == 0) return -1;
   insert(walk_active_[0], 0);
-  int* arrived = order_.data();  // the bound each vertex was reached by (-1: the first vertex)
-  arrived[0] = -1;
+  // Per vertex, the active bounds whose edge (the one that leaves that bound) leads to a vertex
+  // already found: the bound it was reached by, and the bound entered when a later vertex's edge
+  // led back to it. (rank_ holds the sort keys only after the walk.)
+  std::uint64_t* known = rank_.data();
+  known[0] = 0;
   int count = 1;
   constexpr int kMaxActive = kMaxPolytopeRedundancy + 4;  // more active bounds: left to the combinations
   for (int v = 0; v < count; ++v) {
@@ -439,11 +442,12 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
         sign = !moves ? 0 : plus ? 1 : minus ? -1 : 0;
       }
       for (int e = 0; e < edges && sign != 0; ++e) sign = edges_seen[e] == kept ? 0 : sign;
-      // At a simple vertex the edge back along the bound it was reached by leads where it came from.
-      if (sign != 0 && ns == r && arrived[v] >= 0) {
+      // At a simple vertex the edge that leaves bound b keeps the other r - 1: it leads back to
+      // the vertex that entered b along it.
+      if (sign != 0 && ns == r) {
         int missing = r * (r - 1) / 2;
         for (int k = 0; k < r - 1; ++k) missing -= pick[k];
-        sign = code[missing] == arrived[v] ? 0 : sign;
+        sign = known[v] >> code[missing] & 1 ? 0 : sign;
       }
       if (sign != 0) {
         edges_seen[edges++] = kept;
@@ -477,10 +481,11 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
           double d2 = 0.0;  // that two vertices share them (then left to the combinations)
           for (int a = 0; a < r; ++a) d2 += (out.vertices(a, seen) - next[a]) * (out.vertices(a, seen) - next[a]);
           if (d2 > tol_ * tol_) return -1;
+          known[seen] |= std::uint64_t{1} << entering;  // its edge leaving `entering` leads back here
         } else {
           if (count >= capacity_ || 2 * static_cast<std::uint32_t>(count) >= slots) return -1;
           for (int a = 0; a < r; ++a) out.vertices(a, count) = next[a];
-          arrived[count] = entering;
+          known[count] = std::uint64_t{1} << entering;
           walk_active_[count++] = set;
         }
       }
@@ -678,10 +683,11 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, const MatX& N, 
   const int r = r_;
   const MatX& V = out.vertices;
   const int* face = face_.data() + static_cast<std::size_t>(level) * capacity_;
-  double o[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};  // the apex: the mean of the vertices
-  for (int j = 0; j < n; ++j)
+  // The reference point: the face's first vertex for k >= 3 (below), else the mean of its vertices.
+  double o[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};
+  for (int j = 0; j < (k >= 3 ? 1 : n); ++j)
     for (int a = 0; a < r; ++a) o[a] += V(a, face[j]);
-  for (int a = 0; a < r; ++a) o[a] /= n;
+  for (int a = 0; a < r; ++a) o[a] /= k >= 3 ? 1 : n;
   if (k == 0) {  // a point (vertices merged within the tolerance): their mean
     for (int a = 0; a < r; ++a) c[a] = o[a];
     return 1.0;
@@ -699,8 +705,10 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, const MatX& N, 
     return hi - lo;
   }
   if (k == 2) return polygon_moments(out, face, n, o, q, c);
-  // k >= 3: pyramids over the facets. Bounds active on every vertex of the face (they define its
-  // affine hull) and on some.
+  // k >= 3: pyramids over the facets with their apex at the face's first vertex (a pulling
+  // triangulation): the facets through the apex give flat pyramids and are skipped. Bounds active
+  // on every vertex of the face (they define its affine hull) and on some.
+  const std::uint64_t* apex_bounds = active(face[0]);
   std::uint64_t* all = masks_.data() + static_cast<std::size_t>(level) * kMasksPerLevel * words_;
   std::uint64_t* some = all + words_;
   std::uint64_t* sub = some + words_;
@@ -720,6 +728,7 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, const MatX& N, 
   for (int w = 0; w < words_; ++w) {
     for (std::uint64_t bits = some[w] & ~all[w]; bits != 0; bits &= bits - 1) {
       const int b = 64 * w + __builtin_ctzll(bits);
+      if (apex_bounds[w] >> (b & 63) & 1) continue;  // the apex lies on the facet
       // The facet candidate: the face's vertices on bound b.
       int nf = 0;
       for (int j = 0; j < n; ++j)
