@@ -442,6 +442,53 @@ TEST_CASE("polytope: walking the edges finds what every combination finds (rando
   VecX lo(5), hi = VecX::Constant(5, 10.0);
   lo << 0, 0, 0, -eps * (5 + gap / 2), eps * (5 - gap / 2);
   pt_same_as_every_combination(qr_case(parallel, lo, hi), unused, unused_degenerate);
+  // A review's third: r = 4, m = 11 with limits within 1e-10 of 0, where vertices 1e-8 apart (the
+  // tolerance is 5e-9) share their active bounds. Only walking an edge that leads to an already
+  // found vertex reveals it, so the walk must not skip such edges.
+  MatX cluster(11, 4);
+  cluster << -1.2003680738523546, 0.65643596750950173, -2.1587817263184164, -0.39461075766366721,
+      2.3351817111683757, -0.37035391173317783, 1.0889332999040153, 0.37275491049837567, 1.0101361396420476,
+      1.2346804918909891, -0.42751306110001275, -1.5340410736180787, -0.15912548071019872, -1.8902020095164855,
+      0.067092658153514478, 0.95589360798261869, 0.83335772696306964, -0.70281956367331622, -0.00051621422979180253,
+      0.15219943535109204, 0.016106393472418087, -0.11515508242271467, 1.1659662078174529, -0.079043547676688738,
+      0.37873313239585571, 0.34061261319391467, 0.61382419818568634, -1.106133834842697, 0.77941495499064883,
+      0.53138138773020649, 0.76063208836110618, 2.2572639824491407, -1.4969873954995656, -0.81423339960406216,
+      -0.16633120161260789, 0.82061392163482749, -1.1314054816092098, 0.67731815846021626, 1.7763072490389116,
+      0.23919166165483705, -0.040850342625988002, 0.95895690764442465, -1.1996978626378847, -0.17867499968168229;
+  VecX clo(11), chi(11);
+  clo << -5.0000000001, -1, -3, -3.0000000002, -0.0, -2e-10, -5, -5.0000000002, -0.0, -1.0000000002, -2.0000000001;
+  chi << 5.0000000001, 1.0000000002, 4.0000000001, 4.0000000002, 1, 5.0000000002, 2e-10, 5.0000000001, 4, 1e-10, 0;
+  Eigen::HouseholderQR<MatX> cqr(cluster);
+  const MatX R = cqr.matrixQR().topRows(4).triangularView<Eigen::Upper>();
+  pt_same_as_every_combination(PCase{VecX::Zero(11), clo, chi, MatX(cluster * R.inverse()), MatX::Identity(4, 4)},
+                               unused, unused_degenerate);
+}
+
+TEST_CASE("polytope centroid: an infeasible set whose least-violating tensions form a segment gives its midpoint") {
+  // (A review's case.) Rows in mu coordinates, N = A R^-1 (thin QR), lam = R mu. Uniformly relaxed
+  // by its least violation v* = 5/3, the set is the segment from mu = (-5/3, 5/3, 35/3) to
+  // (20/3, 10, 35/3), whose midpoint the solver reports (polytope.hpp: the centroid of the smallest
+  // non-empty relaxed set). Only the segment's two end caps are bounds active on both of its
+  // vertices' relaxed neighbourhoods, so the recursion must not depend on finding side facets.
+  MatX A(8, 3);
+  A << 1, 0, 0, 0, 1, 0, 0, 0, 1, -1, 1, -1, 1, -1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 1;
+  VecX lo(8), hi(8);
+  lo << 0, 0, 0, -1000, -1000, -1000, -1000, -1000;
+  hi << 10, 10, 10, -10, -5, 20.0000000001, 10, 10;
+  Eigen::HouseholderQR<MatX> qr(A);
+  const MatX R = qr.matrixQR().topRows(3).triangularView<Eigen::Upper>();
+  const MatX N = A * R.inverse();
+  for (bool walk : {true, false}) {
+    PolytopeSolver solver(8, 3);
+    solver.walk_edges = walk;
+    FeasiblePolytope P(8, 3);
+    CHECK(solver.compute(VecX::Zero(8), N, lo, hi, P) == Status::Infeasible);
+    const Eigen::Vector3d mu = R.inverse() * P.centroid;
+    const Eigen::Vector3d midpoint(0.5 * (-5.0 / 3.0 + 20.0 / 3.0), 0.5 * (5.0 / 3.0 + 10.0), 35.0 / 3.0);
+    // The relaxed set is a sliver (v* bisected to 1e-13 of the tension scale) whose faces are
+    // resolved to the tolerance only: 1e-5 off here. An apex at a vertex put it 2.9 away.
+    CHECK((mu - midpoint).norm() <= 1e-3 * (20.0 / 3.0 + 5.0 / 3.0));
+  }
 }
 
 TEST_CASE("polytope: cube with a zero row, a plane through a corner, equal limits, infeasible") {

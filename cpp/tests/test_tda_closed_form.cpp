@@ -276,3 +276,27 @@ TEST_CASE("improved closed form: every fixing step against a pseudo-inverse solv
   CHECK(cases > 150);
   CHECK(steps > 3 * cases);
 }
+
+TEST_CASE("improved closed form: fixing a cable that leaves W_R rank deficient ends Infeasible") {
+  // (A review's case.) Cables 1..5 span only a plane; cable 0, with limits 1e-3 apart, is fixed
+  // first, and W_R has rank 2: the solver must see it (Infeasible, the last full-rank iterate,
+  // which balances the wrench), never Ok with a residual of newtons.
+  MatX W(3, 6);
+  W << 117.36272408629269, 1.1672702599349942, 2.2112283949996554, 0.013233730705683733, -0.97294629357559792,
+      0.099044676239747886, -103.65920663827579, -2.227696014792945, -3.5180908906999688, 0.21336510509946077,
+      1.4278902655441374, 0.47922021765902945, 78.336045088697787, 0.73976618081311807, -1.7349629576330527,
+      -1.0577624218389219, 1.2998958444752178, -2.9229135384879603;
+  VecN f(3);
+  f << 6763.0768546909258, -9069.2527156860324, -8801.6624766503483;
+  VecX lo(6), hi(6);
+  lo << 7.1955579958118125, 2.3146103072895077, 6.4307497896706831, 7.9376227172019709, 4.0791699843829683,
+      4.3900270084042416;
+  hi << 7.1965579958118129, 3333.0776474590502, 4353.5826870524543, 3150.7242367562312, 2321.056783751179,
+      4567.081958680119;
+  Eigen::JacobiSVD<MatX> svd(MatX(W.rightCols(5)));
+  CHECK(svd.singularValues()(2) <= 1e-12 * svd.singularValues()(0));  // the premise: rank 2
+  ImprovedClosedFormSolver icf(3, 6);
+  TdaResult res(6);
+  CHECK(icf.solve({W, f, lo, hi}, res) == Status::Infeasible);
+  CHECK(res.residual <= 1e-9 * f.norm());
+}

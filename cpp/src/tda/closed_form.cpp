@@ -53,10 +53,10 @@ Status ImprovedClosedFormSolver::solve(const TdaProblem& p, TdaResult& out) {
     // Closed form on the free cables. With the fixed columns zeroed, (W D)^+ has zero rows for them,
     // so t0' + N' N'^T (D t_m) is t_m,R + W_R^+ (f' - W_R t_m,R) on the free cables and 0 elsewhere.
     for (int j = 0; j < m_; ++j) t_(j) = free_(j) ? tm_(j) : 0.0;
-    // the normal equations when W_R is well conditioned (min_norm.hpp), else the QR tension space;
-    // after a cable is fixed, W_R W_R^T is the previous Gram matrix less that cable's column
-    Status ts = out.iterations == 0 ? projector_.factor(Wr_)
-                                    : projector_.remove_column(p.W.col(last_fixed).data());
+    // the normal equations when W_R is well conditioned (min_norm.hpp), else the QR tension space.
+    // Factorised from W_R each time: W_R W_R^T downdated from W W^T keeps an error of eps |W W^T|,
+    // which can pass a W_R that lost rank for well conditioned.
+    Status ts = projector_.factor(Wr_);
     const bool normal = ts == Status::Ok && projector_.well_conditioned();
     if (!normal) ts = ts_.compute(Wr_, fr_, space_);
     if (ts != Status::Ok) {

@@ -12,26 +12,11 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 #include "cdpr/core/status.hpp"
 #include "cdpr/core/types.hpp"
 
 namespace cdpr {
-
-// f(std::integral_constant<int, n>) for 1 <= n <= 6: the size at compile time, so that the small
-// loops unroll.
-template <class F>
-auto by_dof(int n, F&& f) {
-  switch (n) {
-    case 6: return f(std::integral_constant<int, 6>{});
-    case 5: return f(std::integral_constant<int, 5>{});
-    case 4: return f(std::integral_constant<int, 4>{});
-    case 3: return f(std::integral_constant<int, 3>{});
-    case 2: return f(std::integral_constant<int, 2>{});
-    default: return f(std::integral_constant<int, 1>{});
-  }
-}
 
 class MinNormProjector {
  public:
@@ -40,45 +25,41 @@ class MinNormProjector {
 
   // Factorises W W^T (W: n x m, n <= 6). Singular when rank(W) < n, InvalidInput for n > 6.
   Status factor(const MatX& W) {
-    if (W.rows() < 1 || W.rows() > kMaxDof) return Status::InvalidInput;
-    return by_dof(static_cast<int>(W.rows()), [&](auto n) { return factor_n<decltype(n)::value>(W); });
+    switch (W.rows()) {  // the size at compile time, so that the small loops unroll
+      case 6: return factor_n<6>(W);
+      case 5: return factor_n<5>(W);
+      case 4: return factor_n<4>(W);
+      case 3: return factor_n<3>(W);
+      case 2: return factor_n<2>(W);
+      case 1: return factor_n<1>(W);
+      default: return Status::InvalidInput;
+    }
   }
   bool well_conditioned() const { return well_; }
 
-  // After factor(W): factorises W' W'^T = W W^T - w w^T, W' being W with its column w zeroed (the
-  // improved closed form fixing a cable), without going over W's columns again. Same statuses.
-  Status remove_column(const double* w) {
-    return by_dof(n_, [&](auto n) {
-      for (int i = 0; i < decltype(n)::value; ++i)
-        for (int j = 0; j <= i; ++j) G_[i][j] -= w[i] * w[j];
-      return cholesky_n<decltype(n)::value>();
-    });
-  }
-
   // out = t + W^T (W W^T)^-1 (f - W t), after factor(W) returned Ok. out may alias t.
   void project(const MatX& W, const VecN& f, const VecX& t, VecX& out) const {
-    by_dof(n_, [&](auto n) { project_n<decltype(n)::value>(W, f, t, out); });
+    switch (n_) {
+      case 6: return project_n<6>(W, f, t, out);
+      case 5: return project_n<5>(W, f, t, out);
+      case 4: return project_n<4>(W, f, t, out);
+      case 3: return project_n<3>(W, f, t, out);
+      case 2: return project_n<2>(W, f, t, out);
+      default: return project_n<1>(W, f, t, out);
+    }
   }
 
  private:
   template <int N>
   Status factor_n(const MatX& W) {
     n_ = N;
-    // G = W W^T = sum_c w_c w_c^T over W's contiguous columns (lower triangle)
+    // G = W W^T = sum_c w_c w_c^T over W's contiguous columns (lower triangle), then its Cholesky
+    // factor in place
     double G[N][N] = {};
     const double* w = W.data();
     for (Eigen::Index c = 0; c < W.cols(); ++c, w += N)
       for (int i = 0; i < N; ++i)
         for (int j = 0; j <= i; ++j) G[i][j] += w[i] * w[j];
-    for (int i = 0; i < N; ++i)
-      for (int j = 0; j <= i; ++j) G_[i][j] = G[i][j];
-    return cholesky_n<N>();
-  }
-
-  // G_ = L L^T (lower triangles), the rank and conditioning rules of the file comment.
-  template <int N>
-  Status cholesky_n() {
-    const auto& G = G_;
     double lmax = 0.0, lmin = INFINITY;
     for (int j = 0; j < N; ++j) {
       double d = G[j][j];
@@ -124,7 +105,6 @@ class MinNormProjector {
 
   int n_ = 0;
   bool well_ = false;
-  double G_[kMaxDof][kMaxDof] = {};  // W W^T (lower triangle), kept for remove_column
   double L_[kMaxDof][kMaxDof] = {};
 };
 

@@ -389,11 +389,11 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
   for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, 0);
   if ((walk_active_[0] = active_bounds(lam, t)) == 0) return -1;
   insert(walk_active_[0], 0);
-  // Per vertex, the active bounds whose edge (the one that leaves that bound) leads to a vertex
-  // already found: the bound it was reached by, and the bound entered when a later vertex's edge
-  // led back to it. (rank_ holds the sort keys only after the walk.)
-  std::uint64_t* known = rank_.data();
-  known[0] = 0;
+  // The bound each vertex was reached by (-1: the first vertex). Only that edge is skipped: every
+  // other one is walked, also where it leads to a vertex already found, since such an arrival
+  // is the check that two vertices do not share their active bounds (see `seen` below).
+  int* arrived = order_.data();
+  arrived[0] = -1;
   int count = 1;
   constexpr int kMaxActive = kMaxPolytopeRedundancy + 4;  // more active bounds: left to the combinations
   for (int v = 0; v < count; ++v) {
@@ -442,12 +442,11 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
         sign = !moves ? 0 : plus ? 1 : minus ? -1 : 0;
       }
       for (int e = 0; e < edges && sign != 0; ++e) sign = edges_seen[e] == kept ? 0 : sign;
-      // At a simple vertex the edge that leaves bound b keeps the other r - 1: it leads back to
-      // the vertex that entered b along it.
-      if (sign != 0 && ns == r) {
+      // At a simple vertex the edge back along the bound it was reached by leads where it came from.
+      if (sign != 0 && ns == r && arrived[v] >= 0) {
         int missing = r * (r - 1) / 2;
         for (int k = 0; k < r - 1; ++k) missing -= pick[k];
-        sign = known[v] >> code[missing] & 1 ? 0 : sign;
+        sign = code[missing] == arrived[v] ? 0 : sign;
       }
       if (sign != 0) {
         edges_seen[edges++] = kept;
@@ -481,11 +480,10 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
           double d2 = 0.0;  // that two vertices share them (then left to the combinations)
           for (int a = 0; a < r; ++a) d2 += (out.vertices(a, seen) - next[a]) * (out.vertices(a, seen) - next[a]);
           if (d2 > tol_ * tol_) return -1;
-          known[seen] |= std::uint64_t{1} << entering;  // its edge leaving `entering` leads back here
         } else {
           if (count >= capacity_ || 2 * static_cast<std::uint32_t>(count) >= slots) return -1;
           for (int a = 0; a < r; ++a) out.vertices(a, count) = next[a];
-          known[count] = std::uint64_t{1} << entering;
+          arrived[count] = entering;
           walk_active_[count++] = set;
         }
       }
@@ -683,11 +681,10 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, const MatX& N, 
   const int r = r_;
   const MatX& V = out.vertices;
   const int* face = face_.data() + static_cast<std::size_t>(level) * capacity_;
-  // The reference point: the face's first vertex for k >= 3 (below), else the mean of its vertices.
-  double o[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};
-  for (int j = 0; j < (k >= 3 ? 1 : n); ++j)
+  double o[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};  // the apex: the mean of the vertices
+  for (int j = 0; j < n; ++j)
     for (int a = 0; a < r; ++a) o[a] += V(a, face[j]);
-  for (int a = 0; a < r; ++a) o[a] /= k >= 3 ? 1 : n;
+  for (int a = 0; a < r; ++a) o[a] /= n;
   if (k == 0) {  // a point (vertices merged within the tolerance): their mean
     for (int a = 0; a < r; ++a) c[a] = o[a];
     return 1.0;
@@ -705,10 +702,10 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, const MatX& N, 
     return hi - lo;
   }
   if (k == 2) return polygon_moments(out, face, n, o, q, c);
-  // k >= 3: pyramids over the facets with their apex at the face's first vertex (a pulling
-  // triangulation): the facets through the apex give flat pyramids and are skipped. Bounds active
-  // on every vertex of the face (they define its affine hull) and on some.
-  const std::uint64_t* apex_bounds = active(face[0]);
+  // k >= 3: pyramids over the facets. Bounds active on every vertex of the face (they define its
+  // affine hull) and on some. (The apex stays the mean, not a vertex: a pulling triangulation
+  // skips the facets through its apex, and when a set is only resolved to the tolerance, a facet
+  // missed near that vertex moves the centroid by far more than the tolerance.)
   std::uint64_t* all = masks_.data() + static_cast<std::size_t>(level) * kMasksPerLevel * words_;
   std::uint64_t* some = all + words_;
   std::uint64_t* sub = some + words_;
@@ -728,7 +725,6 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, const MatX& N, 
   for (int w = 0; w < words_; ++w) {
     for (std::uint64_t bits = some[w] & ~all[w]; bits != 0; bits &= bits - 1) {
       const int b = 64 * w + __builtin_ctzll(bits);
-      if (apex_bounds[w] >> (b & 63) & 1) continue;  // the apex lies on the facet
       // The facet candidate: the face's vertices on bound b.
       int nf = 0;
       for (int j = 0; j < n; ++j)

@@ -29,12 +29,11 @@
 // full-dimensional F, and for a flat F (t_min = t_max on a cable, bounds that pin lam to a
 // facet, an edge or a point) the centroid of that facet, edge (midpoint) or point, as
 // conventions.md does for r = 2. Computed exactly by the recursive facet-pyramid decomposition:
-// for a k-dimensional face G (k >= 3) with apex o = G's first vertex,
+// for a k-dimensional face G with apex o = the mean of G's vertices,
 //     vol(G) = sum over facets H of G of  h_H vol(H) / k,
 //     c(G)   = sum over H of  (h_H vol(H) / k) (o + k / (k + 1) (c(H) - o)) / vol(G),
 // where h_H is the distance from o to H's affine hull (the pyramid over H with apex o has that
-// volume and centroid; the facets through o give flat pyramids and are skipped: a pulling
-// triangulation), down to polygons, edges (length, midpoint) and points. The facets of a face are
+// volume and centroid), down to edges (length, midpoint) and points. The facets of a face are
 // read off the vertices' active bounds: the vertices of G on one more bound, when they span
 // k - 1 dimensions (pivoted Gram-Schmidt, directions shorter than the tolerance dropped), each
 // facet taken once (for the lowest bound that defines it); a 2-face's area centroid comes from
@@ -155,7 +154,7 @@ class PolytopeSolver {
   int affine_basis(const FeasiblePolytope& out, const int* idx, int n, int max_dim, Basis& q);
   // k-volume and centroid (into c, r entries) of the k-dimensional face whose vertices are
   // face_[level][0..n) and whose directions are q's first k rows (file comment: facet pyramids
-  // about its first vertex; an edge from its extremes, a polygon by polygon_moments).
+  // about the mean of the vertices; an edge from its extremes, a polygon by polygon_moments).
   double face_moments(const FeasiblePolytope& out, const MatX& N, int level, int k, int n, const Basis& q, double* c);
   // The directions qf[0..k-1) of the facet of a k-face (directions q[0..k)) on the bound of cable
   // `cable`, and its unit normal in the face: N_cable projected on q. For a simple polytope, where
