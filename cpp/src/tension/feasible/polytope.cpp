@@ -844,18 +844,10 @@ void PolytopeSolver::finish(const VecX& t0, const MatX& N, const VecX& t_min, co
     out.volume = face_moments(out, N, 0, out.dimension, count, q, c);
     for (int a = 0; a < r; ++a) out.centroid(a) = c[a];
   }
-  // Each vertex's tensions t0 + N lam, clamped (plain loops: Eigen's product of a dynamic N and
-  // one column costs several times its arithmetic at these sizes).
-  const int m = m_;
   for (int v = 0; v < count; ++v) {
-    double* t = out.tensions.data() + static_cast<std::size_t>(v) * m;
-    for (int i = 0; i < m; ++i) t[i] = t0(i);
-    for (int a = 0; a < r; ++a) {
-      const double la = out.vertices(a, v);
-      const double* column = N.data() + static_cast<std::size_t>(a) * m;
-      for (int i = 0; i < m; ++i) t[i] += column[i] * la;
-    }
-    for (int i = 0; i < m; ++i) t[i] = std::min(std::max(t[i], t_min(i)), t_max(i));
+    out.tensions.col(v) = t0;
+    out.tensions.col(v).noalias() += N * out.vertices.col(v);
+    out.tensions.col(v) = out.tensions.col(v).cwiseMax(t_min).cwiseMin(t_max);
   }
   out.centroid_tensions = t0;
   out.centroid_tensions.noalias() += N * out.centroid;
