@@ -318,3 +318,21 @@ def case_from(pattern: str, exit_points, anchor_points, *, t_min, t_max, mass: f
                 np.asarray(home_pose, float))
     return Case(spec, spec.build(), np.asarray(home_pose if pose is None else pose, float),
                 np.zeros(DOF[pattern]) if wrench is None else np.asarray(wrench, float))
+
+
+@st.composite
+def symmetric_cases(draw):
+    """A mirror-symmetric 3R3T robot (ROWC's crossing of eight cables between a box frame and a
+    box platform, plus one or two cables on the vertical axis: r = 3 or 4), unjittered, at its
+    home pose (the frame's centre, where mirrored cables' bounds coincide and every vertex of the
+    feasible set is degenerate) under gravity alone."""
+    m = draw(st.sampled_from([9, 10]))
+    half = np.array([draw(st.floats(0.5, 2.0)), draw(st.floats(0.3, 2.0)), draw(st.floats(0.5, 1.5))])
+    plat = np.array([draw(st.floats(0.05, 0.3)), draw(st.floats(0.05, 0.3)), draw(st.floats(0.03, 0.2))])
+    a_unit, _ = _template_3r3t(8)
+    a = np.vstack([a_unit, [[0, 0, 1], [0, 0, -1]][: m - 8]]) * half + [0, 0, 1.5]
+    b = np.vstack([a_unit * [1, 1, -1], [[0, 0, -1], [0, 0, 1]][: m - 8]]) * plat
+    t_min = draw(st.floats(0.0, 50.0))
+    t_max = t_min + draw(st.floats(100.0, 500.0))
+    return case_from("3R3T", a, b, t_min=t_min, t_max=t_max, mass=draw(st.floats(0.2, 10.0)),
+                     home_pose=[0.0, 0.0, 1.5, 0.0, 0.0, 0.0])

@@ -631,6 +631,33 @@ def test_sotda_is_continuous_along_small_pose_steps_r3(data):
     _continuity_sotda(data)
 
 
+# ---- 4b. continuity through symmetric poses ------------------------------------------------------
+@budget(default=10, nightly=300)
+@given(pr.symmetric_cases(), st.sampled_from([1e-11, 1e-10, 1e-9]),
+       st.lists(st.floats(-1, 1), min_size=6, max_size=6))
+def test_barycenter_is_continuous_through_a_symmetric_pose(case, step, direction):
+    """r = 3, 4 on mirror-symmetric robots: 21 steps of `step` (m and rad, along a drawn
+    direction) through the symmetric home pose, where bounds coincide and the steps split the
+    degenerate vertices into clusters of size ~step. Each step moves the barycenter by at most
+    1e-6 N plus 1e4 N per m (rad) times the step, well above its slope; a decomposition misled by
+    the clusters jumped by newtons."""
+    v = np.asarray(direction)
+    assume(np.abs(v).max() > 0.1)
+    delta = step * v / np.abs(v).max()
+    note(describe(case) + f"\n delta={delta.tolist()}")
+    home = case.pose
+    fs0 = cdpr.feasible_set(case.robot, home, np.zeros(6))
+    assume(fs0.status == "ok" and fs0.dimension == case.spec.r)
+    tda = cdpr.TensionDistribution(case.robot)
+    out = tda.solve_path(home + np.arange(-10, 11)[:, None] * delta, np.zeros(6), "barycenter")
+    assert set(out["status"]) == {"ok"}, out["message"]
+    steps = np.abs(np.diff(out["tensions"], axis=0)).max(axis=1)
+    T = "barycenter_continuity symmetric"
+    count(T, f"r={case.spec.r}")
+    count(T, f"step {step:g}")
+    assert steps.max() <= 1e-6 + 1e4 * step, steps.max()
+
+
 # ---- pinned failures ---------------------------------------------------------------------------
 # The minimised cases hypothesis found, as plain tests so that CI runs them every time (an
 # @example that fails would stop the property before its random phase). Built inside the test

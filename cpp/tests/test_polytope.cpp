@@ -824,3 +824,32 @@ TEST_CASE("polytope centroid: the barycenter is continuous along a path (9 and 1
     CHECK(J_sub <= J / 8.0);
   }
 }
+
+TEST_CASE("polytope centroid: continuous through a symmetric pose, 1e-10 at a time (9 and 10 cables)") {
+  // At home under gravity alone the extra cables' robots are mirror symmetric: bounds of mirrored
+  // cables coincide and vertices are degenerate; a step of 1e-10 m or rad splits them into
+  // clusters 1e-6 N wide. The barycenter must move by no more than 1e-6 N per step (its slope is
+  // ~100 N per m: ~1e-8 N per step); a decomposition that took the clusters for faces jumped
+  // by newtons.
+  for (int extra : {1, 2}) {
+    const cdpr::Robot robot(cdpr_test::rowc_extra_cables_description(extra));
+    cdpr::BarycenterSolver solver(robot.dof(), robot.n_cables());
+    cdpr::Geometry g(robot);
+    cdpr::TdaResult res(robot.n_cables());
+    double worst = 0.0;
+    for (int axis = 0; axis < 6; ++axis) {
+      VecX previous;
+      for (int k = -20; k <= 20; ++k) {
+        cdpr::VecN pose = robot.home_pose();
+        pose(axis) += k * 1e-10;
+        cdpr::update_geometry(robot, pose, g);
+        const cdpr::VecN f = -g.wg;
+        CHECK(solver.solve(cdpr::TdaProblem{g.W, f, robot.t_min(), robot.t_max()}, res) == Status::Ok);
+        if (previous.size() > 0) worst = std::max(worst, (res.tensions - previous).cwiseAbs().maxCoeff());
+        previous = res.tensions;
+      }
+    }
+    std::printf("  r = %d through home: largest barycenter change %.2g N per 1e-10 step\n", robot.redundancy(), worst);
+    CHECK(worst <= 1e-6);
+  }
+}

@@ -90,6 +90,10 @@ nb::dict feasible_set(const Robot& robot, const VecX& pose, const VecX& w_e) {
   }
   out["vertices"] = nb::cast(std::move(vertices));
   out["tensions"] = nb::cast(std::move(tensions));
+  if (r >= 3 && st == Status::Ok) {
+    out["dimension"] = solver.polytope().dimension;
+    out["volume"] = solver.polytope().volume;
+  }
   if (r == 2) {
     const FeasiblePolygon& p = solver.polygon();
     out["shape"] = std::string(to_string(p.shape));

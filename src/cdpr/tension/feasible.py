@@ -25,8 +25,9 @@ class FeasibleSet:
     For redundancy 2 it is the feasible polygon: ``vertices`` (k, 2) counter-clockwise, starting
     at the lowest lam_2 (then lowest lam_1); ``active`` (k, 2) the two cables (0-based) meeting at
     each vertex and ``bounds`` (k, 2) their bounds ("min"/"max"); ``area``; ``barycenter`` the
-    area centroid. For r = 1 the two segment ends, for r = 3 and 4 the polytope's vertices and
-    its volume centroid (a flat set's: in its own affine hull). An empty set has ``is_empty`` true and status "infeasible"; its
+    area centroid. For r = 1 the two segment ends, for r = 3 and 4 the polytope's vertices, its
+    ``dimension``, its ``volume`` (N^dimension) and its volume centroid (a flat set's: in its own
+    affine hull). An empty set has ``is_empty`` true and status "infeasible"; its
     ``barycenter_tensions`` are then the least-violating tensions. At a singular pose (a cable
     of zero length, or W rank deficient) the status is "singular", with no vertices and zero
     tensions; ``message`` says why.
@@ -43,6 +44,8 @@ class FeasibleSet:
     message: str = ""  # why the status is not "ok"
     shape: str = ""  # r = 2: "empty", "point", "segment" or "polygon"
     area: float = float("nan")
+    volume: float = float("nan")  # r = 3, 4: the set's volume in its own hull (N^dimension)
+    dimension: int = -1  # r = 3, 4: the dimension of that hull (r unless the set is flat)
     active: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=int))
     bounds: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype="<U3"))
 
@@ -98,6 +101,8 @@ def feasible_set(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSe
                            barycenter=np.full(r, np.nan), barycenter_tensions=zeros)
     names = np.array(["min", "max"])
     extra: dict[str, Any] = {}
+    if "volume" in d:
+        extra = {"volume": float(d["volume"]), "dimension": int(d["dimension"])}
     if "shape" in d:
         extra = {"shape": d["shape"], "area": float(d["area"]), "active": np.asarray(d["cables"]),
                  "bounds": names[np.asarray(d["bounds"])]}

@@ -78,6 +78,27 @@ bool invert_full_pivot(int r, double a[kMaxPolytopeRedundancy][kMaxPolytopeRedun
   return true;
 }
 
+// lam = M^-1 rhs for M = the rows of N of the r cables, Minv its inverse, with one step of
+// iterative refinement where the residual is above tiny (a fraction of the tolerance): the
+// inverse alone leaves a residual of about cond(M) eps, which would put an ill-conditioned vertex
+// visibly off its own bounds.
+void refined_solution(const MatX& N, int r, const int* cables, const double (*Minv)[kMaxPolytopeRedundancy],
+                      const double* rhs, double tiny, double* lam) {
+  double residual[kMaxPolytopeRedundancy], worst = 0.0;
+  for (int a = 0; a < r; ++a) {
+    lam[a] = 0.0;
+    for (int k = 0; k < r; ++k) lam[a] += Minv[a][k] * rhs[k];
+  }
+  for (int k = 0; k < r; ++k) {
+    residual[k] = rhs[k];
+    for (int a = 0; a < r; ++a) residual[k] -= N(cables[k], a) * lam[a];
+    worst = std::max(worst, std::fabs(residual[k]));
+  }
+  if (!(worst > tiny)) return;
+  for (int a = 0; a < r; ++a)
+    for (int k = 0; k < r; ++k) lam[a] += Minv[a][k] * residual[k];
+}
+
 // The unit direction d orthogonal to the r - 1 rows u, v, w (r <= 4; the first r - 1 of them are
 // used) of length r: the generalised cross product, d_a = (-1)^a det(the rows without column a),
 // normalised. False when the rows are dependent (|d| <= 1e-9 times the product of their norms,
@@ -227,10 +248,6 @@ FeasiblePolytope::FeasiblePolytope(int m, int r_)
       centroid(VecX::Zero(std::max(r_, 0))),
       centroid_tensions(VecX::Zero(std::max(m, 0))) {}
 
-namespace {
-constexpr int kMasksPerLevel = 3;  // bounds active on every vertex of the face, on some, scratch
-}  // namespace
-
 PolytopeSolver::PolytopeSolver(int m, int r)
     : m_(std::max(m, 0)),
       r_(r),
@@ -239,13 +256,16 @@ PolytopeSolver::PolytopeSolver(int m, int r)
       hi_(m_),
       degenerate_(Eigen::VectorXi::Zero(capacity_)) {
   if (capacity_ == 0) return;
-  // The facet recursion needs the active sets from r = 3 on (a polygon is ordered by angle).
-  words_ = r >= 3 ? (2 * m_ + 63) / 64 : 0;
-  active_.assign(static_cast<std::size_t>(capacity_) * words_, 0);
-  masks_.assign(static_cast<std::size_t>(r + 2) * kMasksPerLevel * words_, 0);
-  face_.assign(static_cast<std::size_t>(r + 2) * capacity_, 0);
+  const int words = (capacity_ + 63) / 64;
+  vertex_sets_.assign(static_cast<std::size_t>(r + 2) * words, 0);
+  near_.assign(static_cast<std::size_t>(2 * m_) * words, 0);
   residual_ = MatX::Zero(r, capacity_);
-  plane_.assign(3 * static_cast<std::size_t>(capacity_), 0.0);
+  const auto half_spaces = static_cast<std::size_t>(2 * m_) * (r + 1);  // 2 m half-spaces of r + 1 numbers
+  unit_.assign(half_spaces, 0.0);
+  clips_.assign(static_cast<std::size_t>(r + 1) * half_spaces, 0.0);
+  clip_ids_.assign(static_cast<std::size_t>(r + 1) * 2 * m_, 0);
+  shift_.assign(static_cast<std::size_t>(2 * m_), 0.0);
+  relevant_.assign(static_cast<std::size_t>(2 * m_), 0);
   g_.assign(static_cast<std::size_t>(m_) * r, 0.0);
   order_.assign(capacity_, 0);
   rank_.assign(capacity_, 0);
@@ -262,38 +282,26 @@ int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, F
   int idx[kMaxPolytopeRedundancy];
   for (int k = 0; k < r; ++k) idx[k] = k;
   double M[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], Minv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
-  double* G = g_.data();  // m x r, column-major: N M^-1, so t_i - t0_i = G_i rhs at the candidate
   int count = 0;
   for (;;) {
     for (int k = 0; k < r; ++k)
       for (int j = 0; j < r; ++j) M[k][j] = N(idx[k], j);
     if (invert_full_pivot(r, M, 1e-9, Minv)) {
-      // One inverse per combination, then 2^r candidates of r x r and m x r products each (the
-      // rows of the combination's cables reproduce their bounds).
-      for (int j = 0; j < r; ++j)
-        for (int i = 0; i < m; ++i) {
-          double g = 0.0;
-          for (int k = 0; k < r; ++k) g += N(i, k) * Minv[k][j];
-          G[i + j * m] = g;
-        }
+      // One inverse per combination, then 2^r candidates of r x r and m x r products each.
       for (int mask = 0; mask < (1 << r); ++mask) {
-        double rhs[kMaxPolytopeRedundancy];
+        double rhs[kMaxPolytopeRedundancy], lam[kMaxPolytopeRedundancy];
         for (int k = 0; k < r; ++k) rhs[k] = (mask >> k) & 1 ? hi_(idx[k]) + relax : lo_(idx[k]) - relax;
+        refined_solution(N, r, idx, Minv, rhs, 1e-3 * tol_, lam);
         bool feasible = true;
         int active = 0;
         for (int i = 0; i < m && feasible; ++i) {
           double d = 0.0;  // t_i - t0_i
-          for (int j = 0; j < r; ++j) d += G[i + j * m] * rhs[j];
+          for (int j = 0; j < r; ++j) d += N(i, j) * lam[j];
           const double s_min = lo_(i) - relax - d, s_max = d - hi_(i) - relax;
           feasible = s_min <= tol_ && s_max <= tol_;
           active += (std::fabs(s_min) <= tol_) + (std::fabs(s_max) <= tol_);
         }
         if (!feasible) continue;
-        double lam[kMaxPolytopeRedundancy];
-        for (int a = 0; a < r; ++a) {
-          lam[a] = 0.0;
-          for (int k = 0; k < r; ++k) lam[a] += Minv[a][k] * rhs[k];
-        }
         if (active > r) {  // degenerate: the same vertex may already be stored
           bool dup = false;
           for (int v = 0; v < count && !dup; ++v) {
@@ -355,13 +363,7 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
     for (int a = 0; a < r; ++a) row2 += N(i, a) * N(i, a);
     row_max2 = std::max(row_max2, row2);
   }
-  // Whether the rows of N of r cables are independent by the enumeration's rule.
-  auto independent_rows = [&](const int* cables) {
-    double A[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
-    for (int k = 0; k < r; ++k)
-      for (int a = 0; a < r; ++a) A[k][a] = N(cables[k], a);
-    return invert_full_pivot(r, A, 1e-9, nullptr);
-  };
+
   double* t = g_.data();          // m: t_i - t0_i = N_i lam at the vertex being left
   double* t_next = t + m;          // m: the same at a neighbour
   double* rates = t_next + m;      // m: N_i d along an edge (g_ holds m r >= 3 m entries for r >= 3)
@@ -528,9 +530,26 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
       out.bounds(k, v) = c & 1;
       ++k;
     }
+    if (k < r) return -1;
+    // The vertex solved from those bounds as the enumeration solves it (the walk's point has the
+    // round-off of every step that led to it): refused, as not a vertex by the enumeration's rule,
+    // when their rows are dependent or when another tension leaves its limits there.
     int chosen[kMaxPolytopeRedundancy];
-    for (int a = 0; a < k; ++a) chosen[a] = out.cables(a, v);
-    if (k < r || !independent_rows(chosen)) return -1;  // not a vertex by the enumeration's rule
+    double A[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], Ainv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
+    double rhs[kMaxPolytopeRedundancy], solved[kMaxPolytopeRedundancy];
+    for (int e = 0; e < r; ++e) {
+      chosen[e] = out.cables(e, v);
+      rhs[e] = out.bounds(e, v) ? hi_(chosen[e]) : lo_(chosen[e]);
+      for (int a = 0; a < r; ++a) A[e][a] = N(chosen[e], a);
+    }
+    if (!invert_full_pivot(r, A, 1e-9, Ainv)) return -1;
+    refined_solution(N, r, chosen, Ainv, rhs, 1e-3 * tol_, solved);
+    for (int i = 0; i < m; ++i) {
+      double d = 0.0;
+      for (int a = 0; a < r; ++a) d += N(i, a) * solved[a];
+      if (lo_(i) - d > tol_ || d - hi_(i) > tol_) return -1;
+    }
+    for (int a = 0; a < r; ++a) out.vertices(a, v) = solved[a];
     degenerate_(v) = simple ? 0 : 1;
   }
   // The enumeration's order (cable combinations in lexicographic order, then bound patterns in
@@ -578,20 +597,6 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
   return count;
 }
 
-void PolytopeSolver::mark_active(const MatX& N, double relax, const FeasiblePolytope& out) {
-  const int r = r_;
-  for (int v = 0; v < out.count; ++v) {
-    std::uint64_t* a = active_.data() + static_cast<std::size_t>(v) * words_;
-    for (int w = 0; w < words_; ++w) a[w] = 0;
-    for (int i = 0; i < m_; ++i) {
-      double d = 0.0;  // t_i - t0_i
-      for (int j = 0; j < r; ++j) d += N(i, j) * out.vertices(j, v);
-      if (std::fabs(lo_(i) - relax - d) <= tol_) a[(2 * i) >> 6] |= std::uint64_t{1} << ((2 * i) & 63);
-      if (std::fabs(d - hi_(i) - relax) <= tol_) a[(2 * i + 1) >> 6] |= std::uint64_t{1} << ((2 * i + 1) & 63);
-    }
-  }
-}
-
 int PolytopeSolver::affine_basis(const FeasiblePolytope& out, const int* idx, int n, int max_dim, Basis& q) {
   const int r = r_;
   const MatX& V = out.vertices;
@@ -626,198 +631,305 @@ int PolytopeSolver::affine_basis(const FeasiblePolytope& out, const int* idx, in
 
 namespace {
 
-// A key that increases with the angle of (dx, dy) over [-pi / 2, 3 pi / 2) (no trigonometry):
-// dy / (|dx| + |dy|) on the right half-plane, 2 minus it on the left.
-double pseudo_angle(double dx, double dy) {
-  const double p = dy / (std::fabs(dx) + std::fabs(dy));
-  return dx >= 0.0 ? p : 2.0 - p;
+// The weight w_c in [1, 2) by which constraint c's offset is relaxed (times kTieBreak * scale)
+// in the volume recursion: a hash of c (splitmix64), so that no integer combination of a few
+// weights cancels. A symmetric robot's coincident hyperplanes differ by such combinations
+// (weights in arithmetic progression, or multiples of an irrational, would cancel exactly).
+double tie_weight(int c) {
+  std::uint64_t z = static_cast<std::uint64_t>(c + 1) * 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return 1.0 + static_cast<double>(z >> 11) * 0x1.0p-53;
 }
 
 }  // namespace
 
-double PolytopeSolver::polygon_moments(const FeasiblePolytope& out, const int* face, int n, const double* o,
-                                       const Basis& q, double* c) {
-  // In the face's plane (coordinates along q[0], q[1] about the apex o): the vertices in angular
-  // order, then the shoelace formula over every edge (conventions.md's area centroid).
-  const int r = r_;
-  const MatX& V = out.vertices;
-  double* x = plane_.data();
-  double* y = x + capacity_;
-  double* key = y + capacity_;
-  int* order = order_.data();
-  for (int j = 0; j < n; ++j) {
-    double u = 0.0, w = 0.0;
-    for (int a = 0; a < r; ++a) {
-      const double e = V(a, face[j]) - o[a];
-      u += q[0][a] * e;
-      w += q[1][a] * e;
-    }
-    x[j] = u;
-    y[j] = w;
-    key[j] = u == 0.0 && w == 0.0 ? -2.0 : pseudo_angle(u, w);
-    // Insertion sort by the key (a face has few vertices).
-    int i = j;
-    while (i > 0 && key[order[i - 1]] > key[j]) {
-      order[i] = order[i - 1];
-      --i;
-    }
-    order[i] = j;
-  }
-  double a2 = 0.0, sx = 0.0, sy = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const int p = order[j], nx = order[j + 1 < n ? j + 1 : 0];
-    const double cr = x[p] * y[nx] - y[p] * x[nx];
-    a2 += cr;
-    sx += cr * (x[p] + x[nx]);
-    sy += cr * (y[p] + y[nx]);
-  }
-  const double cu = a2 > 0.0 ? sx / (3.0 * a2) : 0.0, cv = a2 > 0.0 ? sy / (3.0 * a2) : 0.0;
-  for (int a = 0; a < r; ++a) c[a] = o[a] + cu * q[0][a] + cv * q[1][a];
-  return 0.5 * std::fabs(a2);
+double PolytopeSolver::slack(int c, const double* lam) const {
+  const double* u = unit_.data() + static_cast<std::size_t>(c) * (r_ + 1);
+  double s = u[r_];
+  for (int a = 0; a < r_; ++a) s -= u[a] * lam[a];
+  return s;
 }
 
-double PolytopeSolver::face_moments(const FeasiblePolytope& out, const MatX& N, int level, int k, int n, const Basis& q,
-                                    double* c) {
-  const int r = r_;
-  const MatX& V = out.vertices;
-  const int* face = face_.data() + static_cast<std::size_t>(level) * capacity_;
-  double o[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};  // the apex: the mean of the vertices
-  for (int j = 0; j < n; ++j)
-    for (int a = 0; a < r; ++a) o[a] += V(a, face[j]);
-  for (int a = 0; a < r; ++a) o[a] /= n;
-  if (k == 0) {  // a point (vertices merged within the tolerance): their mean
-    for (int a = 0; a < r; ++a) c[a] = o[a];
-    return 1.0;
-  }
-  if (k == 1) {  // an edge: its two extreme vertices along its direction q[0]
-    double lo = 0.0, hi = 0.0;
-    int jlo = 0, jhi = 0;
-    for (int j = 0; j < n; ++j) {
-      double s = 0.0;
-      for (int a = 0; a < r; ++a) s += q[0][a] * (V(a, face[j]) - o[a]);
-      if (s < lo) { lo = s; jlo = j; }
-      if (s > hi) { hi = s; jhi = j; }
-    }
-    for (int a = 0; a < r; ++a) c[a] = 0.5 * (V(a, face[jlo]) + V(a, face[jhi]));
-    return hi - lo;
-  }
-  if (k == 2) return polygon_moments(out, face, n, o, q, c);
-  // k >= 3: pyramids over the facets. Bounds active on every vertex of the face (they define its
-  // affine hull) and on some. (The apex stays the mean, not a vertex: a pulling triangulation
-  // skips the facets through its apex, and when a set is only resolved to the tolerance, a facet
-  // missed near that vertex moves the centroid by far more than the tolerance.)
-  std::uint64_t* all = masks_.data() + static_cast<std::size_t>(level) * kMasksPerLevel * words_;
-  std::uint64_t* some = all + words_;
-  std::uint64_t* sub = some + words_;
-  for (int w = 0; w < words_; ++w) {
-    all[w] = ~std::uint64_t{0};
-    some[w] = 0;
-  }
-  for (int j = 0; j < n; ++j) {
-    const std::uint64_t* a = active(face[j]);
-    for (int w = 0; w < words_; ++w) {
-      all[w] &= a[w];
-      some[w] |= a[w];
-    }
-  }
-  int* facet = face_.data() + static_cast<std::size_t>(level + 1) * capacity_;
-  double volume = 0.0, moment[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};
-  for (int w = 0; w < words_; ++w) {
-    for (std::uint64_t bits = some[w] & ~all[w]; bits != 0; bits &= bits - 1) {
-      const int b = 64 * w + __builtin_ctzll(bits);
-      // The facet candidate: the face's vertices on bound b.
-      int nf = 0;
-      for (int j = 0; j < n; ++j)
-        if (active(face[j])[b >> 6] >> (b & 63) & 1) facet[nf++] = face[j];
-      if (nf < k) continue;  // k - 1 dimensions need k vertices
-      // Each facet once: b must be the lowest bound active on all its vertices but not on the face.
-      for (int x = 0; x < words_; ++x) sub[x] = ~all[x];
-      for (int j = 0; j < nf; ++j)
-        for (int x = 0; x < words_; ++x) sub[x] &= active(facet[j])[x];
-      int lowest = -1;
-      for (int x = 0; x < words_ && lowest < 0; ++x)
-        if (sub[x]) lowest = 64 * x + __builtin_ctzll(sub[x]);
-      if (lowest != b) continue;
-      Basis qf;
-      double e[kMaxPolytopeRedundancy], normal[kMaxPolytopeRedundancy], h2 = 0.0;
-      for (int a = 0; a < r; ++a) e[a] = o[a] - V(a, facet[0]);
-      if (simple_ && facet_basis(N, q, k, b >> 1, qf, normal)) {
-        // h: the apex's distance to the facet's hull along the facet's normal in the face.
-        double h = 0.0;
-        for (int a = 0; a < r; ++a) h += normal[a] * e[a];
-        h2 = h * h;
-      } else {
-        if (affine_basis(out, facet, nf, k - 1, qf) != k - 1) continue;  // a lower-dimensional face
-        // h: distance from the apex to the facet's affine hull (in the face's own hull).
-        for (int d = 0; d < k - 1; ++d) {
-          double p = 0.0;
-          for (int a = 0; a < r; ++a) p += qf[d][a] * e[a];
-          for (int a = 0; a < r; ++a) e[a] -= p * qf[d][a];
-        }
-        for (int a = 0; a < r; ++a) h2 += e[a] * e[a];
+int PolytopeSolver::set_up_constraints(const MatX& N, double relax, const FeasiblePolytope& out, int dimension,
+                                       const double* o, const Basis& q) {
+  const int r = r_, stride = r + 1;
+  const double tau = kTieBreak * tol_;
+  double* X = clip(0, 0);
+  int* id = clip_id(0);
+  int count = 0;
+  for (int i = 0; i < m_; ++i) {
+    double row2 = 0.0;
+    for (int a = 0; a < r; ++a) row2 += N(i, a) * N(i, a);
+    if (!(row2 > 0.0)) continue;  // t_i = t0_i whatever lam: no facet (within its limits: the set has a vertex)
+    const double inverse = 1.0 / std::sqrt(row2);
+    for (int bound = 0; bound < 2; ++bound) {
+      const int c = 2 * i + bound;
+      double* u = unit_.data() + static_cast<std::size_t>(c) * stride;
+      const double sign = bound ? 1.0 : -1.0;
+      for (int a = 0; a < r; ++a) u[a] = sign * N(i, a) * inverse;
+      u[r] = (bound ? hi_(i) + relax : relax - lo_(i)) * inverse;
+      // The vertices near its hyperplane (facets are looked for near them). A flat set
+      // (dimension < r) lies in the hyperplanes of the bounds active on all its vertices: they
+      // bound no face of it and are left out.
+      std::uint64_t* near = near_.data() + static_cast<std::size_t>(c) * words_;
+      for (int w = 0; w < words_; ++w) near[w] = 0;
+      bool everywhere = dimension < r;
+      for (int v = 0; v < out.count; ++v) {
+        const double s = std::fabs(slack(c, out.vertices.col(v).data()));
+        everywhere = everywhere && s <= tol_;
+        if (s <= prune_tol_) near[v >> 6] |= std::uint64_t{1} << (v & 63);
       }
-      double cf[kMaxPolytopeRedundancy];
-      const double vf = face_moments(out, N, level + 1, k - 1, nf, qf, cf);
-      // The pyramid over the facet with apex o: volume h vol / k, centroid o + k / (k + 1) (c_f - o).
-      const double pv = std::sqrt(h2) * vf / k;
-      volume += pv;
-      for (int a = 0; a < r; ++a) moment[a] += pv * (o[a] + k / (k + 1.0) * (cf[a] - o[a]));
+      if (everywhere) continue;
+      // In the set's coordinates y (lam = o + q^T y): v + g . y <= 0, g of unit length.
+      double* x = X + static_cast<std::size_t>(count) * stride;
+      double g2 = 0.0;
+      x[dimension] = -(u[r] + tau * tie_weight(c));
+      for (int a = 0; a < r; ++a) x[dimension] += u[a] * o[a];
+      for (int d = 0; d < dimension; ++d) {
+        x[d] = 0.0;
+        for (int a = 0; a < r; ++a) x[d] += q[d][a] * u[a];
+        g2 += x[d] * x[d];
+      }
+      normalise(x, dimension, g2);
+      // The relaxation in the set's own coordinates (finish() removes its first-order effect).
+      shift_[count] = g2 > 0.0 ? tau * tie_weight(c) / std::sqrt(g2) : 0.0;
+      id[count++] = c;
     }
   }
-  for (int a = 0; a < r; ++a) c[a] = volume > 0.0 ? moment[a] / volume : o[a];
-  return volume;
+  return count;
 }
 
-bool PolytopeSolver::facet_basis(const MatX& N, const Basis& q, int k, int cable, Basis& qf, double* normal) const {
-  const int r = r_;
-  // normal: N_cable projected on the face's directions q[0..k), normalised.
-  double row2 = 0.0, length2 = 0.0;
-  for (int a = 0; a < r; ++a) {
-    normal[a] = 0.0;
-    row2 += N(cable, a) * N(cable, a);
-  }
-  for (int d = 0; d < k; ++d) {
-    double c = 0.0;
-    for (int a = 0; a < r; ++a) c += q[d][a] * N(cable, a);
-    for (int a = 0; a < r; ++a) normal[a] += c * q[d][a];
-  }
-  for (int a = 0; a < r; ++a) length2 += normal[a] * normal[a];
-  if (!(length2 > 1e-18 * row2)) return false;  // the bound is parallel to the face
-  const double unit = 1.0 / std::sqrt(length2);
-  for (int a = 0; a < r; ++a) normal[a] *= unit;
-  // The facet's directions: the face's, less their normal component, orthonormalised by pivoted
-  // Gram-Schmidt (the k - 1 largest residuals; the one left out is the most aligned with normal).
+void PolytopeSolver::normalise(double* x, int k, double g2) {
+  if (!(g2 > 0.0)) return;
+  const double inverse = 1.0 / std::sqrt(g2);
+  for (int d = 0; d <= k; ++d) x[d] *= inverse;
+}
+
+int PolytopeSolver::orthogonal_complement(const double* g, int k, Basis& p) {
+  // Pivoted Gram-Schmidt of the coordinate axes less their component along the unit g: the k - 1
+  // largest residuals (the axis left out is the one most aligned with g).
   double y[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
-  for (int d = 0; d < k; ++d) {
-    double c = 0.0;
-    for (int a = 0; a < r; ++a) c += q[d][a] * normal[a];
-    for (int a = 0; a < r; ++a) y[d][a] = q[d][a] - c * normal[a];
-  }
+  for (int d = 0; d < k; ++d)
+    for (int e = 0; e < k; ++e) y[d][e] = (d == e ? 1.0 : 0.0) - g[d] * g[e];
   bool used[kMaxPolytopeRedundancy] = {false, false, false, false};
-  for (int f = 0; f < k - 1; ++f) {
+  int found = 0;
+  for (; found < k - 1; ++found) {
     int best = -1;
-    double best2 = 1e-18;
+    double best2 = 1e-12;
     for (int d = 0; d < k; ++d) {
       if (used[d]) continue;
       double n2 = 0.0;
-      for (int a = 0; a < r; ++a) n2 += y[d][a] * y[d][a];
+      for (int e = 0; e < k; ++e) n2 += y[d][e] * y[d][e];
       if (n2 > best2) {
         best2 = n2;
         best = d;
       }
     }
-    if (best < 0) return false;
+    if (best < 0) break;
     used[best] = true;
     const double inverse = 1.0 / std::sqrt(best2);
-    for (int a = 0; a < r; ++a) qf[f][a] = y[best][a] * inverse;
-    for (int d = 0; d < k; ++d) {  // the others less their qf[f] component
+    for (int e = 0; e < k; ++e) p[found][e] = y[best][e] * inverse;
+    for (int d = 0; d < k; ++d) {  // the others less their p[found] component
       if (used[d]) continue;
       double c = 0.0;
-      for (int a = 0; a < r; ++a) c += qf[f][a] * y[d][a];
-      for (int a = 0; a < r; ++a) y[d][a] -= c * qf[f][a];
+      for (int e = 0; e < k; ++e) c += p[found][e] * y[d][e];
+      for (int e = 0; e < k; ++e) y[d][e] -= c * p[found][e];
     }
   }
-  return true;
+  return found;
+}
+
+double PolytopeSolver::face_moments(const FeasiblePolytope& out, int level, int k, int clips, const double* o,
+                                    const Basis& q, double* c) {
+  if (k == 2) return polygon_moments(level, clips, o, q, c);
+  const int r = r_, stride = r + 1;
+  const MatX& V = out.vertices;
+  const double* X = clip(level, 0);
+  const int* id = clip_id(level);
+  const std::uint64_t* face = vertex_set(level);
+  std::uint64_t* facet = vertex_set(level + 1);
+  double volume = 0.0, moment[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};
+  for (int j = 0; j < clips; ++j) {
+    const double* xj = X + static_cast<std::size_t>(j) * stride;  // v_j + g_j . y <= 0, |g_j| = 1
+    double g2 = 0.0;
+    for (int d = 0; d < k; ++d) g2 += xj[d] * xj[d];
+    if (!(g2 > 0.5)) continue;  // parallel to the face (not normalised): bounds no facet of it
+    // The facet's vertices (the face's near the unrelaxed hyperplane): none, no facet. Their
+    // mean, projected on the hyperplane, is its apex. (A facet with fewer than k of them may still
+    // be the tie-break's sliver at a degenerate vertex, which the sum needs to stay closed.)
+    const std::uint64_t* near = near_.data() + static_cast<std::size_t>(id[j]) * words_;
+    int nf = 0;
+    double mean[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};
+    for (int w = 0; w < words_; ++w) {
+      facet[w] = face[w] & near[w];
+      for (std::uint64_t bits = facet[w]; bits != 0; bits &= bits - 1) {
+        const int v = 64 * w + __builtin_ctzll(bits);
+        for (int a = 0; a < r; ++a) mean[a] += V(a, v);
+        ++nf;
+      }
+    }
+    if (nf == 0) continue;
+    double y[kMaxPolytopeRedundancy], above = xj[k];
+    for (int d = 0; d < k; ++d) {
+      y[d] = 0.0;
+      for (int a = 0; a < r; ++a) y[d] += q[d][a] * (mean[a] / nf - o[a]);
+      above += xj[d] * y[d];
+    }
+    for (int d = 0; d < k; ++d) y[d] -= xj[d] * above / g2;
+    double apex[kMaxPolytopeRedundancy];
+    for (int a = 0; a < r; ++a) {
+      apex[a] = o[a];
+      for (int d = 0; d < k; ++d) apex[a] += y[d] * q[d][a];
+    }
+    Basis p, qf;
+    if (orthogonal_complement(xj, k, p) != k - 1) continue;
+    for (int f = 0; f < k - 1; ++f)
+      for (int a = 0; a < r; ++a) {
+        qf[f][a] = 0.0;
+        for (int d = 0; d < k; ++d) qf[f][a] += p[f][d] * q[d][a];
+      }
+    // The facet's half-spaces in its coordinates z (y = y0 + p^T z): those near one of its
+    // vertices (the others hold all of them, with room to spare, and so the whole facet).
+    double* child = clip(level + 1, 0);
+    int* child_id = clip_id(level + 1);
+    int nc = 0;
+    for (int l = 0; l < clips; ++l) {
+      if (l == j || !meets(id[l], facet)) continue;
+      double w[kMaxPolytopeRedundancy + 1];
+      facet_half_space(X + static_cast<std::size_t>(l) * stride, xj, k, w);
+      double* x = child + static_cast<std::size_t>(nc) * stride;
+      double h2 = 0.0;
+      x[k - 1] = w[k];
+      for (int d = 0; d < k; ++d) x[k - 1] += w[d] * y[d];
+      for (int f = 0; f < k - 1; ++f) {
+        x[f] = 0.0;
+        for (int d = 0; d < k; ++d) x[f] += p[f][d] * w[d];
+        h2 += x[f] * x[f];
+      }
+      normalise(x, k - 1, h2);
+      child_id[nc++] = id[l];
+    }
+    double cf[kMaxPolytopeRedundancy];
+    const double vf = face_moments(out, level + 1, k - 1, nc, apex, qf, cf);
+    // The pyramid over the facet with apex o: height h = -v_j (the apex's distance to the
+    // hyperplane), volume h vf / k, centroid o + k / (k + 1) (cf - o).
+    const double pv = -xj[k] / std::sqrt(g2) * vf / k;
+    volume += pv;
+    for (int a = 0; a < r; ++a) moment[a] += pv * (o[a] + k / (k + 1.0) * (cf[a] - o[a]));
+    // The set itself, not the tie-break's relaxation of it: less the slab of width shift over each
+    // facet (the first-order change of the volume and of its moment).
+    if (level == 0) {
+      volume -= shift_[j] * vf;
+      for (int a = 0; a < r; ++a) moment[a] -= shift_[j] * vf * cf[a];
+    }
+  }
+  for (int a = 0; a < r; ++a) c[a] = volume > 0.0 ? moment[a] / volume : o[a];
+  return std::max(volume, 0.0);
+}
+
+void PolytopeSolver::facet_half_space(const double* xl, const double* xj, int k, double* w) {
+  // Half-space l on facet j: l itself, or, where its gradient is near j's, l less j (equal on
+  // the hyperplane). The two facets then cut each other along one computed hyperplane, each
+  // one's part the other's complement, where a nearly parallel pair would otherwise split the
+  // face by round-off (and l - j keeps the small difference that l alone would lose).
+  double near2 = 0.0;
+  for (int d = 0; d <= k; ++d) w[d] = xl[d] - xj[d];
+  for (int d = 0; d < k; ++d) near2 += w[d] * w[d];
+  if (!(near2 < kNearGradient * kNearGradient))
+    for (int d = 0; d <= k; ++d) w[d] = xl[d];
+}
+
+bool PolytopeSolver::meets(int c, const std::uint64_t* set) const {
+  const std::uint64_t* near = near_.data() + static_cast<std::size_t>(c) * words_;
+  for (int w = 0; w < words_; ++w)
+    if (near[w] & set[w]) return true;
+  return false;
+}
+
+double PolytopeSolver::polygon_moments(int level, int clips, const double* o, const Basis& q, double* c) {
+  // As face_moments with k = 2, in the face's coordinates y: each edge the line through the foot
+  // of the apex's perpendicular, y0 = -v_j g_j, along e = g_j turned a quarter, cut by the other
+  // half-spaces; only those near one of the face's vertices can cut it.
+  const int r = r_, stride = r + 1;
+  const double* X = clip(level, 0);
+  const int* id = clip_id(level);
+  const std::uint64_t* face = vertex_set(level);
+  int* near = relevant_.data();
+  int nr = 0;
+  for (int l = 0; l < clips; ++l)
+    if (meets(id[l], face)) near[nr++] = l;
+  double area = 0.0, moment[2] = {0.0, 0.0};
+  for (int a = 0; a < nr; ++a) {
+    const int j = near[a];
+    const double* xj = X + static_cast<std::size_t>(j) * stride;
+    const double g2 = xj[0] * xj[0] + xj[1] * xj[1];
+    if (!(g2 > 0.5)) continue;  // parallel to the face (not normalised): bounds no edge of it
+    const double y0 = -xj[0] * xj[2] / g2, y1 = -xj[1] * xj[2] / g2, e0 = -xj[1], e1 = xj[0];
+    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+    for (int b = 0; b < nr; ++b) {
+      if (b == a) continue;
+      double w[kMaxPolytopeRedundancy + 1];
+      facet_half_space(X + static_cast<std::size_t>(near[b]) * stride, xj, 2, w);
+      const double g = w[0] * e0 + w[1] * e1, v = w[2] + w[0] * y0 + w[1] * y1;
+      if (g > 0.0) {
+        hi = std::min(hi, -v / g);
+      } else if (g < 0.0) {
+        lo = std::max(lo, -v / g);
+      } else if (v > 0.0) {
+        hi = lo;  // parallel and violated: empty
+      }
+    }
+    if (!(hi > lo) || !std::isfinite(hi - lo)) continue;
+    const double length = (hi - lo) * std::sqrt(g2), mid = 0.5 * (lo + hi);
+    const double cx = y0 + mid * e0, cy = y1 + mid * e1;  // the edge's midpoint
+    // The triangle over the edge with apex o (y = 0): area h length / 2, centroid 2/3 of the
+    // midpoint; at level 0 less the tie-break's strip (face_moments).
+    const double triangle = -xj[2] / std::sqrt(g2) * length / 2.0, strip = level == 0 ? shift_[j] * length : 0.0;
+    area += triangle - strip;
+    moment[0] += (2.0 / 3.0 * triangle - strip) * cx;
+    moment[1] += (2.0 / 3.0 * triangle - strip) * cy;
+  }
+  for (int d = 0; d < r; ++d) c[d] = o[d];
+  if (area > 0.0)
+    for (int d = 0; d < r; ++d) c[d] += (moment[0] * q[0][d] + moment[1] * q[1][d]) / area;
+  return std::max(area, 0.0);
+}
+
+double PolytopeSolver::extent(const FeasiblePolytope& out, const double* o) const {
+  double e2 = 0.0;
+  for (int v = 0; v < out.count; ++v) {
+    double d2 = 0.0;
+    for (int a = 0; a < r_; ++a) d2 += (out.vertices(a, v) - o[a]) * (out.vertices(a, v) - o[a]);
+    e2 = std::max(e2, d2);
+  }
+  return std::sqrt(e2);
+}
+
+double PolytopeSolver::extremes(const FeasiblePolytope& out, const double* o, const Basis& q, int dimension,
+                                double* c) const {
+  const int r = r_;
+  for (int a = 0; a < r; ++a) c[a] = o[a];
+  if (dimension == 0) return 1.0;
+  // The extreme vertices along q[0]: a segment's ends, whose midpoint is its centroid.
+  double lo = 0.0, hi = 0.0;
+  int jlo = 0, jhi = 0;
+  for (int v = 0; v < out.count; ++v) {
+    double s = 0.0;
+    for (int a = 0; a < r; ++a) s += q[0][a] * (out.vertices(a, v) - o[a]);
+    if (s < lo) {
+      lo = s;
+      jlo = v;
+    }
+    if (s > hi) {
+      hi = s;
+      jhi = v;
+    }
+  }
+  if (dimension == 1)
+    for (int a = 0; a < r; ++a) c[a] = 0.5 * (out.vertices(a, jlo) + out.vertices(a, jhi));
+  return dimension == 1 ? hi - lo : 0.0;
 }
 
 void PolytopeSolver::finish(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double relax,
@@ -827,21 +939,30 @@ void PolytopeSolver::finish(const VecX& t0, const MatX& N, const VecX& t_min, co
   out.volume = 0.0;
   out.centroid.setZero();
   if (count > 0) {
-    int* all = face_.data();
-    for (int v = 0; v < count; ++v) all[v] = v;
+    int* all = order_.data();
+    double o[kMaxPolytopeRedundancy] = {0.0, 0.0, 0.0, 0.0};
+    for (int v = 0; v < count; ++v) {
+      all[v] = v;
+      for (int a = 0; a < r; ++a) o[a] += out.vertices(a, v) / count;
+    }
     Basis q;
     out.dimension = affine_basis(out, all, count, r, q);
-    if (out.dimension >= 3 && out.walked && words_ == 1) {
-      for (int v = 0; v < count; ++v) active_[v] = walk_active_[v];  // the walk's, same tolerance
-    } else if (out.dimension >= 3) {
-      mark_active(N, relax, out);
-    }
-    // Simple (r independent bounds at every vertex) and full-dimensional: every bound active on a
-    // face's vertex cuts it in a facet whose directions follow from the bound's normal.
-    simple_ = out.dimension == r;
-    for (int v = 0; v < count && simple_; ++v) simple_ = degenerate_(v) == 0;
     double c[kMaxPolytopeRedundancy];
-    out.volume = face_moments(out, N, 0, out.dimension, count, q, c);
+    if (out.dimension <= 1 || extent(out, o) <= kTinySet * tol_) {
+      // A point, a segment (its ends), or a set within a few thousand tolerances, too small for
+      // its half-spaces to say more than its vertices: their extremes or their mean.
+      out.volume = extremes(out, o, q, out.dimension, c);
+    } else {
+      // Facets are looked for near the vertices: far enough to hold every vertex of a facet
+      // whatever the round-off of an ill-conditioned vertex, near enough to skip most bounds.
+      prune_tol_ = kPruneDistance * scale_;
+      words_ = (count + 63) / 64;
+      std::uint64_t* every = vertex_set(0);
+      for (int w = 0; w < words_; ++w) every[w] = 0;
+      for (int v = 0; v < count; ++v) every[v >> 6] |= std::uint64_t{1} << (v & 63);
+      const int clips = set_up_constraints(N, relax, out, out.dimension, o, q);
+      out.volume = face_moments(out, 0, out.dimension, clips, o, q, c);
+    }
     for (int a = 0; a < r; ++a) out.centroid(a) = c[a];
   }
   for (int v = 0; v < count; ++v) {
@@ -872,6 +993,7 @@ Status PolytopeSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min,
   out.centroid_tensions.setZero();
   if ((out.message = input_error(t0, N, t_min, t_max, tolerance)) != nullptr) return Status::InvalidInput;
   const double scale = tension_scale(t_min, t_max);
+  scale_ = scale;
   tol_ = tolerance * scale;
   for (int i = 0; i < m; ++i) {
     lo_(i) = t_min(i) - t0(i);

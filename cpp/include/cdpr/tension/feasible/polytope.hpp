@@ -28,17 +28,25 @@
 // Centroid (any r <= 4): the centroid of F in its own affine hull, i.e. the volume centroid of a
 // full-dimensional F, and for a flat F (t_min = t_max on a cable, bounds that pin lam to a
 // facet, an edge or a point) the centroid of that facet, edge (midpoint) or point, as
-// conventions.md does for r = 2. Computed exactly by the recursive facet-pyramid decomposition:
-// for a k-dimensional face G with apex o = the mean of G's vertices,
-//     vol(G) = sum over facets H of G of  h_H vol(H) / k,
-//     c(G)   = sum over H of  (h_H vol(H) / k) (o + k / (k + 1) (c(H) - o)) / vol(G),
-// where h_H is the distance from o to H's affine hull (the pyramid over H with apex o has that
-// volume and centroid), down to edges (length, midpoint) and points. The facets of a face are
-// read off the vertices' active bounds: the vertices of G on one more bound, when they span
-// k - 1 dimensions (pivoted Gram-Schmidt, directions shorter than the tolerance dropped), each
-// facet taken once (for the lowest bound that defines it); a 2-face's area centroid comes from
-// the shoelace formula over its vertices in angular order. Deterministic, allocation-free;
-// the dimension of F and its k-volume are reported with the centroid. r = 1: the midpoint.
+// conventions.md does for r = 2; its dimension and k-volume are reported with it. Computed from
+// the half-spaces themselves (Lasserre's recursion), not from the vertices' combinatorics: for a
+// k-dimensional face G with apex o (the mean of the vertices near it) and each half-space whose
+// hyperplane cuts G's hull in a facet H,
+//     vol(G) = sum_H  h_H vol(H) / k,
+//     c(G)   = sum_H  (h_H vol(H) / k) (o + k / (k + 1) (c(H) - o)) / vol(G),
+// h_H the signed distance from o to H's hyperplane (the pyramid over H with apex o), down to
+// segments, whose ends are the tightest of all the half-spaces along the line. Three rules keep
+// it continuous where the vertices cluster (near-symmetric poses: bounds that nearly coincide,
+// vertices 1e-6 N apart) and exact where they coincide:
+//  - a facet's half-spaces are the others less its own (c_l - c_H, e_l - e_H), equal on its
+//    hyperplane, so that two facets meet along one computed hyperplane, each one's part the
+//    other's complement even where the two are nearly parallel;
+//  - every half-space is relaxed by a distinct, generic kTieBreak * scale * w (w in [1, 2)), so
+//    that no two coincide and no three share a line (a tie would count a facet twice or not at
+//  - the vertices only choose the apexes and which hyperplanes to try (those within
+//    kPruneDistance * scale of one of the face's vertices), which an ill-conditioned vertex
+//    cannot mislead.
+// Deterministic, allocation-free. r = 1: the midpoint.
 // r > 4 is not supported (InvalidInput, "polytope_capacity"): the vertex enumeration alone
 // grows as C(m, r) 2^r and the buffers are sized for it.
 #pragma once
@@ -145,46 +153,74 @@ class PolytopeSolver {
   // when clamp) from its count vertices, those of the set relaxed by relax.
   void finish(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double relax, bool clamp,
               FeasiblePolytope& out);
-  // Active-bound bit sets of the vertices (bit 2 i + bound: cable i at that bound of the set
-  // relaxed by relax, within tol_).
-  void mark_active(const MatX& N, double relax, const FeasiblePolytope& out);
   // Orthonormal basis (rows of q, at most max_dim) of the directions of the affine hull of the
   // vertices idx[0..n): pivoted Gram-Schmidt from vertex idx[0], each step taking the vertex
   // farthest from the span so far, stopping when that distance is <= tol_. Returns the dimension.
   int affine_basis(const FeasiblePolytope& out, const int* idx, int n, int max_dim, Basis& q);
-  // k-volume and centroid (into c, r entries) of the k-dimensional face whose vertices are
-  // face_[level][0..n) and whose directions are q's first k rows (file comment: facet pyramids
-  // about the mean of the vertices; an edge from its extremes, a polygon by polygon_moments).
-  double face_moments(const FeasiblePolytope& out, const MatX& N, int level, int k, int n, const Basis& q, double* c);
-  // The directions qf[0..k-1) of the facet of a k-face (directions q[0..k)) on the bound of cable
-  // `cable`, and its unit normal in the face: N_cable projected on q. For a simple polytope, where
-  // that facet exists whenever the bound is active on one of the face's vertices. False when the
-  // bound is parallel to the face.
-  bool facet_basis(const MatX& N, const Basis& q, int k, int cable, Basis& qf, double* normal) const;
-  // Area and area centroid of a 2-face (vertices face[0..n), plane directions q[0], q[1], vertex
-  // mean o): the vertices in angular order about o, then the shoelace formula.
-  double polygon_moments(const FeasiblePolytope& out, const int* face, int n, const double* o, const Basis& q,
-                         double* c);
-  const std::uint64_t* active(int v) const { return active_.data() + static_cast<std::size_t>(v) * words_; }
+  // The half-spaces of the set relaxed by relax: unit normals (unit_, by constraint 2 i + bound)
+  // and, relaxed by the tie-break too, level 0 of the recursion in the set's coordinates (apex
+  // o, directions q); for a flat set (dimension < r) without the bounds active on all its
+  // vertices. Returns their number.
+  int set_up_constraints(const MatX& N, double relax, const FeasiblePolytope& out, int dimension, const double* o,
+                         const Basis& q);
+  // e - c . lam for constraint c's unrelaxed unit half-space: lam's distance inside it.
+  double slack(int c, const double* lam) const;
+  // k-volume and centroid (into c) of the k-dimensional face (k >= 2) with apex o, directions q's first k
+  // rows, half-spaces v + g . y <= 0 in its coordinates y (clip(level, 0 .. clips), g of unit
+  // length or zero) and vertices vertex_set(level) (file comment).
+  double face_moments(const FeasiblePolytope& out, int level, int k, int clips, const double* o, const Basis& q,
+                      double* c);
+  // face_moments for k = 2: area and area centroid of the 2-face.
+  double polygon_moments(int level, int clips, const double* o, const Basis& q, double* c);
+  // Whether constraint c's hyperplane is near a vertex of the set.
+  bool meets(int c, const std::uint64_t* set) const;
+  // Half-space xl of a face as a half-space w on the face's facet xj (k gradient entries, value).
+  static void facet_half_space(const double* xl, const double* xj, int k, double* w);
+  // The largest distance from o to a vertex.
+  double extent(const FeasiblePolytope& out, const double* o) const;
+  // Centroid (into c) and volume of a point (o, 1), a segment (the midpoint of its extreme
+  // vertices along q[0], its length) or a tiny set of higher dimension (the vertex mean o,
+  // reported with volume 0).
+  double extremes(const FeasiblePolytope& out, const double* o, const Basis& q, int dimension, double* c) const;
+  // Orthonormal rows p[0 .. k - 1) of R^k orthogonal to the unit vector g; returns how many.
+  static int orthogonal_complement(const double* g, int k, Basis& p);
+  // Divides the half-space x (k gradient entries, then its value) by |g| = sqrt(g2), if not zero.
+  static void normalise(double* x, int k, double g2);
+  double* clip(int level, int l) { return clips_.data() + (static_cast<std::size_t>(level) * 2 * m_ + l) * (r_ + 1); }
+  const double* clip(int level, int l) const {
+    return clips_.data() + (static_cast<std::size_t>(level) * 2 * m_ + l) * (r_ + 1);
+  }
+  int* clip_id(int level) { return clip_ids_.data() + static_cast<std::size_t>(level) * 2 * m_; }
+  const int* clip_id(int level) const { return clip_ids_.data() + static_cast<std::size_t>(level) * 2 * m_; }
+  std::uint64_t* vertex_set(int level) { return vertex_sets_.data() + static_cast<std::size_t>(level) * words_; }
+
+  // The tie-break relaxation, relative to the feasibility tolerance; the facet search distance,
+  // relative to the tension scale; the distance between two unit gradients below which a facet
+  // takes the other half-space less its own.
+  static constexpr double kTieBreak = 0.1, kPruneDistance = 1e-6, kNearGradient = 0.5;
+  // The extent, in feasibility tolerances, up to which a set's centroid is its vertices' mean.
+  static constexpr double kTinySet = 1e3;
 
   int m_, r_, capacity_;
   VecX lo_, hi_;
   Eigen::VectorXi degenerate_;  // 1 when vertex k has more than r active bounds
-  double tol_ = 0.0;
-  int words_ = 0;                      // 64-bit words per active set (2m bits), 0 for r = 1
-  std::vector<std::uint64_t> active_;  // capacity x words_
-  std::vector<std::uint64_t> masks_;   // (r + 1) x 2 words_: per level, bounds active on the whole face, and scratch
-  std::vector<int> face_;              // (r + 1) x capacity: per level, the face's vertex indices
+  double scale_ = 1.0, tol_ = 0.0, prune_tol_ = 0.0;
+  int words_ = 0;                      // 64-bit words of a vertex set (finish(): count bits)
+  std::vector<std::uint64_t> vertex_sets_;  // (r + 2) x words: per level, the face's vertices
+  std::vector<std::uint64_t> near_;    // 2 m x words: per constraint, the vertices near its hyperplane
   MatX residual_;                      // r x capacity: affine_basis's residuals
-  std::vector<double> plane_;          // 3 x capacity: polygon_moments' plane coordinates and keys
-  std::vector<int> order_;             // capacity: polygon_moments' angular order, walk's sort
+  std::vector<double> unit_;           // 2 m x (r + 1): the unit half-spaces, by constraint
+  std::vector<double> clips_;          // (r + 1) x 2 m x (r + 1): per level, the half-spaces
+  std::vector<int> clip_ids_;          // (r + 1) x 2 m: per level, each half-space's constraint
+  std::vector<double> shift_;          // 2 m: level 0's tie-break relaxation, in the set's coordinates
+  std::vector<int> relevant_;          // 2 m: polygon_moments' half-spaces near the face
+  std::vector<int> order_;             // capacity: walk's arrivals and sort
   std::vector<std::uint64_t> rank_;    // capacity: walk's sort keys
   std::vector<std::uint64_t> seen_key_, walk_active_;  // walk's hash set, and each vertex's active bounds
   std::vector<std::uint32_t> seen_stamp_;              // the call that filled each slot of the hash set
   std::vector<int> seen_index_;                        // the vertex each slot holds
   std::uint32_t stamp_ = 0;
-  bool simple_ = false;       // finish(): the set is simple and full-dimensional (facet_basis applies)
-  std::vector<double> g_;              // m x r: enumerate's N M^-1 for one combination of cables
+  std::vector<double> g_;              // m x r: walk's tensions, neighbour tensions and rates
 };
 
 }  // namespace cdpr
