@@ -68,6 +68,7 @@ set(CDPR_CORE_SOURCES
   src/sim/plant.cpp
   src/sim/controller.cpp
   src/sim/simulation.cpp
+  src/sim/step_stability.cpp
   src/sim/mujoco_loop.cpp
 )
 add_library(cdpr_core STATIC ${CDPR_CORE_SOURCES})

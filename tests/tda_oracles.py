@@ -76,8 +76,17 @@ def min_norm_on_polygon(p: dict, poly: dict) -> np.ndarray:
     return t0 + N @ best_lam
 
 
+def equilibrium_rows(p: dict) -> tuple[np.ndarray, np.ndarray]:
+    """W t = f with each row scaled to a largest entry of 1: the same equations, which HiGHS then
+    holds to its tolerance in every row (unscaled, the moment rows of a platform 1e-6 m across,
+    entries ~1e-6, may be broken by 1e-3 N m at tensions of 1e6 N)."""
+    scale = 1.0 / np.maximum(np.abs(p["W"]).max(axis=1), 1e-300)
+    return p["W"] * scale[:, None], p["f"] * scale
+
+
 def lp_min_sum(p: dict) -> tuple[float, np.ndarray] | None:
-    res = linprog(np.ones(len(p["lo"])), A_eq=p["W"], b_eq=p["f"], bounds=list(zip(p["lo"], p["hi"])),
+    A_eq, b_eq = equilibrium_rows(p)
+    res = linprog(np.ones(len(p["lo"])), A_eq=A_eq, b_eq=b_eq, bounds=list(zip(p["lo"], p["hi"])),
                   method="highs", options={"primal_feasibility_tolerance": 1e-10, "dual_feasibility_tolerance": 1e-10})
     return (res.fun, res.x) if res.status == 0 else None
 
@@ -88,8 +97,9 @@ def lp_max_margin(p: dict) -> float:
     c = np.r_[np.zeros(m), -1.0]
     A_ub = np.block([[-np.eye(m), np.ones((m, 1))], [np.eye(m), np.ones((m, 1))]])
     b_ub = np.r_[-p["lo"], p["hi"]]
-    A_eq = np.c_[p["W"], np.zeros(len(p["f"]))]
-    res = linprog(c, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=p["f"], bounds=[(None, None)] * (m + 1), method="highs",
+    W, f = equilibrium_rows(p)
+    A_eq = np.c_[W, np.zeros(len(f))]
+    res = linprog(c, A_ub=A_ub, b_ub=b_ub, A_eq=A_eq, b_eq=f, bounds=[(None, None)] * (m + 1), method="highs",
                   options={"primal_feasibility_tolerance": 1e-10, "dual_feasibility_tolerance": 1e-10})
     assert res.status == 0
     return -res.fun

@@ -150,8 +150,13 @@ def test_wirex_ipanema_fields_by_hand():
     np.testing.assert_allclose(robot.ES, 110e9 * math.pi * 0.006 ** 2, rtol=1e-15)
     np.testing.assert_array_equal(robot.t_max, 720.0)
     np.testing.assert_array_equal(robot.t_min, 0.0)
-    assert robot.mass == 25.0 and robot.inertia[0, 0] == 14.0 and robot.inertia[1, 1] == 0.0
-    np.testing.assert_array_equal(robot.com, [0.0, 1.0, 0.2])
+    # WireX's placeholder platform (a lone Ixx = 14, centre of gravity 1 m off a 0.12 m platform):
+    # the inertia of a uniform 25 kg box on the anchors (0.12 x 0.12 m, a tenth as thick) and P
+    assert robot.mass == 25.0
+    np.testing.assert_allclose(np.diag(robot.inertia), 25.0 / 12 * np.array([0.12**2 + 0.012**2, 0.12**2 + 0.012**2,
+                                                                            2 * 0.12**2]), rtol=1e-12)
+    np.testing.assert_array_equal(robot.com, 0.0)
+    assert "ASSUMED" in robot.source and "diag(14, 0, 0)" in robot.source
     w = robot.winch
     assert (w.drum_radius, w.gear_ratio, w.rotor_inertia) == (0.1, 3.0, 0.001527)
     assert w.speed_limit == pytest.approx(6000 * 2 * math.pi / 60, rel=1e-15)
@@ -160,19 +165,39 @@ def test_wirex_ipanema_fields_by_hand():
 
 
 def test_shipped_ipanema_is_the_wirex_file():
-    """ipanema.yaml holds what IPAnema.wcrfx holds, except the placeholder platform's centre of
-    mass and inertia, which its source names as ASSUMED."""
+    """ipanema.yaml holds what load_wirex makes of IPAnema.wcrfx, the placeholder platform's
+    centre of mass and inertia included (its source names them as ASSUMED), and loading the file
+    says what it assumed."""
     shipped = cdpr.load_robot("ipanema")
-    robot = quiet(load_wirex, WIREX / "IPAnema.wcrfx")
-    for field in ("exit_points", "anchor_points", "t_min", "t_max", "ES", "l_extra", "home_pose", "gravity"):
+    with pytest.warns(cdpr.RobotWarning, match=r"IPAnema.wcrfx: ASSUMED the inertia diag\(14, 0, 0\)"):
+        robot = load_wirex(WIREX / "IPAnema.wcrfx")
+    for field in ("exit_points", "anchor_points", "t_min", "t_max", "ES", "l_extra", "home_pose", "gravity", "com",
+                  "inertia"):
         np.testing.assert_array_equal(getattr(robot, field), getattr(shipped, field), err_msg=field)
     assert robot.winch == shipped.winch and robot.mass == shipped.mass
     assert "WireX" in shipped.source and "MIT" in shipped.source and "ASSUMED" in shipped.source
-    np.testing.assert_array_equal(shipped.com, 0.0)
-    np.testing.assert_array_equal(shipped.inertia, np.diag([14.0, 14.0, 14.0]))
-    # the reason: with the file's centre of gravity 1 m off the platform, no tensions hold it
-    with pytest.warns(cdpr.RobotWarning, match="no tensions within"):
-        load_wirex(WIREX / "IPAnema.wcrfx")
+
+
+def test_wirex_files_without_their_winch_or_cable_load_with_defaults():
+    """Two of WireX's own files name a winch they do not define, and carry no <cable>: they load
+    as WireX loads them, with defaults, and a RobotWarning names what was assumed. Segesta takes
+    its tension limits from its <application> (40 to 1000 N) and the default winch with the motor
+    torque that gives 1000 N; 2DIPAnema2 then is refused for what it is, a 3R3T robot of 4 cables."""
+    with pytest.warns(cdpr.RobotWarning, match=r"Segesta.wcrfx: ASSUMED the winch 'SEGESTA-Winde'"):
+        segesta = load_wirex(WIREX / "Segesta.wcrfx")
+    default = cdpr.WinchParameters()
+    assert segesta.n_cables == 8 and segesta.motion_pattern == "3R3T"
+    np.testing.assert_array_equal(segesta.t_min, 40.0)
+    np.testing.assert_array_equal(segesta.t_max, 1000.0)
+    np.testing.assert_array_equal(segesta.ES, 6e4)
+    assert segesta.winch.drum_radius == default.drum_radius and segesta.winch.gear_ratio == default.gear_ratio
+    assert segesta.winch.max_tension == pytest.approx(1000.0, rel=1e-12)
+    assert cdpr._core.inertia_error("3R3T", segesta.inertia) is None
+    for what in ("E S = 60000 N", "t_max = 1000 N", "the inertia diag(14, 0, 0)", "the centre of gravity (0, 1, 0.2)"):
+        assert what in segesta.source, what
+    with pytest.warns(cdpr.RobotWarning, match="SEGESTA-winde"), \
+            pytest.raises(RobotFileError, match="4 cables cannot control the 6 degrees of freedom"):
+        load_wirex(WIREX / "2DIPAnema2.wcrfx")
 
 
 def test_wirex_planar_point_mass():
@@ -191,7 +216,8 @@ def test_wirex_planar_point_mass():
     ('motionpattern="2T"', 'motionpattern="2R3T"', r"<robot name=\"Small Planar\">: attribute 'motionpattern' = '2R3T'"),
     ('<controller ipo_clock="4.0" />', "<camera />", r"<camera> is not supported"),
     ('<chain id="4" winchtype="W">', '<chain id="4" winchtype="V">', r"<chain> winchtype: every chain must use the same"),
-    ('<winch name="W">', '<winch name="X">', r"<winch name='W'> \(the chains' winchtype\): expected one, found 0"),
+    ('<cable name="c"', '<winch name="W"><cable f_max="1"/><motor gear_ratio="1" inertia="0" angular_velocity="1"/><drum r_drum="1"/></winch><cable name="c"',
+     r"<winch name='W'> \(the chains' winchtype\): expected one, found 2"),
     ('f_max="100.0"', "", r"<winch name=\"W\">: <cable>: attribute 'f_max' is missing"),
     ('mass="2.0"', 'mass="two"', r"<platform name=\"p\"> attribute 'mass': expected a number, got 'two'"),
     ('dfriction="0"', 'dfriction="0.3"', r"<drum> attribute 'dfriction': only 0 is supported"),

@@ -89,3 +89,32 @@ def test_default_export_holds_other_robots_at_home(name):
     np.testing.assert_allclose(force, t, rtol=1e-9, atol=1e-9 * robot.t_max.max())  # rounding of l0 and L
     mujoco.mj_step(model, data, nstep=2000)
     assert np.abs(data.qpos[:3] - robot.home_pose[:3]).max() < 1e-8
+
+
+def test_an_unstable_time_step_is_refused_with_the_largest_stable_one():
+    """ROWC with a small inertia (0.0083 kg m^2) and stiff cables (E S 8.9e5 N), cable damping
+    ratio 0.5: MuJoCo's RK4 at 2.5e-4 s multiplies some mode by ~250 a step. The export refuses it
+    naming the largest stable step, which agrees with the built-in plant's (cdpr.settle, RK4 on
+    the same cables, integrated by cdpr's own stepper) within their bisections' 1 % each; below
+    it the exported model holds its pose, above it drifts; implicitfast, which integrates the
+    damping implicitly, is stable at 2.5e-4 s; the MuJoCo plant of cdpr.simulate refuses it too."""
+    robot = cdpr.load_robot("rowc").replace(inertia=np.diag([0.0083] * 3), ES=8.9e5)
+    with pytest.raises(ValueError, match=r"largest stable step is ([0-9.e-]+) s") as info:
+        to_mjcf(robot, damping_ratio=0.5)
+    mujoco_dt = float(str(info.value).split("largest stable step is ")[1].split(" ")[0])
+    t = cdpr.solve(robot, robot.home_pose, np.zeros(6), "barycenter").tensions
+    with pytest.raises(ValueError, match=r"the largest stable step is ([0-9.e-]+) s") as info:
+        cdpr.settle(robot, robot.home_pose, t, np.zeros(6), dt=2.5e-4)
+    builtin_dt = float(str(info.value).rsplit(" ", 2)[-2])
+    assert mujoco_dt == pytest.approx(builtin_dt, rel=0.03)
+    for dt, still in ((0.97 * mujoco_dt, True), (1.2 * mujoco_dt, False)):
+        model = mujoco.MjModel.from_xml_string(to_mjcf(robot, damping_ratio=0.5, dt=0.97 * mujoco_dt))
+        model.opt.timestep = dt
+        data = mujoco.MjData(model)
+        q0 = data.qpos.copy()
+        mujoco.mj_step(model, data, nstep=4000)
+        assert (np.abs(data.qpos - q0).max() < 1e-12) == still, dt
+    to_mjcf(robot, damping_ratio=0.5, integrator="implicitfast")
+    with pytest.raises(ValueError, match="unstable in MuJoCo"):
+        cdpr.simulate(robot, cdpr.trajectory.line(robot.home_pose, robot.home_pose, 0.2), plant="mujoco",
+                      damping_ratio=0.5)

@@ -84,6 +84,10 @@ def mutate(path, value):
         (("defaults", "t_max"), KeyError, r"cables\[0\].t_max: not given, and defaults has no t_max"),
         (("gravity",), [0, 0], "gravity: expected a list of 3 numbers"),
         (("platform", "inertia"), [0.025, -5.0, 0.0125], "platform.inertia: must be positive semi-definite"),
+        (("platform", "inertia"), [0, 0, 0], "platform.inertia: a 3R3T platform needs a positive definite inertia"),
+        (("platform", "inertia"), [14, 0, 0], "platform.inertia: a 3R3T platform needs a positive definite inertia"),
+        (("platform", "inertia"), [0.01, 0.01, 0.5], r"platform.inertia: the largest principal moment exceeds the "
+                                                     r"sum of the other two.*0.01, 0.01, 0.5 kg m\^2"),
         (("platform", "mass"), float("nan"), "platform.mass: must be a finite number >= 0"),
         (("platform", "mass"), -2.0, "platform.mass: must be a finite number >= 0"),
         (("winch",), {"drum_radius": 0.0}, "winch.drum_radius: must be a finite number > 0"),
@@ -206,3 +210,27 @@ def test_winch_section_and_replace():
     assert np.all(stronger.t_max == 400.0) and stronger.winch == robot.winch and stronger.name == robot.name
     with pytest.raises(ValueError, match="replace: unknown field"):
         robot.replace(colour="red")
+
+
+def test_inertia_of_rigid_bodies_passes_and_impossible_ones_are_named():
+    """A rigid body's principal moments obey A + B >= C (each is a sum of m (x^2 + y^2) over the
+    body, and x^2 + y^2 <= (y^2 + z^2) + (x^2 + z^2)); a thin plate meets it with equality. Random
+    point clouds give inertias that pass, turned inertias are judged by their principal moments,
+    and a 1R2T platform only needs Iyy > 0; from_arrays and robot.replace check the same."""
+    rng = np.random.default_rng(5)
+    rowc = cdpr.load_robot("rowc")
+    for _ in range(20):
+        points, masses = rng.normal(size=(12, 3)) * rng.uniform(0.01, 0.5, 3), rng.uniform(0.1, 1.0, 12)
+        if rng.uniform() < 0.3:
+            points[:, 2] = 0.0  # a plate: A + B = C
+        inertia = sum(m * (p @ p * np.eye(3) - np.outer(p, p)) for m, p in zip(masses, points))
+        q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        rowc.replace(inertia=q @ inertia @ q.T)  # accepted
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    with pytest.raises(ValueError, match="triangle inequality"):
+        rowc.replace(inertia=q @ np.diag([0.01, 0.01, 0.5]) @ q.T)
+    planar = cdpr.load_robot("planar5")
+    planar.replace(inertia=[0.0, 0.01, 0.0])  # only the moment about y matters in the plane
+    with pytest.raises(ValueError, match="a 1R2T platform turns about y: its moment Iyy must be > 0"):
+        planar.replace(inertia=[0.01, 0.0, 0.01])
+    cdpr.load_robot("point5").replace(inertia=np.zeros(3))  # a point mass does not turn

@@ -2,6 +2,9 @@
 static Newton solve written here), the closed loop's compliance split, motor saturation, step
 halving."""
 
+import contextlib
+import warnings
+
 import numpy as np
 import pytest
 from scipy.optimize import least_squares
@@ -62,9 +65,12 @@ def test_closed_loop_compliance_split_shrinks_with_gain():
     hold = trajectory.hold(x0, 2.0)
     parts = []
     for bandwidth in (15.0, 25.0, 40.0):
-        kp, kd = cdpr.default_gains(robot, bandwidth=bandwidth)
-        res = cdpr.simulate(robot, hold, wrench=cdpr.ExternalWrench.step(WE, at=0.2), method="barycenter",
-                            kp=kp, kd=kd, damping_ratio=0.05)
+        # rotations at 3x, as given (at 40 rad/s drum_loop_ratio is 1.56, which ROWC holds: up to 1.95)
+        kp, kd = cdpr.default_gains(robot, bandwidth=bandwidth, rotation_bandwidth=3 * bandwidth)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", cdpr.SimulationWarning)
+            res = cdpr.simulate(robot, hold, wrench=cdpr.ExternalWrench.step(WE, at=0.2), method="barycenter",
+                                kp=kp, kd=kd, damping_ratio=0.05, on_infeasible_path="warn")
         assert res.events["tda_infeasible"] == 0 and res.events["slack_ticks"] == 0
         total = res.pose[-1, 1] - x0[1]
         controller = res.pose_measured[-1, 1] - res.pose_measured[100, 1]
@@ -240,3 +246,121 @@ def test_reference_twists_match_finite_differences_of_the_rotation():
     alpha_fd = (_twists("3R3T", *traj.sample(t + h))[0][:, 3:] - _twists("3R3T", *traj.sample(t - h))[0][:, 3:]) / (2 * h)
     np.testing.assert_allclose(rate[:, 3:], alpha_fd, atol=1e-7)
     assert np.abs(twist[:, 3:]).max() > 0.1 and np.abs(rate[:, 3:]).max() > 0.1  # a case that moves
+
+
+# ---- the integration step against the stiffest mode --------------------------------------------
+def stiff_light_robot() -> cdpr.Robot:
+    """ROWC with a small platform inertia (0.0083 kg m^2) and stiff cables (E S 8.9e5 N): the
+    cable damping c_i = 2 zeta sqrt(k_i m) on that inertia needs an RK4 step near 7e-5 s."""
+    return cdpr.load_robot("rowc").replace(inertia=np.diag([0.0083] * 3), ES=8.9e5)
+
+
+def test_settle_takes_a_stable_step_or_says_which_one_is():
+    """Started at an exact equilibrium (the tensions the barycenter gives there, which hold the
+    platform by construction), the platform must stay put whatever the damping ratio. With the
+    default step, settle takes a stable one (it moved 0.34 mm with 2.5e-4 s); a step given that
+    is unstable is refused with the largest stable one, which then holds the equilibrium (to the
+    round-off of the cable law), and a step 5 % above it is refused."""
+    robot = stiff_light_robot()
+    x0 = robot.home_pose
+    t = cdpr.solve(robot, x0, np.zeros(6), "barycenter").tensions
+    assert np.abs(cdpr.settle(robot, x0, t, np.zeros(6), duration=1.0) - x0).max() < 1e-12
+    with pytest.raises(ValueError, match=r"dt = 0.00025 s is unstable .* the largest stable step is ([0-9.e-]+) s") as info:
+        cdpr.settle(robot, x0, t, np.zeros(6), dt=2.5e-4)
+    largest = float(str(info.value).rsplit(" ", 2)[-2])
+    assert 5e-5 < largest < 1e-4
+    assert np.abs(cdpr.settle(robot, x0, t, np.zeros(6), duration=1.0, dt=0.99 * largest) - x0).max() < 1e-12
+    with pytest.raises(ValueError, match="unstable"):
+        cdpr.settle(robot, x0, t, np.zeros(6), dt=1.05 * largest)
+
+
+def test_simulate_refuses_an_unstable_step_and_runs_with_the_one_it_names():
+    robot = stiff_light_robot()
+    hold = trajectory.line(robot.home_pose, robot.home_pose, 0.3)
+    with pytest.raises(ValueError, match=r"dt = 0.00025 s is unstable .* give dt = ([0-9.e-]+)") as info:
+        cdpr.simulate(robot, hold, damping_ratio=0.5)
+    dt = float(str(info.value).rsplit(" ", 1)[-1])
+    assert 1.0 / (1000.0 * dt) == pytest.approx(round(1.0 / (1000.0 * dt)), abs=1e-6)  # whole steps per tick
+    res = cdpr.simulate(robot, hold, damping_ratio=0.5, dt=dt)
+    assert np.abs(res.pose - robot.home_pose).max() < 1e-4
+
+
+@pytest.mark.parametrize("name", cdpr.shipped_models())
+def test_every_shipped_robot_holds_its_home_pose_with_the_defaults(name):
+    """2 s at the home pose, every default (gains, SOTDA, encoder feedback): no event, and the
+    platform at rest within a few times the deflection its own weight gives the cables, |K^-1 w_g|
+    (the encoders do not see the cables' stretch, so the loop leaves about that much), still
+    after 1.5 s. IPAnema fell 0.5 m with the rotational gains its WireX placeholder inertia gave,
+    and shook its drums (drum_loop_ratio 6) with a physical one."""
+    robot = cdpr.load_robot(name)
+    res = cdpr.simulate(robot, trajectory.line(robot.home_pose, robot.home_pose, 2.0))
+    assert not res.event_log, res.summary()
+    tensions = res.tensions[0]
+    sag = np.abs(np.linalg.solve(robot.stiffness(robot.home_pose, tensions), robot.gravity_wrench(robot.home_pose)))
+    error = np.abs(res.pose - robot.home_pose)
+    assert np.all(error[-1] <= 10.0 * sag.max() + 1e-6), (error[-1], sag)
+    assert np.abs(res.pose[-1] - res.pose[-500]).max() <= 0.01 * error[-1].max() + 1e-9
+
+
+def test_default_gains_keep_the_drums_steady_and_the_run_refuses_gains_that_shake_them():
+    """drum_loop_ratio is the D term's drum damping over the drum inertia per control period. The
+    default gains keep it at 1 (lowering IPAnema's bandwidths from 25 and 75 rad/s, leaving
+    ROWC's); holding IPAnema's home pose, rotational gains scaled to a ratio of 1.5 still hold it
+    to 0.1 mm (1.45 here), 1.9 shakes it by millimetres with an infeasible TDA at most ticks, and simulate
+    refuses such gains unless told to run anyway."""
+    for name in cdpr.shipped_models():
+        robot = cdpr.load_robot(name)
+        assert cdpr.drum_loop_ratio(robot, cdpr.default_gains(robot)[1]) <= 1.0 + 1e-9, name
+    rowc = cdpr.load_robot("rowc")
+    kp, kd = cdpr.default_gains(rowc)
+    np.testing.assert_allclose(kd, 2 * np.r_[np.full(3, rowc.mass) * 25.0, np.diag(rowc.inertia) * 75.0])
+    ipanema = cdpr.load_robot("ipanema")
+    kp, kd = cdpr.default_gains(ipanema)
+    assert kd[0] < 2 * ipanema.mass * 25.0 and kd[3] < 2 * ipanema.inertia[0, 0] * 75.0  # both lowered
+    hold = trajectory.line(ipanema.home_pose, ipanema.home_pose, 2.0)
+    for factor, holds in ((1.45, True), (1.9, False)):
+        scale = np.r_[1, 1, 1, factor, factor, factor]
+        with pytest.warns(cdpr.SimulationWarning) if factor > 1.5 else _no_warning():
+            res = cdpr.simulate(ipanema, hold, kp=kp * scale**2, kd=kd * scale, on_infeasible_path="warn")
+        error = np.abs(res.pose - ipanema.home_pose).max()
+        assert (error < 1e-4) if holds else (error > 1e-3 and res.events["tda_infeasible"] > 1000), (factor, error)
+    with pytest.raises(ValueError, match="drum_loop_ratio 1.9"):
+        cdpr.simulate(ipanema, hold, kp=kp * np.r_[1, 1, 1, 3.61, 3.61, 3.61], kd=kd * np.r_[1, 1, 1, 1.9, 1.9, 1.9])
+
+
+@contextlib.contextmanager
+def _no_warning():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", cdpr.SimulationWarning)
+        yield
+
+
+def test_the_largest_stable_step_is_rk4s_limit_on_the_linearised_robot():
+    """The step check differentiates the plant's integrator numerically; here the limit comes from
+    the model instead: with the winches locked, small motions about rest obey
+    M ddX + C dX + K X = 0 (K the stiffness of docs/conventions.md, C = sum c_i w_i w_i^T with
+    c_i = 2 zeta sqrt(k_i m), M the platform's mass and inertia), and RK4 is stable for a step h
+    while |R(h lambda)| <= 1, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24, for every eigenvalue lambda
+    of [[0, I], [-M^-1 K, -M^-1 C]]. Both agree within the bisections' 1 %."""
+    robot = stiff_light_robot()
+    x0 = robot.home_pose
+    t = cdpr.solve(robot, x0, np.zeros(6), "barycenter").tensions
+    with pytest.raises(ValueError, match="the largest stable step is") as info:
+        cdpr.settle(robot, x0, t, np.zeros(6), dt=2.5e-4, damping_ratio=0.5)
+    reported = float(str(info.value).rsplit(" ", 2)[-2])
+    K = robot.stiffness(x0, t)
+    W = robot.wrench_matrix(x0)
+    k = robot.cable_stiffness(x0)
+    C = W @ np.diag(2 * 0.5 * np.sqrt(k * robot.mass)) @ W.T
+    M = np.block([[robot.mass * np.eye(3), np.zeros((3, 3))], [np.zeros((3, 3)), robot.inertia]])
+    A = np.block([[np.zeros((6, 6)), np.eye(6)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    lam = np.linalg.eigvals(A)
+
+    def stable(h):
+        z = h * lam
+        return np.abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24).max() <= 1 + 1e-9
+
+    lo, hi = 1e-7, 2.5e-4
+    while hi - lo > 1e-4 * lo:
+        lo, hi = ((lo + hi) / 2, hi) if stable((lo + hi) / 2) else (lo, (lo + hi) / 2)
+    assert reported == pytest.approx(lo, rel=0.02)

@@ -187,3 +187,37 @@ def test_barycenter_for_redundancy_1_and_3(rng):
                                        atol=1e-7)
             checked += 1
         assert checked > 10
+
+
+def test_near_point_platforms_get_least_violating_tensions():
+    """Platforms 1e-6 to 1e-4 m across (moment rows of W that small, condition numbers 1e5 to 1e7)
+    under wrenches they cannot hold: tensions of 1e5 to 1e7 N against limits of 10 to 550 N. Every
+    method's least violation is the LP optimum (HiGHS on the same tension space, independent of
+    cdpr) to 1e-9 of itself. (The barycenter's bisection tested emptiness at 1e-13 of the limits,
+    below those tensions' round-off, and stopped up to 5 % high for r = 3, 4.)"""
+    rng = np.random.default_rng(11)
+    rowc = cdpr.load_robot("rowc")
+    checked = 0
+    for _ in range(400):
+        m = int(rng.integers(7, 11))
+        anchors = rng.uniform(-1, 1, (m, 3)) * 10 ** rng.uniform(-6, -4)
+        exits = rng.uniform(-1, 1, (m, 3)) * [1.5, 1, 1] + [1.5, 0.35, 0.6]
+        t_min = rng.uniform(0, 50, m)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", cdpr.RobotWarning)
+            robot = cdpr.Robot.from_arrays(exits, anchors, t_min=t_min, t_max=t_min + rng.uniform(10, 500), ES=6e4,
+                                           mass=rng.uniform(0.2, 10), inertia=np.eye(3) * 0.01,
+                                           home_pose=rowc.home_pose)
+        pose = rowc.home_pose + np.r_[rng.uniform(-0.2, 0.2, 3), rng.uniform(-0.1, 0.1, 3)]
+        wrench = np.r_[rng.uniform(-300, 300, 3), rng.uniform(-10, 10, 3)]
+        p = oracle.problem(robot, pose, wrench)
+        least = -oracle.lp_max_margin(p)
+        if least <= 0:
+            continue
+        methods = ["barycenter", "qp", "lp", "optimally_safe"] + (["sotda"] if m - 6 <= 2 else [])
+        for method in methods:
+            sol = cdpr.solve(robot, pose, wrench, method)
+            assert sol.status == "infeasible", (method, sol.status)
+            assert sol.bound_violation <= least * (1 + 1e-9), (method, m, sol.bound_violation, least)
+        checked += 1
+    assert checked > 300

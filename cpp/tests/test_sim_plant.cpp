@@ -7,6 +7,7 @@
 #include "cdpr/kinematics/geometry.hpp"
 #include "cdpr/sim/plant.hpp"
 #include "cdpr/sim/platform.hpp"
+#include "cdpr/sim/simulation.hpp"
 #include "cdpr/kinematics/stiffness.hpp"
 #include "cdpr/tension/tension_space.hpp"
 #include "harness.hpp"
@@ -640,4 +641,38 @@ TEST_CASE("plant: point-mass and planar patterns keep their frozen coordinates")
     CHECK(x(10) == 0.0 && x(12) == 0.0);                    // w_x, w_z
     CHECK(std::fabs(x(5)) > 1e-4);                          // it did rotate about y
   }
+}
+
+TEST_CASE("settle: the step is checked against the stiffest mode (step_stability.hpp)") {
+  // ROWC with a small inertia and stiff cables: cable damping (zeta 0.5) on 0.0083 kg m^2 needs an
+  // RK4 step near 7e-5 s, where 2.5e-4 s settled 0.34 mm away from an exact equilibrium.
+  cdpr::RobotDescription d = cdpr_test::rowc_description();
+  d.inertia = cdpr::Mat3::Identity() * 0.0083;
+  d.ES.setConstant(8.9e5);
+  const cdpr::Robot robot(d);
+  cdpr::Geometry g(robot);
+  cdpr::update_geometry(robot, robot.home_pose(), g);
+  cdpr::TensionDistribution tda(robot);
+  cdpr::TdaResult hold(robot.n_cables());
+  CHECK(tda.solve(cdpr::TdaMethod::Barycenter, robot.home_pose(), cdpr::VecN::Zero(6), cdpr::TdaSettings(), hold) ==
+        cdpr::Status::Ok);
+  cdpr::SettleSettings s;
+  s.duration = 0.5;
+  cdpr::SettleResult r(6);
+  CHECK(cdpr::settle(robot, robot.home_pose(), hold.tensions, cdpr::VecN::Zero(6), s, r) == cdpr::Status::Ok);
+  CHECK(r.dt < cdpr::kSettleStep && r.dt > 0.0);
+  CHECK((r.pose - robot.home_pose()).cwiseAbs().maxCoeff() < 1e-12);
+  s.dt = cdpr::kSettleStep;
+  CHECK(cdpr::settle(robot, robot.home_pose(), hold.tensions, cdpr::VecN::Zero(6), s, r) == cdpr::Status::InvalidInput);
+  CHECK(r.largest_stable_dt > 5e-5 && r.largest_stable_dt < 1e-4);
+  s.dt = 0.99 * r.largest_stable_dt;
+  CHECK(cdpr::settle(robot, robot.home_pose(), hold.tensions, cdpr::VecN::Zero(6), s, r) == cdpr::Status::Ok);
+  CHECK((r.pose - robot.home_pose()).cwiseAbs().maxCoeff() < 1e-12);
+  // ROWC itself takes the default step.
+  const cdpr::Robot rowc(cdpr_test::rowc_description());
+  s.dt = 0.0;
+  CHECK(tda.solve(cdpr::TdaMethod::Barycenter, rowc.home_pose(), cdpr::VecN::Zero(6), cdpr::TdaSettings(), hold) ==
+        cdpr::Status::Ok);
+  CHECK(cdpr::settle(rowc, rowc.home_pose(), hold.tensions, cdpr::VecN::Zero(6), s, r) == cdpr::Status::Ok);
+  CHECK(r.dt == cdpr::kSettleStep);
 }

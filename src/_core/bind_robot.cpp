@@ -150,6 +150,12 @@ void bind_robot(nb::module_& m) {
       .def_prop_ro("home_pose", [](const Robot& r) { return VecX(r.home_pose()); })
       .def_prop_ro("winch", [](const Robot& r) { return r.winch(); });
 
+  m.def("inertia_error", [](const std::string& pattern, const Mat3& inertia) -> nb::object {
+    MotionPattern p;
+    if (!motion_pattern_from_string(pattern, p)) raise_value("motion pattern: unknown '" + pattern + "'");
+    const char* why = inertia_error(p, inertia);
+    return why ? nb::cast(std::string(why)) : nb::none();
+  });
   m.def("cable_lengths", [](const Robot& robot, const In2& poses) {
     const size_t mc = robot.n_cables();
     return per_pose(robot, poses, {mc}, [&](const Geometry& g, size_t, double* out) { store(g.l.transpose(), out); });

@@ -92,6 +92,7 @@ nb::dict log_dict(Status st, SimulationLog& log, double max_motor_tension) {
   out["slack_ticks"] = log.slack_ticks;
   out["fk_failed"] = log.fk_failed;
   out["saturated_ticks"] = log.saturated_ticks;
+  out["largest_stable_dt"] = log.largest_stable_dt;
   out["max_motor_tension"] = max_motor_tension;
   return out;
 }
@@ -435,14 +436,26 @@ void bind_sim(nb::module_& m) {
         nb::arg("tendon_stiffness").noconvert(), nb::arg("tendon_damping").noconvert(),
         nb::arg("xfrc_applied").noconvert(), nb::arg("ctrl").noconvert(), nb::arg("l0_ref"), nb::arg("tensions0"),
         nb::arg("winches_locked"), nb::arg("carriage_offset"));
+  nb::class_<SettleSettings>(m, "SettleSettings")
+      .def(nb::init<>())
+      .def_rw("duration", &SettleSettings::duration)
+      .def_rw("dt", &SettleSettings::dt)
+      .def_rw("damping_ratio", &SettleSettings::damping_ratio);
+  nb::class_<SettleResult>(m, "SettleResult")
+      .def_prop_ro("status", [](const SettleResult& r) { return std::string(to_string(r.status)); })
+      .def_prop_ro("pose", [](const SettleResult& r) { return VecX(r.pose); })
+      .def_ro("dt", &SettleResult::dt)
+      .def_ro("largest_stable_dt", &SettleResult::largest_stable_dt)
+      .def_prop_ro("message", [](const SettleResult& r) { return std::string(r.message); });
   m.def(
       "settle",
-      [](const Robot& robot, const VecX& pose, const VecX& tensions, const VecX& w_e, double duration, double dt,
-         double damping_ratio) {
-        VecN out(robot.dof());
-        const Status st = settle(robot, VecN(pose), tensions, VecN(w_e), duration, dt, damping_ratio, out);
-        return std::make_pair(std::string(to_string(st)), VecX(out));
+      [](const Robot& robot, const VecX& pose, const VecX& tensions, const VecX& w_e, const SettleSettings& settings) {
+        SettleResult result(robot.dof());
+        if (pose.size() != robot.dof() || w_e.size() != robot.dof())
+          raise_value("settle: the pose and wrench need " + std::to_string(robot.dof()) + " values each");
+        settle(robot, VecN(pose), tensions, VecN(w_e), settings, result);
+        return result;
       },
-      nb::arg("robot"), nb::arg("pose"), nb::arg("tensions"), nb::arg("w_e"), nb::arg("duration"), nb::arg("dt"),
-      nb::arg("damping_ratio"));
+      nb::arg("robot"), nb::arg("pose"), nb::arg("tensions"), nb::arg("w_e"), nb::arg("settings"));
+  m.attr("SETTLE_STEP") = kSettleStep;
 }

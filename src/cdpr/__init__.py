@@ -13,7 +13,7 @@ from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
 from cdpr.tension.solve import METHODS, SOTDA_MODES, SotdaCandidates, TdaSolution, TensionDistribution, method_options, solve
 from cdpr.analysis import Boundary, Grid, Workspace, workspace, workspace_boundary
 from cdpr.sim import trajectory, tuning
-from cdpr.sim.controller import Controller, ControllerOutput, default_gains
+from cdpr.sim.controller import Controller, ControllerOutput, default_gains, drum_loop_ratio
 from cdpr.sim.external import ExternalWrench
 from cdpr.sim.faults import Fault
 from cdpr.sim.path_check import PathCheck, check_path
@@ -61,6 +61,7 @@ __all__ = [
     "ControllerOutput",
     "WinchParameters",
     "default_gains",
+    "drum_loop_ratio",
     "SimulationResult",
     "tuning",
     "Grid",

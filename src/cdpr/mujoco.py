@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike
 from cdpr import _core
 from cdpr._checks import vector
 from cdpr.model.robot import Robot
-from cdpr.sim.mujoco_plant import mjcf
+from cdpr.sim.mujoco_plant import check_time_step, mjcf
 from cdpr.tension.solve import solve
 
 __all__ = ["to_mjcf"]
@@ -59,7 +59,9 @@ def to_mjcf(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | N
     ------
     ValueError
         For a robot that is not 3R3T, a singular pose, tensions of the wrong size or not finite,
-        a negative damping ratio or time step.
+        a negative damping ratio or time step, or (where the mujoco package is installed) a time
+        step that is unstable for the model's stiffest mode (the message gives the largest stable
+        one).
 
     Examples
     --------
@@ -86,5 +88,14 @@ def to_mjcf(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | N
         raise ValueError(f"dt: expected a finite time step > 0 (s), got {dt}")
     l0 = _core.unstrained_lengths(robot.core, q, t)
     k = robot.ES / (l0 + robot.l_extra)  # k_i = E S / (l0_i + l_extra,i), as the plant's
-    return mjcf(robot, q, l0, dt=dt, winch=robot.winch if winches else None, integrator=integrator, stiffness=k,
-                damping=2.0 * damping_ratio * np.sqrt(k * robot.mass))
+    xml = mjcf(robot, q, l0, dt=dt, winch=robot.winch if winches else None, integrator=integrator, stiffness=k,
+               damping=2.0 * damping_ratio * np.sqrt(k * robot.mass))
+    try:
+        import mujoco
+    except ImportError:  # checked where MuJoCo runs the model (plant="mujoco")
+        return xml
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    check_time_step(model, data, " (integrator='implicitfast' treats the cables' damping implicitly)")
+    return xml

@@ -6,6 +6,24 @@
 
 namespace cdpr {
 
+Vec3 principal_moments(const Mat3& inertia) {
+  return Eigen::SelfAdjointEigenSolver<Mat3>(inertia, Eigen::EigenvaluesOnly).eigenvalues();
+}
+
+const char* inertia_error(MotionPattern pattern, const Mat3& inertia) {
+  const Vec3 moments = principal_moments(inertia);
+  if (pattern == MotionPattern::Planar1R2T)
+    return inertia(1, 1) > 0.0 ? nullptr : "a 1R2T platform turns about y: its moment Iyy must be > 0";
+  if (pattern != MotionPattern::Spatial3R3T) return nullptr;  // a point mass does not turn
+  if (!(moments(0) > 0.0)) return "a 3R3T platform needs a positive definite inertia (no principal moment of zero)";
+  // A rigid body's principal moments satisfy A + B >= C (I_z = sum m (x^2 + y^2) <= I_x + I_y);
+  // 1e-9 of C for the round-off of a thin plate's A + B = C.
+  if (moments(2) > (moments(0) + moments(1)) * (1.0 + 1e-9))
+    return "the largest principal moment exceeds the sum of the other two, which no rigid body's does "
+           "(the triangle inequality A + B >= C)";
+  return nullptr;
+}
+
 namespace {
 
 [[noreturn]] void invalid(const std::string& message) { throw std::invalid_argument(message); }
@@ -121,9 +139,16 @@ Robot::Robot(RobotDescription d) : d_(std::move(d)) {
   if (d_.inertia.cwiseAbs().maxCoeff() > 0.0 && (d_.inertia - d_.inertia.transpose()).cwiseAbs().maxCoeff() >
                                                      1e-12 * d_.inertia.cwiseAbs().maxCoeff())
     invalid("platform.inertia: must be symmetric");
-  if (Eigen::SelfAdjointEigenSolver<Mat3>(d_.inertia, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() <
-      -1e-12 * std::fmax(d_.inertia.cwiseAbs().maxCoeff(), 1e-300))
+  const Vec3 moments = principal_moments(d_.inertia);
+  if (moments.minCoeff() < -1e-12 * std::fmax(d_.inertia.cwiseAbs().maxCoeff(), 1e-300))
     invalid("platform.inertia: must be positive semi-definite (an inertia has no negative principal moment)");
+  if (const char* why = inertia_error(d_.pattern, d_.inertia)) {
+    std::ostringstream s;
+    s.precision(4);
+    s << "platform.inertia: " << why << " (principal moments " << moments(0) << ", " << moments(1) << ", "
+      << moments(2) << " kg m^2)";
+    invalid(s.str());
+  }
   const Pose home = pose_from_coordinates(d_.pattern, d_.home_pose);
   for (Eigen::Index i = 0; i < m; ++i) {
     const double l = (d_.exit_points.col(i) - home.p - home.R * d_.anchor_points.col(i)).norm();

@@ -1,5 +1,8 @@
 #include "cdpr/sim/simulation.hpp"
 
+#include "cdpr/sim/step_stability.hpp"
+#include "cdpr/tension/tension_limits.hpp"
+
 #include <cmath>
 
 namespace cdpr {
@@ -95,6 +98,10 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
 
   const VecN q0 = pose_d.col(0);
   VecX tensions0(m);
+  if (const char* why = check_step(plant_, controller_.tension_distribution(), s_, pose_d, w_e, x_, log)) {
+    log.message = why;
+    return Status::InvalidInput;
+  }
   Status st = start_at_rest(plant_, controller_.tension_distribution(), s_.method, s_.tda, q0, w_e, x_, tensions0);
   if (st != Status::Ok) {
     log.message = st == Status::Infeasible ? "infeasible: no tensions within [t_min, t_max] hold the platform at the "
@@ -181,6 +188,32 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
   return Status::Ok;
 }
 
+const char* check_step(Plant& plant, TensionDistribution& tda, const SimulationSettings& s,
+                       const Simulation::Columns& pose_d, const ExternalWrench& w_e, VecX& x, SimulationLog& log) {
+  log.largest_stable_dt = 0.0;
+  const Robot& robot = plant.robot();
+  const WinchParameters& winch = robot.winch();
+  const Eigen::Index ticks = pose_d.cols();
+  VecX tensions(robot.n_cables());
+  // At rest at the last, middle and first poses (where an unstable start would be wrong already),
+  // with the motors holding those tensions; not where a cable carries less than 1 % of the
+  // largest limit (the cable law's kink at zero tension, within the differences' reach there, has
+  // no linearisation).
+  const double slack = 1e-2 * tension_scale(robot.t_min(), robot.t_max());
+  for (const Eigen::Index k : {ticks - 1, ticks / 2, Eigen::Index{0}}) {
+    const VecN pose = pose_d.col(k);
+    if (start_at_rest(plant, tda, s.method, s.tda, pose, w_e, x, tensions) != Status::Ok) continue;
+    if (!(tensions.minCoeff() > slack)) continue;
+    const VecX hold = tensions * (winch.drum_radius / winch.gear_ratio);
+    const Vec6 w = w_e.at(k / s.control_rate, x, plant.pose(x).R);
+    if (step_is_stable(plant, s.integrator, s.dt, hold, w, x)) continue;
+    log.largest_stable_dt = largest_stable_step(plant, s.integrator, s.dt, hold, w, x);
+    return "invalid input: the integration step dt is unstable for the robot's stiffest mode along the trajectory "
+           "(the log's largest_stable_dt is the largest stable one there)";
+  }
+  return nullptr;
+}
+
 Status start_at_rest(Plant& plant, TensionDistribution& tda, TdaMethod method, const TdaSettings& settings,
                      const VecN& pose, const ExternalWrench& w_e, VecX& x, VecX& tensions) {
   const Robot& robot = plant.robot();
@@ -195,25 +228,49 @@ Status start_at_rest(Plant& plant, TensionDistribution& tda, TdaMethod method, c
   return plant.initial_state(pose, tensions, x);
 }
 
-Status settle(const Robot& robot, const VecN& pose, const VecX& tensions, const VecN& w_e, double duration, double dt,
-              double damping_ratio, VecN& settled) {
+Status settle(const Robot& robot, const VecN& pose, const VecX& tensions, const VecN& w_e,
+              const SettleSettings& settings, SettleResult& result) {
+  result.dt = result.largest_stable_dt = 0.0;
+  auto fail = [&](Status st, const char* why) {
+    result.status = st;
+    result.message = why;
+    return st;
+  };
   if (pose.size() != robot.dof() || w_e.size() != robot.dof() || tensions.size() != robot.n_cables() ||
-      !all_finite(w_e) || !(duration > 0.0) || !(dt > 0.0) || !(damping_ratio >= 0.0))
-    return Status::InvalidInput;
+      result.pose.size() != robot.dof())
+    return fail(Status::InvalidInput, "invalid input: the pose, wrench or tensions do not have the robot's sizes");
+  if (!all_finite(w_e) || !all_finite(tensions) || !all_finite(pose))
+    return fail(Status::InvalidInput, "invalid input: the pose, wrench or tensions have a non-finite value");
+  if (!(settings.duration > 0.0) || !std::isfinite(settings.duration) || !(settings.dt >= 0.0) ||
+      !std::isfinite(settings.dt) || !(settings.damping_ratio >= 0.0) || !std::isfinite(settings.damping_ratio))
+    return fail(Status::InvalidInput, "invalid input: duration must be > 0, dt >= 0 and damping_ratio >= 0");
   PlantParameters parameters;
   parameters.winches_locked = true;
-  parameters.damping_ratio = damping_ratio;
+  parameters.damping_ratio = settings.damping_ratio;
   Plant plant(robot, parameters);
   PlantStepper stepper(plant);
   VecX x(plant.state_size());
   const Status st = plant.initial_state(pose, tensions, x);
-  if (st != Status::Ok) return st;
+  if (st != Status::Ok)
+    return fail(st, st == Status::Singular ? "singular: a cable has zero length at the pose"
+                                           : "invalid input: the start state cannot be computed");
   const Vec6 w = screw_from_coordinates(robot.pattern(), w_e);
   const VecX tau = VecX::Zero(robot.n_cables());
-  const long steps = std::lround(duration / dt);
+  double dt = settings.dt > 0.0 ? settings.dt : kSettleStep;
+  if (!step_is_stable(plant, Integrator::Rk4, dt, tau, w, x)) {
+    result.largest_stable_dt = largest_stable_step(plant, Integrator::Rk4, dt, tau, w, x);
+    if (settings.dt > 0.0 || result.largest_stable_dt == 0.0)
+      return fail(Status::InvalidInput, "invalid input: the step is unstable for the robot's stiffest mode at the "
+                                        "start (largest_stable_dt is the largest stable one)");
+    dt = 0.5 * result.largest_stable_dt;
+  }
+  result.dt = dt;
+  const long steps = std::max(1L, std::lround(settings.duration / dt));
   for (long k = 0; k < steps; ++k) stepper.step(Integrator::Rk4, dt, tau, w, x);
-  if (!all_finite(x)) return Status::NotConverged;
-  settled = coordinates_from_pose(robot.pattern(), plant.pose(x));
+  if (!all_finite(x)) return fail(Status::NotConverged, "not converged: the motion did not stay finite");
+  result.pose = coordinates_from_pose(robot.pattern(), plant.pose(x));
+  result.status = Status::Ok;
+  result.message = kNoMessage;
   return Status::Ok;
 }
 

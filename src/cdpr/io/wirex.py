@@ -4,6 +4,7 @@ docs/import.md."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import xml.etree.ElementTree as ET
@@ -12,10 +13,13 @@ from typing import Any
 
 import numpy as np
 
+import warnings
+
+from cdpr import _core
 from cdpr._checks import shown_path
 from cdpr.io._xml import attribute, build_robot, child, describe, read_xml
 from cdpr.model.patterns import is_planar, is_point_mass
-from cdpr.model.robot import Robot
+from cdpr.model.robot import Robot, RobotWarning
 from cdpr.model.robot_file import RobotFileError
 from cdpr.model.winch import WinchParameters
 
@@ -28,6 +32,7 @@ ROBOT_IGNORED = {"controller", "application"}
 WINCH_READ = {"cable", "motor", "drum"}
 WINCH_IGNORED = {"guidinglimit", "anchoring"}
 INERTIA = (("Ixx", 0, 0), ("Iyy", 1, 1), ("Izz", 2, 2), ("Ixy", 0, 1), ("Ixz", 0, 2), ("Iyz", 1, 2))
+ASSUMED_ES = 6e4  # N: E S for a file without <cable> (ROWC's cable)
 
 
 def _xyz(element: ET.Element, where: str, planar: bool) -> list[float]:
@@ -47,13 +52,20 @@ def _check_children(parent: ET.Element, read: set[str], ignored: set[str], where
                                  f"left out: {', '.join(sorted(ignored))})")
 
 
-def _winch(models: ET.Element, winch_name: str, origin: str) -> tuple[WinchParameters, float]:
-    """The winch named by the chains: its parameters and f_max (N)."""
+def _winch(models: ET.Element, winch_name: str, origin: str,
+           assumed: list[str]) -> tuple[WinchParameters, float | None]:
+    """The winch named by the chains: its parameters and f_max (N). A file that defines no winch
+    of that name gets the default winch (as WireX loads it with its own), noted in ``assumed``,
+    and f_max None."""
     found = [w for w in models.findall("winch") if w.attrib.get("name") == winch_name]
-    if len(found) != 1:
-        present = ", ".join(repr(w.attrib.get("name", "")) for w in models.findall("winch")) or "none"
+    if len(found) > 1:
         raise RobotFileError(f"{origin}: <winch name={winch_name!r}> (the chains' winchtype): expected one, found "
-                             f"{len(found)} (present: {present})")
+                             f"{len(found)}")
+    if not found:
+        present = ", ".join(repr(w.attrib.get("name", "")) for w in models.findall("winch")) or "none"
+        assumed.append(f"the winch {winch_name!r} the chains name is not in the file (it defines {present}): "
+                       f"the project's default winch (docs/robot-files.md)")
+        return WinchParameters(), None
     w = found[0]
     where = f"{origin}: {describe(w)}"
     _check_children(w, WINCH_READ, WINCH_IGNORED, where)
@@ -78,6 +90,66 @@ def _winch(models: ET.Element, winch_name: str, origin: str) -> tuple[WinchParam
         speed_limit=attribute(motor, "angular_velocity", f"{where}: <motor>") * 2.0 * math.pi / 60.0,  # rpm
     )
     return params, f_max
+
+
+def _cable(models: ET.Element, origin: str, application: ET.Element | None,
+           assumed: list[str]) -> tuple[float, float, float | None]:
+    """E, S and t_min of the file's one <cable>. Without one: ASSUMED_ES as E S (E 1, S ASSUMED_ES)
+    and t_min from the <application>'s min_cable_load, else 0."""
+    cables = models.findall("cable")
+    if len(cables) > 1:
+        raise RobotFileError(f"{origin}: <models>: expected one <cable> (elasticity, radius), found {len(cables)}")
+    if cables:
+        cw = f"{origin}: {describe(cables[0])}"
+        return (attribute(cables[0], "elasticity", cw), math.pi * attribute(cables[0], "radius", cw) ** 2,
+                attribute(cables[0], "minimum_load", cw, 0.0))
+    assumed.append(f"no <cable>: E S = {ASSUMED_ES:g} N (ROWC's cable)")
+    t_min = None
+    if application is not None and "min_cable_load" in application.attrib:
+        t_min = attribute(application, "min_cable_load", f"{origin}: {describe(application)}")
+    return 1.0, ASSUMED_ES, t_min
+
+
+def _box_inertia(mass: float, anchors: np.ndarray) -> np.ndarray:
+    """The inertia of a uniform box of ``mass`` spanning the anchor points: each side at least a
+    tenth of the longest and 1 cm (anchors in a plane make a plate, not a sheet of zero inertia)."""
+    sides = np.ptp(anchors, axis=0)
+    sides = np.maximum(sides, max(0.1 * sides.max(), 0.01))
+    a, b, c = sides ** 2
+    return mass / 12.0 * np.diag([b + c, a + c, a + b])
+
+
+def _platform(platform: ET.Element, pw: str, pattern: str, planar: bool, anchors: np.ndarray,
+              assumed: list[str]) -> dict[str, Any]:
+    """Mass, centre of mass and inertia of the <platform>. WireX's files carry a placeholder
+    platform (a lone Ixx, a centre of gravity far off the platform): an inertia no rigid body has
+    becomes the box spanning the anchor points', a centre of mass off the anchors' box by more
+    than its size the reference point P, each noted in ``assumed``."""
+    mass = attribute(platform, "mass", pw)
+    inertia = np.zeros((3, 3))
+    tensor = platform.findall("inertiatensor")
+    if len(tensor) > 1:
+        raise RobotFileError(f"{pw}: expected at most one <inertiatensor>, found {len(tensor)}")
+    for key, i, j in INERTIA:
+        if tensor:
+            inertia[i, j] = inertia[j, i] = attribute(tensor[0], key, f"{pw}: <inertiatensor>", 0.0)
+    cog = platform.findall("centerofgravity")
+    com = np.asarray(_xyz(cog[0], f"{pw}: <centerofgravity>", planar) if cog else [0.0, 0.0, 0.0])
+    if is_point_mass(pattern):
+        return {"mass": mass, "com": [0.0, 0.0, 0.0], "inertia": inertia.tolist()}
+    why = _core.inertia_error(pattern, inertia)
+    if why:
+        box = _box_inertia(mass, anchors)
+        assumed.append(f"the inertia diag({', '.join(f'{v:g}' for v in np.diag(inertia))}) kg m^2 ({why}): a "
+                       f"uniform box spanning the anchor points, diag({', '.join(f'{v:.4g}' for v in np.diag(box))})")
+        inertia = box
+    lo, hi = anchors.min(axis=0), anchors.max(axis=0)
+    size = max(float(np.max(hi - lo)), 0.01)
+    if np.any(com < lo - size) or np.any(com > hi + size):
+        assumed.append(f"the centre of gravity ({', '.join(f'{v:g}' for v in com)}) m, off the anchor points' box "
+                       f"by more than its size: at P")
+        com = np.zeros(3)
+    return {"mass": mass, "com": com.tolist(), "inertia": inertia.tolist()}
 
 
 def load_wirex(path: str | os.PathLike, *, home_pose: Any = None, name: str | None = None) -> Robot:
@@ -142,14 +214,20 @@ def load_wirex(path: str | os.PathLike, *, home_pose: Any = None, name: str | No
     if len(winch_types) != 1:
         raise RobotFileError(f"{rw}: <chain> winchtype: every chain must use the same winch, got "
                              f"{', '.join(sorted(map(repr, winch_types)))}")
-    winch, f_max = _winch(models, winch_types.pop(), origin)
-    cables_el = models.findall("cable")
-    if len(cables_el) != 1:
-        raise RobotFileError(f"{origin}: <models>: expected one <cable> (elasticity, radius), found {len(cables_el)}")
-    cw = f"{origin}: {describe(cables_el[0])}"
-    E = attribute(cables_el[0], "elasticity", cw)
-    S = math.pi * attribute(cables_el[0], "radius", cw) ** 2
-    t_min = attribute(cables_el[0], "minimum_load", cw, 0.0)
+    assumed: list[str] = []
+    applications = robot.findall("application")
+    application = applications[0] if applications else None
+    winch, f_max = _winch(models, winch_types.pop(), origin, assumed)
+    E, S, t_min = _cable(models, origin, application, assumed)
+    if f_max is None:  # the default winch: the application's largest cable load, else what the winch gives
+        if application is not None and "max_cable_load" in application.attrib:
+            f_max = attribute(application, "max_cable_load", f"{origin}: {describe(application)}")
+            winch = dataclasses.replace(winch, torque_limit=f_max * winch.drum_radius / winch.gear_ratio)
+        else:
+            f_max = winch.max_tension
+        assumed.append(f"t_max = {f_max:g} N (the <application>'s max_cable_load, else the default winch's), the "
+                       f"motor torque limit {winch.torque_limit:.4g} N m that gives it")
+    t_min = 0.0 if t_min is None else t_min
 
     cables = []
     for c in chains:
@@ -164,16 +242,8 @@ def load_wirex(path: str | os.PathLike, *, home_pose: Any = None, name: str | No
         cables.append(cable)
 
     platform = child(robot, "platform", rw)
-    pw = f"{rw}: {describe(platform)}"
-    inertia = np.zeros((3, 3))
-    tensor = platform.findall("inertiatensor")
-    if len(tensor) > 1:
-        raise RobotFileError(f"{pw}: expected at most one <inertiatensor>, found {len(tensor)}")
-    for key, i, j in INERTIA:
-        if tensor:
-            inertia[i, j] = inertia[j, i] = attribute(tensor[0], key, f"{pw}: <inertiatensor>", 0.0)
-    cog = platform.findall("centerofgravity")
-    com = _xyz(cog[0], f"{pw}: <centerofgravity>", planar) if cog else [0.0, 0.0, 0.0]
+    anchors = np.array([c.get("anchor_point", [0.0, 0.0, 0.0]) for c in cables])
+    platform_data = _platform(platform, f"{rw}: {describe(platform)}", pattern, planar, anchors, assumed)
     if home_pose is None:
         centre = np.mean([c["exit_point"] for c in cables], axis=0)
         home_pose = {"3R3T": [*centre, 0, 0, 0], "3T": list(centre), "1R2T": [centre[0], centre[2], 0],
@@ -183,12 +253,15 @@ def load_wirex(path: str | os.PathLike, *, home_pose: Any = None, name: str | No
     data = {
         "name": name or robot_name.lower().replace(" ", "_"),
         "description": f"{robot_name} (WireX robot file{': ' + description if description else ''}).",
-        "source": f"Imported from the WireX robot file {origin} by cdpr.io.load_wirex.",
+        "source": f"Imported from the WireX robot file {origin} by cdpr.io.load_wirex."
+                  + (f" ASSUMED: {'; '.join(assumed)}." if assumed else ""),
         "motion_pattern": pattern,
         "home_pose": [float(v) for v in np.asarray(home_pose, dtype=float).ravel()],
         "defaults": {"t_min": t_min, "t_max": f_max, "E": E, "S": S},
-        "platform": {"mass": attribute(platform, "mass", pw), "com": com, "inertia": inertia.tolist()},
+        "platform": platform_data,
         "cables": cables,
         "winch": winch.as_dict(),
     }
+    if assumed:
+        warnings.warn(f"{origin}: ASSUMED " + "; ".join(assumed), RobotWarning, stacklevel=2)
     return build_robot(data, origin)

@@ -20,27 +20,89 @@ from cdpr.model.patterns import default_direction, pattern_wrench, rows
 from cdpr.model.robot import Robot
 from cdpr.tension.solve import _with_words, tda_settings
 
-__all__ = ["Controller", "ControllerOutput", "default_gains", "simulation_settings"]
+__all__ = ["Controller", "ControllerOutput", "default_gains", "drum_loop_ratio", "simulation_settings", "DRUM_LOOP_LIMIT",
+           "DRUM_LOOP_UNSTABLE"]
+
+
+# The damping the PD's D term puts on a winch drum, over the drum's inertia, per control period
+# (drum_loop_ratio): default_gains keeps it at most DRUM_LOOP_LIMIT (ROWC's nominal gains give
+# 0.97), simulate refuses a run above DRUM_LOOP_UNSTABLE. (A velocity loop on an inertia,
+# u = -c v held over a period T, is unstable beyond c T / J = 2; holding their home pose, IPAnema
+# shakes from 1.7 and ROWC from 2.4, where the encoder's view of the cables' stretch adds to it.)
+DRUM_LOOP_LIMIT = 1.0
+DRUM_LOOP_UNSTABLE = 1.5
+
+
+def drum_loop_ratio(robot: Robot, kd: ArrayLike, control_rate: float = 1000.0, pose: ArrayLike | None = None) -> float:
+    """How hard the controller's D term works on a winch drum with encoder feedback: T
+    lambda_max(D_drum) / J, T the control period, J the drum-side winch inertia and D_drum =
+    r^2 (W W^T)^-1 W)^T kd (W W^T)^-1 W the drum-space damping of pose-space gains kd (a drum
+    turn is read as a pose change through forward geometry, and the D term's wrench becomes
+    tensions through W's pseudo-inverse). Above about 2 the discrete loop on the drum's inertia
+    is unstable whatever the platform does: small platforms (their moment arms) and light winches
+    raise it (see DRUM_LOOP_LIMIT and DRUM_LOOP_UNSTABLE).
+
+    Parameters
+    ----------
+    robot : Robot
+    kd : array_like, shape (n,)
+        The D gains of the pattern's coordinates (N s/m, N m s/rad).
+    control_rate : float, default 1000.0
+        Hz.
+    pose : array_like, shape (n,), optional
+        Where (default: the home pose).
+
+    Returns
+    -------
+    float
+        The ratio (inf for a winch without inertia).
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> robot = cdpr.load_robot("rowc")
+    >>> round(cdpr.drum_loop_ratio(robot, cdpr.default_gains(robot)[1]), 2)
+    0.97
+    """
+    W = robot.wrench_matrix(robot.home_pose if pose is None else vector(pose, "pose", robot.dof))
+    d = vector(kd, "kd", robot.dof)
+    w = robot.winch
+    J = w.drum_inertia + w.gear_ratio**2 * w.rotor_inertia
+    if not J > 0:
+        return math.inf
+    A = np.linalg.solve(W @ W.T, W)  # (W W^T)^-1 W: a drum length change as a pose change
+    D = w.drum_radius**2 * A.T @ (d[:, None] * A)
+    return float(np.linalg.eigvalsh(D).max() / (J * control_rate))
 
 
 def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
-                  rotation_bandwidth: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+                  rotation_bandwidth: float | None = None, control_rate: float = 1000.0) -> tuple[np.ndarray, np.ndarray]:
     """Diagonal PD gains placing each axis at a bandwidth omega (rad/s) with damping ratio
     ``damping`` on the rigid platform: kp = I omega^2, kd = 2 zeta I omega, with I the mass
     (translations, omega = ``bandwidth``) or the principal inertia (rotations, omega =
     ``rotation_bandwidth``, default 3 x ``bandwidth``: a small platform inertia would otherwise
     give rotational gains too weak against the moments that cable tension errors make).
 
+    With the default rotation bandwidth, the bandwidths are lowered (the rotations' first, down
+    to ``bandwidth``, then both) until the D term's work on the winch drums, `drum_loop_ratio` at
+    the home pose, is at most DRUM_LOOP_LIMIT = 1 at ``control_rate``: a small platform read
+    through forward geometry from the encoders would otherwise drive its drums unstable (IPAnema's
+    0.12 m platform at 75 rad/s gives 6).
+
     Parameters
     ----------
     robot : Robot
-        Its mass and the diagonal of its inertia (at least 1e-6 kg m^2) are used.
+        Its mass, the diagonal of its inertia (at least 1e-6 kg m^2), its winch and its wrench
+        matrix at home are used.
     bandwidth : float, default 25.0
         omega of the translations, rad/s.
     damping : float, default 1.0
         The damping ratio zeta of every axis.
     rotation_bandwidth : float, optional
-        omega of the rotations, rad/s (default: 3 x ``bandwidth``).
+        omega of the rotations, rad/s (default: 3 x ``bandwidth``, lowered as above). Given, the
+        bandwidths are taken as they are.
+    control_rate : float, default 1000.0
+        The controller's rate, Hz.
 
     Returns
     -------
@@ -54,11 +116,31 @@ def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
     >>> float(kp[1]), float(kd[1])
     (1875.0, 150.0)
     """
-    w_rot = 3.0 * bandwidth if rotation_bandwidth is None else rotation_bandwidth
     inertia = np.r_[np.full(3, robot.mass), np.maximum(np.diag(robot.inertia), 1e-6)]
-    omega = np.r_[np.full(3, bandwidth), np.full(3, w_rot)]
     keep = rows(robot.motion_pattern)
-    return (inertia * omega**2)[keep], (2 * damping * inertia * omega)[keep]
+
+    def gains(w_trans: float, w_rot: float) -> tuple[np.ndarray, np.ndarray]:
+        omega = np.r_[np.full(3, w_trans), np.full(3, w_rot)]
+        return (inertia * omega**2)[keep], (2 * damping * inertia * omega)[keep]
+
+    if rotation_bandwidth is not None:
+        return gains(bandwidth, rotation_bandwidth)
+
+    def ratio(w_trans: float, w_rot: float) -> float:
+        return drum_loop_ratio(robot, gains(w_trans, w_rot)[1], control_rate)
+
+    w_rot = 3.0 * bandwidth
+    if ratio(bandwidth, w_rot) > DRUM_LOOP_LIMIT:
+        if ratio(bandwidth, bandwidth) > DRUM_LOOP_LIMIT:
+            # kd, and so the ratio, is linear in a common scale of both bandwidths
+            scale = DRUM_LOOP_LIMIT / ratio(bandwidth, bandwidth)
+            return gains(scale * bandwidth, scale * bandwidth)
+        lo, hi = bandwidth, w_rot  # the ratio grows with the rotations' bandwidth
+        while hi - lo > 1e-3 * bandwidth:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if ratio(bandwidth, mid) <= DRUM_LOOP_LIMIT else (lo, mid)
+        w_rot = lo
+    return gains(bandwidth, w_rot)
 
 
 def simulation_settings(robot: Robot, *, method: str, kp: ArrayLike | None, kd: ArrayLike | None, feedback: str,
@@ -74,7 +156,7 @@ def simulation_settings(robot: Robot, *, method: str, kp: ArrayLike | None, kd: 
         raise ValueError(f"feedback: expected 'encoders' or 'true_pose', got {feedback!r}")
     if not (control_rate > 0 and math.isfinite(control_rate)):
         raise ValueError(f"control_rate: expected a finite number > 0 (Hz), got {control_rate}")
-    gp, gd = default_gains(robot)
+    gp, gd = default_gains(robot, control_rate=control_rate)
     kp = gp if kp is None else vector(kp, "kp")
     kd = gd if kd is None else vector(kd, "kd")
     if kp.shape != (n,) or kd.shape != (n,):

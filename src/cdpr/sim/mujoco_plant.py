@@ -38,7 +38,7 @@ from cdpr import _core
 from cdpr.model.pose import rotation_matrix
 from cdpr.model.robot import Robot
 
-__all__ = ["mjcf", "carriage_offset", "set_cable_stiffness"]
+__all__ = ["mjcf", "carriage_offset", "set_cable_stiffness", "step_spectral_radius", "check_time_step"]
 
 
 def carriage_offset(robot: Robot) -> float:
@@ -157,6 +157,67 @@ def set_cable_stiffness(model: Any, data: Any, robot: Robot, l0_ref: np.ndarray,
     return l0
 
 
+def step_spectral_radius(model: Any, data: Any) -> float:
+    """The spectral radius of MuJoCo's step map at ``data``'s state: the Jacobian of one
+    ``mj_step`` with respect to the state (positions in the tangent space, velocities), by central
+    differences. The state is restored."""
+    mujoco = _mujoco()
+    nv = model.nv
+    qpos, qvel, act, time = data.qpos.copy(), data.qvel.copy(), data.act.copy(), data.time
+
+    def step_from(delta: np.ndarray) -> np.ndarray:
+        data.qpos[:] = qpos
+        mujoco.mj_integratePos(model, data.qpos, delta[:nv], 1.0)
+        data.qvel[:] = qvel + delta[nv:]
+        data.act[:] = act
+        mujoco.mj_step(model, data)
+        out = np.empty(2 * nv)
+        mujoco.mj_differentiatePos(model, out[:nv], 1.0, qpos, data.qpos)
+        out[nv:] = data.qvel
+        return out
+
+    jacobian = np.empty((2 * nv, 2 * nv))
+    h = 1e-6  # m, rad, m/s, rad/s: central differences err by ~1e-12, far below the 1e-6 margin
+    for j in range(2 * nv):
+        e = np.zeros(2 * nv)
+        e[j] = h
+        jacobian[:, j] = (step_from(e) - step_from(-e)) / (2 * h)
+    data.qpos[:], data.qvel[:], data.act[:], data.time = qpos, qvel, act, time
+    mujoco.mj_forward(model, data)
+    return float(np.abs(np.linalg.eigvals(jacobian)).max()) if np.isfinite(jacobian).all() else float("inf")
+
+
+def _step_is_stable(model: Any, data: Any, growth: float) -> bool:
+    """No mode of the step grows faster than the model's own fastest mode (growth, 1/s): the
+    built-in plant's rule (cpp/include/cdpr/sim/step_stability.hpp)."""
+    return step_spectral_radius(model, data) <= np.exp(model.opt.timestep * growth) + 1e-6
+
+
+def check_time_step(model: Any, data: Any, hint: str = "") -> None:
+    """Raises ValueError when MuJoCo's time step is unstable at ``data``'s state, with the
+    largest stable one (bisection to 1 %) and ``hint`` after it. The model's own growth rate (free winches holding a
+    constant force can be unstable by themselves) is read off a step 1e-4 as long."""
+    dt = float(model.opt.timestep)
+    try:
+        model.opt.timestep = 1e-4 * dt
+        growth = max(0.0, float(np.log(step_spectral_radius(model, data))) / model.opt.timestep)
+        model.opt.timestep = dt
+        if _step_is_stable(model, data, growth):
+            return
+        lo, hi = dt * 1e-6, dt
+        while hi > 1.01 * lo:
+            model.opt.timestep = float(np.sqrt(lo * hi))
+            if _step_is_stable(model, data, growth):
+                lo = model.opt.timestep
+            else:
+                hi = model.opt.timestep
+    finally:
+        model.opt.timestep = dt
+    raise ValueError(f"dt = {dt:g} s is unstable in MuJoCo for this robot's stiffest mode (stiff cables on a light "
+                     f"platform, or their damping on a small inertia): the largest stable step is {lo:.3g} s with "
+                     f"this integrator{hint}")
+
+
 def library(mujoco: Any) -> str:
     """The path of the MuJoCo library the mujoco package loaded (its C API runs the loop): the one
     mapped into this process (Linux), else the one in the package's folders."""
@@ -194,6 +255,10 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
                                                 winch=None if locked else robot.winch,
                                                 integrator="RK4" if settings.integrator == "rk4" else "Euler"))
     data = mujoco.MjData(model)
+    set_cable_stiffness(model, data, robot, start["l0_ref"], None if locked else robot.winch,
+                        settings.plant.damping_ratio)
+    mujoco.mj_forward(model, data)
+    check_time_step(model, data)
     platform = model.body("platform").id
     if progress is not None:
         settings.progress = progress

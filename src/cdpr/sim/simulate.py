@@ -24,7 +24,7 @@ from cdpr._checks import vector
 from cdpr.model.patterns import pattern_wrench
 from cdpr.model.robot import Robot
 from cdpr.sim import mujoco_plant
-from cdpr.sim.controller import simulation_settings
+from cdpr.sim.controller import DRUM_LOOP_LIMIT, DRUM_LOOP_UNSTABLE, drum_loop_ratio, simulation_settings
 from cdpr.sim.external import ExternalWrench
 from cdpr.sim.faults import Fault, _faults_spec
 from cdpr.sim.path_check import check_path
@@ -130,9 +130,11 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
     faults : sequence of Fault
         Faults to inject (built-in plant): a cable snapping, an encoder freezing.
     on_infeasible_path : {"raise", "warn"}
-        Before running, the trajectory is checked at every tick (:func:`check_path`): where no
-        tensions within the limits (or within what the winches give) hold the platform on it,
-        "raise" (default) raises ValueError, "warn" runs anyway with a :class:`SimulationWarning`.
+        Before running, the trajectory is checked at every tick (:func:`check_path`), and with
+        encoder feedback the D gains against the control rate (:func:`cdpr.drum_loop_ratio` above
+        1.5: a drum loop that may shake): where no tensions within the limits (or within what the winches
+        give) hold the platform on it, or the gains would shake the drums, "raise" (default)
+        raises ValueError, "warn" runs anyway with a :class:`SimulationWarning`.
     progress : callable, optional
         Called with the fraction done (0..1) every 500 control ticks and at the end.
     **tda_options
@@ -150,17 +152,19 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
     InfeasiblePathError
         A trajectory the robot cannot follow, with ``on_infeasible_path="raise"`` (a ValueError).
     ValueError
-        For a bad argument (named), a trajectory shorter than half a control tick, or when the
-        simulation cannot start or diverges.
+        For a bad argument (named), a trajectory shorter than half a control tick, an integration
+        step ``dt`` that is unstable for the robot's stiffest mode along the trajectory (checked
+        at rest at its first, middle and last poses; the message gives the largest stable step),
+        or when the simulation cannot start or diverges.
 
     Examples
     --------
     >>> import cdpr
     >>> robot = cdpr.load_robot("rowc")
     >>> traj = cdpr.trajectory.line(robot.home_pose, robot.home_pose + [0.1, 0, 0, 0, 0, 0], 0.2)
-    >>> res = cdpr.simulate(robot, traj, wrench=[0, 12.5, 0, 0, 0, 0], control_rate=500.0)
+    >>> res = cdpr.simulate(robot, traj, wrench=[0, 12.5, 0, 0, 0, 0])
     >>> res.time.shape, res.tensions.shape, res.problems()
-    ((100,), (100, 8), [])
+    ((200,), (200, 8), [])
     >>> bool(res.position_error_norm[-1] < 0.02)
     True
     """
@@ -216,6 +220,16 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
         if on_infeasible_path == "raise":
             raise InfeasiblePathError(text + " (on_infeasible_path='warn' runs it anyway)", path.reasons)
         warnings.warn(text, SimulationWarning, stacklevel=2)
+    if feedback == "encoders":
+        ratio = drum_loop_ratio(robot, settings.controller.kd, control_rate, X[0])
+        if ratio > DRUM_LOOP_UNSTABLE:
+            text = (f"kd: the D gains work robot {robot.name}'s winch drums too hard for the control rate "
+                    f"(drum_loop_ratio {ratio:.3g} at the first pose; the encoder loop may shake above "
+                    f"{DRUM_LOOP_UNSTABLE:g}, cdpr.default_gains keeps it at {DRUM_LOOP_LIMIT:g}): lower kd, the "
+                    f"rotations' first, or raise control_rate")
+            if on_infeasible_path == "raise":
+                raise ValueError(text + " (on_infeasible_path='warn' runs it anyway)")
+            warnings.warn(text, SimulationWarning, stacklevel=2)
     settings.dt, settings.integrator = float(dt), integrator
     settings.plant.damping_ratio, settings.plant.winches_locked = float(damping_ratio), bool(winches_locked)
     settings.faults = fault_spec
@@ -226,6 +240,11 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
             settings.progress = progress
         out = _core.simulate(robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist),
                              np.ascontiguousarray(twist_rate), settings, external)
+    if out.get("largest_stable_dt", 0.0) > 0.0:
+        raise ValueError(f"simulation: dt = {dt:g} s is unstable for robot {robot.name}'s stiffest mode along the "
+                         f"trajectory (stiff cables on a light platform, or their damping on a small inertia): the "
+                         f"largest stable step is {out['largest_stable_dt']:.3g} s; give dt = "
+                         f"{_stable_divisor(out['largest_stable_dt'], control_rate):.12g}")
     if out["status"] != "ok":
         raise ValueError(f"simulation: {out['message']}")
     for key in ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "motor_torque"):
@@ -252,6 +271,11 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
     return res
 
 
+def _stable_divisor(largest: float, control_rate: float) -> float:
+    """The largest step below 80 % of ``largest`` that divides the control period."""
+    return 1.0 / (control_rate * math.ceil(1.0 / (control_rate * 0.8 * largest)))
+
+
 def _read_only(a: np.ndarray) -> np.ndarray:
     a = np.asarray(a)
     a.setflags(write=False)
@@ -266,11 +290,16 @@ def _status_names(out: dict) -> np.ndarray:
 
 
 def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike, *, duration: float = 5.0,
-           dt: float = 2.5e-4, damping_ratio: float = 0.5) -> np.ndarray:
+           dt: float | None = None, damping_ratio: float = 0.5) -> np.ndarray:
     """The pose where the platform comes to rest with the winches locked at the unstrained
     lengths that give ``tensions`` at ``pose``, under a constant external ``wrench`` (pattern
     coordinates), after ``duration`` s of damped motion (cable damping ratio ``damping_ratio``: it
     changes how fast the platform comes to rest, not where).
+
+    The RK4 step is checked against the robot's stiffest mode at the start (the spectral radius of
+    the linearised step): stiff cables on a light platform, or the cable damping on a small
+    inertia, can need a step well below 2.5e-4 s, with which the motion would otherwise settle
+    somewhere else.
 
     Parameters
     ----------
@@ -283,8 +312,9 @@ def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike
         The constant external wrench (N, N m), by the rule of :mod:`cdpr.patterns`.
     duration : float, default 5.0
         Simulated time, s (> 0).
-    dt : float, default 2.5e-4
-        Integration step, s (> 0).
+    dt : float, optional
+        Integration step, s (> 0). Default: 2.5e-4 s, or half the largest stable step where that
+        one is not stable.
     damping_ratio : float, default 0.5
         Cable damping ratio zeta (>= 0).
 
@@ -297,8 +327,8 @@ def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike
     ------
     ValueError
         For a pose, tensions or wrench of the wrong size or not finite, a ``duration``, ``dt`` or
-        ``damping_ratio`` out of range, a cable of zero length at the pose, or a motion that does
-        not stay finite.
+        ``damping_ratio`` out of range, a ``dt`` that is unstable (the message gives the largest
+        stable one), a cable of zero length at the pose, or a motion that does not stay finite.
 
     Examples
     --------
@@ -312,13 +342,17 @@ def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike
     q = vector(pose, "pose", robot.dof)
     t = vector(tensions, "tensions", robot.n_cables)
     w = pattern_wrench(robot.motion_pattern, wrench, "wrench")
-    for name, value in (("duration", duration), ("dt", dt), ("damping_ratio", damping_ratio)):
+    for name, value in (("duration", duration), ("dt", 1.0 if dt is None else dt), ("damping_ratio", damping_ratio)):
         if not (math.isfinite(value) and (value >= 0 if name == "damping_ratio" else value > 0)):
-            raise ValueError(f"{name}: expected a finite number {'>= 0' if name == 'damping_ratio' else '> 0'}, got {value}")
-    status, settled = _core.settle(robot.core, q, t, w, float(duration), float(dt), float(damping_ratio))
-    if status == "singular":
-        raise ValueError("settle: a cable has zero length at the pose")
-    if status != "ok":
-        raise ValueError(f"settle: the motion did not stay finite ({status}); a tension beyond E S, or a platform "
-                         "that falls out of its cables' reach")
-    return np.asarray(settled)
+            raise ValueError(f"{name}: expected a finite number {'>= 0' if name == 'damping_ratio' else '> 0'}, "
+                             f"got {value}")
+    settings = _core.SettleSettings()
+    settings.duration, settings.dt, settings.damping_ratio = float(duration), float(dt or 0.0), float(damping_ratio)
+    result = _core.settle(robot.core, q, t, w, settings)
+    if result.status == "ok":
+        return np.asarray(result.pose)
+    if result.largest_stable_dt > 0.0:
+        raise ValueError(f"settle: dt = {dt:g} s is unstable for this robot's stiffest mode at the start (the motion "
+                         f"would grow or settle elsewhere); the largest stable step is "
+                         f"{result.largest_stable_dt:.3g} s")
+    raise ValueError(f"settle: {result.message}")

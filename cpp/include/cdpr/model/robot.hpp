@@ -10,6 +10,13 @@
 
 namespace cdpr {
 
+// The principal moments of a symmetric inertia, ascending.
+Vec3 principal_moments(const Mat3& inertia);
+// What is wrong with a platform inertia (at the centre of mass) for the pattern, or nullptr: a
+// 3R3T platform needs positive principal moments with the largest at most the sum of the other
+// two, as every rigid body's; a 1R2T platform a moment Iyy > 0; a point mass none.
+const char* inertia_error(MotionPattern pattern, const Mat3& inertia);
+
 // Plain data as a robot file holds it (per-cable vectors already expanded).
 struct RobotDescription {
   std::string name;

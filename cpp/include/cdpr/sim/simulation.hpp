@@ -63,6 +63,7 @@ struct SimulationLog {
   Eigen::VectorXi tda_status;               // Status as int
   Eigen::VectorXi fk_failed_at;             // ticks: 1 where encoder forward geometry failed
   int tda_infeasible = 0, tda_failed = 0, slack_ticks = 0, fk_failed = 0, saturated_ticks = 0;
+  double largest_stable_dt = 0.0;           // when run() refused an unstable dt: the largest stable one
   const char* message = "not run";          // why run() did not return Ok ("" when it did)
 };
 
@@ -106,6 +107,14 @@ const char* check_run(const Robot& robot, const SimulationSettings& settings, co
 // and after the last.
 void report_progress(const SimulationSettings& settings, Eigen::Index k, Eigen::Index ticks);
 
+// The check of the plant's step (step_stability.hpp) at rest at the trajectory's last, middle
+// and first poses (the cables carrying the TDA's tensions, the motors holding them; a pose where
+// a cable carries less than 1 % of the largest limit is not checked): nullptr, or
+// why dt is unstable (log.largest_stable_dt then gives the largest stable step). Leaves x at
+// rest at the first pose. Set-up only (allocates).
+const char* check_step(Plant& plant, TensionDistribution& tda, const SimulationSettings& settings,
+                       const Simulation::Columns& pose_d, const ExternalWrench& w_e, VecX& x, SimulationLog& log);
+
 // The simulator's start: x at rest at `pose` (pattern coordinates), its cables carrying the
 // tensions the TDA gives for the external wrench at t = 0 (also written to `tensions`), so that
 // the plant starts in equilibrium. Set-up only (allocates); InvalidInput, Singular or Infeasible
@@ -113,10 +122,31 @@ void report_progress(const SimulationSettings& settings, Eigen::Index k, Eigen::
 Status start_at_rest(Plant& plant, TensionDistribution& tda, TdaMethod method, const TdaSettings& settings,
                      const VecN& pose, const ExternalWrench& w_e, VecX& x, VecX& tensions);
 
+// settle(): the platform at rest with the winches locked.
+struct SettleSettings {
+  double duration = 5.0;       // simulated time, s (> 0)
+  double dt = 0.0;             // RK4 step, s; 0: chosen (kSettleStep, or half the largest stable step)
+  double damping_ratio = 0.5;  // zeta of every cable (>= 0)
+};
+constexpr double kSettleStep = 2.5e-4;  // the step settle() takes when it is stable
+
+struct SettleResult {
+  explicit SettleResult(int n) : pose(VecN::Zero(n)) {}
+  Status status = Status::InvalidInput;
+  VecN pose;                       // the pose at the end (pattern coordinates)
+  double dt = 0.0;                 // the step taken
+  double largest_stable_dt = 0.0;  // at the start, when the step given was unstable (else 0)
+  const char* message = kNoMessage;
+};
+
 // Settles the plant with the winches locked at the unstrained lengths that give `tensions` at
-// `pose`, under the constant external wrench w_e (pattern coordinates), for `duration` seconds
-// with cable damping ratio `damping_ratio`; writes the final pose (pattern coordinates).
-Status settle(const Robot& robot, const VecN& pose, const VecX& tensions, const VecN& w_e, double duration,
-              double dt, double damping_ratio, VecN& settled);
+// `pose`, under the constant external wrench w_e (pattern coordinates), for settings.duration
+// seconds with cable damping ratio settings.damping_ratio (it changes how fast the platform comes
+// to rest, not where: the step is checked at the start, step_stability.hpp). Ok; InvalidInput
+// (sizes, non-finite or out-of-range settings, or a step given that is unstable at the start:
+// result.largest_stable_dt says how small it must be); Singular (a zero-length cable);
+// NotConverged (the state stopped being finite). Set-up only (allocates).
+Status settle(const Robot& robot, const VecN& pose, const VecX& tensions, const VecN& w_e,
+              const SettleSettings& settings, SettleResult& result);
 
 }  // namespace cdpr

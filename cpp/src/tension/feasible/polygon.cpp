@@ -355,10 +355,11 @@ Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
   if (!exact && buf_[cur_].k == 0) {
     // The least uniform relaxation v* of every bound that leaves a point (bisection, with a much
     // finer tolerance: its answer is only as good as its emptiness test); lam = 0 bounds it above.
-    const double tol_saved = tol_, fine = 1e-13 * scale_;
+    // The tolerance follows the tensions' magnitude there, which that bound also bounds.
+    const double v_hi = violation_at_zero(lo_.data(), hi_.data(), m);
+    const double tol_saved = tol_, fine = 1e-13 * std::max(scale_, v_hi);
     tol_ = fine;
-    const double v = least_violation(violation_at_zero(lo_.data(), hi_.data(), m), fine,
-                                     [&](double relax) { return clip_all(relax) && buf_[cur_].k > 0; });
+    const double v = least_violation(v_hi, fine, [&](double relax) { return clip_all(relax) && buf_[cur_].k > 0; });
     const bool found = clip_all(v) && buf_[cur_].k > 0;
     tol_ = tol_saved;
     if (!found || !(v <= tol_)) {

@@ -195,9 +195,10 @@ Status SegmentSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
   // is non-empty.
   if (!interval(tol, 0.0, lr, hr, cl, ch) || lr > hr) {
     // Least-violating lam: the midpoint of the least relaxed interval (a point to the bisection's
-    // resolution).
-    const double fine = 1e-13 * scale;
-    const double v = least_violation(violation_at_zero(lo_, hi_, m), fine, [&](double relax) {
+    // resolution, which follows the tensions' magnitude there: the violation at lam = 0 bounds it).
+    const double v_hi = violation_at_zero(lo_, hi_, m);
+    const double fine = 1e-13 * std::max(scale, v_hi);
+    const double v = least_violation(v_hi, fine, [&](double relax) {
       return interval(relax, fine, l, h, cl, ch) && l <= h + fine;
     });
     double lam = 0.0;
@@ -1011,11 +1012,13 @@ Status PolytopeSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min,
     return Status::Ok;
   }
   // Empty: the least uniform relaxation v* (bisection with a fine tolerance: the answer is only
-  // as good as the emptiness test), then the centroid of the set relaxed by v*.
-  const double tol_saved = tol_, fine = 1e-13 * scale;
+  // as good as the emptiness test), then the centroid of the set relaxed by v*. The tolerance
+  // follows the tensions' magnitude there, which the violation at lam = 0 bounds: a set far out of
+  // reach (tensions of 1e6 N for limits of 500 N) is tested at its own round-off.
+  const double v_hi = violation_at_zero(lo_, hi_, m);
+  const double tol_saved = tol_, fine = 1e-13 * std::max(scale, v_hi);
   tol_ = fine;
-  const double v = least_violation(violation_at_zero(lo_, hi_, m), fine,
-                                   [&](double relax) { return enumerate(N, relax, true, out) > 0; });
+  const double v = least_violation(v_hi, fine, [&](double relax) { return enumerate(N, relax, true, out) > 0; });
   out.count = enumerate(N, v, false, out);
   const bool ok = v <= tol_saved;  // the verdict (file comment)
   finish(t0, N, t_min, t_max, v, ok, out);

@@ -12,10 +12,11 @@ source: >
   inertia and speed (6000 rpm), mass 25 kg. ASSUMED: the home pose (the centre of the frame, WireX
   has none); the torque limit 24 N m (the motor torque at which the cable carries f_max); the drum
   inertia, friction and smoothing (the project's defaults); the centre of mass at P and the inertia
-  diag(14, 14, 14) kg m^2: the file's <platform> block is WireX's placeholder ("default_platform",
-  the same 25 kg, centre of gravity (0, 1, 0.2) m and lone Ixx = 14 in every WireX robot file,
-  CoGiRo's and Segesta's too), whose centre of gravity 1 m off a 0.12 m platform no tensions within
-  [0, 720] N can hold at home.
+  of a uniform 25 kg box spanning the anchor points (0.12 x 0.12 m, 0.012 m thick), diag(0.0303,
+  0.0303, 0.06) kg m^2, as load_wirex assumes: the file's <platform> block is WireX's placeholder
+  ("default_platform", the same 25 kg, centre of gravity (0, 1, 0.2) m and lone Ixx = 14 in every
+  WireX robot file, CoGiRo's and Segesta's too), an inertia no rigid body has and a centre of
+  gravity 1 m off a 0.12 m platform, which no tensions within [0, 720] N can hold at home.
 motion_pattern: 3R3T
 gravity: [0.0, 0.0, -9.81]
 home_pose: [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
@@ -27,7 +28,7 @@ defaults:
 platform:
   mass: 25.0
   com: [0.0, 0.0, 0.0]
-  inertia: [14.0, 14.0, 14.0]
+  inertia: [0.0303, 0.0303, 0.060000000000000005]
 cables:
 - exit_point: [-2.0, 1.5, 2.0]
   anchor_point: [-0.06, 0.06, 0.0]
