@@ -46,6 +46,13 @@ def test_an_encoder_freezing():
     assert gap > 10 * np.abs(clean.pose_measured[during] - clean.pose[during])[:, :3].max()
     (event,) = [e for e in res.event_log if e.kind == "encoder_frozen"]
     assert (event.cable, event.ticks) == (0, 300) and event.start == pytest.approx(0.3)
+    # l0 is the plant's unstrained length, which moves on (the winch keeps turning: cable 1 pays out
+    # along the line); l0_measured is what the encoder read, held at its last reading.
+    frozen = (res.time >= 0.3) & (res.time < 0.6)
+    assert np.all(res.l0_measured[frozen, 0] == res.l0_measured[np.flatnonzero(frozen)[0] - 1, 0])
+    assert np.ptp(res.l0[frozen, 0]) > 0.01
+    np.testing.assert_array_equal(res.l0_measured[~frozen], res.l0[~frozen])
+    np.testing.assert_array_equal(res.l0[:, 1:], res.l0_measured[:, 1:])
     assert "cable 1: encoder frozen (fault), 0.300-0.599 s (300 ticks)" in res.summary()
 
 

@@ -119,7 +119,7 @@ def test_csv_header_and_rows(result, tmp_path):
     c = ["x", "y", "z", "phi", "theta", "psi"]
     r = range(1, M + 1)
     expected = (["time", *c, *(q + "_d" for q in c), *(q + "_m" for q in c)] + [f"t_{i}" for i in r]
-                + [f"t_cmd_{i}" for i in r] + [f"l0_{i}" for i in r] + [f"tau_{i}" for i in r]
+                + [f"t_cmd_{i}" for i in r] + [f"l0_{i}" for i in r] + [f"l0_m_{i}" for i in r] + [f"tau_{i}" for i in r]
                 + [f"slack_{i}" for i in r] + ["tda_status"])
     assert header == expected == result.csv_header()
     assert len(rows) == K + 1 and all(len(row) == len(header) for row in rows)
@@ -134,6 +134,7 @@ def test_csv_header_and_rows(result, tmp_path):
         assert row[f"t_{i + 1}"] == "%.9g" % result.tensions[tick, i]
         assert float(row[f"t_cmd_{i + 1}"]) == pytest.approx(result.tensions_cmd[tick, i], rel=1e-8)
         assert float(row[f"l0_{i + 1}"]) == pytest.approx(result.l0[tick, i], rel=1e-8)
+        assert float(row[f"l0_m_{i + 1}"]) == pytest.approx(result.l0_measured[tick, i], rel=1e-8)
         assert float(row[f"tau_{i + 1}"]) == pytest.approx(result.motor_torque[tick, i], rel=1e-8)
         assert row[f"slack_{i + 1}"] == ("1" if i == 2 else "0")
     assert row["tda_status"] == "ok"

@@ -76,6 +76,7 @@ nb::dict log_dict(Status st, SimulationLog& log, double max_motor_tension) {
   out["tensions"] = rows_of(std::move(log.tensions));
   out["tensions_cmd"] = rows_of(std::move(log.tensions_cmd));
   out["l0"] = rows_of(std::move(log.l0));
+  out["l0_measured"] = rows_of(std::move(log.l0_measured));
   out["motor_torque"] = rows_of(std::move(log.motor_torque));
   using RowMatI = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   out["slack"] = RowMatI(log.slack.transpose());

@@ -99,6 +99,7 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
     log.pose_measured.col(k) = out.pose_measured;
     log.tensions_cmd.col(k) = out.tensions;
     log.l0.col(k) = in.l0;
+    log.l0_measured.col(k) = in.l0;  // (no encoder faults with MuJoCo)
     log.motor_torque.col(k) = applied;
     log.tda_status(k) = static_cast<int>(st);
     // The external wrench (at P, held over the tick), applied by MuJoCo at the centre of mass.

@@ -59,6 +59,7 @@ SimulationLog::SimulationLog(int n, int m, int ticks)
       tensions(MatX::Zero(m, ticks)),
       tensions_cmd(MatX::Zero(m, ticks)),
       l0(MatX::Zero(m, ticks)),
+      l0_measured(MatX::Zero(m, ticks)),
       motor_torque(MatX::Zero(m, ticks)),
       slack(Eigen::MatrixXi::Zero(m, ticks)),
       saturated(Eigen::MatrixXi::Zero(m, ticks)),
@@ -124,6 +125,7 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
       for (int i = 0; i < m; ++i)
         if (time >= faults.snap_time(i) && !plant_.cable_snapped(i)) plant_.set_cable_snapped(i, true);
     plant_.unstrained_lengths(x_, in_.l0);
+    log.l0.col(k) = in_.l0;
     in_.theta_dot = x_.segment(13 + m, m);
     if (freezes)
       for (int i = 0; i < m; ++i) {
@@ -152,7 +154,7 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
     log.pose_desired.col(k) = in_.pose_d;
     log.pose_measured.col(k) = out_.pose_measured;
     log.tensions_cmd.col(k) = out_.tensions;
-    log.l0.col(k) = in_.l0;
+    log.l0_measured.col(k) = in_.l0;
     plant_.applied_torques(x_, out_.tau, tmp_m_);
     log.motor_torque.col(k) = tmp_m_;
     bool any_saturated = false;

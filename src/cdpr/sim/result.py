@@ -25,7 +25,7 @@ PLOT_KINDS = ("tensions", "pose_error", "displacement")
 
 # Pose coordinate names of each motion pattern (cdpr.patterns).
 _COORDINATES = {pattern: tuple(pattern_coordinates(pattern)) for pattern in PATTERNS}
-_FORMAT_VERSION = 2
+_FORMAT_VERSION = 3
 _FLOAT_FORMAT = "%.9g"
 
 # What the event log records (per cable, or for the whole robot where cable is None).
@@ -196,7 +196,7 @@ class SimulationResult:
     tensions_cmd : array_like, shape (k, m)
         Commanded tensions, the TDA's output (N).
     l0 : array_like, shape (k, m)
-        Unstrained cable lengths (m).
+        Unstrained cable lengths (m): the plant's, at the drums.
     motor_torque : array_like, shape (k, m)
         Winch motor torques (N m).
     slack : array_like of bool, shape (k, m)
@@ -207,6 +207,9 @@ class SimulationResult:
         Event counts, e.g. {"tda_infeasible": 3, "slack_ticks": 0}.
     event_log : sequence of Event (or dicts with its fields)
         Each event with its kind, cable and times (:func:`event_log`).
+    l0_measured : array_like, shape (k, m), optional
+        The unstrained lengths the encoders read (m): ``l0`` but where an encoder froze, when it
+        holds its last reading (default: ``l0``).
     meta : dict
         Run description: robot name, method, nu, dt, control_rate, feedback, ... Known keys used
         here: "cable_names" (m strings, for legends), "t_min" / "t_max" (scalar or m values, N,
@@ -248,6 +251,7 @@ class SimulationResult:
     events: dict[str, int] = field(default_factory=dict)
     meta: dict[str, Any] = field(default_factory=dict)
     event_log: tuple[Event, ...] = ()
+    l0_measured: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         def put(name: str, value: Any) -> None:  # the dataclass is frozen
@@ -271,7 +275,9 @@ class SimulationResult:
         put("tensions", tensions)
         for name in ("pose_desired", "pose_measured"):
             put(name, _array(getattr(self, name), name, (k, n)))
-        for name in ("tensions_cmd", "l0", "motor_torque"):
+        if self.l0_measured is None:
+            put("l0_measured", self.l0)
+        for name in ("tensions_cmd", "l0", "l0_measured", "motor_torque"):
             put(name, _array(getattr(self, name), name, (k, m)))
         put("slack", _array(self.slack, "slack", (k, m), "bool"))
         put("tda_status", _array(self.tda_status, "tda_status", (k,), "str"))
@@ -425,8 +431,8 @@ class SimulationResult:
         return float(self.time[1] - self.time[0]) if self.n_ticks > 1 else 0.0
 
     # --- files --------------------------------------------------------------------------------
-    _ARRAYS = ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "motor_torque",
-               "slack", "tda_status")
+    _ARRAYS = ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "l0_measured",
+               "motor_torque", "slack", "tda_status")
 
     def to_npz(self, path: str | Path) -> None:
         """Writes every field to a NumPy ``.npz`` file (``events`` and ``meta`` as JSON), read back
@@ -461,7 +467,8 @@ class SimulationResult:
         Parameters
         ----------
         path : str or pathlib.Path
-            A file written by :meth:`to_npz` (format version 1 or 2; version 1 has no event log).
+            A file written by :meth:`to_npz` (format version 1, 2 or 3; version 1 has no event log,
+            versions 1 and 2 no ``l0_measured``).
 
         Returns
         -------
@@ -489,13 +496,14 @@ class SimulationResult:
         ({'slack_ticks': 1}, 'demo', 'slack', 7.0)
         """
         with np.load(path, allow_pickle=False) as data:
-            missing = [name for name in (*cls._ARRAYS, "events", "meta", "format_version") if name not in data.files]
+            version = int(data["format_version"]) if "format_version" in data.files else 0
+            names = [n for n in cls._ARRAYS if n != "l0_measured" or version >= 3]  # versions 1, 2: l0 only
+            missing = [name for name in (*names, "events", "meta", "format_version") if name not in data.files]
             if missing:
                 raise ValueError(f"path: not a SimulationResult file (missing {', '.join(missing)})")
-            version = int(data["format_version"])
-            if version not in (1, _FORMAT_VERSION):
+            if version not in (1, 2, _FORMAT_VERSION):
                 raise ValueError(f"path: unknown SimulationResult format version {version}")
-            arrays = {name: data[name] for name in cls._ARRAYS}
+            arrays = {name: data[name] for name in names}
             events = json.loads(str(data["events"]))
             meta = json.loads(str(data["meta"]), object_hook=_meta_hook)
             log = json.loads(str(data["event_log"])) if version >= 2 else []  # version 1 had no event log
@@ -503,12 +511,13 @@ class SimulationResult:
 
     def csv_header(self) -> list[str]:
         """The CSV column names: time, the pose (x, y, ...), the desired pose (x_d, ...), the measured
-        pose (x_m, ...), then per cable t_i, t_cmd_i, l0_i, tau_i, slack_i (i = 1..m), tda_status.
+        pose (x_m, ...), then per cable t_i, t_cmd_i, l0_i, l0_m_i (as the encoders read it), tau_i,
+        slack_i (i = 1..m), tda_status.
 
         Returns
         -------
         list of str
-            1 + 3 n + 5 m + 1 names, the pose coordinates named as :attr:`coordinates`.
+            1 + 3 n + 6 m + 1 names, the pose coordinates named as :attr:`coordinates`.
 
         Examples
         --------
@@ -518,12 +527,12 @@ class SimulationResult:
         >>> res = SimulationResult([0.0, 0.1], z, z, z, z, z, z, z, z, ["ok", "ok"])
         >>> res.csv_header()
         ['time', 'x', 'z', 'x_d', 'z_d', 'x_m', 'z_m', 't_1', 't_2', 't_cmd_1', 't_cmd_2', 'l0_1', 'l0_2',
-         'tau_1', 'tau_2', 'slack_1', 'slack_2', 'tda_status']
+         'l0_m_1', 'l0_m_2', 'tau_1', 'tau_2', 'slack_1', 'slack_2', 'tda_status']
         """
         c, r = self.coordinates, range(1, self.n_cables + 1)
         return ["time", *c, *(f"{q}_d" for q in c), *(f"{q}_m" for q in c),
                 *(f"t_{i}" for i in r), *(f"t_cmd_{i}" for i in r), *(f"l0_{i}" for i in r),
-                *(f"tau_{i}" for i in r), *(f"slack_{i}" for i in r), "tda_status"]
+                *(f"l0_m_{i}" for i in r), *(f"tau_{i}" for i in r), *(f"slack_{i}" for i in r), "tda_status"]
 
     def to_csv(self, path: str | Path, every: int = 1) -> None:
         """Writes one row per tick (or every ``every``-th tick, from the first) under a header row
@@ -553,14 +562,14 @@ class SimulationResult:
         >>> path = os.path.join(tempfile.mkdtemp(), "run.csv")
         >>> res.to_csv(path)
         >>> print(open(path).read().strip())
-        time,q1,q1_d,q1_m,t_1,t_cmd_1,l0_1,tau_1,slack_1,tda_status
-        0,0,0,0,50,0,0,0,0,ok
-        0.1,0,0,0,50,0,0,0,0,infeasible
+        time,q1,q1_d,q1_m,t_1,t_cmd_1,l0_1,l0_m_1,tau_1,slack_1,tda_status
+        0,0,0,0,50,0,0,0,0,0,ok
+        0.1,0,0,0,50,0,0,0,0,0,infeasible
         """
         if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
             raise ValueError(f"every: expected a whole number of ticks >= 1, got {every!r}")
         floats = np.hstack([self.time[:, None], self.pose, self.pose_desired, self.pose_measured, self.tensions,
-                            self.tensions_cmd, self.l0, self.motor_torque])[::every]
+                            self.tensions_cmd, self.l0, self.l0_measured, self.motor_torque])[::every]
         buf = io.StringIO()
         writer = csv.writer(buf, lineterminator="\n")
         writer.writerow(self.csv_header())

@@ -247,7 +247,8 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
                          f"{_stable_divisor(out['largest_stable_dt'], control_rate):.12g}")
     if out["status"] != "ok":
         raise ValueError(f"simulation: {out['message']}")
-    for key in ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "motor_torque"):
+    for key in ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "l0_measured",
+                "motor_torque"):
         out[key] = _read_only(out[key])  # owned here: SimulationResult keeps them without a copy
     tda_status = _read_only(_status_names(out))
     log = event_log(out["time"], slack=out["slack"], saturated=out["saturated"], speed_limited=out["speed_limited"],
@@ -263,7 +264,8 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
             "t_max": robot.t_max.tolist(), "max_motor_tension": robot.winch.max_tension, "path_check": path.reasons}
     res = SimulationResult(time=out["time"], pose=out["pose"], pose_desired=out["pose_desired"],
                            pose_measured=out["pose_measured"], tensions=out["tensions"], tensions_cmd=out["tensions_cmd"],
-                           l0=out["l0"], motor_torque=out["motor_torque"], slack=out["slack"].astype(bool),
+                           l0=out["l0"], l0_measured=out["l0_measured"], motor_torque=out["motor_torque"],
+                           slack=out["slack"].astype(bool),
                            tda_status=tda_status, events=events, meta=meta, event_log=log)
     problems = res.problems()
     if problems:

@@ -55,7 +55,9 @@ struct SimulationLog {
   SimulationLog(int n, int m, int ticks);
   VecX time;
   MatX pose, pose_desired, pose_measured;  // n x ticks
-  MatX tensions, tensions_cmd, l0, motor_torque;  // m x ticks
+  MatX tensions, tensions_cmd, motor_torque;   // m x ticks
+  MatX l0;           // m x ticks: the unstrained lengths (the plant's, at the drums)
+  MatX l0_measured;  // m x ticks: what the encoders read of them (a frozen encoder holds its reading)
   Eigen::MatrixXi slack;                    // m x ticks, 1 where a cable is slack
   // m x ticks, 1 where the motor could not give the commanded torque: beyond its torque limit
   // (saturated), or held back by its speed limit (speed_limited).
