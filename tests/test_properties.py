@@ -658,6 +658,29 @@ def test_barycenter_is_continuous_through_a_symmetric_pose(case, step, direction
     assert steps.max() <= 1e-6 + 1e4 * step, steps.max()
 
 
+# ---- 4c. settle keeps an equilibrium, whatever the stiffness and inertia ----------------------
+@budget(default=8, nightly=300)
+@given(pr.cases(patterns=("3R3T",), kinds=["plausible"]), st.floats(3.0, 6.0), st.floats(-3.0, 0.0),
+       st.floats(0.0, 1.0))
+def test_settle_keeps_an_equilibrium_whatever_the_stiffness_and_inertia(case, log_es, log_inertia, zeta):
+    """A platform started at rest where its cables hold it (the barycenter's tensions at home
+    under gravity) stays there, to round-off, with settle's defaults: E S from 1e3 to 1e6 N,
+    inertias from 1e-3 to 1 of the template's, damping ratio 0 to 1. (A fixed 0.25 ms step let a
+    light platform on stiff cables settle 0.5 mm away.)"""
+    base = case.robot
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cdpr.RobotWarning)
+        robot = base.replace(ES=10.0**log_es, inertia=np.eye(3) * max(base.mass * 0.01 * 10.0**log_inertia, 1e-6))
+    home = robot.home_pose
+    sol = cdpr.solve(robot, home, np.zeros(6), "barycenter")
+    assume(sol.status == "ok")
+    note(describe(case) + f"\n ES={10.0**log_es:g} inertia={robot.inertia[0, 0]:g} zeta={zeta:g}")
+    x = cdpr.settle(robot, home, sol.tensions, np.zeros(6), duration=0.05, damping_ratio=zeta)
+    count("settle_equilibrium", f"ES 1e{int(log_es)}")
+    # round-off of the cable law and of 0.05 s of steps: far below 1e-9 m
+    assert np.abs(x - home).max() <= 1e-9, x - home
+
+
 # ---- pinned failures ---------------------------------------------------------------------------
 # The minimised cases hypothesis found, as plain tests so that CI runs them every time (an
 # @example that fails would stop the property before its random phase). Built inside the test
