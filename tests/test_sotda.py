@@ -231,3 +231,40 @@ def test_cdpr_solve_keeps_a_solver_per_robot_and_thread_without_state_between_ca
     for _ in range(2 * solve_module._SOLVERS_KEPT):
         cdpr.solve(cdpr.load_robot("planar5"), [1.0, 0.7, 0.05], np.zeros(3), "qp")
     assert len(solve_module._SOLVERS.by_robot) == solve_module._SOLVERS_KEPT
+
+
+@pytest.mark.parametrize("name", ["rowc", "planar5", "point5", "spatial7", "spatial9"])
+def test_without_an_external_wrench_the_small_wrench_is_1_n_along_d_everywhere(name):
+    """With no external wrench and no small_wrench, every candidate's d^T dp would be zero and the
+    pick arbitrary (two cables at t_min on ROWC, "ok" with an empty message). The core takes 1 N
+    along d (the pattern's lateral axis by default) and says so; solve, the workspace's SOTDA
+    quantities and the controller's TDA then give the same tensions as with that wrench given,
+    and the chosen vertex minimises |d^T dp| over the candidates (computed here from K(t)^-1)."""
+    robot = cdpr.load_robot(name)
+    home, zero = robot.home_pose, np.zeros(robot.dof)
+    d = cdpr.patterns.default_direction(robot.motion_pattern)
+    one_newton = cdpr.patterns.pattern_wrench(robot.motion_pattern, np.r_[d, 0, 0, 0])
+    sol = cdpr.solve(robot, home, zero, "sotda", nu=1.0)
+    given = cdpr.solve(robot, home, zero, "sotda", nu=1.0, small_wrench=one_newton)
+    assert sol.status == given.status == "ok" and sol.small_wrench_assumed and not given.small_wrench_assumed
+    np.testing.assert_array_equal(sol.small_wrench, one_newton)
+    np.testing.assert_array_equal(sol.tensions, given.tensions)
+    rows = list(cdpr.patterns.rows(robot.motion_pattern))
+    K = [robot.stiffness(home, t) for t in sol.candidates.tensions]
+    free = [k for k in rows if k < 3]
+    dpd = [np.asarray(d)[free] @ np.linalg.solve(k, one_newton)[[rows.index(c) for c in free]] for k in K]
+    assert np.abs(dpd).max() > 0
+    assert abs(dpd[sol.candidates.chosen]) == pytest.approx(np.abs(dpd).min(), rel=1e-9)
+    position = home[[rows.index(c) for c in range(3) if c in rows]][None, :]
+    ws = cdpr.workspace(robot, position, wrenches=zero, quantities=["so_gain"], options={"nu": 1.0})
+    explicit = cdpr.workspace(robot, position, wrenches=zero, quantities=["so_gain"],
+                              options={"nu": 1.0, "small_wrench": one_newton})
+    np.testing.assert_array_equal(ws.dataset.so_gain.values, explicit.dataset.so_gain.values)
+    # the controller's TDA (encoders at the home pose's lengths, holding it): the same tensions
+    l0 = robot.cable_lengths(home)
+    ticks = []
+    for options in ({}, {"small_wrench": one_newton}):
+        controller = cdpr.Controller(robot, method="sotda", nu=1.0, **options)
+        controller.reset(home, sol.tensions_bary)
+        ticks.append(controller.update(l0, np.zeros(robot.n_cables), home).tensions)
+    np.testing.assert_array_equal(ticks[0], ticks[1])

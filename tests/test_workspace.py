@@ -183,8 +183,6 @@ def test_singular_and_bad_input_named(rowc):
         cdpr.workspace(rowc, [[1.5, 0.35, 0.6], [np.nan, 0.3, 0.5]])
     with pytest.raises(ValueError, match="quantities: unknown 'volume'"):
         cdpr.workspace(rowc, [[1.5, 0.35, 0.6]], quantities=["volume"])
-    with pytest.raises(ValueError, match="non-zero small wrench"):
-        cdpr.workspace(rowc, [[1.5, 0.35, 0.6]], quantities=["so_gain"])
     with pytest.raises(ValueError, match="rule_gap needs SOTDA's optimal mode"):
         cdpr.workspace(_load("spatial9"), [[0.0, 0.0, 0.0]], wrenches=[1, 0, 0, 0, 0, 0], quantities=["rule_gap"])
     with pytest.raises(ValueError, match="wrenches: the box's lower fy exceeds"):

@@ -231,18 +231,18 @@ void bind_tda(nb::module_& m) {
            },
            nb::arg("method"), nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"), nb::arg("tensions").noconvert())
       // SOTDA answered without a dict: the fixed-size arrays written one after another into
-      // `fixed` (a float64 array of 4 m + 3 r + 3 n + 3 values the caller made: tensions, SO, IS and
-      // barycenter tensions, their points lam, their dX, the direction d), the rest as a tuple
-      // (status code, message, residual, bound violation, iterations, d^T dp at SO, IS and the
-      // barycenter, chosen, fallback_used, and the candidates as one (k, r + m + 1) array: lam,
-      // tensions, d^T dp).
+      // `fixed` (a float64 array of 4 m + 3 r + 4 n + 3 values the caller made: tensions, SO, IS and
+      // barycenter tensions, their points lam, their dX, the direction d, the small wrench dw_e),
+      // the rest as a tuple (status code, message, residual, bound violation, iterations, d^T dp at
+      // SO, IS and the barycenter, chosen, fallback_used, small_wrench_assumed, and the candidates
+      // as one (k, r + m + 1) array: lam, tensions, d^T dp).
       .def("solve_sotda",
            [](PyTda& self, const Eigen::Ref<const VecX>& pose, const Eigen::Ref<const VecX>& w_e, const TdaSettings& s,
               nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu> fixed) {
              const int n = self.robot.dof(), m = self.robot.n_cables(), r = m - n;
              check_pose_and_wrench(self.robot, pose, w_e);
-             if (fixed.shape(0) != static_cast<size_t>(4 * m + 3 * r + 3 * n + 3))
-               raise_value("fixed: expected an array of 4 m + 3 r + 3 n + 3 values");
+             if (fixed.shape(0) != static_cast<size_t>(4 * m + 3 * r + 4 * n + 3))
+               raise_value("fixed: expected an array of 4 m + 3 r + 4 n + 3 values");
              TdaResult& res = self.result;
              self.tda.solve(TdaMethod::Sotda, VecN(pose), VecN(w_e), s, res);
              const SotdaResult& so = self.tda.sotda();
@@ -261,6 +261,7 @@ void bind_tda(nb::module_& m) {
              put(so.dX_is, n);
              put(so.dX_bary, n);
              put(so.direction, 3);
+             put(so.small_wrench, n);
              RowMatX candidates(so.count, r + m + 1);
              for (int k = 0; k < so.count; ++k) {
                candidates.row(k).head(r) = so.candidate_lam.col(k).transpose();
@@ -269,7 +270,7 @@ void bind_tda(nb::module_& m) {
              }
              return nb::make_tuple(static_cast<int>(res.status), res.message, res.residual, res.bound_violation,
                                    res.iterations, so.dpd_so, so.dpd_is, so.dpd_bary, so.chosen, so.fallback_used,
-                                   std::move(candidates));
+                                   so.small_wrench_assumed, std::move(candidates));
            },
            nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"), nb::arg("fixed").noconvert())
       // The time per call of `calls` solves in a C++ loop (s), the GIL released: what the call

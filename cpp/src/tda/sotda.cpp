@@ -51,6 +51,7 @@ SotdaResult::SotdaResult(int n, int m, int r, int capacity)
       dX_so(VecN::Zero(n)),
       dX_is(VecN::Zero(n)),
       dX_bary(VecN::Zero(n)),
+      small_wrench(VecN::Zero(n)),
       candidate_lam(MatX::Zero(r, capacity)),
       candidate_tensions(MatX::Zero(m, capacity)),
       candidate_dpd(VecX::Zero(capacity)) {}
@@ -149,7 +150,7 @@ const char* SotdaSolver::input_error(const VecN& w_e, const SotdaSettings& s, co
   return nullptr;
 }
 
-bool SotdaSolver::set_load(const VecN& w_e, const SotdaSettings& s, Vec3& d) {
+bool SotdaSolver::set_load(const VecN& w_e, const SotdaSettings& s, Vec3& d, SotdaResult& out) {
   const auto& idx = screw_indices(robot_.pattern());
   Vec6 dwe = Vec6::Zero();
   for (int c = 0; c < n_; ++c) dwe(idx[c]) = s.dwe.size() ? s.dwe(c) : w_e(c);
@@ -162,6 +163,10 @@ bool SotdaSolver::set_load(const VecN& w_e, const SotdaSettings& s, Vec3& d) {
   d.normalize();
   Vec6 dtrans = Vec6::Zero();
   dtrans.head<3>() = d.cwiseProduct(free_.head<3>());  // d^T dp, dp = translation of dX
+  out.small_wrench_assumed = dwe.cwiseAbs().maxCoeff() == 0.0;
+  if (out.small_wrench_assumed && dtrans.norm() >= 1e-12)
+    dwe.head<3>() = dtrans.head<3>().normalized();  // 1 N along d (file comment)
+  for (int c = 0; c < n_; ++c) out.small_wrench(c) = dwe(idx[c]);
   stiffness_.set_load(dwe, dtrans);
   return !(dtrans.norm() < 1e-12);  // false: d is orthogonal to every translation of the pattern (planar: y)
 }
@@ -208,7 +213,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   }
   out.lam_bary = feasible_.barycenter();
   Vec3 d;
-  if (!set_load(w_e, s, d)) {
+  if (!set_load(w_e, s, d, out)) {
     out.tensions_bary.setZero();
     out.lam_bary.setZero();
     return invalid("invalid input: direction d has no component along the translations of the motion pattern");

@@ -253,7 +253,8 @@ def workspace(robot: Robot, positions: ArrayLike | Grid, *, wrenches: Any = None
         The wrench of the load quantities (set size, stiffness, SOTDA); default: the mean of
         the wrench set (the wrench itself for one, a box's centre).
     options : dict, optional
-        SOTDA options for the SOTDA quantities: nu, direction, small_wrench (default: the load).
+        SOTDA options for the SOTDA quantities: nu, direction, small_wrench (default: the load;
+        where that is zero, 1 N along the direction, as cdpr.solve takes it).
     threads : int, optional
         Threads to evaluate on (default: every core); the result does not depend on it.
 
@@ -294,12 +295,6 @@ def workspace(robot: Robot, positions: ArrayLike | Grid, *, wrenches: Any = None
                          f"feasible set, computed for redundancy r <= 4 (this robot: r = {r})")
     if "rule_gap" in flags and r > 2:
         raise ValueError(f"quantities: rule_gap needs SOTDA's optimal mode, which supports r <= 2 (this robot: r = {r})")
-    if flags & {"sotda", "rule_gap"}:
-        small = options.get("small_wrench")
-        small = w_load if small is None else patterns.pattern_wrench(pattern, small, "small_wrench")
-        if not np.any(small != 0):
-            raise ValueError("quantities: the SOTDA quantities need a non-zero small wrench dw_e: give a load or "
-                             "options={'small_wrench': ...}")
     settings = _settings(robot, flags, options)
     out = evaluate_poses(robot, poses, w, w_load, settings, threads)
     q: dict[str, np.ndarray] = {name: out[_QUANTITIES[name][0]] for name in asked if name in _QUANTITIES}

@@ -148,9 +148,9 @@ def simulation_settings(robot: Robot, *, method: str, kp: ArrayLike | None, kd: 
                         **tda_options: Any) -> Any:
     """The C++ core's ``SimulationSettings`` with the controller's part set and checked (its
     gains, feedback, control rate, method and TDA settings): default gains, and for SOTDA dw_e
-    defaulting to the nominal external wrench, or, when that is zero, to 1 N along ``direction``
-    (default: the pattern's lateral axis, :mod:`cdpr.patterns`). The plant's part (dt,
-    integrator, damping, faults) is the caller's."""
+    defaulting to the nominal external wrench (when that is zero, the core takes 1 N along
+    ``direction``, default the pattern's lateral axis, :mod:`cdpr.patterns`). The plant's part
+    (dt, integrator, damping, faults) is the caller's."""
     n = robot.dof
     if feedback not in ("encoders", "true_pose"):
         raise ValueError(f"feedback: expected 'encoders' or 'true_pose', got {feedback!r}")
@@ -163,17 +163,9 @@ def simulation_settings(robot: Robot, *, method: str, kp: ArrayLike | None, kd: 
         raise ValueError(f"kp, kd: expected {n} gains each (one per coordinate of {robot.motion_pattern})")
     tda_options = _with_words(tda_options)
     if method == "sotda" and tda_options.get("small_wrench") is None:
-        nominal = np.asarray(nominal_wrench, float)[rows(robot.motion_pattern)]
-        if np.abs(nominal).max() > 0:
-            tda_options["small_wrench"] = nominal
-        else:
-            d = tda_options.get("direction")
-            d = default_direction(robot.motion_pattern) if d is None else vector(d, "direction", 3)
-            if not np.abs(d).max() > 0:
-                raise ValueError("direction: must be a non-zero vector (omit it for the default)")
-            d = d / np.abs(d).max()
-            tda_options["small_wrench"] = pattern_wrench(robot.motion_pattern, np.r_[d / np.linalg.norm(d), 0, 0, 0],
-                                                         "direction")
+        # the nominal external wrench, not the loop's wrench demand of each tick; none: the core's
+        # 1 N along d (cpp/include/cdpr/tda/sotda.hpp)
+        tda_options["small_wrench"] = np.asarray(nominal_wrench, float)[rows(robot.motion_pattern)]
     settings = _core.SimulationSettings()
     settings.tda = tda_settings(robot, method, **tda_options)
     settings.method = method

@@ -143,6 +143,9 @@ class TdaSolution:
     candidates: SotdaCandidates | None = None
     fallback_used: bool | None = None  # "vertices" mode found no vertex with a cable at t_max
     direction: np.ndarray | None = None  # the unit direction d used (F_b)
+    small_wrench: np.ndarray | None = None  # the dw_e used (pattern coordinates, N and N m)
+    # dw_e would have been zero (no external wrench, no small_wrench given): 1 N along d was used
+    small_wrench_assumed: bool | None = None
     margin: float | None = None  # optimally_safe only: distance to the nearest limit (N)
 
     @property
@@ -345,7 +348,8 @@ class TensionDistribution:
             SOTDA: ``nu`` (in [0, 1], default 0), ``direction`` (3-vector in F_b; default: the
             direction of dw_e's force, and where dw_e has no force the pattern's axis, y_b for
             3R3T and 3T, x_b for 1R2T and 2T), ``small_wrench`` (dw_e, the small change of the
-            external wrench the displacement is for; default ``wrench``), ``mode`` ("vertices"
+            external wrench the displacement is for; default ``wrench``, and where that is zero
+            1 N along ``direction``: the solution's ``small_wrench_assumed`` says so), ``mode`` ("vertices"
             default, "all_vertices", "grid", "optimal"), ``grid`` (points per axis, default 50),
             ``optimal_tolerance``.
             qp / lp / optimally_safe: ``max_iterations``, ``tolerance``. dykstra:
@@ -395,12 +399,12 @@ class TensionDistribution:
             return _frozen(TdaSolution, fields)
         m, parts = self._m, self._sotda_parts
         fixed = np.empty(parts[-1].stop)
-        code, message, residual, violation, iterations, dpd_so, dpd_is, dpd_bary, chosen, fallback, candidates = \
-            self._tda.solve_sotda(pose, wrench, settings, fixed)
+        code, message, residual, violation, iterations, dpd_so, dpd_is, dpd_bary, chosen, fallback, assumed, \
+            candidates = self._tda.solve_sotda(pose, wrench, settings, fixed)
         status = _STATUSES[code]
         if status == "invalid_input":
             raise self._refused(method, message, None if checked else (pose, wrench))
-        t, t_so, t_is, t_bary, lam_so, lam_is, lam_bary, dx_so, dx_is, dx_bary, direction = [
+        t, t_so, t_is, t_bary, lam_so, lam_is, lam_bary, dx_so, dx_is, dx_bary, direction, small = [
             fixed[part] for part in parts]
         r = m - n
         found = _frozen(SotdaCandidates, {"points": candidates[:, :r], "tensions": candidates[:, r:r + m],
@@ -412,15 +416,15 @@ class TensionDistribution:
             "directional_displacement": dpd_is, "directional_displacement_so": dpd_so,
             "directional_displacement_bary": dpd_bary, "point_so": lam_so, "point_is": lam_is, "point_bary": lam_bary,
             "candidates": found,
-            "fallback_used": fallback, "direction": direction})
+            "fallback_used": fallback, "direction": direction, "small_wrench": small, "small_wrench_assumed": assumed})
 
     @property
     def _sotda_parts(self) -> list[slice]:
-        """The slices of solve_sotda's fixed array that are its eleven vectors."""
+        """The slices of solve_sotda's fixed array that are its twelve vectors."""
         parts = self.__dict__.get("_sotda_slices")
         if parts is None:
             m, n = self.robot.n_cables, self.robot.dof
-            ends = np.cumsum([0, m, m, m, m, m - n, m - n, m - n, n, n, n, 3]).tolist()
+            ends = np.cumsum([0, m, m, m, m, m - n, m - n, m - n, n, n, n, 3, n]).tolist()
             parts = self.__dict__["_sotda_slices"] = [slice(a, b) for a, b in zip(ends[:-1], ends[1:])]
         return parts
 

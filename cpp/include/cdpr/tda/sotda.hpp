@@ -5,6 +5,9 @@
 // the translation part of dX and d a unit direction in F_b: by default the direction of dw_e's
 // force (dw_e defaults to w_e; the seed's d is the water jet's direction), and where dw_e has no
 // force the pattern's default_direction (robot.hpp: y_b for 3R3T and 3T, x_b for 1R2T and 2T).
+// A zero dw_e (no external wrench, and none given) would make every candidate's d^T dp zero and
+// the choice arbitrary: dw_e is then 1 N along d (SotdaResult::small_wrench_assumed), the one rule
+// every caller (the controller, the workspace, the explorer, the command line) inherits.
 // Since K_a is linear in t and t = t0 + N lam, K(lam) = K0 + sum_j lam_j K_j (affine_stiffness.hpp),
 // so a candidate costs one n x n LU. Modes (SotdaMode), one candidate generator each:
 //   Vertices     the seed's real-time rule: vertices where at least one cable is at t_max (the
@@ -59,6 +62,8 @@ struct SotdaResult {
   int chosen = -1;                  // index of the SO candidate
   bool fallback_used = false;       // Vertices mode: no vertex had a cable at t_max
   double residual = 0.0;            // |W t_IS - f|
+  VecN small_wrench;                // the dw_e used (pattern coordinates)
+  bool small_wrench_assumed = false;  // dw_e was zero: 1 N along d (file comment)
 };
 
 // Everything SOTDA needs at a pose, allocated once for a robot.
@@ -103,7 +108,7 @@ class SotdaSolver {
   // direction d and dw_e as 6-D screws (false: d has no translation of the pattern); the result
   // once the candidates are in.
   const char* input_error(const VecN& w_e, const SotdaSettings& settings, const SotdaResult& out) const;
-  bool set_load(const VecN& w_e, const SotdaSettings& settings, Vec3& d);
+  bool set_load(const VecN& w_e, const SotdaSettings& settings, Vec3& d, SotdaResult& out);
   Status finish(const VecN& f, const SotdaSettings& settings, SotdaResult& out);
   // One candidate generator per mode: the feasible set's vertices (all, or the real-time rule's:
   // a cable at t_max), the grid, the optimum (sotda_optimal.cpp: r = 2 and r = 1).
