@@ -364,3 +364,24 @@ def test_the_largest_stable_step_is_rk4s_limit_on_the_linearised_robot():
     while hi - lo > 1e-4 * lo:
         lo, hi = ((lo + hi) / 2, hi) if stable((lo + hi) / 2) else (lo, (lo + hi) / 2)
     assert reported == pytest.approx(lo, rel=0.02)
+
+
+def test_a_tension_above_t_max_in_the_plant_is_an_event():
+    """The ROWC line with t_max = 150 N and SOTDA at nu = 0.9: the commands stay within the limit,
+    but the plant's tensions, following them through the cables' and winches' dynamics, pass it
+    by more than 0.1 % (up to 151.7 N) in the first 0.1 s. Each such cable-tick is in the event
+    log, the summary says so, and the run warns; a run at t_max = 200 N has none."""
+    robot = cdpr.load_robot("rowc").replace(t_max=150.0)
+    line = trajectory.line([1.2, 0.35, 0.59, 0, 0, 0], [1.8, 0.35, 0.59, 0, 0, 0], 2.0)
+    with pytest.warns(cdpr.SimulationWarning, match="tension above t_max"):
+        res = cdpr.simulate(robot, line, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9)
+    above = res.tensions > 150.0 * 1.001
+    assert above.sum() > 0 and np.all(res.tensions_cmd <= 150.0 + 1e-9)
+    logged = [e for e in res.event_log if e.kind == "above_t_max"]
+    assert sum(e.ticks for e in logged) == above.sum()
+    assert {e.cable for e in logged} == set(np.flatnonzero(above.any(axis=0)))
+    assert res.events["above_t_max_ticks"] == int(above.any(axis=1).sum())
+    assert "tension above t_max" in res.summary()
+    with _no_warning():
+        clean = cdpr.simulate(cdpr.load_robot("rowc"), line, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9)
+    assert not [e for e in clean.event_log if e.kind == "above_t_max"]

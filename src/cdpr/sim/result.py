@@ -31,6 +31,7 @@ _FLOAT_FORMAT = "%.9g"
 # What the event log records (per cable, or for the whole robot where cable is None).
 EVENT_KINDS = {
     "slack": "slack (no tension)",
+    "above_t_max": "tension above t_max (by more than 0.1 %)",
     "motor_saturated": "motor at its torque limit (the commanded tension is more than the winch gives)",
     "speed_limited": "motor held back by its speed limit",
     "tda_infeasible": "tension distribution infeasible (least-violating tensions commanded)",
@@ -72,10 +73,18 @@ def _stretches(flags: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(k[np.r_[0, breaks + 1]].tolist(), k[np.r_[breaks, k.size - 1]].tolist()))
 
 
+# A cable tension above t_max by more than this fraction of t_max is an event: the plant's
+# tensions follow the commands through the cables' and winches' dynamics, and a tension at its
+# limit wobbles by far less than that in a steady run.
+ABOVE_T_MAX = 1e-3
+
+
 def event_log(time: np.ndarray, *, slack: np.ndarray, saturated: np.ndarray, speed_limited: np.ndarray,
-              tda_status: np.ndarray, fk_failed: np.ndarray, faults: Any = ()) -> tuple[Event, ...]:
-    """The events of a run from its per-tick flags ((k, m) per cable, (k,) for the robot) and the
-    faults it injected (cdpr.Fault), in time order."""
+              tda_status: np.ndarray, fk_failed: np.ndarray, faults: Any = (), tensions: np.ndarray | None = None,
+              t_max: np.ndarray | None = None) -> tuple[Event, ...]:
+    """The events of a run from its per-tick flags ((k, m) per cable, (k,) for the robot), its
+    tensions against t_max (above by more than ABOVE_T_MAX of t_max) and the faults it injected
+    (cdpr.Fault), in time order."""
     time = np.asarray(time)
     events: list[Event] = []
 
@@ -83,7 +92,10 @@ def event_log(time: np.ndarray, *, slack: np.ndarray, saturated: np.ndarray, spe
         for a, b in _stretches(np.asarray(flags, bool)):
             events.append(Event(kind, cable, float(time[a]), float(time[b]), b - a + 1))
 
-    for kind, flags in (("slack", slack), ("motor_saturated", saturated), ("speed_limited", speed_limited)):
+    above = np.zeros_like(np.asarray(slack, bool)) if tensions is None else \
+        np.asarray(tensions) > np.asarray(t_max) * (1.0 + ABOVE_T_MAX)
+    for kind, flags in (("slack", slack), ("above_t_max", above), ("motor_saturated", saturated),
+                        ("speed_limited", speed_limited)):
         flags = np.asarray(flags, bool)
         for i in range(flags.shape[1]):
             add(kind, i, flags[:, i])

@@ -28,7 +28,7 @@ from cdpr.sim.controller import DRUM_LOOP_LIMIT, DRUM_LOOP_UNSTABLE, drum_loop_r
 from cdpr.sim.external import ExternalWrench
 from cdpr.sim.faults import Fault, _faults_spec
 from cdpr.sim.path_check import check_path
-from cdpr.sim.result import SimulationResult, event_log
+from cdpr.sim.result import ABOVE_T_MAX, SimulationResult, event_log
 from cdpr.sim.trajectory import Trajectory
 
 __all__ = ["SimulationWarning", "InfeasiblePathError", "simulate", "settle"]
@@ -252,10 +252,12 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
         out[key] = _read_only(out[key])  # owned here: SimulationResult keeps them without a copy
     tda_status = _read_only(_status_names(out))
     log = event_log(out["time"], slack=out["slack"], saturated=out["saturated"], speed_limited=out["speed_limited"],
+                    tensions=out["tensions"], t_max=robot.t_max,
                     tda_status=tda_status, fk_failed=out["fk_failed_at"], faults=faults)
     events = {"tda_infeasible": out["tda_infeasible"], "tda_failed": out["tda_failed"],
               "slack_ticks": out["slack_ticks"], "fk_failed": out["fk_failed"], "saturated_ticks": out["saturated_ticks"],
               "speed_limited_ticks": int(np.any(out["speed_limited"], axis=1).sum()),
+              "above_t_max_ticks": int(np.any(out["tensions"] > robot.t_max * (1.0 + ABOVE_T_MAX), axis=1).sum()),
               "path_infeasible_samples": int(path.infeasible.sum()),
               "path_beyond_winches_samples": int(path.beyond_winches.sum())}
     meta = {"robot": robot.name, "motion_pattern": robot.motion_pattern, "method": method,
