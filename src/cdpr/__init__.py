@@ -4,6 +4,9 @@
 >>> robot = cdpr.load_robot("rowc")
 """
 
+import importlib
+from typing import Any
+
 from cdpr.model import patterns
 from cdpr.model.pose import pose_from_quaternion, pose_from_rotation, rotation_from_quaternion, rotation_matrix
 from cdpr.model.robot import ForwardGeometryResult, Robot, RobotWarning, load_robot, shipped_models
@@ -22,6 +25,16 @@ from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, settle, si
 from cdpr import _moved
 
 _moved.install()
+
+# The modules that need matplotlib, mujoco, zarr or a server load when first read: `import cdpr`
+# stays light, and cdpr.plots.robot_3d or cdpr.mujoco.to_mjcf work after it.
+_ON_FIRST_USE = ("plots", "mujoco", "io", "studies", "explore", "reproduce", "bench")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _ON_FIRST_USE:
+        return importlib.import_module(f"cdpr.{name}")
+    raise AttributeError(f"module 'cdpr' has no attribute {name!r}")
 
 __version__ = "0.1.0"
 

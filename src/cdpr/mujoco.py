@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 
 from cdpr import _core
 from cdpr._checks import vector
-from cdpr.model.robot import Robot
+from cdpr.model.robot import Robot, checked_robot
 from cdpr.sim.mujoco_plant import check_time_step, mjcf
 from cdpr.tension.solve import solve
 
@@ -58,7 +58,8 @@ def to_mjcf(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | N
     Raises
     ------
     ValueError
-        For a robot that is not 3R3T, a singular pose, tensions of the wrong size or not finite,
+        For a robot that is not 3R3T, a singular pose, tensions of the wrong size, not finite or
+        negative,
         a negative damping ratio or time step, or (where the mujoco package is installed) a time
         step that is unstable for the model's stiffest mode (the message gives the largest stable
         one).
@@ -72,6 +73,7 @@ def to_mjcf(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | N
     >>> xml.count("<spatial "), xml.count("<motor ")
     (8, 8)
     """
+    robot = checked_robot(robot)
     if robot.motion_pattern != "3R3T":
         raise ValueError(f"to_mjcf: MuJoCo's platform is a free body: a 3R3T robot, got {robot.motion_pattern}")
     q = robot.home_pose if pose is None else vector(pose, "pose", 6)
@@ -82,6 +84,8 @@ def to_mjcf(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | N
         t = sol.tensions
     else:
         t = vector(tensions, "tensions", robot.n_cables)
+        if np.any(t < 0):
+            raise ValueError(f"tensions: cables only pull; cable {int(np.argmin(t)) + 1} has {float(t.min()):g} N")
     if not (damping_ratio >= 0 and np.isfinite(damping_ratio)):
         raise ValueError(f"damping_ratio: expected a finite number >= 0, got {damping_ratio}")
     if not (dt > 0 and np.isfinite(dt)):

@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike
 from cdpr import _core
 from cdpr.analysis.wrench_sets import wrench_set
 from cdpr.analysis.workspace import evaluate_poses, poses_from_positions
-from cdpr.model.robot import Robot
+from cdpr.model.robot import Robot, checked_robot
 
 __all__ = ["Boundary", "workspace_boundary", "ray_directions"]
 
@@ -135,6 +135,7 @@ def workspace_boundary(robot: Robot, centre: ArrayLike, directions: ArrayLike | 
     >>> b.reached.tolist(), b.distance.round(2).tolist()
     ([True, True], [1.35, 0.95])
     """
+    robot = checked_robot(robot)
     c = np.atleast_1d(np.asarray(centre, dtype=float))
     k = c.size
     dirs = ray_directions(k, directions) if isinstance(directions, (int, np.integer)) else np.asarray(directions, dtype=float)

@@ -24,7 +24,7 @@ from cdpr import _core
 from cdpr.analysis.grid import Grid, translation_names
 from cdpr.analysis.wrench_sets import wrench_set
 from cdpr.model import patterns
-from cdpr.model.robot import Robot
+from cdpr.model.robot import Robot, checked_robot
 from cdpr.tension.solve import TensionDistribution
 from cdpr._checks import shown
 
@@ -278,6 +278,7 @@ def workspace(robot: Robot, positions: ArrayLike | Grid, *, wrenches: Any = None
     >>> bool(ws.feasible[0]), round(float(ws.quantities["so_gain"][0]), 1)
     (True, 9.3)
     """
+    robot = checked_robot(robot)
     grid = positions if isinstance(positions, Grid) else None
     pos = grid.positions if grid is not None else np.asarray(positions, dtype=float)
     poses = poses_from_positions(robot, pos, orientation)

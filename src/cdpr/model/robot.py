@@ -22,7 +22,7 @@ from cdpr._checks import shown
 from cdpr.model.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file
 from cdpr.model.winch import WinchParameters
 
-__all__ = ["Robot", "RobotWarning", "ForwardGeometryResult", "load_robot", "MODELS_DIR", "shipped_models"]
+__all__ = ["Robot", "RobotWarning", "ForwardGeometryResult", "load_robot", "checked_robot", "MODELS_DIR", "shipped_models"]
 
 
 class RobotWarning(UserWarning):
@@ -318,8 +318,17 @@ class Robot:
         if unknown:
             raise ValueError(f"replace: unknown field(s) {', '.join(unknown)} (allowed: {', '.join(fields)})")
         fields.update(changes)
-        new = Robot.from_arrays(fields.pop("exit_points"), fields.pop("anchor_points"),
-                                motion_pattern=self.motion_pattern, cable_names=self.cable_names, **fields)
+        # from_arrays's checks and warnings, named for this call and warned at its caller
+        origin, here = "Robot.from_arrays: ", f"{self.name}.replace: "
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", RobotWarning)
+            try:
+                new = Robot.from_arrays(fields.pop("exit_points"), fields.pop("anchor_points"),
+                                        motion_pattern=self.motion_pattern, cable_names=self.cable_names, **fields)
+            except RobotFileError as e:
+                raise RobotFileError(str(e).replace(origin, here, 1)) from None
+        for w in caught:
+            warnings.warn(str(w.message).replace(origin, here, 1), w.category, stacklevel=2)
         spec = replace(new._spec, description=self.description, source=self.source)
         return Robot.__new__(Robot)._init_from(new._model, spec)
 
@@ -620,13 +629,18 @@ class Robot:
         ----------
         pose : array_like, shape (n,) or (N, n)
         tensions : array_like, shape (m,) or (N, m)
-            Cable tensions (N); one set is used for every pose of a batch.
+            Cable tensions (N, >= 0: cables only pull); one set is used for every pose of a batch.
         parts : bool
             If True, return the tuple (K_p, K_a, K_g) instead of their sum.
 
         Returns
         -------
         ndarray, shape (n, n) or (N, n, n), or a tuple of three of them.
+
+        Raises
+        ------
+        ValueError
+            For shapes, a non-finite value or a negative tension.
 
         Examples
         --------
@@ -643,6 +657,9 @@ class Robot:
         if t.ndim != 2 or t.shape != (q.shape[0], self.n_cables):
             raise ValueError(f"tensions: expected shape ({self.n_cables},) or ({q.shape[0]}, {self.n_cables}), "
                              f"got {np.shape(tensions)}")
+        if np.all(np.isfinite(t)) and np.any(t < 0):  # (a non-finite tension: the core names its pose)
+            i = np.unravel_index(np.argmin(t), t.shape)[-1]
+            raise ValueError(f"tensions: cables only pull; cable {i + 1} has {float(t.min()):g} N")
         t = np.ascontiguousarray(t)
         names = ("passive", "active", "gravity") if parts else ("total",)
         out = [_core.stiffness(self._model, q, t, name) for name in names]
@@ -774,6 +791,27 @@ def _unpickle_robot(spec: RobotSpec) -> Robot:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RobotWarning)
         return Robot(spec)
+
+
+def checked_robot(value: Any, name: str = "robot") -> "Robot":
+    """``value`` if it is a Robot, else a ValueError naming the argument (a robot's name, say,
+    where a Robot is needed).
+
+    Examples
+    --------
+    >>> import cdpr
+    >>> from cdpr.model.robot import checked_robot
+    >>> checked_robot("rowc")
+    Traceback (most recent call last):
+    ...
+    ValueError: robot: expected a cdpr.Robot, got the string 'rowc' (a shipped model or robot file: cdpr.load_robot('rowc'))
+    """
+    if isinstance(value, Robot):
+        return value
+    if isinstance(value, str):
+        raise ValueError(f"{name}: expected a cdpr.Robot, got the string {value!r} (a shipped model or robot file: "
+                         f"cdpr.load_robot({value!r}))")
+    raise ValueError(f"{name}: expected a cdpr.Robot, got {type(value).__name__}")
 
 
 def load_robot(name_or_path: str | os.PathLike) -> Robot:

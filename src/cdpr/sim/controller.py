@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 from cdpr import _core
 from cdpr._checks import vector
 from cdpr.model.patterns import default_direction, pattern_wrench, rows
-from cdpr.model.robot import Robot
+from cdpr.model.robot import Robot, checked_robot
 from cdpr.tension.solve import _with_words, tda_settings
 
 __all__ = ["Controller", "ControllerOutput", "default_gains", "drum_loop_ratio", "simulation_settings", "DRUM_LOOP_LIMIT",
@@ -64,6 +64,7 @@ def drum_loop_ratio(robot: Robot, kd: ArrayLike, control_rate: float = 1000.0, p
     >>> round(cdpr.drum_loop_ratio(robot, cdpr.default_gains(robot)[1]), 2)
     0.97
     """
+    robot = checked_robot(robot)
     W = robot.wrench_matrix(robot.home_pose if pose is None else vector(pose, "pose", robot.dof))
     d = vector(kd, "kd", robot.dof)
     w = robot.winch
@@ -116,6 +117,7 @@ def default_gains(robot: Robot, bandwidth: float = 25.0, damping: float = 1.0,
     >>> float(kp[1]), float(kd[1])
     (1875.0, 150.0)
     """
+    robot = checked_robot(robot)
     inertia = np.r_[np.full(3, robot.mass), np.maximum(np.diag(robot.inertia), 1e-6)]
     keep = rows(robot.motion_pattern)
 
@@ -161,6 +163,10 @@ def simulation_settings(robot: Robot, *, method: str, kp: ArrayLike | None, kd: 
     kd = gd if kd is None else vector(kd, "kd")
     if kp.shape != (n,) or kd.shape != (n,):
         raise ValueError(f"kp, kd: expected {n} gains each (one per coordinate of {robot.motion_pattern})")
+    for name, gains in (("kp", kp), ("kd", kd)):
+        if np.any(gains < 0):
+            raise ValueError(f"{name}: gains must be >= 0 (a negative gain pushes the platform away from its "
+                             f"reference), got {float(gains.min()):g} for coordinate {int(np.argmin(gains)) + 1}")
     tda_options = _with_words(tda_options)
     if method == "sotda" and tda_options.get("small_wrench") is None:
         # the nominal external wrench, not the loop's wrench demand of each tick; none: the core's
@@ -235,6 +241,7 @@ class Controller:
     def __init__(self, robot: Robot, *, method: str = "sotda", kp: ArrayLike | None = None,
                  kd: ArrayLike | None = None, feedback: str = "encoders", control_rate: float = 1000.0,
                  friction_compensation: bool = False, **tda_options: Any):
+        robot = checked_robot(robot)
         self.robot = robot
         self.feedback = feedback
         settings = simulation_settings(robot, method=method, kp=kp, kd=kd, feedback=feedback, control_rate=control_rate,

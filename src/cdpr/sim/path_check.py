@@ -10,7 +10,7 @@ import numpy as np
 
 from cdpr import _core
 from cdpr.model.patterns import rows
-from cdpr.model.robot import Robot, RobotWarning
+from cdpr.model.robot import Robot, RobotWarning, checked_robot
 from cdpr.sim.external import ExternalWrench
 from cdpr.tension.solve import TensionDistribution
 
@@ -97,6 +97,7 @@ def check_path(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.nd
     >>> check.ok, int(check.infeasible.sum()), len(check.reasons)
     (False, 11, 1)
     """
+    robot = checked_robot(robot)
     pattern = robot.motion_pattern
     spec = external.resolve(pattern)
     time = np.asarray(time, float)

@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 from cdpr import _core
 from cdpr._checks import vector
 from cdpr.model.patterns import pattern_wrench
-from cdpr.model.robot import Robot
+from cdpr.model.robot import Robot, checked_robot
 from cdpr.sim import mujoco_plant
 from cdpr.sim.controller import DRUM_LOOP_LIMIT, DRUM_LOOP_UNSTABLE, drum_loop_ratio, simulation_settings
 from cdpr.sim.external import ExternalWrench
@@ -168,6 +168,7 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
     >>> bool(res.position_error_norm[-1] < 0.02)
     True
     """
+    robot = checked_robot(robot)
     if plant not in ("builtin", "mujoco"):
         raise ValueError(f"plant: expected 'builtin' or 'mujoco', got {plant!r}")
     if plant == "mujoco" and robot.motion_pattern != "3R3T":
@@ -343,6 +344,7 @@ def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike
     >>> bool(0.005 < x[1] - robot.home_pose[1] < 0.03)
     True
     """
+    robot = checked_robot(robot)
     q = vector(pose, "pose", robot.dof)
     t = vector(tensions, "tensions", robot.n_cables)
     w = pattern_wrench(robot.motion_pattern, wrench, "wrench")

@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike
 from cdpr import _core
 from cdpr._checks import vector
 from cdpr.model.patterns import pattern_wrench
-from cdpr.model.robot import Robot
+from cdpr.model.robot import Robot, checked_robot
 
 __all__ = ["FeasibleSet", "feasible_set", "feasible_polygon"]
 
@@ -88,6 +88,7 @@ def feasible_set(robot: Robot, pose: ArrayLike, wrench: ArrayLike) -> FeasibleSe
     >>> fs.shape, len(fs.vertices)
     ('polygon', 6)
     """
+    robot = checked_robot(robot)
     q = vector(pose, "pose", robot.dof)
     w = pattern_wrench(robot.motion_pattern, wrench)
     d = _core.feasible_set(robot.core, q, w)

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike
 
 from cdpr import _core
 from cdpr.model.patterns import pattern_wrench
-from cdpr.model.robot import Robot
+from cdpr.model.robot import Robot, checked_robot
 from cdpr._checks import shown, vector
 from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
 
@@ -203,6 +203,7 @@ class TensionDistribution:
     """
 
     def __init__(self, robot: Robot, *, sotda_capacity: int = 2601):
+        robot = checked_robot(robot)
         self.robot = robot
         self._tda = _core.TensionDistribution(robot.core, int(sotda_capacity))
         self._n, self._m = robot.dof, robot.n_cables  # read on every solve
@@ -540,6 +541,7 @@ _SOLVERS_KEPT = 8  # the robots most recently solved for keep their solvers (and
 
 def _solver(robot: Robot) -> "TensionDistribution":
     """``robot``'s solver in this thread, built on first use and kept for the last few robots."""
+    robot = checked_robot(robot)
     cache = getattr(_SOLVERS, "by_robot", None)
     if cache is None:
         cache = _SOLVERS.by_robot = OrderedDict()
