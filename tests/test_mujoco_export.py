@@ -54,8 +54,6 @@ def test_export_options_and_errors(rowc):
     xml = to_mjcf(rowc, winches=True, damping_ratio=0.5)
     model = mujoco.MjModel.from_xml_string(xml)
     assert model.nu == rowc.n_cables and model.ntendon == rowc.n_cables and model.njnt == rowc.n_cables + 1
-    with pytest.raises(ValueError, match="a 3R3T robot, got 1R2T"):
-        to_mjcf(cdpr.load_robot("planar5"))
     with pytest.raises(ValueError, match="tensions: expected 8 values"):
         to_mjcf(rowc, rowc.home_pose, [1.0, 2.0])
     with pytest.raises(ValueError, match="damping_ratio"):
@@ -68,27 +66,41 @@ def test_cdpr_convert_writes_the_same_model(rowc, tmp_path, capsys):
     out = tmp_path / "rowc.xml"
     assert main(["convert", "rowc", str(out)]) == 0
     assert out.read_text().strip() == to_mjcf(rowc)
-    assert main(["convert", "planar5", str(tmp_path / "p.xml")]) == 2
-    assert "a 3R3T robot, got 1R2T" in capsys.readouterr().err
+    assert main(["convert", "planar5", str(tmp_path / "p.xml")]) == 0
+    assert (tmp_path / "p.xml").read_text().strip() == to_mjcf(cdpr.load_robot("planar5"))
     assert main(["convert", "rowc", str(tmp_path / "x.txt")]) == 2
     assert "--to: cannot tell the format" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("name", ["spatial7", "spatial9", "cogiro"])
+def _point4_planar() -> cdpr.Robot:
+    """A 2T point mass on four cables in the x-z plane."""
+    exits = np.array([[-1.0, 0.0, 2.0], [1.0, 0.0, 2.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
+    return cdpr.Robot.from_arrays(exits, None, t_min=5.0, t_max=200.0, ES=8e4, mass=2.0, motion_pattern="2T",
+                                  home_pose=[0.1, 1.1], name="point4_planar")
+
+
+@pytest.mark.parametrize("name", ["spatial7", "spatial9", "cogiro", "planar5", "point5", "point4_planar"])
 def test_default_export_holds_other_robots_at_home(name):
-    """The defaults (home pose, the barycenter's tensions) on robots of redundancy 1 and 3 and a
-    large frame: the exported model stays at home under gravity, its tendons carrying the
-    barycenter's tensions (MuJoCo's own tendon forces, k_i (L_i - l0_i))."""
-    robot = cdpr.load_robot(name)
+    """The defaults (home pose, the barycenter's tensions) on robots of redundancy 1 to 3, a
+    large frame, and the 1R2T, 3T and 2T patterns (a body on slides and a hinge): the exported
+    model stays at home under gravity, its tendons carrying the barycenter's tensions (MuJoCo's
+    own tendon forces, k_i (L_i - l0_i)), its body where the pose puts it."""
+    robot = _point4_planar() if name == "point4_planar" else cdpr.load_robot(name)
     xml = to_mjcf(robot, damping_ratio=1.0)
     model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
-    t = cdpr.solve(robot, robot.home_pose, np.zeros(6), "barycenter").tensions
+    platform = model.body("platform").id
+    t = cdpr.solve(robot, robot.home_pose, np.zeros(robot.dof), "barycenter").tensions
     force = model.tendon_stiffness * (data.ten_length - model.tendon_lengthspring[:, 1])
     np.testing.assert_allclose(force, t, rtol=1e-9, atol=1e-9 * robot.t_max.max())  # rounding of l0 and L
+    # The anchor sites where the robot's geometry puts them: B_i = a_i - L_i (the pattern's
+    # coordinates turned into the body's position and orientation).
+    anchors = np.array([data.site(f"anchor{i}").xpos for i in range(robot.n_cables)])
+    np.testing.assert_allclose(anchors, robot.exit_points - robot.cable_vectors(robot.home_pose), atol=1e-12)
+    start = data.xpos[platform].copy()
     mujoco.mj_step(model, data, nstep=2000)
-    assert np.abs(data.qpos[:3] - robot.home_pose[:3]).max() < 1e-8
+    assert np.abs(data.xpos[platform] - start).max() < 1e-8
 
 
 def test_an_unstable_time_step_is_refused_with_the_largest_stable_one():

@@ -15,6 +15,9 @@ from cdpr.sim.mujoco_plant import mjcf, set_cable_stiffness
 mujoco = pytest.importorskip("mujoco")  # a test dependency (pip install .[test]): never skipped in CI
 
 DT = 2.5e-4
+# The step wrenches below overshoot a cable past t_max for a while (the plant's own dynamics, not
+# the TDA's choice): simulate reports it as an event, which these comparisons do not test.
+ABOVE_T_MAX = pytest.mark.filterwarnings("ignore:.*tension above t_max:cdpr.SimulationWarning")
 
 
 def _robot(com=(0.01, -0.005, 0.02)) -> cdpr.Robot:
@@ -126,6 +129,7 @@ def _bounds(com, wrench, zeta, two_sided) -> tuple[tuple, tuple[float, float]]:
 
 
 @pytest.mark.parametrize("com, wrench", CASES)
+@ABOVE_T_MAX
 def test_locked_winches_match_mujoco(com, wrench):
     # The plant's own MJCF (dead-band springs), undamped: the same ODE in both engines.
     (dp, da, motion, turn, res), (bound_p, bound_a) = _bounds(com, wrench, 0.0, False)
@@ -136,6 +140,7 @@ def test_locked_winches_match_mujoco(com, wrench):
 
 
 @pytest.mark.parametrize("com, wrench", CASES)
+@ABOVE_T_MAX
 def test_locked_winches_with_cable_damping_match_mujoco(com, wrench):
     # Cable damping c_i = 2 zeta sqrt(k_i m) with two-sided springs (_two_sided_springs): taut
     # cables throughout, so the same ODE again, and the same bounds.
@@ -148,6 +153,7 @@ def test_locked_winches_with_cable_damping_match_mujoco(com, wrench):
     assert dp < bound_p and da < bound_a
 
 
+@ABOVE_T_MAX
 def test_free_winches_closed_loop_replay_matches_mujoco():
     # The built-in closed loop (encoders, SOTDA, PD) drives the winches; MuJoCo replays its motor
     # torques open loop. Torque-driven winches hold no pose by themselves, so without the PD the
@@ -244,7 +250,7 @@ def _loop_arguments(robot):
     args = dict(robot=robot.core, pose_d=X, twist_d=np.zeros_like(X), twist_rate_d=np.zeros_like(X),
                 settings=settings, external=cdpr.ExternalWrench().resolve("3R3T"), library=library(mujoco),
                 version=mujoco.mj_version(), model=model._address, data=data._address, qpos=data.qpos,
-                qvel=data.qvel, xmat=data.xmat[1], ten_length=data.ten_length, ten_velocity=data.ten_velocity,
+                qvel=data.qvel, xpos=data.xpos[1], xmat=data.xmat[1], ten_length=data.ten_length, ten_velocity=data.ten_velocity,
                 tendon_stiffness=model.tendon_stiffness, tendon_damping=model.tendon_damping,
                 xfrc_applied=data.xfrc_applied[1], ctrl=data.ctrl, l0_ref=start["l0_ref"], tensions0=start["tensions"],
                 winches_locked=False, carriage_offset=carriage_offset(robot))
@@ -295,9 +301,35 @@ def test_an_error_inside_mujoco_ends_the_run_not_the_process():
     assert cdpr.simulate(robot, path, method="barycenter", plant="mujoco").time.shape == (50,)
 
 
-def test_mujoco_plant_needs_a_spatial_robot():
+def _planar_point_robot() -> cdpr.Robot:
+    """A 2T point mass on four cables in the x-z plane (r = 2)."""
+    exits = np.array([[-1.0, 0.0, 2.0], [1.0, 0.0, 2.0], [1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
+    return cdpr.Robot.from_arrays(exits, None, t_min=5.0, t_max=200.0, ES=8e4, mass=2.0, motion_pattern="2T",
+                                  home_pose=[0.1, 1.1], name="point4_planar")
+
+
+@pytest.mark.parametrize("name", ["planar5", "point5", "point4_planar"])
+def test_mujoco_plant_matches_the_builtin_one_on_every_pattern(name):
+    # 1R2T (slides along x and z, a hinge about y), 3T (three slides), 2T (two slides): the
+    # platform's joints give the pattern's coordinates, and the built-in plant is the oracle, with
+    # the tolerance of the spatial tests above (per-tick stiffness refresh, smooth damper saturation).
+    robot = _planar_point_robot() if name == "point4_planar" else cdpr.load_robot(name)
+    step = np.zeros(robot.dof)
+    step[0], step[-1] = 0.05, 0.02
+    path = trajectory.line(robot.home_pose, robot.home_pose + step, 0.5)
+    wrench = np.zeros(robot.dof)
+    wrench[0] = 3.0
+    a = cdpr.simulate(robot, path, wrench=wrench, method="sotda", nu=0.5)
+    b = cdpr.simulate(robot, path, wrench=wrench, method="sotda", nu=0.5, plant="mujoco")
+    dp, dt = np.abs(a.pose - b.pose).max(), np.abs(a.tensions - b.tensions).max()
+    print(f"{name} ({robot.motion_pattern}): |dpose| {dp:.2e}, |dt| {dt:.2e} N, "
+          f"error {np.abs(a.pose - a.pose_desired).max() * 1e3:.2f} mm")
+    assert np.abs(a.pose - a.pose_desired).max() > 1e-4  # the wrench and the path's accelerations displace it
+    assert dp < 1e-5 and dt < 0.1
+    assert a.events == b.events and b.pose.shape == (500, robot.dof)
+
+
+def test_mujoco_plant_names_an_unknown_plant():
     planar = cdpr.load_robot("planar5")
-    with pytest.raises(ValueError, match="3R3T"):
-        cdpr.simulate(planar, trajectory.hold(planar.home_pose, 0.1), plant="mujoco")
     with pytest.raises(ValueError, match="plant"):
         cdpr.simulate(planar, trajectory.hold(planar.home_pose, 0.1), plant="gazebo")

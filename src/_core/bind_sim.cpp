@@ -174,12 +174,15 @@ using Out1 = nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 // converted, since a copy would not be the model's memory.
 nb::dict run_mujoco(const Robot& robot, const In2& pose_d, const In2& twist_d, const In2& twist_rate_d,
                     const SimulationSettings& s, const ExternalWrench& ext, const std::string& library, int version,
-                    std::uintptr_t model, std::uintptr_t data, const In1& qpos, const In1& qvel, const In1& xmat,
+                    std::uintptr_t model, std::uintptr_t data, const In1& qpos, const In1& qvel, const In1& xpos,
+                    const In1& xmat,
                     const In1& ten_length, const In1& ten_velocity, Out1 tendon_stiffness, Out1 tendon_damping,
                     Out1 xfrc_applied, Out1 ctrl, const VecX& l0_ref, const VecX& tensions0, bool winches_locked,
                     double carriage_offset) {
-  const size_t m = robot.n_cables(), nw = winches_locked ? 0 : m;
-  if (qpos.shape(0) < nw + 7 || qvel.shape(0) < nw + 6 || xmat.shape(0) != 9 || ten_length.shape(0) != m ||
+  const size_t m = robot.n_cables(), nw = winches_locked ? 0 : m, n = robot.dof();
+  const bool free_joint = robot.pattern() == MotionPattern::Spatial3R3T;
+  if (qpos.shape(0) < nw + (free_joint ? 7 : n) || qvel.shape(0) < nw + (free_joint ? 6 : n) || xpos.shape(0) != 3 ||
+      xmat.shape(0) != 9 || ten_length.shape(0) != m ||
       ten_velocity.shape(0) != m || tendon_stiffness.shape(0) != m || tendon_damping.shape(0) != m ||
       xfrc_applied.shape(0) != 6 || ctrl.shape(0) != nw)
     raise_value("plant='mujoco': the model's arrays do not match the robot's " + std::to_string(m) + " cables");
@@ -192,6 +195,7 @@ nb::dict run_mujoco(const Robot& robot, const In2& pose_d, const In2& twist_d, c
   mj.data = reinterpret_cast<void*>(data);
   mj.qpos = qpos.data();
   mj.qvel = qvel.data();
+  mj.xpos = xpos.data();
   mj.xmat = xmat.data();
   mj.ten_length = ten_length.data();
   mj.ten_velocity = ten_velocity.data();
@@ -433,7 +437,7 @@ void bind_sim(nb::module_& m) {
   m.def("simulate_mujoco", &run_mujoco, nb::arg("robot"), nb::arg("pose_d"), nb::arg("twist_d"),
         nb::arg("twist_rate_d"), nb::arg("settings"), nb::arg("external"), nb::arg("library"), nb::arg("version"),
         nb::arg("model"), nb::arg("data"), nb::arg("qpos").noconvert(), nb::arg("qvel").noconvert(),
-        nb::arg("xmat").noconvert(), nb::arg("ten_length").noconvert(), nb::arg("ten_velocity").noconvert(),
+        nb::arg("xpos").noconvert(), nb::arg("xmat").noconvert(), nb::arg("ten_length").noconvert(), nb::arg("ten_velocity").noconvert(),
         nb::arg("tendon_stiffness").noconvert(), nb::arg("tendon_damping").noconvert(),
         nb::arg("xfrc_applied").noconvert(), nb::arg("ctrl").noconvert(), nb::arg("l0_ref"), nb::arg("tensions0"),
         nb::arg("winches_locked"), nb::arg("carriage_offset"));

@@ -1,8 +1,8 @@
 """The robot as a MuJoCo model (MJCF): to simulate it in MuJoCo, or to check a tension set there.
 
 :func:`to_mjcf` writes the robot at a pose with its cables carrying given tensions: the frame's
-exit points as world sites, the platform as a free body (the robot's mass, centre of mass and
-inertia), one spatial tendon per cable (a dead-band spring, so that it cannot push) whose
+exit points as world sites, the platform as a body with the robot's mass, centre of mass and
+inertia (free for 3R3T, on slides and a hinge that follow the other patterns), one spatial tendon per cable (a dead-band spring, so that it cannot push) whose
 stiffness k_i = E S / (l0_i + l_extra,i) and spring length l0_i make it carry t_i at the pose
 (k_i (l_i - l0_i) = t_i), and one actuator per cable. ``cdpr convert robot.yaml robot.xml``
 writes the same model from the command line. (``cdpr.simulate(plant="mujoco")`` drives such a
@@ -31,9 +31,10 @@ def to_mjcf(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | N
     Parameters
     ----------
     robot : Robot
-        A 3R3T robot (MuJoCo's platform is a free body).
-    pose : array_like (6,), optional
-        The platform's pose [x, y, z, phi, theta, psi] (default: the home pose).
+        Any motion pattern (a 3R3T platform is a free body, the others' a body on one joint per
+        coordinate: slides along the base frame's axes, a hinge about y).
+    pose : array_like (n,), optional
+        The platform's pose in the pattern's coordinates (default: the home pose).
     tensions : array_like (m,), optional
         The cable tensions at that pose (N; default: the barycenter's, which hold the platform
         there under gravity). Each tendon's spring length is set so that it carries its tension.
@@ -58,9 +59,8 @@ def to_mjcf(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | N
     Raises
     ------
     ValueError
-        For a robot that is not 3R3T, a singular pose, tensions of the wrong size, not finite or
-        negative,
-        a negative damping ratio or time step, or (where the mujoco package is installed) a time
+        For a singular pose, tensions of the wrong size, not finite or negative, a negative
+        damping ratio or time step, or (where the mujoco package is installed) a time
         step that is unstable for the model's stiffest mode (the message gives the largest stable
         one).
 
@@ -74,11 +74,9 @@ def to_mjcf(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | N
     (8, 8)
     """
     robot = checked_robot(robot)
-    if robot.motion_pattern != "3R3T":
-        raise ValueError(f"to_mjcf: MuJoCo's platform is a free body: a 3R3T robot, got {robot.motion_pattern}")
-    q = robot.home_pose if pose is None else vector(pose, "pose", 6)
+    q = robot.home_pose if pose is None else vector(pose, "pose", robot.dof)
     if tensions is None:
-        sol = solve(robot, q, np.zeros(6), "barycenter")
+        sol = solve(robot, q, np.zeros(robot.dof), "barycenter")
         if sol.status != "ok":
             raise ValueError(f"tensions: no default at this pose ({sol.message}); give the tensions")
         t = sol.tensions

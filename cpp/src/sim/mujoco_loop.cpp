@@ -15,9 +15,7 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
     log.message = why;
     return Status::InvalidInput;
   };
-  if (robot.pattern() != MotionPattern::Spatial3R3T)
-    return invalid("invalid input: the MuJoCo plant needs a 3R3T robot");
-  if (!mj.step || !mj.forward || !mj.error || !mj.model || !mj.data || !mj.qpos || !mj.qvel || !mj.xmat ||
+  if (!mj.step || !mj.forward || !mj.error || !mj.model || !mj.data || !mj.qpos || !mj.qvel || !mj.xpos || !mj.xmat ||
       !mj.ten_length || !mj.ten_velocity || !mj.tendon_stiffness || !mj.tendon_damping || !mj.xfrc_applied ||
       (!mj.winches_locked && !mj.ctrl))
     return invalid("invalid input: the MuJoCo plant is missing a function or an array");
@@ -33,6 +31,9 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
   const WinchParameters& winch = robot.winch();
   const double r = winch.drum_radius, G = winch.gear_ratio;
   const int nw = mj.winches_locked ? 0 : m;  // carriage coordinates come first in qpos and qvel
+  const MotionPattern pattern = robot.pattern();
+  const bool free_joint = pattern == MotionPattern::Spatial3R3T;
+  const int nq = nw + (free_joint ? 7 : robot.dof());
   const bool com_offset = robot.com().any();
   VecX x = VecX::Zero(winches.state_size());  // the plant's state [p, q, v, w, theta, theta_dot]
   VecX applied = VecX::Zero(m), stiffness(m), damping(m);
@@ -59,14 +60,21 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
       x(13 + i) = nw ? s_i / r : 0.0;
     }
     x.tail(m) = in.theta_dot;
-    x.segment<3>(0) = Eigen::Map<const Vec3>(mj.qpos + nw);
-    x.segment<4>(3) = Eigen::Map<const Eigen::Vector4d>(mj.qpos + nw + 3);
-    const Mat3 R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mj.xmat);
-    x.segment<3>(7) = Eigen::Map<const Vec3>(mj.qvel + nw);
-    x.segment<3>(10) = R * Eigen::Map<const Vec3>(mj.qvel + nw + 3);  // MuJoCo's angular velocity is in the body frame
-    in.pose.head<3>() = x.segment<3>(0);
-    in.pose.tail<3>() = rpy_from_rotation(R);  // MuJoCo's R is orthonormal
-    in.twist = x.segment<6>(7);
+    // The platform's pose from its body's frame, its twist from the joints' velocities.
+    const Mat3 R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mj.xmat);  // orthonormal
+    const Eigen::Quaterniond q(R);
+    x.segment<3>(0) = Eigen::Map<const Vec3>(mj.xpos);
+    x.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
+    Vec6 twist;
+    if (free_joint) {
+      twist.head<3>() = Eigen::Map<const Vec3>(mj.qvel + nw);
+      twist.tail<3>() = R * Eigen::Map<const Vec3>(mj.qvel + nw + 3);  // MuJoCo's angular velocity is in the body frame
+    } else {
+      twist = screw_from_coordinates(pattern, Eigen::Map<const VecX>(mj.qvel + nw, robot.dof()));
+    }
+    x.segment<6>(7) = twist;
+    in.pose = coordinates_from_pose(pattern, Pose{x.segment<3>(0), R});
+    in.twist = coordinates_from_screw(pattern, twist);
     in.pose_d = pose_d.col(k);
     in.twist_d = twist_d.col(k);
     in.twist_rate_d = twist_rate_d.col(k);
@@ -113,7 +121,7 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
         log.message = mj.error();
         return Status::NotConverged;
       }
-    for (int i = 0; i < nw + 7; ++i)
+    for (int i = 0; i < nq; ++i)
       if (!std::isfinite(mj.qpos[i])) {
         log.message = "not converged: MuJoCo's state stopped being finite";
         return Status::NotConverged;

@@ -4,7 +4,9 @@ controller, the loop in C++ calling MuJoCo's C API (cpp/include/cdpr/sim/mujoco_
 
 The model:
 
-- the platform is a free body (mass, centre of mass, full inertia of the robot file);
+- the platform is a free body (mass, centre of mass, full inertia of the robot file) for 3R3T,
+  and for the other patterns a body on one joint per coordinate (slides along the base frame's x
+  and z, y for 3T, a hinge about y for 1R2T), so that it moves as the pattern allows;
 - each cable is a spatial tendon with a dead-band spring (no force below its unstrained length,
   so it cannot push) and a damper;
 - each winch is a carriage on a slide joint behind the cable's exit point. The tendon runs
@@ -35,6 +37,7 @@ from typing import Any, Callable
 import numpy as np
 
 from cdpr import _core
+from cdpr.model.patterns import rows
 from cdpr.model.pose import rotation_matrix
 from cdpr.model.robot import Robot
 
@@ -68,9 +71,9 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     Parameters
     ----------
     robot : Robot
-        A 3R3T robot.
-    pose : array_like (6,)
-        The platform's pose in the model (its reference configuration).
+        Any motion pattern.
+    pose : array_like (n,)
+        The platform's pose in the model (its reference configuration, pattern coordinates).
     l0_ref : array_like (m,)
         Unstrained cable lengths with every carriage at s = 0.
     dt : float
@@ -99,13 +102,11 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     >>> xml.count("<spatial ")
     8
     """
-    if robot.motion_pattern != "3R3T":
-        raise ValueError(f"mjcf: only 3R3T robots, got {robot.motion_pattern}")
     pose = np.asarray(pose, float)
     l0_ref = np.asarray(l0_ref, float)
     u = robot.unit_vectors(pose)  # (m, 3), from B_i towards A_i
-    q = _core.quaternion_from_rotation(rotation_matrix(pose))
-    I = robot.inertia
+    position, R = _position_and_rotation(robot, pose)
+    q = _core.quaternion_from_rotation(R)
     m = robot.n_cables
     k = np.ones(m) if stiffness is None else np.asarray(stiffness, float)
     c = np.zeros(m) if damping is None else np.asarray(damping, float)
@@ -126,9 +127,8 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
                 f'frictionloss="{winch.coulomb_friction / r:.17g}"/>'
                 f'<inertial pos="0 0 0" mass="{J / r**2:.17g}" diaginertia="1e-6 1e-6 1e-6"/>'
                 f'<site name="carriage_site{i}" pos="0 0 0"/></body>')
-    parts.append(f'<body name="platform" pos="{_vec(pose[:3])}" quat="{_vec(q)}"><freejoint/>'
-                 f'<inertial pos="{_vec(robot.com)}" mass="{robot.mass:.17g}" '
-                 f'fullinertia="{I[0, 0]:.17g} {I[1, 1]:.17g} {I[2, 2]:.17g} {I[0, 1]:.17g} {I[0, 2]:.17g} {I[1, 2]:.17g}"/>')
+    parts.append(f'<body name="platform" pos="{_vec(position)}" quat="{_vec(q)}">{_platform_joints(robot, R)}'
+                 f'<inertial pos="{_vec(robot.com)}" mass="{robot.mass:.17g}" {_inertia(robot)}/>')
     for i in range(m):
         parts.append(f'<site name="anchor{i}" pos="{_vec(robot.anchor_points[i])}"/>')
     parts.append("</body></worldbody><tendon>")
@@ -143,6 +143,40 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     parts.append("</actuator>")
     parts.append("</mujoco>")
     return "".join(parts)
+
+
+def _position_and_rotation(robot: Robot, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """P and R of a pose in the pattern's coordinates."""
+    screw = np.zeros(6)
+    screw[list(rows(robot.motion_pattern))] = pose
+    return screw[:3], rotation_matrix(screw)
+
+
+def _platform_joints(robot: Robot, R: np.ndarray) -> str:
+    """The platform's joints: a free joint for 3R3T, else one per coordinate of the pattern, in
+    its order (slides along the base frame's axes, a hinge about y), whose velocities are then the
+    pattern's twist. (A joint's axis is written in the body's frame, turned by R at the pose.)"""
+    if robot.motion_pattern == "3R3T":
+        return "<freejoint/>"
+    parts = []
+    for k in rows(robot.motion_pattern):
+        axis = R.T @ np.eye(3)[k % 3]
+        kind = "slide" if k < 3 else "hinge"
+        parts.append(f'<joint name="platform_{"xyz"[k % 3]}{"" if k < 3 else "_turn"}" type="{kind}" '
+                     f'axis="{_vec(axis)}" limited="false"/>')
+    return "".join(parts)
+
+
+def _inertia(robot: Robot) -> str:
+    """The platform's inertia attribute. For a pattern that does not turn it about every axis, the
+    moments it does not use are written equal to one it does (MuJoCo wants a rigid body's, and
+    they move nothing); a point mass gets a sphere of 1 cm radius."""
+    I = robot.inertia
+    if robot.motion_pattern == "3R3T":
+        return (f'fullinertia="{I[0, 0]:.17g} {I[1, 1]:.17g} {I[2, 2]:.17g} {I[0, 1]:.17g} {I[0, 2]:.17g} '
+                f'{I[1, 2]:.17g}"')
+    moment = I[1, 1] if robot.motion_pattern == "1R2T" else 0.4 * robot.mass * 0.01**2
+    return f'diaginertia="{moment:.17g} {moment:.17g} {moment:.17g}"'
 
 
 def set_cable_stiffness(model: Any, data: Any, robot: Robot, l0_ref: np.ndarray, winch: Any | None,
@@ -244,8 +278,6 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
     (cpp/include/cdpr/sim/mujoco_loop.hpp), calling MuJoCo's mj_step and mj_forward on the model
     built here."""
     mujoco = _mujoco()
-    if robot.motion_pattern != "3R3T":
-        raise ValueError(f"plant='mujoco': only 3R3T robots, got {robot.motion_pattern}")
     locked = settings.plant.winches_locked
     # The built-in simulator's start: at rest at X[0], holding the TDA's tensions for the wrench at t = 0.
     start = _core.start_at_rest(robot.core, settings, external, X[0])
@@ -265,7 +297,8 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
     return _core.simulate_mujoco(
         robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist), np.ascontiguousarray(twist_rate), settings,
         external, library(mujoco), mujoco.mj_version(), model._address, data._address, data.qpos, data.qvel,
-        data.xmat[platform], data.ten_length, data.ten_velocity, model.tendon_stiffness, model.tendon_damping,
+        data.xpos[platform], data.xmat[platform], data.ten_length, data.ten_velocity, model.tendon_stiffness,
+        model.tendon_damping,
         data.xfrc_applied[platform],
         data.ctrl if not locked else np.zeros(0), start["l0_ref"], start["tensions"], bool(locked),
         0.0 if locked else carriage_offset(robot))

@@ -171,8 +171,6 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
     robot = checked_robot(robot)
     if plant not in ("builtin", "mujoco"):
         raise ValueError(f"plant: expected 'builtin' or 'mujoco', got {plant!r}")
-    if plant == "mujoco" and robot.motion_pattern != "3R3T":
-        raise ValueError(f"plant='mujoco': only 3R3T robots, got {robot.motion_pattern}")
     if plant == "mujoco" and faults:
         raise ValueError("faults: the MuJoCo plant does not inject faults; use plant='builtin'")
     if on_infeasible_path not in ("raise", "warn"):

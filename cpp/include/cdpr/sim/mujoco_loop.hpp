@@ -1,8 +1,9 @@
 // The closed loop with MuJoCo as the plant (Python: simulate(plant="mujoco")): the controller of
 // controller.hpp, the winch torque limits and the logs of simulation.hpp, and MuJoCo integrating
-// a model the caller built (src/cdpr/sim/mujoco_plant.py writes it: a free platform body, one
-// spatial tendon per cable, and with free winches one carriage on a slide joint per cable, the
-// carriages first in qpos and qvel). No control tick goes through Python.
+// a model the caller built (src/cdpr/sim/mujoco_plant.py writes it: a platform body, free or on
+// the pattern's joints, one spatial tendon per cable, and with free winches one carriage on a
+// slide joint per cable, the carriages first in qpos and qvel). No control tick goes through
+// Python.
 //
 // MuJoCo is reached through its C API's mj_step and mj_forward, passed as function pointers,
 // and through the arrays of the caller's mjModel and mjData: the core needs no MuJoCo header or
@@ -28,11 +29,15 @@ struct MujocoPlant {
   const char* (*error)() = nullptr;
   const void* model = nullptr;  // mjModel*
   void* data = nullptr;         // mjData*
-  // Views into the model and data: qpos (nq), qvel (nv), the platform body's rows of xmat (9) and
-  // xfrc_applied (6), the tendons' ten_length, ten_velocity, tendon_stiffness, tendon_damping
-  // (m each), and ctrl (m; unused with locked winches).
+  // Views into the model and data: qpos (nq), qvel (nv), the platform body's rows of xpos (3),
+  // xmat (9) and xfrc_applied (6), the tendons' ten_length, ten_velocity, tendon_stiffness,
+  // tendon_damping (m each), and ctrl (m; unused with locked winches). The carriages' coordinates
+  // come first in qpos and qvel, then the platform's: a free joint for 3R3T (7 and 6), else one
+  // joint per coordinate of the pattern, in its order (slides along the base frame's axes, a
+  // hinge about y: qvel is the pattern's twist).
   const double* qpos = nullptr;
   const double* qvel = nullptr;
+  const double* xpos = nullptr;
   const double* xmat = nullptr;
   const double* ten_length = nullptr;
   const double* ten_velocity = nullptr;
@@ -44,7 +49,7 @@ struct MujocoPlant {
   double carriage_offset = 0.0; // carriage to exit point at s = 0 (0 when locked)
 };
 
-// Runs the loop (arguments as Simulation::run; the robot must be 3R3T). `l0_ref` are the
+// Runs the loop (arguments as Simulation::run; any motion pattern). `l0_ref` are the
 // unstrained lengths with every carriage at s = 0 and `tensions0` the command the start state
 // holds (start_at_rest gives both; the caller built MuJoCo's model from them).
 // InvalidInput for sizes, non-finite numbers, dt or rate out of range or a plant with a missing
