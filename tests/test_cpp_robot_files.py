@@ -59,6 +59,12 @@ BAD = {
     "pose-too-short": (lambda t: t.replace("home_pose: [1.5, 0.35, 0.59, 0.0, 0.0, 0.0]", "home_pose: [1.5, 0.35]"),
                        "home_pose"),
     "not-yaml": (lambda t: t + "\n  - : [\n", "not valid YAML"),
+    "duplicate-key": (lambda t: t.replace("name: rowc", "name: rowc\nname: other", 1),
+                      "not valid YAML at line 2: key 'name' given twice (first at line 1)"),
+    "duplicate-cable-key": (lambda t: t.replace("{exit_point: [3.0, 0.14, 1.5],", "{exit_point: [3.0, 0.14, 1.5], "
+                                                "exit_point: [3.0, 0.14, 1.4],", 1), "key 'exit_point' given twice"),
+    "default-t-max": (lambda t: t.replace("t_max: 200.0", "t_max: .inf", 1), "defaults.t_max: not a finite number (inf)"),
+    "default-stiffness": (lambda t: t.replace("E: 80.0e9", "E: .nan", 1), "defaults: E S: not a finite number (nan)"),
 }
 
 

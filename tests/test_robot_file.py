@@ -1,6 +1,7 @@
 """Robot files: shipped models load, and every kind of bad input gives a one-line error naming
 the field."""
 
+import re
 
 import numpy as np
 import pytest
@@ -74,7 +75,9 @@ def mutate(path, value):
         (("cables", 0, "t_min"), -1.0, r"cables\[0\].t_min: must be >= 0"),
         (("cables", 5, "EA"), 0.0, r"cables\[5\]: E S must be > 0"),
         (("defaults", "EA"), 6e4, "defaults: give either E and S or EA, not both"),
-        (("defaults", "E"), -1.0, r"cables\[0\]: E S must be > 0"),
+        (("defaults", "E"), -1.0, r"^test.yaml: defaults: E S must be > 0"),  # named as written, not cables[0]
+        (("defaults", "t_max"), float("inf"), r"^test.yaml: defaults.t_max: not a finite number \(inf\)"),
+        (("defaults", "l_extra"), -1.0, r"^test.yaml: defaults.l_extra: must be >= 0"),
         (("defaults", "S"), KeyError, "defaults: E and S go together"),
         (("motion_pattern",), "6DOF", "motion_pattern: expected one of 3R3T, 1R2T, 3T, 2T"),
         (("platform", "mass"), "heavy", "platform.mass: expected a number"),
@@ -135,6 +138,27 @@ def test_file_level_errors(tmp_path):
     bad.write_text("- just\n- a list\n")
     with pytest.raises(cdpr.RobotFileError, match="top level: expected a mapping"):
         read_robot_file(bad)
+
+
+def test_a_key_given_twice_is_an_error_at_its_second_line(tmp_path):
+    # PyYAML keeps the last of two equal keys silently; a robot file naming its robot twice, or a
+    # cable its exit point twice, is a mistake. Keys merged in with "<<" may be overridden.
+    text = (MODELS_DIR / "rowc.yaml").read_text()
+    path = tmp_path / "twice.yaml"
+    for old, new, message in [
+        ("name: rowc", "name: rowc\nname: other", "at line 2: key 'name' given twice (first at line 1)"),
+        ("{exit_point: [3.0, 0.14, 1.5],", "{exit_point: [3.0, 0.14, 1.5], exit_point: [3.0, 0.1, 1.0],",
+         "key 'exit_point' given twice"),
+        ("  t_min: 10.0", "  t_min: 10.0\n  t_min: 12.0", "key 't_min' given twice"),
+    ]:
+        path.write_text(text.replace(old, new, 1))
+        with pytest.raises(cdpr.RobotFileError, match=re.escape(f"twice.yaml: not valid YAML {message}"
+                                                                if message.startswith("at") else message)):
+            read_robot_file(path)
+    path.write_text(text.replace("{exit_point: [3.0, 0.14, 1.5],",
+                                 "{<<: {t_min: 5.0, t_max: 100.0}, t_min: 6.0, exit_point: [3.0, 0.14, 1.5],", 1))
+    robot = cdpr.load_robot(path)
+    assert (robot.t_min[0], robot.t_max[0], robot.t_min[1]) == (6.0, 100.0, 10.0)
 
 
 def test_planar_files_accept_xz_points_and_reject_off_plane_points():

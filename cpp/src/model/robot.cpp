@@ -32,6 +32,9 @@ std::string cable_field(Eigen::Index i, const char* field) {
   return "cables[" + std::to_string(i) + "]" + (field[0] == ':' ? "" : ".") + field;
 }
 
+// A non-finite number as a message shows it: "nan" whatever its sign bit, "inf" or "-inf".
+std::string non_finite(double x) { return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf"); }
+
 // A per-cable quantity (a column per cable, or one entry per cable) must be finite.
 template <typename Derived>
 void require_finite_per_cable(const Eigen::MatrixBase<Derived>& x, const char* field) {
@@ -40,7 +43,7 @@ void require_finite_per_cable(const Eigen::MatrixBase<Derived>& x, const char* f
     for (Eigen::Index i = 0; i < x.rows(); ++i)
       if (!std::isfinite(x(i, j))) {
         std::ostringstream s;
-        s << cable_field(columns || x.rows() == 1 ? j : i, field) << ": not a finite number (" << x(i, j) << ")";
+        s << cable_field(columns || x.rows() == 1 ? j : i, field) << ": not a finite number (" << non_finite(x(i, j)) << ")";
         invalid(s.str());
       }
 }
@@ -51,7 +54,7 @@ void require_finite(const Eigen::MatrixBase<Derived>& x, const std::string& fiel
     for (Eigen::Index i = 0; i < x.rows(); ++i)
       if (!std::isfinite(x(i, j))) {
         std::ostringstream s;
-        s << field << ": not a finite number (" << x(i, j) << ")";
+        s << field << ": not a finite number (" << non_finite(x(i, j)) << ")";
         invalid(s.str());
       }
 }

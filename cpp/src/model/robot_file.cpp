@@ -4,10 +4,12 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cmath>
 #include <iterator>
+#include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace cdpr {
@@ -31,11 +33,18 @@ const std::set<std::string> kWinchKeys = {"drum_radius",      "gear_ratio",     
   throw std::invalid_argument(where + ": " + what);
 }
 
+// Every key allowed, none given twice (yaml-cpp, like PyYAML, would keep one silently).
 void check_keys(const YAML::Node& node, const std::set<std::string>& allowed, const std::string& where) {
   if (!node.IsMap()) fail(where, "expected a mapping");
+  std::map<std::string, int> first_line;
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     if (!allowed.count(key)) fail(where, "unknown key '" + key + "'");
+    const int line = kv.first.Mark().line + 1;
+    const auto [seen, inserted] = first_line.emplace(key, line);
+    if (!inserted)  // worded as Python's loader words it
+      throw std::invalid_argument("not valid YAML at line " + std::to_string(line) + ": key '" + key +
+                                  "' given twice (first at line " + std::to_string(seen->second) + ")");
   }
 }
 
@@ -75,8 +84,9 @@ Vec3 point(const YAML::Node& node, MotionPattern pattern, const std::string& whe
   return v.size() == 2 ? Vec3(v[0], 0.0, v[1]) : Vec3(v[0], v[1], v[2]);
 }
 
-// E S from a mapping with E and S, or EA; NaN when it has neither.
-double axial_stiffness(const YAML::Node& node, const std::string& where) {
+// E S from a mapping with E and S, or EA; none when it has neither (a NaN written is a value,
+// which Robot's checks then name).
+std::optional<double> axial_stiffness(const YAML::Node& node, const std::string& where) {
   const bool has_es = node["E"] || node["S"];
   if (has_es && node["EA"]) fail(where, "give either E and S or EA, not both");
   if (node["EA"]) return number(node["EA"], where + ".EA");
@@ -84,14 +94,22 @@ double axial_stiffness(const YAML::Node& node, const std::string& where) {
     if (!node["E"] || !node["S"]) fail(where, std::string("E and S go together (missing ") + (node["E"] ? "S" : "E") + ")");
     return number(node["E"], where + ".E") * number(node["S"], where + ".S");
   }
-  return std::nan("");
+  return std::nullopt;
 }
 
-RobotDescription parse(const YAML::Node& d) {
+// A robot file's description, with the fields its cables took from `defaults` as Robot's checks
+// name them ("cables[2].t_max") and as the file wrote them ("defaults.t_max").
+struct ParsedFile {
+  RobotDescription description;
+  std::vector<std::pair<std::string, std::string>> defaulted;
+};
+
+ParsedFile parse(const YAML::Node& d) {
   check_keys(d, kTopKeys, "top level");
   for (const char* key : {"name", "motion_pattern", "home_pose", "platform", "cables"})
     if (!d[key]) fail(key, "required key is missing");
-  RobotDescription r;
+  ParsedFile parsed;
+  RobotDescription& r = parsed.description;
   if (!d["name"].IsScalar() || d["name"].Scalar().empty()) fail("name", "expected a non-empty string");
   r.name = d["name"].Scalar();
   const std::string pattern = d["motion_pattern"].IsScalar() ? d["motion_pattern"].Scalar() : "";
@@ -107,7 +125,7 @@ RobotDescription parse(const YAML::Node& d) {
 
   const YAML::Node defaults = d["defaults"] ? d["defaults"] : YAML::Node(YAML::NodeType::Map);
   check_keys(defaults, kDefaultKeys, "defaults");
-  const double default_es = axial_stiffness(defaults, "defaults");
+  const std::optional<double> default_es = axial_stiffness(defaults, "defaults");
 
   const YAML::Node platform = d["platform"];
   check_keys(platform, kPlatformKeys, "platform");
@@ -154,19 +172,24 @@ RobotDescription parse(const YAML::Node& d) {
     for (const char* key : {"t_min", "t_max"}) {
       double value;
       if (c[key]) value = number(c[key], where + "." + key);
-      else if (defaults[key]) value = number(defaults[key], std::string("defaults.") + key);
+      else if (defaults[key]) {
+        value = number(defaults[key], std::string("defaults.") + key);
+        parsed.defaulted.emplace_back(where + "." + key, std::string("defaults.") + key);
+      }
       else fail(where + "." + key, std::string("not given, and defaults has no ") + key);
       (std::string(key) == "t_min" ? r.t_min : r.t_max)(i) = value;
     }
-    double es = axial_stiffness(c, where);
-    if (std::isnan(es)) {
-      if (std::isnan(default_es)) fail(where, "no axial stiffness (E and S, or EA), and defaults has none");
+    std::optional<double> es = axial_stiffness(c, where);
+    if (!es) {
+      if (!default_es) fail(where, "no axial stiffness (E and S, or EA), and defaults has none");
       es = default_es;
+      parsed.defaulted.emplace_back(where + ": E S", "defaults: E S");
     }
-    r.ES(i) = es;
+    r.ES(i) = *es;
     r.l_extra(i) = c["l_extra"]       ? number(c["l_extra"], where + ".l_extra")
                    : defaults["l_extra"] ? number(defaults["l_extra"], "defaults.l_extra")
                                          : 0.0;
+    if (!c["l_extra"]) parsed.defaulted.emplace_back(where + ".l_extra", "defaults.l_extra");
     if (c["name"] && !c["name"].IsScalar()) fail(where + ".name", "expected text");
   }
 
@@ -186,7 +209,7 @@ RobotDescription parse(const YAML::Node& d) {
     for (const auto& f : fields)
       if (w[f.first]) r.winch.*(f.second) = number(w[f.first], std::string("winch.") + f.first);
   }
-  return r;
+  return parsed;
 }
 
 std::string file_name(const std::string& path) {
@@ -194,9 +217,7 @@ std::string file_name(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-}  // namespace
-
-RobotDescription read_robot_file(const std::string& path) {
+ParsedFile read_file(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -214,12 +235,23 @@ RobotDescription read_robot_file(const std::string& path) {
   }
 }
 
+// Robot's message with a field a cable took from `defaults` named as the file wrote it.
+std::string named_as_written(const ParsedFile& parsed, const std::string& message) {
+  for (const auto& [taken, written] : parsed.defaulted)
+    if (message.compare(0, taken.size(), taken) == 0) return written + message.substr(taken.size());
+  return message;
+}
+
+}  // namespace
+
+RobotDescription read_robot_file(const std::string& path) { return read_file(path).description; }
+
 Robot load_robot_file(const std::string& path) {
-  RobotDescription d = read_robot_file(path);
+  ParsedFile parsed = read_file(path);
   try {
-    return Robot(std::move(d));
+    return Robot(std::move(parsed.description));
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(file_name(path) + ": " + e.what());
+    throw std::invalid_argument(file_name(path) + ": " + named_as_written(parsed, e.what()));
   }
 }
 

@@ -128,7 +128,7 @@ class Robot:
                 spec.gravity, spec.home_pose, spec.winch.core(),
             )
         except ValueError as e:
-            raise RobotFileError(f"{spec.origin or spec.name}: {e}") from None
+            raise RobotFileError(f"{spec.origin or spec.name}: {spec.named_as_written(str(e))}") from None
         object.__setattr__(self, "_model", model)
         object.__setattr__(self, "_spec", spec)
         self._warn_if_unusable()

@@ -97,6 +97,17 @@ class RobotSpec:
     source: str = ""
     cable_names: tuple[str, ...] = field(default_factory=tuple)
     origin: str = ""  # where the description came from (file name), for error messages
+    # The fields a cable took from ``defaults``, as the core names them ("cables[2].t_max",
+    # "cables[2]: E S") to the field the file wrote ("defaults.t_max", "defaults: E S").
+    defaulted: dict[str, str] = field(default_factory=dict)
+
+    def named_as_written(self, message: str) -> str:
+        """``message`` (the core's check) with a field a cable took from ``defaults`` named as
+        the file wrote it."""
+        for taken, written in self.defaulted.items():
+            if message.startswith(taken):
+                return written + message[len(taken):]
+        return message
 
 
 def _number(value: Any, where: str) -> float:
@@ -211,6 +222,7 @@ def _parse(data: Any) -> RobotSpec:
     if not isinstance(cables, list) or not cables:
         raise RobotFileError("cables: expected a non-empty list of cables")
     rows: dict[str, list] = {k: [] for k in ("exit", "anchor", "t_min", "t_max", "ES", "l_extra", "name")}
+    defaulted: dict[str, str] = {}
     for i, c in enumerate(cables):
         where = f"cables[{i}]"
         c = _check_keys(c, CABLE_KEYS, where)
@@ -228,6 +240,7 @@ def _parse(data: Any) -> RobotSpec:
                 rows[key].append(_number(c[key], f"{where}.{key}"))
             elif key in defaults:
                 rows[key].append(_number(defaults[key], f"defaults.{key}"))
+                defaulted[f"{where}.{key}"] = f"defaults.{key}"
             else:
                 raise RobotFileError(f"{where}.{key}: not given, and defaults has no {key}")
         es = _stiffness(c, where)
@@ -235,11 +248,13 @@ def _parse(data: Any) -> RobotSpec:
             if default_es is None:
                 raise RobotFileError(f"{where}: no axial stiffness (E and S, or EA), and defaults has none")
             es = default_es
+            defaulted[f"{where}: E S"] = "defaults: E S"
         rows["ES"].append(es)
         if "l_extra" in c:
             rows["l_extra"].append(_number(c["l_extra"], f"{where}.l_extra"))
         else:
             rows["l_extra"].append(_number(defaults.get("l_extra", 0.0), "defaults.l_extra"))
+            defaulted[f"{where}.l_extra"] = "defaults.l_extra"
         cname = c.get("name", str(i + 1))
         if not isinstance(cname, (str, int)):
             raise RobotFileError(f"{where}.name: expected text, got {shown(cname)}")
@@ -266,6 +281,7 @@ def _parse(data: Any) -> RobotSpec:
         description=d.get("description", "").strip(),
         source=d.get("source", "").strip(),
         cable_names=tuple(rows["name"]),
+        defaulted=defaulted,
     )
 
 
@@ -284,6 +300,26 @@ class _Loader(yaml.SafeLoader):
             value = node.value if isinstance(node, yaml.ScalarNode) else node.tag
             raise yaml.constructor.ConstructorError(None, None, f"cannot read {shown(value)} as {node.tag.split(':')[-1]}",
                                                     node.start_mark) from None
+
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        """A mapping with a key written twice is an error at the second (PyYAML keeps the last
+        silently); keys merged in with ``<<`` may be overridden, as YAML means them to."""
+        if isinstance(node, yaml.MappingNode):
+            first: dict[Any, int] = {}
+            for key_node, _ in node.value:
+                if key_node.tag == "tag:yaml.org,2002:merge":
+                    continue
+                key = self.construct_object(key_node, deep=deep)
+                try:
+                    if key in first:
+                        raise yaml.constructor.ConstructorError(
+                            None, None, f"key {shown(key)} given twice (first at line {first[key] + 1})",
+                            key_node.start_mark)
+                except TypeError:  # an unhashable key: PyYAML's own error names it
+                    break
+                first[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep)
 
 
 _Loader.add_implicit_resolver(
