@@ -28,15 +28,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Eigen from the cmeel-eigen wheel: CMake does not look in cmeel's prefix by itself.
-find_package(Python3 COMPONENTS Interpreter QUIET)
-if(Python3_Interpreter_FOUND)
-  execute_process(
-    COMMAND "${Python3_EXECUTABLE}" -c
-            "import os, sys; print(';'.join(os.path.join(p, 'cmeel.prefix') for p in sys.path if os.path.isdir(os.path.join(p, 'cmeel.prefix'))))"
-    OUTPUT_VARIABLE CDPR_CMEEL_PREFIXES OUTPUT_STRIP_TRAILING_WHITESPACE)
-  list(APPEND CMAKE_PREFIX_PATH ${CDPR_CMEEL_PREFIXES})
-endif()
+# Eigen from the cmeel-eigen wheel, or any Eigen 3.4 CMake finds.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/cmeel_prefixes.cmake)
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 
 # One folder a layer, each using only the ones above it (docs/architecture.md; tests/test_include_graph.py).
