@@ -86,7 +86,9 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     """The feasible polygon in lam coordinates with the colour map of d^T dp (mm), the numbered
     vertices, the barycenter, the SO solution and the IS points for each ``nu``. ``direction``
     and ``small_wrench`` are SOTDA's (default: dw_e = the wrench, d = its force's direction, else the
-    pattern's lateral axis; see :func:`cdpr.solve`).
+    pattern's lateral axis; see :func:`cdpr.solve`). When no tensions within the limits hold the
+    platform (an empty polygon), the figure shows the least-violating tensions against each
+    cable's limits instead, and says why.
 
     Parameters
     ----------
@@ -97,7 +99,7 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     wrench : array_like, shape (n,) or (6,)
         The external wrench w_e (N, N m); gravity is added from the robot.
     nu : sequence of float, default (0.5,)
-        The values of nu whose IS points are drawn.
+        The values of nu whose IS points are drawn, each in [0, 1].
     direction : array_like, shape (3,), optional
         SOTDA's d in F_b.
     small_wrench : array_like, optional
@@ -115,8 +117,8 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     Raises
     ------
     ValueError
-        If the robot's redundancy is not 2, the feasible polygon is empty, or the pose or
-        wrench is of the wrong shape or not finite.
+        If the robot's redundancy is not 2, a value of ``nu`` is outside [0, 1], the pose is
+        singular, or the pose or wrench is of the wrong shape or not finite.
 
     Examples
     --------
@@ -129,14 +131,17 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     ('Figure', 'd$^T$ dp (mm)')
     >>> plt.close(fig)
     """
+    nu = _checked_nu(nu)
     fp = feasible_polygon(robot, pose, wrench)
+    own = ax is None  # a figure of our own: its legend below the plot, its layout constrained
+    fig, ax = (ax.figure, ax) if not own else plt.subplots(figsize=(7.2, 6.2), layout="constrained")
     if fp.is_empty:
-        raise ValueError("the feasible polygon is empty: no tension set within the limits holds the platform")
+        _draw_infeasible(ax, robot, fp, wrench)
+        return fig
     small_wrench = wrench if small_wrench is None else small_wrench
     tda = TensionDistribution(robot)
     so = tda.solve(pose, wrench, "sotda", nu=1.0, direction=direction, small_wrench=small_wrench)
     direction = so.direction  # the d SOTDA used, so that the map and its SO point agree
-    fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(7.2, 6.2), constrained_layout=True)
     L1, L2, values = displacement_map(robot, pose, wrench, small_wrench=small_wrench, direction=direction, grid=grid)
     # Grid nodes just outside the polygon are NaN; filled from their inside neighbours and clipped
     # to the polygon itself, the colours reach its edges (no white notches along them).
@@ -153,22 +158,99 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     for k, v in enumerate(fp.vertices):  # the vertex numbers outside the polygon, clear of the markers
         out = (v - centre) / max(float(np.linalg.norm(v - centre)), 1e-12)
         ax.annotate(str(k + 1), v, textcoords="offset points", xytext=tuple(10 * out), fontsize=9,
-                    ha="center", va="center")
+                    ha="center", va="center", clip_on=True)
     ax.plot(*fp.vertices.T, "ko", ms=4, zorder=4)
     ax.plot(*fp.barycenter, "ws", mec="k", ms=9, label="barycenter (= IS at nu = 0)", zorder=6)
     ax.plot(*so.point_so, "r*", mec="k", ms=14, label="SO (real-time rule)", zorder=5)
     for v in nu:
         lam = so.point_bary + v * (so.point_so - so.point_bary)
         ax.plot(*lam, "o", color="orange", mec="k", ms=6, zorder=5)
-    ax.plot([], [], "o", color="orange", mec="k", label=f"IS points, nu = {', '.join(f'{v:g}' for v in nu)}")
+    ax.plot([], [], "o", color="orange", mec="k", label=_nu_label(nu))
     ax.set_xlabel(r"$\lambda_1$ (N)")
     ax.set_ylabel(r"$\lambda_2$ (N)")
-    ax.set_title(f"{robot.name}: d$^T$ dp over the feasible polygon, w$_e$ = {_wrench_text(robot, wrench)}, "
-                 f"dw$_e$ = {_wrench_text(robot, small_wrench)}\nd = {np.round(np.asarray(direction, float), 3).tolist()}",
-                 fontsize=10)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=8, frameon=False)
-    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_title(_wrapped(f"{robot.name}: d$^T$ dp over the feasible polygon, w$_e$ = {_wrench_text(robot, wrench)}, "
+                          f"dw$_e$ = {_wrench_text(robot, small_wrench)}")
+                 + f"\nd = {np.round(np.asarray(direction, float), 3).tolist()}", fontsize=10)
+    _padded_limits(ax, fp.vertices)
+    if own:  # below the plot, in the figure's layout (an axes' legend there would widen the plot's share)
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=3, fontsize=8, frameon=False)
+    else:
+        ax.legend(loc="best", fontsize=8)
     return fig
+
+
+def _checked_nu(nu: Sequence[float]) -> list[float]:
+    """The nu values of the IS points, each in [0, 1] (an IS point lies between the barycenter,
+    nu = 0, and the SO point, nu = 1)."""
+    try:
+        values = [float(v) for v in np.atleast_1d(np.asarray(nu, dtype=float))]
+    except (TypeError, ValueError):
+        raise ValueError(f"nu: expected numbers in [0, 1], got {nu!r}") from None
+    bad = [v for v in values if not 0.0 <= v <= 1.0]  # (NaN fails both comparisons)
+    if bad:
+        raise ValueError(f"nu: expected values in [0, 1] (0: the barycenter, 1: the SO point), got "
+                         f"{', '.join(f'{v:g}' for v in bad)}")
+    return values
+
+
+def _nu_label(nu: Sequence[float]) -> str:
+    """The IS points' legend entry: every nu, or the range when there are many."""
+    if len(nu) > 4:
+        return f"IS points, {len(nu)} values of nu from {min(nu):g} to {max(nu):g}"
+    return f"IS points, nu = {', '.join(f'{v:g}' for v in nu)}"
+
+
+def _wrapped(text: str, width: int = 80) -> str:
+    import textwrap
+
+    return textwrap.fill(text, width)
+
+
+def _padded_limits(ax: Any, points: np.ndarray, pad: float = 0.12) -> None:
+    """Limits around ``points`` with ``pad`` of the larger span on every side (room for the
+    markers and the vertex numbers), equal scales on both axes: the axes keep their box and the
+    limits grow to fit it (no gap beside a colour bar)."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    margin = pad * max(float(np.max(hi - lo)), 1e-9)
+    # the padded corners join the data limits, so that the limits stay automatic (matplotlib
+    # adjusts automatic limits, not fixed ones, to an equal aspect)
+    ax.update_datalim([lo - margin, hi + margin])
+    ax.margins(0.0)
+    ax.autoscale_view()
+    ax.set_aspect("equal", adjustable="datalim")
+
+
+def _draw_infeasible(ax: Any, robot: Robot, fp: Any, wrench: ArrayLike) -> None:
+    """No feasible polygon: the least-violating tensions against each cable's limits, and why.
+
+    Raises
+    ------
+    ValueError
+        When the feasible set has no tensions to show (a singular pose).
+    """
+    t = np.asarray(fp.barycenter_tensions, dtype=float)
+    if t.shape != (robot.n_cables,) or not np.all(np.isfinite(t)):
+        raise ValueError(f"no feasible polygon ({fp.status}): {fp.message or 'no tensions to draw'}")
+    cables = np.arange(1, robot.n_cables + 1)
+    t_min, t_max = np.asarray(robot.t_min, dtype=float), np.asarray(robot.t_max, dtype=float)
+    over = np.maximum(t - t_max, t_min - t)
+    worst = int(np.argmax(over))
+    ax.bar(cables, t, width=0.6, color=np.where(over > 0, "tab:red", "tab:blue"))
+    for limits, name in ((t_max, "t_max"), (t_min, "t_min")):  # one segment a cable: x, x, gap
+        x = np.column_stack([cables - 0.4, cables + 0.4, np.full(len(cables), np.nan)]).ravel()
+        y = np.column_stack([limits, limits, np.full(len(cables), np.nan)]).ravel()
+        ax.plot(x, y, "k--" if name == "t_max" else "k:", lw=1.2, label=name, zorder=3)
+    ax.axhline(0.0, color="0.5", lw=0.6)
+    ax.set_xticks(cables)
+    ax.set_xlim(0.4, robot.n_cables + 0.6)
+    top, bottom = max(float(t.max()), float(t_max.max()), 0.0), min(float(t.min()), float(t_min.min()), 0.0)
+    ax.set_ylim(bottom - 0.08 * (top - bottom), top + 0.08 * (top - bottom))
+    ax.set_xlabel("cable")
+    ax.set_ylabel("least-violating tension (N)")
+    ax.set_title(_wrapped(f"{robot.name}: no feasible polygon for w$_e$ = {_wrench_text(robot, wrench)}")
+                 + "\n" + _wrapped(f"{fp.message or fp.status}; cable {worst + 1} is {over[worst]:.4g} N outside "
+                                    "its limits"), fontsize=10)
+    ax.legend(loc="best", fontsize=8)
 
 
 def _fill_outside(values: np.ndarray, steps: int = 3) -> np.ndarray:

@@ -1,0 +1,72 @@
+"""Every figure cdpr ships, rendered and checked for what a reader would call broken
+(tests/figure_checks.py): a text off the canvas, data clipped by its axes or outside 3-D limits, a
+colour bar far from its plot. The plots module's functions on ROWC and other robots, and the
+command line's figures as it writes them; the reproduction's figures are checked in
+test_reproduce.py and the examples' in test_docs.py, with the same checks."""
+
+from __future__ import annotations
+
+import warnings
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+import cdpr
+from cdpr import plots
+from figure_checks import figure_problems
+
+NU_DEFAULT_CLI = [round(0.1 * k, 1) for k in range(10)]  # what `cdpr polygon --plot` draws without --nu
+
+
+def _load(name: str) -> cdpr.Robot:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cdpr.RobotWarning)
+        return cdpr.load_robot(name)
+
+
+def _whole(fig: Figure) -> None:
+    problems = figure_problems(fig)
+    plt.close(fig)
+    assert problems == []
+
+
+POLYGON_CASES = {"rowc": [0, 50, 0, 0, 0, 0], "planar5": [5, 0, 0], "cogiro": [0, 0, 0, 0, 0, 0],
+                 "spatial7": None}  # (spatial7 has redundancy 1: not a polygon)
+
+
+@pytest.mark.parametrize("name", ["rowc", "planar5", "cogiro"])
+@pytest.mark.parametrize("nu", [(0.5,), NU_DEFAULT_CLI], ids=["one nu", "ten nu"])
+def test_the_polygon_figure_is_whole(name, nu):
+    robot = _load(name)
+    _whole(plots.plot_polygon(robot, robot.home_pose, POLYGON_CASES[name], nu=nu, grid=40))
+
+
+@pytest.mark.parametrize("nu", [[2.0], [-0.1], [0.5, 1.5], [float("nan")]])
+def test_the_polygon_figure_refuses_nu_outside_0_1(rowc, nu):
+    """An IS point lies on the segment from the barycenter (nu = 0) to the SO point (nu = 1)."""
+    with pytest.raises(ValueError, match=r"nu: .*\[0, 1\]"):
+        plots.plot_polygon(rowc, rowc.home_pose, [0, 50, 0, 0, 0, 0], nu=nu, grid=20)
+
+
+def test_the_polygon_figure_of_an_infeasible_wrench_says_so(rowc):
+    """No polygon: the figure shows the least-violating tensions against every cable's limits
+    (the bars' heights are the feasible set's tensions) and says why there is no polygon."""
+    w = [0, 500, 0, 0, 0, 0]
+    fs = cdpr.feasible_set(rowc, rowc.home_pose, w)
+    assert fs.is_empty
+    robot = rowc.replace(t_max=[180] + [200] * 7)  # per-cable limits, drawn per cable
+    fs = cdpr.feasible_set(robot, robot.home_pose, w)
+    fig = plots.plot_polygon(robot, robot.home_pose, w, grid=20)
+    ax = fig.axes[0]
+    assert "no feasible polygon" in ax.get_title()
+    bars = [p for p in ax.patches if isinstance(p, matplotlib.patches.Rectangle)]
+    np.testing.assert_allclose([b.get_height() for b in bars], fs.barycenter_tensions, rtol=1e-12)  # from 0 to t
+    limits = {ln.get_label(): ln for ln in ax.get_lines()}
+    np.testing.assert_allclose(limits["t_max"].get_ydata()[::3], robot.t_max)  # a segment a cable (x, x, gap)
+    np.testing.assert_allclose(limits["t_min"].get_ydata()[::3], robot.t_min)
+    _whole(fig)
