@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 import cdpr
+from figure_checks import checked_saves
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
@@ -30,8 +31,12 @@ def test_markdown_python_blocks_run(path):
 
 
 @pytest.mark.parametrize("script", sorted((ROOT / "examples").glob("*.py")), ids=lambda p: p.name)
-def test_examples_run(script):
-    runpy.run_path(str(script), run_name="__main__")
+def test_examples_run(script, tmp_path, monkeypatch):
+    """Each script runs and its figures are drawn whole (tests/figure_checks.py)."""
+    monkeypatch.setenv("CDPR_FIGURES", str(tmp_path))
+    with checked_saves() as figures:
+        runpy.run_path(str(script), run_name="__main__")
+    assert {name: problems for name, problems in figures.items() if problems} == {}
 
 
 def test_docstring_examples():

@@ -18,7 +18,8 @@ from matplotlib.figure import Figure
 
 import cdpr
 from cdpr import plots
-from figure_checks import figure_problems
+from cdpr.cli import main
+from figure_checks import checked_saves, figure_problems
 
 NU_DEFAULT_CLI = [round(0.1 * k, 1) for k in range(10)]  # what `cdpr polygon --plot` draws without --nu
 
@@ -33,6 +34,13 @@ def _whole(fig: Figure) -> None:
     problems = figure_problems(fig)
     plt.close(fig)
     assert problems == []
+
+
+@pytest.fixture
+def saved_figures():
+    """Every Figure.savefig checks its figure first: {file name: problems}."""
+    with checked_saves() as found:
+        yield found
 
 
 POLYGON_CASES = {"rowc": [0, 50, 0, 0, 0, 0], "planar5": [5, 0, 0], "cogiro": [0, 0, 0, 0, 0, 0],
@@ -70,3 +78,47 @@ def test_the_polygon_figure_of_an_infeasible_wrench_says_so(rowc):
     np.testing.assert_allclose(limits["t_max"].get_ydata()[::3], robot.t_max)  # a segment a cable (x, x, gap)
     np.testing.assert_allclose(limits["t_min"].get_ydata()[::3], robot.t_min)
     _whole(fig)
+
+
+@pytest.mark.parametrize("name", ["rowc", "cogiro", "caroca", "ipanema", "planar5", "point5", "spatial7", "spatial9"])
+def test_the_robot_figure_holds_everything_it_draws(name):
+    """The frame, the platform and the cables inside the 3-D limits (cogiro's and caroca's
+    platforms hang below their exit points), on every shipped robot, with and without a path."""
+    robot = _load(name)
+    t = cdpr.solve(robot, robot.home_pose, np.zeros(robot.dof), "barycenter").tensions
+    _whole(plots.robot_3d(robot, robot.home_pose, t))
+    far = robot.home_pose.copy()
+    far[0] += 0.2 * float(np.ptp(np.asarray(robot.exit_points)[:, 0]))
+    _whole(plots.robot_3d(robot, far, path=np.array([robot.home_pose, far])))
+
+
+def test_workspace_figures_are_whole(rowc):
+    ws = cdpr.workspace(rowc, cdpr.Grid.over_frame(rowc, (11, 3, 6)), wrenches=[0, 12.5, 0, 0, 0, 0],
+                        quantities=["so_gain"])
+    for quantity in ("margin", "so_gain"):
+        _whole(plots.workspace_slices(ws, quantity))
+    _whole(plots.workspace_cloud(ws, "so_gain"))
+    planar = _load("planar5")
+    ws = cdpr.workspace(planar, cdpr.Grid.over_frame(planar, (15, 15)), wrenches=[3, 0, 0], quantities=["so_gain"])
+    for quantity in ("margin", "so_gain"):
+        _whole(plots.workspace_slices(ws, quantity))
+
+
+@pytest.mark.parametrize("name", ["rowc", "planar5"])
+def test_simulation_figures_are_whole(name):
+    robot = _load(name)
+    res = cdpr.simulate(robot, cdpr.trajectory.hold(robot.home_pose, 0.2), method="barycenter")
+    for kind in ("tensions", "pose_error", "displacement"):
+        _whole(res.plot(kind))
+
+
+def test_the_command_lines_figures_are_whole(tmp_path, saved_figures, capsys):
+    assert main(["view", "rowc", "--force", "0,12.5,0", "--out", str(tmp_path / "rowc.png")]) == 0
+    assert main(["view", "cogiro", "--out", str(tmp_path / "cogiro.png")]) == 0
+    assert main(["polygon", "rowc", "--wrench", "0,50,0,0,0,0", "--plot", str(tmp_path / "poly_rowc.png")]) == 0
+    assert main(["polygon", "planar5", "--force", "5,0,0", "--plot", str(tmp_path / "poly_planar5.png")]) == 0
+    assert main(["workspace", "planar5", "--grid", "9,9", "--out", str(tmp_path / "ws")]) == 0
+    assert main(["simulate", "planar5", "--duration", "0.2", "--out", str(tmp_path / "sim")]) == 0
+    capsys.readouterr()
+    assert len(saved_figures) >= 8
+    assert {name: p for name, p in saved_figures.items() if p} == {}

@@ -9,15 +9,35 @@ import pytest
 
 import cdpr
 from cdpr.cli import main
+from figure_checks import checked_saves
 
 X0 = np.array([1.5, 0.35, 0.59, 0, 0, 0])
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory):
+def saved(tmp_path_factory):
+    """The quick reproduction, every figure checked as it is saved (tests/figure_checks.py):
+    its folder, its results and {figure file: problems}."""
     out = tmp_path_factory.mktemp("repro")
-    assert main(["reproduce", "--quick", "--out", str(out)]) == 0
-    return out, json.loads((out / "results.json").read_text())
+    with checked_saves() as figures:
+        assert main(["reproduce", "--quick", "--out", str(out)]) == 0
+    return out, json.loads((out / "results.json").read_text()), figures
+
+
+@pytest.fixture(scope="module")
+def run(saved):
+    return saved[:2]
+
+
+def test_every_figure_is_drawn_whole(saved):
+    """No text off the canvas, nothing clipped by its axes, no colour bar far from its plot, in
+    every figure of the report (PNG and SVG)."""
+    figures = saved[2]
+    assert {f for f in figures if f.endswith(".png")} >= {"fig_map.png", "fig_static.png", "fig_trajectory_tensions.png",
+                                                           "fig_trajectory_path.png", "fig_water_jet.png",
+                                                           "fig_workspace_cloud.png", "fig_sensitivity.png",
+                                                           "fig_prototype_gap.png"}
+    assert {name: problems for name, problems in figures.items() if problems} == {}
 
 
 def test_required_keys(run):

@@ -388,7 +388,7 @@ def workspace_slices(data: Any, quantity: str = "margin", *, robot: Robot | None
 
 def workspace_cloud(data: Any, quantity: str | None = None, *, robot: Robot | None = None, title: str | None = None) -> Any:
     """The feasible points of a workspace in 3-D (coloured by ``quantity`` if given), with the
-    exit points.
+    exit points, in the frame's true proportions (no axis thinner than 0.3 of the longest).
 
     Parameters
     ----------
@@ -425,7 +425,7 @@ def workspace_cloud(data: Any, quantity: str | None = None, *, robot: Robot | No
         raise ValueError("workspace cloud: the workspace has no x, y and z (a spatial pattern is needed)")
     flat = ds.to_dataframe().reset_index()
     inside = flat[flat["feasible"].astype(bool)]
-    fig = plt.figure(figsize=(6.4, 5.2))
+    fig = plt.figure(figsize=(6.4, 5.2), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     colour = inside[quantity].to_numpy() if quantity else None
     # rasterised inside a vector file: thousands of dots (the axes and labels stay vectors)
@@ -435,12 +435,10 @@ def workspace_cloud(data: Any, quantity: str | None = None, *, robot: Robot | No
     ax.scatter(a[:, 0], a[:, 1], a[:, 2], marker="^", color="k", s=30, label="exit points")
     if quantity:
         units = ds[quantity].attrs.get("units", "")
-        fig.colorbar(dots, ax=ax, shrink=0.7, label=f"{quantity} ({units})" if units else quantity)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_zlabel("z (m)")
+        fig.colorbar(dots, ax=ax, shrink=0.7, pad=0.12, label=f"{quantity} ({units})" if units else quantity)
+    _limits_3d(ax, np.vstack([a, inside[["x", "y", "z"]].to_numpy(dtype=float)]))
     ax.legend(loc="upper left", fontsize=8)
-    ax.set_title(title or f"{robot.name}: feasible positions ({len(inside)} of {len(flat)})")
+    ax.set_title(_wrapped(title or f"{robot.name}: feasible positions ({len(inside)} of {len(flat)})", 56), fontsize=11)
     return fig
 
 
@@ -465,11 +463,37 @@ def _box_edges(lo: np.ndarray, hi: np.ndarray) -> list[np.ndarray]:
             if np.count_nonzero(corners[i] != corners[j]) == 1]
 
 
+def _limits_3d(ax: Any, points: np.ndarray) -> None:
+    """Limits holding every point drawn, in true proportions, but no axis thinner than 0.3 of
+    the longest (a flat frame stays readable)."""
+    finite = points[np.all(np.isfinite(points), axis=1)]
+    lo, hi = finite.min(axis=0), finite.max(axis=0)
+    centre, half = (lo + hi) / 2, np.maximum((hi - lo) / 2, 0.15 * max(float(np.max(hi - lo)), 1e-9))
+    ax.set_xlim(centre[0] - half[0], centre[0] + half[0])
+    ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
+    ax.set_zlim(centre[2] - half[2], centre[2] + half[2])
+    ax.set_box_aspect(half)
+    from matplotlib.ticker import MaxNLocator
+
+    # ticks by each axis' drawn length, about one interval per 0.7 inch (a short axis or a
+    # small panel gets few, so that its labels do not collide; x loses its last tick, at the
+    # corner where y's labels start), the axis labels set off from the tick labels
+    box = ax.get_position()
+    inches = min(box.width * ax.figure.get_figwidth(), box.height * ax.figure.get_figheight())
+    share = half / float(np.max(half))
+    for k, (axis, name, least) in enumerate(((ax.xaxis, "x", 2), (ax.yaxis, "y", 1), (ax.zaxis, "z", 2))):
+        count = int(np.clip(np.floor(share[k] * inches / 0.7), least, 6))
+        axis.set_major_locator(MaxNLocator(count, steps=[1, 2, 5, 10], min_n_ticks=1, prune="upper" if name == "x" else None))
+        axis.set_label_text(f"{name} (m)")
+        axis.labelpad = 12
+
+
 def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | None = None, *,
              path: ArrayLike | None = None, ax: Any = None, title: str | None = None) -> Any:
     """The robot in 3-D: the frame (exit points and their bounding box), the platform (its
     anchor points' box, at the pose), the cables coloured by tension with a colour bar from
-    t_min to t_max, and optionally a path of the platform's reference point.
+    t_min to t_max, and optionally a path of the platform's reference point. The axes' limits
+    hold everything drawn.
 
     Parameters
     ----------
@@ -513,14 +537,15 @@ def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | 
         fig = plt.figure(figsize=(7.2, 5.6))
         ax = fig.add_subplot(projection="3d")
     fig = ax.figure
-    lo, hi = a.min(axis=0), a.max(axis=0)
-    for edge in _box_edges(lo, hi):  # the frame's box
+    for edge in _box_edges(a.min(axis=0), a.max(axis=0)):  # the frame's box
         ax.plot(*edge.T, color="0.6", lw=0.7, ls=":")
     ax.scatter(*a.T, marker="^", color="k", s=28, label="exit points", depthshade=False)
+    drawn = [a, anchors, p[None]]  # every point drawn, for the limits
     b = np.asarray(robot.anchor_points, dtype=float)
     if np.any(b.max(axis=0) > b.min(axis=0)):  # the platform: its anchor points' box in F_p, at the pose
         for edge in _box_edges(b.min(axis=0), b.max(axis=0)):
-            ax.plot(*(p + edge @ R.T).T, color="tab:blue", lw=1.2)
+            drawn.append(p + edge @ R.T)
+            ax.plot(*drawn[-1].T, color="tab:blue", lw=1.2)
     ax.scatter(*p, color="tab:blue", s=30, label="platform (P)", depthshade=False)
     t_lo, t_hi = float(np.min(robot.t_min)), float(np.max(robot.t_max))
     norm = colors.Normalize(vmin=t_lo, vmax=t_hi)
@@ -534,25 +559,14 @@ def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | 
         ax.plot(*np.stack([a[i], anchors[i]]).T, color=colour, lw=1.8)
         ax.text(*a[i], f" {i + 1}", fontsize=8)
     if tensions is not None:
-        bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, shrink=0.65, pad=0.12)
+        bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, shrink=0.65, pad=0.2)
         bar.set_label(f"tension (N), from t_min {t_lo:g} to t_max {t_hi:g}")
     if path is not None:
         q = np.asarray(path, dtype=float)
         xyz = q if q.ndim == 2 and q.shape[1] == 3 and robot.dof != 3 else np.array([_full_pose(robot, r)[:3] for r in q])
         ax.plot(*xyz.T, color="tab:red", lw=2, label="path")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_zlabel("z (m)")
-    # true proportions, but no axis thinner than 0.3 of the longest (a flat frame stays readable)
-    centre, half = (lo + hi) / 2, np.maximum((hi - lo) / 2, 0.15 * float(np.max(hi - lo)))
-    ax.set_xlim(centre[0] - half[0], centre[0] + half[0])
-    ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
-    ax.set_zlim(centre[2] - half[2], centre[2] + half[2])
-    ax.set_box_aspect(half)
-    from matplotlib.ticker import MaxNLocator
-
-    for axis, k in ((ax.xaxis, 7), (ax.yaxis, 4), (ax.zaxis, 5)):
-        axis.set_major_locator(MaxNLocator(k))
+        drawn.append(xyz)
+    _limits_3d(ax, np.vstack(drawn))
     ax.view_init(elev=22, azim=-68)
     ax.legend(loc="upper left", fontsize=8)
     import textwrap
