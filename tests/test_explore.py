@@ -5,8 +5,11 @@ controls. The browser part skips, saying why, where chromium or Playwright is mi
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -35,20 +38,28 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-@pytest.fixture(scope="module")
-def server():
+@contextlib.contextmanager
+def _serving(robot: cdpr.Robot):
+    """The explorer for ``robot`` on a free local port: its URL."""
     port = _free_port()
-    srv = uvicorn.Server(uvicorn.Config(make_app(cdpr.load_robot("rowc")), host="127.0.0.1", port=port,
-                                        log_level="warning"))
+    srv = uvicorn.Server(uvicorn.Config(make_app(robot), host="127.0.0.1", port=port, log_level="warning"))
     thread = threading.Thread(target=srv.run, daemon=True)
     thread.start()
     deadline = time.monotonic() + 30
     while not srv.started and time.monotonic() < deadline:
         time.sleep(0.05)
     assert srv.started
-    yield f"http://127.0.0.1:{port}"
-    srv.should_exit = True
-    thread.join(10)
+    try:
+        yield f"http://127.0.0.1:{port}"
+    finally:
+        srv.should_exit = True
+        thread.join(10)
+
+
+@pytest.fixture(scope="module")
+def server():
+    with _serving(cdpr.load_robot("rowc")) as url:
+        yield url
 
 
 def _post(url: str, body: bytes) -> tuple[int, dict]:
@@ -123,6 +134,9 @@ def test_server_page_script_and_errors(server):
     assert status == 200 and body["status"] == "ok"
     with pytest.raises(urllib.error.HTTPError):
         urllib.request.urlopen(server + "/static/../../secret", timeout=30)
+    for icon in ("/favicon.ico", "/static/favicon.svg"):  # (browsers ask for /favicon.ico whatever the page says)
+        with urllib.request.urlopen(server + icon, timeout=30) as r:
+            assert r.headers["content-type"].startswith("image/svg+xml") and b"<svg" in r.read()
 
 
 def test_the_command_prints_its_url_and_binds_to_this_machine():
@@ -156,18 +170,45 @@ def _chromium() -> str | None:
     return os.environ.get("CDPR_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
 
 
-def test_the_page_in_a_browser(server, tmp_path, record_property):
+@contextlib.contextmanager
+def _page(url: str):
+    """A headless chromium page on ``url``, loaded and drawn once; its console's messages and the
+    failed requests (HTTP 400 and above) gathered in ``page.problems``."""
     playwright = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed (the test extra)")
     browser_path = _chromium()
     if browser_path is None:
         pytest.skip("no chromium on this machine (Debian: apt install chromium; .ci/run installs it)")
-    rowc = cdpr.load_robot("rowc")
     with playwright.sync_playwright() as p:
         browser = p.chromium.launch(executable_path=browser_path, args=["--no-sandbox"])
         page = browser.new_page(viewport={"width": 1400, "height": 1000})
-        page.goto(server + "/")
+        page.console_texts, page.failed = [], []
+        page.on("console", lambda m: page.console_texts.append(f"{m.type}: {m.text}"))
+        page.on("response", lambda r: page.failed.append(f"HTTP {r.status} {r.url}") if r.status >= 400 else None)
+        page.goto(url + "/")
         page.wait_for_function("window.cdprTimings.length >= 1", timeout=60_000)
+        try:
+            yield page
+        finally:
+            browser.close()
 
+
+def _change(page, selector: str, value: float | str) -> None:
+    """Types ``value`` into a field and waits until the page has drawn the answer, idle."""
+    count = page.evaluate("window.cdprTimings.length")
+    page.fill(selector, str(value))
+    page.dispatch_event(selector, "change")
+    page.wait_for_function(f"window.cdprTimings.length > {count} && !window.cdprBusy()", timeout=60_000)
+
+
+def _own_messages(page) -> list[str]:
+    """What the page, plotly or the server put in the console or refused: errors, plotly's
+    warnings ("WARN: ..."), failed requests (the browser's own GL notices left out)."""
+    return [m for m in page.console_texts if m.startswith("error") or "WARN" in m] + page.failed
+
+
+def test_the_page_in_a_browser(server, tmp_path, record_property):
+    rowc = cdpr.load_robot("rowc")
+    with _page(server) as page:
         def move(selector: str, value: float, count: int) -> None:
             page.fill(selector, str(value))
             page.dispatch_event(selector, "change")
@@ -199,12 +240,90 @@ def test_the_page_in_a_browser(server, tmp_path, record_property):
         timings = page.evaluate("window.cdprTimings")[1:]  # (the first includes loading plotly)
         record_property("update_ms", timings)
         print(f"\nexplore: change-to-redrawn times {', '.join(f'{t:.0f}' for t in timings)} ms")
-        count += 1  # bad limits from the page: the API's error shown, nothing else changes
-        page.fill("#t_min-value", "300")
-        page.dispatch_event("#t_min-value", "change")
+        # the cables' legend line in the cables' colour (a line coloured by numbers has none: black)
+        legend = page.evaluate("Array.from(document.querySelectorAll('#robot-view .legend .traces'), t => "
+                               "[t.textContent, getComputedStyle(t.querySelector('path')).stroke])")
+        assert legend[0][0] == "cables" and legend[0][1] not in ("rgb(0, 0, 0)", "none", "")
+        assert _own_messages(page) == []  # no favicon 404, no plotly colour warning
+        page.fill("#t_min-all", "300")  # bad limits from the page: the API's error shown, nothing else changes
+        page.dispatch_event("#t_min-all", "change")
         page.wait_for_function("document.getElementById('status').textContent === 'error'", timeout=60_000)
         assert "t_min exceeds t_max" in page.text_content("#message")
-        browser.close()
+
+
+def _svg_box(page, selector: str) -> dict:
+    return page.evaluate(f"(() => {{ const b = document.querySelector('{selector}').getBoundingClientRect(); "
+                         "return {x0: b.left, x1: b.right, y0: b.top, y1: b.bottom}; })()")
+
+
+def test_the_page_keeps_each_cables_limits_and_says_what_is_wrong(rowc):
+    """Per-cable limits shown and sent as they are; a solution beyond the robot's own limits is
+    not "ok"; tensions below 0 or above t_max inside the bars' axes; a value outside a slider's
+    range and a platform outside the frame said so."""
+    robot = rowc.replace(t_max=[60] + [200] * 7)
+    with _serving(robot) as url, _page(url) as page:
+        assert page.input_value("#t_max-0-value") == "60" and page.input_value("#t_max-1-value") == "200"
+        assert page.text_content("#status") == "ok"
+        shown = page.evaluate("window.cdprLast.tensions")
+        np.testing.assert_allclose(shown, cdpr.solve(robot, robot.home_pose, np.zeros(6), "sotda", nu=0.0,
+                                                     small_wrench=[0, 1, 0, 0, 0, 0]).tensions, rtol=1e-9)
+        assert shown[0] <= 60 + 1e-9
+        _change(page, "#t_max-all", 200)  # every cable up to 200 N: cable 1 leaves its own 60 N
+        assert page.text_content("#status") == "beyond the robot's limits"
+        assert "cable 1 at" in page.text_content("#message") and "t_max of 60 N" in page.text_content("#message")
+        assert page.evaluate("window.cdprLast.tensions[0]") > 60
+        _change(page, "#pose-0-value", 3.4)  # beyond the frame (x from 0 to 3 m): infeasible, tensions below 0
+        assert "outside the slider's range (0 to 3)" in page.text_content("#pose-0-note")
+        assert "outside the frame" in page.text_content("#notes") and "x = 3.4 m" in page.text_content("#notes")
+        tensions = page.evaluate("window.cdprLast.tensions")
+        assert min(tensions) < 0
+        frame = _svg_box(page, "#tension-view .frame")
+        bars = page.evaluate("Array.from(document.querySelectorAll('#tension-bars rect'), r => { "
+                             "const b = r.getBoundingClientRect(); return [b.left, b.right, b.top, b.bottom, "
+                             "parseFloat(r.dataset.value), b.height]; })")
+        assert len(bars) == 8
+        for x0, x1, y0, y1, value, height in bars:
+            assert frame["x0"] <= x0 and x1 <= frame["x1"] and frame["y0"] <= y0 and y1 <= frame["y1"]
+            assert height > 0 or abs(value) < 1e-6  # every bar drawn, the negative ones too
+        assert _own_messages(page) == []
+
+
+def _pixel(image, x: float, y: float) -> tuple[int, int, int]:
+    return image.getpixel((int(round(x)), int(round(y))))[:3]
+
+
+def test_the_map_stays_inside_the_polygon_and_captions_tell_values_apart():
+    """planar5: the d^T dp map coloured just inside every edge of the polygon and not just outside
+    (no cells sticking out); the caption's SO, IS and barycenter values, which differ in their
+    fourth significant digit, printed apart."""
+    from PIL import Image
+
+    robot = cdpr.load_robot("planar5")
+    with _serving(robot) as url, _page(url) as page:
+        _change(page, "#nu-value", 0.5)
+        outline = page.evaluate("Array.from(document.querySelector('#polygon-view .outline').points, p => [p.x, p.y])")
+        svg = _svg_box(page, "#polygon-view")
+        picture = Image.open(io.BytesIO(page.locator("#polygon-view").screenshot()))
+        scale = picture.width / (svg["x1"] - svg["x0"])
+        ring = np.array(outline) * scale  # (the SVG's viewBox is its size in CSS pixels)
+        centre = ring.mean(axis=0)
+        for a, b in zip(ring, np.roll(ring, -1, axis=0)):
+            if np.linalg.norm(b - a) < 12 * scale:
+                continue  # an edge too short to sample beside its vertices' markers
+            mid = (a + b) / 2
+            normal = np.array([a[1] - b[1], b[0] - a[0]]) / np.linalg.norm(b - a)
+            normal *= np.sign(np.dot(normal, mid - centre))  # outwards
+            inside, outside = _pixel(picture, *(mid - 4 * scale * normal)), _pixel(picture, *(mid + 4 * scale * normal))
+            assert min(outside) > 200, f"map colour {outside} outside the edge {a.round()} - {b.round()}"
+            assert min(inside) < 200, f"no map colour {inside} inside the edge {a.round()} - {b.round()}"
+        p = page.evaluate("window.cdprLast.polygon")
+        values = [p["dpd_so_mm"], p["dpd_is_mm"], p["dpd_bary_mm"]]
+        assert len({f"{v:.3f}" for v in values}) == 1  # what three decimals would show
+        text = page.text_content("#polygon-caption")
+        shown = [float(v) for v in re.findall(r"(\d+\.\d+) mm", text)]
+        assert len(shown) == 3 and len(set(shown)) == 3
+        np.testing.assert_allclose(shown, values, rtol=1e-3)
+        assert _own_messages(page) == []
 
 
 @pytest.mark.parametrize("name", ["planar5", "point5", "spatial7", "spatial9"])
@@ -220,3 +339,70 @@ def test_api_default_small_wrench_without_a_wrench(name):
     sol = cdpr.solve(robot, robot.home_pose, np.zeros(robot.dof), "sotda", nu=1.0, small_wrench=small)
     np.testing.assert_allclose(d["tensions"], sol.tensions, rtol=1e-9)
     assert len(d["platform"]) == robot.n_cables + 1  # the anchors' closed loop (point masses: all at P)
+
+
+def test_api_keeps_the_robots_own_limits(rowc):
+    """Per-cable limits reach the solver as they are; a solution within the page's wider limits
+    but beyond the robot's own is "beyond_robot_limits", naming the cable, never "ok"."""
+    robot = rowc.replace(t_max=[60] + [200] * 7)
+    ex = Explorer(robot)
+    d = ex.solve({"wrench": [0, 12.5, 0, 0, 0, 0]})
+    expected = cdpr.solve(robot, robot.home_pose, [0, 12.5, 0, 0, 0, 0], "sotda", nu=0.0,
+                          small_wrench=[0, 12.5, 0, 0, 0, 0])
+    np.testing.assert_allclose(d["tensions"], expected.tensions, rtol=1e-9)
+    assert d["status"] == "ok" and d["tensions"][0] <= 60 + 1e-9 and d["beyond_robot_limits"] == []
+    assert d["robot_t_max"] == [60.0] + [200.0] * 7
+    d = ex.solve({"wrench": [0, 12.5, 0, 0, 0, 0], "t_max": 200})
+    wide = cdpr.solve(rowc, rowc.home_pose, [0, 12.5, 0, 0, 0, 0], "sotda", nu=0.0, small_wrench=[0, 12.5, 0, 0, 0, 0])
+    np.testing.assert_allclose(d["tensions"], wide.tensions, rtol=1e-9)
+    assert wide.status == "ok" and wide.tensions[0] > 60  # the case: ok for the page's limits only
+    assert d["status"] == "beyond_robot_limits" and d["solver_status"] == "ok"
+    assert [b["cable"] for b in d["beyond_robot_limits"]] == [1]
+    assert "cable 1 at" in d["message"] and "t_max of 60 N" in d["message"]
+    d = ex.solve({"t_max": 200, "t_min": 0})  # wider on both sides, but the tensions stay inside: ok
+    assert d["status"] == ("ok" if min(d["tensions"]) >= 10 and d["tensions"][0] <= 60 else "beyond_robot_limits")
+
+
+@pytest.mark.parametrize("name, pose, what", [
+    ("rowc", [3.4, 0.35, 0.59, 0, 0, 0], "the platform's point P is at x = 3.4 m"),
+    ("rowc", [1.5, 0.35, 1.48, 0, 0, 0], "attachment point"),   # P inside, the platform's top above the frame
+    ("planar5", [1.0, -0.2, 0.0], "z = -0.2 m"),
+    ("point5", [1.0, 1.0, 2.5], "z = 2.5 m"),
+])
+def test_api_says_outside_the_frame(name, pose, what):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cdpr.RobotWarning)
+        robot = cdpr.load_robot(name)
+    ex = Explorer(robot)
+    assert ex.solve({"map": False})["outside_frame"] is None  # at home: inside
+    note = ex.solve({"pose": pose, "map": False})["outside_frame"]
+    assert note is not None and note.startswith("outside the frame") and what in note
+
+
+def test_api_map_as_computed(rowc):
+    """The map's values as displacement_map gives them (not rounded: planar5's differ in their
+    sixth significant digit), and a filled copy reaching past the polygon's edges."""
+    from cdpr.plots import displacement_map
+
+    robot = cdpr.load_robot("planar5")
+    d = Explorer(robot).solve({"wrench": [5, 0, 0]})
+    _, _, v = displacement_map(robot, robot.home_pose, [5, 0, 0], grid=len(d["polygon"]["map"]["lam1"]),
+                               direction=[1, 0, 0])
+    shown = np.array(d["polygon"]["map"]["values_mm"], dtype=float)
+    np.testing.assert_allclose(shown[np.isfinite(v)], v[np.isfinite(v)] * 1e3, rtol=1e-12)
+    assert np.array_equal(np.isnan(shown), np.isnan(v))
+    filled = np.array(d["polygon"]["map"]["filled_mm"], dtype=float)
+    assert np.isfinite(filled).sum() > np.isfinite(v).sum()
+    np.testing.assert_array_equal(filled[np.isfinite(v)], shown[np.isfinite(v)])
+
+
+def test_api_without_the_map_still_gives_the_polygon(rowc):
+    """What the page asks when only nu or the method change (map: false): the polygon and its
+    points, for the nu asked, without the map it already has."""
+    ex = Explorer(rowc)
+    w = [0, 12.5, 0, 0, 0, 0]
+    d = ex.solve({"wrench": w, "nu": 0.7, "map": False})
+    sol = cdpr.solve(rowc, rowc.home_pose, w, "sotda", nu=0.7, small_wrench=w)
+    np.testing.assert_allclose(d["polygon"]["vertices"], cdpr.feasible_set(rowc, rowc.home_pose, w).vertices, atol=1e-9)
+    np.testing.assert_allclose(d["polygon"]["is"], sol.point_is, atol=1e-9)
+    assert d["polygon"]["map"] is None and ex.solve({"wrench": w})["polygon"]["map"] is not None

@@ -40,12 +40,12 @@ def _numbers(value: Any, size: int, name: str) -> np.ndarray:
     return a
 
 
-def _list(a: np.ndarray | None, digits: int = 9) -> Any:
-    """JSON-ready numbers: NaN as null."""
+def _list(a: np.ndarray | None, digits: int | None = 9) -> Any:
+    """JSON-ready numbers, rounded to ``digits`` decimals (None: as they are); NaN as null."""
     if a is None:
         return None
     a = np.asarray(a, dtype=float)
-    out = np.round(a, digits).astype(object)
+    out = (a if digits is None else np.round(a, digits)).astype(object)
     out[~np.isfinite(a)] = None
     return out.tolist()
 
@@ -67,8 +67,8 @@ class Explorer:
     >>> explorer.info()["coordinates"]
     ['x', 'y', 'z', 'phi', 'theta', 'psi']
     >>> answer = explorer.solve({"wrench": [0, 12.5, 0, 0, 0, 0], "map": False})
-    >>> answer["status"], len(answer["tensions"]), answer["polygon"]
-    ('ok', 8, None)
+    >>> answer["status"], len(answer["tensions"]), len(answer["polygon"]["vertices"]), answer["polygon"]["map"]
+    ('ok', 8, 6, None)
     """
 
     def __init__(self, robot: Robot) -> None:
@@ -148,18 +148,56 @@ class Explorer:
         sol = tda.solve(pose, wrench, method, **options)
         a = np.asarray(robot.exit_points)
         anchors = a - np.asarray(robot.cable_vectors(pose))
-        out = {"status": sol.status, "message": sol.message, "method": method, "nu": float(nu),
+        status, message, beyond = self._own_limits(sol.status, sol.message, sol.tensions)
+        out = {"status": status, "message": message, "solver_status": sol.status, "method": method, "nu": float(nu),
                "tensions": _list(sol.tensions), "t_min": _list(t_min), "t_max": _list(t_max),
+               "robot_t_min": _list(base.t_min), "robot_t_max": _list(base.t_max), "beyond_robot_limits": beyond,
+               "outside_frame": self._outside_frame(pose, anchors),
                "lengths": _list(lengths), "exit_points": _list(a), "anchors": _list(anchors),
                "platform": _list(np.vstack([anchors, anchors[:1]])), "polygon": None}  # (a closed loop; point masses: P)
-        if robot.redundancy == 2 and request.get("map", True):
-            out["polygon"] = self._polygon(robot, tda, pose, wrench, small, float(nu))
+        if robot.redundancy == 2:  # the polygon and its points always, the map when asked for
+            out["polygon"] = self._polygon(robot, tda, pose, wrench, small, float(nu), bool(request.get("map", True)))
         out["compute_ms"] = (time.perf_counter() - start) * 1e3
         return out
 
+    def _own_limits(self, status: str, message: str, tensions: np.ndarray) -> tuple[str, str, list[dict]]:
+        """The answer's status and message against the robot's own limits, and the cables that
+        break them: a solution within the page's (wider) limits but outside the robot's is not
+        "ok" but "beyond_robot_limits"."""
+        t = np.asarray(tensions, dtype=float)
+        t_min, t_max = np.asarray(self.robot.t_min, dtype=float), np.asarray(self.robot.t_max, dtype=float)
+        slack = 1e-9 * max(1.0, float(np.max(np.abs(t_max))))  # rounding, not a breach
+        beyond = [{"cable": i + 1, "tension": float(t[i]), "limit": name, "value": float(limit[i])}
+                  for i in range(t.size) for name, limit, over in (("t_min", t_min, t_min - t), ("t_max", t_max, t - t_max))
+                  if np.isfinite(t[i]) and over[i] > slack]
+        if not beyond or status != "ok":
+            return status, message, beyond
+        what = "; ".join(f"cable {b['cable']} at {b['tension']:.4g} N is {'above' if b['limit'] == 't_max' else 'below'} "
+                         f"its {b['limit']} of {b['value']:g} N" for b in beyond)
+        return "beyond_robot_limits", f"within the page's limits, but beyond the robot's own: {what}", beyond
+
+    def _outside_frame(self, pose: np.ndarray, anchors: np.ndarray) -> str | None:
+        """Why the platform is outside the frame (the exit points' box), or None when it is inside:
+        its reference point P or an attachment point beyond the box along a coordinate."""
+        r = self.robot
+        a = np.asarray(r.exit_points, dtype=float)
+        lo, hi = a.min(axis=0), a.max(axis=0)
+        full = np.zeros(6)
+        full[patterns.rows(r.motion_pattern)] = pose
+        names = [n for n in patterns.coordinate_names(r.motion_pattern) if n in ("x", "y", "z")]
+        slack = 1e-9 * max(1.0, float(np.max(hi - lo)))
+        for label, point in (("the platform's point P", full[:3]), *((f"attachment point {i + 1}", b)
+                                                                        for i, b in enumerate(anchors))):
+            for name in names:
+                k = "xyz".index(name)
+                if not lo[k] - slack <= point[k] <= hi[k] + slack:
+                    return (f"outside the frame: {label} is at {name} = {point[k]:.4g} m, the exit points span "
+                            f"{lo[k]:.4g} to {hi[k]:.4g} m")
+        return None
+
     @staticmethod
     def _polygon(robot: Robot, tda: TensionDistribution, pose: np.ndarray, wrench: np.ndarray, small: np.ndarray,
-                 nu: float) -> dict | None:
+                 nu: float, with_map: bool) -> dict | None:
         fs = feasible_set(robot, pose, wrench)
         if fs.status != "ok" or fs.is_empty:
             return {"status": fs.status, "message": fs.message, "vertices": []}
@@ -168,10 +206,14 @@ class Explorer:
                   "so": _list(so.point_so), "is": _list(so.point_is),
                   "dpd_so_mm": so.directional_displacement_so * 1e3, "dpd_bary_mm": so.directional_displacement_bary * 1e3,
                   "dpd_is_mm": so.directional_displacement * 1e3, "map": None}
-        if fs.shape == "polygon":
-            from cdpr.plots import displacement_map
+        if fs.shape == "polygon" and with_map:
+            from cdpr.plots import _fill_outside, displacement_map
 
             L1, L2, values = displacement_map(robot, pose, wrench, small_wrench=small, direction=so.direction,
                                               grid=_MAP_GRID)
-            result["map"] = {"lam1": _list(L1[0]), "lam2": _list(L2[:, 0]), "values_mm": _list(values * 1e3, 6)}
+            # the nodes just outside the polygon take their inside neighbours' values, so that the
+            # page, which clips the map to the polygon, colours it up to its edges
+            # (not rounded: on a small robot the map's values differ in their sixth significant digit)
+            result["map"] = {"lam1": _list(L1[0]), "lam2": _list(L2[:, 0]), "values_mm": _list(values * 1e3, None),
+                             "filled_mm": _list(_fill_outside(values) * 1e3, None)}
         return result

@@ -2,7 +2,7 @@
 its script and plotly.js from the installed plotly package (no CDN: the page works offline), and
 the JSON API of api.py.
 
-    GET  /               the page
+    GET  /               the page (and /favicon.ico, its icon)
     GET  /api/robot      the robot and the controls' ranges
     POST /api/solve      {pose, wrench, method, nu, t_min, t_max, map} -> tensions, geometry, polygon
 """
@@ -62,8 +62,12 @@ def make_app(robot: Robot) -> Any:
         path = STATIC / name
         if name not in {p.name for p in STATIC.iterdir()} or not path.is_file():
             return json_response({"error": f"not found: {name}"}, 404)
-        media = {".js": "text/javascript", ".css": "text/css", ".html": "text/html"}.get(path.suffix, "text/plain")
+        media = {".js": "text/javascript", ".css": "text/css", ".html": "text/html",
+                 ".svg": "image/svg+xml"}.get(path.suffix, "text/plain")
         return FileResponse(path, media_type=media)
+
+    async def favicon(request: Request) -> Response:  # (browsers ask for it whatever the page says)
+        return FileResponse(STATIC / "favicon.svg", media_type="image/svg+xml")
 
     async def info(request: Request) -> Response:
         return json_response(explorer.info())
@@ -80,7 +84,7 @@ def make_app(robot: Robot) -> Any:
         except ValueError as e:  # the library's own checks (an option out of range ...)
             return json_response({"error": str(e)}, 400)
 
-    routes = [Route("/", page), Route("/static/{name}", static), Route("/api/robot", info),
+    routes = [Route("/", page), Route("/favicon.ico", favicon), Route("/static/{name}", static), Route("/api/robot", info),
               Route("/api/solve", solve, methods=["POST"])]
     return Starlette(routes=routes)
 

@@ -2,16 +2,24 @@
 // answer. One request at a time: changes made while one is in flight are sent once it returns
 // (the latest state only). window.cdprTimings holds the time from each change to its redrawn
 // views (ms), which the browser test reads.
+//
+// The robot in 3-D is a plotly scene (rotate, zoom); the polygon with its d^T dp map and the
+// tension bars are drawn here as SVG: a few elements, redrawn in a millisecond or two, and the
+// map clipped exactly to the polygon.
 "use strict";
 
 // mapKey: the inputs of the d^T dp map last drawn (pose, wrench, limits): when a change leaves them
-// alone (nu, method), the map is not asked for again and its arrays are reused as they are, so
-// that plotly does not recompute the heatmap.
-const state = { info: null, pending: false, queued: null, changedAt: null, mapKey: null, map: null };
+// alone (nu, method), the map is not asked for again and its image is reused as it is.
+const state = { info: null, pending: false, queued: null, changedAt: null, mapKey: null, map: null, mapImage: null,
+                polygonFrame: null };
 window.cdprTimings = [];
 window.cdprLast = null;         // the last answer drawn, and the request it answered
 window.cdprLastRequest = null;
 window.cdprBusy = () => state.pending || Boolean(state.queued);
+
+const SVG = "http://www.w3.org/2000/svg";
+const VIRIDIS = ["#440154", "#472d7b", "#3b528b", "#2c728e", "#21918c", "#28ae80", "#5ec962", "#addc30", "#fde725"];
+const PLASMA = [[13, 8, 135], [156, 23, 158], [237, 121, 83], [240, 249, 33]];
 
 function el(tag, attrs = {}, children = []) {
   const e = document.createElement(tag);
@@ -20,14 +28,56 @@ function el(tag, attrs = {}, children = []) {
   return e;
 }
 
-// A slider with a number field beside it, kept in step; calls onChange on every input.
+// --- numbers as text ---------------------------------------------------------------------------
+
+// Significant digits (at least `least`), as many as it takes for values that differ to print
+// differently (up to `most`): 0.0054321 and 0.0054330 are not both "0.005".
+function distinctTexts(values, least = 4, most = 10) {
+  const differ = (a, b) => Math.abs(a - b) > 1e-12 * Math.max(Math.abs(a), Math.abs(b));
+  for (let digits = least; digits <= most; digits++) {
+    const texts = values.map(v => Number(v).toPrecision(digits));
+    let clash = false;
+    for (let i = 0; i < values.length; i++)
+      for (let j = i + 1; j < values.length; j++) if (differ(values[i], values[j]) && texts[i] === texts[j]) clash = true;
+    if (!clash) return texts;
+  }
+  return values.map(v => Number(v).toPrecision(most));
+}
+
+function short(v) {
+  return String(Number(Number(v).toPrecision(6)));
+}
+
+// Round tick values over [lo, hi], about `count` of them, steps of 1, 2 or 5 times a power of ten.
+function niceTicks(lo, hi, count) {
+  const span = hi - lo || Math.abs(hi) || 1;
+  const raw = span / Math.max(count, 1), power = Math.pow(10, Math.floor(Math.log10(raw)));
+  const step = [1, 2, 5, 10].map(f => f * power).find(s => s >= raw);
+  const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
+  const ticks = [];
+  for (let v = Math.ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
+    ticks.push({ value: v, text: (Math.abs(v) < 1e-12 * step ? 0 : v).toFixed(decimals) });
+  return ticks;
+}
+
+// --- controls ----------------------------------------------------------------------------------
+
+// A slider with a number field beside it, kept in step; calls onChange on every input. A value
+// typed outside the slider's range is used as typed, and the note under it says that the slider
+// stopped at its end.
 function slider(parent, id, name, min, max, step, value, onChange) {
   const range = el("input", { id, type: "range", min, max, step, value });
-  const number = el("input", { id: id + "-value", type: "number", min, max, step, value });
-  range.addEventListener("input", () => { number.value = range.value; onChange(); });
-  number.addEventListener("change", () => { range.value = number.value; onChange(); });
-  const label = el("label", { class: "slider" }, [el("span", { class: "name" }, [name]), range, number]);
-  parent.append(label);
+  const number = el("input", { id: id + "-value", type: "number", step: "any", value });
+  const note = el("span", { id: id + "-note", class: "note" });
+  const check = () => {
+    const v = parseFloat(number.value), outside = v < min || v > max;
+    number.classList.toggle("outside", outside);
+    note.textContent = outside ? `${short(v)} is outside the slider's range (${short(min)} to ${short(max)}): ` +
+      "the slider stops at its end; the value typed is used" : "";
+  };
+  range.addEventListener("input", () => { number.value = range.value; check(); onChange(); });
+  number.addEventListener("change", () => { range.value = number.value; check(); onChange(); });
+  parent.append(el("label", { class: "slider" }, [el("span", { class: "name" }, [name]), range, number]), note);
   return number;
 }
 
@@ -37,14 +87,47 @@ function values(prefix, count) {
   return out;
 }
 
+// The per-cable limits: a row for every cable (t_min, t_max), and a first row that sets every cable.
+function limitTable(info, onChange) {
+  const body = document.querySelector("#limit-table tbody");
+  const field = (id, value, own) => {
+    const input = el("input", { id, type: "number", step: "any", value: String(value) });
+    if (own !== undefined) {
+      input.title = `the robot's own: ${short(own)} N`;
+      input.addEventListener("change", () => { mark(input, own); onChange(); });
+    }
+    return input;
+  };
+  const mark = (input, own) => input.classList.toggle("changed", parseFloat(input.value) !== own);
+  const all = [field("t_min-all", short(Math.min(...info.t_min))), field("t_max-all", short(Math.max(...info.t_max)))];
+  body.append(el("tr", { class: "all" }, [el("td", {}, ["every"]), el("td", {}, [all[0]]), el("td", {}, [all[1]])]));
+  info.t_min.forEach((lo, k) => {
+    const hi = info.t_max[k];
+    body.append(el("tr", {}, [el("td", {}, [String(k + 1)]), el("td", {}, [field(`t_min-${k}-value`, lo, lo)]),
+                              el("td", {}, [field(`t_max-${k}-value`, hi, hi)])]));
+  });
+  ["t_min", "t_max"].forEach((name, j) => all[j].addEventListener("change", () => {
+    info[name].forEach((own, k) => {
+      const input = document.getElementById(`${name}-${k}-value`);
+      input.value = all[j].value;
+      mark(input, own);
+    });
+    onChange();
+  }));
+  document.getElementById("limits-reset").addEventListener("click", () => {
+    info.t_min.forEach((lo, k) => { document.getElementById(`t_min-${k}-value`).value = lo; });
+    info.t_max.forEach((hi, k) => { document.getElementById(`t_max-${k}-value`).value = hi; });
+    body.querySelectorAll("input").forEach(input => input.classList.remove("changed"));
+    onChange();
+  });
+}
+
 function request() {
   const info = state.info;
-  const tmin = parseFloat(document.getElementById("t_min-value").value);
-  const tmax = parseFloat(document.getElementById("t_max-value").value);
   const body = {
     pose: values("pose", info.dof), wrench: values("wrench", info.dof),
-    t_min: tmin, t_max: tmax, method: document.getElementById("method").value,
-    nu: parseFloat(document.getElementById("nu-value").value),
+    t_min: values("t_min", info.n_cables), t_max: values("t_max", info.n_cables),
+    method: document.getElementById("method").value, nu: parseFloat(document.getElementById("nu-value").value),
   };
   const key = JSON.stringify([body.pose, body.wrench, body.t_min, body.t_max]);
   body.map = key !== state.mapKey || state.map === null;
@@ -68,7 +151,8 @@ async function send(startedAt) {
       showError(data.error || `HTTP ${response.status}`);
     } else {
       if (data.polygon && data.polygon.vertices.length) {
-        if (body.map) { state.map = data.polygon.map; state.mapKey = key; } else { data.polygon.map = state.map; }
+        if (body.map) { state.map = data.polygon.map; state.mapKey = key; state.mapImage = null; }
+        else { data.polygon.map = state.map; }
       }
       await draw(data);
       const ms = performance.now() - startedAt;
@@ -97,96 +181,276 @@ function caption(id, text) {
   document.getElementById(id).textContent = text;
 }
 
-function colour(t, lo, hi) {
-  // plasma-like ramp from dark blue (t_min) through red to yellow (t_max)
-  const s = Math.max(0, Math.min(1, (t - lo) / Math.max(hi - lo, 1e-9)));
-  const stops = [[13, 8, 135], [156, 23, 158], [237, 121, 83], [240, 249, 33]];
-  const x = s * (stops.length - 1), i = Math.min(Math.floor(x), stops.length - 2), f = x - i;
-  const c = stops[i].map((v, k) => Math.round(v + f * (stops[i + 1][k] - v)));
+// --- colours -----------------------------------------------------------------------------------
+
+function ramp(stops, s) {
+  const x = Math.max(0, Math.min(1, s)) * (stops.length - 1), i = Math.min(Math.floor(x), stops.length - 2), f = x - i;
+  return stops[i].map((v, k) => Math.round(v + f * (stops[i + 1][k] - v)));
+}
+
+const VIRIDIS_RGB = VIRIDIS.map(h => [1, 3, 5].map(i => parseInt(h.slice(i, i + 2), 16)));
+
+function colour(t, lo, hi) {  // plasma-like, from dark blue (t_min) through red to yellow (t_max)
+  const c = ramp(PLASMA, (t - lo) / Math.max(hi - lo, 1e-9));
   return `rgb(${c[0]},${c[1]},${c[2]})`;
 }
 
-async function draw(d) {
+// --- the 3-D robot (plotly) --------------------------------------------------------------------
+
+function drawRobot(d, lo, hi) {
   const info = state.info;
-  const status = document.getElementById("status");
-  status.textContent = d.status;
-  status.className = "status " + (d.status === "ok" ? "ok" : "bad");
-  document.getElementById("message").textContent = d.message || "";
-  const lo = Math.min(...d.t_min), hi = Math.max(...d.t_max);
-  // 3-D robot: every cable in one trace (segments between nulls, coloured by tension), the exit
-  // points, the platform (one trace each: few traces redraw fast)
+  // every cable in one trace (segments between nulls, coloured by tension), the exit points, the
+  // platform: few traces redraw fast. The cables' legend entry is a trace of its own in the
+  // cables' colour (a trace coloured by numbers has no single colour for its legend line).
   const cx = [], cy = [], cz = [], cc = [];
   d.exit_points.forEach((a, i) => {
     const b = d.anchors[i], t = d.tensions[i];
     cx.push(a[0], b[0], null); cy.push(a[1], b[1], null); cz.push(a[2], b[2], null); cc.push(t, t, t);
   });
-  const scale = [[0, "rgb(13,8,135)"], [0.33, "rgb(156,23,158)"], [0.67, "rgb(237,121,83)"], [1, "rgb(240,249,33)"]];
+  const scale = PLASMA.map((c, k) => [k / (PLASMA.length - 1), `rgb(${c.join(",")})`]);
+  const mean = d.tensions.reduce((s, t) => s + t, 0) / d.tensions.length;
   const traces = [
-    { type: "scatter3d", mode: "lines", name: "cables", x: cx, y: cy, z: cz, hoverinfo: "none",
+    { type: "scatter3d", mode: "lines", name: "cables", x: cx, y: cy, z: cz, hoverinfo: "none", showlegend: false,
       line: { width: 6, color: cc, cmin: lo, cmax: hi, colorscale: scale,
               colorbar: { title: { text: "tension (N)" }, thickness: 14 } } },
+    { type: "scatter3d", mode: "lines", name: "cables", x: [null], y: [null], z: [null], hoverinfo: "none",
+      line: { width: 6, color: colour(mean, lo, hi) } },
     { type: "scatter3d", mode: "markers+text", name: "exit points", x: d.exit_points.map(p => p[0]),
       y: d.exit_points.map(p => p[1]), z: d.exit_points.map(p => p[2]),
-      text: d.exit_points.map((_, i) => String(i + 1)), marker: { size: 4, color: "black", symbol: "diamond" } },
+      text: d.exit_points.map((_, i) => String(i + 1)), marker: { size: 4, color: "#000000", symbol: "diamond" } },
     { type: "scatter3d", mode: "lines+markers", name: "platform", x: d.platform.map(p => p[0]),
       y: d.platform.map(p => p[1]), z: d.platform.map(p => p[2]),
       line: { color: "#1f77b4", width: 4 }, marker: { size: 3, color: "#1f77b4" } },
   ];
-  const f = info.frame;
   const scene = { aspectmode: "data", camera: { eye: { x: 0.35, y: -1.9, z: 0.55 } },
                   xaxis: { title: { text: "x (m)" } }, yaxis: { title: { text: "y (m)" } }, zaxis: { title: { text: "z (m)" } } };
-  const jobs = [Plotly.react("robot-view", traces, { margin: { l: 0, r: 0, t: 30, b: 0 }, scene, uirevision: "keep",
-                                                     title: { text: `${info.name}: cables coloured by tension`, font: { size: 13 } },
-                                                     legend: { x: 0, y: 1 } })];
-  // the feasible polygon (redundancy 2) with the d^T dp map and the three points
-  const p = d.polygon;
-  if (p && p.vertices.length) {
-    const ring = [...p.vertices, p.vertices[0]];
-    const poly = [];
-    if (p.map) poly.push({ type: "heatmap", x: p.map.lam1, y: p.map.lam2, z: p.map.values_mm, colorscale: "Viridis",
-                           colorbar: { title: { text: "dᵀdp (mm)" }, thickness: 14 }, hoverongaps: false });
-    poly.push({ type: "scatter", mode: "lines", x: ring.map(v => v[0]), y: ring.map(v => v[1]), name: "polygon",
-                line: { color: "black" } });
-    poly.push({ type: "scatter", mode: "markers", x: [p.barycenter[0]], y: [p.barycenter[1]], name: "barycenter",
-                marker: { symbol: "square", size: 11, color: "white", line: { color: "black", width: 1 } } });
-    poly.push({ type: "scatter", mode: "markers", x: [p.so[0]], y: [p.so[1]], name: "SO",
-                marker: { symbol: "star", size: 15, color: "red", line: { color: "black", width: 1 } } });
-    poly.push({ type: "scatter", mode: "markers", x: [p.is[0]], y: [p.is[1]], name: `IS (nu = ${d.nu})`,
-                marker: { size: 10, color: "orange", line: { color: "black", width: 1 } } });
-    // numbers that change with every update go in the caption, not the plot's layout (a layout
-    // change redraws the whole plot)
-    caption("polygon-caption", `dᵀdp: SO ${p.dpd_so_mm.toFixed(3)} mm, IS (nu = ${d.nu}) ${p.dpd_is_mm.toFixed(3)} mm, ` +
-            `barycenter ${p.dpd_bary_mm.toFixed(3)} mm`);
-    jobs.push(Plotly.react("polygon-view", poly, {
-      title: { text: "feasible polygon, dᵀdp map", font: { size: 12 } }, uirevision: "keep",
-      xaxis: { title: { text: "λ1 (N)" } }, yaxis: { title: { text: "λ2 (N)" }, scaleanchor: "x" },
-      margin: { t: 40 }, legend: { orientation: "h", y: -0.25 } }));
-  } else {
+  return Plotly.react("robot-view", traces, { margin: { l: 0, r: 0, t: 30, b: 0 }, scene, uirevision: "keep",
+                                              title: { text: `${info.name}: cables coloured by tension`, font: { size: 13 } },
+                                              legend: { x: 0, y: 1 } });
+}
+
+// --- SVG views ---------------------------------------------------------------------------------
+
+function svgSize(svg) {
+  const box = svg.getBoundingClientRect();
+  return [Math.max(box.width, 200), Math.max(box.height, 200)];
+}
+
+function node(tag, attrs = {}, text = null) {
+  const e = document.createElementNS(SVG, tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text !== null) e.textContent = text;
+  return e;
+}
+
+function axisTicks(g, ticks, place, horizontal, [a, b]) {
+  for (const t of ticks) {
+    const p = place(t.value);
+    if (horizontal) {
+      g.append(node("line", { x1: p, x2: p, y1: a, y2: b, class: "grid" }));
+      g.append(node("text", { x: p, y: b + 14, "text-anchor": "middle", class: "tick" }, t.text));
+    } else {
+      g.append(node("line", { x1: a, x2: b, y1: p, y2: p, class: "grid" }));
+      g.append(node("text", { x: a - 5, y: p + 4, "text-anchor": "end", class: "tick" }, t.text));
+    }
+  }
+}
+
+function star(x, y, r) {
+  const points = [];
+  for (let k = 0; k < 10; k++) {
+    const a = -Math.PI / 2 + k * Math.PI / 5, q = k % 2 ? r * 0.45 : r;
+    points.push(`${(x + q * Math.cos(a)).toFixed(1)},${(y + q * Math.sin(a)).toFixed(1)}`);
+  }
+  return points.join(" ");
+}
+
+// The d^T dp map as an image (a pixel a node, lam2 upwards), coloured between the values inside
+// the polygon; made once per map and reused while only nu or the method change.
+function mapImage(map) {
+  const nx = map.lam1.length, ny = map.lam2.length;
+  const inside = map.values_mm.flat().filter(v => v !== null);
+  const vmin = Math.min(...inside), vmax = Math.max(...inside);
+  const canvas = document.createElement("canvas");
+  canvas.width = nx; canvas.height = ny;
+  const ctx = canvas.getContext("2d"), image = ctx.createImageData(nx, ny);
+  for (let j = 0; j < ny; j++) for (let i = 0; i < nx; i++) {
+    const v = map.filled_mm[j][i], o = 4 * ((ny - 1 - j) * nx + i);
+    if (v === null) continue;  // transparent
+    const c = ramp(VIRIDIS_RGB, (v - vmin) / Math.max(vmax - vmin, 1e-300));
+    image.data.set([c[0], c[1], c[2], 255], o);
+  }
+  ctx.putImageData(image, 0, 0);
+  return { url: canvas.toDataURL(), vmin, vmax };
+}
+
+function drawPolygon(d) {
+  const svg = document.getElementById("polygon-view"), info = state.info, p = d.polygon;
+  const [W, H] = svgSize(svg);
+  svg.replaceChildren();
+  svg.setAttribute("viewBox", `0 0 ${W} ${H}`);
+  svg.append(node("text", { x: W / 2, y: 16, "text-anchor": "middle", class: "title" }, "feasible polygon, dᵀdp map"));
+  state.polygonFrame = null;
+  if (!p || !p.vertices.length) {
     const why = info.redundancy !== 2 ? `redundancy ${info.redundancy}: no polygon to draw` :
       (p ? `no feasible polygon (${p.message || p.status})` : "");
+    svg.append(node("text", { x: W / 2, y: H / 2, "text-anchor": "middle", class: "empty" },
+                    info.redundancy !== 2 ? `redundancy ${info.redundancy}: no polygon` : "no feasible polygon"));
     caption("polygon-caption", why);
-    jobs.push(Plotly.react("polygon-view", [], { title: { text: "feasible polygon", font: { size: 12 } },
-                                                 xaxis: { visible: false }, yaxis: { visible: false } }));
+    return;
   }
-  // tensions against their limits
-  const names = d.tensions.map((_, i) => String(i + 1));
-  jobs.push(Plotly.react("tension-view", [{ type: "bar", x: names, y: d.tensions, name: "tension",
-                                            marker: { color: d.tensions.map(t => colour(t, lo, hi)) } }], {
-    title: { text: "tensions", font: { size: 12 } }, uirevision: "keep",
-    xaxis: { title: { text: "cable" } }, yaxis: { title: { text: "tension (N)" }, range: [0, hi * 1.1] },
-    shapes: [{ type: "line", xref: "paper", x0: 0, x1: 1, y0: lo, y1: lo, line: { dash: "dash", width: 1 } },
-             { type: "line", xref: "paper", x0: 0, x1: 1, y0: hi, y1: hi, line: { dash: "dash", width: 1 } }],
-    annotations: [{ xref: "paper", x: 1, y: lo, text: `t_min ${lo} N`, showarrow: false, yanchor: "bottom", xanchor: "right" },
-                  { xref: "paper", x: 1, y: hi, text: `t_max ${hi} N`, showarrow: false, yanchor: "bottom", xanchor: "right" }],
-    margin: { t: 40 } }));
-  caption("tension-caption", `by ${d.method}${d.method === "sotda" ? ` (nu = ${d.nu})` : ""}, ` +
-          `${Math.min(...d.tensions).toFixed(1)} to ${Math.max(...d.tensions).toFixed(1)} N`);
+  const m = { l: 58, r: 108, t: 26, b: 62 }, pw = W - m.l - m.r, ph = H - m.t - m.b;
+  const xs = p.vertices.map(v => v[0]), ys = p.vertices.map(v => v[1]);
+  const span = Math.max(Math.max(...xs) - Math.min(...xs), Math.max(...ys) - Math.min(...ys), 1e-9);
+  const pad = 0.1 * span;
+  let x0 = Math.min(...xs) - pad, x1 = Math.max(...xs) + pad, y0 = Math.min(...ys) - pad, y1 = Math.max(...ys) + pad;
+  const s = Math.min(pw / (x1 - x0), ph / (y1 - y0));  // one scale for both axes
+  const cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
+  x0 = cx - pw / (2 * s); x1 = cx + pw / (2 * s); y0 = cy - ph / (2 * s); y1 = cy + ph / (2 * s);
+  const X = v => m.l + (v - x0) * s, Y = v => m.t + (y1 - v) * s;
+  state.polygonFrame = { X0: x0, Y1: y1, s, m };
+  const ring = p.vertices.map(v => `${X(v[0]).toFixed(1)},${Y(v[1]).toFixed(1)}`).join(" ");
+  const defs = node("defs");
+  const clip = node("clipPath", { id: "polygon-clip" });
+  clip.append(node("polygon", { points: ring }));
+  const gradient = node("linearGradient", { id: "viridis", x1: 0, y1: 1, x2: 0, y2: 0 });
+  VIRIDIS.forEach((c, k) => gradient.append(node("stop", { offset: k / (VIRIDIS.length - 1), "stop-color": c })));
+  defs.append(clip, gradient);
+  svg.append(defs);
+  const axes = node("g");
+  axisTicks(axes, niceTicks(x0, x1, 6), X, true, [m.t, m.t + ph]);
+  axisTicks(axes, niceTicks(y0, y1, 6), Y, false, [m.l, m.l + pw]);
+  axes.append(node("rect", { x: m.l, y: m.t, width: pw, height: ph, class: "frame" }));
+  axes.append(node("text", { x: m.l + pw / 2, y: m.t + ph + 32, "text-anchor": "middle", class: "label" }, "λ1 (N)"));
+  axes.append(node("text", { x: 14, y: m.t + ph / 2, "text-anchor": "middle", class: "label",
+                             transform: `rotate(-90 14 ${m.t + ph / 2})` }, "λ2 (N)"));
+  svg.append(axes);
+  const map = p.map;
+  if (map) {  // the map, clipped to the polygon: its nodes' cells reach half a step past the outer nodes
+    if (!state.mapImage) state.mapImage = mapImage(map);
+    const nx = map.lam1.length, ny = map.lam2.length;
+    const dx = (map.lam1[nx - 1] - map.lam1[0]) / Math.max(nx - 1, 1), dy = (map.lam2[ny - 1] - map.lam2[0]) / Math.max(ny - 1, 1);
+    svg.append(node("image", { href: state.mapImage.url, x: X(map.lam1[0] - dx / 2), y: Y(map.lam2[ny - 1] + dy / 2),
+                               width: nx * dx * s, height: ny * dy * s, preserveAspectRatio: "none",
+                               "clip-path": "url(#polygon-clip)" }));
+    const bx = m.l + pw + 18, bw = 14;  // the colour bar
+    svg.append(node("rect", { x: bx, y: m.t, width: bw, height: ph, fill: "url(#viridis)", class: "bar" }));
+    const { vmin, vmax } = state.mapImage, texts = distinctTexts([vmin, vmax], 4);
+    svg.append(node("text", { x: bx + bw + 4, y: m.t + 10, class: "tick" }, texts[1]));
+    svg.append(node("text", { x: bx + bw + 4, y: m.t + ph, class: "tick" }, texts[0]));
+    svg.append(node("text", { x: bx + bw / 2, y: m.t + ph + 16, "text-anchor": "middle", class: "tick" }, "mm"));
+  }
+  svg.append(node("polygon", { points: ring, class: "outline" }));
+  const centre = [xs.reduce((a, b) => a + b) / xs.length, ys.reduce((a, b) => a + b) / ys.length];
+  p.vertices.forEach((v, k) => {  // the vertices and their numbers, outside the polygon
+    const ox = X(v[0]) - X(centre[0]), oy = Y(v[1]) - Y(centre[1]), n = Math.hypot(ox, oy) || 1;
+    svg.append(node("circle", { cx: X(v[0]), cy: Y(v[1]), r: 3, class: "vertex" }));
+    svg.append(node("text", { x: X(v[0]) + 12 * ox / n, y: Y(v[1]) + 12 * oy / n + 4, "text-anchor": "middle",
+                              class: "tick" }, String(k + 1)));
+  });
+  const points = node("g", { id: "polygon-points" });
+  points.append(node("rect", { x: X(p.barycenter[0]) - 5, y: Y(p.barycenter[1]) - 5, width: 10, height: 10, class: "bary" }));
+  points.append(node("polygon", { points: star(X(p.so[0]), Y(p.so[1]), 9), class: "so" }));
+  points.append(node("circle", { cx: X(p.is[0]), cy: Y(p.is[1]), r: 5, class: "is" }));
+  svg.append(points);
+  const legend = node("g", { transform: `translate(${m.l}, ${H - 12})` });
+  legend.append(node("rect", { x: 0, y: -9, width: 10, height: 10, class: "bary" }));
+  legend.append(node("text", { x: 15, y: 0, class: "tick" }, "barycenter"));
+  legend.append(node("polygon", { points: star(100, -4, 7), class: "so" }));
+  legend.append(node("text", { x: 112, y: 0, class: "tick" }, "SO"));
+  legend.append(node("circle", { cx: 150, cy: -4, r: 5, class: "is" }));
+  legend.append(node("text", { x: 160, y: 0, class: "tick" }, `IS (nu = ${d.nu})`));
+  svg.append(legend);
+  const [so, is, bary] = distinctTexts([p.dpd_so_mm, p.dpd_is_mm, p.dpd_bary_mm]);
+  const gain = 100 * (p.dpd_bary_mm - p.dpd_so_mm) / Math.abs(p.dpd_bary_mm);
+  caption("polygon-caption", `dᵀdp: SO ${so} mm, IS (nu = ${d.nu}) ${is} mm, barycenter ${bary} mm ` +
+          `(SO ${Number(gain).toPrecision(3)} % below the barycenter)`);
+}
+
+// The map's value under the pointer (the nearest node inside the polygon).
+function readout(event) {
+  const f = state.polygonFrame, map = state.map, out = document.getElementById("polygon-readout");
+  if (!f || !map) { out.textContent = ""; return; }
+  const svg = document.getElementById("polygon-view"), box = svg.getBoundingClientRect();
+  const l1 = f.X0 + (event.clientX - box.left - f.m.l) / f.s, l2 = f.Y1 - (event.clientY - box.top - f.m.t) / f.s;
+  const nx = map.lam1.length, ny = map.lam2.length;
+  const i = Math.round((l1 - map.lam1[0]) / (map.lam1[nx - 1] - map.lam1[0]) * (nx - 1));
+  const j = Math.round((l2 - map.lam2[0]) / (map.lam2[ny - 1] - map.lam2[0]) * (ny - 1));
+  const v = i >= 0 && i < nx && j >= 0 && j < ny ? map.values_mm[j][i] : null;
+  out.textContent = v === null ? "" : `λ = (${short(l1)}, ${short(l2)}) N: dᵀdp ${Number(v).toPrecision(6)} mm`;
+}
+
+// The tensions as bars from 0, against each cable's limits: the page's (dashed) and, where they
+// differ, the robot's own (grey); the axis holds every bar, negative or above t_max included.
+function drawTensions(d, lo, hi) {
+  const svg = document.getElementById("tension-view");
+  const [W, H] = svgSize(svg);
+  svg.replaceChildren();
+  svg.setAttribute("viewBox", `0 0 ${W} ${H}`);
+  const m = { l: 58, r: 14, t: 26, b: 62 }, pw = W - m.l - m.r, ph = H - m.t - m.b;
+  const t = d.tensions, n = t.length;
+  const own = d.t_min.some((v, i) => v !== d.robot_t_min[i]) || d.t_max.some((v, i) => v !== d.robot_t_max[i]);
+  const all = [0, ...t, ...d.t_min, ...d.t_max, ...(own ? [...d.robot_t_min, ...d.robot_t_max] : [])];
+  let y0 = Math.min(...all), y1 = Math.max(...all);
+  const pad = 0.06 * (y1 - y0 || 1);
+  y0 -= y0 < 0 ? pad : 0; y1 += pad;
+  const Y = v => m.t + (y1 - v) / (y1 - y0) * ph, band = pw / n, X = i => m.l + (i + 0.5) * band;
+  svg.append(node("text", { x: W / 2, y: 16, "text-anchor": "middle", class: "title" }, "tensions"));
+  const axes = node("g");
+  axisTicks(axes, niceTicks(y0, y1, 6), Y, false, [m.l, m.l + pw]);
+  axes.append(node("rect", { x: m.l, y: m.t, width: pw, height: ph, class: "frame" }));
+  axes.append(node("line", { x1: m.l, x2: m.l + pw, y1: Y(0), y2: Y(0), class: "zero" }));
+  axes.append(node("text", { x: 14, y: m.t + ph / 2, "text-anchor": "middle", class: "label",
+                             transform: `rotate(-90 14 ${m.t + ph / 2})` }, "tension (N)"));
+  axes.append(node("text", { x: m.l + pw / 2, y: m.t + ph + 32, "text-anchor": "middle", class: "label" }, "cable"));
+  svg.append(axes);
+  const bars = node("g", { id: "tension-bars" });
+  t.forEach((v, i) => {
+    const beyond = v < d.t_min[i] - 1e-9 || v > d.t_max[i] + 1e-9 ||
+      (own && (v < d.robot_t_min[i] - 1e-9 || v > d.robot_t_max[i] + 1e-9));
+    bars.append(node("rect", { x: X(i) - 0.3 * band, width: 0.6 * band, y: Math.min(Y(v), Y(0)),
+                               height: Math.abs(Y(v) - Y(0)), fill: colour(v, lo, hi),
+                               class: beyond ? "beyond" : "", "data-value": String(v) }));
+    bars.append(node("text", { x: X(i), y: m.t + ph + 14, "text-anchor": "middle", class: "tick" }, String(i + 1)));
+    const limit = (value, cls) => bars.append(node("line", { x1: X(i) - 0.42 * band, x2: X(i) + 0.42 * band,
+                                                            y1: Y(value), y2: Y(value), class: cls }));
+    if (d.robot_t_min[i] !== d.t_min[i]) limit(d.robot_t_min[i], "own");  // where the page changed them
+    if (d.robot_t_max[i] !== d.t_max[i]) limit(d.robot_t_max[i], "own");
+    limit(d.t_min[i], "limit"); limit(d.t_max[i], "limit");
+  });
+  svg.append(bars);
+  const legend = node("g", { transform: `translate(${m.l}, ${H - 12})` });
+  legend.append(node("line", { x1: 0, x2: 22, y1: -4, y2: -4, class: "limit" }));
+  legend.append(node("text", { x: 27, y: 0, class: "tick" }, "t_min, t_max (the page's)"));
+  if (own) {
+    legend.append(node("line", { x1: 190, x2: 212, y1: -4, y2: -4, class: "own" }));
+    legend.append(node("text", { x: 217, y: 0, class: "tick" }, "the robot's own"));
+  }
+  legend.append(node("rect", { x: own ? 330 : 190, y: -9, width: 10, height: 10, fill: "none", class: "beyond" }));
+  legend.append(node("text", { x: own ? 345 : 205, y: 0, class: "tick" }, "beyond a limit"));
+  svg.append(legend);
+}
+
+async function draw(d) {
+  const status = document.getElementById("status");
+  status.textContent = d.status === "beyond_robot_limits" ? "beyond the robot's limits" : d.status;
+  status.className = "status " + (d.status === "ok" ? "ok" : "bad");
+  document.getElementById("message").textContent = d.message || "";
+  const notes = [];
+  if (d.outside_frame) notes.push(d.outside_frame);
+  document.getElementById("notes").replaceChildren(...notes.map(text => el("li", {}, [text])));
+  const lo = Math.min(...d.t_min), hi = Math.max(...d.t_max);
+  const job = drawRobot(d, lo, hi);
+  drawPolygon(d);
+  drawTensions(d, lo, hi);
+  const [tmin, tmax] = distinctTexts([Math.min(...d.tensions), Math.max(...d.tensions)], 4);
+  caption("tension-caption", `by ${d.method}${d.method === "sotda" ? ` (nu = ${d.nu})` : ""}, ${tmin} to ${tmax} N`);
   const body = document.querySelector("#tension-table tbody");
   body.replaceChildren(...d.tensions.map((t, i) => el("tr", {}, [
     el("td", {}, [String(i + 1)]),
     el("td", { id: `tension-${i + 1}`, "data-value": String(t) }, [t.toFixed(3)]),
     el("td", {}, [d.lengths[i].toFixed(4)])])));
-  await Promise.all(jobs);
+  await job;
 }
 
 async function start() {
@@ -205,16 +469,13 @@ async function start() {
     const span = name.startsWith("f") ? 100 : 10;
     slider(wrench, `wrench-${k}`, `${name} (${name.startsWith("f") ? "N" : "N m"})`, -span, span, span / 200, 0, changed);
   });
-  const limits = document.getElementById("limit-controls");
-  const top = Math.max(...info.t_max);
-  slider(limits, "t_min", "t_min (N)", 0, top, 1, Math.min(...info.t_min), changed);
-  slider(limits, "t_max", "t_max (N)", 0, 2 * top, 1, top, changed);
+  limitTable(info, changed);
   const method = document.getElementById("method");
   for (const m of info.methods) method.append(el("option", { value: m }, [m]));
   method.addEventListener("change", changed);
-  const nu = document.getElementById("nu"), nuValue = document.getElementById("nu-value");
-  nu.addEventListener("input", () => { nuValue.value = nu.value; changed(); });
-  nuValue.addEventListener("change", () => { nu.value = nuValue.value; changed(); });
+  slider(document.getElementById("method-controls"), "nu", "nu", 0, 1, 0.01, 0, changed);
+  document.getElementById("polygon-view").addEventListener("mousemove", readout);
+  window.addEventListener("resize", () => { if (window.cdprLast) draw(window.cdprLast); });
   changed();
 }
 
