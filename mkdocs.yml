@@ -24,6 +24,8 @@ plugins:
             show_signature_annotations: true
             separate_signature: true
             filters: ["!^_"]
+            # Sphinx roles in docstrings (:func:`cdpr.solve`) as cross-references
+            extensions: ["docs/hooks/sphinx_roles.py:SphinxRoles"]
 markdown_extensions:
   - admonition
   - tables
