@@ -43,8 +43,44 @@ def saved_figures():
         yield found
 
 
-POLYGON_CASES = {"rowc": [0, 50, 0, 0, 0, 0], "planar5": [5, 0, 0], "cogiro": [0, 0, 0, 0, 0, 0],
-                 "spatial7": None}  # (spatial7 has redundancy 1: not a polygon)
+POLYGON_CASES = {"rowc": [0, 50, 0, 0, 0, 0], "planar5": [5, 0, 0], "cogiro": [0, 0, 0, 0, 0, 0]}
+
+
+def test_the_checks_find_what_is_broken():
+    """Each defect the checks look for, made on purpose, is found; the same figure without it
+    passes (so that a check that stopped seeing anything would fail here)."""
+    def clean() -> tuple[Figure, object]:
+        fig, ax = plt.subplots(figsize=(5, 4), layout="constrained")
+        ax.plot([0, 1, 2], [0, 1, 0], "o-")
+        ax.set_xlim(-0.5, 2.5)
+        ax.set_ylim(-0.5, 1.5)
+        ax.set_title("a title")
+        return fig, ax
+
+    fig, _ = clean()
+    assert figure_problems(fig) == []
+    plt.close(fig)
+    cases = {
+        "leaves the canvas": lambda fig, ax: fig.text(0.98, 0.5, "a long text past the right edge"),
+        "marker clipped": lambda fig, ax: ax.set_xlim(0, 2),  # the end markers half outside
+        "overlap": lambda fig, ax: ax.set_xticks(np.linspace(-0.5, 2.5, 40)),
+        # the map's old layout: an axes' legend below the plot, wider than it, beside a colour bar
+        "blank gap": lambda fig, ax: (fig.colorbar(ax.scatter([1], [0.5], c=[1]), ax=ax),
+                                      [ax.plot([], [], "o", label="x" * 20) for _ in range(3)],
+                                      ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3)),
+    }
+    for what, spoil in cases.items():
+        fig, ax = clean()
+        spoil(fig, ax)
+        problems = figure_problems(fig)
+        plt.close(fig)
+        assert any(what in p for p in problems), (what, problems)
+    fig = plt.figure()
+    ax = fig.add_subplot(projection="3d")
+    ax.plot([0, 1], [0, 1], [0, 2])
+    ax.set_zlim(0, 1)
+    assert any("outside the axes' limits" in p for p in figure_problems(fig))
+    plt.close(fig)
 
 
 @pytest.mark.parametrize("name", ["rowc", "planar5", "cogiro"])
