@@ -473,14 +473,18 @@ def _limits_3d(ax: Any, points: np.ndarray) -> None:
     ax.set_ylim(centre[1] - half[1], centre[1] + half[1])
     ax.set_zlim(centre[2] - half[2], centre[2] + half[2])
     ax.set_box_aspect(half)
+    _ticks_3d(ax, half / float(np.max(half)))
+
+
+def _ticks_3d(ax: Any, share: np.ndarray) -> None:
+    """Ticks by each axis' drawn length (``share``: its length over the longest's), about one
+    interval per 0.7 inch: a short axis or a small panel gets few, so that its labels do not
+    collide; x loses its last tick, at the corner where y's labels start. The axis labels are
+    set off from the tick labels."""
     from matplotlib.ticker import MaxNLocator
 
-    # ticks by each axis' drawn length, about one interval per 0.7 inch (a short axis or a
-    # small panel gets few, so that its labels do not collide; x loses its last tick, at the
-    # corner where y's labels start), the axis labels set off from the tick labels
     box = ax.get_position()
     inches = min(box.width * ax.figure.get_figwidth(), box.height * ax.figure.get_figheight())
-    share = half / float(np.max(half))
     for k, (axis, name, least) in enumerate(((ax.xaxis, "x", 2), (ax.yaxis, "y", 1), (ax.zaxis, "z", 2))):
         count = int(np.clip(np.floor(share[k] * inches / 0.7), least, 6))
         axis.set_major_locator(MaxNLocator(count, steps=[1, 2, 5, 10], min_n_ticks=1, prune="upper" if name == "x" else None))
@@ -569,7 +573,5 @@ def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | 
     _limits_3d(ax, np.vstack(drawn))
     ax.view_init(elev=22, azim=-68)
     ax.legend(loc="upper left", fontsize=8)
-    import textwrap
-
-    ax.set_title(textwrap.fill(title or f"{robot.name} at pose {np.round(pose, 3).tolist()}", 64), fontsize=10)
+    ax.set_title(_wrapped(title or f"{robot.name} at pose {np.round(pose, 3).tolist()}", 64), fontsize=10)
     return fig
