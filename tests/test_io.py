@@ -169,7 +169,9 @@ def test_shipped_ipanema_is_the_wirex_file():
     centre of mass and inertia included (its source names them as ASSUMED), and loading the file
     says what it assumed."""
     shipped = cdpr.load_robot("ipanema")
-    with pytest.warns(cdpr.RobotWarning, match=r"IPAnema.wcrfx: ASSUMED the inertia diag\(14, 0, 0\)"):
+    with pytest.warns(cdpr.RobotWarning, match=r"IPAnema.wcrfx: ASSUMED the inertia of a uniform box "
+                                                   r"spanning the anchor points, diag\(0.0303, 0.0303, 0.06\) kg m\^2, in place "
+                                                   r"of the file's diag\(14, 0, 0\)"):
         robot = load_wirex(WIREX / "IPAnema.wcrfx")
     for field in ("exit_points", "anchor_points", "t_min", "t_max", "ES", "l_extra", "home_pose", "gravity", "com",
                   "inertia"):
@@ -183,7 +185,8 @@ def test_wirex_files_without_their_winch_or_cable_load_with_defaults():
     as WireX loads them, with defaults, and a RobotWarning names what was assumed. Segesta takes
     its tension limits from its <application> (40 to 1000 N) and the default winch with the motor
     torque that gives 1000 N; 2DIPAnema2 then is refused for what it is, a 3R3T robot of 4 cables."""
-    with pytest.warns(cdpr.RobotWarning, match=r"Segesta.wcrfx: ASSUMED the winch 'SEGESTA-Winde'"):
+    with pytest.warns(cdpr.RobotWarning, match=r"Segesta.wcrfx: ASSUMED the project's default winch .* for the "
+                                                   r"winch 'SEGESTA-Winde'"):
         segesta = load_wirex(WIREX / "Segesta.wcrfx")
     default = cdpr.WinchParameters()
     assert segesta.n_cables == 8 and segesta.motion_pattern == "3R3T"

@@ -63,8 +63,8 @@ def _winch(models: ET.Element, winch_name: str, origin: str,
                              f"{len(found)}")
     if not found:
         present = ", ".join(repr(w.attrib.get("name", "")) for w in models.findall("winch")) or "none"
-        assumed.append(f"the winch {winch_name!r} the chains name is not in the file (it defines {present}): "
-                       f"the project's default winch (docs/robot-files.md)")
+        assumed.append(f"the project's default winch (docs/robot-files.md) for the winch {winch_name!r} the chains "
+                       f"name, which the file does not define (it defines {present})")
         return WinchParameters(), None
     w = found[0]
     where = f"{origin}: {describe(w)}"
@@ -140,14 +140,15 @@ def _platform(platform: ET.Element, pw: str, pattern: str, planar: bool, anchors
     why = _core.inertia_error(pattern, inertia)
     if why:
         box = _box_inertia(mass, anchors)
-        assumed.append(f"the inertia diag({', '.join(f'{v:g}' for v in np.diag(inertia))}) kg m^2 ({why}): a "
-                       f"uniform box spanning the anchor points, diag({', '.join(f'{v:.4g}' for v in np.diag(box))})")
+        assumed.append(f"the inertia of a uniform box spanning the anchor points, "
+                       f"diag({', '.join(f'{v:.4g}' for v in np.diag(box))}) kg m^2, in place of the file's "
+                       f"diag({', '.join(f'{v:g}' for v in np.diag(inertia))}) ({why})")
         inertia = box
     lo, hi = anchors.min(axis=0), anchors.max(axis=0)
     size = max(float(np.max(hi - lo)), 0.01)
     if np.any(com < lo - size) or np.any(com > hi + size):
-        assumed.append(f"the centre of gravity ({', '.join(f'{v:g}' for v in com)}) m, off the anchor points' box "
-                       f"by more than its size: at P")
+        assumed.append(f"the centre of gravity at P in place of the file's ({', '.join(f'{v:g}' for v in com)}) m, "
+                       f"off the anchor points' box by more than its size")
         com = np.zeros(3)
     return {"mass": mass, "com": com.tolist(), "inertia": inertia.tolist()}
 
