@@ -9,6 +9,7 @@ import subprocess
 import sys
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -89,7 +90,7 @@ def test_threads_and_a_local_dask_cluster_give_identical_datasets(rowc, tmp_path
     distributed = pytest.importorskip("distributed", reason="the studies extra (dask.distributed) is not installed")
     study = _grid_study(rowc)
     one = run_study(study, threads=1).dataset
-    two = run_study(study, tmp_path / "two.zarr", threads=2).dataset.drop_vars("chunk_done").compute()
+    two = run_study(study, tmp_path / "two.zarr", threads=2).dataset.compute()
     xr.testing.assert_identical(one, two)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
@@ -112,7 +113,7 @@ def test_an_interrupted_study_resumes_and_skips_finished_chunks(rowc, tmp_path):
         run_study(study, store, threads=1, progress=stop_after_three)
     resumed = run_study(study, store, threads=2)
     assert resumed.skipped == 3 and resumed.computed == resumed.chunks - 3 > 0
-    xr.testing.assert_identical(whole, resumed.dataset.drop_vars("chunk_done").compute())
+    xr.testing.assert_identical(whole, resumed.dataset.compute())
     again = run_study(study, store)
     assert again.computed == 0 and again.skipped == again.chunks
     with pytest.raises(StudyError, match="holds another study"):
@@ -232,3 +233,192 @@ def test_closed_loop_default_direction_on_a_planar_robot():
     assert ds.closed_loop_ok.item()
     assert ds.closed_loop_displacement_is.item() == pytest.approx(res.pose[-1, 0] - robot.home_pose[0], rel=1e-12,
                                                                   abs=1e-15)
+
+
+def _tiny_study(t_max=(50.0, 100.0)):
+    robot = cdpr.load_robot("planar5")
+    x, z = robot.home_pose[:2]
+    positions = [[x, z], [x + 0.05, z], [x, z - 0.05], [x - 0.05, z + 0.05]]
+    return Study(robot, positions, axes={"t_max": list(t_max)}, quantities=["closure"], chunk_cases=4)
+
+
+class _Snapshots:
+    """Copies of a folder taken before every file the study store writes (and every rename), and
+    beside each, the same with that file half written: the states a run killed at that moment
+    leaves on disk."""
+
+    def __init__(self, root, into):
+        self.root, self.into, self.states = root, into, []
+
+    def take(self, half_written=None):
+        import shutil
+
+        for partial in (False, True) if half_written is not None else (False,):
+            copy = self.into / f"{len(self.states):03d}"
+            shutil.copytree(self.root, copy, dirs_exist_ok=False, ignore_dangling_symlinks=True)
+            if partial:
+                target, data = half_written
+                where = copy / target.relative_to(self.root)
+                where.parent.mkdir(parents=True, exist_ok=True)
+                where.write_bytes(data[: len(data) // 2])
+            self.states.append(copy)
+
+
+def _spy_on_writes(monkeypatch, snapshots):
+    """Every write of a Zarr store and every rename under ``snapshots.root`` takes a snapshot first."""
+    import os
+
+    import zarr.storage
+
+    original_set, original_replace = zarr.storage.LocalStore._set, os.replace
+
+    async def spied_set(self, key, value, exclusive=False):
+        path = self.root / key
+        if snapshots.root in path.parents:
+            snapshots.take(half_written=(path, value.to_bytes()))
+        return await original_set(self, key, value, exclusive=exclusive)
+
+    def spied_replace(src, dst, *args, **kwargs):
+        if Path(dst).parent == snapshots.root:  # the store's own renames (zarr's atomic writes are spied above)
+            snapshots.take()
+        return original_replace(src, dst, *args, **kwargs)
+
+    monkeypatch.setattr(zarr.storage.LocalStore, "_set", spied_set)
+    monkeypatch.setattr(os, "replace", spied_replace)
+
+
+def test_a_study_killed_at_any_write_resumes_and_overwrite_always_recovers(tmp_path, monkeypatch):
+    # The run is stopped (on disk) before each of its writes and halfway through each; every such
+    # state must resume to the full result, and --overwrite must recover it too. The lock file the
+    # dead run left behind must not block either.
+    pytest.importorskip("zarr.storage", reason="needs zarr 3's LocalStore").LocalStore
+    study = _tiny_study()
+    expected = run_study(study, threads=1).dataset
+    out = tmp_path / "run"
+    out.mkdir()
+    snapshots = _Snapshots(out, tmp_path / "states")
+    (tmp_path / "states").mkdir()
+    with monkeypatch.context() as m:
+        _spy_on_writes(m, snapshots)
+        first = run_study(study, out / "study.zarr", threads=1)
+    assert first.chunks == 2 and len(snapshots.states) > 20
+    for state in snapshots.states:
+        for overwrite in (False, True):
+            work = tmp_path / "work"
+            import shutil
+
+            shutil.rmtree(work, ignore_errors=True)
+            shutil.copytree(state, work)
+            result = run_study(study, work / "study.zarr", threads=1, overwrite=overwrite)
+            xr.testing.assert_identical(expected, result.dataset.compute())
+            assert not [p.name for p in work.iterdir() if p.name != "study.zarr"], state  # no leftovers
+
+
+def test_overwriting_another_study_recovers_from_a_kill_at_any_point(tmp_path, monkeypatch):
+    import shutil
+
+    old, new = _tiny_study((50.0, 100.0)), _tiny_study((60.0, 120.0))
+    expected = run_study(new, threads=1).dataset
+    out = tmp_path / "run"
+    run_study(old, out / "study.zarr", threads=1)
+    (tmp_path / "states").mkdir()
+    snapshots = _Snapshots(out, tmp_path / "states")
+    original_rmtree = shutil.rmtree
+
+    def spied_rmtree(path, *args, **kwargs):
+        if Path(path).parent == out:
+            snapshots.take()
+        return original_rmtree(path, *args, **kwargs)
+
+    with monkeypatch.context() as m:
+        _spy_on_writes(m, snapshots)
+        m.setattr(shutil, "rmtree", spied_rmtree)
+        run_study(new, out / "study.zarr", threads=1, overwrite=True)
+    for state in snapshots.states:
+        work = tmp_path / "work"
+        original_rmtree(work, ignore_errors=True)
+        shutil.copytree(state, work)
+        try:  # without overwrite: the new study resumes, or the old one is named
+            run_study(new, work / "study.zarr", threads=1)
+        except StudyError as e:
+            assert "holds another study" in str(e) and "--overwrite" in str(e)
+        result = run_study(new, work / "study.zarr", threads=1, overwrite=True)
+        xr.testing.assert_identical(expected, result.dataset.compute())
+
+
+def test_one_run_at_a_time_holds_a_store_and_a_dead_holder_does_not_block(tmp_path):
+    import socket
+
+    store = tmp_path / "out" / "study.zarr"
+    holder = subprocess.Popen([sys.executable, "-c", "import sys, time\nfrom pathlib import Path\n"
+                               "from cdpr.studies.run import _store_lock\n"
+                               "with _store_lock(Path(sys.argv[1])):\n    print('held', flush=True)\n    time.sleep(120)\n",
+                               str(store)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert "held\n" in iter(holder.stdout.readline, "")  # (an editable install may print its rebuild first)
+        with pytest.raises(StudyError, match=rf"in use by another run \(pid {holder.pid} on "
+                                             rf"{socket.gethostname()}, started 20\d\d-"):
+            run_study(_tiny_study(), store, threads=1)
+        with pytest.raises(StudyError, match="in use by another run"):  # overwrite does not break a live lock
+            run_study(_tiny_study(), store, threads=1, overwrite=True)
+        config = tmp_path / "s.yaml"
+        config.write_text("robot: planar5\npositions: {frame: {points: 3}}\n")
+        proc = subprocess.run([sys.executable, "-m", "cdpr", "study", str(config), "--out", str(store.parent)],
+                              capture_output=True, text=True)
+        assert proc.returncode == 2 and f"in use by another run (pid {holder.pid} on" in proc.stderr
+    finally:
+        holder.kill()  # SIGKILL: no clean-up; the lock file stays, its lock goes with the process
+        holder.wait()
+    assert store.with_name(".study.zarr.lock").exists()
+    result = run_study(_tiny_study(), store, threads=1)
+    assert result.computed == result.chunks and not store.with_name(".study.zarr.lock").exists()
+
+
+def test_attributes_do_not_depend_on_threads_chunks_or_resumes(tmp_path):
+    # The dataset says what was computed, not how: the same study on 1 and 2 threads, chunked two
+    # ways, in memory, in a store and resumed there, is the same dataset, attributes included.
+    import dataclasses
+
+    study = _tiny_study()
+    in_memory = run_study(study, threads=1).dataset
+    rechunked = dataclasses.replace(study, chunk_cases=3)
+    stored = run_study(rechunked, tmp_path / "a.zarr", threads=2).dataset.compute()
+
+    def stop_after_one(done: int, total: int) -> None:
+        if done == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_study(study, tmp_path / "b.zarr", threads=1, progress=stop_after_one)
+    resumed = run_study(study, tmp_path / "b.zarr", threads=2)
+    assert resumed.skipped == 1
+    for other in (stored, resumed.dataset.compute()):
+        xr.testing.assert_identical(in_memory, other)
+        assert list(other.data_vars) == list(in_memory.data_vars) and list(other.coords) == list(in_memory.coords)
+
+
+def test_table_formats_and_paths_are_checked_before_the_study_runs(tmp_path, capsys):
+    from cdpr.cli import main
+
+    config = tmp_path / "s.yaml"
+    config.write_text("robot: rowc\npositions: {points: [[1.5, 0.35, 0.59], [1.2, 0.35, 0.7]]}\n"
+                      "axes: {t_max: [150, 200]}\nquantities: [closure]\n")
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    for table, message in ((tmp_path / "w.xlsx", "--table " + str(tmp_path / "w.xlsx") + ": cannot write .xlsx "
+                            "(the formats: .csv, .parquet)"),
+                           (tmp_path / "noext", "cannot write a file without an extension"),
+                           (tmp_path / "missing" / "w.csv", "folder " + str(tmp_path / "missing") + " does not exist"),
+                           (blocker / "w.csv", "is a file, not a folder")):
+        out = tmp_path / f"out-{table.name}"
+        assert main(["study", str(config), "--table", str(table), "--quiet", "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert message in err and err.count("\n") == 1, err
+        assert not (out / "study.zarr").exists() and not table.exists()  # nothing ran
+    with pytest.raises(StudyError, match="cannot write .xlsx"):
+        run_study(load_study(config)).to_table(tmp_path / "w.xlsx")
+    # the columns in the study's order: its axes, the positions (the pattern's x, y, z), the variables
+    table = tmp_path / "t.csv"
+    assert main(["study", str(config), "--table", str(table), "--quiet", "--out", str(tmp_path / "ok")]) == 0
+    header = table.read_text().splitlines()[0].split(",")
+    assert header == ["t_max", "point", "x", "y", "z", "feasible", "margin", "status_code", "limiting_wrench", "closure"]

@@ -52,7 +52,7 @@ from cdpr.model.robot_file import RobotFileError
 from cdpr.tension.feasible import feasible_set
 from cdpr.tension.solve import METHODS, SOTDA_MODES, TensionDistribution, method_options
 from cdpr.model.winch import WinchParameters
-from cdpr._cli_base import CliError, _floats, _output_folder, _wrench
+from cdpr._cli_base import CliError, CliParser, _floats, _output_folder, _warn_angles, _wrench, _writable_file
 
 
 def _assignments(text: str) -> list[tuple[str, str]]:
@@ -78,6 +78,10 @@ def _option_value(value: str) -> Any:
     if value.lower() in ("true", "false"):
         return value.lower() == "true"
     try:
+        return int(value)  # an integer option's value stays an integer (and its messages print it so)
+    except ValueError:
+        pass
+    try:
         numbers = _floats(value)
     except argparse.ArgumentTypeError:
         return value
@@ -99,6 +103,7 @@ def _checked_pose(robot: Robot, values: Sequence[float], flag: str) -> np.ndarra
     bad = np.flatnonzero(~np.isfinite(q))
     if bad.size:
         raise CliError(f"{flag}: {names[bad[0]]} is not a finite number ({q[bad[0]]})")
+    _warn_angles(robot.motion_pattern, q, flag)
     try:
         robot.cable_lengths(q)
     except ValueError as e:  # overflowing lengths are a bad pose; a zero-length cable is a singular one
@@ -279,22 +284,6 @@ def cmd_solve(args: argparse.Namespace) -> int:
     if sol.margin is not None:
         print(f"margin to the nearest limit: {sol.margin:.4f} N")
     return code
-
-
-def _writable_file(path: str, flag: str) -> Path:
-    """A path a figure or log can be written to: its folder exists (or is made) and takes a file.
-    Checked before the work starts, so that a long run does not fail at its end."""
-    p = Path(path)
-    parent = p.parent if str(p.parent) else Path(".")
-    if p.exists() and p.is_dir():
-        raise CliError(f"{flag} {path}: is a folder, not a file")
-    if not parent.exists():
-        raise CliError(f"{flag} {path}: folder {parent} does not exist")
-    if not parent.is_dir():
-        raise CliError(f"{flag} {path}: {parent} is a file, not a folder")
-    if not os.access(parent, os.W_OK):
-        raise CliError(f"{flag} {path}: folder {parent} is not writable")
-    return p
 
 
 def cmd_polygon(args: argparse.Namespace) -> int:
@@ -579,15 +568,20 @@ def _version() -> str:
     return f"cdpr {__version__}"
 
 
+# Units, as every help line that takes a pose states them.
+_POSE_UNITS = "m for positions, rad for angles"
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="cdpr", description="Cable-driven parallel robots: geometry, stiffness "
-                                     "and stiffness-oriented tension distribution.")
+    parser = CliParser(prog="cdpr", description="Cable-driven parallel robots: geometry, stiffness "
+                       "and stiffness-oriented tension distribution.")
     parser.add_argument("--version", action="version", version=_version())
     sub = parser.add_subparsers(dest="command", required=True)
     robot_help = "a shipped model name (see 'cdpr models') or a robot YAML file"
+    pose_help = f"pose in the pattern's coordinates ({_POSE_UNITS}; default: the home pose)"
     p = sub.add_parser("show", help="cable lengths, wrench matrix, stiffness and winches of a robot at a pose")
     p.add_argument("robot", help=robot_help)
-    p.add_argument("--pose", type=_floats, help="pose in the pattern's coordinates (default: the home pose)")
+    p.add_argument("--pose", type=_floats, help=pose_help)
     g = p.add_mutually_exclusive_group()
     g.add_argument("--tension", type=float, default=100.0, help="one tension for every cable (N, default 100)")
     g.add_argument("--tensions", type=_floats, help="one tension per cable (N)")
@@ -595,38 +589,40 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_show)
 
     def wrench_options(p: argparse.ArgumentParser, group: Any) -> None:
-        group.add_argument("--wrench", type=_floats, help="external wrench w_e: the pattern's n coordinates, or "
-                           "6 values [fx, fy, fz, mx, my, mz] (default: zero; gravity is added)")
+        group.add_argument("--wrench", type=_floats, help="external wrench w_e (N, N m): the pattern's n coordinates, "
+                           "or 6 values [fx, fy, fz, mx, my, mz] (default: zero; gravity is added)")
         group.add_argument("--force", type=_floats, help="external force [fx, fy, fz] at P, in F_b (N)")
 
     def method_arguments(p: argparse.ArgumentParser) -> None:
-        p.add_argument("--method", default="sotda", choices=METHODS)
-        p.add_argument("--nu", type=float, help="SOTDA blend coefficient in [0, 1] (default 0)")
+        p.add_argument("--method", default="sotda", choices=METHODS, help="the tension distribution method "
+                       "(default sotda)")
+        p.add_argument("--nu", type=float, help="SOTDA blend coefficient in [0, 1], no unit (default 0)")
         p.add_argument("--mode", choices=SOTDA_MODES, help="SOTDA candidates (default vertices)")
-        p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b (default: the external force's "
-                       "direction, else the pattern's lateral axis)")
+        p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b, no unit: only its direction "
+                       "counts (default: the external force's direction, else the pattern's lateral axis)")
         p.add_argument("--option", action="append", type=_option, metavar="KEY=VALUE",
-                       help="any other option of the method (e.g. max_iterations=500, p=4); repeatable")
+                       help="any other option of the method, in SI units (e.g. max_iterations=500, p=4); repeatable")
 
     for name, help_text in (("solve", "cable tensions by a tension distribution method"),
                             ("polygon", "the feasible set at a pose (and a plot of the polygon)")):
         p = sub.add_parser(name, help=help_text)
         p.add_argument("robot", help=robot_help)
-        p.add_argument("--pose", type=_floats, help="pose in the pattern's coordinates (default: home pose)")
+        p.add_argument("--pose", type=_floats, help=pose_help)
         wrench_options(p, p.add_mutually_exclusive_group())
         p.add_argument("--json", action="store_true", help="print JSON instead of a table")
         if name == "solve":
             method_arguments(p)
             p.set_defaults(func=cmd_solve)
         else:
-            p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b for the map (default: the "
-                           "external force's direction, else the pattern's lateral axis)")
-            p.add_argument("--plot", help="save a figure (.png or .svg) with the d^T dp colour map")
-            p.add_argument("--nu", type=_floats, help="IS points to mark (default 0, 0.1, ..., 0.9)")
+            p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b for the map, no unit (default: "
+                           "the external force's direction, else the pattern's lateral axis)")
+            p.add_argument("--plot", help="save a figure (.png, .svg or .pdf) with the d^T dp colour map")
+            p.add_argument("--nu", type=_floats, help="IS points to mark, each in [0, 1], no unit (default 0, 0.1, "
+                           "..., 0.9)")
             p.set_defaults(func=cmd_polygon)
     p = sub.add_parser("view", help="a 3-D figure of the robot at a pose, cables coloured by tension")
     p.add_argument("robot", help=robot_help)
-    p.add_argument("--pose", type=_floats, help="pose in the pattern's coordinates (default: home pose)")
+    p.add_argument("--pose", type=_floats, help=pose_help)
     wrench_options(p, p.add_mutually_exclusive_group())
     method_arguments(p)
     p.add_argument("--no-tensions", action="store_true", help="draw the cables grey, without solving")
@@ -640,27 +636,30 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("explore", help="a local web page to explore a robot's tension distribution live")
     p.add_argument("robot", nargs="?", default="rowc", help=robot_help + " (default rowc)")
     p.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1: this machine only)")
-    p.add_argument("--port", type=int, default=8050, help="port (default 8050)")
+    p.add_argument("--port", type=int, default=8050, help="port, 0 to 65535 (default 8050; 0: any free port)")
     p.add_argument("--open", action="store_true", help="open the page in a browser")
     p.set_defaults(func=cmd_explore)
     p = sub.add_parser("simulate", help="closed-loop simulation (PD + feedforward + TDA + winches)")
     p.add_argument("robot", help=robot_help)
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--path", nargs=2, type=_floats, metavar=("START", "END"), help="a straight line between two poses")
-    g.add_argument("--hold", type=_floats, help="hold a pose (default: the home pose)")
-    p.add_argument("--duration", type=float, default=2.0, help="seconds (default 2)")
-    p.add_argument("--law", default="quintic", choices=("quintic", "trapezoidal"))
+    g.add_argument("--path", nargs=2, type=_floats, metavar=("START", "END"), help="a straight line between two "
+                   f"poses ({_POSE_UNITS})")
+    g.add_argument("--hold", type=_floats, help=f"hold a pose ({_POSE_UNITS}; default: the home pose)")
+    p.add_argument("--duration", type=float, default=2.0, help="s (default 2)")
+    p.add_argument("--law", default="quintic", choices=("quintic", "trapezoidal"), help="the path's time law "
+                   "(default quintic)")
     g = p.add_mutually_exclusive_group()
     wrench_options(p, g)
-    g.add_argument("--water-jet", type=float, help="a water jet of this many newtons along --jet-axis")
-    p.add_argument("--jet-axis", type=_floats, help="the water jet's axis in F_p (default: the pattern's lateral axis, "
-                   "y for 3R3T and 3T, x for 1R2T and 2T)")
+    g.add_argument("--water-jet", type=float, help="a water jet of this many newtons (N) along --jet-axis")
+    p.add_argument("--jet-axis", type=_floats, help="the water jet's axis in F_p, no unit: only its direction counts "
+                   "(default: the pattern's lateral axis, y for 3R3T and 3T, x for 1R2T and 2T)")
     method_arguments(p)
-    p.add_argument("--feedback", default="encoders", choices=("encoders", "true_pose"))
+    p.add_argument("--feedback", default="encoders", choices=("encoders", "true_pose"), help="what the controller "
+                   "measures (default encoders)")
     p.add_argument("--plant", default="builtin", choices=("builtin", "mujoco"),
                    help="the C++ plant, or MuJoCo (3R3T robots, needs the mujoco package)")
     p.add_argument("--winch", type=_assignments, metavar="KEY=VALUE,...",
-                   help="change the robot's winch (e.g. torque_limit=10,drum_radius=0.05)")
+                   help="change the robot's winch, in SI units (e.g. torque_limit=10 in N m, drum_radius=0.05 in m)")
     p.add_argument("--run-anyway", action="store_true",
                    help="run a path the robot cannot follow (a warning and exit status 1 instead of an error)")
     p.add_argument("--out", required=True, help="output folder")
@@ -679,7 +678,13 @@ def build_parser() -> argparse.ArgumentParser:
                    "from its extension)")
     p.add_argument("--to", dest="to_format", choices=("yaml", "mjcf"), help="OUT's format (default: from its extension)")
     p.add_argument("--cables", help="CASPR's cables XML")
-    p.add_argument("--pose", type=_floats, help="MJCF: the platform's pose (default: the home pose)")
+    p.add_argument("--force", action="store_true", help="replace OUT if it exists")
+    p.add_argument("--pose", type=_floats, help=f"MJCF: the platform's pose ({_POSE_UNITS}; default: the home pose)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--tensions", type=_floats, help="MJCF: the cables' tensions at the pose, one per cable (N; "
+                   "default: by --method)")
+    g.add_argument("--method", choices=METHODS, help="MJCF: the tension distribution method that gives the "
+                   "tensions holding the platform at the pose under gravity (default barycenter)")
     p.add_argument("--winches", action="store_true", help="MJCF: winch carriages driven by motors (default: the "
                    "cables run from the exit points, winches locked)")
     p.set_defaults(func=cmd_convert)

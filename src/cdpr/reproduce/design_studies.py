@@ -24,7 +24,7 @@ def _run(name: str, out: Path, quick: bool, **changes: object):
     if changes:
         study = dataclasses.replace(study, **changes)
     store = out / f"{name}.zarr"
-    return study, run_study(study, store, overwrite=True).dataset.drop_vars("chunk_done").compute()
+    return study, run_study(study, store, overwrite=True).dataset.compute()
 
 
 def study_workspace(out: Path, quick: bool) -> dict:

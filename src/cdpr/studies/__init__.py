@@ -1,6 +1,6 @@
 """Studies: products of axes (positions, robot and controller parameters, wrenches) with the
 quantities to compute over them, evaluated on every core or a Dask cluster and written to Zarr
-(docs/studies.md).
+(docs/workspace-and-studies.md).
 
 >>> import cdpr
 >>> from cdpr.studies import Study, run_study
@@ -13,7 +13,7 @@ quantities to compute over them, evaluated on every core or a Dask cluster and w
 
 from cdpr.studies.config import ClosedLoop, STUDY_QUANTITIES, Study, StudyError, load_study, shipped_studies
 from cdpr.studies.parameters import PARAMETERS, Parameter
-from cdpr.studies.run import StudyResult, chunk_shape, run_study
+from cdpr.studies.run import TABLE_FORMATS, StudyResult, check_table_path, chunk_shape, run_study
 
 __all__ = ["ClosedLoop", "PARAMETERS", "Parameter", "STUDY_QUANTITIES", "Study", "StudyError", "StudyResult",
-           "chunk_shape", "load_study", "run_study", "shipped_studies"]
+           "TABLE_FORMATS", "check_table_path", "chunk_shape", "load_study", "run_study", "shipped_studies"]
