@@ -1,10 +1,13 @@
 import json
 import os
+import re
+import signal
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+from pathlib import Path
 
 from cdpr.cli import main
 
@@ -257,3 +260,268 @@ def test_simulate_says_what_happened_and_exits_1(capsys, tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["problems"] and any(e["kind"] == "motor_saturated" for e in summary["event_log"])
     assert "motor at its torque limit" in captured.out  # the summary printed
+
+
+def _subcommands():
+    from cdpr.cli import build_parser
+
+    parser = build_parser()
+    return parser, parser._subparsers._group_actions[0].choices
+
+
+def test_every_vector_option_takes_values_with_a_minus_sign():
+    # argparse alone takes "-1.5,0,-2e-3" for a flag ("expected one argument")
+    from cdpr._cli_base import _floats
+
+    parser, subs = _subcommands()
+    checked = 0
+    for name, sub in subs.items():
+        base = [name] + ["x" for a in sub._actions if not a.option_strings]
+        base += [word for a in sub._actions if a.required and a.option_strings for word in (a.option_strings[0], "o")]
+        for action in sub._actions:
+            if action.type is _floats:
+                n = action.nargs if isinstance(action.nargs, int) else 1
+                args = parser.parse_args(base + [action.option_strings[0], *["-1.5,0,-2e-3"] * n])
+                value = getattr(args, action.dest)
+                assert (value if n > 1 else [value]) == [[-1.5, 0.0, -0.002]] * n, (name, action.dest)
+                checked += 1
+    assert checked >= 15
+
+
+def test_negative_values_reach_the_solver(capsys, rowc):
+    import cdpr
+
+    assert main(["solve", "rowc", "--force", "-30,0,0", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["wrench"] == [-30.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    np.testing.assert_array_equal(out["tensions"], cdpr.solve(rowc, rowc.home_pose, [-30, 0, 0, 0, 0, 0]).tensions)
+    assert main(["solve", "rowc", "--wrench", "-5,0,0,0,0,0", "--method", "qp", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["wrench"][0] == -5.0
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["solve"], "the following arguments are required: robot"),
+    (["solve", "rowc", "--colour", "red"], "unrecognized arguments: --colour red"),
+    (["solve", "rowc", "--force"], "argument --force: expected one argument"),
+    (["solve", "rowc", "--method", "fast"], "argument --method: invalid choice: 'fast'"),
+    (["workspace", "rowc", "--grid", "1.5,3,3", "--out", "w"], "argument --grid: expected whole numbers >= 1"),
+    (["workspace", "rowc", "--grid", "-1,3,3", "--out", "w"], "got '-1,3,3'"),
+    (["study", "x.yaml", "--threads", "0", "--out", "w"], "argument --threads: expected a whole number >= 1, got '0'"),
+    ([], "the following arguments are required: command"),
+])
+def test_usage_errors_are_one_line(capsys, argv, fragment):
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and err.startswith("cdpr: error: ") and err.count("\n") == 1 and fragment in err, err
+
+
+def test_messages_print_numbers_plainly(capsys):
+    err = _err(capsys, ["solve", "rowc", "--method", "gradient", "--option", "max_iterations=-1"])
+    assert "got -1" in err and "-1.0" not in err
+    err = _err(capsys, ["workspace", "rowc", "--inset", "5", "--out", "unused"])
+    assert "np." not in err and "(5.0, 5.14, 5.0)" in err
+    err = _err(capsys, ["simulate", "rowc", "--duration", "-1", "--out", "unused"])
+    assert err == "cdpr: error: --duration: expected a finite number of seconds > 0, got -1"
+
+
+def test_no_progress_bar_on_a_stderr_that_is_not_a_terminal(capsys, tmp_path):
+    assert main(["simulate", "rowc", "--duration", "2", "--out", str(tmp_path / "run")]) == 0
+    assert main(["workspace", "planar5", "--grid", "5,5", "--out", str(tmp_path / "ws")]) == 0
+    err = capsys.readouterr().err
+    assert "[#" not in err and "\r" not in err, err
+
+
+def test_sizes_beyond_memory_are_refused_before_the_work(capsys, tmp_path):
+    err = _err(capsys, ["simulate", "rowc", "--duration", "1e9", "--out", str(tmp_path / "run")])
+    assert err.startswith("cdpr: error: --duration: a 1e+09 s run (1e+12 control ticks) needs about ") and \
+        "of memory" in err
+    err = _err(capsys, ["workspace", "rowc", "--grid", "100000,100000,100000", "--out", str(tmp_path / "ws")])
+    assert err.startswith("cdpr: error: --grid: a grid of 1e+15 positions needs about ")
+    config = tmp_path / "big.yaml"
+    config.write_text("robot: rowc\npositions: {frame: {points: [100000, 100000, 100000]}}\n")
+    err = _err(capsys, ["study", str(config), "--out", str(tmp_path / "st")])
+    assert "a study of 1e+15 cases needs about" in err
+    assert not (tmp_path / "run").exists() and not (tmp_path / "ws").exists() and not (tmp_path / "st").exists()
+    # a run that fits is not refused: an hour of simulated time is 3.6e6 ticks of a few hundred bytes
+    from cdpr._cli_base import check_memory
+
+    check_memory(3.6e6 * 400, "--duration", "an hour")
+
+
+def _interrupted(argv, ready, tmp_path):
+    """``cdpr argv`` in a process of its own, sent SIGINT once ``ready()`` says so."""
+    proc = subprocess.Popen([sys.executable, "-m", "cdpr", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, cwd=tmp_path)
+    import time
+
+    deadline = time.monotonic() + 120
+    while proc.poll() is None and not ready() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "it finished before it could be interrupted"
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    return proc.returncode, out, err
+
+
+def test_ctrl_c_prints_one_line_says_what_was_kept_and_exits_130(tmp_path):
+    import xarray as xr
+
+    config = tmp_path / "s.yaml"
+    config.write_text("robot: rowc\npositions: {frame: {points: [24, 4, 16], inset: 0.05}}\n"
+                      "axes: {t_max: [150, 200, 250, 300]}\nwrenches: [0, 12.5, 0, 0, 0, 0]\n"
+                      "quantities: [rule_gap]\nchunk_cases: 64\n")
+    store = tmp_path / "out" / "study.zarr"
+
+    def chunks_done():
+        try:
+            return int(xr.open_zarr(store, consolidated=False).chunk_done.values.sum()) >= 2
+        except Exception:  # noqa: BLE001 - not there yet
+            return False
+
+    code, out, err = _interrupted(["study", str(config), "--out", "out", "--threads", "1"], chunks_done, tmp_path)
+    lines = [line for line in err.splitlines() if line.strip() and not line.startswith(("Running cmake", "ninja",
+                                                                                        "-- "))]
+    assert code == 130 and "Traceback" not in err, err
+    assert lines == [f"cdpr: interrupted: the chunks finished so far are kept in out/study.zarr; the same command "
+                     "resumes from them"], err
+    resumed = subprocess.run([sys.executable, "-m", "cdpr", "study", str(config), "--out", "out", "--json"],
+                             capture_output=True, text=True, cwd=tmp_path, check=True)
+    assert json.loads(resumed.stdout[resumed.stdout.index("{"):])["skipped"] >= 2
+
+    # the run is long; SIGINT once it has printed that it started
+    proc = subprocess.Popen([sys.executable, "-m", "cdpr", "simulate", "rowc", "--duration", "300", "--out", "run"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    for line in proc.stdout:
+        if line.startswith("simulating"):
+            break
+    import time
+
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and "Traceback" not in err, err
+    assert err.strip().splitlines()[-1] == "cdpr: interrupted: nothing was written to run (a run writes its files " \
+                                           "when it ends)"
+
+
+def test_ctrl_c_during_reproduce(capsys, tmp_path, monkeypatch):
+    import cdpr.reproduce
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cdpr.reproduce, "run", interrupted)
+    assert main(["reproduce", "--quick", "--out", str(tmp_path / "r")]) == 130
+    assert capsys.readouterr().err.strip() == f"cdpr: interrupted: the figures and tables written so far are kept " \
+                                              f"in {tmp_path / 'r'}"
+
+
+def test_explore_binds_before_it_prints_its_url(tmp_path):
+    pytest.importorskip("uvicorn", reason="the explore extra is not installed")
+    import socket
+    import urllib.request
+
+    proc = subprocess.Popen([sys.executable, "-m", "cdpr", "explore", "planar5", "--port", "0"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        line = next(line for line in proc.stdout if line.startswith("cdpr explore:"))
+        port = int(line.split("http://127.0.0.1:")[1].split("/")[0])
+        assert port > 0  # the port the system gave, not 0
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}/api/robot", timeout=30) as response:
+            assert json.loads(response.read())["name"] == "planar5"
+    finally:
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0 and "Traceback" not in err, err
+    with socket.create_server(("127.0.0.1", 0)) as busy:
+        port = busy.getsockname()[1]
+        run = subprocess.run([sys.executable, "-m", "cdpr", "explore", "--port", str(port)], capture_output=True,
+                             text=True, timeout=60)
+    assert run.returncode == 2 and "http://" not in run.stdout, run.stdout
+    assert run.stderr.strip().splitlines()[-1] == (f"cdpr: error: --host 127.0.0.1 --port {port}: cannot serve there "
+                                                   "(Address already in use)")
+
+
+def test_option_ranges_are_checked_by_the_method_tables(capsys, rowc):
+    import cdpr
+
+    with pytest.raises(ValueError) as python:
+        cdpr.solve(rowc, rowc.home_pose, np.zeros(6), "sotda", nu=5.0)
+    err = _err(capsys, ["workspace", "rowc", "--grid", "3,3,3", "--nu", "5", "--quantity", "directional_displacement_is",
+                        "--force", "0,10,0", "--out", "unused"])
+    assert err == f"cdpr: error: --nu: {python.value}"
+    assert _err(capsys, ["polygon", "rowc", "--nu", "0.5,2"]) == f"cdpr: error: --nu 2: {python.value}".replace("5", "2")
+    assert main(["polygon", "rowc", "--nu", "0,1", "--json"]) == 0  # the ends of the range are in it
+    capsys.readouterr()
+
+
+def test_view_names_the_file_it_writes_and_says_singular_as_solve_does(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    err = _err(capsys, ["view", "rowc", "--out", "noext"])
+    assert err == "cdpr: error: --out noext: give a file name ending in .png, .svg, .pdf (the figure's format)"
+    assert not list(tmp_path.iterdir())
+    assert main(["view", "rowc", "--out", "r.svg"]) == 0
+    assert "wrote r.svg" in capsys.readouterr().out and (tmp_path / "r.svg").stat().st_size > 1000
+    rowc = __import__("cdpr").load_robot("rowc")
+    pose = ",".join(f"{v:.17g}" for v in np.r_[rowc.exit_points[0] - rowc.anchor_points[0], 0, 0, 0])
+    err_solve = _err(capsys, ["solve", "rowc", "--pose", pose], 1)
+    for extra in ([], ["--no-tensions"]):
+        err_view = _err(capsys, ["view", "rowc", "--pose", pose, "--out", "s.png", *extra], 1)
+        assert err_view.count("\n") == 0 and err_view.endswith("(no figure written)")
+        assert "singular" in err_view or "zero length" in err_view
+    assert err_view.startswith(err_solve.split(": singular")[0])
+    assert _err(capsys, ["view", "rowc", "--pose", pose, "--out", "s.png"], 1) == err_solve + " (no figure written)"
+    assert not (tmp_path / "s.png").exists()
+
+
+def test_angles_above_two_pi_are_warned_about_and_every_help_line_gives_units(capsys):
+    assert main(["solve", "rowc", "--pose", "1.5,0.35,0.59,0,0,90", "--json"]) == 1
+    err = capsys.readouterr().err
+    assert "cdpr: warning: --pose: psi = 90 rad is more than 2 pi (angles are in radians; 90 degrees would be " \
+           "1.5708)" in err
+    assert main(["solve", "rowc", "--pose", "1.5,0.35,0.59,0,0,0.05", "--json"]) == 0
+    assert "warning" not in capsys.readouterr().err
+    assert main(["show", "planar5", "--pose", "0.5,0.5,-7", "--json"]) == 0
+    assert "--pose: theta = -7 rad" in capsys.readouterr().err
+    # every option that takes numbers says their unit (or that they have none)
+    from cdpr._cli_base import _floats
+
+    parser, subs = _subcommands()
+    unit = re.compile(r"\b(N|N m|m|rad|s)\b|no unit|SI units")
+    for name, sub in subs.items():
+        for action in sub._actions:
+            if action.type in (float, _floats) and action.dest not in ("port",):
+                assert unit.search(action.help or ""), (name, action.dest, action.help)
+
+
+def test_convert_keeps_the_input_asks_before_replacing_and_takes_tensions(capsys, tmp_path, rowc):
+    import cdpr
+    from cdpr.mujoco import to_mjcf
+
+    mine = tmp_path / "mine.yaml"
+    mine.write_text("# my comments\n" + (Path(cdpr.__file__).parent / "model" / "models" / "rowc.yaml").read_text())
+    before = mine.read_text()
+    assert _err(capsys, ["convert", str(mine), str(mine)]) == f"cdpr: error: OUT {mine}: is IN itself; write the " \
+                                                              "conversion to another file"
+    assert mine.read_text() == before
+    out = tmp_path / "out.yaml"
+    out.write_text("keep me")
+    assert _err(capsys, ["convert", str(mine), str(out)]) == f"cdpr: error: OUT {out}: exists (--force replaces it)"
+    assert out.read_text() == "keep me"
+    assert main(["convert", str(mine), str(out), "--force"]) == 0
+    assert cdpr.load_robot(out).n_cables == 8
+    for flags in (["--pose", "1.5,0.35,0.59,0,0,0"], ["--winches"], ["--tensions", "1"], ["--method", "qp"]):
+        err = _err(capsys, ["convert", "rowc", str(tmp_path / "r.yaml"), *flags])
+        assert err == f"cdpr: error: {flags[0]}: only for a MuJoCo model (OUT ending in .xml, or --to mjcf)"
+    pose = np.array([1.4, 0.35, 0.6, 0, 0, 0.05])
+    tensions = cdpr.solve(rowc, pose, np.zeros(6), "qp").tensions
+    pose_text = ",".join(f"{v:.17g}" for v in pose)
+    assert main(["convert", "rowc", str(tmp_path / "qp.xml"), "--pose", pose_text, "--method", "qp"]) == 0
+    assert (tmp_path / "qp.xml").read_text() == to_mjcf(rowc, pose, tensions) + "\n"
+    given = ",".join(f"{v:.17g}" for v in tensions + 5.0)
+    assert main(["convert", "rowc", str(tmp_path / "t.xml"), "--pose", pose_text, "--tensions", given]) == 0
+    assert (tmp_path / "t.xml").read_text() == to_mjcf(rowc, pose, tensions + 5.0) + "\n"
+    assert "expected 8 values (one per cable), got 2" in _err(capsys, ["convert", "rowc", str(tmp_path / "u.xml"),
+                                                                      "--tensions", "1,2"])
+    capsys.readouterr()

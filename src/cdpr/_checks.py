@@ -10,7 +10,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-_SHOWN = reprlib.Repr()
+class _Plain(reprlib.Repr):
+    """reprlib's shortened repr, with numpy's scalars as the plain numbers they are (2.0, not
+    np.float64(2.0)), at any depth."""
+
+    def repr1(self, x: Any, level: int) -> str:
+        return super().repr1(x.item() if isinstance(x, np.generic) else x, level)
+
+
+_SHOWN = _Plain()
 _SHOWN.maxlevel, _SHOWN.maxlist, _SHOWN.maxtuple, _SHOWN.maxdict = 3, 8, 8, 6
 _SHOWN.maxstring = _SHOWN.maxother = _SHOWN.maxlong = 60
 

@@ -170,10 +170,10 @@ def check_memory(needed: float, flag: str, what: str) -> None:
     --------
     >>> check_memory(1e3, "--grid", "a grid of 100 points")
     >>> try:
-    ...     check_memory(1e30, "--grid", "a grid of 1e+28 points")
+    ...     check_memory(2.0**60, "--grid", "a grid of 1.4e+17 points")
     ... except CliError as e:
     ...     print(str(e).split(",")[0])
-    --grid: a grid of 1e+28 points needs about 8.27e+05 PiB of memory
+    --grid: a grid of 1.4e+17 points needs about 1.02e+03 PiB of memory
     """
     memory = _memory()
     if needed > memory / 2:

@@ -52,7 +52,8 @@ from cdpr.model.robot_file import RobotFileError
 from cdpr.tension.feasible import feasible_set
 from cdpr.tension.solve import METHODS, SOTDA_MODES, TensionDistribution, method_options
 from cdpr.model.winch import WinchParameters
-from cdpr._cli_base import CliError, CliParser, _floats, _output_folder, _warn_angles, _wrench, _writable_file
+from cdpr._cli_base import (CliError, CliParser, _floats, _output_folder, _warn_angles, _wrench, _writable_file,
+                            check_memory)
 
 
 def _assignments(text: str) -> list[tuple[str, str]]:
@@ -178,13 +179,11 @@ def cmd_show(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     pose = _pose(robot, args)
     if args.tensions is not None:
-        t = np.asarray(args.tensions, dtype=float)
-        if t.shape != (robot.n_cables,):
-            raise CliError(f"--tensions: expected {robot.n_cables} values (one per cable), got {t.size}")
+        t = _cable_values(robot, args.tensions, "--tensions")
+    elif not np.isfinite(args.tension):
+        raise CliError(f"--tension: not a finite number ({args.tension})")
     else:
         t = np.full(robot.n_cables, args.tension)
-    if not np.all(np.isfinite(t)):
-        raise CliError("--tension(s): not a finite number")
     lengths = robot.cable_lengths(pose)
     W = robot.wrench_matrix(pose)
     K_p, K_a, K_g = robot.stiffness(pose, t, parts=True)
@@ -286,10 +285,30 @@ def cmd_solve(args: argparse.Namespace) -> int:
     return code
 
 
+# The figure formats the commands write (matplotlib's, by the file's suffix).
+_FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def _figure_file(path: str, flag: str) -> Path:
+    """A figure's file: writable, and named for a format it is written in (matplotlib would add
+    .png to a name without one, and write a file the command did not name)."""
+    p = _writable_file(path, flag)
+    if p.suffix.lower() not in _FIGURE_SUFFIXES:
+        raise CliError(f"{flag} {path}: give a file name ending in {', '.join(_FIGURE_SUFFIXES)} (the figure's format)")
+    return p
+
+
 def cmd_polygon(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     pose, wrench = _pose(robot, args), _wrench(robot, args)
-    plot = _writable_file(args.plot, "--plot") if args.plot else None
+    plot = _figure_file(args.plot, "--plot") if args.plot else None
+    nu = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9] if args.nu is None else args.nu
+    tda = TensionDistribution(robot)
+    for value in nu:  # each IS point's nu, checked by SOTDA's option table as a solve checks it
+        try:
+            tda.checked_settings("sotda", {"nu": value})
+        except ValueError as e:
+            raise CliError(f"--nu {value:g}: {e}") from None
     if plot is not None and robot.redundancy != 2:
         raise CliError(f"--plot: the figure is of a feasible polygon (redundancy 2); robot {robot.name} has "
                        f"{robot.n_cables} cables for {robot.dof} degrees of freedom (redundancy {robot.redundancy})")
@@ -327,7 +346,6 @@ def cmd_polygon(args: argparse.Namespace) -> int:
     if plot is not None and not fs.is_empty:
         from cdpr.plots import plot_polygon
 
-        nu = [float(v) for v in args.nu] if args.nu else [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
         fig = plot_polygon(robot, pose, wrench, nu=nu, direction=args.direction)
         fig.savefig(plot, dpi=150)
         _close(fig)
@@ -349,15 +367,31 @@ def _winch(robot: Robot, pairs: list[tuple[str, str]] | None) -> Robot:
     return robot.replace(winch=WinchParameters(**fields))
 
 
+def _check_log_size(robot: Robot, duration: float) -> None:
+    """--duration: a usage error when the run's log (every control tick: time, poses, tensions,
+    torques, ...) would not fit in memory."""
+    import inspect
+
+    from cdpr.sim.simulate import simulate
+
+    rate = inspect.signature(simulate).parameters["control_rate"].default  # ticks per second
+    ticks = duration * rate
+    # per tick: time, 3 poses of n, 4 cable vectors of m (tensions, commands, l0, torques), the
+    # slack flags and the status; the trajectory's pose, twist and acceleration beside it
+    per_tick = 8 * (1 + 6 * robot.dof + 4 * robot.n_cables) + robot.n_cables + 8
+    check_memory(ticks * per_tick, "--duration", f"a {duration:g} s run ({ticks:.3g} control ticks)")
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     from cdpr.sim import trajectory
     from cdpr.sim.external import ExternalWrench
     from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, simulate
 
     robot = _winch(load_robot(args.robot), args.winch)
-    out = _output_folder(args.out, "--out")  # before the run: a bad folder fails now, not after it
     if not (args.duration > 0 and np.isfinite(args.duration)):
-        raise CliError(f"--duration: expected a finite number of seconds > 0, got {args.duration}")
+        raise CliError(f"--duration: expected a finite number of seconds > 0, got {args.duration:g}")
+    _check_log_size(robot, args.duration)
+    out = _output_folder(args.out, "--out")  # before the run: a bad folder fails now, not after it
     if args.path:
         start, end = (_checked_pose(robot, p, f"--path {which}") for p, which in zip(args.path, ("START", "END")))
         try:
@@ -391,11 +425,14 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(f"\r  [{'#' * done}{'.' * (40 - done)}] {100 * fraction:5.1f} %", end="" if fraction < 1 else "\n",
               file=sys.stderr, flush=True)
 
+    show_bar = args.duration >= 2.0 and sys.stderr.isatty()  # (a bar is for a person at a terminal, not a log)
+    args.kept = f"nothing was written to {out} (a run writes its files when it ends)"
+
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", SimulationWarning)
         try:
             res = simulate(robot, traj, wrench=wrench, method=args.method, feedback=args.feedback,
-                           plant=args.plant, progress=bar if args.duration >= 2.0 else None,
+                           plant=args.plant, progress=bar if show_bar else None,
                            on_infeasible_path="warn" if args.run_anyway else "raise", **options)
         except InfeasiblePathError as e:
             load = [flag for key, flag in _INPUT_FLAGS[3:6] if getattr(args, key, None) is not None]
@@ -433,6 +470,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     if unknown:  # (checked here, not by argparse: building the parser must not import the studies)
         raise CliError(f"--study: unknown {', '.join(map(repr, unknown))} (expected one of {', '.join(STUDIES)})")
     _output_folder(args.out, "--out")
+    args.kept = f"the figures and tables written so far are kept in {args.out}"
     start = time.perf_counter()
     studies = args.study or None
     print(f"reproducing the seed study ({', '.join(studies) if studies else 'all studies'}"
@@ -481,13 +519,16 @@ def _read_robot(path: str, fmt: str, cables: str | None) -> Robot:
 def cmd_view(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     pose, wrench = _pose(robot, args), _wrench(robot, args)
-    out = _writable_file(args.out or f"{robot.name}.png", "--out")
+    out = _figure_file(args.out or f"{robot.name}.png", "--out")
     tensions, note, code = None, "cables grey (--no-tensions)", 0
     if not args.no_tensions:
         options = _tda_options(robot, args)
         tda = TensionDistribution(robot)
         tda.checked_settings(args.method, options)
         sol = _solved(args, tda.solve, pose, wrench, args.method, **options)
+        if sol.status == "singular":  # as solve says it, with its status; there is nothing to draw
+            _not_ok(robot, pose, sol.status, f"{sol.message} (no figure written)")
+            return 1
         if sol.status == "ok":
             tensions, note = sol.tensions, f"tensions by {args.method}, {sol.tensions.min():.1f} to {sol.tensions.max():.1f} N"
         else:
@@ -495,8 +536,13 @@ def cmd_view(args: argparse.Namespace) -> int:
             note, code = f"cables grey: {sol.status}", 1
     from cdpr.plots import robot_3d
 
-    fig = robot_3d(robot, pose, tensions)
+    try:
+        fig = robot_3d(robot, pose, tensions)
+    except ValueError as e:  # a singular pose, without a solve to say so (--no-tensions)
+        _not_ok(robot, pose, "singular", f"{e} (no figure written)")
+        return 1
     fig.savefig(out, dpi=130, metadata={"Date": None} if out.suffix == ".svg" else None)
+    _close(fig)
     print(f"wrote {out} ({robot.name}, {note})")
     return code
 
@@ -520,14 +566,71 @@ def cmd_explore(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     if not 0 <= args.port <= 65535:
         raise CliError(f"--port: expected 0 to 65535, got {args.port}")
+    from cdpr.explore.server import listening_socket, serve
+
+    try:  # bound before the URL is printed: a port in use is said now, and port 0 prints the port it got
+        sock = listening_socket(args.host, args.port)
+    except OSError as e:
+        raise CliError(f"--host {args.host} --port {args.port}: cannot serve there ({os.strerror(e.errno) if e.errno else e})") from None
     try:
-        from cdpr.explore.server import serve
-        serve(robot, args.host, args.port, open_browser=args.open)
+        serve(robot, args.host, args.port, open_browser=args.open, sock=sock)
     except ImportError as e:
         raise CliError(str(e)) from None
     except KeyboardInterrupt:
         pass
+    finally:
+        sock.close()
     return 0
+
+
+# The options of a MuJoCo export, which no other output takes.
+_MJCF_FLAGS = (("pose", "--pose"), ("tensions", "--tensions"), ("method", "--method"), ("winches", "--winches"))
+
+
+def _same_file(a: str, b: str) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist (or a shipped model's name)
+        return False
+
+
+def _convert_paths(args: argparse.Namespace, target: str) -> Path:
+    """OUT, checked before anything is read: not an input, not an existing file without --force,
+    and the MJCF options only for an MJCF output."""
+    if target != "mjcf":
+        given = [flag for key, flag in _MJCF_FLAGS if getattr(args, key) not in (None, False)]
+        if given:
+            raise CliError(f"{' / '.join(given)}: only for a MuJoCo model (OUT ending in .xml, or --to mjcf)")
+    for flag, path in (("IN", args.input), ("--cables", args.cables)):
+        if path is not None and _same_file(path, args.output):
+            raise CliError(f"OUT {args.output}: is {flag} itself; write the conversion to another file")
+    if Path(args.output).exists() and not args.force:
+        raise CliError(f"OUT {args.output}: exists (--force replaces it)")
+    return _writable_file(args.output, "OUT")
+
+
+def _cable_values(robot: Robot, values: Sequence[float], flag: str) -> np.ndarray:
+    """One finite number per cable (tensions, N)."""
+    t = np.asarray(values, dtype=float)
+    if t.shape != (robot.n_cables,):
+        raise CliError(f"{flag}: expected {robot.n_cables} values (one per cable), got {t.size}")
+    if not np.all(np.isfinite(t)):
+        raise CliError(f"{flag}: value {int(np.argmax(~np.isfinite(t))) + 1} is not a finite number")
+    return t
+
+
+def _mjcf_tensions(robot: Robot, pose: np.ndarray, args: argparse.Namespace) -> np.ndarray | None:
+    """The MJCF cables' tensions: --tensions, or --method's at the pose under gravity, or None
+    (the export's default, the barycenter's)."""
+    if args.tensions is not None:
+        return _cable_values(robot, args.tensions, "--tensions")
+    if args.method is None:
+        return None
+    sol = TensionDistribution(robot).solve(pose, np.zeros(robot.dof), args.method)
+    if sol.status != "ok":
+        raise CliError(f"--method {args.method}: no tensions hold robot {robot.name} at this pose ({sol.status}: "
+                       f"{sol.message})")
+    return sol.tensions
 
 
 def cmd_convert(args: argparse.Namespace) -> int:
@@ -535,8 +638,8 @@ def cmd_convert(args: argparse.Namespace) -> int:
     target = _format(args.output, args.to_format, _WRITE_BY_SUFFIX, "--to")
     if args.cables is not None and source != "caspr":
         raise CliError("--cables: goes with a CASPR model (--from caspr)")
+    out = _convert_paths(args, target)
     robot = _read_robot(args.input, source, args.cables)
-    out = _writable_file(args.output, "OUT")
     if target == "yaml":
         from cdpr import io
 
@@ -545,8 +648,9 @@ def cmd_convert(args: argparse.Namespace) -> int:
         from cdpr.mujoco import to_mjcf
 
         pose = _pose(robot, args)
+        tensions = _mjcf_tensions(robot, pose, args)
         try:
-            out.write_text(to_mjcf(robot, pose, winches=args.winches) + "\n")
+            out.write_text(to_mjcf(robot, pose, tensions, winches=args.winches) + "\n")
         except ValueError as e:
             raise CliError(f"OUT {args.output}: {e}") from None
     print(f"wrote {out} ({robot.name}, {source} -> {target})")
@@ -709,6 +813,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     warnings.showwarning = _show_warning  # one line per warning, no source location
     try:
         return args.func(args)
+    except KeyboardInterrupt:  # Ctrl-C: one line, what was kept, the shell's status for SIGINT
+        kept = getattr(args, "kept", None)
+        print(f"\ncdpr: interrupted{': ' + kept if kept else ''}", file=sys.stderr)
+        return 130
     except (CliError, RobotFileError, ValueError) as e:
         print(f"cdpr: error: {e}", file=sys.stderr)
         return 2

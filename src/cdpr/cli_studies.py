@@ -41,10 +41,10 @@ def _table(args: argparse.Namespace) -> Path | None:
     return _writable_file(args.table, "--table")
 
 
-def _check_size(cases: int, bytes_per_case: int, flag: str) -> None:
+def _check_size(cases: float, bytes_per_case: int, flag: str, what: str) -> None:
     from cdpr._cli_base import check_memory
 
-    check_memory(float(cases) * bytes_per_case, flag, f"a study of {cases:.4g} cases")
+    check_memory(cases * bytes_per_case, flag, f"{what} of {cases:.4g} {'positions' if 'grid' in what else 'cases'}")
 
 
 def _summary(result: Any, study: Any) -> dict:
@@ -93,8 +93,6 @@ def cmd_workspace(args: argparse.Namespace) -> int:
     from cdpr.studies import Study, StudyError
 
     robot = load_robot(args.robot)
-    out = _output_folder(args.out, "--out")
-    table = _table(args)
     names = translation_names(robot.motion_pattern)
     k = len(names)
     if args.grid is not None and args.points is not None:
@@ -103,8 +101,10 @@ def cmd_workspace(args: argparse.Namespace) -> int:
     if len(points) != k:
         raise CliError(f"--grid: expected {k} whole numbers ({', '.join(names)}), got {len(points)}")
     # the dataset, held in memory for the figures: positions and every variable, 8 bytes each
-    _check_size(int(np.prod(points, dtype=float)), 8 * (k + 5 + 2 * len(args.quantity or [])),
-                "--grid" if args.grid is not None else "--points")
+    _check_size(float(np.prod(points, dtype=float)), 8 * (k + 5 + 2 * len(args.quantity or [])),
+                "--grid" if args.grid is not None else "--points", "a grid")
+    out = _output_folder(args.out, "--out")
+    table = _table(args)
     if args.orientation is not None:
         _warn_angles(robot.motion_pattern, args.orientation, "--orientation", rotation_only=True)
     try:
@@ -155,10 +155,11 @@ def cmd_study(args: argparse.Namespace) -> int:
 
     try:
         study = load_study(args.config)  # (its errors name the file)
+        # the summary reads the feasible flags (a byte a case); a table, every variable
+        _check_size(float(study.cases), 8 * (len(study.dims) + len(output_variables(study))) if args.table else 1,
+                    args.config, "a study")
         out = _output_folder(args.out, "--out")
         table = _table(args)
-        # the summary reads the feasible flags (a byte a case); a table, every variable
-        _check_size(study.cases, 8 * (len(study.dims) + len(output_variables(study))) if table else 1, args.config)
         result = _run(study, args, out, "study")
     except StudyError as e:
         raise CliError(str(e)) from None

@@ -10,13 +10,14 @@ the JSON API of api.py.
 from __future__ import annotations
 
 import json
+import socket
 from pathlib import Path
 from typing import Any
 
 from cdpr.explore.api import ApiError, Explorer
 from cdpr.model.robot import Robot
 
-__all__ = ["make_app", "serve", "plotly_js"]
+__all__ = ["listening_socket", "make_app", "serve", "plotly_js"]
 
 STATIC = Path(__file__).parent / "static"
 
@@ -85,18 +86,57 @@ def make_app(robot: Robot) -> Any:
     return Starlette(routes=routes)
 
 
-def serve(robot: Robot, host: str = "127.0.0.1", port: int = 8050, *, open_browser: bool = False) -> None:
-    """Serves the explorer until interrupted, printing its URL first."""
+def listening_socket(host: str = "127.0.0.1", port: int = 8050) -> socket.socket:
+    """A socket bound to ``host``:``port`` and listening (port 0: a free port the system picks).
+
+    Parameters
+    ----------
+    host : str
+        An address of this machine (IPv4 or IPv6) or a host name.
+    port : int
+        0 to 65535.
+
+    Returns
+    -------
+    socket.socket
+
+    Raises
+    ------
+    OSError
+        When the address cannot be had (in use, not this machine's, no permission).
+
+    Examples
+    --------
+    >>> from cdpr.explore.server import listening_socket
+    >>> sock = listening_socket("127.0.0.1", 0)
+    >>> sock.getsockname()[1] > 0
+    True
+    >>> sock.close()
+    """
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    return socket.create_server((host, port), family=family)
+
+
+def serve(robot: Robot, host: str = "127.0.0.1", port: int = 8050, *, open_browser: bool = False,
+          sock: socket.socket | None = None) -> None:
+    """Serves the explorer until interrupted, printing its URL first: the address is bound
+    before the URL is printed, so the URL is one that answers (with port 0, the port picked).
+
+    ``sock`` (from :func:`listening_socket`) serves on a socket already bound; ``host`` and
+    ``port`` then only name it."""
     import uvicorn
 
+    sock = listening_socket(host, port) if sock is None else sock
+    port = sock.getsockname()[1]
     app = make_app(robot)
     config = uvicorn.Config(app, host=host, port=port, log_level="warning")
     server = uvicorn.Server(config)
-    url = f"http://{host if host not in ('0.0.0.0', '::') else '127.0.0.1'}:{port}/"
+    shown = host if host not in ("0.0.0.0", "::") else "127.0.0.1"
+    url = f"http://{f'[{shown}]' if ':' in shown else shown}:{port}/"
     print(f"cdpr explore: {robot.name} at {url} (Ctrl-C stops)", flush=True)
     if open_browser:
         import threading
         import webbrowser
 
         threading.Timer(0.8, lambda: webbrowser.open(url)).start()
-    server.run()
+    server.run(sockets=[sock])

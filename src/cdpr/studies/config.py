@@ -131,7 +131,7 @@ class Study:
         pattern = self.robot.motion_pattern
         pos = self.positions if isinstance(self.positions, Grid) else np.asarray(self.positions, dtype=float)
         try:
-            poses_from_positions(self.robot, pos.positions if isinstance(pos, Grid) else pos, self.orientation)
+            poses_from_positions(self.robot, _checked_positions(pos, self.orientation), self.orientation)
             base = wrench_set(pattern, self.wrenches)
         except ValueError as e:
             raise StudyError(str(e)) from None
@@ -234,6 +234,15 @@ class Study:
                 "load": plain(self.load), "options": plain(self.options),
                 "closed_loop": None if self.closed_loop is None else plain(vars(self.closed_loop))}
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def _checked_positions(positions: Any, orientation: Any) -> Any:
+    """What a study checks its positions and orientation on: a grid's two corners (its every
+    point is between them; a grid of 10^15 points is not built to be checked), or every point."""
+    if not isinstance(positions, Grid):
+        return positions
+    per_position = orientation is not None and np.ndim(orientation) == 2
+    return positions.positions if per_position else np.array([positions.lower, positions.upper], dtype=float)
 
 
 def _numeric(values: Any) -> bool:
