@@ -78,7 +78,7 @@ def test_the_examples_cover_every_command():
     # for those NOT_RUN says why
     commands = set(build_parser()._subparsers._group_actions[0].choices)
     shown = {shlex.split(line, comments=True)[1] for page in PAGES for line in _examples(page)}
-    assert commands - shown <= {"convert"}, commands - shown  # convert's examples are inline (README, import.md)
+    assert commands <= shown, commands - shown
     for page in PAGES:
         for line in _examples(page):
             assert _synopsis(line) or not re.search(r"\[|\|", line.split("#")[0]), line

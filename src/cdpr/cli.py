@@ -18,18 +18,20 @@
                   [--method M] [--nu NU] [--option KEY=VALUE ...] [--winch KEY=VALUE,...] [--run-anyway] --out DIR
                                              closed-loop simulation, logs and figures
     cdpr reproduce [--out DIR] [--study S] [--quick]
-    cdpr convert IN OUT [--from F] [--to F] [--cables XML] [--pose ...] [--winches]
+    cdpr convert IN OUT [--from F] [--to F] [--cables XML] [--force]
+                 [--pose ...] [--tensions ... | --method M] [--winches]
                                              a robot between robot files, CASPR, WireX and MuJoCo (MJCF)
     cdpr workspace ROBOT [--points N | --grid NX,NY,NZ] [--wrench W | --force F | --box LO HI]
-                   [--quantity Q ...] [--scheduler S] [--table FILE] --out DIR
+                   [--quantity Q ...] [--scheduler S] [--table FILE.csv|.parquet] --out DIR
                                              the wrench-feasible workspace and maps of its quantities
-    cdpr study CONFIG.yaml [--scheduler S] [--threads N] [--table FILE] --out DIR
+    cdpr study CONFIG.yaml [--scheduler S] [--threads N] [--table FILE.csv|.parquet] --out DIR
                                              a study: a product of axes, on every core or a Dask cluster
 
 Wrenches follow one rule (cdpr.patterns): ``--wrench`` takes the pattern's n coordinates or 6
 values [fx, fy, fz, mx, my, mz] with zeros where the pattern cannot take them; ``--force`` takes
-[fx, fy, fz] in F_b. Exit status: 0 when everything was ok, 1 when the result is not (an
-infeasible or singular pose, a simulation with events), 2 for a usage error.
+[fx, fy, fz] in F_b. Values may start with a minus sign; poses are in m and rad. Exit status: 0
+when everything was ok, 1 when the result is not (an infeasible or singular pose, a simulation
+with events), 2 for a usage error (one line), 130 when interrupted (Ctrl-C).
 """
 
 from __future__ import annotations

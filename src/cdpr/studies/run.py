@@ -483,7 +483,7 @@ def _existing_store(path: Path, study: Study, overwrite: bool) -> Any:
     if same and _complete(existing, study):
         return existing
     if not overwrite:
-        what = "a damaged store of this study" if same else "another study" if existing is not None else \
+        what = "a damaged (or older) store of this study" if same else "another study" if existing is not None else \
             "an unreadable store"
         raise StudyError(f"out: {shown_path(path)} holds {what}: choose another output or pass overwrite=True "
                          "(--overwrite)")
