@@ -525,3 +525,13 @@ def test_convert_keeps_the_input_asks_before_replacing_and_takes_tensions(capsys
     assert "expected 8 values (one per cable), got 2" in _err(capsys, ["convert", "rowc", str(tmp_path / "u.xml"),
                                                                       "--tensions", "1,2"])
     capsys.readouterr()
+
+
+def test_tensions_given_on_the_command_line_are_finite_pulls(capsys, tmp_path):
+    assert _err(capsys, ["show", "rowc", "--tension", "-5"]) == \
+        "cdpr: error: --tension: cable 1's tension -5 N is not a finite number >= 0 (a cable only pulls)"
+    assert "cable 3's tension nan N" in _err(capsys, ["show", "rowc", "--tensions", "1,1,nan,1,1,1,1,1"])
+    assert "cable 2's tension -1 N" in _err(capsys, ["convert", "rowc", str(tmp_path / "r.xml"),
+                                                     "--tensions", "1,-1,1,1,1,1,1,1"])
+    assert main(["show", "rowc", "--tension", "0", "--json"]) == 0  # slack cables: K_a = 0, still a stiffness
+    assert json.loads(capsys.readouterr().out)["tensions"] == [0.0] * 8

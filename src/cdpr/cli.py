@@ -182,10 +182,8 @@ def cmd_show(args: argparse.Namespace) -> int:
     pose = _pose(robot, args)
     if args.tensions is not None:
         t = _cable_values(robot, args.tensions, "--tensions")
-    elif not np.isfinite(args.tension):
-        raise CliError(f"--tension: not a finite number ({args.tension})")
     else:
-        t = np.full(robot.n_cables, args.tension)
+        t = _cable_values(robot, [args.tension] * robot.n_cables, "--tension")
     lengths = robot.cable_lengths(pose)
     W = robot.wrench_matrix(pose)
     K_p, K_a, K_g = robot.stiffness(pose, t, parts=True)
@@ -612,12 +610,14 @@ def _convert_paths(args: argparse.Namespace, target: str) -> Path:
 
 
 def _cable_values(robot: Robot, values: Sequence[float], flag: str) -> np.ndarray:
-    """One finite number per cable (tensions, N)."""
+    """One tension per cable, N: finite and >= 0 (a cable only pulls)."""
     t = np.asarray(values, dtype=float)
     if t.shape != (robot.n_cables,):
         raise CliError(f"{flag}: expected {robot.n_cables} values (one per cable), got {t.size}")
-    if not np.all(np.isfinite(t)):
-        raise CliError(f"{flag}: value {int(np.argmax(~np.isfinite(t))) + 1} is not a finite number")
+    bad = np.flatnonzero(~(np.isfinite(t) & (t >= 0)))
+    if bad.size:
+        raise CliError(f"{flag}: cable {bad[0] + 1}'s tension {t[bad[0]]:g} N is not a finite number >= 0 (a cable "
+                       "only pulls)")
     return t
 
 
