@@ -4,6 +4,7 @@ resumes with identical results, and the study file's errors."""
 
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import sys
@@ -422,3 +423,16 @@ def test_table_formats_and_paths_are_checked_before_the_study_runs(tmp_path, cap
     assert main(["study", str(config), "--table", str(table), "--quiet", "--out", str(tmp_path / "ok")]) == 0
     header = table.read_text().splitlines()[0].split(",")
     assert header == ["t_max", "point", "x", "y", "z", "feasible", "margin", "status_code", "limiting_wrench", "closure"]
+
+
+def test_a_store_on_a_file_system_without_locks_runs_and_says_so(tmp_path, monkeypatch):
+    import errno
+    import fcntl
+
+    def no_locks(fd, operation):
+        raise OSError(errno.ENOLCK, os.strerror(errno.ENOLCK))
+
+    monkeypatch.setattr(fcntl, "flock", no_locks)
+    with pytest.warns(UserWarning, match="the store cannot be locked .*a second run on it at the same time would not"):
+        result = run_study(_tiny_study(), tmp_path / "s.zarr", threads=1)
+    xr.testing.assert_identical(run_study(_tiny_study(), threads=1).dataset, result.dataset.compute())

@@ -566,8 +566,10 @@ def cmd_explore(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     if not 0 <= args.port <= 65535:
         raise CliError(f"--port: expected 0 to 65535, got {args.port}")
-    from cdpr.explore.server import listening_socket, serve
-
+    try:
+        from cdpr.explore.server import listening_socket, serve
+    except ImportError as e:
+        raise CliError(str(e)) from None
     try:  # bound before the URL is printed: a port in use is said now, and port 0 prints the port it got
         sock = listening_socket(args.host, args.port)
     except OSError as e:

@@ -543,11 +543,17 @@ def _store_lock(path: Path) -> Iterator[None]:
         fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
+        except BlockingIOError:
             holder = os.read(fd, 4096).decode(errors="replace")
             os.close(fd)
             raise StudyError(f"out: {shown_path(path)} is in use by another run ({_holder(holder)}): wait for it to "
                              "finish or stop it") from None
+        except OSError as e:  # a file system without locks (some network ones): run, and say so
+            os.close(fd)
+            warnings.warn(f"out: {shown_path(path)}: the store cannot be locked ({os.strerror(e.errno)}): a second "
+                          "run on it at the same time would not be stopped", UserWarning, stacklevel=4)
+            yield
+            return
         try:
             same_file = os.stat(lock).st_ino == os.fstat(fd).st_ino
         except FileNotFoundError:
