@@ -316,12 +316,12 @@ def test_usage_errors_are_one_line(capsys, argv, fragment):
     assert e.value.code == 2 and err.startswith("cdpr: error: ") and err.count("\n") == 1 and fragment in err, err
 
 
-def test_messages_print_numbers_plainly(capsys):
+def test_messages_print_numbers_plainly(capsys, tmp_path):
     err = _err(capsys, ["solve", "rowc", "--method", "gradient", "--option", "max_iterations=-1"])
     assert "got -1" in err and "-1.0" not in err
-    err = _err(capsys, ["workspace", "rowc", "--inset", "5", "--out", "unused"])
+    err = _err(capsys, ["workspace", "rowc", "--inset", "5", "--out", str(tmp_path / "ws")])
     assert "np." not in err and "(5.0, 5.14, 5.0)" in err
-    err = _err(capsys, ["simulate", "rowc", "--duration", "-1", "--out", "unused"])
+    err = _err(capsys, ["simulate", "rowc", "--duration", "-1", "--out", str(tmp_path / "run")])
     assert err == "cdpr: error: --duration: expected a finite number of seconds > 0, got -1"
 
 
@@ -443,13 +443,13 @@ def test_explore_binds_before_it_prints_its_url(tmp_path):
                                                    "(Address already in use)")
 
 
-def test_option_ranges_are_checked_by_the_method_tables(capsys, rowc):
+def test_option_ranges_are_checked_by_the_method_tables(capsys, rowc, tmp_path):
     import cdpr
 
     with pytest.raises(ValueError) as python:
         cdpr.solve(rowc, rowc.home_pose, np.zeros(6), "sotda", nu=5.0)
     err = _err(capsys, ["workspace", "rowc", "--grid", "3,3,3", "--nu", "5", "--quantity", "directional_displacement_is",
-                        "--force", "0,10,0", "--out", "unused"])
+                        "--force", "0,10,0", "--out", str(tmp_path / "ws")])
     assert err == f"cdpr: error: --nu: {python.value}"
     assert _err(capsys, ["polygon", "rowc", "--nu", "0.5,2"]) == f"cdpr: error: --nu 2: {python.value}".replace("5", "2")
     assert main(["polygon", "rowc", "--nu", "0,1", "--json"]) == 0  # the ends of the range are in it
