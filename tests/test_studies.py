@@ -353,7 +353,8 @@ def test_one_run_at_a_time_holds_a_store_and_a_dead_holder_does_not_block(tmp_pa
     store = tmp_path / "out" / "study.zarr"
     holder = subprocess.Popen([sys.executable, "-c", "import sys, time\nfrom pathlib import Path\n"
                                "from cdpr.studies.run import _store_lock\n"
-                               "with _store_lock(Path(sys.argv[1])):\n    print('held', flush=True)\n    time.sleep(120)\n",
+                               "with _store_lock(Path(sys.argv[1])):\n"
+                               "    print('held', flush=True)\n    time.sleep(120)\n",
                                str(store)], stdout=subprocess.PIPE, text=True)
     try:
         assert "held\n" in iter(holder.stdout.readline, "")  # (an editable install may print its rebuild first)

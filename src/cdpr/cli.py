@@ -573,7 +573,8 @@ def cmd_explore(args: argparse.Namespace) -> int:
     try:  # bound before the URL is printed: a port in use is said now, and port 0 prints the port it got
         sock = listening_socket(args.host, args.port)
     except OSError as e:
-        raise CliError(f"--host {args.host} --port {args.port}: cannot serve there ({os.strerror(e.errno) if e.errno else e})") from None
+        reason = os.strerror(e.errno) if e.errno else str(e)
+        raise CliError(f"--host {args.host} --port {args.port}: cannot serve there ({reason})") from None
     try:
         serve(robot, args.host, args.port, open_browser=args.open, sock=sock)
     except ImportError as e:

@@ -499,6 +499,10 @@ def _done_chunks(path: Path, chunks: int) -> np.ndarray:
     import zarr
 
     flags = zarr.open_array(store=os.fspath(path), path="chunk_done", mode="r")
+    try:
+        return np.asarray(flags[:], dtype=bool)  # all at once, as nearly always
+    except Exception:  # noqa: BLE001 - a damaged flag: find which, one at a time
+        pass
     done = np.zeros(chunks, dtype=bool)
     for i in range(chunks):
         try:
