@@ -370,12 +370,9 @@ def _winch(robot: Robot, pairs: list[tuple[str, str]] | None) -> Robot:
 def _check_log_size(robot: Robot, duration: float) -> None:
     """--duration: a usage error when the run's log (every control tick: time, poses, tensions,
     torques, ...) would not fit in memory."""
-    import inspect
+    from cdpr import _core
 
-    from cdpr.sim.simulate import simulate
-
-    rate = inspect.signature(simulate).parameters["control_rate"].default  # ticks per second
-    ticks = duration * rate
+    ticks = duration * _core.SimulationSettings().control_rate  # the control loop's rate, Hz (the core's default)
     # per tick: time, 3 poses of n, 4 cable vectors of m (tensions, commands, l0, torques), the
     # slack flags and the status; the trajectory's pose, twist and acceleration beside it
     per_tick = 8 * (1 + 6 * robot.dof + 4 * robot.n_cables) + robot.n_cables + 8
