@@ -266,7 +266,8 @@ class _Snapshots:
 
 
 def _spy_on_writes(monkeypatch, snapshots):
-    """Every write of a Zarr store and every rename under ``snapshots.root`` takes a snapshot first."""
+    """Every write of a Zarr store and every rename under ``snapshots.root`` takes a snapshot first
+    (and one with the file half written)."""
     import os
 
     import zarr.storage
@@ -276,7 +277,10 @@ def _spy_on_writes(monkeypatch, snapshots):
     async def spied_set(self, key, value, exclusive=False):
         path = self.root / key
         if snapshots.root in path.parents:
-            snapshots.take(half_written=(path, value.to_bytes()))
+            # (a file half written into the template beside the store is no other state than one not
+            # written: the template is dropped whole)
+            in_template = path.relative_to(snapshots.root).parts[0].endswith(".partial")
+            snapshots.take(half_written=None if in_template else (path, value.to_bytes()))
         return await original_set(self, key, value, exclusive=exclusive)
 
     def spied_replace(src, dst, *args, **kwargs):
@@ -302,7 +306,7 @@ def test_a_study_killed_at_any_write_resumes_and_overwrite_always_recovers(tmp_p
     with monkeypatch.context() as m:
         _spy_on_writes(m, snapshots)
         first = run_study(study, out / "study.zarr", threads=1)
-    assert first.chunks == 2 and len(snapshots.states) > 20
+    assert first.chunks == 2 and len(snapshots.states) > 40
     for state in snapshots.states:
         for overwrite in (False, True):
             work = tmp_path / "work"
