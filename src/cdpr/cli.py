@@ -18,18 +18,20 @@
                   [--method M] [--nu NU] [--option KEY=VALUE ...] [--winch KEY=VALUE,...] [--run-anyway] --out DIR
                                              closed-loop simulation, logs and figures
     cdpr reproduce [--out DIR] [--study S] [--quick]
-    cdpr convert IN OUT [--from F] [--to F] [--cables XML] [--pose ...] [--winches]
+    cdpr convert IN OUT [--from F] [--to F] [--cables XML] [--force]
+                 [--pose ...] [--tensions ... | --method M] [--winches]
                                              a robot between robot files, CASPR, WireX and MuJoCo (MJCF)
     cdpr workspace ROBOT [--points N | --grid NX,NY,NZ] [--wrench W | --force F | --box LO HI]
-                   [--quantity Q ...] [--scheduler S] [--table FILE] --out DIR
+                   [--quantity Q ...] [--scheduler S] [--table FILE.csv|.parquet] --out DIR
                                              the wrench-feasible workspace and maps of its quantities
-    cdpr study CONFIG.yaml [--scheduler S] [--threads N] [--table FILE] --out DIR
+    cdpr study CONFIG.yaml [--scheduler S] [--threads N] [--table FILE.csv|.parquet] --out DIR
                                              a study: a product of axes, on every core or a Dask cluster
 
 Wrenches follow one rule (cdpr.patterns): ``--wrench`` takes the pattern's n coordinates or 6
 values [fx, fy, fz, mx, my, mz] with zeros where the pattern cannot take them; ``--force`` takes
-[fx, fy, fz] in F_b. Exit status: 0 when everything was ok, 1 when the result is not (an
-infeasible or singular pose, a simulation with events), 2 for a usage error.
+[fx, fy, fz] in F_b. Values may start with a minus sign; poses are in m and rad. Exit status: 0
+when everything was ok, 1 when the result is not (an infeasible or singular pose, a simulation
+with events), 2 for a usage error (one line), 130 when interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
@@ -52,7 +54,8 @@ from cdpr.model.robot_file import RobotFileError
 from cdpr.tension.feasible import feasible_set
 from cdpr.tension.solve import METHODS, SOTDA_MODES, TensionDistribution, method_options
 from cdpr.model.winch import WinchParameters
-from cdpr._cli_base import CliError, _floats, _output_folder, _wrench
+from cdpr._cli_base import (CliError, CliParser, _floats, _output_folder, _warn_angles, _wrench, _writable_file,
+                            check_memory)
 
 
 def _assignments(text: str) -> list[tuple[str, str]]:
@@ -78,6 +81,10 @@ def _option_value(value: str) -> Any:
     if value.lower() in ("true", "false"):
         return value.lower() == "true"
     try:
+        return int(value)  # an integer option's value stays an integer (and its messages print it so)
+    except ValueError:
+        pass
+    try:
         numbers = _floats(value)
     except argparse.ArgumentTypeError:
         return value
@@ -99,6 +106,7 @@ def _checked_pose(robot: Robot, values: Sequence[float], flag: str) -> np.ndarra
     bad = np.flatnonzero(~np.isfinite(q))
     if bad.size:
         raise CliError(f"{flag}: {names[bad[0]]} is not a finite number ({q[bad[0]]})")
+    _warn_angles(robot.motion_pattern, q, flag)
     try:
         robot.cable_lengths(q)
     except ValueError as e:  # overflowing lengths are a bad pose; a zero-length cable is a singular one
@@ -173,13 +181,9 @@ def cmd_show(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     pose = _pose(robot, args)
     if args.tensions is not None:
-        t = np.asarray(args.tensions, dtype=float)
-        if t.shape != (robot.n_cables,):
-            raise CliError(f"--tensions: expected {robot.n_cables} values (one per cable), got {t.size}")
+        t = _cable_values(robot, args.tensions, "--tensions")
     else:
-        t = np.full(robot.n_cables, args.tension)
-    if not np.all(np.isfinite(t)):
-        raise CliError("--tension(s): not a finite number")
+        t = _cable_values(robot, [args.tension] * robot.n_cables, "--tension")
     lengths = robot.cable_lengths(pose)
     W = robot.wrench_matrix(pose)
     K_p, K_a, K_g = robot.stiffness(pose, t, parts=True)
@@ -281,26 +285,30 @@ def cmd_solve(args: argparse.Namespace) -> int:
     return code
 
 
-def _writable_file(path: str, flag: str) -> Path:
-    """A path a figure or log can be written to: its folder exists (or is made) and takes a file.
-    Checked before the work starts, so that a long run does not fail at its end."""
-    p = Path(path)
-    parent = p.parent if str(p.parent) else Path(".")
-    if p.exists() and p.is_dir():
-        raise CliError(f"{flag} {path}: is a folder, not a file")
-    if not parent.exists():
-        raise CliError(f"{flag} {path}: folder {parent} does not exist")
-    if not parent.is_dir():
-        raise CliError(f"{flag} {path}: {parent} is a file, not a folder")
-    if not os.access(parent, os.W_OK):
-        raise CliError(f"{flag} {path}: folder {parent} is not writable")
+# The figure formats the commands write (matplotlib's, by the file's suffix).
+_FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def _figure_file(path: str, flag: str) -> Path:
+    """A figure's file: writable, and named for a format it is written in (matplotlib would add
+    .png to a name without one, and write a file the command did not name)."""
+    p = _writable_file(path, flag)
+    if p.suffix.lower() not in _FIGURE_SUFFIXES:
+        raise CliError(f"{flag} {path}: give a file name ending in {', '.join(_FIGURE_SUFFIXES)} (the figure's format)")
     return p
 
 
 def cmd_polygon(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     pose, wrench = _pose(robot, args), _wrench(robot, args)
-    plot = _writable_file(args.plot, "--plot") if args.plot else None
+    plot = _figure_file(args.plot, "--plot") if args.plot else None
+    nu = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9] if args.nu is None else args.nu
+    tda = TensionDistribution(robot)
+    for value in nu:  # each IS point's nu, checked by SOTDA's option table as a solve checks it
+        try:
+            tda.checked_settings("sotda", {"nu": value})
+        except ValueError as e:
+            raise CliError(f"--nu {value:g}: {e}") from None
     if plot is not None and robot.redundancy != 2:
         raise CliError(f"--plot: the figure is of a feasible polygon (redundancy 2); robot {robot.name} has "
                        f"{robot.n_cables} cables for {robot.dof} degrees of freedom (redundancy {robot.redundancy})")
@@ -338,7 +346,6 @@ def cmd_polygon(args: argparse.Namespace) -> int:
     if plot is not None and not fs.is_empty:
         from cdpr.plots import plot_polygon
 
-        nu = [float(v) for v in args.nu] if args.nu else [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
         fig = plot_polygon(robot, pose, wrench, nu=nu, direction=args.direction)
         fig.savefig(plot, dpi=150)
         _close(fig)
@@ -360,15 +367,28 @@ def _winch(robot: Robot, pairs: list[tuple[str, str]] | None) -> Robot:
     return robot.replace(winch=WinchParameters(**fields))
 
 
+def _check_log_size(robot: Robot, duration: float) -> None:
+    """--duration: a usage error when the run's log (every control tick: time, poses, tensions,
+    torques, ...) would not fit in memory."""
+    from cdpr import _core
+
+    ticks = duration * _core.SimulationSettings().control_rate  # the control loop's rate, Hz (the core's default)
+    # per tick: time, 3 poses of n, 4 cable vectors of m (tensions, commands, l0, torques), the
+    # slack flags and the status; the trajectory's pose, twist and acceleration beside it
+    per_tick = 8 * (1 + 6 * robot.dof + 4 * robot.n_cables) + robot.n_cables + 8
+    check_memory(ticks * per_tick, "--duration", f"a {duration:g} s run ({ticks:.3g} control ticks)")
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     from cdpr.sim import trajectory
     from cdpr.sim.external import ExternalWrench
     from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, simulate
 
     robot = _winch(load_robot(args.robot), args.winch)
-    out = _output_folder(args.out, "--out")  # before the run: a bad folder fails now, not after it
     if not (args.duration > 0 and np.isfinite(args.duration)):
-        raise CliError(f"--duration: expected a finite number of seconds > 0, got {args.duration}")
+        raise CliError(f"--duration: expected a finite number of seconds > 0, got {args.duration:g}")
+    _check_log_size(robot, args.duration)
+    out = _output_folder(args.out, "--out")  # before the run: a bad folder fails now, not after it
     if args.path:
         start, end = (_checked_pose(robot, p, f"--path {which}") for p, which in zip(args.path, ("START", "END")))
         try:
@@ -402,11 +422,14 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(f"\r  [{'#' * done}{'.' * (40 - done)}] {100 * fraction:5.1f} %", end="" if fraction < 1 else "\n",
               file=sys.stderr, flush=True)
 
+    show_bar = args.duration >= 2.0 and sys.stderr.isatty()  # (a bar is for a person at a terminal, not a log)
+    args.kept = f"nothing was written to {out} (a run writes its files when it ends)"
+
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", SimulationWarning)
         try:
             res = simulate(robot, traj, wrench=wrench, method=args.method, feedback=args.feedback,
-                           plant=args.plant, progress=bar if args.duration >= 2.0 else None,
+                           plant=args.plant, progress=bar if show_bar else None,
                            on_infeasible_path="warn" if args.run_anyway else "raise", **options)
         except InfeasiblePathError as e:
             load = [flag for key, flag in _INPUT_FLAGS[3:6] if getattr(args, key, None) is not None]
@@ -444,6 +467,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     if unknown:  # (checked here, not by argparse: building the parser must not import the studies)
         raise CliError(f"--study: unknown {', '.join(map(repr, unknown))} (expected one of {', '.join(STUDIES)})")
     _output_folder(args.out, "--out")
+    args.kept = f"the figures and tables written so far are kept in {args.out}"
     start = time.perf_counter()
     studies = args.study or None
     print(f"reproducing the seed study ({', '.join(studies) if studies else 'all studies'}"
@@ -492,13 +516,16 @@ def _read_robot(path: str, fmt: str, cables: str | None) -> Robot:
 def cmd_view(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     pose, wrench = _pose(robot, args), _wrench(robot, args)
-    out = _writable_file(args.out or f"{robot.name}.png", "--out")
+    out = _figure_file(args.out or f"{robot.name}.png", "--out")
     tensions, note, code = None, "cables grey (--no-tensions)", 0
     if not args.no_tensions:
         options = _tda_options(robot, args)
         tda = TensionDistribution(robot)
         tda.checked_settings(args.method, options)
         sol = _solved(args, tda.solve, pose, wrench, args.method, **options)
+        if sol.status == "singular":  # as solve says it, with its status; there is nothing to draw
+            _not_ok(robot, pose, sol.status, f"{sol.message} (no figure written)")
+            return 1
         if sol.status == "ok":
             tensions, note = sol.tensions, f"tensions by {args.method}, {sol.tensions.min():.1f} to {sol.tensions.max():.1f} N"
         else:
@@ -506,8 +533,13 @@ def cmd_view(args: argparse.Namespace) -> int:
             note, code = f"cables grey: {sol.status}", 1
     from cdpr.plots import robot_3d
 
-    fig = robot_3d(robot, pose, tensions)
+    try:
+        fig = robot_3d(robot, pose, tensions)
+    except ValueError as e:  # a singular pose, without a solve to say so (--no-tensions)
+        _not_ok(robot, pose, "singular", f"{e} (no figure written)")
+        return 1
     fig.savefig(out, dpi=130, metadata={"Date": None} if out.suffix == ".svg" else None)
+    _close(fig)
     print(f"wrote {out} ({robot.name}, {note})")
     return code
 
@@ -532,13 +564,75 @@ def cmd_explore(args: argparse.Namespace) -> int:
     if not 0 <= args.port <= 65535:
         raise CliError(f"--port: expected 0 to 65535, got {args.port}")
     try:
-        from cdpr.explore.server import serve
-        serve(robot, args.host, args.port, open_browser=args.open)
+        from cdpr.explore.server import listening_socket, serve
+    except ImportError as e:
+        raise CliError(str(e)) from None
+    try:  # bound before the URL is printed: a port in use is said now, and port 0 prints the port it got
+        sock = listening_socket(args.host, args.port)
+    except OSError as e:
+        reason = os.strerror(e.errno) if e.errno else str(e)
+        raise CliError(f"--host {args.host} --port {args.port}: cannot serve there ({reason})") from None
+    try:
+        serve(robot, args.host, args.port, open_browser=args.open, sock=sock)
     except ImportError as e:
         raise CliError(str(e)) from None
     except KeyboardInterrupt:
         pass
+    finally:
+        sock.close()
     return 0
+
+
+# The options of a MuJoCo export, which no other output takes.
+_MJCF_FLAGS = (("pose", "--pose"), ("tensions", "--tensions"), ("method", "--method"), ("winches", "--winches"))
+
+
+def _same_file(a: str, b: str) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist (or a shipped model's name)
+        return False
+
+
+def _convert_paths(args: argparse.Namespace, target: str) -> Path:
+    """OUT, checked before anything is read: not an input, not an existing file without --force,
+    and the MJCF options only for an MJCF output."""
+    if target != "mjcf":
+        given = [flag for key, flag in _MJCF_FLAGS if getattr(args, key) not in (None, False)]
+        if given:
+            raise CliError(f"{' / '.join(given)}: only for a MuJoCo model (OUT ending in .xml, or --to mjcf)")
+    for flag, path in (("IN", args.input), ("--cables", args.cables)):
+        if path is not None and _same_file(path, args.output):
+            raise CliError(f"OUT {args.output}: is {flag} itself; write the conversion to another file")
+    if Path(args.output).exists() and not args.force:
+        raise CliError(f"OUT {args.output}: exists (--force replaces it)")
+    return _writable_file(args.output, "OUT")
+
+
+def _cable_values(robot: Robot, values: Sequence[float], flag: str) -> np.ndarray:
+    """One tension per cable, N: finite and >= 0 (a cable only pulls)."""
+    t = np.asarray(values, dtype=float)
+    if t.shape != (robot.n_cables,):
+        raise CliError(f"{flag}: expected {robot.n_cables} values (one per cable), got {t.size}")
+    bad = np.flatnonzero(~(np.isfinite(t) & (t >= 0)))
+    if bad.size:
+        raise CliError(f"{flag}: cable {bad[0] + 1}'s tension {t[bad[0]]:g} N is not a finite number >= 0 (a cable "
+                       "only pulls)")
+    return t
+
+
+def _mjcf_tensions(robot: Robot, pose: np.ndarray, args: argparse.Namespace) -> np.ndarray | None:
+    """The MJCF cables' tensions: --tensions, or --method's at the pose under gravity, or None
+    (the export's default, the barycenter's)."""
+    if args.tensions is not None:
+        return _cable_values(robot, args.tensions, "--tensions")
+    if args.method is None:
+        return None
+    sol = TensionDistribution(robot).solve(pose, np.zeros(robot.dof), args.method)
+    if sol.status != "ok":
+        raise CliError(f"--method {args.method}: no tensions hold robot {robot.name} at this pose ({sol.status}: "
+                       f"{sol.message})")
+    return sol.tensions
 
 
 def cmd_convert(args: argparse.Namespace) -> int:
@@ -546,8 +640,8 @@ def cmd_convert(args: argparse.Namespace) -> int:
     target = _format(args.output, args.to_format, _WRITE_BY_SUFFIX, "--to")
     if args.cables is not None and source != "caspr":
         raise CliError("--cables: goes with a CASPR model (--from caspr)")
+    out = _convert_paths(args, target)
     robot = _read_robot(args.input, source, args.cables)
-    out = _writable_file(args.output, "OUT")
     if target == "yaml":
         from cdpr import io
 
@@ -556,8 +650,9 @@ def cmd_convert(args: argparse.Namespace) -> int:
         from cdpr.mujoco import to_mjcf
 
         pose = _pose(robot, args)
+        tensions = _mjcf_tensions(robot, pose, args)
         try:
-            out.write_text(to_mjcf(robot, pose, winches=args.winches) + "\n")
+            out.write_text(to_mjcf(robot, pose, tensions, winches=args.winches) + "\n")
         except ValueError as e:
             raise CliError(f"OUT {args.output}: {e}") from None
     print(f"wrote {out} ({robot.name}, {source} -> {target})")
@@ -579,15 +674,20 @@ def _version() -> str:
     return f"cdpr {__version__}"
 
 
+# Units, as every help line that takes a pose states them.
+_POSE_UNITS = "m for positions, rad for angles"
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="cdpr", description="Cable-driven parallel robots: geometry, stiffness "
-                                     "and stiffness-oriented tension distribution.")
+    parser = CliParser(prog="cdpr", description="Cable-driven parallel robots: geometry, stiffness "
+                       "and stiffness-oriented tension distribution.")
     parser.add_argument("--version", action="version", version=_version())
     sub = parser.add_subparsers(dest="command", required=True)
     robot_help = "a shipped model name (see 'cdpr models') or a robot YAML file"
+    pose_help = f"pose in the pattern's coordinates ({_POSE_UNITS}; default: the home pose)"
     p = sub.add_parser("show", help="cable lengths, wrench matrix, stiffness and winches of a robot at a pose")
     p.add_argument("robot", help=robot_help)
-    p.add_argument("--pose", type=_floats, help="pose in the pattern's coordinates (default: the home pose)")
+    p.add_argument("--pose", type=_floats, help=pose_help)
     g = p.add_mutually_exclusive_group()
     g.add_argument("--tension", type=float, default=100.0, help="one tension for every cable (N, default 100)")
     g.add_argument("--tensions", type=_floats, help="one tension per cable (N)")
@@ -595,38 +695,40 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_show)
 
     def wrench_options(p: argparse.ArgumentParser, group: Any) -> None:
-        group.add_argument("--wrench", type=_floats, help="external wrench w_e: the pattern's n coordinates, or "
-                           "6 values [fx, fy, fz, mx, my, mz] (default: zero; gravity is added)")
+        group.add_argument("--wrench", type=_floats, help="external wrench w_e (N, N m): the pattern's n coordinates, "
+                           "or 6 values [fx, fy, fz, mx, my, mz] (default: zero; gravity is added)")
         group.add_argument("--force", type=_floats, help="external force [fx, fy, fz] at P, in F_b (N)")
 
     def method_arguments(p: argparse.ArgumentParser) -> None:
-        p.add_argument("--method", default="sotda", choices=METHODS)
-        p.add_argument("--nu", type=float, help="SOTDA blend coefficient in [0, 1] (default 0)")
+        p.add_argument("--method", default="sotda", choices=METHODS, help="the tension distribution method "
+                       "(default sotda)")
+        p.add_argument("--nu", type=float, help="SOTDA blend coefficient in [0, 1], no unit (default 0)")
         p.add_argument("--mode", choices=SOTDA_MODES, help="SOTDA candidates (default vertices)")
-        p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b (default: the external force's "
-                       "direction, else the pattern's lateral axis)")
+        p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b, no unit: only its direction "
+                       "counts (default: the external force's direction, else the pattern's lateral axis)")
         p.add_argument("--option", action="append", type=_option, metavar="KEY=VALUE",
-                       help="any other option of the method (e.g. max_iterations=500, p=4); repeatable")
+                       help="any other option of the method, in SI units (e.g. max_iterations=500, p=4); repeatable")
 
     for name, help_text in (("solve", "cable tensions by a tension distribution method"),
                             ("polygon", "the feasible set at a pose (and a plot of the polygon)")):
         p = sub.add_parser(name, help=help_text)
         p.add_argument("robot", help=robot_help)
-        p.add_argument("--pose", type=_floats, help="pose in the pattern's coordinates (default: home pose)")
+        p.add_argument("--pose", type=_floats, help=pose_help)
         wrench_options(p, p.add_mutually_exclusive_group())
         p.add_argument("--json", action="store_true", help="print JSON instead of a table")
         if name == "solve":
             method_arguments(p)
             p.set_defaults(func=cmd_solve)
         else:
-            p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b for the map (default: the "
-                           "external force's direction, else the pattern's lateral axis)")
-            p.add_argument("--plot", help="save a figure (.png or .svg) with the d^T dp colour map")
-            p.add_argument("--nu", type=_floats, help="IS points to mark (default 0, 0.1, ..., 0.9)")
+            p.add_argument("--direction", type=_floats, help="SOTDA direction d in F_b for the map, no unit (default: "
+                           "the external force's direction, else the pattern's lateral axis)")
+            p.add_argument("--plot", help="save a figure (.png, .svg or .pdf) with the d^T dp colour map")
+            p.add_argument("--nu", type=_floats, help="IS points to mark, each in [0, 1], no unit (default 0, 0.1, "
+                           "..., 0.9)")
             p.set_defaults(func=cmd_polygon)
     p = sub.add_parser("view", help="a 3-D figure of the robot at a pose, cables coloured by tension")
     p.add_argument("robot", help=robot_help)
-    p.add_argument("--pose", type=_floats, help="pose in the pattern's coordinates (default: home pose)")
+    p.add_argument("--pose", type=_floats, help=pose_help)
     wrench_options(p, p.add_mutually_exclusive_group())
     method_arguments(p)
     p.add_argument("--no-tensions", action="store_true", help="draw the cables grey, without solving")
@@ -640,27 +742,30 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("explore", help="a local web page to explore a robot's tension distribution live")
     p.add_argument("robot", nargs="?", default="rowc", help=robot_help + " (default rowc)")
     p.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1: this machine only)")
-    p.add_argument("--port", type=int, default=8050, help="port (default 8050)")
+    p.add_argument("--port", type=int, default=8050, help="port, 0 to 65535 (default 8050; 0: any free port)")
     p.add_argument("--open", action="store_true", help="open the page in a browser")
     p.set_defaults(func=cmd_explore)
     p = sub.add_parser("simulate", help="closed-loop simulation (PD + feedforward + TDA + winches)")
     p.add_argument("robot", help=robot_help)
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--path", nargs=2, type=_floats, metavar=("START", "END"), help="a straight line between two poses")
-    g.add_argument("--hold", type=_floats, help="hold a pose (default: the home pose)")
-    p.add_argument("--duration", type=float, default=2.0, help="seconds (default 2)")
-    p.add_argument("--law", default="quintic", choices=("quintic", "trapezoidal"))
+    g.add_argument("--path", nargs=2, type=_floats, metavar=("START", "END"), help="a straight line between two "
+                   f"poses ({_POSE_UNITS})")
+    g.add_argument("--hold", type=_floats, help=f"hold a pose ({_POSE_UNITS}; default: the home pose)")
+    p.add_argument("--duration", type=float, default=2.0, help="s (default 2)")
+    p.add_argument("--law", default="quintic", choices=("quintic", "trapezoidal"), help="the path's time law "
+                   "(default quintic)")
     g = p.add_mutually_exclusive_group()
     wrench_options(p, g)
-    g.add_argument("--water-jet", type=float, help="a water jet of this many newtons along --jet-axis")
-    p.add_argument("--jet-axis", type=_floats, help="the water jet's axis in F_p (default: the pattern's lateral axis, "
-                   "y for 3R3T and 3T, x for 1R2T and 2T)")
+    g.add_argument("--water-jet", type=float, help="a water jet of this many newtons (N) along --jet-axis")
+    p.add_argument("--jet-axis", type=_floats, help="the water jet's axis in F_p, no unit: only its direction counts "
+                   "(default: the pattern's lateral axis, y for 3R3T and 3T, x for 1R2T and 2T)")
     method_arguments(p)
-    p.add_argument("--feedback", default="encoders", choices=("encoders", "true_pose"))
+    p.add_argument("--feedback", default="encoders", choices=("encoders", "true_pose"), help="what the controller "
+                   "measures (default encoders)")
     p.add_argument("--plant", default="builtin", choices=("builtin", "mujoco"),
                    help="the C++ plant, or MuJoCo (3R3T robots, needs the mujoco package)")
     p.add_argument("--winch", type=_assignments, metavar="KEY=VALUE,...",
-                   help="change the robot's winch (e.g. torque_limit=10,drum_radius=0.05)")
+                   help="change the robot's winch, in SI units (e.g. torque_limit=10 in N m, drum_radius=0.05 in m)")
     p.add_argument("--run-anyway", action="store_true",
                    help="run a path the robot cannot follow (a warning and exit status 1 instead of an error)")
     p.add_argument("--out", required=True, help="output folder")
@@ -679,7 +784,13 @@ def build_parser() -> argparse.ArgumentParser:
                    "from its extension)")
     p.add_argument("--to", dest="to_format", choices=("yaml", "mjcf"), help="OUT's format (default: from its extension)")
     p.add_argument("--cables", help="CASPR's cables XML")
-    p.add_argument("--pose", type=_floats, help="MJCF: the platform's pose (default: the home pose)")
+    p.add_argument("--force", action="store_true", help="replace OUT if it exists")
+    p.add_argument("--pose", type=_floats, help=f"MJCF: the platform's pose ({_POSE_UNITS}; default: the home pose)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--tensions", type=_floats, help="MJCF: the cables' tensions at the pose, one per cable (N; "
+                   "default: by --method)")
+    g.add_argument("--method", choices=METHODS, help="MJCF: the tension distribution method that gives the "
+                   "tensions holding the platform at the pose under gravity (default barycenter)")
     p.add_argument("--winches", action="store_true", help="MJCF: winch carriages driven by motors (default: the "
                    "cables run from the exit points, winches locked)")
     p.set_defaults(func=cmd_convert)
@@ -704,6 +815,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     warnings.showwarning = _show_warning  # one line per warning, no source location
     try:
         return args.func(args)
+    except KeyboardInterrupt:  # Ctrl-C: one line, what was kept, the shell's status for SIGINT
+        kept = getattr(args, "kept", None)
+        print(f"\ncdpr: interrupted{': ' + kept if kept else ''}", file=sys.stderr)
+        return 130
     except (CliError, RobotFileError, ValueError) as e:
         print(f"cdpr: error: {e}", file=sys.stderr)
         return 2
