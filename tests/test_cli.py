@@ -53,6 +53,22 @@ def test_solve_table_and_json(capsys, rowc):
     assert "--nu: not an option of method qp (its options: max_iterations, tolerance)" in capsys.readouterr().err
 
 
+def test_solve_says_which_small_wrench_sotda_assumed(capsys, rowc):
+    # No external wrench and no small_wrench: the core takes 1 N along d, and the CLI says so; a
+    # wrench given is dw_e itself, and nothing is said.
+    import cdpr
+
+    assert main(["solve", "rowc", "--nu", "1"]) == 0
+    assert "1 N along d was assumed ([0. 1. 0. 0. 0. 0.])" in capsys.readouterr().out
+    assert main(["solve", "rowc", "--nu", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    expected = cdpr.solve(rowc, rowc.home_pose, np.zeros(6), "sotda", nu=1.0)
+    assert out["small_wrench_assumed"] is True and out["small_wrench"] == expected.small_wrench.tolist()
+    np.testing.assert_array_equal(out["tensions"], expected.tensions)
+    assert main(["solve", "rowc", "--nu", "1", "--wrench", "0,20,0,0,0,0"]) == 0
+    assert "assumed" not in capsys.readouterr().out
+
+
 def test_polygon_json_and_plots(capsys, tmp_path, rowc):
     assert main(["polygon", "rowc", "--wrench", "0,50,0,0,0,0", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -62,6 +78,10 @@ def test_polygon_json_and_plots(capsys, tmp_path, rowc):
         assert main(["polygon", "rowc", "--wrench", "0,50,0,0,0,0", "--plot", str(path), "--nu", "0,0.5,0.9"]) == 0
         assert path.stat().st_size > 5000
     capsys.readouterr()
+    # an infeasible wrench: exit 1, and the figure of the least-violating tensions is still written
+    path = tmp_path / "empty.png"
+    assert main(["polygon", "rowc", "--wrench", "0,3000,0,0,0,0", "--plot", str(path)]) == 1
+    assert path.stat().st_size > 5000 and f"saved {path}" in capsys.readouterr().out
 
 
 def test_displacement_map_matches_direct_computation(rowc):
@@ -88,7 +108,7 @@ def test_displacement_map_matches_direct_computation(rowc):
 def test_simulate_writes_logs_and_figures(tmp_path, capsys):
     out = tmp_path / "run"
     assert main(["simulate", "rowc", "--path", "1.4,0.35,0.59,0,0,0", "1.6,0.35,0.59,0,0,0", "--duration", "0.3",
-                 "--force", "0,30,0", "--method", "sotda", "--nu", "0.9", "--out", str(out)]) == 0
+                 "--force", "0,30,0", "--method", "sotda", "--nu", "0.7", "--out", str(out)]) == 0  # (0.9: above t_max)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["events"]["tda_infeasible"] == 0
     for name in ("result.csv", "result.npz", "tensions.png", "pose_error.png", "displacement.png"):
@@ -319,8 +339,12 @@ def test_usage_errors_are_one_line(capsys, argv, fragment):
 def test_messages_print_numbers_plainly(capsys, tmp_path):
     err = _err(capsys, ["solve", "rowc", "--method", "gradient", "--option", "max_iterations=-1"])
     assert "got -1" in err and "-1.0" not in err
-    err = _err(capsys, ["workspace", "rowc", "--inset", "5", "--out", str(tmp_path / "ws")])
-    assert "np." not in err and "(5.0, 5.14, 5.0)" in err
+    err = _err(capsys, ["workspace", "rowc", "--lower", "5,5.14,5", "--out", str(tmp_path / "ws")])
+    assert "np." not in err and "(3.0, 0.56, 1.5)" in err  # the frame's corner, numpy numbers
+    err = _err(capsys, ["workspace", "rowc", "--inset", "-1", "--out", str(tmp_path / "ws")])
+    assert err == ("cdpr: error: --inset: expected 0 to 0.21 m (half the frame's extent along y, 0.42 m), got -1.0"), err
+    err = _err(capsys, ["simulate", "rowc", "--winch", "drum_radius=-1", "--out", str(tmp_path / "run")])
+    assert err == "cdpr: error: --winch drum_radius: must be a finite number > 0 (m)", err
     err = _err(capsys, ["simulate", "rowc", "--duration", "-1", "--out", str(tmp_path / "run")])
     assert err == "cdpr: error: --duration: expected a finite number of seconds > 0, got -1"
 

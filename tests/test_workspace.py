@@ -123,6 +123,19 @@ def test_load_quantities_equal_independent_computations(rowc):
         assert ws.quantities["rule_gap"][k] >= -1e-12  # the optimum is at least as good as the rule
 
 
+def test_a_frame_grid_shrinks_the_frame_and_refuses_to_grow_it(rowc):
+    # inset per side, along the pattern's translations only (planar5: x and z; its y extent is 0)
+    a = rowc.exit_points
+    g = Grid.over_frame(rowc, 3, inset=0.05)
+    np.testing.assert_allclose(g.lower, a.min(axis=0) + 0.05)
+    np.testing.assert_allclose(g.upper, a.max(axis=0) - 0.05)
+    planar = cdpr.load_robot("planar5")
+    assert len(Grid.over_frame(planar, 3, inset=0.1).lower) == 2
+    for bad in (-1.0, 0.22, float("nan")):  # rowc's frame is 0.42 m deep along y
+        with pytest.raises(ValueError, match=r"inset: expected 0 to 0.21 m \(half the frame's extent along y"):
+            Grid.over_frame(rowc, 3, inset=bad)
+
+
 def test_results_do_not_depend_on_the_number_of_threads(rowc):
     g = Grid.over_frame(rowc, (9, 3, 7), inset=0.05)
     runs = [cdpr.workspace(rowc, g, wrenches=JET, quantities=["so_gain", "closure", "static"], threads=t)

@@ -256,7 +256,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
                        displacement_so=sol.displacement_so.tolist(), displacement_bary=sol.displacement_bary.tolist(),
                        directional_displacement=sol.directional_displacement,
                        directional_displacement_so=sol.directional_displacement_so,
-                       directional_displacement_bary=sol.directional_displacement_bary)
+                       directional_displacement_bary=sol.directional_displacement_bary,
+                       small_wrench=sol.small_wrench.tolist(), small_wrench_assumed=sol.small_wrench_assumed)
         if sol.margin is not None:
             out["margin"] = sol.margin
         _dump(out)
@@ -280,6 +281,9 @@ def cmd_solve(args: argparse.Namespace) -> int:
         print(f"d^T dp along d = {d}: IS {sol.directional_displacement * 1e3:.4f} mm, SO {sol.directional_displacement_so * 1e3:.4f} mm, barycenter "
               f"{sol.directional_displacement_bary * 1e3:.4f} mm (mode {options.get('mode', 'vertices')}"
               f"{', fallback to all vertices' if sol.fallback_used else ''})")
+        if sol.small_wrench_assumed:
+            print(f"dw_e: no external wrench and no --option small_wrench=..., so 1 N along d was assumed "
+                  f"({np.array2string(sol.small_wrench, precision=3)})")
     if sol.margin is not None:
         print(f"margin to the nearest limit: {sol.margin:.4f} N")
     return code
@@ -343,7 +347,7 @@ def cmd_polygon(args: argparse.Namespace) -> int:
             print(_table(header, rows))
             print(f"barycenter lam = {np.array2string(fs.barycenter, precision=4)}, tensions "
                   f"{np.array2string(fs.barycenter_tensions, precision=3)} N")
-    if plot is not None and not fs.is_empty:
+    if plot is not None:  # an empty polygon: the least-violating tensions against the limits
         from cdpr.plots import plot_polygon
 
         fig = plot_polygon(robot, pose, wrench, nu=nu, direction=args.direction)
@@ -364,7 +368,10 @@ def _winch(robot: Robot, pairs: list[tuple[str, str]] | None) -> Robot:
             fields[key] = float(value)
         except ValueError:
             raise CliError(f"--winch {key}: expected a number, got {value!r}") from None
-    return robot.replace(winch=WinchParameters(**fields))
+    try:
+        return robot.replace(winch=WinchParameters(**fields))
+    except ValueError as e:  # "rowc.replace: winch.drum_radius: ..." -> named as the option was given
+        raise CliError(str(e).split(": ", 1)[-1].replace("winch.", "--winch ", 1)) from None
 
 
 def _check_log_size(robot: Robot, duration: float) -> None:
@@ -763,7 +770,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--feedback", default="encoders", choices=("encoders", "true_pose"), help="what the controller "
                    "measures (default encoders)")
     p.add_argument("--plant", default="builtin", choices=("builtin", "mujoco"),
-                   help="the C++ plant, or MuJoCo (3R3T robots, needs the mujoco package)")
+                   help="the C++ plant, or MuJoCo (needs the mujoco package)")
     p.add_argument("--winch", type=_assignments, metavar="KEY=VALUE,...",
                    help="change the robot's winch, in SI units (e.g. torque_limit=10 in N m, drum_radius=0.05 in m)")
     p.add_argument("--run-anyway", action="store_true",

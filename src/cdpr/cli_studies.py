@@ -109,11 +109,14 @@ def cmd_workspace(args: argparse.Namespace) -> int:
         _warn_angles(robot.motion_pattern, args.orientation, "--orientation", rotation_only=True)
     try:
         frame = Grid.over_frame(robot, points, inset=args.inset)
+    except ValueError as e:  # "inset: expected ..."
+        raise CliError(f"--{e}") from None
+    try:
         lower = frame.lower if args.lower is None else tuple(args.lower)
         upper = frame.upper if args.upper is None else tuple(args.upper)
         grid = Grid(lower, upper, tuple(points))
     except ValueError as e:
-        raise CliError(f"--lower / --upper / --grid / --inset: {e}") from None
+        raise CliError(f"--lower / --upper / --grid: {e}") from None
     wrenches = _wrenches(robot, args)
     try:
         study = Study(robot, grid, wrenches=wrenches, orientation=args.orientation, quantities=args.quantity or [],

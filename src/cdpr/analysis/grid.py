@@ -88,10 +88,17 @@ class Grid:
 
     @classmethod
     def over_frame(cls, robot: Robot, points: int | Sequence[int], *, inset: float = 0.0) -> "Grid":
-        """A grid over the box the exit points span (the frame), shrunk by ``inset`` m per side."""
+        """A grid over the box the exit points span (the frame), shrunk by ``inset`` m per side
+        (``inset`` >= 0 and at most half the frame's extent along each of the pattern's
+        translations: a ValueError otherwise)."""
         names = translation_names(robot.motion_pattern)
         rows = ["xyz".index(n) for n in names]
         a = np.asarray(robot.exit_points)[:, rows]
+        extent = a.max(axis=0) - a.min(axis=0)
+        if not (np.isfinite(inset) and 0.0 <= inset <= 0.5 * extent.min()):
+            narrow = names[int(np.argmin(extent))]
+            raise ValueError(f"inset: expected 0 to {0.5 * extent.min():g} m (half the frame's extent along {narrow}, "
+                             f"{extent.min():g} m), got {shown(inset)}")
         pts = (points,) * len(names) if isinstance(points, (int, np.integer)) else tuple(points)
         return cls(tuple(a.min(axis=0) + inset), tuple(a.max(axis=0) - inset), pts)
 

@@ -141,10 +141,8 @@ class Explorer:
             lengths = robot.cable_lengths(pose)
         except ValueError as e:
             raise ApiError(f"pose: {e}") from None
-        # SOTDA's dw_e: the wrench, or 1 N along the pattern's lateral axis when there is none
-        small = wrench if np.any(wrench != 0) else patterns.pattern_wrench(
-            robot.motion_pattern, np.r_[patterns.default_direction(robot.motion_pattern), 0, 0, 0])
-        options = {"nu": float(nu), "small_wrench": small} if method == "sotda" else {}
+        # SOTDA's dw_e is the wrench, or the core's 1 N along its direction when there is none
+        options = {"nu": float(nu)} if method == "sotda" else {}
         sol = tda.solve(pose, wrench, method, **options)
         a = np.asarray(robot.exit_points)
         anchors = a - np.asarray(robot.cable_vectors(pose))
@@ -156,7 +154,7 @@ class Explorer:
                "lengths": _list(lengths), "exit_points": _list(a), "anchors": _list(anchors),
                "platform": _list(np.vstack([anchors, anchors[:1]])), "polygon": None}  # (a closed loop; point masses: P)
         if robot.redundancy == 2:  # the polygon and its points always, the map when asked for
-            out["polygon"] = self._polygon(robot, tda, pose, wrench, small, float(nu), bool(request.get("map", True)))
+            out["polygon"] = self._polygon(robot, tda, pose, wrench, float(nu), bool(request.get("map", True)))
         out["compute_ms"] = (time.perf_counter() - start) * 1e3
         return out
 
@@ -196,12 +194,12 @@ class Explorer:
         return None
 
     @staticmethod
-    def _polygon(robot: Robot, tda: TensionDistribution, pose: np.ndarray, wrench: np.ndarray, small: np.ndarray,
-                 nu: float, with_map: bool) -> dict | None:
+    def _polygon(robot: Robot, tda: TensionDistribution, pose: np.ndarray, wrench: np.ndarray, nu: float,
+                 with_map: bool) -> dict | None:
         fs = feasible_set(robot, pose, wrench)
         if fs.status != "ok" or fs.is_empty:
             return {"status": fs.status, "message": fs.message, "vertices": []}
-        so = tda.solve(pose, wrench, "sotda", nu=nu, small_wrench=small)
+        so = tda.solve(pose, wrench, "sotda", nu=nu)
         result = {"status": "ok", "message": "", "vertices": _list(fs.vertices), "barycenter": _list(so.point_bary),
                   "so": _list(so.point_so), "is": _list(so.point_is),
                   "dpd_so_mm": so.directional_displacement_so * 1e3, "dpd_bary_mm": so.directional_displacement_bary * 1e3,
@@ -209,7 +207,7 @@ class Explorer:
         if fs.shape == "polygon" and with_map:
             from cdpr.plots import _fill_outside, displacement_map
 
-            L1, L2, values = displacement_map(robot, pose, wrench, small_wrench=small, direction=so.direction,
+            L1, L2, values = displacement_map(robot, pose, wrench, small_wrench=so.small_wrench, direction=so.direction,
                                               grid=_MAP_GRID)
             # the nodes just outside the polygon take their inside neighbours' values, so that the
             # page, which clips the map to the polygon, colours it up to its edges
