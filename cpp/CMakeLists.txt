@@ -6,7 +6,7 @@
 # docs/cpp.md).
 cmake_minimum_required(VERSION 3.18)
 # The version is the Python package's (pyproject.toml; tests/test_cpp_install.py checks they agree).
-project(cdpr_core VERSION 0.1.0 LANGUAGES CXX)
+project(cdpr_core VERSION 0.2.0 LANGUAGES CXX)
 
 # Tests and benchmarks by default when this is the top-level project (PROJECT_IS_TOP_LEVEL needs
 # CMake 3.21; this works from 3.18 on).

@@ -98,10 +98,10 @@ def test_every_repository_path_a_doc_names_exists(path):
 def test_named_paths_are_found_and_checked():
     """The path finder on text whose paths are known (so that the test above can fail)."""
     text = ("see `src/cdpr/models/`, cpp/include/cdpr/{core,nothing}/, `tests/test_docs.py`, "
-            "$HOME/.local/cdpr/include/x, https://example.org/docs/x, examples/NAME.py, cdpr/_moved.py.")
+            "$HOME/.local/cdpr/include/x, https://example.org/docs/x, examples/NAME.py, cdpr/cli.py.")
     paths = named_paths(text)
     assert paths == ["src/cdpr/models/", "cpp/include/cdpr/core/", "cpp/include/cdpr/nothing/",
-                     "tests/test_docs.py", "cdpr/_moved.py"]
+                     "tests/test_docs.py", "cdpr/cli.py"]
     assert [_exists(p) for p in paths] == [False, True, False, True, True]
 
 

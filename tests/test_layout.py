@@ -1,6 +1,6 @@
 """The package's shape (docs/architecture.md): imports flow one way (model -> tension -> sim ->
-plots, cli, reproduce), `import cdpr` loads neither matplotlib nor mujoco, and the module paths
-before this layout still import, with a DeprecationWarning."""
+plots, cli, reproduce), `import cdpr` loads neither matplotlib nor mujoco, and the package's
+public modules import under their short names."""
 
 import ast
 import importlib
@@ -30,18 +30,17 @@ def _modules() -> dict[str, Path]:
 
 def import_graph() -> dict[str, set[str]]:
     """Module -> the package's modules it imports, at any depth of the file (a function's lazy
-    import counts), except the lines marked "deprecated path" (a shim that goes with its release)."""
+    import counts)."""
     modules = _modules()
     graph: dict[str, set[str]] = {}
     for name, path in modules.items():
         if path.suffix != ".py":
             graph[name] = set()
             continue
-        lines = path.read_text().splitlines()
         package = name if path.name == "__init__.py" else name.rpartition(".")[0]
         edges = set()
         for node in ast.walk(ast.parse(path.read_text())):
-            if not isinstance(node, (ast.Import, ast.ImportFrom)) or "deprecated path" in lines[node.lineno - 1]:
+            if not isinstance(node, (ast.Import, ast.ImportFrom)):
                 continue
             if isinstance(node, ast.Import):
                 targets = [a.name for a in node.names]
@@ -122,53 +121,19 @@ def test_import_cdpr_loads_neither_matplotlib_nor_mujoco():
     assert out.strip().splitlines()[-1] == "[]"  # (an editable install may print its rebuild first)
 
 
-def test_old_module_paths_warn_and_give_the_same_objects():
-    from cdpr.model.robot import Robot
-    from cdpr.sim.simulate import simulate
-
-    with pytest.warns(DeprecationWarning, match=r"cdpr.robot is deprecated .* from cdpr.model.robot"):
-        from cdpr.robot import Robot as old
-    assert old is Robot
-    with pytest.warns(DeprecationWarning, match="cdpr.solve is deprecated"):
-        from cdpr.solve import TensionDistribution
-    assert TensionDistribution is cdpr.TensionDistribution
-    importlib.import_module("cdpr.simulate")  # the old module path must not replace the function
-    assert cdpr.simulate is simulate
+def test_public_modules_import_under_their_short_names():
+    # cdpr.trajectory, cdpr.patterns and cdpr.tuning are the package's attributes and import
+    # statements' modules alike, without a warning; the layout's old paths are gone (0.2.0)
     with warnings.catch_warnings():
-        warnings.simplefilter("error")  # the public module names stay, without a warning
+        warnings.simplefilter("error")
         from cdpr.trajectory import line
         from cdpr.patterns import rows
-    assert line is cdpr.trajectory.line and rows is cdpr.patterns.rows
-
-
-def test_robot_feasible_set_is_deprecated_and_the_same():
-    robot = cdpr.load_robot("rowc")
-    w = [0.0, 12.5, 0.0, 0.0, 0.0, 0.0]
-    with pytest.warns(DeprecationWarning, match=r"cdpr.feasible_polygon\(robot, pose, wrench\)"):
-        old = robot.feasible_polygon(robot.home_pose, w)
-    np.testing.assert_array_equal(old.vertices, cdpr.feasible_polygon(robot, robot.home_pose, w).vertices)
-    with pytest.warns(DeprecationWarning, match="Robot.feasible_set is deprecated"):
-        robot.feasible_set(robot.home_pose, w)
-
-
-def test_renamed_python_names_warn_and_agree():
-    """Python words for the paper's symbols (the C++ core keeps dpd, dwe, lam): the old names
-    still work until 0.3, with a DeprecationWarning, and give the same numbers."""
-    robot = cdpr.load_robot("rowc")
-    w = np.array([0.0, 12.5, 0.0, 0.0, 0.0, 0.0])
-    sol = cdpr.solve(robot, robot.home_pose, w, "sotda", nu=0.5, small_wrench=2 * w)
-    with pytest.warns(DeprecationWarning, match="option 'dwe' is deprecated"):
-        old = cdpr.solve(robot, robot.home_pose, w, "sotda", nu=0.5, dwe=2 * w)
-    np.testing.assert_array_equal(old.tensions, sol.tensions)
-    for name, new in (("dpd", "directional_displacement"), ("dpd_so", "directional_displacement_so"),
-                      ("lam_so", "point_so"), ("lam_bary", "point_bary")):
-        with pytest.warns(DeprecationWarning, match=f"TdaSolution.{name} is deprecated"):
-            np.testing.assert_array_equal(getattr(sol, name), getattr(sol, new))
-    with pytest.warns(DeprecationWarning, match="SotdaCandidates.dpd"):
-        np.testing.assert_array_equal(sol.candidates.dpd, sol.candidates.directional_displacements)
-    with pytest.raises(ValueError, match="small_wrench: given twice"), pytest.warns(DeprecationWarning):
-        cdpr.solve(robot, robot.home_pose, w, "sotda", dwe=w, small_wrench=w)
-    assert "small_wrench" in cdpr.method_options("sotda") and "dwe" not in cdpr.method_options("sotda")
+        from cdpr.tuning import __name__ as tuning_name
+    assert line is cdpr.trajectory.line and rows is cdpr.patterns.rows and tuning_name == cdpr.tuning.__name__
+    for old in ("cdpr.robot", "cdpr.sim_result", "cdpr.controller"):
+        with pytest.raises(ModuleNotFoundError):
+            importlib.import_module(old)
+    assert not hasattr(cdpr.Robot, "feasible_polygon") and not hasattr(cdpr.TdaSolution, "dpd")
 
 
 def test_controller_output_and_simulate_keywords_renamed():

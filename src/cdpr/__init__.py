@@ -5,6 +5,7 @@
 """
 
 import importlib
+import sys
 from typing import Any
 
 from cdpr.model import patterns
@@ -22,9 +23,10 @@ from cdpr.sim.faults import Fault
 from cdpr.sim.path_check import PathCheck, check_path
 from cdpr.sim.result import Event, SimulationResult
 from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, settle, simulate
-from cdpr import _moved
 
-_moved.install()
+# The package's public modules under their short names too (``from cdpr.trajectory import line``).
+for _name, _module in (("trajectory", trajectory), ("tuning", tuning), ("patterns", patterns)):
+    sys.modules.setdefault(f"cdpr.{_name}", _module)
 
 # The modules that need matplotlib, mujoco, zarr or a server load when first read: `import cdpr`
 # stays light, and cdpr.plots.robot_3d or cdpr.mujoco.to_mjcf work after it.
@@ -36,7 +38,7 @@ def __getattr__(name: str) -> Any:
         return importlib.import_module(f"cdpr.{name}")
     raise AttributeError(f"module 'cdpr' has no attribute {name!r}")
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = [
     "Robot",

@@ -18,7 +18,7 @@ from cdpr import _core
 from cdpr._checks import vector
 from cdpr.model.patterns import default_direction, pattern_wrench, rows
 from cdpr.model.robot import Robot, checked_robot
-from cdpr.tension.solve import _with_words, tda_settings
+from cdpr.tension.solve import tda_settings
 
 __all__ = ["Controller", "ControllerOutput", "default_gains", "drum_loop_ratio", "simulation_settings", "DRUM_LOOP_LIMIT",
            "DRUM_LOOP_UNSTABLE"]
@@ -167,7 +167,7 @@ def simulation_settings(robot: Robot, *, method: str, kp: ArrayLike | None, kd: 
         if np.any(gains < 0):
             raise ValueError(f"{name}: gains must be >= 0 (a negative gain pushes the platform away from its "
                              f"reference), got {float(gains.min()):g} for coordinate {int(np.argmin(gains)) + 1}")
-    tda_options = _with_words(tda_options)
+    tda_options = dict(tda_options)
     if method == "sotda" and tda_options.get("small_wrench") is None:
         # the nominal external wrench, not the loop's wrench demand of each tick; none: the core's
         # 1 N along d (cpp/include/cdpr/tda/sotda.hpp)

@@ -71,28 +71,6 @@ def method_options(method: str) -> tuple[str, ...]:
     return tuple(_OPTION_WORDS.get(name, name) for name in _core.METHOD_OPTIONS[method][1])
 
 
-def _with_words(options: dict[str, Any]) -> dict[str, Any]:
-    """``options`` with the deprecated symbol names (``dwe``) replaced by their words, warning."""
-    out = dict(options)
-    for symbol, word in _OPTION_WORDS.items():
-        if symbol in out:
-            warnings.warn(f"option {symbol!r} is deprecated (removed in 0.3): use {word!r}", DeprecationWarning,
-                          stacklevel=4)
-            if word in out:
-                raise ValueError(f"{word}: given twice (as {word!r} and as the deprecated {symbol!r})")
-            out[word] = out.pop(symbol)
-    return out
-
-
-def _deprecated(old: str, new: str) -> property:
-    """A field's old name, read-only, with a DeprecationWarning (removed in 0.3)."""
-    def get(self: Any) -> Any:
-        warnings.warn(f"{type(self).__name__}.{old} is deprecated (removed in 0.3): use .{new}", DeprecationWarning,
-                      stacklevel=2)
-        return getattr(self, new)
-    return property(get, doc=f"Deprecated: {new}.")
-
-
 @dataclass(frozen=True)
 class SotdaCandidates:
     """The candidates SOTDA evaluated: their points lam of the feasible set (k, r), tensions
@@ -103,8 +81,6 @@ class SotdaCandidates:
     directional_displacements: np.ndarray
     chosen: int  # index of the stiffness-oriented solution
 
-    lam = _deprecated("lam", "points")
-    dpd = _deprecated("dpd", "directional_displacements")
 
 
 @dataclass(frozen=True)
@@ -152,12 +128,6 @@ class TdaSolution:
     def ok(self) -> bool:
         return self.status == "ok"
 
-    dpd = _deprecated("dpd", "directional_displacement")
-    dpd_so = _deprecated("dpd_so", "directional_displacement_so")
-    dpd_bary = _deprecated("dpd_bary", "directional_displacement_bary")
-    lam_so = _deprecated("lam_so", "point_so")
-    lam_is = _deprecated("lam_is", "point_is")
-    lam_bary = _deprecated("lam_bary", "point_bary")
 
 
 def _frozen(cls: type, fields: dict) -> Any:
@@ -212,7 +182,6 @@ class TensionDistribution:
     def _settings(self, method: str, options: dict[str, Any]) -> Any:
         """The C++ settings of ``method`` with ``options`` set (names and shapes checked here,
         ranges by the core at the solve)."""
-        options = _with_words(options)
         allowed = method_options(method)
         group = _core.METHOD_OPTIONS[method][0]
         unknown = sorted(set(options) - set(allowed))
@@ -306,11 +275,6 @@ class TensionDistribution:
         ------
         ValueError
             For an unknown method or option or a value out of range, named.
-
-        Warns
-        -----
-        DeprecationWarning
-            For the deprecated option name ``dwe`` (use ``small_wrench``).
 
         Examples
         --------
@@ -448,7 +412,7 @@ class TensionDistribution:
         -------
         dict with ``tensions`` (N, m), ``status`` and ``message`` (arrays of N strings),
         ``residual`` (N,), ``bound_violation`` (N,), ``iterations`` (N,) and, for SOTDA,
-        ``directional_displacement`` (N,): d^T dp at t_IS (also as ``dpd``, deprecated).
+        ``directional_displacement`` (N,): d^T dp at t_IS.
 
         Raises
         ------
@@ -489,8 +453,10 @@ class TensionDistribution:
         invalid = np.flatnonzero(out["status"] == "invalid_input")
         if invalid.size:
             raise ValueError(f"{method}: {out['message'][invalid[0]]} (pose {invalid[0]})")
-        if "dpd" in out:
-            out["directional_displacement"] = out["dpd"]  # ("dpd": the old key, removed in 0.3)
+        if method == "sotda":
+            out["directional_displacement"] = out.pop("dpd")
+        else:
+            del out["dpd"]
         return out
 
 

@@ -3,7 +3,7 @@
 cmake_minimum_required(VERSION 3.18)
 project(cdpr_consumer LANGUAGES CXX)
 
-find_package(cdpr 0.1 REQUIRED)  # also finds Eigen 3.4
+find_package(cdpr 0.2 REQUIRED)  # also finds Eigen 3.4
 
 add_executable(tensions main.cpp)
 target_link_libraries(tensions PRIVATE cdpr::core)  # headers, C++17 and Eigen come with it
