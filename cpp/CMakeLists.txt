@@ -56,6 +56,8 @@ set(CDPR_CORE_SOURCES
   src/tda/sotda.cpp
   src/tda/sotda_optimal.cpp
   src/tda/tension_distribution.cpp
+  src/tda/feasible_set.cpp
+  src/tda/solutions.cpp
   src/workspace/workspace.cpp
   src/sim/platform.cpp
   src/sim/plant.cpp
@@ -152,6 +154,7 @@ if(CDPR_BUILD_TESTS)
     tests/test_tda_puncture.cpp
     tests/test_tda_qp.cpp
     tests/test_tension_distribution.cpp
+    tests/test_solutions.cpp
     tests/test_sim_plant.cpp
     tests/test_lu6.cpp
     tests/test_sim_controller.cpp

@@ -17,10 +17,10 @@ fp = cdpr.feasible_polygon(robot, x0, w_e)
 print(f"feasible polygon: {len(fp.vertices)} vertices, area {fp.area:.0f} N^2")
 for nu in (0.0, 0.5, 0.9, 1.0):
     sol = cdpr.solve(robot, x0, w_e, "sotda", nu=nu)
-    print(f"nu = {nu:.1f}: dp_y = {sol.directional_displacement * 1e3:.3f} mm, tensions {np.round(sol.tensions, 1)} N")
+    print(f"nu = {nu:.1f}: dp_y = {sol.sotda.directional_displacement_is * 1e3:.3f} mm, tensions {np.round(sol.tensions, 1)} N")
 rule = cdpr.solve(robot, x0, w_e, "sotda", mode="vertices")
 opt = cdpr.solve(robot, x0, w_e, "sotda", mode="optimal")
-print(f"SO solution: real-time rule {rule.directional_displacement_so * 1e3:.4f} mm, optimal {opt.directional_displacement_so * 1e3:.4f} mm")
+print(f"SO solution: real-time rule {rule.sotda.directional_displacement_so * 1e3:.4f} mm, optimal {opt.sotda.directional_displacement_so * 1e3:.4f} mm")
 out = Path(os.environ.get("CDPR_FIGURES") or tempfile.mkdtemp()) / "sotda_rowc.png"
 plot_polygon(robot, x0, w_e, nu=np.arange(0, 1.0, 0.1), grid=60).savefig(out, dpi=100)
 print(f"figure: {out}")

@@ -35,12 +35,12 @@ def test_sotda_direction_defaults_to_the_force_of_dwe(name):
     sol = cdpr.solve(robot, robot.home_pose, w, "sotda", nu=0.5)
     assert sol.status == "ok", sol.message
     force = base_wrench(robot.motion_pattern, w)[:3]
-    np.testing.assert_allclose(sol.direction, force / np.linalg.norm(force), atol=1e-15)
-    assert sol.directional_displacement == pytest.approx(_dpd(robot, robot.home_pose, sol.tensions, w, sol.direction), rel=1e-9)
+    np.testing.assert_allclose(sol.sotda.direction, force / np.linalg.norm(force), atol=1e-15)
+    assert sol.sotda.directional_displacement_is == pytest.approx(_dpd(robot, robot.home_pose, sol.tensions, w, sol.sotda.direction), rel=1e-9)
     # A wrench without force (a moment, or nothing): the pattern's lateral axis.
     lateral = {"3R3T": [0, 1, 0], "3T": [0, 1, 0], "1R2T": [1, 0, 0], "2T": [1, 0, 0]}[robot.motion_pattern]
     sol0 = cdpr.solve(robot, robot.home_pose, np.zeros(robot.dof), "sotda", nu=0.5)
-    assert sol0.status == "ok" and sol0.direction.tolist() == lateral
+    assert sol0.status == "ok" and sol0.sotda.direction.tolist() == lateral
     np.testing.assert_array_equal(cdpr.patterns.default_direction(robot.motion_pattern), lateral)
 
 
@@ -56,32 +56,32 @@ def test_every_sotda_field_is_its_own_quantity(name):
     assert sol.status == "ok", sol.message
     fs = cdpr.feasible_set(robot, robot.home_pose, w)
     scale = float(np.max(robot.t_max))
-    np.testing.assert_array_equal(sol.tensions, sol.tensions_is)
-    for point, tensions in ((sol.point_so, sol.tensions_so), (sol.point_is, sol.tensions_is),
-                            (sol.point_bary, sol.tensions_bary)):
+    np.testing.assert_array_equal(sol.tensions, sol.sotda.tensions_is)
+    for point, tensions in ((sol.sotda.point_so, sol.sotda.tensions_so), (sol.sotda.point_is, sol.sotda.tensions_is),
+                            (sol.sotda.point_bary, sol.sotda.tensions_bary)):
         assert point.shape == (robot.redundancy,) and tensions.shape == (robot.n_cables,)
         np.testing.assert_allclose(fs.t0 + fs.N @ point, tensions, atol=1e-9 * scale)
-    np.testing.assert_allclose(sol.point_bary, fs.barycenter, atol=1e-9 * scale)
-    np.testing.assert_allclose(sol.point_is, 0.5 * sol.point_so + 0.5 * sol.point_bary, atol=1e-9 * scale)
-    for dx, dpd, tensions in ((sol.displacement, sol.directional_displacement, sol.tensions_is),
-                              (sol.displacement_so, sol.directional_displacement_so, sol.tensions_so),
-                              (sol.displacement_bary, sol.directional_displacement_bary, sol.tensions_bary)):
+    np.testing.assert_allclose(sol.sotda.point_bary, fs.barycenter, atol=1e-9 * scale)
+    np.testing.assert_allclose(sol.sotda.point_is, 0.5 * sol.sotda.point_so + 0.5 * sol.sotda.point_bary, atol=1e-9 * scale)
+    for dx, dpd, tensions in ((sol.sotda.displacement_is, sol.sotda.directional_displacement_is, sol.sotda.tensions_is),
+                              (sol.sotda.displacement_so, sol.sotda.directional_displacement_so, sol.sotda.tensions_so),
+                              (sol.sotda.displacement_bary, sol.sotda.directional_displacement_bary, sol.sotda.tensions_bary)):
         expected = np.linalg.solve(robot.stiffness(robot.home_pose, tensions), w)
         np.testing.assert_allclose(dx, expected, rtol=1e-9, atol=1e-12 * np.abs(expected).max())
-        assert dpd == pytest.approx(_dpd(robot, robot.home_pose, tensions, w, sol.direction), rel=1e-9)
-    c = sol.candidates
+        assert dpd == pytest.approx(_dpd(robot, robot.home_pose, tensions, w, sol.sotda.direction), rel=1e-9)
+    c = sol.sotda.candidates
     assert c.points.shape == (len(c.tensions), robot.redundancy) and c.tensions.shape[1] == robot.n_cables
-    np.testing.assert_allclose(c.tensions[c.chosen], sol.tensions_so, atol=1e-9 * scale)
-    np.testing.assert_allclose(c.points[c.chosen], sol.point_so, atol=1e-9 * scale)
-    assert c.directional_displacements[c.chosen] == pytest.approx(sol.directional_displacement_so, rel=1e-9)
-    assert sol.direction.shape == (3,) and np.linalg.norm(sol.direction) == pytest.approx(1.0)
+    np.testing.assert_allclose(c.tensions[c.chosen], sol.sotda.tensions_so, atol=1e-9 * scale)
+    np.testing.assert_allclose(c.points[c.chosen], sol.sotda.point_so, atol=1e-9 * scale)
+    assert c.directional_displacements[c.chosen] == pytest.approx(sol.sotda.directional_displacement_so, rel=1e-9)
+    assert sol.sotda.direction.shape == (3,) and np.linalg.norm(sol.sotda.direction) == pytest.approx(1.0)
 
 
 def test_point_mass_2t_robot():
     robot = point2t()
     sol = cdpr.solve(robot, robot.home_pose, [2.0, 0.0], "sotda", nu=1.0)
-    assert sol.status == "ok" and sol.direction.tolist() == [1.0, 0.0, 0.0]
-    assert sol.directional_displacement_so == pytest.approx(_dpd(robot, robot.home_pose, sol.tensions_so, [2.0, 0.0], sol.direction), rel=1e-9)
+    assert sol.status == "ok" and sol.sotda.direction.tolist() == [1.0, 0.0, 0.0]
+    assert sol.sotda.directional_displacement_so == pytest.approx(_dpd(robot, robot.home_pose, sol.sotda.tensions_so, [2.0, 0.0], sol.sotda.direction), rel=1e-9)
 
 
 @pytest.mark.parametrize("name", ROBOTS + ("point2t",))
@@ -146,7 +146,7 @@ def test_mirror_symmetric_ties_are_broken_the_same_way_at_every_pose():
     chosen = []
     for dz in np.linspace(0.0, 1e-3, 50):
         sol = cdpr.solve(robot, robot.home_pose + [0, 0, dz], w, "sotda", nu=1.0)
-        chosen.append(sol.tensions_so.round(6))
+        chosen.append(sol.sotda.tensions_so.round(6))
     jumps = np.abs(np.diff(np.array(chosen), axis=0)).max()
     assert jumps < 1.0  # N over 20 um steps: continuous (was 90 N)
     with warnings.catch_warnings():

@@ -63,7 +63,7 @@ def test_solve_says_which_small_wrench_sotda_assumed(capsys, rowc):
     assert main(["solve", "rowc", "--nu", "1", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     expected = cdpr.solve(rowc, rowc.home_pose, np.zeros(6), "sotda", nu=1.0)
-    assert out["small_wrench_assumed"] is True and out["small_wrench"] == expected.small_wrench.tolist()
+    assert out["small_wrench_assumed"] is True and out["small_wrench"] == expected.sotda.small_wrench.tolist()
     np.testing.assert_array_equal(out["tensions"], expected.tensions)
     assert main(["solve", "rowc", "--nu", "1", "--wrench", "0,20,0,0,0,0"]) == 0
     assert "assumed" not in capsys.readouterr().out
@@ -102,7 +102,7 @@ def test_displacement_map_matches_direct_computation(rowc):
         assert v.ravel()[k] == pytest.approx(expected, rel=1e-11)
     # the map's minimum is not below the "optimal" SOTDA value
     opt = cdpr.solve(rowc, rowc.home_pose, we, "sotda", mode="optimal")
-    assert np.nanmin(v) >= opt.directional_displacement_so - 1e-15
+    assert np.nanmin(v) >= opt.sotda.directional_displacement_so - 1e-15
 
 
 def test_simulate_writes_logs_and_figures(tmp_path, capsys):
@@ -195,8 +195,8 @@ def test_planar_robot_polygon_and_default_direction(capsys, tmp_path):
     planar = cdpr.load_robot("planar5")
     # SOTDA on a planar robot with no direction: d is the external force's (was y_b: invalid_input).
     sol = cdpr.solve(planar, planar.home_pose, [3.0, -4.0, 0.0], "sotda", nu=0.5)
-    assert sol.status == "ok" and np.allclose(sol.direction, [0.6, 0.0, -0.8])
-    assert cdpr.solve(planar, planar.home_pose, np.zeros(3), "sotda").direction.tolist() == [1.0, 0.0, 0.0]
+    assert sol.status == "ok" and np.allclose(sol.sotda.direction, [0.6, 0.0, -0.8])
+    assert cdpr.solve(planar, planar.home_pose, np.zeros(3), "sotda").sotda.direction.tolist() == [1.0, 0.0, 0.0]
     path = tmp_path / "planar.png"
     assert main(["polygon", "planar5", "--force", "3,0,-4", "--plot", str(path)]) == 0
     assert path.stat().st_size > 5000
@@ -206,7 +206,7 @@ def test_planar_robot_polygon_and_default_direction(capsys, tmp_path):
 
     fp = cdpr.feasible_polygon(planar, planar.home_pose, [3.0, -4.0, 0.0])
     so = cdpr.solve(planar, planar.home_pose, [3.0, -4.0, 0.0], "sotda", nu=1.0)
-    assert MplPath(fp.vertices).contains_point(so.point_so, radius=1e-6)
+    assert MplPath(fp.vertices).contains_point(so.sotda.point_so, radius=1e-6)
     # Any redundancy: a 7-cable robot's feasible set is a segment (was: "use feasible_set").
     assert main(["polygon", "point5", "--json"]) == 0
     capsys.readouterr()

@@ -90,7 +90,7 @@ def test_api_answers_what_cdpr_computes(name):
     if robot.redundancy == 2:
         fs = cdpr.feasible_set(robot, robot.home_pose, w)
         np.testing.assert_allclose(d["polygon"]["vertices"], fs.vertices, rtol=1e-9, atol=1e-9)
-        np.testing.assert_allclose(d["polygon"]["is"], sol.point_is, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(d["polygon"]["is"], sol.sotda.point_is, rtol=1e-9, atol=1e-9)
     else:
         assert d["polygon"] is None
     json.dumps(d, allow_nan=False)  # strict JSON: no NaN
@@ -404,5 +404,5 @@ def test_api_without_the_map_still_gives_the_polygon(rowc):
     d = ex.solve({"wrench": w, "nu": 0.7, "map": False})
     sol = cdpr.solve(rowc, rowc.home_pose, w, "sotda", nu=0.7, small_wrench=w)
     np.testing.assert_allclose(d["polygon"]["vertices"], cdpr.feasible_set(rowc, rowc.home_pose, w).vertices, atol=1e-9)
-    np.testing.assert_allclose(d["polygon"]["is"], sol.point_is, atol=1e-9)
+    np.testing.assert_allclose(d["polygon"]["is"], sol.sotda.point_is, atol=1e-9)
     assert d["polygon"]["map"] is None and ex.solve({"wrench": w})["polygon"]["map"] is not None

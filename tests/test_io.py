@@ -196,7 +196,7 @@ def test_wirex_files_without_their_winch_or_cable_load_with_defaults():
     assert segesta.winch.drum_radius == default.drum_radius and segesta.winch.gear_ratio == default.gear_ratio
     assert segesta.winch.max_tension == pytest.approx(1000.0, rel=1e-12)
     assert cdpr._core.inertia_error("3R3T", segesta.inertia) is None
-    for what in ("E S = 60000 N", "t_max = 1000 N", "the inertia diag(14, 0, 0)", "the centre of gravity (0, 1, 0.2)"):
+    for what in ("E S = 60000 N", "t_max = 1000 N", "the file's diag(14, 0, 0)", "the centre of gravity at P in place of the file's (0, 1, 0.2) m"):
         assert what in segesta.source, what
     with pytest.warns(cdpr.RobotWarning, match="SEGESTA-winde"), \
             pytest.raises(RobotFileError, match="4 cables cannot control the 6 degrees of freedom"):

@@ -525,8 +525,8 @@ def _continuity_barycenter(data):
     tda = cdpr.TensionDistribution(case.robot)
     out = [tda.solve_path(q, case.wrench, "barycenter") for q in (nodes, minus, plus)]
     for o in out:
-        assert set(o["status"]) == {"ok"}, o["message"]
-    t, tm, tp = (o["tensions"] for o in out)
+        assert set(o.status) == {"ok"}, o.message
+    t, tm, tp = (o.tensions for o in out)
     scale = max(1.0, np.abs(case.robot.t_max).max())
     allowed = step_bounds(t, tm, tp, scale)
     steps = np.abs(np.diff(t, axis=0)).max(axis=1)
@@ -570,8 +570,8 @@ def _continuity_sotda(data):
     sols = [tda.solve(q, case.wrench, "sotda", **opts) for q in nodes]
     for s in sols:
         assert s.status == "ok", s.message
-    tm = tda.solve_path(minus, case.wrench, "sotda", **opts)["tensions"]
-    tp = tda.solve_path(plus, case.wrench, "sotda", **opts)["tensions"]
+    tm = tda.solve_path(minus, case.wrench, "sotda", **opts).tensions
+    tp = tda.solve_path(plus, case.wrench, "sotda", **opts).tensions
     t = np.array([s.tensions for s in sols])
     scale = max(1.0, np.abs(case.robot.t_max).max())
     allowed = step_bounds(t, tm, tp, scale)
@@ -582,7 +582,7 @@ def _continuity_sotda(data):
     STATS[T]["steps"] += STEPS
     bad = []
     for k in range(STEPS):
-        a, b = sols[k].candidates, sols[k + 1].candidates
+        a, b = sols[k].sotda.candidates, sols[k + 1].sotda.candidates
         # Did the SO candidate switch from A (at k) to B (at k + 1)? Candidates are followed
         # from pose to pose by their tensions (vertices move by ~ the slope per step).
         A, B = a.chosen, b.chosen
@@ -593,7 +593,7 @@ def _continuity_sotda(data):
             STATS[T]["steps with an SO switch"] += 1
         if steps[k] <= allowed[k]:
             continue
-        if sols[k].fallback_used != sols[k + 1].fallback_used:
+        if sols[k].sotda.fallback_used != sols[k + 1].sotda.fallback_used:
             STATS[T]["steps excluded: candidate set changed (fallback)"] += 1
             continue
         if switched:
@@ -619,7 +619,7 @@ def test_sotda_is_continuous_along_small_pose_steps(data):
     """r = 1, 2, nu in (0, 1): t_IS changes by at most the bound of step_bounds on every step,
     except where the stiffness-oriented candidate switches between two candidates whose
     |d^T dp| differ by less than their first-order change over the step (a tie of the
-    real-time rule, detected from sol.candidates and counted as an event), or where the
+    real-time rule, detected from sol.sotda.candidates and counted as an event), or where the
     candidate set itself changes (no vertex with a cable at t_max: the documented fallback)."""
     _continuity_sotda(data)
 
@@ -650,8 +650,8 @@ def test_barycenter_is_continuous_through_a_symmetric_pose(case, step, direction
     assume(fs0.status == "ok" and fs0.dimension == case.spec.r)
     tda = cdpr.TensionDistribution(case.robot)
     out = tda.solve_path(home + np.arange(-10, 11)[:, None] * delta, np.zeros(6), "barycenter")
-    assert set(out["status"]) == {"ok"}, out["message"]
-    steps = np.abs(np.diff(out["tensions"], axis=0)).max(axis=1)
+    assert set(out.status) == {"ok"}, out.message
+    steps = np.abs(np.diff(out.tensions, axis=0)).max(axis=1)
     T = "barycenter_continuity symmetric"
     count(T, f"r={case.spec.r}")
     count(T, f"step {step:g}")

@@ -59,7 +59,7 @@ def test_map_minimum_is_the_optimal_sotda_value(run):
     _, r = run
     robot = cdpr.load_robot("rowc")
     opt = cdpr.solve(robot, X0, [0, 50, 0, 0, 0, 0], "sotda", mode="optimal")
-    assert r["map"]["dpy_min_mm"] == pytest.approx(opt.directional_displacement_so * 1e3, rel=1e-9)
+    assert r["map"]["dpy_min_mm"] == pytest.approx(opt.sotda.directional_displacement_so * 1e3, rel=1e-9)
     assert r["map"]["grid_min_mm"] >= r["map"]["dpy_min_mm"] - 1e-9
     assert min(r["map"]["vertices_dpy_mm"]) >= r["map"]["dpy_min_mm"] - 1e-9
     assert r["map"]["so_cables_at_tmax"] == [4, 5]

@@ -32,7 +32,7 @@ def static_equilibrium(robot, pose, tensions, w_e):
 def rowc_tensions():
     robot = cdpr.load_robot("rowc")
     sol = cdpr.solve(robot, robot.home_pose, WE, "sotda", nu=1.0)
-    return robot, sol.tensions_bary, sol.tensions_so
+    return robot, sol.sotda.tensions_bary, sol.sotda.tensions_so
 
 
 def test_locked_winches_match_the_stiffness_model(rowc_tensions):

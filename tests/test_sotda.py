@@ -19,20 +19,20 @@ def dpy(robot, pose, t, dwe=WE, d=(0, 1, 0)):
 def test_rowc_reference(rowc, rowc_ref):
     x0 = rowc_ref["pose"]
     sol = cdpr.solve(rowc, x0, WE, "sotda", nu=1.0)
-    assert sol.status == "ok" and not sol.fallback_used
-    np.testing.assert_allclose(sol.tensions_so, rowc_ref["sotda_vertices_tensions"], atol=1e-7)
-    np.testing.assert_allclose(sol.tensions_bary, rowc_ref["barycenter_tensions"], atol=1e-7)
-    assert sol.directional_displacement_so == pytest.approx(rowc_ref["sotda_vertices_dpy"], rel=1e-9)
-    assert sol.directional_displacement_bary == pytest.approx(rowc_ref["barycenter_dpy"], rel=1e-9)
-    assert abs(sol.directional_displacement_so) < abs(sol.directional_displacement_bary)
+    assert sol.status == "ok" and not sol.sotda.fallback_used
+    np.testing.assert_allclose(sol.sotda.tensions_so, rowc_ref["sotda_vertices_tensions"], atol=1e-7)
+    np.testing.assert_allclose(sol.sotda.tensions_bary, rowc_ref["barycenter_tensions"], atol=1e-7)
+    assert sol.sotda.directional_displacement_so == pytest.approx(rowc_ref["sotda_vertices_dpy"], rel=1e-9)
+    assert sol.sotda.directional_displacement_bary == pytest.approx(rowc_ref["barycenter_dpy"], rel=1e-9)
+    assert abs(sol.sotda.directional_displacement_so) < abs(sol.sotda.directional_displacement_bary)
     # cables 4 and 5 at t_max
-    np.testing.assert_allclose(sol.tensions_so[[3, 4]], 200.0, atol=1e-9)
+    np.testing.assert_allclose(sol.sotda.tensions_so[[3, 4]], 200.0, atol=1e-9)
     fp = cdpr.feasible_polygon(rowc, x0, WE)
     assert match(fp.tensions, np.array(rowc_ref["polygon_vertex_tensions_unordered"])) < 1e-7
     vertex_dpy = [dpy(rowc, x0, t) for t in fp.tensions]
     np.testing.assert_allclose(sorted(vertex_dpy), sorted(rowc_ref["polygon_vertex_dpy"]), rtol=1e-9)
     # the displacement reported is K^-1 dw_e at the IS tensions (nu = 1: the SO ones)
-    np.testing.assert_allclose(sol.displacement, np.linalg.solve(rowc.stiffness(x0, sol.tensions), WE), rtol=1e-9,
+    np.testing.assert_allclose(sol.sotda.displacement_is, np.linalg.solve(rowc.stiffness(x0, sol.tensions), WE), rtol=1e-9,
                                atol=1e-15)
 
 
@@ -44,12 +44,12 @@ def match(A, B):
 def test_intermediate_solution_is_the_blend_and_feasible(rowc):
     for nu in np.linspace(0, 1, 11):
         sol = cdpr.solve(rowc, rowc.home_pose, WE, "sotda", nu=nu)
-        np.testing.assert_allclose(sol.point_is, sol.point_bary + nu * (sol.point_so - sol.point_bary), atol=1e-12)
-        np.testing.assert_allclose(sol.tensions, sol.tensions_bary + nu * (sol.tensions_so - sol.tensions_bary),
+        np.testing.assert_allclose(sol.sotda.point_is, sol.sotda.point_bary + nu * (sol.sotda.point_so - sol.sotda.point_bary), atol=1e-12)
+        np.testing.assert_allclose(sol.tensions, sol.sotda.tensions_bary + nu * (sol.sotda.tensions_so - sol.sotda.tensions_bary),
                                    atol=1e-9)
         assert np.all(sol.tensions >= rowc.t_min) and np.all(sol.tensions <= rowc.t_max)
     # the displacement decreases monotonically from the barycenter towards the SO solution here
-    d = [cdpr.solve(rowc, rowc.home_pose, WE, "sotda", nu=nu).directional_displacement for nu in np.linspace(0, 1, 11)]
+    d = [cdpr.solve(rowc, rowc.home_pose, WE, "sotda", nu=nu).sotda.directional_displacement_is for nu in np.linspace(0, 1, 11)]
     assert np.all(np.diff(d) < 0)
 
 
@@ -70,17 +70,17 @@ def test_realtime_rule_and_optimal_against_brute_force():
         values = np.array([dpy(robot, pose, t, wrench, d) for t in poly["tensions"]])
         at_max = np.any(poly["tensions"] >= robot.t_max - 1e-9 * robot.t_max.max(), axis=1)
         pool = values[at_max] if at_max.any() else values
-        assert sol.fallback_used == (not at_max.any())
-        assert abs(sol.directional_displacement_so) == pytest.approx(np.abs(pool).min(), rel=1e-9, abs=1e-15)
+        assert sol.sotda.fallback_used == (not at_max.any())
+        assert abs(sol.sotda.directional_displacement_so) == pytest.approx(np.abs(pool).min(), rel=1e-9, abs=1e-15)
         every = tda.solve(pose, wrench, "sotda", direction=d, mode="all_vertices")
-        assert abs(every.directional_displacement_so) == pytest.approx(np.abs(values).min(), rel=1e-9, abs=1e-15)
+        assert abs(every.sotda.directional_displacement_so) == pytest.approx(np.abs(values).min(), rel=1e-9, abs=1e-15)
         opt = tda.solve(pose, wrench, "sotda", direction=d, mode="optimal")
         grid = tda.solve(pose, wrench, "sotda", direction=d, mode="grid", grid=100)
-        assert abs(opt.directional_displacement_so) <= abs(every.directional_displacement_so) + 1e-15  # "optimal" never worse than any vertex
-        assert abs(opt.directional_displacement_so) <= abs(grid.directional_displacement_so) + 1e-15   # nor than a 100 x 100 grid
-        assert abs(opt.directional_displacement_so) <= abs(sol.directional_displacement_so) + 1e-15
-        gaps += abs(sol.directional_displacement_so) - abs(opt.directional_displacement_so) > 1e-12
-        np.testing.assert_allclose(opt.directional_displacement_so, dpy(robot, pose, opt.tensions_so, wrench, d), rtol=1e-9, atol=1e-15)
+        assert abs(opt.sotda.directional_displacement_so) <= abs(every.sotda.directional_displacement_so) + 1e-15  # "optimal" never worse than any vertex
+        assert abs(opt.sotda.directional_displacement_so) <= abs(grid.sotda.directional_displacement_so) + 1e-15   # nor than a 100 x 100 grid
+        assert abs(opt.sotda.directional_displacement_so) <= abs(sol.sotda.directional_displacement_so) + 1e-15
+        gaps += abs(sol.sotda.directional_displacement_so) - abs(opt.sotda.directional_displacement_so) > 1e-12
+        np.testing.assert_allclose(opt.sotda.directional_displacement_so, dpy(robot, pose, opt.sotda.tensions_so, wrench, d), rtol=1e-9, atol=1e-15)
         checked += 1
     assert checked > 20
 
@@ -92,7 +92,7 @@ def test_optimal_mode_on_rowc_is_not_worse_than_vertices(rowc):
         v = cdpr.solve(rowc, pose, WE, "sotda")
         o = cdpr.solve(rowc, pose, WE, "sotda", mode="optimal")
         if v.status == "ok":
-            assert abs(o.directional_displacement_so) <= abs(v.directional_displacement_so) + 1e-15
+            assert abs(o.sotda.directional_displacement_so) <= abs(v.sotda.directional_displacement_so) + 1e-15
 
 
 def test_tensions_are_continuous_along_a_straight_path(rowc):
@@ -104,12 +104,12 @@ def test_tensions_are_continuous_along_a_straight_path(rowc):
     tda = cdpr.TensionDistribution(rowc)
     for method, options in (("barycenter", {}), ("qp", {}), ("dykstra", {}), ("sotda", {"nu": 0.9})):
         out = tda.solve_path(poses, [0, 30, 0, 0, 0, 0], method, **options)
-        assert set(out["status"]) == {"ok"}
-        step = np.abs(np.diff(out["tensions"], axis=0)).max()
+        assert set(out.status) == {"ok"}
+        step = np.abs(np.diff(out.tensions, axis=0)).max()
         assert step < 1.0, (method, step)
         # and solve_path equals pose-by-pose solves
         k = 437
-        np.testing.assert_allclose(out["tensions"][k], tda.solve(poses[k], [0, 30, 0, 0, 0, 0], method, **options).tensions,
+        np.testing.assert_allclose(out.tensions[k], tda.solve(poses[k], [0, 30, 0, 0, 0, 0], method, **options).tensions,
                                    atol=1e-12)
 
 
@@ -149,7 +149,7 @@ def test_planar_and_point_mass_robots_against_direct_displacements():
             for mode in ("vertices", "optimal"):
                 sol = cdpr.solve(robot, robot.home_pose, w, "sotda", direction=d, nu=0.5, mode=mode)
                 assert sol.status == "ok"
-                for t, value in ((sol.tensions, sol.directional_displacement), (sol.tensions_so, sol.directional_displacement_so)):
+                for t, value in ((sol.tensions, sol.sotda.directional_displacement_is), (sol.sotda.tensions_so, sol.sotda.directional_displacement_so)):
                     dX = np.linalg.solve(robot.stiffness(robot.home_pose, t), w)
                     expected = sum(d[axis] * dX[row] for axis, row in rows.items())
                     assert value == pytest.approx(expected, rel=1e-9, abs=1e-15)
@@ -166,8 +166,8 @@ def test_planar_and_point_mass_robots():
         sol = cdpr.solve(robot, robot.home_pose, w, "sotda", direction=d, nu=1.0)
         assert sol.status == "ok"
         opt = cdpr.solve(robot, robot.home_pose, w, "sotda", direction=d, mode="optimal")
-        assert abs(opt.directional_displacement_so) <= abs(sol.directional_displacement_so) + 1e-15
-        assert abs(opt.directional_displacement_so) <= abs(opt.directional_displacement_bary) + 1e-15  # the vertex rule need not beat the barycenter
+        assert abs(opt.sotda.directional_displacement_so) <= abs(sol.sotda.directional_displacement_so) + 1e-15
+        assert abs(opt.sotda.directional_displacement_so) <= abs(opt.sotda.directional_displacement_bary) + 1e-15  # the vertex rule need not beat the barycenter
 
 
 def test_option_values_of_the_wrong_type_are_named_errors():
@@ -196,7 +196,7 @@ def test_a_huge_or_tiny_direction_is_a_direction():
     for scale in (np.finfo(float).max, 1e-200):
         sol = td.solve(robot.home_pose, w, "sotda", direction=[scale, scale, 0.0])
         assert sol.status == "ok"
-        np.testing.assert_allclose(sol.direction, [2**-0.5, 2**-0.5, 0.0], rtol=1e-15)
+        np.testing.assert_allclose(sol.sotda.direction, [2**-0.5, 2**-0.5, 0.0], rtol=1e-15)
         np.testing.assert_allclose(sol.tensions, ref.tensions, rtol=0, atol=1e-12 * robot.t_max.max())
 
 
@@ -220,7 +220,7 @@ def test_cdpr_solve_keeps_a_solver_per_robot_and_thread_without_state_between_ca
     again = cdpr.solve(robot, x0, w, "sotda", nu=0.4)
     for sol in (first, again):
         np.testing.assert_array_equal(sol.tensions, fresh.tensions)
-        np.testing.assert_array_equal(sol.candidates.points, fresh.candidates.points)
+        np.testing.assert_array_equal(sol.sotda.candidates.points, fresh.sotda.candidates.points)
     mine = solve_module._solver(robot)
     assert solve_module._solver(robot) is mine
     other = []
@@ -246,15 +246,15 @@ def test_without_an_external_wrench_the_small_wrench_is_1_n_along_d_everywhere(n
     one_newton = cdpr.patterns.pattern_wrench(robot.motion_pattern, np.r_[d, 0, 0, 0])
     sol = cdpr.solve(robot, home, zero, "sotda", nu=1.0)
     given = cdpr.solve(robot, home, zero, "sotda", nu=1.0, small_wrench=one_newton)
-    assert sol.status == given.status == "ok" and sol.small_wrench_assumed and not given.small_wrench_assumed
-    np.testing.assert_array_equal(sol.small_wrench, one_newton)
+    assert sol.status == given.status == "ok" and sol.sotda.small_wrench_assumed and not given.sotda.small_wrench_assumed
+    np.testing.assert_array_equal(sol.sotda.small_wrench, one_newton)
     np.testing.assert_array_equal(sol.tensions, given.tensions)
     rows = list(cdpr.patterns.rows(robot.motion_pattern))
-    K = [robot.stiffness(home, t) for t in sol.candidates.tensions]
+    K = [robot.stiffness(home, t) for t in sol.sotda.candidates.tensions]
     free = [k for k in rows if k < 3]
     dpd = [np.asarray(d)[free] @ np.linalg.solve(k, one_newton)[[rows.index(c) for c in free]] for k in K]
     assert np.abs(dpd).max() > 0
-    assert abs(dpd[sol.candidates.chosen]) == pytest.approx(np.abs(dpd).min(), rel=1e-9)
+    assert abs(dpd[sol.sotda.candidates.chosen]) == pytest.approx(np.abs(dpd).min(), rel=1e-9)
     position = home[[rows.index(c) for c in range(3) if c in rows]][None, :]
     ws = cdpr.workspace(robot, position, wrenches=zero, quantities=["so_gain"], options={"nu": 1.0})
     explicit = cdpr.workspace(robot, position, wrenches=zero, quantities=["so_gain"],
@@ -265,6 +265,6 @@ def test_without_an_external_wrench_the_small_wrench_is_1_n_along_d_everywhere(n
     ticks = []
     for options in ({}, {"small_wrench": one_newton}):
         controller = cdpr.Controller(robot, method="sotda", nu=1.0, **options)
-        controller.reset(home, sol.tensions_bary)
+        controller.reset(home, sol.sotda.tensions_bary)
         ticks.append(controller.update(l0, np.zeros(robot.n_cables), home).tensions)
     np.testing.assert_array_equal(ticks[0], ticks[1])

@@ -5,6 +5,7 @@ resumes with identical results, and the study file's errors."""
 from __future__ import annotations
 
 import os
+from contextlib import nullcontext
 import signal
 import subprocess
 import sys
@@ -64,19 +65,27 @@ def test_wrench_and_nu_axes(rowc):
     for fy in (5.0, 50.0):
         for nu in (0.0, 0.5):
             s = cdpr.solve(rowc, rowc.home_pose, [0, fy, 0, 0, 0, 0], "sotda", nu=nu)
-            assert ds.directional_displacement_is.sel(fy=fy, nu=nu).item() == s.directional_displacement
+            assert ds.directional_displacement_is.sel(fy=fy, nu=nu).item() == s.sotda.directional_displacement_is
 
 
 def test_closed_loop_quantity_equals_the_simulation(rowc):
+    """The study's closed-loop outputs against cdpr.simulate's runs: the displacements, and the
+    transient's overshoot above t_max (SOTDA at nu = 1 commands cables at t_max, so the plant's
+    tensions pass it: an event that does not void the steady displacement)."""
     cl = ClosedLoop(duration=0.6, push_at=0.1)
     ds = run_study(Study(rowc, [X0], axes={"kp_scale": [1.0, 2.0]}, wrenches=JET, quantities=["closed_loop"],
                          closed_loop=cl, options={"nu": 1.0})).dataset
     kp, kd = cdpr.default_gains(rowc)
     for scale in (1.0, 2.0):
+        peak = -np.inf
         for nu, name in ((0.0, "closed_loop_displacement_bary"), (1.0, "closed_loop_displacement_is")):
-            res = cdpr.simulate(rowc, trajectory.hold(rowc.home_pose, 0.6), wrench=ExternalWrench.step(JET, at=0.1),
-                                method="sotda", nu=nu, kp=kp * scale, kd=kd)
+            with pytest.warns(cdpr.SimulationWarning, match="tension above t_max") if nu == 1.0 else nullcontext():
+                res = cdpr.simulate(rowc, trajectory.hold(rowc.home_pose, 0.6), wrench=ExternalWrench.step(JET, at=0.1),
+                                    method="sotda", nu=nu, kp=kp * scale, kd=kd)
             assert ds[name].sel(kp_scale=scale).item() == pytest.approx(res.pose[-1, 1] - X0[1], rel=1e-12, abs=1e-15)
+            peak = max(peak, np.max(res.tensions - rowc.t_max))
+        assert ds.closed_loop_ok.sel(kp_scale=scale).item()
+        assert ds.closed_loop_peak_over_t_max.sel(kp_scale=scale).item() == peak > 0
     bary = ds.closed_loop_displacement_bary.values
     so = ds.closed_loop_displacement_is.values
     np.testing.assert_allclose(ds.closed_loop_reduction.values, 100 * (1 - np.abs(so) / np.abs(bary)))

@@ -113,12 +113,12 @@ def test_load_quantities_equal_independent_computations(rowc):
         assert ws.quantities["k_min"][k] == pytest.approx(ev[0], rel=1e-9)
         assert ws.quantities["k_condition"][k] == pytest.approx(ev[-1] / ev[0], rel=1e-9)
         s = cdpr.solve(rowc, pose, JET, "sotda", nu=0.5)
-        assert ws.quantities["directional_displacement_so"][k] == pytest.approx(s.directional_displacement_so, rel=1e-12)
-        assert ws.quantities["directional_displacement_bary"][k] == pytest.approx(s.directional_displacement_bary, rel=1e-12)
-        assert ws.quantities["directional_displacement_is"][k] == pytest.approx(s.directional_displacement, rel=1e-12)
-        bary, so = abs(s.directional_displacement_bary), abs(s.directional_displacement_so)
+        assert ws.quantities["directional_displacement_so"][k] == pytest.approx(s.sotda.directional_displacement_so, rel=1e-12)
+        assert ws.quantities["directional_displacement_bary"][k] == pytest.approx(s.sotda.directional_displacement_bary, rel=1e-12)
+        assert ws.quantities["directional_displacement_is"][k] == pytest.approx(s.sotda.directional_displacement_is, rel=1e-12)
+        bary, so = abs(s.sotda.directional_displacement_bary), abs(s.sotda.directional_displacement_so)
         assert ws.quantities["so_gain"][k] == pytest.approx(100 * (bary - so) / bary, rel=1e-12)
-        opt = cdpr.solve(rowc, pose, JET, "sotda", mode="optimal").directional_displacement_so
+        opt = cdpr.solve(rowc, pose, JET, "sotda", mode="optimal").sotda.directional_displacement_so
         assert ws.quantities["rule_gap"][k] == pytest.approx(so - abs(opt), abs=1e-12)
         assert ws.quantities["rule_gap"][k] >= -1e-12  # the optimum is at least as good as the rule
 

@@ -46,6 +46,32 @@ void store(const M& m, double* out) {
     for (Eigen::Index c = 0; c < m.cols(); ++c) out[r * m.cols() + c] = m(r, c);
 }
 
+// Read-only numpy views of the storage a bound result owns (`owner`, the result's Python object,
+// is kept alive by the view): no copy.
+template <typename Scalar = double>
+using View1 = nb::ndarray<nb::numpy, const Scalar, nb::ndim<1>>;
+template <typename Scalar = double>
+using View2 = nb::ndarray<nb::numpy, const Scalar, nb::ndim<2>>;
+
+template <typename V>
+View1<typename V::Scalar> vector_view(const V& v, nb::handle owner) {
+  return View1<typename V::Scalar>(v.data(), {static_cast<size_t>(v.size())}, owner);
+}
+
+// The columns of a column-major matrix (one per vertex, pose, candidate) as the rows of a
+// (cols, rows) C-ordered view: the same memory read the other way round.
+template <typename M>
+View2<typename M::Scalar> columns_as_rows(const M& m, nb::handle owner) {
+  return View2<typename M::Scalar>(m.data(), {static_cast<size_t>(m.cols()), static_cast<size_t>(m.rows())}, owner);
+}
+
+// A column-major matrix as a (rows, cols) view in Fortran order.
+template <typename M>
+View2<typename M::Scalar> matrix_view(const M& m, nb::handle owner) {
+  return View2<typename M::Scalar>(m.data(), {static_cast<size_t>(m.rows()), static_cast<size_t>(m.cols())}, owner,
+                                   {1, static_cast<int64_t>(m.rows())});
+}
+
 [[noreturn]] inline void raise_value(const std::string& message) { throw nb::value_error(message.c_str()); }
 
 }  // namespace cdpr_py

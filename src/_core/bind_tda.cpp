@@ -1,6 +1,7 @@
 // Tension distribution: the feasible set, every TDA method (single pose and batched over a path).
 #include <nanobind/eigen/dense.h>
 #include <nanobind/stl/string.h>
+#include <nanobind/stl/unique_ptr.h>
 #include <nanobind/stl/vector.h>
 
 #include <algorithm>
@@ -10,6 +11,8 @@
 #include <vector>
 
 #include "arrays.hpp"
+#include "cdpr/tda/feasible_set.hpp"
+#include "cdpr/tda/solutions.hpp"
 #include "cdpr/tda/tension_distribution.hpp"
 
 namespace nb = nanobind;
@@ -55,71 +58,93 @@ void check_size(const VecX& v, int n, const char* what) {
   if (v.size() != n) raise_value(std::string(what) + ": expected " + std::to_string(n) + " values, got " + std::to_string(v.size()));
 }
 
-// The feasible set at a pose: tension space, vertices, barycenter (any redundancy).
-nb::dict feasible_set(const Robot& robot, const VecX& pose, const VecX& w_e) {
-  check_size(pose, robot.dof(), "pose");
-  check_size(w_e, robot.dof(), "wrench");
-  Geometry g(robot);
-  Status st = update_geometry(robot, VecN(pose), g);
-  nb::dict out;
-  out["status"] = std::string(to_string(st));
-  if (st != Status::Ok) {
-    out["message"] = std::string(st == Status::Singular ? "singular: a cable has zero length at this pose (no direction)"
-                                                        : "invalid input: the pose has a non-finite coordinate");
-    if (st == Status::Singular) out["f_only"] = VecX(-(VecN(w_e) + g.wg));  // the geometry is complete but for that cable
-    return out;
-  }
-  const VecN f = -(VecN(w_e) + g.wg);
-  BarycenterSolver solver(robot.dof(), robot.n_cables());
-  TdaResult res(robot.n_cables());
-  st = solver.solve(TdaProblem{g.W, f, robot.t_min(), robot.t_max()}, res);
-  out["status"] = std::string(to_string(st));
-  out["message"] = std::string(st == Status::Ok ? kNoMessage : res.message[0] ? res.message : default_message(st));
-  out["t0"] = VecX(solver.tension_space().t0);
-  out["N"] = MatX(solver.tension_space().N);
-  out["f"] = VecX(f);
-  out["barycenter"] = VecX(solver.barycenter());
-  out["barycenter_tensions"] = VecX(res.tensions);
-  const int k = solver.vertex_count(), r = robot.redundancy(), m = robot.n_cables();
-  RowMatX vertices(k, std::max(r, 0)), tensions(k, m);
-  VecX lam(std::max(r, 0));
-  for (int v = 0; v < k; ++v) {
-    solver.vertex(v, lam);
-    vertices.row(v) = lam.transpose();
-    for (int i = 0; i < m; ++i) tensions(v, i) = solver.vertex_tension(v, i);
-  }
-  out["vertices"] = nb::cast(std::move(vertices));
-  out["tensions"] = nb::cast(std::move(tensions));
-  if (r >= 3 && st == Status::Ok) {
-    out["dimension"] = solver.polytope().dimension;
-    out["volume"] = solver.polytope().volume;
-  }
-  if (r == 2) {
-    const FeasiblePolygon& p = solver.polygon();
-    out["shape"] = std::string(to_string(p.shape));
-    out["area"] = p.area;
-    Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor> cables(k, 2), bounds(k, 2);
-    for (int v = 0; v < k; ++v) {
-      cables.row(v) = p.cables.col(v).transpose();
-      bounds.row(v) = p.bounds.col(v).transpose();
-    }
-    out["cables"] = nb::cast(std::move(cables));
-    out["bounds"] = nb::cast(std::move(bounds));
-  }
-  return out;
-}
-
-// solve_tuple's and solve_sotda's pose and wrench, read in place: n values each.
+// The pose and the wrench a solve reads in place: n values each.
 void check_pose_and_wrench(const Robot& robot, const Eigen::Ref<const VecX>& pose, const Eigen::Ref<const VecX>& w_e) {
   if (pose.size() != robot.dof() || w_e.size() != robot.dof())
     raise_value("pose and wrench: expected " + std::to_string(robot.dof()) + " values each");
 }
 
+// The results as read-only classes, their arrays views of the result's own storage.
+void bind_results(nb::module_& m) {
+  nb::class_<TdaResult>(m, "TdaResult")
+      .def_prop_ro("status", [](const TdaResult& r) { return to_string(r.status); })
+      .def_prop_ro("message", [](const TdaResult& r) { return r.message; })
+      .def_prop_ro("tensions", [](const TdaResult& r) { return vector_view(r.tensions, nb::find(r)); })
+      .def_ro("iterations", &TdaResult::iterations)
+      .def_ro("residual", &TdaResult::residual)
+      .def_ro("bound_violation", &TdaResult::bound_violation);
+  nb::class_<SotdaResult>(m, "SotdaResult")
+      .def_prop_ro("status", [](const SotdaResult& r) { return to_string(r.status); })
+      .def_prop_ro("message", [](const SotdaResult& r) { return r.message; })
+      .def_prop_ro("direction", [](const SotdaResult& r) { return vector_view(r.direction, nb::find(r)); })
+      .def_prop_ro("lam_so", [](const SotdaResult& r) { return vector_view(r.lam_so, nb::find(r)); })
+      .def_prop_ro("lam_is", [](const SotdaResult& r) { return vector_view(r.lam_is, nb::find(r)); })
+      .def_prop_ro("lam_bary", [](const SotdaResult& r) { return vector_view(r.lam_bary, nb::find(r)); })
+      .def_prop_ro("tensions_so", [](const SotdaResult& r) { return vector_view(r.tensions_so, nb::find(r)); })
+      .def_prop_ro("tensions_is", [](const SotdaResult& r) { return vector_view(r.tensions_is, nb::find(r)); })
+      .def_prop_ro("tensions_bary", [](const SotdaResult& r) { return vector_view(r.tensions_bary, nb::find(r)); })
+      .def_prop_ro("dX_so", [](const SotdaResult& r) { return vector_view(r.dX_so, nb::find(r)); })
+      .def_prop_ro("dX_is", [](const SotdaResult& r) { return vector_view(r.dX_is, nb::find(r)); })
+      .def_prop_ro("dX_bary", [](const SotdaResult& r) { return vector_view(r.dX_bary, nb::find(r)); })
+      .def_ro("dpd_so", &SotdaResult::dpd_so)
+      .def_ro("dpd_is", &SotdaResult::dpd_is)
+      .def_ro("dpd_bary", &SotdaResult::dpd_bary)
+      .def_ro("count", &SotdaResult::count)
+      .def_prop_ro("candidate_lam", [](const SotdaResult& r) { return columns_as_rows(r.candidate_lam, nb::find(r)); })
+      .def_prop_ro("candidate_tensions",
+                   [](const SotdaResult& r) { return columns_as_rows(r.candidate_tensions, nb::find(r)); })
+      .def_prop_ro("candidate_dpd", [](const SotdaResult& r) { return vector_view(r.candidate_dpd, nb::find(r)); })
+      .def_ro("chosen", &SotdaResult::chosen)
+      .def_ro("fallback_used", &SotdaResult::fallback_used)
+      .def_ro("residual", &SotdaResult::residual)
+      .def_prop_ro("small_wrench", [](const SotdaResult& r) { return vector_view(r.small_wrench, nb::find(r)); })
+      .def_ro("small_wrench_assumed", &SotdaResult::small_wrench_assumed);
+  nb::class_<TdaSolution>(m, "TdaSolution")
+      .def_prop_ro("method", [](const TdaSolution& s) { return to_string(s.method); })
+      .def_ro("result", &TdaSolution::result)
+      .def_prop_ro(
+          "sotda", [](const TdaSolution& s) { return s.has_sotda ? &s.sotda : nullptr; }, nb::rv_policy::reference_internal)
+      .def_ro("margin", &TdaSolution::margin);
+  nb::class_<FeasibleSet>(m, "FeasibleSet")
+      .def_prop_ro("status", [](const FeasibleSet& s) { return to_string(s.status); })
+      .def_prop_ro("message", [](const FeasibleSet& s) { return s.message; })
+      .def_prop_ro("t0", [](const FeasibleSet& s) { return vector_view(s.t0, nb::find(s)); })
+      .def_prop_ro("N", [](const FeasibleSet& s) { return matrix_view(s.N, nb::find(s)); })
+      .def_prop_ro("f", [](const FeasibleSet& s) { return vector_view(s.f, nb::find(s)); })
+      .def_prop_ro("vertices", [](const FeasibleSet& s) { return columns_as_rows(s.vertices, nb::find(s)); })
+      .def_prop_ro("vertex_tensions", [](const FeasibleSet& s) { return columns_as_rows(s.vertex_tensions, nb::find(s)); })
+      .def_prop_ro("active", [](const FeasibleSet& s) { return columns_as_rows(s.active, nb::find(s)); })
+      .def_prop_ro("bounds", [](const FeasibleSet& s) { return columns_as_rows(s.bounds, nb::find(s)); })
+      .def_prop_ro("barycenter", [](const FeasibleSet& s) { return vector_view(s.barycenter, nb::find(s)); })
+      .def_prop_ro("barycenter_tensions",
+                   [](const FeasibleSet& s) { return vector_view(s.barycenter_tensions, nb::find(s)); })
+      .def_prop_ro("shape", [](const FeasibleSet& s) { return to_string(s.shape); })
+      .def_ro("area", &FeasibleSet::area)
+      .def_ro("dimension", &FeasibleSet::dimension)
+      .def_ro("volume", &FeasibleSet::volume);
+  nb::class_<PathSolution>(m, "PathSolution")
+      .def_prop_ro("tensions", [](const PathSolution& p) { return columns_as_rows(p.tensions, nb::find(p)); })
+      .def_prop_ro("residual", [](const PathSolution& p) { return vector_view(p.residual, nb::find(p)); })
+      .def_prop_ro("bound_violation", [](const PathSolution& p) { return vector_view(p.bound_violation, nb::find(p)); })
+      .def_prop_ro("directional_displacement",
+                   [](const PathSolution& p) { return vector_view(p.directional_displacement, nb::find(p)); })
+      .def_prop_ro("iterations", [](const PathSolution& p) { return vector_view(p.iterations, nb::find(p)); })
+      .def_prop_ro("status_code", [](const PathSolution& p) {
+        static_assert(sizeof(Status) == sizeof(int), "Status codes are read as int");
+        return View1<int>(reinterpret_cast<const int*>(p.status.data()), {p.status.size()}, nb::find(p));
+      })
+      .def_prop_ro("message_index", [](const PathSolution& p) { return vector_view(p.message_index, nb::find(p)); })
+      .def_prop_ro("messages", [](const PathSolution& p) {
+        nb::list texts;
+        for (const char* text : p.messages) texts.append(text);
+        return nb::tuple(texts);
+      });
+}
+
 struct PyTda {
-  PyTda(const Robot& robot, int capacity) : robot(robot), tda(robot, capacity), result(robot.n_cables()) {}
+  PyTda(const Robot& robot, int capacity) : robot(robot), tda(robot, capacity) {}
   const Robot& robot;
   TensionDistribution tda;
-  TdaResult result;  // solve_tuple's (its tensions are copied out)
 };
 
 }  // namespace
@@ -204,75 +229,24 @@ void bind_tda(nb::module_& m) {
   m.attr("STATUSES") = nb::tuple(statuses);
   m.attr("FEASIBILITY_TOLERANCE") = kFeasibilityTolerance;
 
-  m.def("feasible_set", &feasible_set, nb::arg("robot"), nb::arg("pose"), nb::arg("wrench"));
+  bind_results(m);
+  m.def("feasible_set", [](const Robot& robot, const VecX& pose, const VecX& w_e) {
+    return std::make_unique<FeasibleSet>(feasible_set(robot, pose, w_e));
+  }, nb::arg("robot"), nb::arg("pose"), nb::arg("wrench"));
 
   nb::class_<PyTda>(m, "TensionDistribution")
       .def(nb::init<const Robot&, int>(), nb::arg("robot"), nb::arg("sotda_capacity"), nb::keep_alive<1, 2>())
-      // One solve, answered as a tuple (status code, message, residual, bound violation,
-      // iterations, margin or NaN), the tensions written into an array: for a caller that needs no
-      // SOTDA details (TensionDistribution.solve's path for every method but SOTDA).
-      // The tensions go into `tensions`, a new float64 array of m values the caller made (numpy
-      // makes one faster than a conversion from Eigen does).
-      .def("solve_tuple",
+      // One solve by the method of index `method` (in METHODS), its whole answer kept.
+      .def("solve",
            [](PyTda& self, int method, const Eigen::Ref<const VecX>& pose, const Eigen::Ref<const VecX>& w_e,
-              const TdaSettings& s, nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu> tensions) {
-             // method: its index in METHODS; Ref: numpy's memory, no copy
+              const TdaSettings& s) {
              if (method < 0 || method >= kTdaMethodCount) raise_value("method: index out of range");
-             const TdaMethod tm = static_cast<TdaMethod>(method);
              check_pose_and_wrench(self.robot, pose, w_e);
-             if (tensions.shape(0) != static_cast<size_t>(self.robot.n_cables()))
-               raise_value("tensions: expected an array of " + std::to_string(self.robot.n_cables()) + " values");
-             TdaResult& res = self.result;
-             self.tda.solve(tm, VecN(pose), VecN(w_e), s, res);
-             Eigen::Map<VecX>(tensions.data(), self.robot.n_cables()) = res.tensions;
-             const double margin = tm == TdaMethod::OptimallySafe ? self.tda.optimally_safe_solver().margin() : std::nan("");
-             return nb::make_tuple(static_cast<int>(res.status), res.message, res.residual, res.bound_violation,
-                                   res.iterations, margin);
+             auto out = std::make_unique<TdaSolution>();
+             solve(self.tda, static_cast<TdaMethod>(method), VecN(pose), VecN(w_e), s, *out);
+             return out;
            },
-           nb::arg("method"), nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"), nb::arg("tensions").noconvert())
-      // SOTDA answered without a dict: the fixed-size arrays written one after another into
-      // `fixed` (a float64 array of 4 m + 3 r + 4 n + 3 values the caller made: tensions, SO, IS and
-      // barycenter tensions, their points lam, their dX, the direction d, the small wrench dw_e),
-      // the rest as a tuple (status code, message, residual, bound violation, iterations, d^T dp at
-      // SO, IS and the barycenter, chosen, fallback_used, small_wrench_assumed, and the candidates
-      // as one (k, r + m + 1) array: lam, tensions, d^T dp).
-      .def("solve_sotda",
-           [](PyTda& self, const Eigen::Ref<const VecX>& pose, const Eigen::Ref<const VecX>& w_e, const TdaSettings& s,
-              nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu> fixed) {
-             const int n = self.robot.dof(), m = self.robot.n_cables(), r = m - n;
-             check_pose_and_wrench(self.robot, pose, w_e);
-             if (fixed.shape(0) != static_cast<size_t>(4 * m + 3 * r + 4 * n + 3))
-               raise_value("fixed: expected an array of 4 m + 3 r + 4 n + 3 values");
-             TdaResult& res = self.result;
-             self.tda.solve(TdaMethod::Sotda, VecN(pose), VecN(w_e), s, res);
-             const SotdaResult& so = self.tda.sotda();
-             double* o = fixed.data();
-             auto put = [&o](const auto& v, int size) {  // NaN where the solver left a vector unsized
-               for (int i = 0; i < size; ++i) *o++ = i < v.size() ? v(i) : std::nan("");
-             };
-             put(res.tensions, m);
-             put(so.tensions_so, m);
-             put(so.tensions_is, m);
-             put(so.tensions_bary, m);
-             put(so.lam_so, r);
-             put(so.lam_is, r);
-             put(so.lam_bary, r);
-             put(so.dX_so, n);
-             put(so.dX_is, n);
-             put(so.dX_bary, n);
-             put(so.direction, 3);
-             put(so.small_wrench, n);
-             RowMatX candidates(so.count, r + m + 1);
-             for (int k = 0; k < so.count; ++k) {
-               candidates.row(k).head(r) = so.candidate_lam.col(k).transpose();
-               candidates.row(k).segment(r, m) = so.candidate_tensions.col(k).transpose();
-               candidates(k, r + m) = so.candidate_dpd(k);
-             }
-             return nb::make_tuple(static_cast<int>(res.status), res.message, res.residual, res.bound_violation,
-                                   res.iterations, so.dpd_so, so.dpd_is, so.dpd_bary, so.chosen, so.fallback_used,
-                                   so.small_wrench_assumed, std::move(candidates));
-           },
-           nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"), nb::arg("fixed").noconvert())
+           nb::arg("method"), nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"))
       // The time per call of `calls` solves in a C++ loop (s), the GIL released: what the call
       // costs without Python (cdpr bench's "cdpr-cpp" records).
       .def("time_solve",
@@ -296,45 +270,15 @@ void bind_tda(nb::module_& m) {
              (void)keep;
              return elapsed.count() / calls;
            })
-      // One method along a path: poses (N, n) and wrenches (N, n); returns tensions (N, m),
-      // residuals, bound violations, iterations and statuses, and for SOTDA d^T dp at t_IS.
+      // One method along a path: poses and wrenches (N, n), read in place.
       .def("solve_path", [](PyTda& self, const std::string& method, const In2& poses, const In2& wrenches,
                             const TdaSettings& s) {
-        const TdaMethod tm = method_from(method);
-        const size_t N = poses.shape(0), n = self.robot.dof(), mc = self.robot.n_cables();
+        const size_t N = poses.shape(0), n = self.robot.dof();
         if (poses.shape(1) != n || wrenches.shape(1) != n || wrenches.shape(0) != N)
           raise_value("poses and wrenches: expected two (N, " + std::to_string(n) + ") arrays");
-        Array tensions = new_array({N, mc}), residual = new_array({N}), violation = new_array({N}),
-              dpd = new_array({N}), iterations = new_array({N});
-        // Statuses and messages as codes into small tables (a message is a string literal, so equal
-        // messages are the same pointer): no N Python strings to build.
-        Eigen::Matrix<int8_t, Eigen::Dynamic, 1> status(N);
-        Eigen::Matrix<int32_t, Eigen::Dynamic, 1> message_code(N);
-        std::vector<const char*> messages;
-        TdaResult res(mc);
-        for (size_t k = 0; k < N; ++k) {
-          self.tda.solve(tm, row_n(poses, k), row_n(wrenches, k), s, res);
-          store(res.tensions.transpose(), data(tensions) + k * mc);
-          data(residual)[k] = res.residual;
-          data(violation)[k] = res.bound_violation;
-          data(iterations)[k] = res.iterations;
-          data(dpd)[k] = tm == TdaMethod::Sotda ? self.tda.sotda().dpd_is : std::nan("");
-          status(k) = static_cast<int8_t>(res.status);
-          const auto seen = std::find(messages.begin(), messages.end(), res.message);
-          message_code(k) = static_cast<int32_t>(seen - messages.begin());
-          if (seen == messages.end()) messages.push_back(res.message);
-        }
-        nb::dict out;
-        out["tensions"] = tensions;
-        out["residual"] = residual;
-        out["bound_violation"] = violation;
-        out["iterations"] = iterations;
-        out["dpd"] = dpd;
-        out["status_code"] = nb::cast(std::move(status));
-        nb::list texts;
-        for (const char* m : messages) texts.append(std::string(m));
-        out["message_code"] = nb::cast(std::move(message_code));
-        out["messages"] = texts;
+        auto out = std::make_unique<PathSolution>();
+        const Eigen::Map<const MatX> q(poses.data(), n, N), w(wrenches.data(), n, N);  // (N, n) C order: n x N
+        solve_path(self.tda, method_from(method), q, w, s, *out);
         return out;
       });
 }

@@ -14,7 +14,8 @@ from cdpr.model.robot import ForwardGeometryResult, Robot, RobotWarning, load_ro
 from cdpr.model.robot_file import RobotFileError
 from cdpr.model.winch import WinchParameters
 from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
-from cdpr.tension.solve import METHODS, SOTDA_MODES, SotdaCandidates, TdaSolution, TensionDistribution, method_options, solve
+from cdpr.tension.solve import (METHODS, SOTDA_MODES, PathSolution, SotdaCandidates, SotdaDetails, TdaSolution,
+                                TensionDistribution, method_options, solve)
 from cdpr.analysis import Boundary, Grid, Workspace, workspace, workspace_boundary
 from cdpr.sim import trajectory, tuning
 from cdpr.sim.controller import Controller, ControllerOutput, default_gains, drum_loop_ratio
@@ -54,7 +55,9 @@ __all__ = [
     "METHODS",
     "SOTDA_MODES",
     "TdaSolution",
+    "SotdaDetails",
     "SotdaCandidates",
+    "PathSolution",
     "FeasibleSet",
     "TensionDistribution",
     "solve",

@@ -249,15 +249,15 @@ def cmd_solve(args: argparse.Namespace) -> int:
         out = {"robot": robot.name, "method": sol.method, "status": sol.status, "message": sol.message,
                "pose": pose.tolist(), "wrench": wrench.tolist(), "tensions": sol.tensions.tolist(),
                "residual": sol.residual, "bound_violation": sol.bound_violation, "iterations": sol.iterations}
-        if sol.tensions_so is not None:
+        if sol.sotda is not None:
             out.update(nu=options.get("nu", 0.0), mode=options.get("mode", "vertices"),
-                       direction=sol.direction.tolist(), tensions_so=sol.tensions_so.tolist(),
-                       tensions_bary=sol.tensions_bary.tolist(), displacement=sol.displacement.tolist(),
-                       displacement_so=sol.displacement_so.tolist(), displacement_bary=sol.displacement_bary.tolist(),
-                       directional_displacement=sol.directional_displacement,
-                       directional_displacement_so=sol.directional_displacement_so,
-                       directional_displacement_bary=sol.directional_displacement_bary,
-                       small_wrench=sol.small_wrench.tolist(), small_wrench_assumed=sol.small_wrench_assumed)
+                       direction=sol.sotda.direction.tolist(), tensions_so=sol.sotda.tensions_so.tolist(),
+                       tensions_bary=sol.sotda.tensions_bary.tolist(), displacement=sol.sotda.displacement_is.tolist(),
+                       displacement_so=sol.sotda.displacement_so.tolist(), displacement_bary=sol.sotda.displacement_bary.tolist(),
+                       directional_displacement=sol.sotda.directional_displacement_is,
+                       directional_displacement_so=sol.sotda.directional_displacement_so,
+                       directional_displacement_bary=sol.sotda.directional_displacement_bary,
+                       small_wrench=sol.sotda.small_wrench.tolist(), small_wrench_assumed=sol.sotda.small_wrench_assumed)
         if sol.margin is not None:
             out["margin"] = sol.margin
         _dump(out)
@@ -269,21 +269,21 @@ def cmd_solve(args: argparse.Namespace) -> int:
           f"bound violation {sol.bound_violation:.2e} N, {sol.iterations} iterations")
     if sol.message:
         print(f"  {sol.message}")
-    if sol.tensions_so is None:
+    if sol.sotda is None:
         rows = [[name, t, lo, hi] for name, t, lo, hi in zip(robot.cable_names, sol.tensions, robot.t_min, robot.t_max)]
         print(_table(["cable", "tension (N)", "t_min", "t_max"], rows))
     else:
         nu = options.get("nu", 0.0)
         rows = [[name, ti, so, ba, lo, hi] for name, ti, so, ba, lo, hi in
-                zip(robot.cable_names, sol.tensions, sol.tensions_so, sol.tensions_bary, robot.t_min, robot.t_max)]
+                zip(robot.cable_names, sol.tensions, sol.sotda.tensions_so, sol.sotda.tensions_bary, robot.t_min, robot.t_max)]
         print(_table(["cable", f"t_IS (nu={nu:g})", "t_SO", "t_bary", "t_min", "t_max"], rows))
-        d = np.array2string(sol.direction, precision=3)
-        print(f"d^T dp along d = {d}: IS {sol.directional_displacement * 1e3:.4f} mm, SO {sol.directional_displacement_so * 1e3:.4f} mm, barycenter "
-              f"{sol.directional_displacement_bary * 1e3:.4f} mm (mode {options.get('mode', 'vertices')}"
-              f"{', fallback to all vertices' if sol.fallback_used else ''})")
-        if sol.small_wrench_assumed:
+        d = np.array2string(sol.sotda.direction, precision=3)
+        print(f"d^T dp along d = {d}: IS {sol.sotda.directional_displacement_is * 1e3:.4f} mm, SO {sol.sotda.directional_displacement_so * 1e3:.4f} mm, barycenter "
+              f"{sol.sotda.directional_displacement_bary * 1e3:.4f} mm (mode {options.get('mode', 'vertices')}"
+              f"{', fallback to all vertices' if sol.sotda.fallback_used else ''})")
+        if sol.sotda.small_wrench_assumed:
             print(f"dw_e: no external wrench and no --option small_wrench=..., so 1 N along d was assumed "
-                  f"({np.array2string(sol.small_wrench, precision=3)})")
+                  f"({np.array2string(sol.sotda.small_wrench, precision=3)})")
     if sol.margin is not None:
         print(f"margin to the nearest limit: {sol.margin:.4f} N")
     return code

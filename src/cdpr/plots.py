@@ -72,8 +72,8 @@ def displacement_map(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, small_
     # the nodes as the core places them: lo + (hi - lo) g / (grid - 1), the same operations
     L1, L2 = np.meshgrid(lo[0] + (hi[0] - lo[0]) * steps / (grid - 1), lo[1] + (hi[1] - lo[1]) * steps / (grid - 1))
     values = np.full(L1.shape, np.nan)
-    if not sol.fallback_used:  # (a polygon thinner than the mesh has no node inside: the vertices were used)
-        c = sol.candidates
+    if not sol.sotda.fallback_used:  # (a polygon thinner than the mesh has no node inside: the vertices were used)
+        c = sol.sotda.candidates
         gx = np.rint((c.points[:, 0] - lo[0]) / (hi[0] - lo[0]) * (grid - 1)).astype(int)
         gy = np.rint((c.points[:, 1] - lo[1]) / (hi[1] - lo[1]) * (grid - 1)).astype(int)
         values[gy, gx] = c.directional_displacements
@@ -141,7 +141,7 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
     small_wrench = wrench if small_wrench is None else small_wrench
     tda = TensionDistribution(robot)
     so = tda.solve(pose, wrench, "sotda", nu=1.0, direction=direction, small_wrench=small_wrench)
-    direction = so.direction  # the d SOTDA used, so that the map and its SO point agree
+    direction = so.sotda.direction  # the d SOTDA used, so that the map and its SO point agree
     L1, L2, values = displacement_map(robot, pose, wrench, small_wrench=small_wrench, direction=direction, grid=grid)
     # Grid nodes just outside the polygon are NaN; filled from their inside neighbours and clipped
     # to the polygon itself, the colours reach its edges (no white notches along them).
@@ -161,9 +161,9 @@ def plot_polygon(robot: Robot, pose: ArrayLike, wrench: ArrayLike, *, nu: Sequen
                     ha="center", va="center", clip_on=True)
     ax.plot(*fp.vertices.T, "ko", ms=4, zorder=4)
     ax.plot(*fp.barycenter, "ws", mec="k", ms=9, label="barycenter (= IS at nu = 0)", zorder=6)
-    ax.plot(*so.point_so, "r*", mec="k", ms=14, label="SO (real-time rule)", zorder=5)
+    ax.plot(*so.sotda.point_so, "r*", mec="k", ms=14, label="SO (real-time rule)", zorder=5)
     for v in nu:
-        lam = so.point_bary + v * (so.point_so - so.point_bary)
+        lam = so.sotda.point_bary + v * (so.sotda.point_so - so.sotda.point_bary)
         ax.plot(*lam, "o", color="orange", mec="k", ms=6, zorder=5)
     ax.plot([], [], "o", color="orange", mec="k", label=_nu_label(nu))
     ax.set_xlabel(r"$\lambda_1$ (N)")

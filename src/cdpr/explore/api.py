@@ -200,14 +200,14 @@ class Explorer:
         if fs.status != "ok" or fs.is_empty:
             return {"status": fs.status, "message": fs.message, "vertices": []}
         so = tda.solve(pose, wrench, "sotda", nu=nu)
-        result = {"status": "ok", "message": "", "vertices": _list(fs.vertices), "barycenter": _list(so.point_bary),
-                  "so": _list(so.point_so), "is": _list(so.point_is),
-                  "dpd_so_mm": so.directional_displacement_so * 1e3, "dpd_bary_mm": so.directional_displacement_bary * 1e3,
-                  "dpd_is_mm": so.directional_displacement * 1e3, "map": None}
+        result = {"status": "ok", "message": "", "vertices": _list(fs.vertices), "barycenter": _list(so.sotda.point_bary),
+                  "so": _list(so.sotda.point_so), "is": _list(so.sotda.point_is),
+                  "dpd_so_mm": so.sotda.directional_displacement_so * 1e3, "dpd_bary_mm": so.sotda.directional_displacement_bary * 1e3,
+                  "dpd_is_mm": so.sotda.directional_displacement_is * 1e3, "map": None}
         if fs.shape == "polygon" and with_map:
             from cdpr.plots import _fill_outside, displacement_map
 
-            L1, L2, values = displacement_map(robot, pose, wrench, small_wrench=so.small_wrench, direction=so.direction,
+            L1, L2, values = displacement_map(robot, pose, wrench, small_wrench=so.sotda.small_wrench, direction=so.sotda.direction,
                                               grid=_MAP_GRID)
             # the nodes just outside the polygon take their inside neighbours' values, so that the
             # page, which clips the map to the polygon, colours it up to its edges

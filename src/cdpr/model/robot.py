@@ -151,10 +151,9 @@ class Robot:
         # to r = 4); a square robot (r = 0) has one tension set, the barycenter's.
         method = "optimally_safe" if self.redundancy >= 1 else "barycenter"
         # The core's solver directly: the model does not depend on the tension package above it.
-        code, message, _, violation, _, _ = _core.TensionDistribution(self.core, 1).solve_tuple(
-            _core.METHODS.index(method), np.array(self.home_pose, dtype=float), np.zeros(self.dof), _core.TdaSettings(),
-            np.empty(self.n_cables))
-        status = _core.STATUSES[code]
+        answer = _core.TensionDistribution(self.core, 1).solve(
+            _core.METHODS.index(method), np.array(self.home_pose, dtype=float), np.zeros(self.dof), _core.TdaSettings())
+        status, message, violation = answer.result.status, answer.result.message, answer.result.bound_violation
         if status == "invalid_input":  # numbers that overflow at the home pose (tension limits near 1e308)
             e = f"{method}: {message}"
             limits = np.maximum(np.abs(self.t_min), np.abs(self.t_max))

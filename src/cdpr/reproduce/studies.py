@@ -65,19 +65,19 @@ def study_map(out: Path, quick: bool) -> dict:
     tda = cdpr.TensionDistribution(robot)
     vert = tda.solve(X0, W_MAP, "sotda", nu=1.0)
     opt = tda.solve(X0, W_MAP, "sotda", mode="optimal")
-    is_dpy = {f"{nu:.1f}": tda.solve(X0, W_MAP, "sotda", nu=nu).directional_displacement * 1e3 for nu in NU}
+    is_dpy = {f"{nu:.1f}": tda.solve(X0, W_MAP, "sotda", nu=nu).sotda.directional_displacement_is * 1e3 for nu in NU}
     files = _save(plot_polygon(robot, X0, W_MAP, nu=NU, grid=grid), out, "fig_map")
     return {
-        "dpy_min_mm": opt.directional_displacement_so * 1e3,  # the true minimum over the polygon ("optimal" SOTDA)
+        "dpy_min_mm": opt.sotda.directional_displacement_so * 1e3,  # the true minimum over the polygon ("optimal" SOTDA)
         "dpy_max_mm": float(max(np.nanmax(v), vertex_dpy.max()) * 1e3),
         "grid_min_mm": float(np.nanmin(v) * 1e3),
-        "range_mm": float((max(np.nanmax(v), vertex_dpy.max()) - opt.directional_displacement_so) * 1e3),
+        "range_mm": float((max(np.nanmax(v), vertex_dpy.max()) - opt.sotda.directional_displacement_so) * 1e3),
         "vertices_dpy_mm": (vertex_dpy * 1e3).tolist(),
         "vertices_range_mm": float(np.ptp(vertex_dpy) * 1e3),
-        "so_dpy_mm": vert.directional_displacement_so * 1e3,
-        "barycenter_dpy_mm": vert.directional_displacement_bary * 1e3,
-        "so_tensions": vert.tensions_so.tolist(),
-        "so_cables_at_tmax": [int(i) + 1 for i in np.flatnonzero(vert.tensions_so >= robot.t_max - 1e-9)],
+        "so_dpy_mm": vert.sotda.directional_displacement_so * 1e3,
+        "barycenter_dpy_mm": vert.sotda.directional_displacement_bary * 1e3,
+        "so_tensions": vert.sotda.tensions_so.tolist(),
+        "so_cables_at_tmax": [int(i) + 1 for i in np.flatnonzero(vert.sotda.tensions_so >= robot.t_max - 1e-9)],
         "is_dpy_mm": is_dpy,
         "grid": grid,
         "figures": files,
@@ -197,12 +197,12 @@ def study_realtime_rule(out: Path, quick: bool) -> dict:
     poses = trajectory.line(*PATH, 10.0).sample(np.linspace(0, 10.0, ticks))[0]
     vert = tda.solve_path(poses, F_STATIC, "sotda", nu=1.0)
     opt = tda.solve_path(poses, F_STATIC, "sotda", nu=1.0, mode="optimal")
-    gap = (np.abs(vert["directional_displacement"]) - np.abs(opt["directional_displacement"])) * 1e3
+    gap = (np.abs(vert.directional_displacement) - np.abs(opt.directional_displacement)) * 1e3
     _csv(out / "realtime_rule.csv", ["x", "vertices_dpy_mm", "optimal_dpy_mm", "gap_mm"],
-         np.c_[poses[:, 0], vert["directional_displacement"] * 1e3, opt["directional_displacement"] * 1e3, gap])
+         np.c_[poses[:, 0], vert.directional_displacement * 1e3, opt.directional_displacement * 1e3, gap])
     m200 = rowc()
-    v0 = cdpr.solve(m200, X0, W_MAP, "sotda", nu=1.0).directional_displacement_so
-    o0 = cdpr.solve(m200, X0, W_MAP, "sotda", mode="optimal").directional_displacement_so
+    v0 = cdpr.solve(m200, X0, W_MAP, "sotda", nu=1.0).sotda.directional_displacement_so
+    o0 = cdpr.solve(m200, X0, W_MAP, "sotda", mode="optimal").sotda.directional_displacement_so
     return {"gap_mm": float((abs(v0) - abs(o0)) * 1e3), "trajectory_ticks": ticks,
             "trajectory_gap_max_mm": float(gap.max()), "trajectory_gap_mean_mm": float(gap.mean()),
             "trajectory_optimal_found_pct": float(100 * np.mean(gap < 1e-9))}

@@ -115,13 +115,13 @@ def check_path(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.nd
     w_tda = w_ext[:, rows(pattern)] - needed
     method = "qp" if robot.redundancy >= 1 else "barycenter"
     out = TensionDistribution(robot).solve_path(X, w_tda, method)
-    infeasible = out["status"] != "ok"
+    infeasible = out.status != "ok"
     reasons = []
     if infeasible.any():
         first = int(np.flatnonzero(infeasible)[0])
         reasons.append(f"{int(infeasible.sum())} of {len(X)} samples (every {stride} ticks) are outside the robot's "
                        f"wrench-feasible workspace ({_stretches(time, infeasible)}; first at t = {time[first]:.3f} s, "
-                       f"pose {np.array2string(X[first], precision=3)}: {out['message'][first]})")
+                       f"pose {np.array2string(X[first], precision=3)}: {out.message[first]})")
     cap = robot.winch.max_tension
     beyond = np.zeros(len(X), dtype=bool)
     if robot.t_max.max() > cap:
@@ -133,7 +133,7 @@ def check_path(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.nd
             with warnings.catch_warnings():  # the capped robot is this one, already warned about
                 warnings.simplefilter("ignore", RobotWarning)
                 capped = robot.replace(t_max=np.minimum(robot.t_max, cap))
-            limited = TensionDistribution(capped).solve_path(X, w_tda, method)["status"] != "ok"
+            limited = TensionDistribution(capped).solve_path(X, w_tda, method).status != "ok"
             beyond = limited & ~infeasible
             if beyond.any():
                 reasons.append(f"at {int(beyond.sum())} samples ({_stretches(time, beyond)}) the path needs more cable "

@@ -41,7 +41,9 @@ class ClosedLoop:
     1); the displacement is d^T (p_end - p_desired) along SOTDA's direction d (default: the
     push's force direction). A run with events (saturation, slack, a failed solve: see
     :meth:`SimulationResult.problems`) has no steady displacement: NaN, and ``closed_loop_ok``
-    False.
+    False. A tension above t_max in the transient does not void it (SOTDA at nu = 1 commands a
+    cable at t_max, so the plant overshoots by design): ``closed_loop_peak_over_t_max`` gives the
+    largest tension minus t_max over both runs, N.
 
     Parameters
     ----------

@@ -23,7 +23,11 @@ __all__ = ["Region", "evaluate_region", "output_variables", "CLOSED_LOOP_OUTPUTS
 
 Region = tuple[slice, ...]  # one slice per dimension of the study
 CLOSED_LOOP_OUTPUTS = ("closed_loop_ok", "closed_loop_displacement_bary", "closed_loop_displacement_is",
-                       "closed_loop_reduction")
+                       "closed_loop_reduction", "closed_loop_peak_over_t_max")
+# Events that leave the platform held as asked: a tension above t_max in the transient (SOTDA at
+# nu = 1 commands vertices with a cable at t_max, so the plant's overshoot is expected; the study
+# reports its size) does not void the steady displacement.
+_HOLD_KEEPING_EVENTS = frozenset({"above_t_max"})
 _ROBOTS: "OrderedDict[tuple, Robot]" = OrderedDict()  # the robots of recent parameter values (per process)
 
 
@@ -84,19 +88,22 @@ def _closed_loop(study: Study, robot: Robot, poses: np.ndarray, push: np.ndarray
     out = {k: np.full(len(poses), np.nan) for k in CLOSED_LOOP_OUTPUTS}
     out["closed_loop_ok"] = np.zeros(len(poses), dtype=bool)
     for k, pose in enumerate(poses):
-        disp = []
+        disp, peak = [], -np.inf
         for blend in (0.0, nu):
             try:
                 res = simulate(robot, trajectory.hold(pose, cl.duration), wrench=ExternalWrench.step(push, at=cl.push_at),
                                method="sotda", nu=blend, kp=kp, kd=kd, on_infeasible_path="warn", **sotda)
             except ValueError:
                 res = None
-            if res is None or res.problems():  # saturation, slack, a failed solve: no steady displacement
-                disp.append(np.nan)
+            if res is None or any(e.kind not in _HOLD_KEEPING_EVENTS for e in res.event_log):
+                disp.append(np.nan)  # saturation, slack, a failed solve: no steady displacement
             else:
                 disp.append(float(d @ (res.pose[-1, trans] - pose[trans])))
+            if res is not None:
+                peak = max(peak, float(np.max(res.tensions - robot.t_max)))
         out["closed_loop_displacement_bary"][k], out["closed_loop_displacement_is"][k] = disp
         out["closed_loop_ok"][k] = bool(np.all(np.isfinite(disp)))
+        out["closed_loop_peak_over_t_max"][k] = peak if np.isfinite(peak) else np.nan
         if np.all(np.isfinite(disp)) and disp[0] != 0:
             out["closed_loop_reduction"][k] = 100.0 * (1.0 - abs(disp[1]) / abs(disp[0]))
     return out

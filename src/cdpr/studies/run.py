@@ -227,7 +227,11 @@ def _variable_attrs(study: Study, name: str) -> dict[str, str]:
     if name == "closed_loop_reduction":
         return {"units": "%"}
     if name == "closed_loop_ok":
-        return {"long_name": "both closed-loop runs free of events (saturation, slack, failed solves)"}
+        return {"long_name": "both closed-loop runs free of events that void the steady displacement (saturation, "
+                             "slack, failed solves)"}
+    if name == "closed_loop_peak_over_t_max":
+        return {"units": "N", "long_name": "the largest cable tension minus its t_max over both runs (positive: "
+                                           "the transient overshoots t_max)"}
     return {"units": _UNITS[name]} if name in _UNITS else {}
 
 

@@ -10,9 +10,7 @@ from the robot file, and the problem solved is W t = f, f = -(w_e + w_g), t_min 
 from __future__ import annotations
 
 import threading
-import warnings
 from collections import OrderedDict
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -23,9 +21,10 @@ from cdpr.model.patterns import pattern_wrench
 from cdpr.model.robot import Robot, checked_robot
 from cdpr._checks import shown, vector
 from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
+from cdpr.tension.results import PathSolution, SotdaCandidates, SotdaDetails, TdaSolution
 
-__all__ = ["METHODS", "SOTDA_MODES", "STATUSES", "FEASIBILITY_TOLERANCE", "TdaSolution", "SotdaCandidates",
-           "FeasibleSet", "TensionDistribution", "solve", "tda_settings", "feasible_set", "feasible_polygon", "method_options"]
+__all__ = ["METHODS", "SOTDA_MODES", "STATUSES", "FEASIBILITY_TOLERANCE", "TdaSolution", "SotdaDetails",
+           "SotdaCandidates", "PathSolution", "FeasibleSet", "TensionDistribution", "solve", "tda_settings", "feasible_set", "feasible_polygon", "method_options"]
 
 # The method table of the C++ core (tda/tension_distribution.hpp): names, and each method's options.
 METHODS: tuple[str, ...] = tuple(_core.METHODS)
@@ -71,76 +70,6 @@ def method_options(method: str) -> tuple[str, ...]:
     return tuple(_OPTION_WORDS.get(name, name) for name in _core.METHOD_OPTIONS[method][1])
 
 
-@dataclass(frozen=True)
-class SotdaCandidates:
-    """The candidates SOTDA evaluated: their points lam of the feasible set (k, r), tensions
-    (k, m) and directional displacements d^T dp (k,) in m."""
-
-    points: np.ndarray
-    tensions: np.ndarray
-    directional_displacements: np.ndarray
-    chosen: int  # index of the stiffness-oriented solution
-
-
-
-@dataclass(frozen=True)
-class TdaSolution:
-    """Result of :func:`solve`.
-
-    ``tensions`` are the method's tensions (for SOTDA the intermediate solution t_IS);
-    ``status`` is "ok", "infeasible" (then ``tensions`` are the least-violating ones the method
-    gives; for the heuristic methods closed_form, improved_closed_form, puncture and gradient it
-    means their point is outside the limits, not that no feasible set exists), "singular" (then
-    ``tensions`` are zero) or "not_converged"; ``message`` says why whenever the status is not
-    "ok". Bad input (shapes, non-finite numbers, options out of range) raises ValueError instead.
-    ``residual`` is |W t - f| and ``bound_violation`` the largest excess over a tension limit (N).
-    """
-
-    method: str
-    status: str
-    tensions: np.ndarray
-    residual: float
-    bound_violation: float
-    iterations: int
-    message: str = ""  # why the status is not "ok" ("" when it is)
-    # SOTDA only (None otherwise): SO, IS and barycenter tensions and displacements dX = K^-1 dw_e.
-    tensions_so: np.ndarray | None = None
-    tensions_is: np.ndarray | None = None
-    tensions_bary: np.ndarray | None = None
-    displacement: np.ndarray | None = None  # dX at t_IS (pattern coordinates, m and rad)
-    displacement_so: np.ndarray | None = None
-    displacement_bary: np.ndarray | None = None
-    directional_displacement: float | None = None  # d^T dp at t_IS (m): the displacement along d
-    directional_displacement_so: float | None = None
-    directional_displacement_bary: float | None = None
-    point_so: np.ndarray | None = None  # lam of the SO, IS and barycenter points (t = t0 + N lam)
-    point_is: np.ndarray | None = None
-    point_bary: np.ndarray | None = None
-    candidates: SotdaCandidates | None = None
-    fallback_used: bool | None = None  # "vertices" mode found no vertex with a cable at t_max
-    direction: np.ndarray | None = None  # the unit direction d used (F_b)
-    small_wrench: np.ndarray | None = None  # the dw_e used (pattern coordinates, N and N m)
-    # dw_e would have been zero (no external wrench, no small_wrench given): 1 N along d was used
-    small_wrench_assumed: bool | None = None
-    margin: float | None = None  # optimally_safe only: distance to the nearest limit (N)
-
-    @property
-    def ok(self) -> bool:
-        return self.status == "ok"
-
-
-
-def _frozen(cls: type, fields: dict) -> Any:
-    """An instance of the frozen dataclass ``cls`` built without its __init__ (one
-    object.__setattr__ per field): the same object, a few microseconds sooner, for solve().
-    ``fields`` becomes its __dict__; the fields not given keep their defaults, which a dataclass
-    holds as class attributes."""
-    obj = object.__new__(cls)
-    object.__setattr__(obj, "__dict__", fields)
-    return obj
-
-
-_STATUSES = tuple(_core.STATUSES)  # the core's status codes, in enum order
 _METHOD_INDEX = {name: k for k, name in enumerate(_core.METHODS)}  # (METHODS is in the core's enum order)
 
 
@@ -291,10 +220,10 @@ class TensionDistribution:
         settings = self._settings(method, options)
         # The inputs are checked before the core sees them, so an invalid_input from it is an
         # option out of range (or a method this robot cannot use): an error, named by the core.
-        code, message, *_ = self._tda.solve_tuple(_METHOD_INDEX[method], np.array(self.robot.home_pose, dtype=float),
-                                                   np.zeros(self.robot.dof), settings, np.empty(self.robot.n_cables))
-        if _STATUSES[code] == "invalid_input":
-            raise ValueError(f"{method}: {message}")
+        answer = self._tda.solve(_METHOD_INDEX[method], np.array(self.robot.home_pose, dtype=float),
+                                 np.zeros(self.robot.dof), settings).result
+        if answer.status == "invalid_input":
+            raise ValueError(f"{method}: {answer.message}")
         return settings
 
     def solve(self, pose: ArrayLike, wrench: ArrayLike, method: str = "sotda", **options: Any) -> TdaSolution:
@@ -340,7 +269,7 @@ class TensionDistribution:
         >>> sol = tda.solve(robot.home_pose, [0, 50, 0, 0, 0, 0])
         >>> sol.method, sol.status, sol.tensions.shape
         ('sotda', 'ok', (8,))
-        >>> bool(sol.directional_displacement_so <= sol.directional_displacement)
+        >>> bool(sol.sotda.directional_displacement_so <= sol.sotda.directional_displacement_is)
         True
         """
         settings = self._cached_settings(method, options)
@@ -350,50 +279,12 @@ class TensionDistribution:
             pose = vector(pose, "pose", n)  # they are finite, and if it refuses them, the checks
             wrench = pattern_wrench(self.robot.motion_pattern, wrench)  # below say why, as always
 
-        if method != "sotda":  # no SOTDA details: the core answers with a tuple
-            tensions = np.empty(self._m)
-            code, message, residual, violation, iterations, margin = self._tda.solve_tuple(
-                _METHOD_INDEX[method], pose, wrench, settings, tensions)
-            status = _STATUSES[code]
-            if status == "invalid_input":
-                raise self._refused(method, message, None if checked else (pose, wrench))
-            fields = {"method": method, "status": status, "tensions": tensions, "residual": residual,
-                      "bound_violation": violation, "iterations": iterations, "message": message}
-            if method == "optimally_safe":
-                fields["margin"] = margin
-            return _frozen(TdaSolution, fields)
-        m, parts = self._m, self._sotda_parts
-        fixed = np.empty(parts[-1].stop)
-        code, message, residual, violation, iterations, dpd_so, dpd_is, dpd_bary, chosen, fallback, assumed, \
-            candidates = self._tda.solve_sotda(pose, wrench, settings, fixed)
-        status = _STATUSES[code]
-        if status == "invalid_input":
-            raise self._refused(method, message, None if checked else (pose, wrench))
-        t, t_so, t_is, t_bary, lam_so, lam_is, lam_bary, dx_so, dx_is, dx_bary, direction, small = [
-            fixed[part] for part in parts]
-        r = m - n
-        found = _frozen(SotdaCandidates, {"points": candidates[:, :r], "tensions": candidates[:, r:r + m],
-                                          "directional_displacements": candidates[:, r + m], "chosen": chosen})
-        return _frozen(TdaSolution, {
-            "method": method, "status": status, "tensions": t, "residual": residual, "bound_violation": violation,
-            "iterations": iterations, "message": message, "tensions_so": t_so, "tensions_is": t_is,
-            "tensions_bary": t_bary, "displacement": dx_is, "displacement_so": dx_so, "displacement_bary": dx_bary,
-            "directional_displacement": dpd_is, "directional_displacement_so": dpd_so,
-            "directional_displacement_bary": dpd_bary, "point_so": lam_so, "point_is": lam_is, "point_bary": lam_bary,
-            "candidates": found,
-            "fallback_used": fallback, "direction": direction, "small_wrench": small, "small_wrench_assumed": assumed})
+        solution = TdaSolution(self._tda.solve(_METHOD_INDEX[method], pose, wrench, settings), method)
+        if solution.status == "invalid_input":
+            raise self._refused(method, solution.message, None if checked else (pose, wrench))
+        return solution
 
-    @property
-    def _sotda_parts(self) -> list[slice]:
-        """The slices of solve_sotda's fixed array that are its twelve vectors."""
-        parts = self.__dict__.get("_sotda_slices")
-        if parts is None:
-            m, n = self.robot.n_cables, self.robot.dof
-            ends = np.cumsum([0, m, m, m, m, m - n, m - n, m - n, n, n, n, 3, n]).tolist()
-            parts = self.__dict__["_sotda_slices"] = [slice(a, b) for a, b in zip(ends[:-1], ends[1:])]
-        return parts
-
-    def solve_path(self, poses: ArrayLike, wrenches: ArrayLike, method: str = "sotda", **options: Any) -> dict:
+    def solve_path(self, poses: ArrayLike, wrenches: ArrayLike, method: str = "sotda", **options: Any) -> PathSolution:
         """One method at every pose of a path (looped in C++).
 
         Parameters
@@ -410,9 +301,10 @@ class TensionDistribution:
 
         Returns
         -------
-        dict with ``tensions`` (N, m), ``status`` and ``message`` (arrays of N strings),
-        ``residual`` (N,), ``bound_violation`` (N,), ``iterations`` (N,) and, for SOTDA,
-        ``directional_displacement`` (N,): d^T dp at t_IS.
+        PathSolution
+            ``tensions`` (N, m), ``status`` and ``message`` (arrays of N strings), ``residual``
+            (N,), ``bound_violation`` (N,), ``iterations`` (N,) and, for SOTDA,
+            ``directional_displacement`` (N,): d^T dp at t_IS.
 
         Raises
         ------
@@ -427,7 +319,7 @@ class TensionDistribution:
         >>> tda = cdpr.TensionDistribution(robot)
         >>> poses = np.array([robot.home_pose, robot.home_pose + [0.1, 0, 0, 0, 0, 0]])
         >>> out = tda.solve_path(poses, [0, 50, 0, 0, 0, 0])
-        >>> out["status"].tolist(), out["tensions"].shape, out["directional_displacement"].shape
+        >>> out.status.tolist(), out.tensions.shape, out.directional_displacement.shape
         (['ok', 'ok'], (2, 8), (2,))
         """
         settings = self._settings(method, options)
@@ -443,20 +335,10 @@ class TensionDistribution:
         else:
             raise ValueError(f"wrenches: expected shape ({q.shape[0]}, {self.robot.dof}) or ({self.robot.dof},), "
                              f"got {np.shape(wrenches)}")
-        w = np.ascontiguousarray(w)
-        bad = np.flatnonzero(~(np.all(np.isfinite(q), axis=1) & np.all(np.isfinite(w), axis=1)))
-        if bad.size:
-            raise ValueError(f"poses/wrenches: row {bad[0]} has a non-finite value")
-        out = self._tda.solve_path(method, q, w, settings)
-        out["status"] = np.array(STATUSES)[out.pop("status_code")]
-        out["message"] = np.array(out.pop("messages") or [""])[out.pop("message_code")]
-        invalid = np.flatnonzero(out["status"] == "invalid_input")
+        out = PathSolution(self._tda.solve_path(method, q, np.ascontiguousarray(w), settings), method)
+        invalid = np.flatnonzero(out.status == "invalid_input")
         if invalid.size:
-            raise ValueError(f"{method}: {out['message'][invalid[0]]} (pose {invalid[0]})")
-        if method == "sotda":
-            out["directional_displacement"] = out.pop("dpd")
-        else:
-            del out["dpd"]
+            raise ValueError(f"{method}: {out.message[invalid[0]]} (pose {invalid[0]})")
         return out
 
 

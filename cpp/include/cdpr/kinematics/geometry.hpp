@@ -27,6 +27,9 @@ struct Geometry {
 // non-finite coordinate or a pose so far away that the lengths overflow, Singular if a cable has
 // zero length (its direction is undefined).
 Status update_geometry(const Robot& robot, const VecN& q, Geometry& geometry);
+// Why update_geometry(robot, q, ...) returned `status`, one line naming the problem ("" for Ok;
+// a static string).
+const char* geometry_message(const Robot& robot, const VecN& q, Status status);
 // The same at a pose given as position and rotation (for 3R3T, any rotation matrix).
 Status update_geometry(const Robot& robot, const Pose& pose, Geometry& geometry);
 // Whether a geometry computed elsewhere can be used for robot: InvalidInput if its sizes are not
