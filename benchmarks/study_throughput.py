@@ -13,7 +13,6 @@ import os
 import platform
 import re
 import time
-from datetime import date
 from pathlib import Path
 
 import numpy as np
@@ -66,7 +65,7 @@ def main() -> None:
     rates = [best_rate(lambda t=t: run_study(closed, threads=t), 4, max(1, args.repeat // 2)) for t in (1, 2)]
     rows.append(("run_study, closed loop (2 runs of 2.5 s per case)", 4, rates[0], rates[1]))
     lines = [f"Machine: {platform.machine()}, {os.cpu_count()} cores, {platform.python_implementation()} "
-             f"{platform.python_version()}, {date.today().isoformat()}; median of {args.repeat} runs; "
+             f"{platform.python_version()}, load average {os.getloadavg()[0]:.1f} at the end; median of {args.repeat} runs; "
              "`python benchmarks/study_throughput.py` reruns it.", "",
              "| what | cases | cases/s, 1 thread | cases/s, 2 threads (or workers) | scaling |", "|---|---|---|---|---|"]
     for what, cases, one, two in rows:

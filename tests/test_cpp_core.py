@@ -3,9 +3,11 @@ Release and with AddressSanitizer + UBSan (CDPR_SANITIZE), and the real-time con
 (cdpr_rt_contract) in both; see docs/testing.md."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import pytest
@@ -44,23 +46,79 @@ def test_cpp_core_tests(cpp_build):
     assert " 0 failed" in run.stdout.splitlines()[-1]
 
 
-def test_cpp_benchmark_builds_and_runs(cpp_build):
+_MEASURED = re.compile(r"^(.+?)\s+([0-9.]+) us/call \(median\)\s+([0-9.]+) \(best\)\s+(\d+) allocations$")
+
+
+def _measured_lines(stdout: str) -> dict[str, tuple[float, float, int]]:
+    """name -> (median us, best us, allocations) of every measured line a benchmark printed."""
+    lines = {}
+    for line in stdout.splitlines():
+        if m := _MEASURED.match(line):
+            lines[" ".join(m.group(1).split())] = (float(m.group(2)), float(m.group(3)), int(m.group(4)))
+    return lines
+
+
+def test_cpp_benchmark_measures_every_method_and_the_walk_finds_every_vertex(cpp_build):
+    """cdpr_bench times every TDA method the package offers, each call allocation-free, and its
+    polytope lines time the same set both ways: the edge walk's vertex count is the one every
+    combination of active bounds finds (ROWC with a ninth and tenth cable, at home and off centre)."""
+    from cdpr.tension.solve import METHODS
+
     run = subprocess.run([str(cpp_build / "cdpr_bench"), "--quick"], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stdout + run.stderr
-    assert "us/call" in run.stdout
+    lines = _measured_lines(run.stdout)
+    assert {f"tda {method} (pose -> tensions)" for method in METHODS} <= set(lines), sorted(lines)
+    assert all(0 < best <= median and allocations == 0 for median, best, allocations in lines.values()), lines
+    polytopes = {}
+    for name in lines:
+        if m := re.match(r"(rowc\d+) (home|offset) polytope \((\d+) vertices\), (edge walk|every combination)$", name):
+            polytopes.setdefault((m.group(1), m.group(2)), {})[m.group(4)] = int(m.group(3))
+    assert set(polytopes) == {(r, p) for r in ("rowc9", "rowc10") for p in ("home", "offset")}, polytopes
+    for case, counts in polytopes.items():
+        assert counts["edge walk"] == counts["every combination"], (case, counts)
 
 
-def test_cpp_simulator_benchmark_runs(cpp_build):
+def test_cpp_simulator_benchmark_runs_the_documented_experiment(cpp_build):
+    """cdpr_bench_sim times the experiment docs/benchmarks.md names (ROWC at t_max 150 N along the 10 s
+    line, 30 N along y, SOTDA nu = 0.9, encoder feedback, its own gains): the pose and tensions it
+    reaches at 5 s, mid-line at full speed, are cdpr.simulate's for the same set-up, and so are its
+    event counts; its real-time factor is 10 s over the time it printed."""
+    import numpy as np
+
+    import cdpr
+    from cdpr.sim import trajectory
+
     run = subprocess.run([str(cpp_build / "cdpr_bench_sim"), "--quick"], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stdout + run.stderr
-    assert "real time" in run.stdout and "status" not in run.stdout  # a run that fails prints its status
+    assert "status" not in run.stdout  # a run that fails prints its status
+    assert all(allocations == 0 for _, _, allocations in _measured_lines(run.stdout).values())
+    pose = np.array(re.search(r"^pose at 5\.000 s: (.+)$", run.stdout, re.M).group(1).split(), dtype=float)
+    tensions = np.array(re.search(r"^tensions at 5\.000 s: (.+)$", run.stdout, re.M).group(1).split(), dtype=float)
+    events = re.search(r"^ticks: (\d+), infeasible (\d+), slack (\d+), saturated (\d+)$", run.stdout, re.M)
+    ms, factor = re.search(r"([0-9.]+) ms \(median\).* -> (\d+)x real time", run.stdout).groups()
+    assert abs(int(factor) - 10.0 / (float(ms) * 1e-3)) <= 0.5 + 1e-3 * int(factor)
+
+    base = cdpr.load_robot("rowc")
+    robot = cdpr.Robot.from_arrays(base.exit_points, base.anchor_points, t_min=10.0, t_max=150.0, ES=base.ES,
+                                   mass=base.mass, inertia=base.inertia, home_pose=base.home_pose)
+    inertia = np.diag(robot.inertia)  # the benchmark's gains: 25 rad/s in translation, 75 in rotation
+    kp = np.r_[np.full(3, robot.mass * 25.0**2), inertia * 75.0**2]
+    kd = np.r_[np.full(3, 2 * robot.mass * 25.0), 2 * inertia * 75.0]
+    line = trajectory.line([0.9, 0.35, 0.59, 0, 0, 0], [2.1, 0.35, 0.59, 0, 0, 0], 10.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cdpr.SimulationWarning)  # tensions above t_max at the start, briefly
+        res = cdpr.simulate(robot, line, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9, kp=kp, kd=kd)
+    assert res.time[5000] == pytest.approx(5.0, abs=1e-12)
+    np.testing.assert_allclose(pose, res.pose[5000], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(tensions, res.tensions[5000], rtol=0, atol=1e-6)
+    assert int(events.group(1)) == 10001
+    assert [int(events.group(k)) for k in (2, 3, 4)] == [res.events[k] for k in ("tda_infeasible", "slack_ticks",
+                                                                                   "saturated_ticks")]
 
 
 def test_cpp_controller_loop_example_matches_simulate(cpp_build):
     # cpp/examples/controller_loop.cpp drives the core's plant with cdpr::Controller by hand;
     # cdpr.simulate runs the same set-up in the core's own loop: the same 1 s, the same pose.
-    import re
-
     import cdpr
     from cdpr.sim import trajectory
     run = subprocess.run([str(cpp_build / "cdpr_example_controller_loop")], capture_output=True, text=True, timeout=60)

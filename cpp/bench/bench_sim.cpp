@@ -110,8 +110,8 @@ int main(int argc, char** argv) {
   const int ticks = static_cast<int>(q.cols());
   const int runs = cdpr_bench::quick() ? 1 : 5;
   std::vector<double> seconds;
+  SimulationLog log(6, m, ticks);
   for (int r = 0; r < runs; ++r) {
-    SimulationLog log(6, m, ticks);
     const auto t0 = std::chrono::steady_clock::now();
     const Status st = sim.run(q, qd, qdd, wrench, log);
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -122,5 +122,14 @@ int main(int argc, char** argv) {
   std::printf("%-58s %9.1f ms (median) %9.1f (best) -> %.0fx real time (median)\n",
               "ROWC line, 10 s, SOTDA every 1 ms tick, RK4 0.25 ms", med * 1e3, seconds.front() * 1e3, 10.0 / med);
   std::printf("%-58s %9.3f us\n", "  per control tick", med / ticks * 1e6);
+  // What the run computed (tests/test_cpp_core.py compares it with cdpr.simulate's run of the same
+  // experiment): the pose and tensions at t = 5 s, mid-line at full speed, and the events' tick counts.
+  const int mid = ticks / 2;
+  std::printf("pose at %.3f s:", log.time(mid));
+  for (int i = 0; i < 6; ++i) std::printf(" %.17g", log.pose(i, mid));
+  std::printf("\ntensions at %.3f s:", log.time(mid));
+  for (int i = 0; i < m; ++i) std::printf(" %.17g", log.tensions(i, mid));
+  std::printf("\nticks: %d, infeasible %d, slack %d, saturated %d\n", ticks, log.tda_infeasible, log.slack_ticks,
+              log.saturated_ticks);
   return cdpr_bench::finish();
 }

@@ -36,7 +36,7 @@ def machine() -> dict:
     except OSError:
         pass
     return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(), "system": platform.system(),
-            "date": date.today().isoformat()}
+            "load_average": os.getloadavg()[0] if hasattr(os, "getloadavg") else None, "date": date.today().isoformat()}
 
 
 def _interleaved(calls: dict[str, Callable[[], Any]], rounds: int) -> dict[str, np.ndarray]:
@@ -236,7 +236,8 @@ def markdown_table(result: dict) -> str:
     impls = [i for i in ("cdpr-cpp", "cdpr-python", "cdpr.solve", "cdpr-batch", "numpy-ref", "quadprog", "proxsuite",
                          "osqp", "clarabel", "scipy-slsqp", "highs", "mujoco") if any(column(r) == i for r in recs)]
     m = result["machine"]
-    lines = [f"Machine: {m['cpu']}, {m['cores']} cores, Python {m['python']}, {m['date']}. Median us per call "
+    load = "" if m.get("load_average") is None else f", load average {m['load_average']:.1f} at the start"
+    lines = [f"Machine: {m['cpu']}, {m['cores']} cores, Python {m['python']}{load}. Median us per call "
              "(ratio to cdpr-cpp in brackets); \u2717 where a solver's tensions differ from cdpr's by more than "
              f"{_AGREE:g} of the tension scale.", "",
              "| method | case | " + " | ".join(impls) + " |", "|---|---|" + "---|" * len(impls)]
