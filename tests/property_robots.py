@@ -108,11 +108,15 @@ class Spec:
         if self._robot is None:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", cdpr.RobotWarning)
-                self._robot = cdpr.Robot.from_arrays(
-                    self.exit_points, self.anchor_points, t_min=self.t_min, t_max=self.t_max, ES=1e5,
-                    mass=self.mass, com=self.com, inertia=None if self.anchor_points is None else [0.02, 0.03, 0.01],
-                    motion_pattern=self.pattern, home_pose=self.home_pose, winch=WINCH)
+                self._robot = self.new_robot()
         return self._robot
+
+    def new_robot(self) -> cdpr.Robot:
+        """A new cdpr robot from the arrays, its load-time warnings left to the caller."""
+        return cdpr.Robot.from_arrays(
+            self.exit_points, self.anchor_points, t_min=self.t_min, t_max=self.t_max, ES=1e5,
+            mass=self.mass, com=self.com, inertia=None if self.anchor_points is None else [0.02, 0.03, 0.01],
+            motion_pattern=self.pattern, home_pose=self.home_pose, winch=WINCH)
 
     # ---- geometry computed here, from the arrays (conventions.md) -----------------------------
     def wrench_matrix(self, pose: np.ndarray) -> np.ndarray:

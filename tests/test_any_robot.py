@@ -139,8 +139,9 @@ def test_simulate_takes_the_same_wrenches_and_the_pattern_axis(name):
 
 def test_mirror_symmetric_ties_are_broken_the_same_way_at_every_pose():
     # point5 is mirror-symmetric about x = 1 and y = 1: under a push along x, the vertices with
-    # cables (1, 3) or (2, 4) at t_max give the same d^T dp. Rounding used to pick one or the
-    # other from pose to pose: SO tensions jumped 90 N between 1 ms ticks and cables went slack.
+    # cables (1, 3) or (2, 4) at t_max give the same d^T dp. A tie left to rounding picks one or
+    # the other from pose to pose (SO tensions 90 N apart between 1 ms ticks, cables slack): the
+    # tie rule keeps the first candidate, the same at every pose.
     robot = cdpr.load_robot("point5")
     w = [1.0, 0.0, 0.0]
     chosen = []
@@ -148,7 +149,7 @@ def test_mirror_symmetric_ties_are_broken_the_same_way_at_every_pose():
         sol = cdpr.solve(robot, robot.home_pose + [0, 0, dz], w, "sotda", nu=1.0)
         chosen.append(sol.tensions_so.round(6))
     jumps = np.abs(np.diff(np.array(chosen), axis=0)).max()
-    assert jumps < 1.0  # N over 20 um steps: continuous (was 90 N)
+    assert jumps < 1.0  # N over 20 um steps: continuous (the other candidate is 90 N away)
     with warnings.catch_warnings():
         warnings.simplefilter("error", cdpr.SimulationWarning)  # no slack, no saturation
         res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0),

@@ -193,7 +193,8 @@ def test_planar_robot_polygon_and_default_direction(capsys, tmp_path):
     import cdpr
 
     planar = cdpr.load_robot("planar5")
-    # SOTDA on a planar robot with no direction: d is the external force's (was y_b: invalid_input).
+    # SOTDA on a planar robot with no direction: d is the external force's (y_b has no component
+    # in the x-z plane a planar robot moves in).
     sol = cdpr.solve(planar, planar.home_pose, [3.0, -4.0, 0.0], "sotda", nu=0.5)
     assert sol.status == "ok" and np.allclose(sol.direction, [0.6, 0.0, -0.8])
     assert cdpr.solve(planar, planar.home_pose, np.zeros(3), "sotda").direction.tolist() == [1.0, 0.0, 0.0]
@@ -201,13 +202,13 @@ def test_planar_robot_polygon_and_default_direction(capsys, tmp_path):
     assert main(["polygon", "planar5", "--force", "3,0,-4", "--plot", str(path)]) == 0
     assert path.stat().st_size > 5000
     capsys.readouterr()
-    # The SO point of the plot is inside the polygon (it was drawn at lam = 0, outside).
+    # The SO point of the plot is inside the polygon (lam = 0 is outside it here).
     from matplotlib.path import Path as MplPath
 
     fp = cdpr.feasible_polygon(planar, planar.home_pose, [3.0, -4.0, 0.0])
     so = cdpr.solve(planar, planar.home_pose, [3.0, -4.0, 0.0], "sotda", nu=1.0)
     assert MplPath(fp.vertices).contains_point(so.point_so, radius=1e-6)
-    # Any redundancy: a 7-cable robot's feasible set is a segment (was: "use feasible_set").
+    # Any redundancy: a 7-cable robot's feasible set is a segment, which the command prints.
     assert main(["polygon", "point5", "--json"]) == 0
     capsys.readouterr()
 

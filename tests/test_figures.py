@@ -64,7 +64,7 @@ def test_the_checks_find_what_is_broken():
         "leaves the canvas": lambda fig, ax: fig.text(0.98, 0.5, "a long text past the right edge"),
         "marker clipped": lambda fig, ax: ax.set_xlim(0, 2),  # the end markers half outside
         "overlap": lambda fig, ax: ax.set_xticks(np.linspace(-0.5, 2.5, 40)),
-        # the map's old layout: an axes' legend below the plot, wider than it, beside a colour bar
+        # an axes' legend below the plot, wider than it, beside a colour bar: a gap left blank
         "blank gap": lambda fig, ax: (fig.colorbar(ax.scatter([1], [0.5], c=[1]), ax=ax),
                                       [ax.plot([], [], "o", label="x" * 20) for _ in range(3)],
                                       ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3)),

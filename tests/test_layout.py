@@ -1,6 +1,6 @@
 """The package's shape (docs/architecture.md): imports flow one way (model -> tension -> sim ->
-plots, cli, reproduce), `import cdpr` loads neither matplotlib nor mujoco, and the module paths
-before this layout still import, with a DeprecationWarning."""
+plots, cli, reproduce), `import cdpr` loads neither matplotlib nor mujoco, and the deprecated
+module paths still import, with a DeprecationWarning."""
 
 import ast
 import importlib
@@ -152,8 +152,8 @@ def test_robot_feasible_set_is_deprecated_and_the_same():
 
 
 def test_renamed_python_names_warn_and_agree():
-    """Python words for the paper's symbols (the C++ core keeps dpd, dwe, lam): the old names
-    still work until 0.3, with a DeprecationWarning, and give the same numbers."""
+    """Python words for the paper's symbols (the C++ core keeps dpd, dwe, lam): the symbols as
+    Python names still work until 0.3, with a DeprecationWarning, and give the same numbers."""
     robot = cdpr.load_robot("rowc")
     w = np.array([0.0, 12.5, 0.0, 0.0, 0.0, 0.0])
     sol = cdpr.solve(robot, robot.home_pose, w, "sotda", nu=0.5, small_wrench=2 * w)

@@ -87,8 +87,8 @@ def test_barycenter_is_continuous_through_a_symmetric_pose(extra):
     """Stepping through the symmetric home pose 1e-10 m (or rad) at a time along each pose
     coordinate, the barycenter's tensions change by at most 1e-6 N per step, and the set's
     volume by at most 1e-8 of itself. (Tension slopes here are ~100 N per m and the volume's
-    ~3e-9 of itself per step, so a continuous centroid moves ~1e-8 N per step; the facet
-    decomposition that took vertex clusters for faces jumped up to 7 N and 40 % of the volume.)"""
+    ~3e-9 of itself per step, so a continuous centroid moves ~1e-8 N per step; a facet
+    decomposition that takes vertex clusters for faces jumps up to 7 N and 40 % of the volume.)"""
     robot = rowc_with_symmetric_cables(extra)
     home = np.asarray(robot.home_pose, float)
     ref = cdpr.feasible_set(robot, home, np.zeros(6))
@@ -138,8 +138,9 @@ def test_barycenter_near_a_symmetric_pose_matches_monte_carlo(extra):
     r = 3 against the convex hull of the vertices (Qhull): the centroid to the feasibility
     tolerance (1e-9 of the largest limit), the volume to 1e-8 of itself (what the tie-break's
     relaxation, 1e-10 of the largest limit over every facet, leaves after its first-order
-    correction where bounds nearly coincide; 3e-9 here). The audit's pose, 1.9e-9 m from home,
-    gave 16.7 N and a volume of 9.34e6 against Monte Carlo's 1.575e7."""
+    correction where bounds nearly coincide; 3e-9 here). Among the poses is one 1.9e-9 m from home
+    where a decomposition read off the vertices' active bounds is 16.7 N off and gives a volume of
+    9.34e6 against Monte Carlo's 1.575e7."""
     robot = rowc_with_symmetric_cables(extra)
     home = np.asarray(robot.home_pose, float)
     rng = np.random.default_rng(7 + extra)

@@ -282,9 +282,9 @@ def test_every_result_is_consistent(case):
 
 def test_every_method_solves_a_unique_tension_set_or_says_why():
     """r = 0 (m = n): W is square and t = W^-1 f is the only equilibrium. Every method should
-    return it (ok or infeasible), or refuse with a message that says why. Fails on main: qp, lp
-    and optimally_safe raise "invalid input" with no reason (tda_opt_check_input requires m > n
-    and leaves the message empty); barycenter, dykstra and the heuristics solve it."""
+    return it (ok or infeasible), or refuse with a message that says why: qp, lp and
+    optimally_safe need redundancy (m > n) and must say so, not a bare "invalid input";
+    barycenter, dykstra and the heuristics solve it."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", cdpr.RobotWarning)
         robot = cdpr.Robot.from_arrays([[-1, 0, 1], [1, 0, 1]], None, t_min=1.0, t_max=100.0, ES=1e4, mass=1.0,
@@ -383,9 +383,9 @@ def test_dykstra_converges_on_feasible_cases(case):
     ok and return the projection of t_ref = 0, i.e. the QP oracle's point. Its stopping rule
     (step < 1e-13 scale) bounds the error only through the unknown linear convergence rate, so
     the comparison is to 1e-6 scale: 1e-3 N on a 1000 N robot, far below any physical effect and
-    far above what converged runs give (~1e-11 scale). Fails on main: on nearly symmetric
-    plausible robots whose projection has several cables at or near t_min, Dykstra needs a few
-    more sweeps than its cap of 20 000 and says not_converged (see the report in docs/testing.md)."""
+    far above what converged runs give (~1e-11 scale). The hard cases are nearly symmetric
+    plausible robots whose projection has several cables at or near t_min, where plain Dykstra
+    needs more sweeps than the cap of 20 000 (docs/testing.md, "Cases the properties pin")."""
     note(describe(case))
     p = Problem(case)
     assume(p.well_posed)
@@ -555,8 +555,8 @@ def test_barycenter_is_continuous_along_small_pose_steps(data):
 @budget(default=25, nightly=800)
 @given(paths((3, 4)))
 def test_barycenter_is_continuous_along_small_pose_steps_r3(data):
-    """r >= 3: the same property. The volume centroid is continuous; the vertex mean cdpr uses
-    on main jumps when the vertex count changes."""
+    """r >= 3: the same property. The volume centroid is continuous; the vertices' mean, which
+    jumps when the vertex count changes, fails it."""
     _continuity_barycenter(data)
 
 
@@ -640,7 +640,7 @@ def test_barycenter_is_continuous_through_a_symmetric_pose(case, step, direction
     direction) through the symmetric home pose, where bounds coincide and the steps split the
     degenerate vertices into clusters of size ~step. Each step moves the barycenter by at most
     1e-6 N plus 1e4 N per m (rad) times the step, well above its slope; a decomposition misled by
-    the clusters jumped by newtons."""
+    the clusters jumps by newtons."""
     v = np.asarray(direction)
     assume(np.abs(v).max() > 0.1)
     delta = step * v / np.abs(v).max()
@@ -751,16 +751,16 @@ def test_pinned_optimally_safe_agrees_on_feasibility(_):
 @pinned
 @given(st.just(None))
 def test_pinned_r3_barycenter_jump(_):
-    """The former vertex-mean barycenter jumped 0.72 N (t_max = 9 N) in one 0.1 mrad step, where
-    the vertex count went 12 -> 10; the volume centroid moves 0.007 N there."""
+    """A 0.1 mrad step where the vertex count goes 12 -> 10: the vertices' mean jumps 0.72 N
+    there (t_max = 9 N), the volume centroid moves 0.007 N."""
     _continuity_barycenter(_r3_path([1.0, 0.75, 1.0], [0.28125, 0.1875, 0.125], 9.0, [0.075, 0, 1, 0, 0, 0]))
 
 
 @pinned
 @given(st.just(None))
 def test_pinned_r3_sotda_jump(_):
-    """SOTDA's t_IS (nu = 0.5) jumped 3.46 N (t_max = 63 N) in one 0.1 mrad step with the former
-    vertex-mean barycenter ((1 - nu) times its jump; the SO candidate does not switch)."""
+    """A 0.1 mrad step where SOTDA's t_IS (nu = 0.5) on the vertices' mean would jump 3.46 N
+    (t_max = 63 N: (1 - nu) times that mean's jump; the SO candidate does not switch)."""
     _continuity_sotda(_r3_path([1.5, 1.0, 1.0], [0.25, 0.25, 0.125], 63.0, [0.0, 0, 1, 0, 0, 0]))
 
 
@@ -808,11 +808,30 @@ def test_wrench_rule(case, off_row, off_value):
 @budget(default=10, nightly=200)
 @given(pr.specs(patterns=("3R3T", "3T"), r_min=pr.MAX_BUILDABLE_R + 1, r_max=6, kinds=["plausible"]))
 def test_robots_of_any_redundancy_build(spec):
-    """A valid robot description builds whatever its redundancy (RobotWarning allowed). Fails on
-    main for r >= 5 (3R3T with 11 or 12 cables, 3T with 8): Robot() checks its home pose with
-    feasible_set, which supports r <= 4 only, and the constructor raises "feasible set: invalid
-    input" for a robot nothing is wrong with (qp, lp and the other methods need no polytope)."""
+    """A valid robot description builds whatever its redundancy (r >= 5 here, beyond the feasible
+    set's vertices, which stop at r = 4), as its arrays describe it: the same arrays; W and w_g at
+    home as conventions.md gives them from the arrays; and its load-time verdict on the home pose
+    (a RobotWarning when no tensions within the limits hold the platform there under gravity)
+    is the margin oracle's."""
     note(f"{spec.pattern} m={spec.m} r={spec.r}")
     count("any_redundancy_builds", "cases")
     count("any_redundancy_builds", f"{spec.pattern} r={spec.r}")
-    spec.build()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = spec.new_robot()
+    assert robot.n_cables == spec.m and robot.redundancy == spec.r
+    np.testing.assert_array_equal(robot.exit_points, spec.exit_points)
+    np.testing.assert_array_equal(robot.anchor_points, np.zeros((spec.m, 3)) if spec.anchor_points is None
+                                  else spec.anchor_points)  # a point mass: its cables meet at P
+    np.testing.assert_array_equal(robot.t_min, np.broadcast_to(spec.t_min, (spec.m,)))
+    np.testing.assert_array_equal(robot.t_max, np.broadcast_to(spec.t_max, (spec.m,)))
+    np.testing.assert_array_equal(robot.home_pose, spec.home_pose)
+    home = pr.Case(spec, robot, np.asarray(spec.home_pose, dtype=float), np.zeros(spec.n))
+    p = Problem(home)
+    np.testing.assert_allclose(p.W, p.W_here, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(p.w_g, spec.gravity_wrench(home.pose), rtol=0, atol=1e-12 * max(1.0, spec.mass))
+    unheld = [w for w in caught if issubclass(w.category, cdpr.RobotWarning) and "hold the platform" in str(w.message)]
+    verdict = feasible_verdict(p, p.margin()[0]) if p.well_posed else None
+    count("any_redundancy_builds", f"home: {'band or ill-posed' if verdict is None else 'held' if verdict else 'not held'}")
+    if verdict is not None:
+        assert bool(unheld) == (not verdict), ([str(w.message) for w in caught], p.margin()[0], p.band)

@@ -59,7 +59,7 @@ def test_an_encoder_freezing():
 def test_slack_and_saturation_are_logged_with_time_and_cable():
     # ROWC made a 1000 N robot on ROWC's winches (289 N at the cable; it warns at load). The
     # barycenter asks ~620 N of the top cables: the motors saturate, and the run says on which
-    # cables and when (it used to track 208 mm off with only slack ticks listed).
+    # cables and when: exactly the cables and ticks whose commanded torque is beyond the limit.
     with pytest.warns(cdpr.RobotWarning, match="winches give at most 288.9 N"):
         robot = cdpr.load_robot("rowc").replace(t_min=50.0, t_max=1000.0, mass=60.0)
     res, warned = _run(robot, 0.5, method="barycenter")

@@ -290,8 +290,9 @@ def test_every_shipped_robot_holds_its_home_pose_with_the_defaults(name):
     """2 s at the home pose, every default (gains, SOTDA, encoder feedback): no event, and the
     platform at rest within a few times the deflection its own weight gives the cables, |K^-1 w_g|
     (the encoders do not see the cables' stretch, so the loop leaves about that much), still
-    after 1.5 s. IPAnema fell 0.5 m with the rotational gains its WireX placeholder inertia gave,
-    and shook its drums (drum_loop_ratio 6) with a physical one."""
+    after 1.5 s. IPAnema is the hard case: with the rotational gains of WireX's placeholder
+    inertia it falls 0.5 m, and gains too high for a physical inertia shake its drums
+    (drum_loop_ratio 6)."""
     robot = cdpr.load_robot(name)
     res = cdpr.simulate(robot, trajectory.line(robot.home_pose, robot.home_pose, 2.0))
     assert not res.event_log, res.summary()

@@ -129,7 +129,7 @@ def test_bad_options_are_named(rowc):
     with pytest.raises(ValueError, match=r"wrench: value 2 of 6 is not a finite number \(nan\)"):
         cdpr.solve(rowc, rowc.home_pose, [0, np.nan, 0, 0, 0, 0])
     with pytest.raises(ValueError, match="gradient: invalid input: .*p"):
-        cdpr.solve(rowc, rowc.home_pose, WE, "gradient", p=0.5)  # was invalid_input and zeros
+        cdpr.solve(rowc, rowc.home_pose, WE, "gradient", p=0.5)  # an error, not a result of zeros
     sol = cdpr.solve(rowc, rowc.home_pose, [0, 3000, 0, 0, 0, 0], "sotda")
     assert sol.status == "infeasible" and np.all(np.isfinite(sol.tensions))
     with pytest.raises(ValueError, match="grid.2 exceeds the solver's candidate capacity"):

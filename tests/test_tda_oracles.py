@@ -193,8 +193,9 @@ def test_near_point_platforms_get_least_violating_tensions():
     """Platforms 1e-6 to 1e-4 m across (moment rows of W that small, condition numbers 1e5 to 1e7)
     under wrenches they cannot hold: tensions of 1e5 to 1e7 N against limits of 10 to 550 N. Every
     method's least violation is the LP optimum (HiGHS on the same tension space, independent of
-    cdpr) to 1e-9 of itself. (The barycenter's bisection tested emptiness at 1e-13 of the limits,
-    below those tensions' round-off, and stopped up to 5 % high for r = 3, 4.)"""
+    cdpr) to 1e-9 of itself. (A bisection that tests emptiness at a fixed 1e-13 of the limits,
+    below those tensions' round-off, stops up to 5 % high for r = 3, 4: the tolerance follows the
+    tensions' own magnitude.)"""
     rng = np.random.default_rng(11)
     rowc = cdpr.load_robot("rowc")
     checked = 0

@@ -149,8 +149,8 @@ int main(int argc, char** argv) {
     }
   }
   // The closed-form family against the number of cables (geometry given): random spatial robots
-  // (exit points on a 3 x 2 x 2 m box, anchors on a 0.3 m platform), beside the QR path it
-  // replaced (the tension space t0, N, then t0 + N N^T t_m), measured in the same run.
+  // (exit points on a 3 x 2 x 2 m box, anchors on a 0.3 m platform), beside the same closed form
+  // by the QR tension space (t0, N, then t0 + N N^T t_m), measured in the same run.
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int m : {7, 8, 10, 12, 16}) {

@@ -108,7 +108,7 @@ Oracle oracle_polygon(const Case& c, double tol_rel = 1e-9) {
 double oracle_minimax(const Case& c) {
   const int m = static_cast<int>(c.t0.size());
   // Row k of the LP: max: N_i lam - v <= t_max - t0; min: -N_i lam - v <= t0 - t_min. (Built by
-  // value: filling a Vector3d through a reference in a lambda was miscompiled by GCC 12 at -O3.)
+  // value: GCC 12 at -O3 miscompiles filling a Vector3d through a reference in a lambda.)
   Eigen::MatrixXd A(2 * m, 3);
   VecX b(2 * m);
   for (int k = 0; k < 2 * m; ++k) {

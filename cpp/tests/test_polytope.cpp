@@ -422,8 +422,8 @@ TEST_CASE("polytope: walking the edges finds what every combination finds (rando
     }
   }
   CHECK(symmetric >= 15);
-  CHECK(degenerate >= 4);  // the degenerate vertices were met (and walked through)
-  // Two sets the walk must leave to the combinations (found by a review): a cable whose row of N
+  CHECK(degenerate >= 4);  // degenerate vertices met (and walked through)
+  // Two sets the walk must leave to the combinations: a cable whose row of N
   // is round-off (1e-14: its tension sits at its bound whatever lam, the enumeration's pivot rule
   // drops it), and two bounds within 1e-6 of parallel to an edge, cutting it 1e-2 apart (both ends
   // share their active bounds within the tolerance).
@@ -442,9 +442,10 @@ TEST_CASE("polytope: walking the edges finds what every combination finds (rando
   VecX lo(5), hi = VecX::Constant(5, 10.0);
   lo << 0, 0, 0, -eps * (5 + gap / 2), eps * (5 - gap / 2);
   pt_same_as_every_combination(qr_case(parallel, lo, hi), unused, unused_degenerate);
-  // A review's third: r = 4, m = 11 with limits within 1e-10 of 0, where vertices 1e-8 apart (the
+  // A third: r = 4, m = 11 with limits within 1e-10 of 0, where vertices 1e-8 apart (the
   // tolerance is 5e-9) share their active bounds. Only walking an edge that leads to an already
-  // found vertex reveals it, so the walk must not skip such edges.
+  // found vertex reveals it, so the walk must not skip such edges (skipping them finds 32 of the
+  // 34 vertices).
   MatX cluster(11, 4);
   cluster << -1.2003680738523546, 0.65643596750950173, -2.1587817263184164, -0.39461075766366721,
       2.3351817111683757, -0.37035391173317783, 1.0889332999040153, 0.37275491049837567, 1.0101361396420476,
@@ -465,7 +466,7 @@ TEST_CASE("polytope: walking the edges finds what every combination finds (rando
 }
 
 TEST_CASE("polytope centroid: an infeasible set whose least-violating tensions form a segment gives its midpoint") {
-  // (A review's case.) Rows in mu coordinates, N = A R^-1 (thin QR), lam = R mu. Uniformly relaxed
+  // Rows in mu coordinates, N = A R^-1 (thin QR), lam = R mu. Uniformly relaxed
   // by its least violation v* = 5/3, the set is the segment from mu = (-5/3, 5/3, 35/3) to
   // (20/3, 10, 35/3), whose midpoint the solver reports (polytope.hpp: the centroid of the smallest
   // non-empty relaxed set). Only the segment's two end caps are bounds active on both of its
@@ -486,7 +487,8 @@ TEST_CASE("polytope centroid: an infeasible set whose least-violating tensions f
     const Eigen::Vector3d mu = R.inverse() * P.centroid;
     const Eigen::Vector3d midpoint(0.5 * (-5.0 / 3.0 + 20.0 / 3.0), 0.5 * (5.0 / 3.0 + 10.0), 35.0 / 3.0);
     // The relaxed set is a sliver (v* bisected to 1e-13 of the tension scale) whose faces are
-    // resolved to the tolerance only: 1e-5 off here. An apex at a vertex put it 2.9 away.
+    // resolved to the tolerance only: 1e-5 off here. Pyramids with their apex at a vertex (a
+    // pulling triangulation) miss a facet near it and land 2.9 away, at the segment's 3/4 point.
     CHECK((mu - midpoint).norm() <= 1e-3 * (20.0 / 3.0 + 5.0 / 3.0));
   }
 }
@@ -757,7 +759,7 @@ TEST_CASE("polytope centroid: r = 2 equals the polygon's area centroid (shoelace
 namespace {
 
 // Barycenter tensions of ROWC + `extra` cables (r = 2 + extra) at x along the path
-// (x, 0.35 m, 0.59 m, 0, 0, 0), w_e = 20 N along y; also the vertices' mean (the former rule).
+// (x, 0.35 m, 0.59 m, 0, 0, 0), w_e = 20 N along y; also the vertices' mean, which jumps.
 struct PathPoint {
   Status status;
   VecX bary, vertex_mean;
@@ -829,7 +831,7 @@ TEST_CASE("polytope centroid: continuous through a symmetric pose, 1e-10 at a ti
   // At home under gravity alone the extra cables' robots are mirror symmetric: bounds of mirrored
   // cables coincide and vertices are degenerate; a step of 1e-10 m or rad splits them into
   // clusters 1e-6 N wide. The barycenter must move by no more than 1e-6 N per step (its slope is
-  // ~100 N per m: ~1e-8 N per step); a decomposition that took the clusters for faces jumped
+  // ~100 N per m: ~1e-8 N per step); a decomposition that takes the clusters for faces jumps
   // by newtons.
   for (int extra : {1, 2}) {
     const cdpr::Robot robot(cdpr_test::rowc_extra_cables_description(extra));

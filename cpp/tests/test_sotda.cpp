@@ -112,7 +112,7 @@ TEST_CASE("sotda: bad settings, infeasible limits, allocation-free") {
 }
 
 TEST_CASE("sotda: the default direction is dw_e's force, else the pattern's axis (planar robots)") {
-  // A planar robot moves in x-z: the old default d = y_b had no component there (InvalidInput).
+  // A planar robot moves in x-z: d = y_b would have no component there (InvalidInput).
   const Robot robot(cdpr_test::planar4_description());
   SotdaSolver solver(robot);
   SotdaResult res(3, 4, 1, solver.capacity());

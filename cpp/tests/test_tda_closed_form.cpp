@@ -215,9 +215,9 @@ TEST_CASE("closed forms: solve allocates nothing after construction") {
 }
 
 TEST_CASE("improved closed form: every fixing step against a pseudo-inverse solved from scratch") {
-  // The solver downdates W_R W_R^T by each fixed cable's column (min_norm.hpp); the oracle forms
-  // W_R^+ by SVD at each step: the same cables fixed in the same order, and the same tensions to
-  // the normal equations' accuracy (cond(W_R)^2 eps, with cond(W_R) below 1e3 here).
+  // The solver factorises W_R W_R^T afresh at each fixing step (closed_form.cpp, min_norm.hpp);
+  // the oracle forms W_R^+ by SVD at each step: the same cables fixed in the same order, and the
+  // same tensions to the normal equations' accuracy (cond(W_R)^2 eps, with cond(W_R) below 1e3).
   std::mt19937 rng(5005);
   int steps = 0, cases = 0;
   for (int trial = 0; trial < 300; ++trial) {
@@ -278,9 +278,10 @@ TEST_CASE("improved closed form: every fixing step against a pseudo-inverse solv
 }
 
 TEST_CASE("improved closed form: fixing a cable that leaves W_R rank deficient ends Infeasible") {
-  // (A review's case.) Cables 1..5 span only a plane; cable 0, with limits 1e-3 apart, is fixed
-  // first, and W_R has rank 2: the solver must see it (Infeasible, the last full-rank iterate,
-  // which balances the wrench), never Ok with a residual of newtons.
+  // Cables 1..5 span only a plane; cable 0, with limits 1e-3 apart, is fixed first, and W_R has
+  // rank 2: the solver must see it (Infeasible, the last full-rank iterate, which balances the
+  // wrench), never Ok with a residual of newtons, as a W_R W_R^T downdated from W W^T gives (23 N;
+  // docs/benchmarks.md, "Counterexamples").
   MatX W(3, 6);
   W << 117.36272408629269, 1.1672702599349942, 2.2112283949996554, 0.013233730705683733, -0.97294629357559792,
       0.099044676239747886, -103.65920663827579, -2.227696014792945, -3.5180908906999688, 0.21336510509946077,

@@ -277,7 +277,7 @@ TEST_CASE("dykstra: KKT certificate of the projection for m up to 16 (r up to 10
 
 namespace {
 
-// The textbook iteration with the former stopping rule (step below tolerance * scale and y within
+// The textbook iteration with the plain stopping rule (step below tolerance * scale and y within
 // feasibility_tolerance * scale of the box), to find the cases where it is slow. Returns the
 // sweeps it needed, or cap + 1.
 int dy_plain_sweeps(const DyCase& c, int cap) {

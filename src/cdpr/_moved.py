@@ -1,9 +1,9 @@
-"""The module paths before the model / tension / sim layout, importable for one more release.
+"""The deprecated module paths (``cdpr.robot``, ``cdpr.solve``, ...), importable until 0.3.
 
-``from cdpr.robot import Robot`` still works and warns (DeprecationWarning) that the module is
-now ``cdpr.model.robot``; the public names themselves are importable from ``cdpr``. The three
+``from cdpr.robot import Robot`` works and warns (DeprecationWarning) that the module is
+``cdpr.model.robot``; the public names themselves are importable from ``cdpr``. The three
 modules that are public names of the package (``cdpr.trajectory``, ``cdpr.patterns``,
-``cdpr.tuning``) keep their old paths as plain aliases, without a warning.
+``cdpr.tuning``) are plain aliases of their modules, without a warning.
 """
 
 from __future__ import annotations
