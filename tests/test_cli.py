@@ -32,9 +32,23 @@ def test_show_text_and_errors(capsys):
     assert "unknown robot 'nope'" in capsys.readouterr().err
 
 
-def test_console_script_runs():
+def test_console_script_lists_every_shipped_model_as_its_file_says():
+    """`python -m cdpr models`: one line per file in the models' folder, with the cable count and
+    motion pattern that file gives (read here with PyYAML, not cdpr's loader)."""
+    import yaml
+
+    import cdpr
     out = subprocess.run([sys.executable, "-m", "cdpr", "models"], capture_output=True, text=True, check=True).stdout
-    assert "rowc" in out and "cogiro" in out
+    listed = {}
+    for line in out.splitlines():
+        if m := re.match(r"^(\S+)\s+(\d+) cables, (\S+)\s", line):
+            listed[m.group(1)] = (int(m.group(2)), m.group(3))
+    folder = Path(cdpr.__file__).parent / "model" / "models"
+    files = {}
+    for path in folder.glob("*.yaml"):
+        data = yaml.safe_load(path.read_text())
+        files[path.stem] = (len(data["cables"]), data["motion_pattern"])
+    assert len(files) >= 8 and listed == files
 
 
 def test_solve_table_and_json(capsys, rowc):

@@ -198,7 +198,15 @@ def test_study_file_reads_a_robot_file_beside_it(tmp_path):
     save_yaml(cdpr.load_robot("planar5"), tmp_path / "mine.yaml")
     (tmp_path / "s.yaml").write_text("robot: mine.yaml\npositions: {frame: {points: 3}}\n")
     s = load_study(tmp_path / "s.yaml")
-    assert s.robot.n_cables == 5 and s.shape == (3, 3)
+    planar5 = cdpr.load_robot("planar5")
+    for name in ("exit_points", "anchor_points", "t_min", "t_max", "home_pose", "inertia"):
+        np.testing.assert_array_equal(getattr(s.robot, name), getattr(planar5, name), err_msg=name)
+    assert s.robot.mass == planar5.mass and s.robot.motion_pattern == "1R2T"
+    # `frame: {points: 3}`: 3 x 3 positions over the box of the exit points (x and z for a planar robot)
+    x, z = planar5.exit_points[:, 0], planar5.exit_points[:, 2]
+    X, Z = np.meshgrid(np.linspace(x.min(), x.max(), 3), np.linspace(z.min(), z.max(), 3), indexing="ij")
+    assert s.shape == (3, 3)
+    np.testing.assert_allclose(s.positions.positions, np.c_[X.ravel(), Z.ravel()], rtol=0, atol=1e-15)
 
 
 def test_cli_workspace_and_study(tmp_path):
