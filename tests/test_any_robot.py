@@ -222,3 +222,32 @@ def test_from_arrays_default_home_pose_is_the_exit_points_centre(pattern, expect
         robot = cdpr.Robot.from_arrays(a, b, t_min=0.0, t_max=100.0, ES=1e4, mass=0.1, inertia=[1e-3] * 3,
                                        motion_pattern=pattern)
     np.testing.assert_allclose(robot.home_pose, expected, atol=1e-15)
+
+
+# The patterns as docs/conventions.md and docs/robot-files.md define them: the pose coordinates
+# of each, written out here independently of the core's table.
+PATTERN_COORDINATES = {"3R3T": ("x", "y", "z", "phi", "theta", "psi"), "1R2T": ("x", "z", "theta"),
+                       "3T": ("x", "y", "z"), "2T": ("x", "z")}
+
+
+@pytest.mark.parametrize("name", ["rowc", "planar5", "point5", "ipanema"])
+def test_robot_pattern_object_against_the_conventions(name):
+    """robot.pattern gives the facts of its motion pattern once: the coordinates as the docs
+    define them, the screw rows they take, the translations among them, and the wrench rule
+    (a 6-D wrench of the pattern's components back to its n values)."""
+    robot = cdpr.load_robot(name)
+    p = robot.pattern
+    coords = PATTERN_COORDINATES[robot.motion_pattern]
+    screw = ("x", "y", "z", "phi", "theta", "psi")
+    assert p.name == str(p) == robot.motion_pattern and p.dof == robot.dof == len(coords)
+    assert p.coordinate_names == coords and p.rows == tuple(screw.index(c) for c in coords)
+    assert p.translation_names == tuple(c for c in coords if c in "xyz")
+    assert [coords[i] for i in p.translation_rows] == list(p.translation_names)
+    assert p.planar == ("y" not in coords) and p.point_mass == (len(p.translation_names) == p.dof)
+    w = np.arange(1.0, p.dof + 1.0)
+    full = p.base_wrench(w)
+    assert full[list(p.rows)].tolist() == w.tolist() and np.count_nonzero(full) == p.dof
+    assert p.pattern_wrench(full).tolist() == w.tolist()
+    assert robot.pattern is cdpr.load_robot(name).pattern  # one object per pattern
+    with pytest.raises(ValueError, match="motion_pattern: expected one of 3R3T"):
+        type(p).named("4T")

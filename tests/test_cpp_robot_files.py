@@ -5,6 +5,7 @@ import json
 import shutil
 import subprocess
 import sys
+from dataclasses import fields
 from pathlib import Path
 
 import numpy as np
@@ -45,10 +46,25 @@ def test_cpp_reads_every_shipped_model_as_python_does(dump, name):
     np.testing.assert_array_equal(cpp["ES"], robot.ES)
     assert cpp["mass"] == [robot.mass]
     np.testing.assert_array_equal(np.reshape(cpp["inertia"], (3, 3)), robot.inertia)
-    w = robot.winch
-    np.testing.assert_array_equal(cpp["winch"], [w.drum_radius, w.gear_ratio, w.rotor_inertia, w.drum_inertia,
-                                                 w.viscous_friction, w.coulomb_friction, w.coulomb_smoothing,
-                                                 w.torque_limit, w.speed_limit])
+    np.testing.assert_array_equal(cpp["winch"], [getattr(robot.winch, k) for k in cdpr._core.WINCH_FIELDS])
+
+
+def test_every_winch_key_sets_its_own_field_in_both_loaders(dump, tmp_path):
+    """A winch section giving each key its own value: C++ and Python set the same fields to the
+    same values (one list of keys, kWinchFields in winch.hpp, which Python reads through _core)."""
+    keys = [f.name for f in fields(cdpr.WinchParameters)]
+    assert keys == list(cdpr._core.WINCH_FIELDS)
+    default = cdpr.WinchParameters()
+    # distinct values, each valid for its field, with a motor that holds ROWC's t_max
+    values = {k: 1.5 * getattr(default, k) + 0.01 * (i + 1) for i, k in enumerate(keys)}
+    text = (MODELS_DIR / "rowc.yaml").read_text()
+    assert "\nwinch:" not in text
+    path = tmp_path / "winch.yaml"
+    path.write_text(text + "winch:\n" + "".join(f"  {k}: {v}\n" for k, v in values.items()))
+    run = _read(dump, path)
+    assert run.returncode == 0, run.stderr
+    assert dict(zip(keys, json.loads(run.stdout)["winch"])) == values
+    assert cdpr.load_robot(path).winch == cdpr.WinchParameters(**values)
 
 
 BAD = {

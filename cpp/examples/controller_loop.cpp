@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
   }
   cdpr::TdaSettings tda;
   tda.sotda.nu = 0.9;
-  tda.sotda.dwe = cdpr::VecN::Zero(6);
-  tda.sotda.dwe(1) = 1.0;  // stiffest against a push along y
+  tda.sotda.small_wrench = cdpr::VecN::Zero(6);
+  tda.sotda.small_wrench(1) = 1.0;  // stiffest against a push along y
   const double T = 1e-3, dt = 2.5e-4;
   cdpr::PlantParameters pp;
   pp.damping_ratio = 0.05;

@@ -411,7 +411,7 @@ void run_tda(Row& row, std::vector<TestRobot>& pool, TdaMethod method, SotdaMode
     settings.sotda.direction = Vec3(rng.sym(), rng.sym(), rng.sym());
     settings.sotda.grid = mode == SotdaMode::Grid ? 2 + rng.below(30) : 50;
     settings.sotda.displacements = rng.chance(0.5);
-    if (rng.chance(0.3)) settings.sotda.dwe = random_wrench(robot, rng, 10.0);
+    if (rng.chance(0.3)) settings.sotda.small_wrench = random_wrench(robot, rng, 10.0);
     if (cat == Category::BadSetting) {
       switch (rng.below(8)) {
         case 0: settings.sotda.nu = rng.chance(0.5) ? 1.5 : kNaN; break;
@@ -429,7 +429,7 @@ void run_tda(Row& row, std::vector<TestRobot>& pool, TdaMethod method, SotdaMode
         case 4: settings.qp.tolerance = kNaN; settings.lp.tolerance = -1.0; break;
         case 5: settings.dykstra.max_iterations = 0; settings.gradient.p = 1.0; break;
         case 6: settings.dykstra.t_ref = VecX::Constant(robot.n_cables(), kNaN); settings.gradient.tolerance = kNaN; break;
-        case 7: settings.sotda.dwe = VecN::Constant(robot.dof(), kNaN); settings.gradient.max_iterations = -3; break;
+        case 7: settings.sotda.small_wrench = VecN::Constant(robot.dof(), kNaN); settings.gradient.max_iterations = -3; break;
       }
     } else if (method == TdaMethod::Dykstra && rng.chance(0.3)) {
       settings.dykstra.t_ref = VecX::Constant(robot.n_cables(), 100.0 * rng.u());  // sized before the call

@@ -109,13 +109,13 @@ TEST_CASE("solve into a TdaSolution: the real-time answer, with SOTDA's candidat
     if (!kept.has_sotda) continue;
     const SotdaResult& full = tda.sotda();
     const SotdaResult& s = kept.sotda;
-    CHECK(s.count == full.count && s.count > 0 && s.candidate_lam.cols() == s.count);
-    CHECK((s.candidate_lam - full.candidate_lam.leftCols(s.count)).cwiseAbs().maxCoeff() == 0.0);
+    CHECK(s.count == full.count && s.count > 0 && s.candidate_points.cols() == s.count);
+    CHECK((s.candidate_points - full.candidate_points.leftCols(s.count)).cwiseAbs().maxCoeff() == 0.0);
     CHECK((s.candidate_tensions - full.candidate_tensions.leftCols(s.count)).cwiseAbs().maxCoeff() == 0.0);
-    CHECK((s.candidate_dpd - full.candidate_dpd.head(s.count)).cwiseAbs().maxCoeff() == 0.0);
-    CHECK(s.dpd_is == full.dpd_is && s.dpd_so == full.dpd_so && s.chosen == full.chosen);
+    CHECK((s.candidate_directional_displacements - full.candidate_directional_displacements.head(s.count)).cwiseAbs().maxCoeff() == 0.0);
+    CHECK(s.directional_displacement_is == full.directional_displacement_is && s.directional_displacement_so == full.directional_displacement_so && s.chosen == full.chosen);
     CHECK((s.tensions_is - res.tensions).cwiseAbs().maxCoeff() == 0.0);
-    CHECK((s.lam_so - full.lam_so).cwiseAbs().maxCoeff() == 0.0 && s.direction == full.direction);
+    CHECK((s.point_so - full.point_so).cwiseAbs().maxCoeff() == 0.0 && s.direction == full.direction);
     CHECK((s.small_wrench - full.small_wrench).cwiseAbs().maxCoeff() == 0.0);
   }
 }
@@ -144,7 +144,7 @@ TEST_CASE("solve_path: pose-by-pose solves, messages once each, sizes checked") 
       CHECK(path.residual(k) == res.residual && path.iterations(k) == res.iterations);
       CHECK(path.messages[path.message_index(k)] == res.message);
       CHECK(std::isnan(path.directional_displacement(k)) == (method != TdaMethod::Sotda));
-      if (method == TdaMethod::Sotda) CHECK(path.directional_displacement(k) == tda.sotda().dpd_is);
+      if (method == TdaMethod::Sotda) CHECK(path.directional_displacement(k) == tda.sotda().directional_displacement_is);
     }
     CHECK(infeasible > 0 && infeasible < N);
     CHECK(path.messages.size() == 2);  // "" and the infeasible one, each once

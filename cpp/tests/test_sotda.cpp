@@ -36,8 +36,8 @@ TEST_CASE("sotda: ROWC at X0 reproduces the reference SO and barycenter tensions
     CHECK_NEAR(res.tensions_bary(i), bary_ref[i], 1e-7);
     CHECK_NEAR(res.tensions_is(i), bary_ref[i], 1e-7);  // nu = 0
   }
-  CHECK_NEAR(res.dpd_so, 0.01553818023322838, 1e-12);
-  CHECK_NEAR(res.dpd_bary, 0.01606586736459821, 1e-12);
+  CHECK_NEAR(res.directional_displacement_so, 0.01553818023322838, 1e-12);
+  CHECK_NEAR(res.directional_displacement_bary, 0.01606586736459821, 1e-12);
   CHECK_NEAR(res.tensions_so(3), 200.0, 1e-9);  // cables 4 and 5 at t_max
   CHECK_NEAR(res.tensions_so(4), 200.0, 1e-9);
   CHECK(!res.fallback_used);
@@ -64,14 +64,14 @@ TEST_CASE("sotda: optimal <= vertices <= barycenter, and optimal beats a brute-f
     s.direction = Vec3(U(rng), U(rng), U(rng));
     const Status st = solver.solve(q, we, s, res);
     if (st != Status::Ok) continue;
-    const double vertices = std::fabs(res.dpd_so), bary = std::fabs(res.dpd_bary);
+    const double vertices = std::fabs(res.directional_displacement_so), bary = std::fabs(res.directional_displacement_bary);
     s.mode = SotdaMode::Optimal;
     CHECK(solver.solve(q, we, s, res) == Status::Ok);
-    const double optimal = std::fabs(res.dpd_so);
+    const double optimal = std::fabs(res.directional_displacement_so);
     s.mode = SotdaMode::Grid;
     s.grid = 200;
     CHECK(solver.solve(q, we, s, res) == Status::Ok);
-    const double grid = std::fabs(res.dpd_so);
+    const double grid = std::fabs(res.directional_displacement_so);
     CHECK(res.count > 100);
     CHECK(optimal <= vertices + 1e-15);
     CHECK(optimal <= grid + 1e-15);
@@ -125,7 +125,7 @@ TEST_CASE("sotda: the default direction is dw_e's force, else the pattern's axis
   CHECK_NEAR(res.direction.y(), 0.0, 0.0);
   CHECK_NEAR(res.direction.z(), -0.8, 1e-15);
   // d^T dp of the SO solution along that d, recomputed from its dX: dX = [dx, dz, dtheta].
-  CHECK_NEAR(res.dpd_so, 0.6 * res.dX_so(0) - 0.8 * res.dX_so(1), 1e-15);
+  CHECK_NEAR(res.directional_displacement_so, 0.6 * res.displacement_so(0) - 0.8 * res.displacement_so(1), 1e-15);
   // No force at all (a pure moment): the pattern's default axis, x_b.
   we << 0.0, 0.0, 0.5;
   CHECK(solver.solve(robot.home_pose(), we, s, res) == Status::Ok);

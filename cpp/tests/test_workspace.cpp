@@ -43,8 +43,8 @@ TEST_CASE("workspace: the margin is the smallest optimally-safe margin over the 
     CHECK(point.limiting_wrench == limiting);
     CHECK(point.feasible == (smallest >= -1e-9 * 200.0));
     if (tda.solve(TdaMethod::Sotda, pose, load, tda_settings, res) == Status::Ok) {
-      CHECK(point.dpd_so == tda.sotda().dpd_so);
-      CHECK(point.dpd_bary == tda.sotda().dpd_bary);
+      CHECK(point.directional_displacement_so == tda.sotda().directional_displacement_so);
+      CHECK(point.directional_displacement_bary == tda.sotda().directional_displacement_bary);
     }
     CHECK(point.closure > 0.0 && point.closure <= 1.0);  // ROWC is fully constrained at these poses
   }

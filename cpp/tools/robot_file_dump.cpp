@@ -2,6 +2,7 @@
 // (numbers in full precision), or the error on stderr with exit status 2: what
 // tests/test_cpp_robot_files.py compares with Python's loader.
 #include <cstdio>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -46,9 +47,9 @@ int main(int argc, char** argv) {
     field("inertia", d.inertia);
     field("gravity", d.gravity);
     field("home_pose", cdpr::VecX(d.home_pose));
-    const double winch[] = {w.drum_radius,      w.gear_ratio,        w.rotor_inertia, w.drum_inertia, w.viscous_friction,
-                            w.coulomb_friction, w.coulomb_smoothing, w.torque_limit,  w.speed_limit};
-    field("winch", Eigen::Map<const cdpr::VecX>(winch, 9), true);
+    cdpr::VecX winch(std::size(cdpr::kWinchFields));  // in kWinchFields' order (cdpr._core.WINCH_FIELDS)
+    for (std::size_t k = 0; k < std::size(cdpr::kWinchFields); ++k) winch(k) = w.*(cdpr::kWinchFields[k].member);
+    field("winch", winch, true);
     std::printf("}\n");
     return 0;
   } catch (const std::invalid_argument& e) {

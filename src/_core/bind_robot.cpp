@@ -100,19 +100,10 @@ void bind_robot(nb::module_& m) {
   nb::class_<WinchParameters> winch(m, "WinchParameters");
   winch.def(nb::init<>());
   nb::list winch_fields;
-  auto field = [&](const char* name, double WinchParameters::*member) {
-    winch.def_rw(name, member);
-    winch_fields.append(name);
-  };
-  field("drum_radius", &WinchParameters::drum_radius);
-  field("gear_ratio", &WinchParameters::gear_ratio);
-  field("rotor_inertia", &WinchParameters::rotor_inertia);
-  field("drum_inertia", &WinchParameters::drum_inertia);
-  field("viscous_friction", &WinchParameters::viscous_friction);
-  field("coulomb_friction", &WinchParameters::coulomb_friction);
-  field("coulomb_smoothing", &WinchParameters::coulomb_smoothing);
-  field("torque_limit", &WinchParameters::torque_limit);
-  field("speed_limit", &WinchParameters::speed_limit);
+  for (const WinchField& f : kWinchFields) {
+    winch.def_rw(f.name, f.member);
+    winch_fields.append(f.name);
+  }
   winch.def_prop_ro("max_tension", [](const WinchParameters& w) { return max_tension(w); });
   m.attr("WINCH_FIELDS") = nb::tuple(winch_fields);
   // The keys of a robot file's sections (robot_file_keys.hpp), for Python's loader.

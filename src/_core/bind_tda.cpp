@@ -77,23 +77,23 @@ void bind_results(nb::module_& m) {
       .def_prop_ro("status", [](const SotdaResult& r) { return to_string(r.status); })
       .def_prop_ro("message", [](const SotdaResult& r) { return r.message; })
       .def_prop_ro("direction", [](const SotdaResult& r) { return vector_view(r.direction, nb::find(r)); })
-      .def_prop_ro("lam_so", [](const SotdaResult& r) { return vector_view(r.lam_so, nb::find(r)); })
-      .def_prop_ro("lam_is", [](const SotdaResult& r) { return vector_view(r.lam_is, nb::find(r)); })
-      .def_prop_ro("lam_bary", [](const SotdaResult& r) { return vector_view(r.lam_bary, nb::find(r)); })
+      .def_prop_ro("point_so", [](const SotdaResult& r) { return vector_view(r.point_so, nb::find(r)); })
+      .def_prop_ro("point_is", [](const SotdaResult& r) { return vector_view(r.point_is, nb::find(r)); })
+      .def_prop_ro("point_bary", [](const SotdaResult& r) { return vector_view(r.point_bary, nb::find(r)); })
       .def_prop_ro("tensions_so", [](const SotdaResult& r) { return vector_view(r.tensions_so, nb::find(r)); })
       .def_prop_ro("tensions_is", [](const SotdaResult& r) { return vector_view(r.tensions_is, nb::find(r)); })
       .def_prop_ro("tensions_bary", [](const SotdaResult& r) { return vector_view(r.tensions_bary, nb::find(r)); })
-      .def_prop_ro("dX_so", [](const SotdaResult& r) { return vector_view(r.dX_so, nb::find(r)); })
-      .def_prop_ro("dX_is", [](const SotdaResult& r) { return vector_view(r.dX_is, nb::find(r)); })
-      .def_prop_ro("dX_bary", [](const SotdaResult& r) { return vector_view(r.dX_bary, nb::find(r)); })
-      .def_ro("dpd_so", &SotdaResult::dpd_so)
-      .def_ro("dpd_is", &SotdaResult::dpd_is)
-      .def_ro("dpd_bary", &SotdaResult::dpd_bary)
+      .def_prop_ro("displacement_so", [](const SotdaResult& r) { return vector_view(r.displacement_so, nb::find(r)); })
+      .def_prop_ro("displacement_is", [](const SotdaResult& r) { return vector_view(r.displacement_is, nb::find(r)); })
+      .def_prop_ro("displacement_bary", [](const SotdaResult& r) { return vector_view(r.displacement_bary, nb::find(r)); })
+      .def_ro("directional_displacement_so", &SotdaResult::directional_displacement_so)
+      .def_ro("directional_displacement_is", &SotdaResult::directional_displacement_is)
+      .def_ro("directional_displacement_bary", &SotdaResult::directional_displacement_bary)
       .def_ro("count", &SotdaResult::count)
-      .def_prop_ro("candidate_lam", [](const SotdaResult& r) { return columns_as_rows(r.candidate_lam, nb::find(r)); })
+      .def_prop_ro("candidate_points", [](const SotdaResult& r) { return columns_as_rows(r.candidate_points, nb::find(r)); })
       .def_prop_ro("candidate_tensions",
                    [](const SotdaResult& r) { return columns_as_rows(r.candidate_tensions, nb::find(r)); })
-      .def_prop_ro("candidate_dpd", [](const SotdaResult& r) { return vector_view(r.candidate_dpd, nb::find(r)); })
+      .def_prop_ro("candidate_directional_displacements", [](const SotdaResult& r) { return vector_view(r.candidate_directional_displacements, nb::find(r)); })
       .def_ro("chosen", &SotdaResult::chosen)
       .def_ro("fallback_used", &SotdaResult::fallback_used)
       .def_ro("residual", &SotdaResult::residual)
@@ -156,10 +156,10 @@ void bind_tda(nb::module_& m) {
     b.field("nu", &SotdaSettings::nu)
         .field("direction", &SotdaSettings::direction)
         .property(
-            "dwe", [](const SotdaSettings& s) { return VecX(s.dwe); },
+            "small_wrench", [](const SotdaSettings& s) { return VecX(s.small_wrench); },
             [](SotdaSettings& s, const VecX& v) {
-              if (v.size() > kMaxDof) raise_value("dwe: at most 6 values");
-              s.dwe = v;
+              if (v.size() > kMaxDof) raise_value("small_wrench: at most 6 values");
+              s.small_wrench = v;
             })
         .property(
             "mode", [](const SotdaSettings& s) { return std::string(to_string(s.mode)); },

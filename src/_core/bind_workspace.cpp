@@ -24,8 +24,16 @@ struct PyWorkspace {
 };
 
 // Every output of a batch, in the order of WorkspacePoint's fields.
-constexpr const char* kQuantities[] = {"margin", "closure", "set_size", "k_min", "k_condition",
-                                       "dpd_bary", "dpd_so", "dpd_is", "so_gain", "rule_gap"};
+constexpr const char* kQuantities[] = {"margin",
+                                       "closure",
+                                       "set_size",
+                                       "k_min",
+                                       "k_condition",
+                                       "directional_displacement_bary",
+                                       "directional_displacement_so",
+                                       "directional_displacement_is",
+                                       "so_gain",
+                                       "rule_gap"};
 
 nb::dict evaluate(PyWorkspace& self, const In2& poses, const In2& wrenches, const In1& load,
                   const WorkspaceSettings& settings) {
@@ -51,8 +59,16 @@ nb::dict evaluate(PyWorkspace& self, const In2& poses, const In2& wrenches, cons
     for (size_t q = 0; q < kCount; ++q) out[q] = data(arrays[q]);
     for (size_t i = 0; i < N; ++i) {
       self.evaluator.evaluate(row_n(poses, i), W, w_load, settings, p);
-      const double values[kCount] = {p.margin, p.closure, p.set_size, p.k_min, p.k_condition,
-                                     p.dpd_bary, p.dpd_so, p.dpd_is, p.so_gain, p.rule_gap};
+      const double values[kCount] = {p.margin,
+                                     p.closure,
+                                     p.set_size,
+                                     p.k_min,
+                                     p.k_condition,
+                                     p.directional_displacement_bary,
+                                     p.directional_displacement_so,
+                                     p.directional_displacement_is,
+                                     p.so_gain,
+                                     p.rule_gap};
       for (size_t q = 0; q < kCount; ++q) out[q][i] = values[q];
       feasible(i) = p.feasible;
       status(i) = static_cast<int8_t>(p.status);

@@ -48,7 +48,6 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from cdpr.model.patterns import coordinate_names
 from cdpr.model.robot import Robot, load_robot, shipped_models
 from cdpr.model.robot_file import RobotFileError
 from cdpr.tension.feasible import feasible_set
@@ -99,7 +98,7 @@ def _checked_pose(robot: Robot, values: Sequence[float], flag: str) -> np.ndarra
     """A pose of the robot's pattern from a flag's values: its size, finite, and not so far away
     that its cable lengths overflow."""
     q = np.asarray(values, dtype=float)
-    names = coordinate_names(robot.motion_pattern)
+    names = robot.pattern.coordinate_names
     if q.shape != (robot.dof,):
         raise CliError(f"{flag}: motion pattern {robot.motion_pattern} takes {robot.dof} coordinates "
                        f"[{', '.join(names)}], got {q.size}")

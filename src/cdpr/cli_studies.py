@@ -87,13 +87,13 @@ def _nu(robot: Any, args: argparse.Namespace) -> dict:
 
 
 def cmd_workspace(args: argparse.Namespace) -> int:
-    from cdpr.analysis import Grid, translation_names
+    from cdpr.analysis import Grid
     from cdpr._cli_base import CliError, _output_folder, _warn_angles
     from cdpr.model.robot import load_robot
     from cdpr.studies import Study, StudyError
 
     robot = load_robot(args.robot)
-    names = translation_names(robot.motion_pattern)
+    names = list(robot.pattern.translation_names)
     k = len(names)
     if args.grid is not None and args.points is not None:
         raise CliError("--grid / --points: give one")

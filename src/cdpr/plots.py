@@ -274,9 +274,9 @@ def _wrench_text(robot: Robot, wrench: ArrayLike) -> str:
     """The non-zero components of a wrench, e.g. "fy 50 N"."""
     from cdpr.model import patterns
 
-    w = patterns.pattern_wrench(robot.motion_pattern, wrench)
+    w = robot.pattern.pattern_wrench(wrench)
     parts = [f"{name} {value:g} {'N' if name.startswith('f') else 'N m'}"
-             for name, value in zip(patterns.wrench_names(robot.motion_pattern), w) if value != 0]
+             for name, value in zip(robot.pattern.wrench_names, w) if value != 0]
     return ", ".join(parts) or "0"
 
 
@@ -448,10 +448,10 @@ def _full_pose(robot: Robot, pose: ArrayLike) -> np.ndarray:
 
     q = np.asarray(pose, dtype=float)
     if q.shape != (robot.dof,) or not np.all(np.isfinite(q)):
-        raise ValueError(f"pose: expected {robot.dof} finite values ({', '.join(patterns.coordinate_names(robot.motion_pattern))}), "
+        raise ValueError(f"pose: expected {robot.dof} finite values ({', '.join(robot.pattern.coordinate_names)}), "
                          f"got {np.asarray(pose).tolist()!r}")
     full = np.zeros(6)
-    full[patterns.rows(robot.motion_pattern)] = q
+    full[list(robot.pattern.rows)] = q
     return full
 
 

@@ -25,9 +25,11 @@ const std::set<std::string> kTopKeys = key_set(robot_file_keys::kTop);
 const std::set<std::string> kDefaultKeys = key_set(robot_file_keys::kDefaults);
 const std::set<std::string> kPlatformKeys = key_set(robot_file_keys::kPlatform);
 const std::set<std::string> kCableKeys = key_set(robot_file_keys::kCable);
-const std::set<std::string> kWinchKeys = {"drum_radius",      "gear_ratio",        "rotor_inertia",
-                                          "drum_inertia",     "viscous_friction",  "coulomb_friction",
-                                          "coulomb_smoothing", "torque_limit",      "speed_limit"};
+const std::set<std::string> kWinchKeys = [] {
+  std::set<std::string> keys;
+  for (const WinchField& f : kWinchFields) keys.insert(f.name);
+  return keys;
+}();
 
 [[noreturn]] void fail(const std::string& where, const std::string& what) {
   throw std::invalid_argument(where + ": " + what);
@@ -196,18 +198,8 @@ ParsedFile parse(const YAML::Node& d) {
   if (d["winch"]) {
     const YAML::Node w = d["winch"];
     check_keys(w, kWinchKeys, "winch");
-    const std::pair<const char*, double WinchParameters::*> fields[] = {
-        {"drum_radius", &WinchParameters::drum_radius},
-        {"gear_ratio", &WinchParameters::gear_ratio},
-        {"rotor_inertia", &WinchParameters::rotor_inertia},
-        {"drum_inertia", &WinchParameters::drum_inertia},
-        {"viscous_friction", &WinchParameters::viscous_friction},
-        {"coulomb_friction", &WinchParameters::coulomb_friction},
-        {"coulomb_smoothing", &WinchParameters::coulomb_smoothing},
-        {"torque_limit", &WinchParameters::torque_limit},
-        {"speed_limit", &WinchParameters::speed_limit}};
-    for (const auto& f : fields)
-      if (w[f.first]) r.winch.*(f.second) = number(w[f.first], std::string("winch.") + f.first);
+    for (const WinchField& f : kWinchFields)
+      if (w[f.name]) r.winch.*(f.member) = number(w[f.name], std::string("winch.") + f.name);
   }
   return parsed;
 }

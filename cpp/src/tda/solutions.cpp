@@ -6,27 +6,27 @@ namespace cdpr {
 
 SotdaResult trimmed(const SotdaResult& s) {
   const int k = s.count;
-  SotdaResult out(static_cast<int>(s.dX_so.size()), static_cast<int>(s.tensions_so.size()),
-                  static_cast<int>(s.lam_so.size()), k);
+  SotdaResult out(static_cast<int>(s.displacement_so.size()), static_cast<int>(s.tensions_so.size()),
+                  static_cast<int>(s.point_so.size()), k);
   out.status = s.status;
   out.message = s.message;
   out.direction = s.direction;
-  out.lam_so = s.lam_so;
-  out.lam_is = s.lam_is;
-  out.lam_bary = s.lam_bary;
+  out.point_so = s.point_so;
+  out.point_is = s.point_is;
+  out.point_bary = s.point_bary;
   out.tensions_so = s.tensions_so;
   out.tensions_is = s.tensions_is;
   out.tensions_bary = s.tensions_bary;
-  out.dX_so = s.dX_so;
-  out.dX_is = s.dX_is;
-  out.dX_bary = s.dX_bary;
-  out.dpd_so = s.dpd_so;
-  out.dpd_is = s.dpd_is;
-  out.dpd_bary = s.dpd_bary;
+  out.displacement_so = s.displacement_so;
+  out.displacement_is = s.displacement_is;
+  out.displacement_bary = s.displacement_bary;
+  out.directional_displacement_so = s.directional_displacement_so;
+  out.directional_displacement_is = s.directional_displacement_is;
+  out.directional_displacement_bary = s.directional_displacement_bary;
   out.count = k;
-  out.candidate_lam = s.candidate_lam.leftCols(k);
+  out.candidate_points = s.candidate_points.leftCols(k);
   out.candidate_tensions = s.candidate_tensions.leftCols(k);
-  out.candidate_dpd = s.candidate_dpd.head(k);
+  out.candidate_directional_displacements = s.candidate_directional_displacements.head(k);
   out.chosen = s.chosen;
   out.fallback_used = s.fallback_used;
   out.residual = s.residual;
@@ -67,7 +67,7 @@ Status solve_path(TensionDistribution& tda, TdaMethod method, const Eigen::Ref<c
     out.residual(k) = result.residual;
     out.bound_violation(k) = result.bound_violation;
     out.iterations(k) = result.iterations;
-    if (method == TdaMethod::Sotda) out.directional_displacement(k) = tda.sotda().dpd_is;
+    if (method == TdaMethod::Sotda) out.directional_displacement(k) = tda.sotda().directional_displacement_is;
     out.status[static_cast<size_t>(k)] = st;
     // messages are string literals: equal messages are one pointer
     const auto seen = std::find(out.messages.begin(), out.messages.end(), result.message);

@@ -42,19 +42,19 @@ bool sotda_mode_from_string(const char* name, SotdaMode& out) {
 }
 
 SotdaResult::SotdaResult(int n, int m, int r, int capacity)
-    : lam_so(VecX::Zero(r)),
-      lam_is(VecX::Zero(r)),
-      lam_bary(VecX::Zero(r)),
+    : point_so(VecX::Zero(r)),
+      point_is(VecX::Zero(r)),
+      point_bary(VecX::Zero(r)),
       tensions_so(VecX::Zero(m)),
       tensions_is(VecX::Zero(m)),
       tensions_bary(VecX::Zero(m)),
-      dX_so(VecN::Zero(n)),
-      dX_is(VecN::Zero(n)),
-      dX_bary(VecN::Zero(n)),
+      displacement_so(VecN::Zero(n)),
+      displacement_is(VecN::Zero(n)),
+      displacement_bary(VecN::Zero(n)),
       small_wrench(VecN::Zero(n)),
-      candidate_lam(MatX::Zero(r, capacity)),
+      candidate_points(MatX::Zero(r, capacity)),
       candidate_tensions(MatX::Zero(m, capacity)),
-      candidate_dpd(VecX::Zero(capacity)) {}
+      candidate_directional_displacements(VecX::Zero(capacity)) {}
 
 SotdaSolver::SotdaSolver(const Robot& robot, int capacity)
     : robot_(robot),
@@ -83,14 +83,14 @@ bool SotdaSolver::displacement(const VecX& lam, double& dpd, VecN& dX) {
 void SotdaSolver::add_candidate(const VecX& lam, SotdaResult& out) {
   if (out.count >= capacity_) return;
   const int c = out.count++;
-  out.candidate_lam.col(c) = lam.head(r_);
+  out.candidate_points.col(c) = lam.head(r_);
   auto t = out.candidate_tensions.col(c);
   t = space_.t0;  // t = t0 + N lam, without a temporary
   t.noalias() += space_.N.lazyProduct(lam.head(r_));  // lazy: m x r with r small, no GEMV call
   t = t.cwiseMax(robot_.t_min()).cwiseMin(robot_.t_max());  // moves a value by at most the tolerance
   double dpd;
   stiffness_.evaluate(lam, dpd);
-  out.candidate_dpd(c) = dpd;
+  out.candidate_directional_displacements(c) = dpd;
   // The SO candidate so far: the first of least |d^T dp|, where "less" means by more than the
   // rounding of K^-1 dw_e (kTieTolerance, relative). Mirror-symmetric robots have vertex pairs
   // whose |d^T dp| are equal in exact arithmetic; without the tolerance, rounding chose between
@@ -136,15 +136,15 @@ Status SotdaSolver::solve(const Geometry& geometry, const VecN& w_e, const Sotda
 }
 
 const char* SotdaSolver::input_error(const VecN& w_e, const SotdaSettings& s, const SotdaResult& out) const {
-  const bool sizes_ok = out.lam_so.size() == r_ && out.tensions_so.size() == m_ && out.dX_so.size() == n_ &&
-                        out.candidate_lam.cols() >= capacity_ && out.candidate_lam.rows() == r_ &&
+  const bool sizes_ok = out.point_so.size() == r_ && out.tensions_so.size() == m_ && out.displacement_so.size() == n_ &&
+                        out.candidate_points.cols() >= capacity_ && out.candidate_points.rows() == r_ &&
                         out.candidate_tensions.rows() == m_ && out.candidate_tensions.cols() >= capacity_ &&
-                        out.candidate_dpd.size() >= capacity_;
+                        out.candidate_directional_displacements.size() >= capacity_;
   if (r_ < 1) return "invalid input: SOTDA needs redundancy r >= 1 (more cables than degrees of freedom)";
   if (!sizes_ok) return "invalid input: the result was not built for this robot and solver capacity";
   if (const char* why = check_settings(s, r_, capacity_)) return why;
-  if (s.dwe.size() != 0 && s.dwe.size() != n_)
-    return "invalid input: dwe needs one value per coordinate of the pattern (or none: w_e)";
+  if (s.small_wrench.size() != 0 && s.small_wrench.size() != n_)
+    return "invalid input: small_wrench needs one value per coordinate of the pattern (or none: w_e)";
   if (w_e.size() != n_) return "invalid input: w_e needs one value per coordinate of the pattern";
   if (!all_finite(w_e)) return "invalid input: w_e has a non-finite entry";
   return nullptr;
@@ -153,7 +153,7 @@ const char* SotdaSolver::input_error(const VecN& w_e, const SotdaSettings& s, co
 bool SotdaSolver::set_load(const VecN& w_e, const SotdaSettings& s, Vec3& d, SotdaResult& out) {
   const auto& idx = screw_indices(robot_.pattern());
   Vec6 dwe = Vec6::Zero();
-  for (int c = 0; c < n_; ++c) dwe(idx[c]) = s.dwe.size() ? s.dwe(c) : w_e(c);
+  for (int c = 0; c < n_; ++c) dwe(idx[c]) = s.small_wrench.size() ? s.small_wrench(c) : w_e(c);
   // d: as given; else the direction of dw_e's force; else the pattern's default axis.
   const Vec3 force = dwe.head<3>();
   d = s.direction.cwiseAbs().maxCoeff() > 0.0 ? s.direction
@@ -179,16 +179,16 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   out.fallback_used = false;
   out.residual = 0.0;
   // Until a solution is found every output is zero, so that no error returns a previous result.
-  out.lam_so.setZero();
-  out.lam_is.setZero();
-  out.lam_bary.setZero();
+  out.point_so.setZero();
+  out.point_is.setZero();
+  out.point_bary.setZero();
   out.tensions_so.setZero();
   out.tensions_is.setZero();
   out.tensions_bary.setZero();
-  out.dX_so.setZero();
-  out.dX_is.setZero();
-  out.dX_bary.setZero();
-  out.dpd_so = out.dpd_is = out.dpd_bary = 0.0;
+  out.displacement_so.setZero();
+  out.displacement_is.setZero();
+  out.displacement_bary.setZero();
+  out.directional_displacement_so = out.directional_displacement_is = out.directional_displacement_bary = 0.0;
   auto invalid = [&](const char* why) {
     out.message = why;
     return out.status = Status::InvalidInput;
@@ -211,22 +211,22 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
     out.message = feasible_.message();  // why the feasible set could not be computed
     return out.status = st;  // outputs still zero
   }
-  out.lam_bary = feasible_.barycenter();
+  out.point_bary = feasible_.barycenter();
   Vec3 d;
   if (!set_load(w_e, s, d, out)) {
     out.tensions_bary.setZero();
-    out.lam_bary.setZero();
+    out.point_bary.setZero();
     return invalid("invalid input: direction d has no component along the translations of the motion pattern");
   }
   out.direction = d;
   stiffness_.assemble(geometry, space_);
 
-  if (s.displacements) displacement(out.lam_bary, out.dpd_bary, out.dX_bary);
+  if (s.displacements) displacement(out.point_bary, out.directional_displacement_bary, out.displacement_bary);
   if (st == Status::Infeasible) {  // every solution is the least-violating tensions
-    out.lam_so = out.lam_is = out.lam_bary;
+    out.point_so = out.point_is = out.point_bary;
     out.tensions_so = out.tensions_is = out.tensions_bary;
-    out.dX_so = out.dX_is = out.dX_bary;
-    out.dpd_so = out.dpd_is = out.dpd_bary;
+    out.displacement_so = out.displacement_is = out.displacement_bary;
+    out.directional_displacement_so = out.directional_displacement_is = out.directional_displacement_bary;
     out.residual = residual(f, out.tensions_is);
     out.message = feasible_.message();  // the feasible-set solver's: empty, least-violating tensions returned
     return out.status = Status::Infeasible;
@@ -292,23 +292,23 @@ Status SotdaSolver::finish(const VecN& f, const SotdaSettings& s, SotdaResult& o
   // The SO solution: the candidate of least |d^T dp| (out.chosen, kept by add_candidate).
   if (out.chosen < 0) {
     out.tensions_bary.setZero();
-    out.lam_bary.setZero();
-    out.dX_bary.setZero();
-    out.dpd_bary = 0.0;
+    out.point_bary.setZero();
+    out.displacement_bary.setZero();
+    out.directional_displacement_bary = 0.0;
     out.message = "singular: the stiffness matrix K is singular at every candidate";
     return out.status = Status::Singular;
   }
   const auto& idx = screw_indices(robot_.pattern());
-  out.lam_so = out.candidate_lam.col(out.chosen);
+  out.point_so = out.candidate_points.col(out.chosen);
   out.tensions_so = out.candidate_tensions.col(out.chosen);
-  out.dpd_so = out.candidate_dpd(out.chosen);
-  for (int c = 0; c < n_; ++c) out.dX_so(c) = dX_best_(idx[c]);  // kept by add_candidate
-  // Intermediate solution: lam_IS = lam_bary + nu (lam_SO - lam_bary).
-  out.lam_is = out.lam_bary + s.nu * (out.lam_so - out.lam_bary);
+  out.directional_displacement_so = out.candidate_directional_displacements(out.chosen);
+  for (int c = 0; c < n_; ++c) out.displacement_so(c) = dX_best_(idx[c]);  // kept by add_candidate
+  // Intermediate solution: lam_IS = point_bary + nu (lam_SO - point_bary).
+  out.point_is = out.point_bary + s.nu * (out.point_so - out.point_bary);
   out.tensions_is = space_.t0;
-  out.tensions_is.noalias() += space_.N.lazyProduct(out.lam_is);
+  out.tensions_is.noalias() += space_.N.lazyProduct(out.point_is);
   out.tensions_is = out.tensions_is.cwiseMax(robot_.t_min()).cwiseMin(robot_.t_max());
-  if (s.displacements) displacement(out.lam_is, out.dpd_is, out.dX_is);
+  if (s.displacements) displacement(out.point_is, out.directional_displacement_is, out.displacement_is);
   out.residual = residual(f, out.tensions_is);
   out.message = kNoMessage;
   return out.status = Status::Ok;
@@ -317,7 +317,7 @@ Status SotdaSolver::finish(const VecN& f, const SotdaSettings& s, SotdaResult& o
 const char* SotdaSolver::check_settings(const SotdaSettings& s, int r, int capacity) {
   if (!(std::isfinite(s.nu) && s.nu >= 0.0 && s.nu <= 1.0)) return "invalid input: nu must be in [0, 1]";
   if (!all_finite(s.direction)) return "invalid input: direction has a non-finite entry";
-  if (s.dwe.size() != 0 && !all_finite(s.dwe)) return "invalid input: dwe has a non-finite entry";
+  if (s.small_wrench.size() != 0 && !all_finite(s.small_wrench)) return "invalid input: small_wrench has a non-finite entry";
   if (!(s.optimal_tolerance > 0.0 && std::isfinite(s.optimal_tolerance)))
     return "invalid input: optimal_tolerance must be a finite number > 0";
   // The polytope (r >= 3) has vertices only: Grid and Optimal need r <= 2.

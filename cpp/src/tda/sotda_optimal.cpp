@@ -37,7 +37,7 @@ void SotdaSolver::optimal_r2(SotdaResult& out, int grid, double tol) {
     }
   };
   double g;
-  for (int k = 0; k < nv; ++k) note(polygon_.vertices.col(k), out.candidate_dpd(k));
+  for (int k = 0; k < nv; ++k) note(polygon_.vertices.col(k), out.candidate_directional_displacements(k));
   const int n_edges = nv >= 3 ? nv : (nv == 2 ? 1 : 0);
   auto edge_point = [&](int e, double s) -> Eigen::Vector2d {  // a + s (b - a) on edge e
     const Eigen::Vector2d a = polygon_.vertices.col(e), b = polygon_.vertices.col((e + 1) % nv);

@@ -148,17 +148,17 @@ void WorkspaceEvaluator::load_quantities(const VecN& load, const WorkspaceSettin
     sotda_settings_.mode = SotdaMode::Vertices;
     sotda_settings_.displacements = true;
     if (sotda_.solve(geometry_, load, sotda_settings_, sotda_result_) != Status::Ok) return;
-    const double so = sotda_result_.dpd_so, bary = sotda_result_.dpd_bary;
+    const double so = sotda_result_.directional_displacement_so, bary = sotda_result_.directional_displacement_bary;
     if (settings.sotda) {
-      out.dpd_bary = bary;
-      out.dpd_so = so;
-      out.dpd_is = sotda_result_.dpd_is;
+      out.directional_displacement_bary = bary;
+      out.directional_displacement_so = so;
+      out.directional_displacement_is = sotda_result_.directional_displacement_is;
       if (bary != 0.0) out.so_gain = 100.0 * (std::abs(bary) - std::abs(so)) / std::abs(bary);
     }
     if (settings.rule_gap) {
       sotda_settings_.mode = SotdaMode::Optimal;
       if (sotda_.solve(geometry_, load, sotda_settings_, sotda_result_) == Status::Ok)
-        out.rule_gap = std::abs(so) - std::abs(sotda_result_.dpd_so);
+        out.rule_gap = std::abs(so) - std::abs(sotda_result_.directional_displacement_so);
     }
   }
 }

@@ -39,7 +39,7 @@ def translation_names(pattern: str) -> list[str]:
     >>> translation_names("1R2T"), translation_names("3T")
     (['x', 'z'], ['x', 'y', 'z'])
     """
-    return [name for name in patterns.coordinate_names(pattern) if name in ("x", "y", "z")]
+    return list(patterns.MotionPattern.named(pattern).translation_names)
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,7 @@ class Grid:
         """A grid over the box the exit points span (the frame), shrunk by ``inset`` m per side
         (``inset`` >= 0 and at most half the frame's extent along each of the pattern's
         translations: a ValueError otherwise)."""
-        names = translation_names(robot.motion_pattern)
+        names = list(robot.pattern.translation_names)
         rows = ["xyz".index(n) for n in names]
         a = np.asarray(robot.exit_points)[:, rows]
         extent = a.max(axis=0) - a.min(axis=0)

@@ -30,17 +30,17 @@ from cdpr._checks import shown
 
 __all__ = ["QUANTITIES", "Workspace", "workspace", "evaluate_poses", "poses_from_positions"]
 
-# Quantity name -> (the core's output, the WorkspaceSettings flag that computes it).
-_QUANTITIES: dict[str, tuple[str, str]] = {
-    "closure": ("closure", "closure"),
-    "set_size": ("set_size", "set_size"),
-    "k_min": ("k_min", "stiffness"),
-    "k_condition": ("k_condition", "stiffness"),
-    "directional_displacement_bary": ("dpd_bary", "sotda"),
-    "directional_displacement_so": ("dpd_so", "sotda"),
-    "directional_displacement_is": ("dpd_is", "sotda"),
-    "so_gain": ("so_gain", "sotda"),
-    "rule_gap": ("rule_gap", "rule_gap"),
+# Quantity name (the core's output's) -> the WorkspaceSettings flag that computes it.
+_QUANTITIES: dict[str, str] = {
+    "closure": "closure",
+    "set_size": "set_size",
+    "k_min": "stiffness",
+    "k_condition": "stiffness",
+    "directional_displacement_bary": "sotda",
+    "directional_displacement_so": "sotda",
+    "directional_displacement_is": "sotda",
+    "so_gain": "sotda",
+    "rule_gap": "rule_gap",
 }
 #: Every optional quantity :func:`workspace` computes per pose ("static": gravity-only feasibility
 #: and margin beside the wrench set's).
@@ -198,7 +198,7 @@ class Workspace:
     @property
     def frame_fraction(self) -> float:
         """The feasible volume over the volume of the box the exit points span (the frame)."""
-        names = translation_names(self.robot.motion_pattern)
+        names = list(self.robot.pattern.translation_names)
         a = np.asarray(self.robot.exit_points)[:, ["xyz".index(n) for n in names]]
         return self.volume / float(np.prod(a.max(axis=0) - a.min(axis=0)))
 
@@ -210,7 +210,7 @@ class Workspace:
         """
         import xarray as xr  # (imported here: `import cdpr` stays light)
 
-        names = translation_names(self.robot.motion_pattern)
+        names = list(self.robot.pattern.translation_names)
         variables = {"feasible": self.feasible, "margin": self.margin, "status": self.status.astype(str),
                      "limiting_wrench": self.limiting_wrench, **self.quantities}
         if self.grid is not None:
@@ -225,7 +225,7 @@ class Workspace:
         return xr.Dataset(data, coords=coords, attrs={
             "robot": self.robot.name, "motion_pattern": self.robot.motion_pattern,
             "wrenches": self.wrenches.tolist(), "load": self.load.tolist(),
-            "wrench_names": patterns.wrench_names(self.robot.motion_pattern)})
+            "wrench_names": list(self.robot.pattern.wrench_names)})
 
 
 def workspace(robot: Robot, positions: ArrayLike | Grid, *, wrenches: Any = None, orientation: ArrayLike | None = None,
@@ -289,7 +289,7 @@ def workspace(robot: Robot, positions: ArrayLike | Grid, *, wrenches: Any = None
     unknown = [q for q in asked if q not in QUANTITIES]
     if unknown:
         raise ValueError(f"quantities: unknown {', '.join(map(repr, unknown))} (expected any of {', '.join(QUANTITIES)})")
-    flags = {_QUANTITIES[q][1] for q in asked if q in _QUANTITIES}
+    flags = {_QUANTITIES[q] for q in asked if q in _QUANTITIES}
     options = dict(options or {})
     if flags - {"closure"} and r > 4:
         raise ValueError(f"quantities: {', '.join(q for q in asked if q not in ('static', 'closure'))} need the "
@@ -298,7 +298,7 @@ def workspace(robot: Robot, positions: ArrayLike | Grid, *, wrenches: Any = None
         raise ValueError(f"quantities: rule_gap needs SOTDA's optimal mode, which supports r <= 2 (this robot: r = {r})")
     settings = _settings(robot, flags, options)
     out = evaluate_poses(robot, poses, w, w_load, settings, threads)
-    q: dict[str, np.ndarray] = {name: out[_QUANTITIES[name][0]] for name in asked if name in _QUANTITIES}
+    q: dict[str, np.ndarray] = {name: out[name] for name in asked if name in _QUANTITIES}
     if "static" in asked:
         static = evaluate_poses(robot, poses, np.zeros((1, n)), w_load, _core.WorkspaceSettings(), threads)
         q = {"static_feasible": static["feasible"], "static_margin": static["margin"], **q}

@@ -10,7 +10,6 @@ from typing import Any
 import numpy as np
 import yaml
 
-from cdpr.model.patterns import is_point_mass
 from cdpr.model.robot import Robot
 
 __all__ = ["robot_to_dict", "save_yaml"]
@@ -62,7 +61,7 @@ def robot_to_dict(robot: Robot) -> dict[str, Any]:
     diagonal = np.array_equal(inertia, np.diag(np.diag(inertia)))
     data["platform"] = {"mass": float(robot.mass), "com": robot.com.tolist(),
                         "inertia": np.diag(inertia).tolist() if diagonal else inertia.tolist()}
-    point_mass = is_point_mass(robot.motion_pattern)
+    point_mass = robot.pattern.point_mass
     cables = []
     for i in range(robot.n_cables):
         cable: dict[str, Any] = {}

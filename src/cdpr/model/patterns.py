@@ -18,11 +18,14 @@ along. Anything else is a ``ValueError`` that names the argument and the compone
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from functools import lru_cache
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-__all__ = ["PATTERNS", "dof", "rows", "is_planar", "is_point_mass", "default_direction", "coordinate_names", "wrench_names", "pattern_wrench",
+__all__ = ["PATTERNS", "MotionPattern", "dof", "rows", "is_planar", "is_point_mass", "default_direction", "coordinate_names", "wrench_names", "pattern_wrench",
            "base_wrench", "pattern_force"]
 
 PATTERNS: tuple[str, ...] = tuple(_core.PATTERNS)
@@ -357,3 +360,76 @@ def pattern_force(pattern: str, force: ArrayLike, name: str = "force") -> np.nda
         raise ValueError(f"{name}: expected 3 values [fx, fy, fz] in F_b, got {f.size}")
     base_wrench(pattern, np.r_[f, 0.0, 0.0, 0.0], name)
     return f
+
+
+@dataclass(frozen=True)
+class MotionPattern:
+    """A motion pattern's facts in one object (what ``Robot.pattern`` gives): read once from the
+    core, not looked up again by name at every use. The functions of this module give the same
+    facts by name.
+
+    Attributes
+    ----------
+    name : str
+        "3R3T", "1R2T", "3T" or "2T".
+    dof : int
+        n, the number of pose coordinates.
+    rows : tuple of int
+        The rows of a 6-D screw or wrench that are the pattern's coordinates (:func:`rows`).
+    planar, point_mass : bool
+        The platform moves in the x-z plane; it does not turn.
+    coordinate_names, wrench_names : tuple of str
+        The pose's and the wrench's coordinates ("x", ..., "psi"; "fx", ..., "mz").
+    translation_rows : tuple of int
+        The indices, among the n coordinates, of the translations.
+    translation_names : tuple of str
+        Their names: ("x", "y", "z"), or ("x", "z") for the planar patterns.
+
+    Examples
+    --------
+    >>> from cdpr.model.patterns import MotionPattern
+    >>> p = MotionPattern.named("1R2T")
+    >>> p.dof, p.rows, p.coordinate_names, p.translation_rows, p.translation_names
+    (3, (0, 2, 4), ('x', 'z', 'theta'), (0, 1), ('x', 'z'))
+    >>> p.pattern_wrench([1, 0, 2, 0, 0.5, 0]).tolist()
+    [1.0, 2.0, 0.5]
+    """
+
+    name: str
+    dof: int
+    rows: tuple[int, ...]
+    planar: bool
+    point_mass: bool
+    coordinate_names: tuple[str, ...]
+    wrench_names: tuple[str, ...]
+    translation_rows: tuple[int, ...]
+    translation_names: tuple[str, ...]
+
+    @staticmethod
+    @lru_cache(maxsize=None)
+    def named(pattern: str) -> "MotionPattern":
+        """The pattern called ``pattern`` (a ValueError naming the choices for another name)."""
+        keep, names = tuple(rows(pattern)), tuple(coordinate_names(pattern))
+        trans = tuple(i for i, r in enumerate(keep) if r < 3)
+        return MotionPattern(pattern, dof(pattern), keep, is_planar(pattern), is_point_mass(pattern), names,
+                             tuple(wrench_names(pattern)), trans, tuple(names[i] for i in trans))
+
+    @property
+    def default_direction(self) -> np.ndarray:
+        """The default lateral axis d, (3,) in F_b (a new array: :func:`default_direction`)."""
+        return default_direction(self.name)
+
+    def base_wrench(self, wrench: ArrayLike, name: str = "wrench") -> np.ndarray:
+        """As :func:`base_wrench` for this pattern."""
+        return base_wrench(self.name, wrench, name)
+
+    def pattern_wrench(self, wrench: ArrayLike, name: str = "wrench") -> np.ndarray:
+        """As :func:`pattern_wrench` for this pattern."""
+        return pattern_wrench(self.name, wrench, name)
+
+    def pattern_force(self, force: ArrayLike, name: str = "force") -> np.ndarray:
+        """As :func:`pattern_force` for this pattern."""
+        return pattern_force(self.name, force, name)
+
+    def __str__(self) -> str:
+        return self.name

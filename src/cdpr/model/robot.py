@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
-from cdpr.model.patterns import PATTERNS, rows
+from cdpr.model.patterns import PATTERNS, MotionPattern, rows
 from cdpr._checks import shown
 from cdpr.model.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file
 from cdpr.model.winch import WinchParameters
@@ -352,6 +352,11 @@ class Robot:
     @property
     def motion_pattern(self) -> str:
         return self._spec.motion_pattern
+
+    @property
+    def pattern(self) -> MotionPattern:
+        """The motion pattern's facts (dof, rows, coordinate names, the wrench rule) as one object."""
+        return MotionPattern.named(self._spec.motion_pattern)
 
     @property
     def n_cables(self) -> int:

@@ -68,7 +68,7 @@ TOP_KEYS = set(_core.ROBOT_FILE_KEYS["top"])
 DEFAULT_KEYS = set(_core.ROBOT_FILE_KEYS["defaults"])
 PLATFORM_KEYS = set(_core.ROBOT_FILE_KEYS["platform"])
 CABLE_KEYS = set(_core.ROBOT_FILE_KEYS["cables"])
-WINCH_KEYS = set(WinchParameters.__dataclass_fields__)
+WINCH_KEYS = set(_core.WINCH_FIELDS)  # the core's kWinchFields (winch.hpp)
 
 
 class RobotFileError(ValueError):

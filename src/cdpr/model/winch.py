@@ -88,5 +88,7 @@ class WinchParameters:
         return {f.name: float(getattr(self, f.name)) for f in fields(self)}
 
 
-assert tuple(f.name for f in fields(WinchParameters)) == tuple(_core.WINCH_FIELDS), "winch.hpp changed"
+if tuple(f.name for f in fields(WinchParameters)) != tuple(_core.WINCH_FIELDS):  # a build of another winch.hpp
+    raise ImportError(f"cdpr.WinchParameters' fields differ from the core's {tuple(_core.WINCH_FIELDS)} "
+                      f"(cpp/include/cdpr/model/winch.hpp): rebuild cdpr")
 ROWC_WINCH = WinchParameters()

@@ -171,9 +171,7 @@ class Study:
 
     @property
     def position_dims(self) -> list[str]:
-        from cdpr.analysis.grid import translation_names
-
-        return translation_names(self.robot.motion_pattern) if isinstance(self.positions, Grid) else ["point"]
+        return list(self.robot.pattern.translation_names) if isinstance(self.positions, Grid) else ["point"]
 
     @property
     def dims(self) -> list[str]:

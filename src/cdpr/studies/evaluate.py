@@ -70,24 +70,21 @@ def _closed_loop(study: Study, robot: Robot, poses: np.ndarray, push: np.ndarray
     from cdpr.sim.controller import default_gains
     from cdpr.sim.external import ExternalWrench
     from cdpr.sim.simulate import simulate
+    from cdpr.tension.solve import solve
 
     cl = study.closed_loop
     assert cl is not None
     kp, kd = default_gains(robot)
     kp, kd = kp * values.get("kp_scale", 1.0), kd * values.get("kd_scale", 1.0)
     sotda = {k: v for k, v in options.items() if k in ("direction", "small_wrench")}
-    direction = options.get("direction")
-    if direction is None:
-        force = patterns.base_wrench(robot.motion_pattern, push)[:3]
-        direction = force if np.any(force != 0) else patterns.default_direction(robot.motion_pattern)
-    d = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
-    rows = [r for r in patterns.rows(robot.motion_pattern) if r < 3]
-    d = d[rows]
-    trans = [i for i, r in enumerate(patterns.rows(robot.motion_pattern)) if r < 3]
+    rows = [r for r in robot.pattern.rows if r < 3]
+    trans = list(robot.pattern.translation_rows)
     nu = float(options.get("nu", 1.0))
     out = {k: np.full(len(poses), np.nan) for k in CLOSED_LOOP_OUTPUTS}
     out["closed_loop_ok"] = np.zeros(len(poses), dtype=bool)
     for k, pose in enumerate(poses):
+        # d as SOTDA in the loop takes it (the loop's small wrench is the push): the core's rule
+        d = solve(robot, pose, push, "sotda", **sotda).sotda.direction[rows]
         disp, peak = [], -np.inf
         for blend in (0.0, nu):
             try:

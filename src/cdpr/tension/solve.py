@@ -33,9 +33,6 @@ STATUSES: tuple[str, ...] = tuple(_core.STATUSES)  # by status code (solve_path 
 # Tensions beyond no limit by more than this times max(1 N, |t_min|, |t_max|) are feasible (tda/tda.hpp).
 FEASIBILITY_TOLERANCE: float = float(_core.FEASIBILITY_TOLERANCE)
 _INT_MAX = 2**31 - 1  # integer options are C++ ints
-# Python's words for the options the C++ settings name by a paper symbol (the one place they map).
-_OPTION_WORDS = {"dwe": "small_wrench"}
-_CORE_NAMES = {word: symbol for symbol, word in _OPTION_WORDS.items()}
 
 
 def method_options(method: str) -> tuple[str, ...]:
@@ -67,7 +64,7 @@ def method_options(method: str) -> tuple[str, ...]:
     """
     if method not in METHODS:
         raise ValueError(f"method: unknown method {method!r} (expected one of {', '.join(METHODS)})")
-    return tuple(_OPTION_WORDS.get(name, name) for name in _core.METHOD_OPTIONS[method][1])
+    return tuple(_core.METHOD_OPTIONS[method][1])
 
 
 _METHOD_INDEX = {name: k for k, name in enumerate(_core.METHODS)}  # (METHODS is in the core's enum order)
@@ -149,7 +146,7 @@ class TensionDistribution:
                     value = float(value)
                 except (TypeError, ValueError):
                     raise ValueError(f"{key}: expected a number, got {shown(value)}") from None
-            setattr(sub, _CORE_NAMES.get(key, key), value)
+            setattr(sub, key, value)
         setattr(settings, group, sub)
         return settings
 

@@ -26,7 +26,7 @@ int main() {
   cdpr::TensionDistribution tda(robot);
   cdpr::TdaSettings settings;  // every method's defaults, but SOTDA's: the stiffest against a push along y
   settings.sotda.nu = 0.9;
-  settings.sotda.dwe = cdpr::Vec3(0.0, 1.0, 0.0);
+  settings.sotda.small_wrench = cdpr::Vec3(0.0, 1.0, 0.0);
   cdpr::TdaResult result(robot.n_cables());
   const cdpr::VecN w_e = cdpr::Vec3(0.0, 2.0, 0.0);  // the external wrench on the platform (N)
 

@@ -20,6 +20,26 @@ struct WinchParameters {
   double speed_limit = 2100.0 * 2.0 * 3.14159265358979323846 / 60.0;  // rad/s at the motor (2100 rpm)
 };
 
+// The fields by their robot-file names (the winch section's keys), in declaration order: the one
+// list, read by the C++ loader (robot_file.cpp) and by the bindings (cdpr.WinchParameters).
+struct WinchField {
+  const char* name;
+  double WinchParameters::*member;
+};
+inline constexpr WinchField kWinchFields[] = {
+    {"drum_radius", &WinchParameters::drum_radius},
+    {"gear_ratio", &WinchParameters::gear_ratio},
+    {"rotor_inertia", &WinchParameters::rotor_inertia},
+    {"drum_inertia", &WinchParameters::drum_inertia},
+    {"viscous_friction", &WinchParameters::viscous_friction},
+    {"coulomb_friction", &WinchParameters::coulomb_friction},
+    {"coulomb_smoothing", &WinchParameters::coulomb_smoothing},
+    {"torque_limit", &WinchParameters::torque_limit},
+    {"speed_limit", &WinchParameters::speed_limit},
+};
+static_assert(sizeof(kWinchFields) / sizeof(kWinchFields[0]) * sizeof(double) == sizeof(WinchParameters),
+              "every field of WinchParameters is in kWinchFields");
+
 // The cable tension at which the motor saturates: G torque_limit / r (N).
 inline double max_tension(const WinchParameters& w) { return w.gear_ratio * w.torque_limit / w.drum_radius; }
 

@@ -17,7 +17,7 @@
 //                set dropped (r = 1: grid points along the segment)
 //   Optimal      the minimiser of |d^T dp| over the whole set, edges and interior included
 //                (r <= 2; see SotdaSolver::solve)
-// Intermediate solution: lam_IS = lam_bary + nu (lam_SO - lam_bary), feasible for nu in [0, 1] by
+// Intermediate solution: lam_IS = point_bary + nu (lam_SO - point_bary), feasible for nu in [0, 1] by
 // convexity. Works for any redundancy r >= 1 (Grid and Optimal: r <= 2).
 #pragma once
 #include "cdpr/kinematics/geometry.hpp"
@@ -33,7 +33,7 @@ bool sotda_mode_from_string(const char* name, SotdaMode& out);
 struct SotdaSettings {
   double nu = 0.0;                  // in [0, 1]: 0 barycenter, 1 stiffness-oriented solution
   Vec3 direction = Vec3::Zero();    // d in F_b (normalised); zero: dw_e's force direction (file comment)
-  VecN dwe;                         // small wrench dw_e in the pattern's coordinates; empty: w_e
+  VecN small_wrench;                // small wrench dw_e in the pattern's coordinates; empty: w_e
   SotdaMode mode = SotdaMode::Vertices;
   int grid = 50;                    // points per axis in Grid mode (grid^2 <= the solver's capacity)
   // Optimal mode: the minimiser is located to this tolerance in lam (N; relative to the tension
@@ -50,19 +50,20 @@ struct SotdaResult {
   const char* message = "no solve yet";  // why the status is not Ok ("" when Ok; status.hpp)
   Vec3 direction = Vec3::Zero();         // the unit d used (F_b)
   // Solutions: stiffness-oriented (SO), intermediate (IS, for nu) and barycenter.
-  VecX lam_so, lam_is, lam_bary;    // r
-  VecX tensions_so, tensions_is, tensions_bary;  // m
-  VecN dX_so, dX_is, dX_bary;       // K^-1 dw_e (pattern coordinates)
-  double dpd_so = 0.0, dpd_is = 0.0, dpd_bary = 0.0;  // d^T dp (signed, m)
+  VecX point_so, point_is, point_bary;                                // lam of each, r
+  VecX tensions_so, tensions_is, tensions_bary;                       // m
+  VecN displacement_so, displacement_is, displacement_bary;           // dX = K^-1 dw_e (pattern coordinates)
+  double directional_displacement_so = 0.0, directional_displacement_is = 0.0,
+         directional_displacement_bary = 0.0;                         // d^T dp (signed, m)
+  VecN small_wrench;                                                  // the dw_e used (pattern coordinates)
   // The candidate table: lam, tensions and d^T dp of every candidate evaluated.
   int count = 0;
-  MatX candidate_lam;               // r x capacity
-  MatX candidate_tensions;          // m x capacity
-  VecX candidate_dpd;               // capacity (NaN where K was singular)
-  int chosen = -1;                  // index of the SO candidate
-  bool fallback_used = false;       // Vertices mode: no vertex had a cable at t_max
-  double residual = 0.0;            // |W t_IS - f|
-  VecN small_wrench;                // the dw_e used (pattern coordinates)
+  MatX candidate_points;                     // r x capacity
+  MatX candidate_tensions;                   // m x capacity
+  VecX candidate_directional_displacements;  // capacity (NaN where K was singular)
+  int chosen = -1;                           // index of the SO candidate
+  bool fallback_used = false;                // Vertices mode: no vertex had a cable at t_max
+  double residual = 0.0;                     // |W t_IS - f|
   bool small_wrench_assumed = false;  // dw_e was zero: 1 N along d (file comment)
 };
 
@@ -90,7 +91,7 @@ class SotdaSolver {
   Status solve(const Geometry& geometry, const VecN& w_e, const SotdaSettings& settings, SotdaResult& out);
 
   // What is wrong with settings for redundancy r and a candidate capacity (nullptr: nothing);
-  // dwe's size is checked by solve against the pattern.
+  // small_wrench's size is checked by solve against the pattern.
   static const char* check_settings(const SotdaSettings& settings, int r, int capacity);
 
   const BarycenterSolver& feasible_set() const { return feasible_; }  // t0, N, polygon, vertices

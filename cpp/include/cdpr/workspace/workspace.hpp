@@ -58,7 +58,8 @@ struct WorkspacePoint {
   double closure = kNaN;
   double set_size = kNaN;
   double k_min = kNaN, k_condition = kNaN;
-  double dpd_bary = kNaN, dpd_so = kNaN, dpd_is = kNaN, so_gain = kNaN, rule_gap = kNaN;
+  double directional_displacement_bary = kNaN, directional_displacement_so = kNaN,
+         directional_displacement_is = kNaN, so_gain = kNaN, rule_gap = kNaN;
 };
 
 class WorkspaceEvaluator {
