@@ -21,8 +21,9 @@ CLASSES = ["cdpr.Robot", "cdpr.TensionDistribution", "cdpr.studies.Study", "cdpr
 RESULTS = {"cdpr.analysis.boundary.Boundary", "cdpr.analysis.workspace.Workspace",
            "cdpr.model.robot.ForwardGeometryResult", "cdpr.sim.controller.ControllerOutput",
            "cdpr.sim.path_check.PathCheck", "cdpr.sim.result.Event", "cdpr.sim.tuning.ZieglerNichols",
-           "cdpr.studies.run.StudyResult", "cdpr.tension.feasible.FeasibleSet",
-           "cdpr.tension.solve.SotdaCandidates", "cdpr.tension.solve.TdaSolution"}
+           "cdpr.studies.run.StudyResult", "cdpr.tension.results.FeasibleSet",
+           "cdpr.tension.results.PathSolution", "cdpr.tension.results.SotdaCandidates",
+           "cdpr.tension.results.SotdaDetails", "cdpr.tension.results.TdaSolution"}
 
 
 def sections(doc: str) -> dict[str, str]:

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
+from cdpr._checks import vector
 __all__ = ["PATTERNS", "MotionPattern", "dof", "rows", "is_planar", "is_point_mass", "default_direction", "coordinate_names", "wrench_names", "pattern_wrench",
            "base_wrench", "pattern_force"]
 
@@ -230,19 +231,6 @@ def wrench_names(pattern: str) -> list[str]:
     return [_WRENCH[r] for r in rows(pattern)]
 
 
-def _finite(value: ArrayLike, name: str) -> np.ndarray:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected numbers, got {value!r}") from None
-    if a.ndim != 1:
-        raise ValueError(f"{name}: expected a list of numbers, got an array of shape {a.shape}")
-    bad = np.flatnonzero(~np.isfinite(a))
-    if bad.size:
-        raise ValueError(f"{name}: value {bad[0] + 1} of {a.size} is not a finite number ({a[bad[0]]})")
-    return a
-
-
 def base_wrench(pattern: str, wrench: ArrayLike, name: str = "wrench") -> np.ndarray:
     """The 6-D wrench [fx, fy, fz, mx, my, mz] (F_b, at P) of ``wrench`` given by the rule above.
 
@@ -273,7 +261,7 @@ def base_wrench(pattern: str, wrench: ArrayLike, name: str = "wrench") -> np.nda
     [1.0, 0.0, 2.0, 0.0, 0.5, 0.0]
     """
     n, keep = dof(pattern), rows(pattern)
-    a = _finite(wrench, name)
+    a = vector(wrench, name)
     names = wrench_names(pattern)
     if a.size == n:
         out = np.zeros(6)
@@ -355,7 +343,7 @@ def pattern_force(pattern: str, force: ArrayLike, name: str = "force") -> np.nda
     ...
     ValueError: force: fy = 1 cannot act on a 2T robot (it is a point mass in the x-z plane): give [fx, fz], or set fy, mx, my, mz to 0
     """
-    f = _finite(force, name)
+    f = vector(force, name)
     if f.size != 3:
         raise ValueError(f"{name}: expected 3 values [fx, fy, fz] in F_b, got {f.size}")
     base_wrench(pattern, np.r_[f, 0.0, 0.0, 0.0], name)
@@ -366,9 +354,9 @@ def pattern_force(pattern: str, force: ArrayLike, name: str = "force") -> np.nda
 class MotionPattern:
     """A motion pattern's facts in one object (what ``Robot.pattern`` gives): read once from the
     core, not looked up again by name at every use. The functions of this module give the same
-    facts by name.
+    facts by name. Built by :meth:`named` (the fields are the core's, for a pattern's name).
 
-    Attributes
+    Parameters
     ----------
     name : str
         "3R3T", "1R2T", "3T" or "2T".

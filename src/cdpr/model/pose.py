@@ -11,14 +11,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cdpr import _core
+from cdpr._checks import vector
+
 __all__ = ["pose_from_rotation", "pose_from_quaternion", "rotation_from_quaternion", "rotation_matrix"]
 
 
 def _position(position: ArrayLike) -> np.ndarray:
-    p = np.asarray(position, dtype=float)
-    if p.shape != (3,) or not np.all(np.isfinite(p)):
-        raise ValueError(f"position: expected 3 finite numbers, got shape {p.shape}")
-    return p
+    return vector(position, "position", 3)
 
 
 def pose_from_rotation(position: ArrayLike, rotation: ArrayLike, *, tolerance: float = 1e-9) -> np.ndarray:
@@ -86,9 +85,7 @@ def pose_from_quaternion(position: ArrayLike, quaternion: ArrayLike, *, toleranc
     >>> cdpr.pose_from_quaternion([0, 0, 1], [1, 0, 0, 0])
     array([0., 0., 1., 0., 0., 0.])
     """
-    q = np.asarray(quaternion, dtype=float)
-    if q.shape != (4,) or not np.all(np.isfinite(q)):
-        raise ValueError(f"quaternion: expected 4 finite numbers (w, x, y, z), got shape {q.shape}")
+    q = vector(quaternion, "quaternion (w, x, y, z)", 4)
     if abs(np.linalg.norm(q) - 1.0) > tolerance:
         raise ValueError(f"quaternion: not a unit quaternion (norm {np.linalg.norm(q):.6g})")
     return pose_from_rotation(position, _core.rotation_from_quaternion(*q))  # (it normalises q)
@@ -118,9 +115,9 @@ def rotation_from_quaternion(quaternion: ArrayLike) -> np.ndarray:
     >>> cdpr.rotation_from_quaternion([0, 0, 0, 1]).round(12).tolist()  # half a turn about z
     [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]]
     """
-    q = np.asarray(quaternion, dtype=float)
-    if q.shape != (4,) or not np.all(np.isfinite(q)) or not np.abs(q).max() > 0:
-        raise ValueError(f"quaternion: expected 4 finite numbers (w, x, y, z), not all zero, got {q.tolist()}")
+    q = vector(quaternion, "quaternion (w, x, y, z)", 4)
+    if not np.abs(q).max() > 0:
+        raise ValueError("quaternion (w, x, y, z): all zero (no rotation has it)")
     return _core.rotation_from_quaternion(*q)
 
 

@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike
 
 from cdpr import _core
 from cdpr.model.patterns import PATTERNS, MotionPattern, rows
-from cdpr._checks import shown
+from cdpr._checks import shown, vector
 from cdpr.model.robot_file import RobotFileError, RobotSpec, parse_robot_dict, read_robot_file
 from cdpr.model.winch import WinchParameters
 
@@ -697,9 +697,7 @@ class Robot:
         l = np.asarray(lengths, dtype=float)
         if l.shape != (self.n_cables,):
             raise ValueError(f"lengths: expected {self.n_cables} values, got shape {l.shape}")
-        g = self._spec.home_pose if guess is None else np.asarray(guess, dtype=float)
-        if g.shape != (self.dof,) or not np.all(np.isfinite(g)):
-            raise ValueError(f"guess: expected {self.dof} finite coordinates, got shape {g.shape}")
+        g = self._spec.home_pose if guess is None else vector(guess, "guess", self.dof)
         status, pose, iterations, residual, message = _core.forward_geometry(self._model, l, g, int(max_iterations),
                                                                              float(tolerance))
         if status == "invalid_input":
