@@ -18,6 +18,7 @@ namespace nb = nanobind;
 using Array = nb::ndarray<nb::numpy, double>;                          // an output array
 using In1 = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 using In2 = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+using Out1 = nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;  // written by the core
 using RowMatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // A new C-ordered float64 numpy array, zero-filled, owned by Python.

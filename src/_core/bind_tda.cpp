@@ -66,13 +66,6 @@ void check_pose_and_wrench(const Robot& robot, const Eigen::Ref<const VecX>& pos
 
 // The results as read-only classes, their arrays views of the result's own storage.
 void bind_results(nb::module_& m) {
-  nb::class_<TdaResult>(m, "TdaResult")
-      .def_prop_ro("status", [](const TdaResult& r) { return to_string(r.status); })
-      .def_prop_ro("message", [](const TdaResult& r) { return r.message; })
-      .def_prop_ro("tensions", [](const TdaResult& r) { return vector_view(r.tensions, nb::find(r)); })
-      .def_ro("iterations", &TdaResult::iterations)
-      .def_ro("residual", &TdaResult::residual)
-      .def_ro("bound_violation", &TdaResult::bound_violation);
   nb::class_<SotdaResult>(m, "SotdaResult")
       .def_prop_ro("status", [](const SotdaResult& r) { return to_string(r.status); })
       .def_prop_ro("message", [](const SotdaResult& r) { return r.message; })
@@ -99,9 +92,16 @@ void bind_results(nb::module_& m) {
       .def_ro("residual", &SotdaResult::residual)
       .def_prop_ro("small_wrench", [](const SotdaResult& r) { return vector_view(r.small_wrench, nb::find(r)); })
       .def_ro("small_wrench_assumed", &SotdaResult::small_wrench_assumed);
+  // TdaSolution with its TdaResult's fields as its own (one object crosses, not two); the status
+  // as its code in STATUSES (Python maps it to the name without making a string).
   nb::class_<TdaSolution>(m, "TdaSolution")
       .def_prop_ro("method", [](const TdaSolution& s) { return to_string(s.method); })
-      .def_ro("result", &TdaSolution::result)
+      .def_prop_ro("status_code", [](const TdaSolution& s) { return static_cast<int>(s.result.status); })
+      .def_prop_ro("message", [](const TdaSolution& s) { return s.result.message; })
+      .def_prop_ro("tensions", [](const TdaSolution& s) { return vector_view(s.result.tensions, nb::find(s)); })
+      .def_prop_ro("iterations", [](const TdaSolution& s) { return s.result.iterations; })
+      .def_prop_ro("residual", [](const TdaSolution& s) { return s.result.residual; })
+      .def_prop_ro("bound_violation", [](const TdaSolution& s) { return s.result.bound_violation; })
       .def_prop_ro(
           "sotda", [](const TdaSolution& s) { return s.has_sotda ? &s.sotda : nullptr; }, nb::rv_policy::reference_internal)
       .def_ro("margin", &TdaSolution::margin);
@@ -236,17 +236,22 @@ void bind_tda(nb::module_& m) {
 
   nb::class_<PyTda>(m, "TensionDistribution")
       .def(nb::init<const Robot&, int>(), nb::arg("robot"), nb::arg("sotda_capacity"), nb::keep_alive<1, 2>())
-      // One solve by the method of index `method` (in METHODS), its whole answer kept.
+      // One solve by the method of index `method` (in METHODS), its whole answer kept; the
+      // tensions also written into `tensions` (m,), an array numpy made: the caller's copy, with
+      // no view of the answer to build for the field read most.
       .def("solve",
            [](PyTda& self, int method, const Eigen::Ref<const VecX>& pose, const Eigen::Ref<const VecX>& w_e,
-              const TdaSettings& s) {
+              const TdaSettings& s, Out1 tensions) {
              if (method < 0 || method >= kTdaMethodCount) raise_value("method: index out of range");
              check_pose_and_wrench(self.robot, pose, w_e);
-             auto out = std::make_unique<TdaSolution>();
-             solve(self.tda, static_cast<TdaMethod>(method), VecN(pose), VecN(w_e), s, *out);
+             if (tensions.shape(0) != static_cast<size_t>(self.robot.n_cables()))
+               raise_value("tensions: expected " + std::to_string(self.robot.n_cables()) + " values");
+             TdaSolution out;  // moved into the Python object's own storage
+             solve(self.tda, static_cast<TdaMethod>(method), VecN(pose), VecN(w_e), s, out);
+             Eigen::Map<VecX>(tensions.data(), self.robot.n_cables()) = out.result.tensions;
              return out;
            },
-           nb::arg("method"), nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"))
+           nb::arg("method"), nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"), nb::arg("tensions"))
       // The time per call of `calls` solves in a C++ loop (s), the GIL released: what the call
       // costs without Python (cdpr bench's "cdpr-cpp" records).
       .def("time_solve",

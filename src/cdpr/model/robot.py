@@ -152,8 +152,9 @@ class Robot:
         method = "optimally_safe" if self.redundancy >= 1 else "barycenter"
         # The core's solver directly: the model does not depend on the tension package above it.
         answer = _core.TensionDistribution(self.core, 1).solve(
-            _core.METHODS.index(method), np.array(self.home_pose, dtype=float), np.zeros(self.dof), _core.TdaSettings())
-        status, message, violation = answer.result.status, answer.result.message, answer.result.bound_violation
+            _core.METHODS.index(method), np.array(self.home_pose, dtype=float), np.zeros(self.dof), _core.TdaSettings(),
+            np.empty(self.n_cables))
+        status, message, violation = _core.STATUSES[answer.status_code], answer.message, answer.bound_violation
         if status == "invalid_input":  # numbers that overflow at the home pose (tension limits near 1e308)
             e = f"{method}: {message}"
             limits = np.maximum(np.abs(self.t_min), np.abs(self.t_max))

@@ -138,7 +138,8 @@ class SotdaDetails(_Result):
 class TdaSolution(_Result):
     """Result of :func:`cdpr.solve` and :meth:`TensionDistribution.solve`.
 
-    ``tensions`` are the method's tensions (for SOTDA the intermediate solution t_IS);
+    ``tensions`` are the method's tensions (for SOTDA the intermediate solution t_IS), the
+    solution's own array (every other array field is a read-only view of the core's result);
     ``status`` is "ok", "infeasible" (then ``tensions`` are the least-violating ones the method
     gives; for the heuristic methods closed_form, improved_closed_form, puncture and gradient it
     means their point is outside the limits, not that no feasible set exists), "singular" (then
@@ -150,20 +151,22 @@ class TdaSolution(_Result):
 
     _FIELDS = ("method", "status", "tensions", "residual", "bound_violation", "iterations", "message", "margin",
                "sotda")
-    status = _Field(lambda self: self._result.status, "'ok', 'infeasible', 'singular' or 'not_converged'.")
-    tensions = _Field(lambda self: self._result.tensions, "The tensions, (m,), N.")
-    residual = _Field(lambda self: self._result.residual, "|W t - f| (N, N m).")
-    bound_violation = _Field(lambda self: self._result.bound_violation, "The largest excess over a limit (N).")
-    iterations = _Field(lambda self: self._result.iterations, "Iterations of an iterative method (0 for direct ones).")
-    message = _Field(lambda self: self._result.message, "Why the status is not 'ok' ('' when it is).")
+    status = _Field(lambda self: STATUSES[self._core.status_code], "'ok', 'infeasible', 'singular' or 'not_converged'.")
+    tensions = _Field("tensions", "The tensions, (m,), N.")
+    residual = _Field("residual", "|W t - f| (N, N m).")
+    bound_violation = _Field("bound_violation", "The largest excess over a limit (N).")
+    iterations = _Field("iterations", "Iterations of an iterative method (0 for direct ones).")
+    message = _Field("message", "Why the status is not 'ok' ('' when it is).")
     margin = _Field(lambda self: self._core.margin if self.method == "optimally_safe" else None,
                     "optimally_safe: the distance to the nearest limit (N); None for the other methods.")
     sotda = _Field(lambda self: None if self._core.sotda is None else SotdaDetails(self._core.sotda),
                    "SOTDA's details (SotdaDetails), None for the other methods.")
-    _result = _Field(lambda self: self._core.result, "The core's TdaResult.")
 
-    def __init__(self, core: Any, method: str):
-        super().__init__(core, method=method)
+    def __init__(self, core: Any, method: str, tensions: np.ndarray | None = None):
+        known = self.__dict__
+        known["_core"], known["method"], known["status"] = core, method, STATUSES[core.status_code]
+        if tensions is not None:  # the core's tensions, written into the caller's own array
+            known["tensions"] = tensions
 
     @property
     def ok(self) -> bool:

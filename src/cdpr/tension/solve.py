@@ -218,8 +218,8 @@ class TensionDistribution:
         # The inputs are checked before the core sees them, so an invalid_input from it is an
         # option out of range (or a method this robot cannot use): an error, named by the core.
         answer = self._tda.solve(_METHOD_INDEX[method], np.array(self.robot.home_pose, dtype=float),
-                                 np.zeros(self.robot.dof), settings).result
-        if answer.status == "invalid_input":
+                                 np.zeros(self.robot.dof), settings, np.empty(self._m))
+        if STATUSES[answer.status_code] == "invalid_input":
             raise ValueError(f"{method}: {answer.message}")
         return settings
 
@@ -276,7 +276,8 @@ class TensionDistribution:
             pose = vector(pose, "pose", n)  # they are finite, and if it refuses them, the checks
             wrench = pattern_wrench(self.robot.motion_pattern, wrench)  # below say why, as always
 
-        solution = TdaSolution(self._tda.solve(_METHOD_INDEX[method], pose, wrench, settings), method)
+        tensions = np.empty(self._m)
+        solution = TdaSolution(self._tda.solve(_METHOD_INDEX[method], pose, wrench, settings, tensions), method, tensions)
         if solution.status == "invalid_input":
             raise self._refused(method, solution.message, None if checked else (pose, wrench))
         return solution
