@@ -639,8 +639,9 @@ def test_barycenter_is_continuous_through_a_symmetric_pose(case, step, direction
     """r = 3, 4 on mirror-symmetric robots: 21 steps of `step` (m and rad, along a drawn
     direction) through the symmetric home pose, where bounds coincide and the steps split the
     degenerate vertices into clusters of size ~step. Each step moves the barycenter by at most
-    1e-6 N plus 1e4 N per m (rad) times the step, well above its slope; a decomposition misled by
-    the clusters jumps by newtons."""
+    1e-6 N plus twice its own slope times the step (the slope measured by central differences
+    over +-1e-5 along the same direction, where the clusters are far apart); a decomposition
+    misled by the clusters jumps by newtons."""
     v = np.asarray(direction)
     assume(np.abs(v).max() > 0.1)
     delta = step * v / np.abs(v).max()
@@ -652,10 +653,14 @@ def test_barycenter_is_continuous_through_a_symmetric_pose(case, step, direction
     out = tda.solve_path(home + np.arange(-10, 11)[:, None] * delta, np.zeros(6), "barycenter")
     assert set(out.status) == {"ok"}, out.message
     steps = np.abs(np.diff(out.tensions, axis=0)).max(axis=1)
+    h = 1e-5 / step  # the slope's differences, in units of delta
+    wide = tda.solve_path(home + np.array([[-h], [h]]) * delta, np.zeros(6), "barycenter")
+    assume(set(wide.status) == {"ok"})
+    slope = np.abs(wide.tensions[1] - wide.tensions[0]).max() / (2 * h)  # N per step of delta
     T = "barycenter_continuity symmetric"
     count(T, f"r={case.spec.r}")
     count(T, f"step {step:g}")
-    assert steps.max() <= 1e-6 + 1e4 * step, steps.max()
+    assert steps.max() <= 1e-6 + 2 * slope, (steps.max(), slope)
 
 
 # ---- 4c. settle keeps an equilibrium, whatever the stiffness and inertia ----------------------
