@@ -127,11 +127,11 @@ inline void tda_measure(const TdaProblem& p, TdaResult& result) {
 // The force scale that makes tolerances relative: max(1 N, |t_min|_inf, |t_max|_inf).
 inline double tension_scale(const TdaProblem& p) { return tension_scale(p.t_min, p.t_max); }
 
-// The feasibility tolerance every method shares (file comment): tensions that exceed no limit by
-// more than kFeasibilityTolerance * tension_scale(p) are feasible (Ok), anything beyond is
-// Infeasible. The feasible-set solvers (polygon.hpp, polytope.hpp) apply the same rule with
-// their default tolerance, and a method's own tolerance settings never loosen it.
-inline constexpr double kFeasibilityTolerance = 1e-9;
+// The feasibility tolerance every method shares (file comment; kFeasibilityTolerance is defined in
+// tension_limits.hpp): tensions that exceed no limit by more than kFeasibilityTolerance *
+// tension_scale(p) are feasible (Ok), anything beyond is Infeasible. The feasible-set solvers
+// (polygon.hpp, polytope.hpp) apply the same rule with their default tolerance, and a method's own
+// tolerance settings never loosen it.
 inline double feasibility_tolerance(const TdaProblem& p) { return kFeasibilityTolerance * tension_scale(p); }
 
 // Clamps t into [t_min, t_max]. Used on results already feasible to within the solver tolerance,

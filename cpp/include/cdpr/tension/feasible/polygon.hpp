@@ -57,6 +57,7 @@
 
 #include "cdpr/core/status.hpp"
 #include "cdpr/core/types.hpp"
+#include "cdpr/tension/tension_limits.hpp"
 
 namespace cdpr {
 
@@ -108,7 +109,7 @@ class PolygonSolver {
   //  - NotConverged: internal numerical breakdown (more vertices than the capacity); not expected.
   // Allocation-free.
   Status compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, FeasiblePolygon& out);
-  double tolerance = 1e-9;  // on tension bounds (N), relative to tension_scale(t_min, t_max)
+  double tolerance = kFeasibilityTolerance;  // on tension bounds (N), relative to tension_scale(t_min, t_max)
   // Whether the last compute took the previous polygon's structure (no clipping). The result is
   // the same either way; this is for benchmarks and tests.
   bool reused_structure() const { return reused_; }
