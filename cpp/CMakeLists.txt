@@ -6,7 +6,7 @@
 # docs/cpp.md).
 cmake_minimum_required(VERSION 3.18)
 # The version is the Python package's (pyproject.toml; tests/test_cpp_install.py checks they agree).
-project(cdpr_core VERSION 0.1.0 LANGUAGES CXX)
+project(cdpr_core VERSION 0.2.0 LANGUAGES CXX)
 
 # Tests and benchmarks by default when this is the top-level project (PROJECT_IS_TOP_LEVEL needs
 # CMake 3.21; this works from 3.18 on).
@@ -56,6 +56,8 @@ set(CDPR_CORE_SOURCES
   src/tda/sotda.cpp
   src/tda/sotda_optimal.cpp
   src/tda/tension_distribution.cpp
+  src/tda/feasible_set.cpp
+  src/tda/solutions.cpp
   src/workspace/workspace.cpp
   src/sim/platform.cpp
   src/sim/plant.cpp
@@ -152,6 +154,7 @@ if(CDPR_BUILD_TESTS)
     tests/test_tda_puncture.cpp
     tests/test_tda_qp.cpp
     tests/test_tension_distribution.cpp
+    tests/test_solutions.cpp
     tests/test_sim_plant.cpp
     tests/test_lu6.cpp
     tests/test_sim_controller.cpp

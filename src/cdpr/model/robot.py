@@ -151,10 +151,9 @@ class Robot:
         # to r = 4); a square robot (r = 0) has one tension set, the barycenter's.
         method = "optimally_safe" if self.redundancy >= 1 else "barycenter"
         # The core's solver directly: the model does not depend on the tension package above it.
-        code, message, _, violation, _, _ = _core.TensionDistribution(self.core, 1).solve_tuple(
-            _core.METHODS.index(method), np.array(self.home_pose, dtype=float), np.zeros(self.dof), _core.TdaSettings(),
-            np.empty(self.n_cables))
-        status = _core.STATUSES[code]
+        answer = _core.TensionDistribution(self.core, 1).solve(
+            _core.METHODS.index(method), np.array(self.home_pose, dtype=float), np.zeros(self.dof), _core.TdaSettings())
+        status, message, violation = answer.result.status, answer.result.message, answer.result.bound_violation
         if status == "invalid_input":  # numbers that overflow at the home pose (tension limits near 1e308)
             e = f"{method}: {message}"
             limits = np.maximum(np.abs(self.t_min), np.abs(self.t_max))
@@ -665,89 +664,6 @@ class Robot:
         out = [_core.stiffness(self._model, q, t, name) for name in names]
         out = out if batched else [k[0] for k in out]
         return tuple(out) if parts else out[0]
-
-    def feasible_polygon(self, pose: ArrayLike, wrench: ArrayLike) -> Any:
-        """Deprecated (removed in 0.3): use :func:`cdpr.feasible_polygon` ``(robot, pose, wrench)``.
-
-        Parameters
-        ----------
-        pose : array_like, shape (n,)
-            The pose in the pattern's coordinates.
-        wrench : array_like
-            The external wrench: n values in the pattern's coordinates, or 6 in F_b.
-
-        Returns
-        -------
-        FeasibleSet
-            As :func:`cdpr.feasible_polygon`.
-
-        Raises
-        ------
-        ValueError
-            As :func:`cdpr.feasible_polygon` (the redundancy is not 2, a wrong shape, non-finite
-            numbers).
-
-        Warns
-        -----
-        DeprecationWarning
-            Always.
-
-        Examples
-        --------
-        >>> import warnings, cdpr
-        >>> r = cdpr.load_robot("rowc")
-        >>> with warnings.catch_warnings(record=True) as caught:
-        ...     warnings.simplefilter("always")
-        ...     fp = r.feasible_polygon(r.home_pose, [0, 0, 0, 0, 0, 0])
-        >>> caught[0].category.__name__, fp.shape
-        ('DeprecationWarning', 'polygon')
-        """
-        warnings.warn("Robot.feasible_polygon is deprecated: use cdpr.feasible_polygon(robot, pose, wrench)",
-                      DeprecationWarning, stacklevel=2)
-        from cdpr.tension.feasible import feasible_polygon  # deprecated path: the one import upwards
-
-        return feasible_polygon(self, pose, wrench)
-
-    def feasible_set(self, pose: ArrayLike, wrench: ArrayLike) -> Any:
-        """Deprecated (removed in 0.3): use :func:`cdpr.feasible_set` ``(robot, pose, wrench)``.
-
-        Parameters
-        ----------
-        pose : array_like, shape (n,)
-            The pose in the pattern's coordinates.
-        wrench : array_like
-            The external wrench: n values in the pattern's coordinates, or 6 in F_b.
-
-        Returns
-        -------
-        FeasibleSet
-            As :func:`cdpr.feasible_set`.
-
-        Raises
-        ------
-        ValueError
-            As :func:`cdpr.feasible_set` (a wrong shape or non-finite numbers).
-
-        Warns
-        -----
-        DeprecationWarning
-            Always.
-
-        Examples
-        --------
-        >>> import warnings, cdpr
-        >>> r = cdpr.load_robot("rowc")
-        >>> with warnings.catch_warnings(record=True) as caught:
-        ...     warnings.simplefilter("always")
-        ...     fs = r.feasible_set(r.home_pose, [0, 0, 0, 0, 0, 0])
-        >>> caught[0].category.__name__, fs.status
-        ('DeprecationWarning', 'ok')
-        """
-        warnings.warn("Robot.feasible_set is deprecated: use cdpr.feasible_set(robot, pose, wrench)",
-                      DeprecationWarning, stacklevel=2)
-        from cdpr.tension.feasible import feasible_set  # deprecated path: the one import upwards
-
-        return feasible_set(self, pose, wrench)
 
     def forward_geometry(self, lengths: ArrayLike, guess: ArrayLike | None = None, *,
                          max_iterations: int = 100, tolerance: float = 1e-13) -> ForwardGeometryResult:
