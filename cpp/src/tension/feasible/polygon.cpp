@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "cdpr/tension/tension_limits.hpp"
+#include "feasible_input.hpp"
 
 namespace cdpr {
 
@@ -290,37 +291,73 @@ bool PolygonSolver::clip_all(double relax) {
   return true;
 }
 
+// The problem's arrays, as plain pointers: at these sizes, Eigen's per-expression overhead is a
+// sizeable part of the call.
+struct PolygonSolver::CableArrays {
+  CableArrays(const VecX& t0_, const MatX& N, const VecX& t_min_, const VecX& t_max_)
+      : t0(t0_.data()), n0(N.data()), n1(N.data() + N.rows()), t_min(t_min_.data()), t_max(t_max_.data()) {}
+  // Cable i's tension at lam = (x, y), and the same clamped into its limits.
+  double tension(int i, double x, double y) const { return t0[i] + (n0[i] * x + n1[i] * y); }
+  double clamped_tension(int i, double x, double y) const {
+    return std::min(std::max(tension(i, x, y), t_min[i]), t_max[i]);
+  }
+  const double *t0, *n0, *n1;  // t0 and N's two columns
+  const double *t_min, *t_max;
+};
+
 // One code path for every cable count: a copy with m fixed at compile time pays off only for
 // that one count (ROWC's eight), never for the other robots (cpp/bench, docs/benchmarks.md).
 Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max,
                               FeasiblePolygon& out) {
+  clear_result(out);
+  out.message = "invalid input: t0, N, the limits or the result do not have the solver's sizes (N: m x 2)";
+  if (!sizes_fit(t0, N, t_min, t_max, out)) return Status::InvalidInput;
+  out.barycenter_tensions.setZero();
+  out.message = kToleranceSettingMessage;
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) return Status::InvalidInput;
+  const CableArrays cables(t0, N, t_min, t_max);
+  if (const char* fault = load_constraints(cables, tension_scale(t_min, t_max))) {
+    out.message = fault;
+    return Status::InvalidInput;
+  }
+  // The last call's polygon structure, else clipping (file comment).
+  bool exact = reused_ = from_edges(last_edges_.data(), last_count_);
+  last_count_ = 0;
+  out.message = "not converged: the polygon clipping broke down (more vertices than its capacity)";
+  if (!exact && !clip_all(0.0)) return Status::NotConverged;
+  if (!exact && buf_[cur_].k == 0) {
+    // Empty: Infeasible, unless a relaxation within the tolerance leaves a point (the verdict, file
+    // comment); that relaxed set is then the output.
+    if (!relaxed_within_tolerance(cables, out)) return Status::Infeasible;
+  } else if (!exact && buf_[cur_].k >= 3) {
+    exact = exact_from_clipped();
+  }
+  return write_result(exact, cables, out);
+}
+
+void PolygonSolver::clear_result(FeasiblePolygon& out) {
   out.shape = PolygonShape::Empty;
   out.count = 0;
   out.area = 0.0;
   reused_ = false;
   out.barycenter.setZero();
+}
+
+bool PolygonSolver::sizes_fit(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max,
+                              const FeasiblePolygon& out) const {
   const int m = m_;
-  out.message = "invalid input: t0, N, the limits or the result do not have the solver's sizes (N: m x 2)";
-  if (m < 2 || t0.size() != m || N.rows() != m || N.cols() != 2 || t_min.size() != m || t_max.size() != m ||
-      out.tensions.rows() != m || out.tensions.cols() != 2 * m || out.vertices.cols() != 2 * m ||
-      out.cables.cols() != 2 * m || out.bounds.cols() != 2 * m || out.barycenter_tensions.size() != m)
-    return Status::InvalidInput;
-  out.barycenter_tensions.setZero();
-  out.message = "invalid input: tolerance must be finite and >= 0";
-  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) return Status::InvalidInput;
-  // One pass over the cables: finiteness, t_min <= t_max, N^T N = I, scale, constraint rows
-  // (plain arrays: at these sizes, Eigen's per-expression overhead is a sizeable part of the call).
-  const double* pt0 = t0.data();
-  const double* pn0 = N.data();
-  const double* pn1 = N.data() + m;
-  const double* pmin = t_min.data();
-  const double* pmax = t_max.data();
-  const double limits = tension_scale(t_min, t_max);
+  return m >= 2 && t0.size() == m && N.rows() == m && N.cols() == 2 && t_min.size() == m && t_max.size() == m &&
+         out.tensions.rows() == m && out.tensions.cols() == 2 * m && out.vertices.cols() == 2 * m &&
+         out.cables.cols() == 2 * m && out.bounds.cols() == 2 * m && out.barycenter_tensions.size() == m;
+}
+
+const char* PolygonSolver::load_constraints(const CableArrays& c, double limits) {
+  // One pass over the cables: finiteness, t_min <= t_max, N^T N = I, scale, constraint rows.
   double g00 = 0.0, g01 = 0.0, g11 = 0.0, scale = limits;
   double nan_probe = 0.0;  // x - x is 0 for a finite x, NaN for an infinite or NaN one
   bool disordered = false;
-  for (int i = 0; i < m; ++i) {
-    const double a = pt0[i], n0 = pn0[i], n1 = pn1[i], lo = pmin[i], hi = pmax[i];
+  for (int i = 0; i < m_; ++i) {
+    const double a = c.t0[i], n0 = c.n0[i], n1 = c.n1[i], lo = c.t_min[i], hi = c.t_max[i];
     nan_probe += ((a - a) + (n0 - n0)) + ((n1 - n1) + (lo - lo)) + (hi - hi);
     disordered |= !(lo <= hi);
     g00 += n0 * n0;
@@ -336,73 +373,89 @@ Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
     ay_[2 * i + 1] = n1;
     b_[2 * i + 1] = hi_[i];
   }
-  out.message = "invalid input: t0, N or a tension limit is not finite";
-  if (!(nan_probe == 0.0)) return Status::InvalidInput;
-  out.message = "invalid input: t_min > t_max for a cable";
-  if (disordered) return Status::InvalidInput;
-  out.message = "invalid input: N's columns are not orthonormal (|N^T N - I| > 1e-6)";
-  if (std::fabs(g00 - 1.0) > 1e-6 || std::fabs(g11 - 1.0) > 1e-6 || std::fabs(g01) > 1e-6) return Status::InvalidInput;
-
-  scale_ = scale;   // >= 1: the size of the coordinates, for rounding margins
+  if (!(nan_probe == 0.0)) return "invalid input: t0, N or a tension limit is not finite";
+  if (disordered) return kLimitsDisorderedMessage;
+  if (std::fabs(g00 - 1.0) > kOrthonormalTolerance || std::fabs(g11 - 1.0) > kOrthonormalTolerance ||
+      std::fabs(g01) > kOrthonormalTolerance)
+    return kNotOrthonormalMessage;
+  scale_ = scale;             // >= 1: the size of the coordinates, for rounding margins
   tol_ = tolerance * limits;  // the verdict's tolerance: relative to tension_scale(t_min, t_max)
-  // The last call's polygon structure, else clipping (file comment).
-  bool exact = reused_ = from_edges(last_edges_.data(), last_count_);
-  last_count_ = 0;
-  out.message = "not converged: the polygon clipping broke down (more vertices than its capacity)";
-  if (!exact && !clip_all(0.0)) return Status::NotConverged;
+  return nullptr;
+}
 
-  bool relaxed = false;  // the polygon output is the least relaxed one (empty within the tolerance)
-  if (!exact && buf_[cur_].k == 0) {
-    // The least uniform relaxation v* of every bound that leaves a point (bisection, with a much
-    // finer tolerance: its answer is only as good as its emptiness test); lam = 0 bounds it above.
-    // The tolerance follows the tensions' magnitude there, which that bound also bounds.
-    const double v_hi = violation_at_zero(lo_.data(), hi_.data(), m);
-    const double tol_saved = tol_, fine = 1e-13 * std::max(scale_, v_hi);
-    tol_ = fine;
-    const double v = least_violation(v_hi, fine, [&](double relax) { return clip_all(relax) && buf_[cur_].k > 0; });
-    const bool found = clip_all(v) && buf_[cur_].k > 0;
-    tol_ = tol_saved;
-    if (!found || !(v <= tol_)) {
-      // Infeasible: the least-violating lam, the centroid of that relaxed set.
-      double lx = 0.0, ly = 0.0, area = 0.0;
-      if (found) {
-        const Vertex* v = buf_[cur_].v.data();
-        area_centroid([v](int j) { return v[j].x; }, [v](int j) { return v[j].y; }, buf_[cur_].k, area, lx, ly);
-      }
-      out.barycenter << lx, ly;
-      double* bt = out.barycenter_tensions.data();
-      for (int i = 0; i < m; ++i) bt[i] = pt0[i] + (pn0[i] * lx + pn1[i] * ly);
-      out.message = "infeasible: no lam keeps every tension within its limits; least-violating tensions returned";
-      return Status::Infeasible;
-    }
-    // Ok within the tolerance (the verdict, file comment): that relaxed set, merged at tol_.
-    set_quick_rejection();
-    cleanup(buf_[cur_]);
-    relaxed = true;
+bool PolygonSolver::relaxed_within_tolerance(const CableArrays& c, FeasiblePolygon& out) {
+  bool found = false;
+  const double v = least_relaxation(found);
+  if (!found || !(v <= tol_)) {
+    write_least_violating(found, c, out);
+    return false;
   }
+  set_quick_rejection();
+  cleanup(buf_[cur_]);
+  return true;
+}
 
-  if (!exact && !relaxed && buf_[cur_].k >= 3) {  // the clipped cycle, output from its line intersections if it passes
-    const Vertex* c = buf_[cur_].v.data();
-    for (int j = 0; j < buf_[cur_].k; ++j) edges_[j] = c[j].edge;
-    exact = from_edges(edges_.data(), buf_[cur_].k);
+double PolygonSolver::least_relaxation(bool& found) {
+  // Bisection, with a much finer tolerance than the verdict's: its answer is only as good as its
+  // emptiness test. lam = 0 bounds v* above, and the tolerance follows the tensions' magnitude
+  // there, which that bound also bounds.
+  const double v_hi = violation_at_zero(lo_.data(), hi_.data(), m_);
+  const double tol_saved = tol_, fine = least_violation_resolution(scale_, v_hi);
+  tol_ = fine;
+  const double v = least_violation(v_hi, fine, [&](double relax) { return clip_all(relax) && buf_[cur_].k > 0; });
+  found = clip_all(v) && buf_[cur_].k > 0;
+  tol_ = tol_saved;
+  return v;
+}
+
+void PolygonSolver::write_least_violating(bool found, const CableArrays& c, FeasiblePolygon& out) const {
+  double lx = 0.0, ly = 0.0, area = 0.0;
+  if (found) {
+    const Vertex* v = buf_[cur_].v.data();
+    area_centroid([v](int j) { return v[j].x; }, [v](int j) { return v[j].y; }, buf_[cur_].k, area, lx, ly);
   }
+  out.barycenter << lx, ly;
+  double* bt = out.barycenter_tensions.data();
+  for (int i = 0; i < m_; ++i) bt[i] = c.tension(i, lx, ly);
+  out.message = kLeastViolatingLamMessage;
+}
+
+bool PolygonSolver::exact_from_clipped() {
+  const Vertex* c = buf_[cur_].v.data();
+  for (int j = 0; j < buf_[cur_].k; ++j) edges_[j] = c[j].edge;
+  return from_edges(edges_.data(), buf_[cur_].k);
+}
+
+Status PolygonSolver::write_result(bool exact, const CableArrays& c, FeasiblePolygon& out) {
   const Vertex* v = exact ? exact_.v.data() : buf_[cur_].v.data();
   const int k = exact ? exact_.k : buf_[cur_].k;
   out.message = "not converged: the polygon clipping broke down (a vertex without tags, or too many)";
   if (k > out.capacity()) return Status::NotConverged;
-  if (exact) {
+  if (exact) {  // the structure the next call tries first
     for (int j = 0; j < k; ++j) last_edges_[j] = v[j].edge;
     last_count_ = k;
   }
   for (int j = 0; j < k; ++j) {
     if (v[j].tag0 < 0 || v[j].tag1 < 0 || (k >= 3 && v[j].edge < 0)) return Status::NotConverged;
   }
-  // Deterministic start: lowest lam_2, ties within tol_ broken by lowest lam_1.
+  write_vertices(v, k, lowest_vertex(v, k), c, out);
+  write_barycenter(c, out);
+  out.message = kNoMessage;
+  return Status::Ok;
+}
+
+int PolygonSolver::lowest_vertex(const Vertex* v, int k) const {
   int start = 0;
   for (int j = 1; j < k; ++j) {
     const double dy = v[j].y - v[start].y;
     if (dy < -tol_ || (dy <= tol_ && v[j].x < v[start].x)) start = j;
   }
+  return start;
+}
+
+void PolygonSolver::write_vertices(const Vertex* v, int k, int start, const CableArrays& c,
+                                   FeasiblePolygon& out) const {
+  const int m = m_;
   double* vert = out.vertices.data();
   int* cab = out.cables.data();
   int* bnd = out.bounds.data();
@@ -419,19 +472,22 @@ Status PolygonSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
     bnd[2 * idx] = c0 & 1;
     cab[2 * idx + 1] = c1 >> 1;
     bnd[2 * idx + 1] = c1 & 1;
-    for (int i = 0; i < m; ++i) t[i] = std::min(std::max(pt0[i] + (pn0[i] * x + pn1[i] * y), pmin[i]), pmax[i]);
+    for (int i = 0; i < m; ++i) t[i] = c.clamped_tension(i, x, y);
     prev = src;
     src = src + 1 < k ? src + 1 : 0;
   }
   out.count = k;
   out.shape = k == 1 ? PolygonShape::Point : k == 2 ? PolygonShape::Segment : PolygonShape::Polygon;
+}
+
+void PolygonSolver::write_barycenter(const CableArrays& c, FeasiblePolygon& out) const {
+  const double* vert = out.vertices.data();
   double bx = 0.0, by = 0.0;
-  area_centroid([vert](int j) { return vert[2 * j]; }, [vert](int j) { return vert[2 * j + 1]; }, k, out.area, bx, by);
+  area_centroid([vert](int j) { return vert[2 * j]; }, [vert](int j) { return vert[2 * j + 1]; }, out.count,
+                out.area, bx, by);
   out.barycenter << bx, by;
   double* bt = out.barycenter_tensions.data();
-  for (int i = 0; i < m; ++i) bt[i] = std::min(std::max(pt0[i] + (pn0[i] * bx + pn1[i] * by), pmin[i]), pmax[i]);
-  out.message = kNoMessage;
-  return Status::Ok;
+  for (int i = 0; i < m_; ++i) bt[i] = c.clamped_tension(i, bx, by);
 }
 
 }  // namespace cdpr

@@ -131,6 +131,37 @@ class PolygonSolver {
     std::vector<Vertex> v;  // 2 * cap_ records: one clipping pass writes at most 2 per input vertex
     int k = 0;
   };
+  struct CableArrays;  // t0, N's columns and the limits as plain arrays (polygon.cpp)
+
+  // compute()'s stages, in order.
+  // The result of no polygon (shape Empty, nothing counted, barycenter 0).
+  void clear_result(FeasiblePolygon& out);
+  // Whether t0, N, the limits and out have the sizes this solver was built for (N: m x 2).
+  bool sizes_fit(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max,
+                 const FeasiblePolygon& out) const;
+  // The constraint rows (ax_, ay_, b_), lo_, hi_, scale_ and tol_ from the inputs (limits: their
+  // tension_scale), checked in the same pass: the message of what is wrong with them, or nullptr.
+  const char* load_constraints(const CableArrays& c, double limits);
+  // An empty clipped polygon: whether the least uniform relaxation v* of every bound that leaves
+  // a point is within tol_ (then that relaxed set, cleaned up, is the polygon); otherwise out gets
+  // the least-violating lam and its tensions, and false is returned.
+  bool relaxed_within_tolerance(const CableArrays& c, FeasiblePolygon& out);
+  // v* by bisection (found: whether the set relaxed by it is non-empty; it is then in buf_[cur_]).
+  double least_relaxation(bool& found);
+  // The least-violating lam (the centroid of the least relaxed set, when found) and its tensions.
+  void write_least_violating(bool found, const CableArrays& c, FeasiblePolygon& out) const;
+  // The clipped polygon from its edge cycle's line intersections (from_edges): whether it passes.
+  bool exact_from_clipped();
+  // The polygon (exact_ when exact, else the clipped one) into out: Ok, or NotConverged when it
+  // has more vertices than out holds or a vertex without tags.
+  Status write_result(bool exact, const CableArrays& c, FeasiblePolygon& out);
+  // The deterministic first vertex: lowest lam_2, ties within tol_ broken by lowest lam_1.
+  int lowest_vertex(const Vertex* v, int k) const;
+  // The k vertices from v[start] on into out, each with its two constraints and clamped tensions.
+  void write_vertices(const Vertex* v, int k, int start, const CableArrays& c, FeasiblePolygon& out) const;
+  // out's area, barycenter and barycenter_tensions (clamped) from its vertices.
+  void write_barycenter(const CableArrays& c, FeasiblePolygon& out) const;
+
   // Clips the polygon by all 2m half-planes relaxed by `relax` (N); returns false on breakdown.
   bool clip_all(double relax);
   // Clips cur_ by constraint c (a . lam <= b + relax); returns false on breakdown.
