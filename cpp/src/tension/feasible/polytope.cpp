@@ -96,45 +96,6 @@ const char* input_error(const VecX& t0, const MatX& N, const VecX& t_min, const 
   return nullptr;
 }
 
-// The next k-subset idx[0] < ... < idx[k - 1] of {0, ..., n - 1} in lexicographic order; false
-// after the last one.
-bool next_subset(int* idx, int k, int n) {
-  int j = k - 1;
-  while (j >= 0 && idx[j] == n - k + j) --j;
-  if (j < 0) return false;
-  ++idx[j];
-  for (int i = j + 1; i < k; ++i) idx[i] = idx[i - 1] + 1;
-  return true;
-}
-
-// The rows of N of the r cables, as an r x r matrix.
-void rows_of(const MatX& N, int r, const int* cables, double (*M)[kMaxPolytopeRedundancy]) {
-  for (int k = 0; k < r; ++k)
-    for (int j = 0; j < r; ++j) M[k][j] = N(cables[k], j);
-}
-
-// out = N c (m entries), column by column (N is column-major: each column contiguous).
-void combine_columns(const MatX& N, int r, const double* c, double* out) {
-  const auto m = N.rows();
-  const double* column = N.data();
-  for (Eigen::Index i = 0; i < m; ++i) out[i] = c[0] * column[i];
-  for (int a = 1; a < r; ++a) {
-    column += m;
-    for (Eigen::Index i = 0; i < m; ++i) out[i] += c[a] * column[i];
-  }
-}
-
-// The largest squared norm of a row of N.
-double largest_row2(const MatX& N) {
-  double row_max2 = 0.0;
-  for (Eigen::Index i = 0; i < N.rows(); ++i) {
-    double row2 = 0.0;
-    for (Eigen::Index a = 0; a < N.cols(); ++a) row2 += N(i, a) * N(i, a);
-    row_max2 = std::max(row_max2, row2);
-  }
-  return row_max2;
-}
-
 // The inverse of the r x r matrix a (r <= 4; a is overwritten) by Gauss-Jordan elimination with
 // full pivoting, into inv unless it is null (then only the verdict, by the same pivots). False
 // when a pivot is not above threshold times the first (largest) one: the rank rule of a
@@ -385,288 +346,241 @@ PolytopeSolver::PolytopeSolver(int m, int r)
 // ---- r >= 3: the vertices by every combination ---------------------------------------------------
 
 int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, FeasiblePolytope& out) {
-  const int r = r_;
+  const int r = r_, m = m_;
   int idx[kMaxPolytopeRedundancy];
   for (int k = 0; k < r; ++k) idx[k] = k;
   double M[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], Minv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
   int count = 0;
-  do {  // every combination of r cables, in lexicographic order
-    rows_of(N, r, idx, M);
-    if (!invert_full_pivot(r, M, kRankRatio, Minv)) continue;
-    // One inverse per combination, then 2^r candidates of r x r and m x r products each.
-    for (int mask = 0; mask < (1 << r); ++mask) {
-      double lam[kMaxPolytopeRedundancy];
-      int active = 0;
-      if (!candidate_vertex(N, idx, Minv, mask, relax, lam, active)) continue;
-      // Degenerate (more than r active bounds): the same vertex may already be stored.
-      if (active > r && stored_degenerate(out, count, lam)) continue;
-      if (count >= capacity_) return count;  // cannot happen: one slot per candidate
-      for (int j = 0; j < r; ++j) {
-        out.vertices(j, count) = lam[j];
-        out.cables(j, count) = idx[j];
-        out.bounds(j, count) = (mask >> j) & 1;
+  for (;;) {
+    for (int k = 0; k < r; ++k)
+      for (int j = 0; j < r; ++j) M[k][j] = N(idx[k], j);
+    if (invert_full_pivot(r, M, kRankRatio, Minv)) {
+      // One inverse per combination, then 2^r candidates of r x r and m x r products each.
+      for (int mask = 0; mask < (1 << r); ++mask) {
+        double rhs[kMaxPolytopeRedundancy], lam[kMaxPolytopeRedundancy];
+        for (int k = 0; k < r; ++k) rhs[k] = (mask >> k) & 1 ? hi_(idx[k]) + relax : lo_(idx[k]) - relax;
+        refined_solution(N, r, idx, Minv, rhs, kRefineAbove * tol_, lam);
+        bool feasible = true;
+        int active = 0;
+        for (int i = 0; i < m && feasible; ++i) {
+          double d = 0.0;  // t_i - t0_i
+          for (int j = 0; j < r; ++j) d += N(i, j) * lam[j];
+          const double s_min = lo_(i) - relax - d, s_max = d - hi_(i) - relax;
+          feasible = s_min <= tol_ && s_max <= tol_;
+          active += (std::fabs(s_min) <= tol_) + (std::fabs(s_max) <= tol_);
+        }
+        if (!feasible) continue;
+        if (active > r) {  // degenerate: the same vertex may already be stored
+          bool dup = false;
+          for (int v = 0; v < count && !dup; ++v) {
+            if (!degenerate_(v)) continue;
+            double d2 = 0.0;
+            for (int j = 0; j < r; ++j) d2 += (out.vertices(j, v) - lam[j]) * (out.vertices(j, v) - lam[j]);
+            dup = d2 <= tol_ * tol_;
+          }
+          if (dup) continue;
+        }
+        if (count >= capacity_) return count;  // cannot happen: one slot per candidate
+        for (int j = 0; j < r; ++j) {
+          out.vertices(j, count) = lam[j];
+          out.cables(j, count) = idx[j];
+          out.bounds(j, count) = (mask >> j) & 1;
+        }
+        degenerate_(count) = active > r ? 1 : 0;
+        ++count;
+        if (stop_at_first) return count;
       }
-      degenerate_(count) = active > r ? 1 : 0;
-      ++count;
-      if (stop_at_first) return count;
     }
-  } while (next_subset(idx, r, m_));
+    // Next combination of r cables in lexicographic order.
+    int k = r - 1;
+    while (k >= 0 && idx[k] == m - r + k) --k;
+    if (k < 0) break;
+    ++idx[k];
+    for (int j = k + 1; j < r; ++j) idx[j] = idx[j - 1] + 1;
+  }
   return count;
-}
-
-bool PolytopeSolver::candidate_vertex(const MatX& N, const int* idx, const double (*Minv)[kMaxPolytopeRedundancy],
-                                      int mask, double relax, double* lam, int& active) const {
-  const int r = r_;
-  double rhs[kMaxPolytopeRedundancy];
-  for (int k = 0; k < r; ++k) rhs[k] = (mask >> k) & 1 ? hi_(idx[k]) + relax : lo_(idx[k]) - relax;
-  refined_solution(N, r, idx, Minv, rhs, kRefineAbove * tol_, lam);
-  bool feasible = true;
-  active = 0;
-  for (int i = 0; i < m_ && feasible; ++i) {
-    double d = 0.0;  // t_i - t0_i
-    for (int j = 0; j < r; ++j) d += N(i, j) * lam[j];
-    const double s_min = lo_(i) - relax - d, s_max = d - hi_(i) - relax;
-    feasible = s_min <= tol_ && s_max <= tol_;
-    active += (std::fabs(s_min) <= tol_) + (std::fabs(s_max) <= tol_);
-  }
-  return feasible;
-}
-
-bool PolytopeSolver::stored_degenerate(const FeasiblePolytope& out, int count, const double* lam) const {
-  for (int v = 0; v < count; ++v) {
-    if (!degenerate_(v)) continue;
-    double d2 = 0.0;
-    for (int j = 0; j < r_; ++j) d2 += (out.vertices(j, v) - lam[j]) * (out.vertices(j, v) - lam[j]);
-    if (d2 <= tol_ * tol_) return true;
-  }
-  return false;
 }
 
 // ---- r >= 3: the vertices by the edge walk -------------------------------------------------------
 
-namespace {
-
-// The active bounds of a vertex, as the walk leaves it.
-struct ActiveNormals {
-  int count = 0;
-  int code[kMaxActive];                             // constraint 2 i + bound, by increasing id
-  double normal[kMaxActive][kMaxPolytopeRedundancy];  // outward: N_i at a maximum, -N_i at a minimum
-};
-
-// The outward normals of the bounds in `set` (bit 2 i + bound). False for what the walk leaves to
-// the combinations: more than r + kMaxExtraActive of them, a row of N below kRankRatio of the
-// largest (row_max2: its squared norm; such a bound hardly moves with lam), or fewer than r (not a
-// vertex: a zero tolerance's round-off).
-bool active_normals(const MatX& N, int r, std::uint64_t set, double row_max2, ActiveNormals& a) {
-  a.count = 0;
-  for (; set; set &= set - 1) {
-    if (a.count == r + kMaxExtraActive) return false;
-    const int c = a.code[a.count] = __builtin_ctzll(set);
-    double* normal = a.normal[a.count];
-    double row2 = 0.0;
-    for (int b = 0; b < r; ++b) {
-      normal[b] = (c & 1 ? 1.0 : -1.0) * N(c >> 1, b);
-      row2 += normal[b] * normal[b];
-    }
-    if (!(row2 > kRankRatio2 * row_max2)) return false;
-    ++a.count;
-  }
-  return a.count >= r;
-}
-
-// The edge that keeps the picked r - 1 active bounds (and every other active bound it can): its
-// direction d, orthogonal to their normals (the generalised cross product), and the sign that
-// keeps every active bound (a_j d <= 0) while leaving at least one. Returns +1 or -1, or 0 when
-// the picked normals are dependent or neither sign keeps them all; kept: the bounds the edge
-// keeps (bit j for a.code[j]), which name it.
-int edge_sign(const ActiveNormals& a, int r, const int* pick, double* d, std::uint32_t& kept) {
-  kept = 0;
-  if (!null_direction(r, a.normal[pick[0]], a.normal[pick[r > 2 ? 1 : 0]], a.normal[pick[r > 3 ? 2 : 0]], d))
-    return 0;
-  bool plus = true, minus = true, moves = false;
-  for (int j = 0; j < a.count; ++j) {
-    double ad = 0.0;
-    for (int b = 0; b < r; ++b) ad += a.normal[j][b] * d[b];
-    plus = plus && ad <= kZeroRate;
-    minus = minus && ad >= -kZeroRate;
-    moves = moves || std::fabs(ad) > kZeroRate;
-    kept |= std::uint32_t{std::fabs(ad) <= kZeroRate} << j;
-  }
-  return !moves ? 0 : plus ? 1 : minus ? -1 : 0;
-}
-
-// At a simple vertex (r active bounds) reached through bound `arrived` (-1: the first vertex), the
-// edge that leaves that bound (the one bound not picked) leads back where the walk came from.
-bool leads_back(const ActiveNormals& a, int r, const int* pick, int arrived) {
-  if (a.count != r || arrived < 0) return false;
-  int missing = r * (r - 1) / 2;  // 0 + 1 + ... + (r - 1), less the picked positions
-  for (int k = 0; k < r - 1; ++k) missing -= pick[k];
-  return a.code[missing] == arrived;
-}
-
-}  // namespace
-
 int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
-  if (r_ < 3 || m_ > 32) return -1;  // active bounds as a 64-bit set: bit 2 i + bound
-  if (enumerate(N, 0.0, true, out) == 0) return 0;  // a first vertex, by combinations
-  const int count = walk_from_first_vertex(N, out);
-  if (count < 0 || !label_vertices(N, count, out)) return -1;
-  order_like_enumeration(count, out);
-  return count;
-}
-
-int PolytopeSolver::walk_from_first_vertex(const MatX& N, FeasiblePolytope& out) {
-  forget_vertices();
-  const double row_max2 = largest_row2(N);
-  double lam[kMaxPolytopeRedundancy];
-  for (int a = 0; a < r_; ++a) lam[a] = out.vertices(a, 0);
-  if ((walk_active_[0] = active_bounds(N, lam, g_.data())) == 0) return -1;
-  remember_vertex(walk_active_[0], 0);
-  // The bound each vertex was reached by (order_, -1: the first vertex). Only that edge is
-  // skipped: every other one is walked, also where it leads to a vertex already found, since such
-  // an arrival is the check that two vertices do not share their active bounds (arrive()).
-  order_[0] = -1;
-  int count = 1;
-  for (int v = 0; v < count; ++v)  // breadth first: count grows as vertices are found
-    if (!walk_edges_of(N, v, row_max2, count, out)) return -1;
-  return count;
-}
-
-bool PolytopeSolver::walk_edges_of(const MatX& N, int v, double row_max2, int& count, FeasiblePolytope& out) {
-  const int r = r_;
-  double lam[kMaxPolytopeRedundancy];
-  for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, v);
-  active_bounds(N, lam, g_.data());  // t - t0 at the vertex, for the ratio tests
-  ActiveNormals active;
-  if (!active_normals(N, r, walk_active_[v], row_max2, active)) return false;
-  // Each edge keeps r - 1 of the active bounds (a subset of rank r - 1) and every other active
-  // bound; at a degenerate vertex several subsets give one edge, walked once (edges_seen).
-  std::uint32_t edges_seen[64];
-  int edges = 0;
-  int pick[kMaxPolytopeRedundancy];
-  for (int k = 0; k < r - 1; ++k) pick[k] = k;
-  do {
-    double d[kMaxPolytopeRedundancy];
-    std::uint32_t kept;
-    int sign = edge_sign(active, r, pick, d, kept);
-    for (int e = 0; e < edges && sign != 0; ++e) sign = edges_seen[e] == kept ? 0 : sign;
-    if (sign != 0 && leads_back(active, r, pick, order_[v])) sign = 0;
-    if (sign == 0) continue;
-    edges_seen[edges++] = kept;
-    if (!follow_edge(N, v, lam, sign, d, count, out)) return false;
-  } while (next_subset(pick, r - 1, active.count));
-  return true;
-}
-
-bool PolytopeSolver::follow_edge(const MatX& N, int v, const double* lam, int sign, const double* d, int& count,
-                                 FeasiblePolytope& out) {
   const int r = r_, m = m_;
-  const double* t = g_.data();  // t - t0 at vertex v
-  double* t_next = g_.data() + m;
-  double* rates = t_next + m;    // N d along the edge (g_ holds m r >= 3 m entries for r >= 3)
-  double direction[kMaxPolytopeRedundancy];
-  for (int a = 0; a < r; ++a) direction[a] = sign * d[a];
-  combine_columns(N, r, direction, rates);
-  double slack, rate;
-  const int entering = ratio_test(walk_active_[v], t, rates, slack, rate);
-  if (!(rate > 0.0)) return false;  // unbounded: not a set of tensions within limits
-  const double step = slack / rate;
-  double next[kMaxPolytopeRedundancy];
-  for (int a = 0; a < r; ++a) next[a] = lam[a] + step * sign * d[a];
-  for (int i = 0; i < m; ++i) t_next[i] = t[i] + step * rates[i];
-  const std::uint64_t set = bounds_at(t_next);
-  if (set == 0) return false;  // round-off left the set, or a flat set
-  return arrive(set, next, entering, count, out);
-}
-
-int PolytopeSolver::ratio_test(std::uint64_t active, const double* t, const double* rates, double& slack,
-                               double& rate) const {
-  // The smallest slack / rate, compared as slack_i rate_best < slack_best rate_i: no division.
-  slack = 1.0;  // the best so far: none (an infinite step)
-  rate = 0.0;
-  int entering = -1;
-  for (int i = 0; i < m_; ++i) {
-    const double nd = rates[i];
-    const int c = 2 * i + (nd > 0.0 ? 1 : 0);
-    if (std::fabs(nd) <= kZeroRate || (active >> c & 1)) continue;
-    const double s_i = nd > 0.0 ? hi_(i) - t[i] : t[i] - lo_(i), r_i = std::fabs(nd);
-    if (s_i * rate < slack * r_i) {
-      slack = s_i;
-      rate = r_i;
-      entering = c;
-    }
-  }
-  return entering;
-}
-
-bool PolytopeSolver::arrive(std::uint64_t set, const double* next, int entering, int& count, FeasiblePolytope& out) {
-  const int seen = remember_vertex(set, count);
-  if (seen >= 0) {  // the same active bounds: the same vertex, or bounds so close to parallel
-    double d2 = 0.0;  // that two vertices share them (then left to the combinations)
-    for (int a = 0; a < r_; ++a) d2 += (out.vertices(a, seen) - next[a]) * (out.vertices(a, seen) - next[a]);
-    return !(d2 > tol_ * tol_);
-  }
-  if (count >= capacity_ || 2 * static_cast<std::uint32_t>(count) >= seen_key_.size()) return false;
-  for (int a = 0; a < r_; ++a) out.vertices(a, count) = next[a];
-  order_[count] = entering;
-  walk_active_[count++] = set;
-  return true;
-}
-
-std::uint64_t PolytopeSolver::bounds_at(const double* ts) const {
-  std::uint64_t set = 0;
-  for (int i = 0; i < m_; ++i) {
-    const double d = ts[i];
-    const bool at_min = std::fabs(lo_(i) - d) <= tol_, at_max = std::fabs(d - hi_(i)) <= tol_;
-    if (lo_(i) - d > tol_ || d - hi_(i) > tol_ || (at_min && at_max)) return 0;
-    set |= (std::uint64_t{at_min} << (2 * i)) | (std::uint64_t{at_max} << (2 * i + 1));
-  }
-  return set;
-}
-
-std::uint64_t PolytopeSolver::active_bounds(const MatX& N, const double* lam, double* ts) const {
-  combine_columns(N, r_, lam, ts);
-  return bounds_at(ts);
-}
-
-void PolytopeSolver::forget_vertices() {
+  if (r < 3 || m > 32) return -1;  // active bounds as a 64-bit set: bit 2 i + bound
+  if (enumerate(N, 0.0, true, out) == 0) return 0;  // a first vertex, by combinations
+  const auto slots = static_cast<std::uint32_t>(seen_key_.size());
   if (++stamp_ == 0) {  // wrapped around: forget every stamp
     std::fill(seen_stamp_.begin(), seen_stamp_.end(), 0u);
     stamp_ = 1;
   }
-}
-
-int PolytopeSolver::remember_vertex(std::uint64_t key, int index) {
-  // Open addressing with linear probing; the slot from Fibonacci hashing (the key times 2^64 over
-  // the golden ratio, its top bits). At most half the slots are ever filled (arrive()).
-  const auto mask = static_cast<std::uint32_t>(seen_key_.size()) - 1;
-  for (auto h = static_cast<std::uint32_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & mask;; h = (h + 1) & mask) {
-    if (seen_stamp_[h] != stamp_) {
-      seen_stamp_[h] = stamp_;
-      seen_key_[h] = key;
-      seen_index_[h] = index;
-      return -1;
+  // The vertex already stored under key, or -1 after storing `index` under it.
+  auto insert = [&](std::uint64_t key, int index) {
+    for (auto h = static_cast<std::uint32_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & (slots - 1);;
+         h = (h + 1) & (slots - 1)) {
+      if (seen_stamp_[h] != stamp_) {
+        seen_stamp_[h] = stamp_;
+        seen_key_[h] = key;
+        seen_index_[h] = index;
+        return -1;
+      }
+      if (seen_key_[h] == key) return seen_index_[h];
     }
-    if (seen_key_[h] == key) return seen_index_[h];
+  };
+  // A row of N below the enumeration's pivot threshold (kRankRatio of the largest row): a bound of
+  // that cable hardly moves with lam, and the walk leaves such sets to the combinations.
+  double row_max2 = 0.0;
+  for (int i = 0; i < m; ++i) {
+    double row2 = 0.0;
+    for (int a = 0; a < r; ++a) row2 += N(i, a) * N(i, a);
+    row_max2 = std::max(row_max2, row2);
   }
-}
 
-bool PolytopeSolver::label_vertices(const MatX& N, int count, FeasiblePolytope& out) {
+  double* t = g_.data();          // m: t_i - t0_i = N_i lam at the vertex being left
+  double* t_next = t + m;          // m: the same at a neighbour
+  double* rates = t_next + m;      // m: N_i d along an edge (g_ holds m r >= 3 m entries for r >= 3)
+  // The bounds active at tensions - t0 = ts (within the tolerance); 0 when they are outside the
+  // limits or a cable has both bounds active (a flat set: left to the combinations).
+  auto bounds_at = [&](const double* ts) {
+    std::uint64_t set = 0;
+    for (int i = 0; i < m; ++i) {
+      const double d = ts[i];
+      const bool at_min = std::fabs(lo_(i) - d) <= tol_, at_max = std::fabs(d - hi_(i)) <= tol_;
+      if (lo_(i) - d > tol_ || d - hi_(i) > tol_ || (at_min && at_max)) return std::uint64_t{0};
+      set |= (std::uint64_t{at_min} << (2 * i)) | (std::uint64_t{at_max} << (2 * i + 1));
+    }
+    return set;
+  };
+  const double* column[kMaxPolytopeRedundancy];  // N's columns (column-major: contiguous)
+  for (int a = 0; a < r; ++a) column[a] = N.data() + static_cast<std::size_t>(a) * m;
+  auto active_bounds = [&](const double* lam, double* ts) {
+    for (int i = 0; i < m; ++i) ts[i] = lam[0] * column[0][i];
+    for (int a = 1; a < r; ++a)
+      for (int i = 0; i < m; ++i) ts[i] += lam[a] * column[a][i];
+    return bounds_at(ts);
+  };
+  double lam[kMaxPolytopeRedundancy];
+  for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, 0);
+  if ((walk_active_[0] = active_bounds(lam, t)) == 0) return -1;
+  insert(walk_active_[0], 0);
+  // The bound each vertex was reached by (-1: the first vertex). Only that edge is skipped: every
+  // other one is walked, also where it leads to a vertex already found, since such an arrival
+  // is the check that two vertices do not share their active bounds (see `seen` below).
+  int* arrived = order_.data();
+  arrived[0] = -1;
+  int count = 1;
   for (int v = 0; v < count; ++v) {
-    if (!defining_bounds(N, v, out) || !resolve_vertex(N, v, out)) return false;
-    degenerate_(v) = __builtin_popcountll(walk_active_[v]) == r_ ? 0 : 1;
+    for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, v);
+    active_bounds(lam, t);
+    // The active bounds' outward normals a_j (N_i at a maximum, -N_i at a minimum).
+    int code[kMaxActive], ns = 0;
+    double normal[kMaxActive][kMaxPolytopeRedundancy];
+    for (std::uint64_t set = walk_active_[v]; set; set &= set - 1) {
+      if (ns == r + kMaxExtraActive) return -1;  // more: left to the combinations
+      code[ns] = __builtin_ctzll(set);
+      double row2 = 0.0;
+      for (int a = 0; a < r; ++a) {
+        normal[ns][a] = (code[ns] & 1 ? 1.0 : -1.0) * N(code[ns] >> 1, a);
+        row2 += normal[ns][a] * normal[ns][a];
+      }
+      if (!(row2 > kRankRatio2 * row_max2)) return -1;  // a near-zero row (see row_max2)
+      ++ns;
+    }
+    if (ns < r) return -1;  // fewer than r active bounds: not a vertex (a zero tolerance's round-off)
+    // Each edge keeps r - 1 of the active bounds (a subset of rank r - 1) and every other active
+    // bound; at a degenerate vertex several subsets give one edge, walked once (edges_seen).
+    std::uint32_t edges_seen[64];
+    int edges = 0;
+    int pick[kMaxPolytopeRedundancy];
+    for (int k = 0; k < r - 1; ++k) pick[k] = k;
+    for (;;) {
+      // The direction d orthogonal to the picked normals: their generalised cross product.
+      double d[kMaxPolytopeRedundancy];
+      const bool independent = null_direction(r, normal[pick[0]], normal[pick[r > 2 ? 1 : 0]],
+                                              normal[pick[r > 3 ? 2 : 0]], d);
+      // The sign that keeps every active bound (a_j d <= 0) and leaves at least one; the bounds
+      // it keeps name the edge.
+      int sign = 0;
+      std::uint32_t kept = 0;
+      if (independent) {
+        bool plus = true, minus = true, moves = false;
+        for (int j = 0; j < ns; ++j) {
+          double ad = 0.0;
+          for (int a = 0; a < r; ++a) ad += normal[j][a] * d[a];
+          plus = plus && ad <= kZeroRate;
+          minus = minus && ad >= -kZeroRate;
+          moves = moves || std::fabs(ad) > kZeroRate;
+          kept |= std::uint32_t{std::fabs(ad) <= kZeroRate} << j;
+        }
+        sign = !moves ? 0 : plus ? 1 : minus ? -1 : 0;
+      }
+      for (int e = 0; e < edges && sign != 0; ++e) sign = edges_seen[e] == kept ? 0 : sign;
+      // At a simple vertex the edge back along the bound it was reached by leads where it came from.
+      if (sign != 0 && ns == r && arrived[v] >= 0) {
+        int missing = r * (r - 1) / 2;
+        for (int k = 0; k < r - 1; ++k) missing -= pick[k];
+        sign = code[missing] == arrived[v] ? 0 : sign;
+      }
+      if (sign != 0) {
+        edges_seen[edges++] = kept;
+        // The ratio test: the first inactive bound met along the edge, the smallest slack / rate
+        // (compared as slack_i rate_best < slack_best rate_i: one division in all).
+        double slack = 1.0, rate = 0.0;  // the best so far: none (an infinite step)
+        int entering = -1;
+        for (int i = 0; i < m; ++i) rates[i] = sign * d[0] * column[0][i];  // N d, column by column
+        for (int a = 1; a < r; ++a)
+          for (int i = 0; i < m; ++i) rates[i] += sign * d[a] * column[a][i];
+        for (int i = 0; i < m; ++i) {
+          const double nd = rates[i];
+          const int c = 2 * i + (nd > 0.0 ? 1 : 0);
+          if (std::fabs(nd) <= kZeroRate || (walk_active_[v] >> c & 1)) continue;
+          const double s_i = nd > 0.0 ? hi_(i) - t[i] : t[i] - lo_(i), r_i = std::fabs(nd);
+          if (s_i * rate < slack * r_i) {
+            slack = s_i;
+            rate = r_i;
+            entering = c;
+          }
+        }
+        if (!(rate > 0.0)) return -1;  // unbounded: not a set of tensions within limits
+        const double step = slack / rate;
+        double next[kMaxPolytopeRedundancy];
+        for (int a = 0; a < r; ++a) next[a] = lam[a] + step * sign * d[a];
+        for (int i = 0; i < m; ++i) t_next[i] = t[i] + step * rates[i];
+        const std::uint64_t set = bounds_at(t_next);
+        if (set == 0) return -1;  // round-off left the set, or a flat set
+        const int seen = insert(set, count);
+        if (seen >= 0) {  // the same active bounds: the same vertex, or bounds so close to parallel
+          double d2 = 0.0;  // that two vertices share them (then left to the combinations)
+          for (int a = 0; a < r; ++a) d2 += (out.vertices(a, seen) - next[a]) * (out.vertices(a, seen) - next[a]);
+          if (d2 > tol_ * tol_) return -1;
+        } else {
+          if (count >= capacity_ || 2 * static_cast<std::uint32_t>(count) >= slots) return -1;
+          for (int a = 0; a < r; ++a) out.vertices(a, count) = next[a];
+          arrived[count] = entering;
+          walk_active_[count++] = set;
+        }
+      }
+      // Next subset of r - 1 active bounds.
+      int k = r - 2;
+      while (k >= 0 && pick[k] == ns - (r - 1) + k) --k;
+      if (k < 0) break;
+      ++pick[k];
+      for (int j = k + 1; j < r - 1; ++j) pick[j] = pick[j - 1] + 1;
+    }
   }
-  return true;
-}
-
-bool PolytopeSolver::defining_bounds(const MatX& N, int v, FeasiblePolytope& out) const {
-  const int r = r_;
-  const bool simple = __builtin_popcountll(walk_active_[v]) == r;  // r active bounds at a vertex: independent
-  double q[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];  // the chosen rows, orthonormalised
-  int k = 0;
-  for (std::uint64_t set = walk_active_[v]; set && k < r; set &= set - 1) {
-    const int c = __builtin_ctzll(set);
-    if (!simple) {  // greedy Gram-Schmidt: row c less its components along the rows chosen so far
+  // Each vertex's cables and bounds: the first independent r of its active bounds (by cable,
+  // greedily: the first combination the enumeration would have found it by).
+  for (int v = 0; v < count; ++v) {
+    double q[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
+    int k = 0;
+    const bool simple = __builtin_popcountll(walk_active_[v]) == r;  // r active bounds at a vertex: independent
+    for (std::uint64_t set = walk_active_[v]; set && k < r; set &= set - 1) {
+      if (simple) {
+        const int c = __builtin_ctzll(set);
+        out.cables(k, v) = c >> 1;
+        out.bounds(k, v) = c & 1;
+        ++k;
+        continue;
+      }
+      const int c = __builtin_ctzll(set);
       double norm2 = 0.0, row2 = 0.0;
       for (int a = 0; a < r; ++a) {
         q[k][a] = N(c >> 1, a);
@@ -678,55 +592,47 @@ bool PolytopeSolver::defining_bounds(const MatX& N, int v, FeasiblePolytope& out
         for (int a = 0; a < r; ++a) q[k][a] -= dot * q[j][a];
       }
       for (int a = 0; a < r; ++a) norm2 += q[k][a] * q[k][a];
-      if (!(norm2 > kRankRatio2 * row2 && row2 > 0.0)) continue;  // dependent on the rows chosen
+      if (!(norm2 > kRankRatio2 * row2 && row2 > 0.0)) continue;
       const double inverse = 1.0 / std::sqrt(norm2);
       for (int a = 0; a < r; ++a) q[k][a] *= inverse;
+      out.cables(k, v) = c >> 1;
+      out.bounds(k, v) = c & 1;
+      ++k;
     }
-    out.cables(k, v) = c >> 1;
-    out.bounds(k, v) = c & 1;
-    ++k;
+    if (k < r) return -1;
+    // The vertex solved from those bounds as the enumeration solves it (the walk's point has the
+    // round-off of every step that led to it): refused, as not a vertex by the enumeration's rule,
+    // when their rows are dependent or when another tension leaves its limits there.
+    int chosen[kMaxPolytopeRedundancy];
+    double A[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], Ainv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
+    double rhs[kMaxPolytopeRedundancy], solved[kMaxPolytopeRedundancy];
+    for (int e = 0; e < r; ++e) {
+      chosen[e] = out.cables(e, v);
+      rhs[e] = out.bounds(e, v) ? hi_(chosen[e]) : lo_(chosen[e]);
+      for (int a = 0; a < r; ++a) A[e][a] = N(chosen[e], a);
+    }
+    if (!invert_full_pivot(r, A, kRankRatio, Ainv)) return -1;
+    refined_solution(N, r, chosen, Ainv, rhs, kRefineAbove * tol_, solved);
+    for (int i = 0; i < m; ++i) {
+      double d = 0.0;
+      for (int a = 0; a < r; ++a) d += N(i, a) * solved[a];
+      if (lo_(i) - d > tol_ || d - hi_(i) > tol_) return -1;
+    }
+    for (int a = 0; a < r; ++a) out.vertices(a, v) = solved[a];
+    degenerate_(v) = simple ? 0 : 1;
   }
-  return k == r;
-}
-
-bool PolytopeSolver::resolve_vertex(const MatX& N, int v, FeasiblePolytope& out) const {
-  const int r = r_;
-  int chosen[kMaxPolytopeRedundancy];
-  double A[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], Ainv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
-  double rhs[kMaxPolytopeRedundancy], solved[kMaxPolytopeRedundancy];
-  for (int e = 0; e < r; ++e) {
-    chosen[e] = out.cables(e, v);
-    rhs[e] = out.bounds(e, v) ? hi_(chosen[e]) : lo_(chosen[e]);
-  }
-  rows_of(N, r, chosen, A);
-  if (!invert_full_pivot(r, A, kRankRatio, Ainv)) return false;
-  refined_solution(N, r, chosen, Ainv, rhs, kRefineAbove * tol_, solved);
-  for (int i = 0; i < m_; ++i) {
-    double d = 0.0;
-    for (int a = 0; a < r; ++a) d += N(i, a) * solved[a];
-    if (lo_(i) - d > tol_ || d - hi_(i) > tol_) return false;
-  }
-  for (int a = 0; a < r; ++a) out.vertices(a, v) = solved[a];
-  return true;
-}
-
-void PolytopeSolver::order_like_enumeration(int count, FeasiblePolytope& out) {
+  // The enumeration's order (cable combinations in lexicographic order, then bound patterns in
+  // binary order), so that both paths give the same result.
   for (int v = 0; v < count; ++v) {
-    // Sort key: the cables (8 bits each, in order), then the bound pattern (bit k: cable k at its max).
     std::uint64_t key = 0, mask = 0;
-    for (int k = 0; k < r_; ++k) key = (key << 8) | static_cast<std::uint64_t>(out.cables(k, v));
-    for (int k = r_ - 1; k >= 0; --k) mask = (mask << 1) | static_cast<std::uint64_t>(out.bounds(k, v));
+    for (int k = 0; k < r; ++k) key = (key << 8) | static_cast<std::uint64_t>(out.cables(k, v));
+    for (int k = r - 1; k >= 0; --k) mask = (mask << 1) | static_cast<std::uint64_t>(out.bounds(k, v));
     rank_[v] = (key << kMaxPolytopeRedundancy) | mask;
     order_[v] = v;
   }
   std::sort(order_.begin(), order_.begin() + count, [&](int x, int y) { return rank_[x] < rank_[y]; });
-  permute_vertices(count, out);
-}
-
-void PolytopeSolver::permute_vertices(int count, FeasiblePolytope& out) {
-  const int r = r_;
   for (int v = 0; v < count; ++v) {  // position v takes vertex order_[v]: permuted cycle by cycle
-    if (order_[v] < 0) continue;  // placed already, by an earlier cycle
+    if (order_[v] < 0) continue;
     double keep_lam[kMaxPolytopeRedundancy];
     int keep_cable[kMaxPolytopeRedundancy], keep_bound[kMaxPolytopeRedundancy];
     const int keep_degenerate = degenerate_(v);
@@ -739,7 +645,7 @@ void PolytopeSolver::permute_vertices(int count, FeasiblePolytope& out) {
     for (int at = v;;) {
       const int from = order_[at];
       order_[at] = -1;
-      if (from == v) {  // the cycle closes: the first position's vertex goes to its last
+      if (from == v) {
         for (int a = 0; a < r; ++a) {
           out.vertices(a, at) = keep_lam[a];
           out.cables(a, at) = keep_cable[a];
@@ -757,6 +663,7 @@ void PolytopeSolver::permute_vertices(int count, FeasiblePolytope& out) {
       at = from;
     }
   }
+  return count;
 }
 
 int PolytopeSolver::affine_basis(const FeasiblePolytope& out, const int* idx, int n, int max_dim, Basis& q) {

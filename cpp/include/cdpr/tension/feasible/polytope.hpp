@@ -17,8 +17,9 @@
 // r >= 3 (PolytopeSolver): the vertices by walking the edges from a first vertex (PolytopeSolver::walk)
 // when the set is simple, otherwise by combinations, which the first vertex also comes from: Every choice of r distinct cables
 // whose rows of N are linearly independent (Gauss-Jordan with full pivoting, relative pivot
-// threshold kRankRatio = 1e-9, polytope.cpp), and of a bound for each (2^r choices, one inverse), gives a candidate lam; it is a vertex when every
-// cable's tension is within the limits (to the tolerance). Cost O(C(m, r) 2^r m). A vertex
+// threshold kRankRatio = 1e-9, polytope.cpp), and of a bound for each (2^r choices, one
+// inverse), gives a candidate lam; it is a vertex when every cable's tension is within the
+// limits (to the tolerance). Cost O(C(m, r) 2^r m). A vertex
 // where more than r bounds are active (degenerate: several hyperplanes through it, t_min = t_max)
 // is produced by several combinations; it is kept once (merged within the tolerance). Vertex
 // order: cable combinations in lexicographic order, then bound patterns in binary order (bit k
@@ -142,66 +143,16 @@ class PolytopeSolver {
   // Enumerates the vertices of the set relaxed by relax into out (stop_at_first: only tells
   // whether one exists). Returns the number of vertices stored.
   int enumerate(const MatX& N, double relax, bool stop_at_first, FeasiblePolytope& out);
-  // The candidate of the cables idx (Minv: the inverse of their rows of N) at the bounds of mask
-  // (bit k: cable idx[k] at its max), relaxed by relax, into lam; whether it is within every
-  // limit (to the tolerance), and how many bounds are active there.
-  bool candidate_vertex(const MatX& N, const int* idx, const double (*Minv)[kMaxPolytopeRedundancy], int mask,
-                        double relax, double* lam, int& active) const;
-  // Whether a degenerate vertex among the first count stored lies within the tolerance of lam.
-  bool stored_degenerate(const FeasiblePolytope& out, int count, const double* lam) const;
   // The vertices of the set (relax 0) by walking its edges from a first vertex: from each vertex,
   // along every edge (a direction keeping r - 1 of its active bounds, of rank r - 1, and every
   // other active bound) to the first bound met (a ratio test), each vertex kept once (a hash of
   // its active bounds). Degenerate vertices (more than r active bounds) are walked through.
   // Returns the number of vertices, in the enumeration's order; 0 when the set is empty; -1 for
   // what it leaves to enumerate: r < 3, a flat set (a cable at both bounds), more than 32
-  // cables, more than r + 4 bounds at one vertex, a row of N below kRankRatio (1e-9) of the largest, two
-  // vertices with the same active bounds (bounds within the tolerance of parallel to an edge).
+  // cables, more than r + 4 bounds at one vertex, a row of N below kRankRatio (1e-9) of the
+  // largest, two vertices with the same active bounds (bounds within the tolerance of parallel to
+  // an edge).
   int walk(const MatX& N, FeasiblePolytope& out);
-  // walk()'s stages. The vertices reached from out's first vertex along the edges, breadth first
-  // (each vertex's active bounds in walk_active_, the bound it was reached by in order_), or -1
-  // for what the walk leaves to enumerate.
-  int walk_from_first_vertex(const MatX& N, FeasiblePolytope& out);
-  // Walks every edge of vertex v that leads anywhere but back (row_max2: the largest squared row
-  // of N), storing the vertices found (count grows); false for what the walk leaves to enumerate.
-  bool walk_edges_of(const MatX& N, int v, double row_max2, int& count, FeasiblePolytope& out);
-  // From vertex v (lam; t - t0 in g_) along sign * d to the first bound met (the ratio test),
-  // and arrive() there. False: an unbounded edge, a point round-off put outside the set (or a
-  // flat set), or what arrive() refuses.
-  bool follow_edge(const MatX& N, int v, const double* lam, int sign, const double* d, int& count,
-                   FeasiblePolytope& out);
-  // The first bound met from t (t - t0) moving at rates (d(t - t0) per unit step) among those not
-  // in `active` (bit 2 i + bound), with its slack and |rate| (rate 0: none is met); -1 if none.
-  int ratio_test(std::uint64_t active, const double* t, const double* rates, double& slack, double& rate) const;
-  // The point next with active bounds set, reached through bound `entering`: a new vertex (stored
-  // as vertex count), or one already found, which must then lie within the tolerance of it (else
-  // two vertices share their active bounds: false); false also when no room is left.
-  bool arrive(std::uint64_t set, const double* next, int entering, int& count, FeasiblePolytope& out);
-  // The bounds active at ts = t - t0 (within the tolerance) as a set, bit 2 i + bound; 0 when a
-  // tension is outside its limits or a cable has both bounds active (a flat set).
-  std::uint64_t bounds_at(const double* ts) const;
-  // ts = N lam, and bounds_at(ts).
-  std::uint64_t active_bounds(const MatX& N, const double* lam, double* ts) const;
-  // Empties the hash set of active bounds (a new stamp; the slots are not cleared).
-  void forget_vertices();
-  // The vertex stored under key in the hash set, or -1 after storing index under it.
-  int remember_vertex(std::uint64_t key, int index);
-  // Each of the count vertices' cables and bounds (defining_bounds) and its lam solved from them
-  // (resolve_vertex); false when one is refused.
-  bool label_vertices(const MatX& N, int count, FeasiblePolytope& out);
-  // Vertex v's cables and bounds: the first r independent ones of its active bounds, by cable
-  // (greedily: the first combination the enumeration would find it by); false if fewer than r.
-  bool defining_bounds(const MatX& N, int v, FeasiblePolytope& out) const;
-  // Vertex v solved from its cables and bounds as the enumeration solves it (the walk's point
-  // carries the round-off of every step that led to it); false, as not a vertex by the
-  // enumeration's rule, when their rows are dependent or another tension leaves its limits there.
-  bool resolve_vertex(const MatX& N, int v, FeasiblePolytope& out) const;
-  // The enumeration's order (cable combinations in lexicographic order, then bound patterns in
-  // binary order), so that both paths give the same result.
-  void order_like_enumeration(int count, FeasiblePolytope& out);
-  // Moves vertex order_[v] to position v for every v < count, in place, cycle by cycle (order_
-  // is consumed).
-  void permute_vertices(int count, FeasiblePolytope& out);
   // Fills out's tensions (clamped), dimension, volume, centroid and centroid_tensions (clamped
   // when clamp) from its count vertices, those of the set relaxed by relax.
   void finish(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double relax, bool clamp,
