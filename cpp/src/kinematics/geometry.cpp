@@ -83,7 +83,7 @@ Status check_geometry(const Robot& robot, const Geometry& g) {
 
 const char* geometry_message(const Robot& robot, const VecN& q, Status status) {
   if (status == Status::Ok) return kNoMessage;
-  if (status == Status::Singular) return "singular: a cable has zero length at this pose (no direction)";
+  if (status == Status::Singular) return kZeroLengthCableMessage;
   if (q.size() != robot.dof()) return "invalid input: the pose needs one value per coordinate of the pattern";
   if (!all_finite(q)) return "invalid input: the pose has a non-finite coordinate";
   return "invalid input: the pose is so far away that the cable lengths overflow (coordinates beyond 1e150 m)";

@@ -37,7 +37,7 @@ Status BarycenterSolver::solve_checked(const TdaProblem& p, VecX& tensions) {
   const Status space_status = space_solver_.compute(p.W, p.f, space_);
   if (space_status != Status::Ok) {
     tensions.setZero();
-    message_ = space_status == Status::Singular ? "singular: the wrench matrix W is rank deficient at this pose"
+    message_ = space_status == Status::Singular ? kRankDeficientWMessage
                                                 : "invalid input: the tension space cannot be computed";
     return space_status;
   }

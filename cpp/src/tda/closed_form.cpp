@@ -62,7 +62,7 @@ Status ImprovedClosedFormSolver::solve(const TdaProblem& p, TdaResult& out) {
     if (ts != Status::Ok) {
       if (out.iterations == 0) {  // W itself is rank deficient
         out.tensions.setZero();
-        tda_fail(out, Status::Singular, "singular: the wrench matrix W is rank deficient at this pose");
+        tda_fail(out, Status::Singular, kRankDeficientWMessage);
       } else {  // the remaining cables cannot span the wrench space: keep the previous iterate
         out.tensions(last_fixed) = last_value;
         tda_fail(out, Status::Infeasible,

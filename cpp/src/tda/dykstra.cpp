@@ -230,7 +230,9 @@ Status DykstraSolver::solve(const TdaProblem& p, const DykstraSettings& s, TdaRe
   if (!(s.tolerance > 0.0) || !std::isfinite(s.tolerance))
     return tda_fail(out, Status::InvalidInput, "invalid input: tolerance must be finite and > 0");
   if (!(s.feasibility_tolerance > 0.0) || !(s.feasibility_tolerance <= kFeasibilityTolerance))
-    return tda_fail(out, Status::InvalidInput, "invalid input: feasibility_tolerance must be in (0, 1e-9]");
+    return tda_fail(out, Status::InvalidInput,
+                    "invalid input: feasibility_tolerance must be in (0, "
+                    CDPR_STRINGIFY(CDPR_FEASIBILITY_TOLERANCE) "]");
   if (has_ref && (s.t_ref.size() != m_ || !all_finite(s.t_ref)))
     return tda_fail(out, Status::InvalidInput, "invalid input: t_ref must be empty or one finite value per cable");
 

@@ -41,7 +41,8 @@ bool tda_opt_check_input(int n, int m, const TdaProblem& p, int max_iterations, 
   if (!error && m <= n) error = "invalid input: this method needs redundancy (more cables than degrees of freedom)";
   if (!error && max_iterations < 1) error = "invalid input: max_iterations must be >= 1";
   if (!error && !(tolerance > 0.0 && tolerance <= kFeasibilityTolerance))
-    error = "invalid input: tolerance must be in (0, 1e-9] (the shared feasibility tolerance)";
+    error = "invalid input: tolerance must be in (0, " CDPR_STRINGIFY(CDPR_FEASIBILITY_TOLERANCE) "] (the shared "
+            "feasibility tolerance)";
   out.message = error ? error : "not solved";
   return error == nullptr;
 }

@@ -118,7 +118,7 @@ Status TensionDistribution::solve(TdaMethod method, const Geometry& geometry, co
   }
   const Status g = check_geometry(robot_, geometry);
   if (g != Status::Ok) {
-    out.message = g == Status::Singular ? "singular: a cable has zero length at this pose (no direction)"
+    out.message = g == Status::Singular ? kZeroLengthCableMessage
                                         : "invalid input: the geometry is not this robot's, or not finite";
     return out.status = g;
   }

@@ -73,7 +73,7 @@ Status WorkspaceEvaluator::evaluate(const VecN& pose, const Eigen::Ref<const Mat
     f_ = -(wrenches.col(j) + geometry_.wg);
     const TdaProblem p{geometry_.W, f_, robot_.t_min(), robot_.t_max()};
     const Status s = margin_solver_.solve(p, settings.lp, tda_);
-    if (s == Status::Singular) return fail(s, "singular: the wrench matrix W is rank deficient at this pose");
+    if (s == Status::Singular) return fail(s, kRankDeficientWMessage);
     if (s == Status::InvalidInput || s == Status::NotConverged) return fail(s, tda_.message);
     if (margin_solver_.margin() < margin) {
       margin = margin_solver_.margin();

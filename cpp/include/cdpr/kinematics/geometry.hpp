@@ -30,6 +30,8 @@ Status update_geometry(const Robot& robot, const VecN& q, Geometry& geometry);
 // Why update_geometry(robot, q, ...) returned `status`, one line naming the problem ("" for Ok;
 // a static string).
 const char* geometry_message(const Robot& robot, const VecN& q, Status status);
+// geometry_message's line for Singular, for the solvers that check a geometry and state it.
+inline constexpr const char* kZeroLengthCableMessage = "singular: a cable has zero length at this pose (no direction)";
 // The same at a pose given as position and rotation (for 3R3T, any rotation matrix).
 Status update_geometry(const Robot& robot, const Pose& pose, Geometry& geometry);
 // Whether a geometry computed elsewhere can be used for robot: InvalidInput if its sizes are not

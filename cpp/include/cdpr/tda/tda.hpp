@@ -60,6 +60,9 @@ inline bool tda_problem_is_valid(const TdaProblem& p, const TdaResult& result) {
   return tda_problem_error(p, result) == nullptr;
 }
 
+// The message of a wrench matrix W whose rank is below n, as every method that factorises W states it.
+inline constexpr const char* kRankDeficientWMessage = "singular: the wrench matrix W is rank deficient at this pose";
+
 // What a status means when the method said nothing more specific.
 inline const char* default_message(Status s) {
   switch (s) {
@@ -162,8 +165,8 @@ inline bool tda_tension_space(TensionSpaceSolver& solver, const TdaProblem& p, T
   if (st == Status::Ok) return true;
   out.tensions.setZero();
   tda_measure(p, out);
-  tda_fail(out, st, st == Status::Singular ? "singular: the wrench matrix W is rank deficient at this pose"
-                                           : "invalid input: the tension space cannot be computed");
+  tda_fail(out, st,
+           st == Status::Singular ? kRankDeficientWMessage : "invalid input: the tension space cannot be computed");
   return false;
 }
 
