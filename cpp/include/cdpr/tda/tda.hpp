@@ -60,6 +60,9 @@ inline bool tda_problem_is_valid(const TdaProblem& p, const TdaResult& result) {
   return tda_problem_error(p, result) == nullptr;
 }
 
+// The message of a wrench matrix W whose rank is below n, as every method that factorises W states it.
+inline constexpr const char* kRankDeficientWMessage = "singular: the wrench matrix W is rank deficient at this pose";
+
 // What a status means when the method said nothing more specific.
 inline const char* default_message(Status s) {
   switch (s) {
@@ -127,11 +130,11 @@ inline void tda_measure(const TdaProblem& p, TdaResult& result) {
 // The force scale that makes tolerances relative: max(1 N, |t_min|_inf, |t_max|_inf).
 inline double tension_scale(const TdaProblem& p) { return tension_scale(p.t_min, p.t_max); }
 
-// The feasibility tolerance every method shares (file comment): tensions that exceed no limit by
-// more than kFeasibilityTolerance * tension_scale(p) are feasible (Ok), anything beyond is
-// Infeasible. The feasible-set solvers (polygon.hpp, polytope.hpp) apply the same rule with
-// their default tolerance, and a method's own tolerance settings never loosen it.
-inline constexpr double kFeasibilityTolerance = 1e-9;
+// The feasibility tolerance every method shares (file comment; kFeasibilityTolerance is defined in
+// tension_limits.hpp): tensions that exceed no limit by more than kFeasibilityTolerance *
+// tension_scale(p) are feasible (Ok), anything beyond is Infeasible. The feasible-set solvers
+// (polygon.hpp, polytope.hpp) apply the same rule with their default tolerance, and a method's own
+// tolerance settings never loosen it.
 inline double feasibility_tolerance(const TdaProblem& p) { return kFeasibilityTolerance * tension_scale(p); }
 
 // Clamps t into [t_min, t_max]. Used on results already feasible to within the solver tolerance,
@@ -162,8 +165,8 @@ inline bool tda_tension_space(TensionSpaceSolver& solver, const TdaProblem& p, T
   if (st == Status::Ok) return true;
   out.tensions.setZero();
   tda_measure(p, out);
-  tda_fail(out, st, st == Status::Singular ? "singular: the wrench matrix W is rank deficient at this pose"
-                                           : "invalid input: the tension space cannot be computed");
+  tda_fail(out, st,
+           st == Status::Singular ? kRankDeficientWMessage : "invalid input: the tension space cannot be computed");
   return false;
 }
 

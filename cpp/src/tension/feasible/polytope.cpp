@@ -5,18 +5,83 @@
 #include <limits>
 
 #include "cdpr/tension/tension_limits.hpp"
+#include "feasible_input.hpp"
 
 namespace cdpr {
 
 namespace {
 
-// |N^T N - I| <= 1e-6 entrywise, without temporaries.
+// ---- Tolerances --------------------------------------------------------------------------------
+
+// Rows whose independence is below this ratio count as dependent: the relative pivot threshold of
+// invert_full_pivot (the rank rule of a full-pivoting LU) and, squared, the edge walk's tests on
+// squared norms (a near-zero row of N, dependent active normals, the direction of dependent
+// normals), so that the walk and the enumeration agree on which bounds define a vertex. 1e-9: up
+// to that condition number the inverse leaves a residual of about 1e9 eps = 2e-7 relative, and
+// one step of refinement (refined_solution) about its square, far below the feasibility tolerance.
+constexpr double kRankRatio = 1e-9;
+constexpr double kRankRatio2 = kRankRatio * kRankRatio;  // 1e-18 exactly
+
+// A vertex whose residual on its own bounds is below this fraction of the tolerance is not
+// refined (refined_solution): the residual cannot move the verdict, and refining costs a second
+// pair of r x r products.
+constexpr double kRefineAbove = 1e-3;
+
+// A slack whose rate of change along a unit edge direction is below this (N per N) is constant
+// along the edge: the edge keeps that bound, or never meets it. The normals are rows of the
+// orthonormal N (norms <= 1) and the direction a normalised cofactor vector, so a rate that is zero
+// in exact arithmetic comes out at a few eps; 1e-12 is some 4500 eps, and a bound with that rate
+// moves by at most the feasibility tolerance along an edge a thousand tension scales long.
+constexpr double kZeroRate = 1e-12;
+
+// The edge walk takes vertices with at most r + kMaxExtraActive active bounds and leaves the rest
+// to the combinations: it tries every r - 1 of them, C(8, 3) = 56 at r = 4 (edges_seen holds 64).
+constexpr int kMaxExtraActive = 4;
+constexpr int kMaxActive = kMaxPolytopeRedundancy + kMaxExtraActive;
+
+// Every half-space of the volume recursion is relaxed by kTieBreak * w_c (w_c in [1, 2),
+// tie_weight) times the absolute tolerance, so that no two coincide and no three share a line (a
+// tie would count a facet twice or not at all); finish() takes the relaxation's first-order effect
+// off again. A tenth of the tolerance, 1e-10 of the tension scale: some 10^5 rounding errors of
+// coordinates of that size, so that hyperplanes which coincide to rounding are told apart, while
+// the relaxed set stays within the tolerance of the set.
+constexpr double kTieBreak = 0.1;
+
+// A half-space is tried as a facet of a face when its hyperplane passes within kPruneDistance
+// times the tension scale of one of the face's vertices: far enough to hold every vertex of a
+// facet whatever the round-off of an ill-conditioned vertex (2e-7 of the scale at kRankRatio's
+// condition number), near enough to skip most bounds.
+constexpr double kPruneDistance = 1e-6;
+
+// Two unit gradients closer than this (an angle below 29 degrees) make a facet take the other
+// half-space less its own (facet_half_space). Nearly parallel pairs are the ones that round-off
+// would cut apart inconsistently; the difference form is exact for any pair (the two agree on the
+// facet's hyperplane), so the threshold errs on the wide side.
+constexpr double kNearGradient = 0.5;
+
+// A set whose vertices all lie within kTinySet tolerances of their mean (the least-violating
+// sliver of an infeasible set) gets that mean as its centroid: its half-spaces are known only to
+// the tolerance, a thousandth of its size, so the volume recursion would say no more.
+constexpr double kTinySet = 1e3;
+
+// A half-space of the recursion has a unit gradient, or a zero one where it is parallel to the
+// face (normalise leaves it so): a squared norm above this tells the first from the second.
+constexpr double kUnitGradient2 = 0.5;
+
+// orthogonal_complement takes an axis whose residual (less its components along g and the
+// directions found so far) has a squared norm above this: anything less is rounding (an axis in
+// that span). The k - 1 largest residuals of k unit axes are far larger.
+constexpr double kComplementResidual2 = 1e-12;
+
+// ---- Small helpers -----------------------------------------------------------------------------
+
+// |N^T N - I| <= kOrthonormalTolerance entrywise, without temporaries.
 bool orthonormal_columns(const MatX& N) {
   for (Eigen::Index a = 0; a < N.cols(); ++a)
     for (Eigen::Index b = a; b < N.cols(); ++b) {
       double g = 0.0;
       for (Eigen::Index i = 0; i < N.rows(); ++i) g += N(i, a) * N(i, b);
-      if (std::fabs(g - (a == b ? 1.0 : 0.0)) > 1e-6) return false;
+      if (std::fabs(g - (a == b ? 1.0 : 0.0)) > kOrthonormalTolerance) return false;
     }
   return true;
 }
@@ -24,10 +89,10 @@ bool orthonormal_columns(const MatX& N) {
 // What is wrong with inputs of the right sizes, or nullptr.
 const char* input_error(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double tolerance) {
   if (!t0.allFinite() || !N.allFinite()) return "invalid input: t0 or N has a non-finite entry";
-  if (!t_min.allFinite() || !t_max.allFinite()) return "invalid input: a tension limit is not finite";
-  if (!(t_min.array() <= t_max.array()).all()) return "invalid input: t_min > t_max for a cable";
-  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) return "invalid input: tolerance must be finite and >= 0";
-  if (!orthonormal_columns(N)) return "invalid input: N's columns are not orthonormal (|N^T N - I| > 1e-6)";
+  if (!t_min.allFinite() || !t_max.allFinite()) return kLimitNotFiniteMessage;
+  if (!(t_min.array() <= t_max.array()).all()) return kLimitsDisorderedMessage;
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) return kToleranceSettingMessage;
+  if (!orthonormal_columns(N)) return kNotOrthonormalMessage;
   return nullptr;
 }
 
@@ -101,8 +166,8 @@ void refined_solution(const MatX& N, int r, const int* cables, const double (*Mi
 
 // The unit direction d orthogonal to the r - 1 rows u, v, w (r <= 4; the first r - 1 of them are
 // used) of length r: the generalised cross product, d_a = (-1)^a det(the rows without column a),
-// normalised. False when the rows are dependent (|d| <= 1e-9 times the product of their norms,
-// which bounds |d|).
+// normalised. False when the rows are dependent (|d| <= kRankRatio times the product of their
+// norms, which bounds |d|).
 bool null_direction(int r, const double* u, const double* v, const double* w, double* d) {
   auto norm2 = [r](const double* x) {
     double s = 0.0;
@@ -130,7 +195,7 @@ bool null_direction(int r, const double* u, const double* v, const double* w, do
     bound2 = norm2(u) * norm2(v) * norm2(w);
   }
   const double length2 = norm2(d);
-  if (!(length2 > 1e-18 * bound2) || !(bound2 > 0.0)) return false;
+  if (!(length2 > kRankRatio2 * bound2) || !(bound2 > 0.0)) return false;
   const double unit = 1.0 / std::sqrt(length2);
   for (int a = 0; a < r; ++a) d[a] *= unit;
   return true;
@@ -197,7 +262,7 @@ Status SegmentSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
     // Least-violating lam: the midpoint of the least relaxed interval (a point to the bisection's
     // resolution, which follows the tensions' magnitude there: the violation at lam = 0 bounds it).
     const double v_hi = violation_at_zero(lo_, hi_, m);
-    const double fine = 1e-13 * std::max(scale, v_hi);
+    const double fine = least_violation_resolution(scale, v_hi);
     const double v = least_violation(v_hi, fine, [&](double relax) {
       return interval(relax, fine, l, h, cl, ch) && l <= h + fine;
     });
@@ -205,7 +270,7 @@ Status SegmentSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min, 
     if (interval(v, fine, l, h, cl, ch)) lam = 0.5 * (l + h);
     out.midpoint = lam;
     out.midpoint_tensions = t0 + lam * N.col(0);
-    out.message = "infeasible: no lam keeps every tension within its limits; least-violating tensions returned";
+    out.message = kLeastViolatingLamMessage;
     return Status::Infeasible;
   }
   interval(0.0, tol, l, h, cl, ch);
@@ -278,6 +343,8 @@ PolytopeSolver::PolytopeSolver(int m, int r)
   seen_stamp_.assign(slots, 0);
 }
 
+// ---- r >= 3: the vertices by every combination ---------------------------------------------------
+
 int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, FeasiblePolytope& out) {
   const int r = r_, m = m_;
   int idx[kMaxPolytopeRedundancy];
@@ -287,12 +354,12 @@ int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, F
   for (;;) {
     for (int k = 0; k < r; ++k)
       for (int j = 0; j < r; ++j) M[k][j] = N(idx[k], j);
-    if (invert_full_pivot(r, M, 1e-9, Minv)) {
+    if (invert_full_pivot(r, M, kRankRatio, Minv)) {
       // One inverse per combination, then 2^r candidates of r x r and m x r products each.
       for (int mask = 0; mask < (1 << r); ++mask) {
         double rhs[kMaxPolytopeRedundancy], lam[kMaxPolytopeRedundancy];
         for (int k = 0; k < r; ++k) rhs[k] = (mask >> k) & 1 ? hi_(idx[k]) + relax : lo_(idx[k]) - relax;
-        refined_solution(N, r, idx, Minv, rhs, 1e-3 * tol_, lam);
+        refined_solution(N, r, idx, Minv, rhs, kRefineAbove * tol_, lam);
         bool feasible = true;
         int active = 0;
         for (int i = 0; i < m && feasible; ++i) {
@@ -334,6 +401,8 @@ int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, F
   return count;
 }
 
+// ---- r >= 3: the vertices by the edge walk -------------------------------------------------------
+
 int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
   const int r = r_, m = m_;
   if (r < 3 || m > 32) return -1;  // active bounds as a 64-bit set: bit 2 i + bound
@@ -356,8 +425,8 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
       if (seen_key_[h] == key) return seen_index_[h];
     }
   };
-  // A row of N below the enumeration's pivot threshold (1e-9 of the largest row): a bound of that
-  // cable hardly moves with lam, and the walk leaves such sets to the combinations.
+  // A row of N below the enumeration's pivot threshold (kRankRatio of the largest row): a bound of
+  // that cable hardly moves with lam, and the walk leaves such sets to the combinations.
   double row_max2 = 0.0;
   for (int i = 0; i < m; ++i) {
     double row2 = 0.0;
@@ -398,7 +467,6 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
   int* arrived = order_.data();
   arrived[0] = -1;
   int count = 1;
-  constexpr int kMaxActive = kMaxPolytopeRedundancy + 4;  // more active bounds: left to the combinations
   for (int v = 0; v < count; ++v) {
     for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, v);
     active_bounds(lam, t);
@@ -406,14 +474,14 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
     int code[kMaxActive], ns = 0;
     double normal[kMaxActive][kMaxPolytopeRedundancy];
     for (std::uint64_t set = walk_active_[v]; set; set &= set - 1) {
-      if (ns == r + 4) return -1;
+      if (ns == r + kMaxExtraActive) return -1;  // more: left to the combinations
       code[ns] = __builtin_ctzll(set);
       double row2 = 0.0;
       for (int a = 0; a < r; ++a) {
         normal[ns][a] = (code[ns] & 1 ? 1.0 : -1.0) * N(code[ns] >> 1, a);
         row2 += normal[ns][a] * normal[ns][a];
       }
-      if (!(row2 > 1e-18 * row_max2)) return -1;  // a near-zero row (see row_max2)
+      if (!(row2 > kRankRatio2 * row_max2)) return -1;  // a near-zero row (see row_max2)
       ++ns;
     }
     if (ns < r) return -1;  // fewer than r active bounds: not a vertex (a zero tolerance's round-off)
@@ -437,10 +505,10 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
         for (int j = 0; j < ns; ++j) {
           double ad = 0.0;
           for (int a = 0; a < r; ++a) ad += normal[j][a] * d[a];
-          plus = plus && ad <= 1e-12;
-          minus = minus && ad >= -1e-12;
-          moves = moves || std::fabs(ad) > 1e-12;
-          kept |= std::uint32_t{std::fabs(ad) <= 1e-12} << j;
+          plus = plus && ad <= kZeroRate;
+          minus = minus && ad >= -kZeroRate;
+          moves = moves || std::fabs(ad) > kZeroRate;
+          kept |= std::uint32_t{std::fabs(ad) <= kZeroRate} << j;
         }
         sign = !moves ? 0 : plus ? 1 : minus ? -1 : 0;
       }
@@ -463,7 +531,7 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
         for (int i = 0; i < m; ++i) {
           const double nd = rates[i];
           const int c = 2 * i + (nd > 0.0 ? 1 : 0);
-          if (std::fabs(nd) <= 1e-12 || (walk_active_[v] >> c & 1)) continue;
+          if (std::fabs(nd) <= kZeroRate || (walk_active_[v] >> c & 1)) continue;
           const double s_i = nd > 0.0 ? hi_(i) - t[i] : t[i] - lo_(i), r_i = std::fabs(nd);
           if (s_i * rate < slack * r_i) {
             slack = s_i;
@@ -524,7 +592,7 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
         for (int a = 0; a < r; ++a) q[k][a] -= dot * q[j][a];
       }
       for (int a = 0; a < r; ++a) norm2 += q[k][a] * q[k][a];
-      if (!(norm2 > 1e-18 * row2 && row2 > 0.0)) continue;
+      if (!(norm2 > kRankRatio2 * row2 && row2 > 0.0)) continue;
       const double inverse = 1.0 / std::sqrt(norm2);
       for (int a = 0; a < r; ++a) q[k][a] *= inverse;
       out.cables(k, v) = c >> 1;
@@ -543,8 +611,8 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
       rhs[e] = out.bounds(e, v) ? hi_(chosen[e]) : lo_(chosen[e]);
       for (int a = 0; a < r; ++a) A[e][a] = N(chosen[e], a);
     }
-    if (!invert_full_pivot(r, A, 1e-9, Ainv)) return -1;
-    refined_solution(N, r, chosen, Ainv, rhs, 1e-3 * tol_, solved);
+    if (!invert_full_pivot(r, A, kRankRatio, Ainv)) return -1;
+    refined_solution(N, r, chosen, Ainv, rhs, kRefineAbove * tol_, solved);
     for (int i = 0; i < m; ++i) {
       double d = 0.0;
       for (int a = 0; a < r; ++a) d += N(i, a) * solved[a];
@@ -718,7 +786,7 @@ int PolytopeSolver::orthogonal_complement(const double* g, int k, Basis& p) {
   int found = 0;
   for (; found < k - 1; ++found) {
     int best = -1;
-    double best2 = 1e-12;
+    double best2 = kComplementResidual2;
     for (int d = 0; d < k; ++d) {
       if (used[d]) continue;
       double n2 = 0.0;
@@ -756,7 +824,7 @@ double PolytopeSolver::face_moments(const FeasiblePolytope& out, int level, int 
     const double* xj = X + static_cast<std::size_t>(j) * stride;  // v_j + g_j . y <= 0, |g_j| = 1
     double g2 = 0.0;
     for (int d = 0; d < k; ++d) g2 += xj[d] * xj[d];
-    if (!(g2 > 0.5)) continue;  // parallel to the face (not normalised): bounds no facet of it
+    if (!(g2 > kUnitGradient2)) continue;  // parallel to the face (not normalised): bounds no facet of it
     // The facet's vertices (the face's near the unrelaxed hyperplane): none, no facet. Their
     // mean, projected on the hyperplane, is its apex. (A facet with fewer than k of them may still
     // be the tie-break's sliver at a degenerate vertex, which the sum needs to stay closed.)
@@ -866,7 +934,7 @@ double PolytopeSolver::polygon_moments(int level, int clips, const double* o, co
     const int j = near[a];
     const double* xj = X + static_cast<std::size_t>(j) * stride;
     const double g2 = xj[0] * xj[0] + xj[1] * xj[1];
-    if (!(g2 > 0.5)) continue;  // parallel to the face (not normalised): bounds no edge of it
+    if (!(g2 > kUnitGradient2)) continue;  // parallel to the face (not normalised): bounds no edge of it
     const double y0 = -xj[0] * xj[2] / g2, y1 = -xj[1] * xj[2] / g2, e0 = -xj[1], e1 = xj[0];
     double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
     for (int b = 0; b < nr; ++b) {
@@ -950,12 +1018,11 @@ void PolytopeSolver::finish(const VecX& t0, const MatX& N, const VecX& t_min, co
     out.dimension = affine_basis(out, all, count, r, q);
     double c[kMaxPolytopeRedundancy];
     if (out.dimension <= 1 || extent(out, o) <= kTinySet * tol_) {
-      // A point, a segment (its ends), or a set within a few thousand tolerances, too small for
-      // its half-spaces to say more than its vertices: their extremes or their mean.
+      // A point, a segment (its ends), or a set within kTinySet tolerances of a point, too small
+      // for its half-spaces to say more than its vertices: their extremes or their mean.
       out.volume = extremes(out, o, q, out.dimension, c);
     } else {
-      // Facets are looked for near the vertices: far enough to hold every vertex of a facet
-      // whatever the round-off of an ill-conditioned vertex, near enough to skip most bounds.
+      // Facets are looked for near the vertices (kPruneDistance).
       prune_tol_ = kPruneDistance * scale_;
       words_ = (count + 63) / 64;
       std::uint64_t* every = vertex_set(0);
@@ -1016,7 +1083,7 @@ Status PolytopeSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min,
   // follows the tensions' magnitude there, which the violation at lam = 0 bounds: a set far out of
   // reach (tensions of 1e6 N for limits of 500 N) is tested at its own round-off.
   const double v_hi = violation_at_zero(lo_, hi_, m);
-  const double tol_saved = tol_, fine = 1e-13 * std::max(scale, v_hi);
+  const double tol_saved = tol_, fine = least_violation_resolution(scale, v_hi);
   tol_ = fine;
   const double v = least_violation(v_hi, fine, [&](double relax) { return enumerate(N, relax, true, out) > 0; });
   out.count = enumerate(N, v, false, out);
@@ -1030,7 +1097,7 @@ Status PolytopeSolver::compute(const VecX& t0, const MatX& N, const VecX& t_min,
   out.count = 0;
   out.dimension = -1;
   out.volume = 0.0;
-  out.message = "infeasible: no lam keeps every tension within its limits; least-violating tensions returned";
+  out.message = kLeastViolatingLamMessage;
   return Status::Infeasible;
 }
 

@@ -17,9 +17,9 @@
 // r >= 3 (PolytopeSolver): the vertices by walking the edges from a first vertex (PolytopeSolver::walk)
 // when the set is simple, otherwise by combinations, which the first vertex also comes from: Every choice of r distinct cables
 // whose rows of N are linearly independent (Gauss-Jordan with full pivoting, relative pivot
-// threshold 1e-9),
-// and of a bound for each (2^r choices, one inverse), gives a candidate lam; it is a vertex when every
-// cable's tension is within the limits (to the tolerance). Cost O(C(m, r) 2^r m). A vertex
+// threshold kRankRatio = 1e-9, polytope.cpp), and of a bound for each (2^r choices, one
+// inverse), gives a candidate lam; it is a vertex when every cable's tension is within the
+// limits (to the tolerance). Cost O(C(m, r) 2^r m). A vertex
 // where more than r bounds are active (degenerate: several hyperplanes through it, t_min = t_max)
 // is produced by several combinations; it is kept once (merged within the tolerance). Vertex
 // order: cable combinations in lexicographic order, then bound patterns in binary order (bit k
@@ -41,11 +41,13 @@
 //  - a facet's half-spaces are the others less its own (c_l - c_H, e_l - e_H), equal on its
 //    hyperplane, so that two facets meet along one computed hyperplane, each one's part the
 //    other's complement even where the two are nearly parallel;
-//  - every half-space is relaxed by a distinct, generic kTieBreak * scale * w (w in [1, 2)), so
-//    that no two coincide and no three share a line (a tie would count a facet twice or not at
+//  - every half-space is relaxed by a distinct, generic kTieBreak * tolerance * scale * w (w in
+//    [1, 2)), so that no two coincide and no three share a line (a tie would count a facet twice
+//    or not at all);
 //  - the vertices only choose the apexes and which hyperplanes to try (those within
 //    kPruneDistance * scale of one of the face's vertices), which an ill-conditioned vertex
 //    cannot mislead.
+// (These tolerances are defined, with why each has its value, in polytope.cpp.)
 // Deterministic, allocation-free. r = 1: the midpoint.
 // r > 4 is not supported (InvalidInput, "polytope_capacity"): the vertex enumeration alone
 // grows as C(m, r) 2^r and the buffers are sized for it.
@@ -57,6 +59,7 @@
 #include "cdpr/tension/feasible/polygon.hpp"
 #include "cdpr/core/status.hpp"
 #include "cdpr/core/types.hpp"
+#include "cdpr/tension/tension_limits.hpp"
 
 namespace cdpr {
 
@@ -82,7 +85,7 @@ class SegmentSolver {
   // to ~1e-13 * scale), InvalidInput (sizes: t0, t_min, t_max m, N m x 1, out built for m;
   // non-finite; t_min > t_max; |N^T N - 1| > 1e-6; tolerance < 0). Allocation-free.
   Status compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, FeasibleSegment& out);
-  double tolerance = 1e-9;  // on tension bounds (N), relative to tension_scale(t_min, t_max)
+  double tolerance = kFeasibilityTolerance;  // on tension bounds (N), relative to tension_scale(t_min, t_max)
 
  private:
   // Intersection [lo, hi] of the intervals with every bound relaxed by relax (N); false when a
@@ -130,7 +133,7 @@ class PolytopeSolver {
   // sizes, wrong sizes, non-finite, t_min > t_max, |N^T N - I| > 1e-6, tolerance < 0).
   // Allocation-free.
   Status compute(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, FeasiblePolytope& out);
-  double tolerance = 1e-9;  // on tension bounds (N), relative to tension_scale(t_min, t_max)
+  double tolerance = kFeasibilityTolerance;  // on tension bounds (N), relative to tension_scale(t_min, t_max)
   // Walk the edges (walk()) where the set allows; false: try every combination of cables and
   // bounds (the reference the walk is tested against).
   bool walk_edges = true;
@@ -146,8 +149,9 @@ class PolytopeSolver {
   // its active bounds). Degenerate vertices (more than r active bounds) are walked through.
   // Returns the number of vertices, in the enumeration's order; 0 when the set is empty; -1 for
   // what it leaves to enumerate: r < 3, a flat set (a cable at both bounds), more than 32
-  // cables, more than r + 4 bounds at one vertex, a row of N below 1e-9 of the largest, two
-  // vertices with the same active bounds (bounds within the tolerance of parallel to an edge).
+  // cables, more than r + 4 bounds at one vertex, a row of N below kRankRatio (1e-9) of the
+  // largest, two vertices with the same active bounds (bounds within the tolerance of parallel to
+  // an edge).
   int walk(const MatX& N, FeasiblePolytope& out);
   // Fills out's tensions (clamped), dimension, volume, centroid and centroid_tensions (clamped
   // when clamp) from its count vertices, those of the set relaxed by relax.
@@ -193,13 +197,6 @@ class PolytopeSolver {
   int* clip_id(int level) { return clip_ids_.data() + static_cast<std::size_t>(level) * 2 * m_; }
   const int* clip_id(int level) const { return clip_ids_.data() + static_cast<std::size_t>(level) * 2 * m_; }
   std::uint64_t* vertex_set(int level) { return vertex_sets_.data() + static_cast<std::size_t>(level) * words_; }
-
-  // The tie-break relaxation, relative to the feasibility tolerance; the facet search distance,
-  // relative to the tension scale; the distance between two unit gradients below which a facet
-  // takes the other half-space less its own.
-  static constexpr double kTieBreak = 0.1, kPruneDistance = 1e-6, kNearGradient = 0.5;
-  // The extent, in feasibility tolerances, up to which a set's centroid is its vertices' mean.
-  static constexpr double kTinySet = 1e3;
 
   int m_, r_, capacity_;
   VecX lo_, hi_;
