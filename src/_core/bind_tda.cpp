@@ -1,5 +1,7 @@
 // Tension distribution: the feasible set, every TDA method (single pose and batched over a path).
 #include <nanobind/eigen/dense.h>
+
+#include <new>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/unique_ptr.h>
 #include <nanobind/stl/vector.h>
@@ -246,10 +248,13 @@ void bind_tda(nb::module_& m) {
              check_pose_and_wrench(self.robot, pose, w_e);
              if (tensions.shape(0) != static_cast<size_t>(self.robot.n_cables()))
                raise_value("tensions: expected " + std::to_string(self.robot.n_cables()) + " values");
-             TdaSolution out;  // moved into the Python object's own storage
-             solve(self.tda, static_cast<TdaMethod>(method), VecN(pose), VecN(w_e), s, out);
-             Eigen::Map<VecX>(tensions.data(), self.robot.n_cables()) = out.result.tensions;
-             return out;
+             // Built in the Python object's own storage (no copy or move of the answer).
+             nb::object obj = nb::inst_alloc(nb::type<TdaSolution>());
+             TdaSolution* out = new (nb::inst_ptr<TdaSolution>(obj)) TdaSolution();
+             nb::inst_mark_ready(obj);
+             solve(self.tda, static_cast<TdaMethod>(method), VecN(pose), VecN(w_e), s, *out);
+             Eigen::Map<VecX>(tensions.data(), self.robot.n_cables()) = out->result.tensions;
+             return obj;
            },
            nb::arg("method"), nb::arg("pose"), nb::arg("w_e"), nb::arg("settings"), nb::arg("tensions"))
       // The time per call of `calls` solves in a C++ loop (s), the GIL released: what the call
