@@ -58,18 +58,21 @@ set(CDPR_CORE_SOURCES
   src/tda/tension_distribution.cpp
   src/workspace/workspace.cpp
   src/sim/platform.cpp
+  src/sim/cable_law.cpp
   src/sim/plant.cpp
   src/sim/controller.cpp
   src/sim/simulation.cpp
   src/sim/step_stability.cpp
   src/sim/mujoco_loop.cpp
+  src/sim/mujoco_library.cpp
+  src/sim/path_check.cpp
 )
 add_library(cdpr_core STATIC ${CDPR_CORE_SOURCES})
 add_library(cdpr::core ALIAS cdpr_core)
 include(GNUInstallDirs)
 target_include_directories(cdpr_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(cdpr_core PUBLIC Eigen3::Eigen)
+target_link_libraries(cdpr_core PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS})  # dlopen: MuJoCo (sim/mujoco_loop.hpp)
 target_compile_features(cdpr_core PUBLIC cxx_std_17)
 # PIC so that it can be linked into a shared module (the Python extension); hidden visibility so
 # that, there, calls inside the core bind directly instead of through the PLT (the simulator

@@ -57,9 +57,9 @@ def test_negative_gains_and_tensions_are_refused():
     kp, kd = cdpr.default_gains(robot)
     hold = cdpr.trajectory.hold(robot.home_pose, 0.1)
     with pytest.raises(ValueError, match="kp: gains must be >= 0 .* got -1 for coordinate 2"):
-        cdpr.simulate(robot, hold, kp=kp * np.r_[1, -1 / kp[1], 1, 1, 1, 1])
+        cdpr.simulate(robot, hold, cdpr.SimulationSettings(controller=cdpr.ControllerSettings(kp=kp * np.r_[1, -1 / kp[1], 1, 1, 1, 1])))
     with pytest.raises(ValueError, match="kd: gains must be >= 0"):
-        cdpr.Controller(robot, kd=-kd)
+        cdpr.Controller(robot, cdpr.SimulationSettings(controller=cdpr.ControllerSettings(kd=-kd)))
     K = robot.stiffness(robot.home_pose, np.zeros(8))  # zero tensions are a stiffness (the passive part)
     assert np.all(np.isfinite(K))
 

@@ -70,8 +70,9 @@ def test_cpp_controller_loop_example_matches_simulate(cpp_build):
     robot = cdpr.Robot.from_arrays(base.exit_points, base.anchor_points, t_min=10.0, t_max=150.0, ES=base.ES,
                                    mass=base.mass, inertia=base.inertia, home_pose=base.home_pose)
     push = cdpr.ExternalWrench.step([0, 30, 0, 0, 0, 0], 0.2)
-    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.001), wrench=push, method="sotda", nu=0.9,
-                        small_wrench=[0, 1, 0, 0, 0, 0])
+    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.001),
+                        cdpr.SimulationSettings(tda={"small_wrench": [0, 1, 0, 0, 0, 0]}), wrench=push, method="sotda",
+                        nu=0.9)
     expected = 1e3 * (res.pose[1000, 1] - robot.home_pose[1])
     assert abs(shown - expected) < 1e-5, (shown, expected)
     assert "0 infeasible" in run.stdout

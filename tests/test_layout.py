@@ -79,7 +79,7 @@ def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
 
 def test_the_import_graph_has_no_cycle():
     graph = import_graph()
-    assert len(graph) > 20 and "cdpr.tension.solve" in graph["cdpr.sim.controller"]  # the graph is read at all
+    assert len(graph) > 20 and "cdpr.tension.solve" in graph["cdpr.sim.settings"]  # the graph is read at all
     assert _cycle(graph) is None, " -> ".join(_cycle(graph))
 
 
@@ -169,20 +169,6 @@ def test_renamed_python_names_warn_and_agree():
     with pytest.raises(ValueError, match="small_wrench: given twice"), pytest.warns(DeprecationWarning):
         cdpr.solve(robot, robot.home_pose, w, "sotda", dwe=w, small_wrench=w)
     assert "small_wrench" in cdpr.method_options("sotda") and "dwe" not in cdpr.method_options("sotda")
-
-
-def test_controller_output_and_simulate_keywords_renamed():
-    robot = cdpr.load_robot("rowc")
-    ctrl = cdpr.Controller(robot)
-    ctrl.reset(robot.home_pose, np.full(8, 50.0))
-    out = ctrl.update(robot.cable_lengths(robot.home_pose), np.zeros(8), robot.home_pose)
-    with pytest.warns(DeprecationWarning, match="ControllerOutput.status is deprecated"):
-        assert out.status == out.tda_status == "ok"
-    traj = cdpr.trajectory.hold(robot.home_pose, 0.01)
-    new = cdpr.simulate(robot, traj, wrench=[0, 5, 0, 0, 0, 0])
-    with pytest.warns(DeprecationWarning, match="external_wrench=...\\) is deprecated"):
-        old = cdpr.simulate(robot, traj, external_wrench=[0, 5, 0, 0, 0, 0])
-    np.testing.assert_array_equal(old.pose, new.pose)
 
 
 def test_the_command_line_parser_loads_neither_matplotlib_nor_xarray():

@@ -128,5 +128,5 @@ def test_an_unstable_time_step_is_refused_with_the_largest_stable_one():
         assert (np.abs(data.qpos - q0).max() < 1e-12) == still, dt
     to_mjcf(robot, damping_ratio=0.5, integrator="implicitfast")
     with pytest.raises(ValueError, match="unstable in MuJoCo"):
-        cdpr.simulate(robot, cdpr.trajectory.line(robot.home_pose, robot.home_pose, 0.2), plant="mujoco",
-                      damping_ratio=0.5)
+        cdpr.simulate(robot, cdpr.trajectory.line(robot.home_pose, robot.home_pose, 0.2),
+                      cdpr.SimulationSettings(plant=cdpr.PlantParameters(damping_ratio=0.5)), plant="mujoco")

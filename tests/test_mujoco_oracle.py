@@ -92,8 +92,8 @@ def _locked_run(com, wrench, zeta, two_sided=False, dt=DT):
     robot = _robot(com)
     wrench = np.asarray(wrench)
     ext = cdpr.ExternalWrench.step(wrench, at=STEP_AT)
-    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, DURATION), wrench=ext, method="barycenter",
-                        winches_locked=True, damping_ratio=zeta, dt=dt)
+    settings = cdpr.SimulationSettings(dt=dt, plant=cdpr.PlantParameters(damping_ratio=zeta, winches_locked=True))
+    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, DURATION), settings, wrench=ext, method="barycenter")
     poses, _ = _replay(robot, res, lambda t: wrench if t >= STEP_AT else np.zeros(6), None, zeta,
                        edit=_two_sided_springs if two_sided else None, dt=dt)
     return res, poses
@@ -206,8 +206,9 @@ def test_mujoco_plant_with_an_offset_centre_of_mass_and_a_callable_wrench(locked
     runs, calls = {}, {}
     for plant in ("builtin", "mujoco"):
         calls[plant] = []
-        runs[plant] = cdpr.simulate(robot, path, wrench=wrench, method="sotda", nu=0.5, plant=plant,
-                                    winches_locked=locked, progress=calls[plant].append)
+        settings = cdpr.SimulationSettings(plant=cdpr.PlantParameters(winches_locked=locked),
+                                           progress=calls[plant].append)
+        runs[plant] = cdpr.simulate(robot, path, settings, wrench=wrench, method="sotda", nu=0.5, plant=plant)
     a, b = runs["builtin"], runs["mujoco"]
     dp, dt = np.abs(a.pose - b.pose).max(), np.abs(a.tensions - b.tensions).max()
     print(f"locked={locked}: |dpose| {dp:.2e}, |dt| {dt:.2e} N, motion {np.abs(a.pose - a.pose[0]).max():.3f}")
@@ -237,14 +238,12 @@ def _loop_arguments(robot):
     """_core.simulate_mujoco's arguments for 3 ticks at home (barycenter), and the model and data
     they point into (kept alive by the caller)."""
     from cdpr import _core
-    from cdpr.sim.controller import simulation_settings
     from cdpr.sim.mujoco_plant import carriage_offset, library
+    from cdpr.sim.settings import core_settings
 
-    settings = simulation_settings(robot, method="barycenter", kp=None, kd=None, feedback="encoders",
-                                   control_rate=1000.0, friction_compensation=False, nominal_wrench=np.zeros(6))
-    settings.dt = DT
-    start = _core.start_at_rest(robot.core, settings, cdpr.ExternalWrench().resolve("3R3T"), robot.home_pose)
-    model = mujoco.MjModel.from_xml_string(mjcf(robot, robot.home_pose, start["l0_ref"], dt=DT, winch=robot.winch))
+    settings = core_settings(robot, cdpr.SimulationSettings(dt=DT, method="barycenter"))
+    start = _core.rest_start(robot.core, settings, cdpr.ExternalWrench().resolve("3R3T"), robot.home_pose)
+    model = mujoco.MjModel.from_xml_string(mjcf(robot, robot.home_pose, start.l0_ref, dt=DT, winch=robot.winch))
     data = mujoco.MjData(model)
     X = np.tile(robot.home_pose, (3, 1))
     args = dict(robot=robot.core, pose_d=X, twist_d=np.zeros_like(X), twist_rate_d=np.zeros_like(X),
@@ -252,7 +251,7 @@ def _loop_arguments(robot):
                 version=mujoco.mj_version(), model=model._address, data=data._address, qpos=data.qpos,
                 qvel=data.qvel, xpos=data.xpos[1], xmat=data.xmat[1], ten_length=data.ten_length, ten_velocity=data.ten_velocity,
                 tendon_stiffness=model.tendon_stiffness, tendon_damping=model.tendon_damping,
-                xfrc_applied=data.xfrc_applied[1], ctrl=data.ctrl, l0_ref=start["l0_ref"], tensions0=start["tensions"],
+                xfrc_applied=data.xfrc_applied[1], ctrl=data.ctrl, l0_ref=start.l0_ref, tensions0=start.tensions,
                 winches_locked=False, carriage_offset=carriage_offset(robot))
     return args, model, data
 
@@ -262,17 +261,17 @@ def test_mujoco_loop_refuses_arrays_that_are_not_the_models():
 
     robot = cdpr.load_robot("rowc")
     args, model, data = _loop_arguments(robot)
-    assert _core.simulate_mujoco(**args)["status"] == "ok"
-    with pytest.raises(ValueError, match="8 cables"):
-        _core.simulate_mujoco(**{**args, "ten_length": data.ten_length[:7]})
+    assert _core.simulate_mujoco(**args).status == "ok"
+    short = _core.simulate_mujoco(**{**args, "ten_length": data.ten_length[:7]})
+    assert short.status == "invalid_input" and "one entry per cable" in short.message
     with pytest.raises(TypeError):  # a copy (float32 converted) would not be the model's memory
         _core.simulate_mujoco(**{**args, "tendon_stiffness": model.tendon_stiffness.astype(np.float32)})
     with pytest.raises(ValueError, match="cannot load MuJoCo's library"):
         _core.simulate_mujoco(**{**args, "library": "/nonexistent/libmujoco.so"})
-    with pytest.raises(ValueError, match="not the mujoco package's"):
+    with pytest.raises(ValueError, match=f"is MuJoCo {mujoco.mj_version()}, not the expected {mujoco.mj_version() + 1}"):
         _core.simulate_mujoco(**{**args, "version": mujoco.mj_version() + 1})
     bad = _core.simulate_mujoco(**{**args, "tensions0": np.full(8, np.nan)})
-    assert bad["status"] == "invalid_input" and "tensions0" in bad["message"]
+    assert bad.status == "invalid_input" and "tensions0" in bad.message
 
 
 def test_an_error_inside_mujoco_ends_the_run_not_the_process():
@@ -296,7 +295,7 @@ def test_an_error_inside_mujoco_ends_the_run_not_the_process():
     finally:
         mujoco.set_mjcb_control(None)
     assert len(calls) == 1  # the run stopped at the first error
-    assert _core.simulate_mujoco(**args)["status"] == "ok"
+    assert _core.simulate_mujoco(**args).status == "ok"
     path = trajectory.hold(robot.home_pose, 0.05)
     assert cdpr.simulate(robot, path, method="barycenter", plant="mujoco").time.shape == (50,)
 

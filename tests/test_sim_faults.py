@@ -9,9 +9,14 @@ from cdpr.sim import trajectory
 WE = np.array([0.0, 30.0, 0.0, 0.0, 0.0, 0.0])
 
 
-def _run(robot, duration, faults=(), **kw):
+def faults(injected):
+    return cdpr.SimulationSettings(faults=injected)
+
+
+def _run(robot, duration, faults=(), on_infeasible_path="raise", **kw):
+    settings = cdpr.SimulationSettings(faults=faults, on_infeasible_path=on_infeasible_path)
     with pytest.warns(cdpr.SimulationWarning) as caught:
-        res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, duration), faults=faults, **kw)
+        res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, duration), settings, **kw)
     return res, " ".join(str(w.message) for w in caught)
 
 
@@ -35,7 +40,7 @@ def test_an_encoder_freezing():
     robot = cdpr.load_robot("rowc")
     line = trajectory.line(robot.home_pose, robot.home_pose + np.r_[0.2, 0, 0, 0, 0, 0], 1.0)
     with pytest.warns(cdpr.SimulationWarning, match="encoder frozen"):
-        res = cdpr.simulate(robot, line, faults=[cdpr.Fault.encoder_freeze(0, at=0.3, until=0.6)], method="qp")
+        res = cdpr.simulate(robot, line, faults([cdpr.Fault.encoder_freeze(0, at=0.3, until=0.6)]), method="qp")
     clean = cdpr.simulate(robot, line, method="qp")
     assert np.all(np.isfinite(res.pose))
     # Before the freeze both runs are the same; during it the measured pose departs from the truth.
@@ -99,7 +104,7 @@ def test_an_infeasible_stretch_of_path():
                                          r"first at t = \d\.\d+ s"):
         cdpr.simulate(robot, far, method="qp")
     with pytest.warns(cdpr.SimulationWarning, match="cannot follow it"):
-        res = cdpr.simulate(robot, far, method="qp", on_infeasible_path="warn")
+        res = cdpr.simulate(robot, far, cdpr.SimulationSettings(on_infeasible_path="warn"), method="qp")
     assert np.all(np.isfinite(res.pose)) and np.all(np.isfinite(res.tensions))
     assert res.events["path_infeasible_samples"] > 0
     assert any(e.kind in ("tda_infeasible", "tda_failed") for e in res.event_log)
@@ -110,8 +115,8 @@ def test_faults_are_checked():
     robot = cdpr.load_robot("rowc")
     hold = trajectory.hold(robot.home_pose, 0.1)
     with pytest.raises(ValueError, match=r"faults\[0\]: cable 8 does not exist"):
-        cdpr.simulate(robot, hold, faults=[cdpr.Fault.cable_snap(8, at=0.1)])
+        cdpr.simulate(robot, hold, faults([cdpr.Fault.cable_snap(8, at=0.1)]))
     with pytest.raises(ValueError, match=r"faults\[0\]: expected 0 <= at < until"):
-        cdpr.simulate(robot, hold, faults=[cdpr.Fault.encoder_freeze(1, at=0.5, until=0.2)])
+        cdpr.simulate(robot, hold, faults([cdpr.Fault.encoder_freeze(1, at=0.5, until=0.2)]))
     with pytest.raises(ValueError, match="MuJoCo plant does not inject faults"):
-        cdpr.simulate(robot, hold, plant="mujoco", faults=[cdpr.Fault.cable_snap(1, at=0.05)])
+        cdpr.simulate(robot, hold, faults([cdpr.Fault.cable_snap(1, at=0.05)]), plant="mujoco")

@@ -12,6 +12,7 @@ from scipy.optimize import least_squares
 import cdpr
 from cdpr.sim import trajectory
 WE = np.array([0.0, 30.0, 0.0, 0.0, 0.0, 0.0])
+WARN = cdpr.SimulationSettings(on_infeasible_path="warn")  # runs a path the robot cannot follow, warning
 
 
 def static_equilibrium(robot, pose, tensions, w_e):
@@ -69,8 +70,9 @@ def test_closed_loop_compliance_split_shrinks_with_gain():
         kp, kd = cdpr.default_gains(robot, bandwidth=bandwidth, rotation_bandwidth=3 * bandwidth)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", cdpr.SimulationWarning)
-            res = cdpr.simulate(robot, hold, wrench=cdpr.ExternalWrench.step(WE, at=0.2), method="barycenter",
-                                kp=kp, kd=kd, damping_ratio=0.05, on_infeasible_path="warn")
+            settings = cdpr.SimulationSettings(controller=cdpr.ControllerSettings(kp=kp, kd=kd),
+                                               plant=cdpr.PlantParameters(damping_ratio=0.05), on_infeasible_path="warn")
+            res = cdpr.simulate(robot, hold, settings, wrench=cdpr.ExternalWrench.step(WE, at=0.2), method="barycenter")
         assert res.events["tda_infeasible"] == 0 and res.events["slack_ticks"] == 0
         total = res.pose[-1, 1] - x0[1]
         controller = res.pose_measured[-1, 1] - res.pose_measured[100, 1]
@@ -97,7 +99,7 @@ def test_motor_torques_respect_saturation_along_a_path():
     robot = cdpr.load_robot("rowc").replace(winch=winch)
     line = trajectory.line([1.3, 0.35, 0.59, 0, 0, 0], [1.7, 0.35, 0.59, 0, 0, 0], 1.0)
     with pytest.warns(cdpr.SimulationWarning, match="motor at its torque limit"):
-        res = cdpr.simulate(robot, line, wrench=WE, method="sotda", nu=0.9, on_infeasible_path="warn")
+        res = cdpr.simulate(robot, line, WARN, wrench=WE, method="sotda", nu=0.9)
     assert res.tensions_cmd.max() > winch.max_tension  # the TDA asked for more than the motors give
     # Saturation is an event, with its cables and times, where the command exceeded the limit.
     saturated = [e for e in res.event_log if e.kind == "motor_saturated"]
@@ -118,8 +120,8 @@ def test_motor_torques_respect_saturation_along_a_path():
 def test_halving_the_step_changes_little():
     robot = cdpr.load_robot("rowc")
     hold = trajectory.hold(robot.home_pose, 0.5)
-    runs = [cdpr.simulate(robot, hold, wrench=cdpr.ExternalWrench.step(WE, at=0.1), method="qp", dt=dt)
-            for dt in (2.5e-4, 1.25e-4)]
+    runs = [cdpr.simulate(robot, hold, cdpr.SimulationSettings(dt=dt), wrench=cdpr.ExternalWrench.step(WE, at=0.1),
+                          method="qp") for dt in (2.5e-4, 1.25e-4)]
     diff = np.abs(runs[0].pose - runs[1].pose).max()
     assert diff < 1e-6, diff  # m: RK4 at 0.25 ms is converged to well below a micrometre
 
@@ -139,10 +141,20 @@ def test_tracking_a_line_with_sotda_in_the_loop():
 def test_bad_arguments():
     robot = cdpr.load_robot("rowc")
     hold = trajectory.hold(robot.home_pose, 0.1)
-    with pytest.raises(ValueError, match="whole number"):
-        cdpr.simulate(robot, hold, dt=3e-4)
-    with pytest.raises(ValueError, match="feedback"):
-        cdpr.simulate(robot, hold, feedback="camera")
+    with pytest.raises(ValueError, match=r"^dt: 1 / \(control_rate dt\) must be a whole number"):
+        cdpr.simulate(robot, hold, cdpr.SimulationSettings(dt=3e-4))
+    with pytest.raises(ValueError, match=r"^feedback: expected one of 'encoders', 'true_pose', got 'camera'"):
+        cdpr.simulate(robot, hold, cdpr.SimulationSettings(controller=cdpr.ControllerSettings(feedback="camera")))
+    with pytest.raises(ValueError, match=r"^integrator: expected one of 'rk4', 'semi_implicit_euler', got 'euler'"):
+        cdpr.simulate(robot, hold, cdpr.SimulationSettings(integrator="euler"))
+    with pytest.raises(ValueError, match=r"^plant.damping_ratio must be a finite number >= 0"):
+        cdpr.simulate(robot, hold, cdpr.SimulationSettings(plant=cdpr.PlantParameters(damping_ratio=-0.1)))
+    with pytest.raises(ValueError, match=r"^control_rate: expected a finite number > 0 \(Hz\), got -1"):
+        cdpr.simulate(robot, hold, cdpr.SimulationSettings(control_rate=-1.0))
+    with pytest.raises(ValueError, match=r"^controller.kd: expected 6 gains \(one per coordinate of 3R3T\), got 3"):
+        cdpr.simulate(robot, hold, cdpr.SimulationSettings(controller=cdpr.ControllerSettings(kd=[1, 2, 3])))
+    with pytest.raises(ValueError, match=r"^on_infeasible_path: expected 'raise' or 'warn', got 'ignore'"):
+        cdpr.SimulationSettings(on_infeasible_path="ignore")
     with pytest.raises(ValueError, match="plant"):
         cdpr.simulate(robot, hold, plant="gazebo")
     with pytest.raises(ValueError, match=r"external wrench: a 3R3T robot takes 6 values \[fx, fy, fz, mx, my, mz\], got 2"):
@@ -166,8 +178,7 @@ def test_empty_feasible_set_is_survived_counted_and_logged():
         cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), wrench=push, method="sotda", nu=0.5)
     assert isinstance(raised.value, ValueError) and len(raised.value.reasons) == 1
     with pytest.warns(cdpr.SimulationWarning) as caught:
-        res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), wrench=push, method="sotda", nu=0.5,
-                            on_infeasible_path="warn")
+        res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), WARN, wrench=push, method="sotda", nu=0.5)
     assert any("cannot follow it" in str(w.message) for w in caught)
     assert any("tension distribution infeasible" in str(w.message) for w in caught)
     infeasible = res.tda_status == "infeasible"
@@ -183,10 +194,10 @@ def test_empty_feasible_set_is_survived_counted_and_logged():
 def test_progress_is_reported():
     robot = cdpr.load_robot("rowc")
     seen = []
-    cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.2), progress=seen.append)
+    cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.2), cdpr.SimulationSettings(progress=seen.append))
     assert seen == [500 / 1200, 1000 / 1200, 1.0]
     seen.clear()
-    cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), progress=seen.append)
+    cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.0), cdpr.SimulationSettings(progress=seen.append))
     assert seen == [0.5, 1.0]  # 1.0 once
 
 
@@ -195,7 +206,8 @@ def test_controller_tick_from_python():
     # the gravity-only equilibrium, so its tensions are cdpr.solve's, and tau = r t / G.
     robot = cdpr.load_robot("rowc")
     q = robot.home_pose + np.array([0.1, 0.0, 0.02, 0.0, 0.05, 0.0])
-    ctrl = cdpr.Controller(robot, method="qp", feedback="true_pose")
+    ctrl = cdpr.Controller(robot, cdpr.SimulationSettings(controller=cdpr.ControllerSettings(feedback="true_pose")),
+                           method="qp")
     out = ctrl.update(robot.cable_lengths(q), np.zeros(8), q, pose=q, twist=np.zeros(6))
     expected = cdpr.solve(robot, q, np.zeros(6), "qp").tensions
     assert out.tda_status == "ok"
@@ -277,11 +289,12 @@ def test_settle_takes_a_stable_step_or_says_which_one_is():
 def test_simulate_refuses_an_unstable_step_and_runs_with_the_one_it_names():
     robot = stiff_light_robot()
     hold = trajectory.line(robot.home_pose, robot.home_pose, 0.3)
+    damped = cdpr.SimulationSettings(plant=cdpr.PlantParameters(damping_ratio=0.5))
     with pytest.raises(ValueError, match=r"dt = 0.00025 s is unstable .* give dt = ([0-9.e-]+)") as info:
-        cdpr.simulate(robot, hold, damping_ratio=0.5)
+        cdpr.simulate(robot, hold, damped)
     dt = float(str(info.value).rsplit(" ", 1)[-1])
     assert 1.0 / (1000.0 * dt) == pytest.approx(round(1.0 / (1000.0 * dt)), abs=1e-6)  # whole steps per tick
-    res = cdpr.simulate(robot, hold, damping_ratio=0.5, dt=dt)
+    res = cdpr.simulate(robot, hold, damped.replace(dt=dt))
     assert np.abs(res.pose - robot.home_pose).max() < 1e-4
 
 
@@ -321,11 +334,13 @@ def test_default_gains_keep_the_drums_steady_and_the_run_refuses_gains_that_shak
     for factor, holds in ((1.45, True), (1.9, False)):
         scale = np.r_[1, 1, 1, factor, factor, factor]
         with pytest.warns(cdpr.SimulationWarning) if factor > 1.5 else _no_warning():
-            res = cdpr.simulate(ipanema, hold, kp=kp * scale**2, kd=kd * scale, on_infeasible_path="warn")
+            gains = cdpr.ControllerSettings(kp=kp * scale**2, kd=kd * scale)
+            res = cdpr.simulate(ipanema, hold, WARN.replace(controller=gains))
         error = np.abs(res.pose - ipanema.home_pose).max()
         assert (error < 1e-4) if holds else (error > 1e-3 and res.events["tda_infeasible"] > 1000), (factor, error)
     with pytest.raises(ValueError, match="drum_loop_ratio 1.9"):
-        cdpr.simulate(ipanema, hold, kp=kp * np.r_[1, 1, 1, 3.61, 3.61, 3.61], kd=kd * np.r_[1, 1, 1, 1.9, 1.9, 1.9])
+        gains = cdpr.ControllerSettings(kp=kp * np.r_[1, 1, 1, 3.61, 3.61, 3.61], kd=kd * np.r_[1, 1, 1, 1.9, 1.9, 1.9])
+        cdpr.simulate(ipanema, hold, cdpr.SimulationSettings(controller=gains))
 
 
 @contextlib.contextmanager

@@ -264,7 +264,7 @@ def test_without_an_external_wrench_the_small_wrench_is_1_n_along_d_everywhere(n
     l0 = robot.cable_lengths(home)
     ticks = []
     for options in ({}, {"small_wrench": one_newton}):
-        controller = cdpr.Controller(robot, method="sotda", nu=1.0, **options)
+        controller = cdpr.Controller(robot, cdpr.SimulationSettings(tda=options), method="sotda", nu=1.0)
         controller.reset(home, sol.tensions_bary)
         ticks.append(controller.update(l0, np.zeros(robot.n_cables), home).tensions)
     np.testing.assert_array_equal(ticks[0], ticks[1])

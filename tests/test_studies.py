@@ -74,8 +74,9 @@ def test_closed_loop_quantity_equals_the_simulation(rowc):
     kp, kd = cdpr.default_gains(rowc)
     for scale in (1.0, 2.0):
         for nu, name in ((0.0, "closed_loop_displacement_bary"), (1.0, "closed_loop_displacement_is")):
-            res = cdpr.simulate(rowc, trajectory.hold(rowc.home_pose, 0.6), wrench=ExternalWrench.step(JET, at=0.1),
-                                method="sotda", nu=nu, kp=kp * scale, kd=kd)
+            gains = cdpr.SimulationSettings(controller=cdpr.ControllerSettings(kp=kp * scale, kd=kd))
+            res = cdpr.simulate(rowc, trajectory.hold(rowc.home_pose, 0.6), gains, wrench=ExternalWrench.step(JET, at=0.1),
+                                method="sotda", nu=nu)
             assert ds[name].sel(kp_scale=scale).item() == pytest.approx(res.pose[-1, 1] - X0[1], rel=1e-12, abs=1e-15)
     bary = ds.closed_loop_displacement_bary.values
     so = ds.closed_loop_displacement_is.values

@@ -21,6 +21,7 @@ from cdpr.sim.external import ExternalWrench
 from cdpr.sim.faults import Fault
 from cdpr.sim.path_check import PathCheck, check_path
 from cdpr.sim.result import Event, SimulationResult
+from cdpr.sim.settings import ControllerSettings, PlantParameters, SimulationSettings
 from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, settle, simulate
 from cdpr import _moved
 
@@ -62,6 +63,9 @@ __all__ = [
     "trajectory",
     "simulate",
     "settle",
+    "SimulationSettings",
+    "ControllerSettings",
+    "PlantParameters",
     "ExternalWrench",
     "Fault",
     "PathCheck",

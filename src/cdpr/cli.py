@@ -48,12 +48,14 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from cdpr import _core
 from cdpr.model.patterns import coordinate_names
 from cdpr.model.robot import Robot, load_robot, shipped_models
 from cdpr.model.robot_file import RobotFileError
 from cdpr.tension.feasible import feasible_set
 from cdpr.tension.solve import METHODS, SOTDA_MODES, TensionDistribution, method_options
 from cdpr.model.winch import WinchParameters
+from cdpr.sim.simulate import PLANTS
 from cdpr._cli_base import (CliError, CliParser, _floats, _output_folder, _warn_angles, _wrench, _writable_file,
                             check_memory)
 
@@ -377,8 +379,6 @@ def _winch(robot: Robot, pairs: list[tuple[str, str]] | None) -> Robot:
 def _check_log_size(robot: Robot, duration: float) -> None:
     """--duration: a usage error when the run's log (every control tick: time, poses, tensions,
     torques, ...) would not fit in memory."""
-    from cdpr import _core
-
     ticks = duration * _core.SimulationSettings().control_rate  # the control loop's rate, Hz (the core's default)
     # per tick: time, 3 poses of n, 4 cable vectors of m (tensions, commands, l0, torques), the
     # slack flags and the status; the trajectory's pose, twist and acceleration beside it
@@ -389,6 +389,7 @@ def _check_log_size(robot: Robot, duration: float) -> None:
 def cmd_simulate(args: argparse.Namespace) -> int:
     from cdpr.sim import trajectory
     from cdpr.sim.external import ExternalWrench
+    from cdpr.sim.settings import ControllerSettings, SimulationSettings
     from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, simulate
 
     robot = _winch(load_robot(args.robot), args.winch)
@@ -435,9 +436,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", SimulationWarning)
         try:
-            res = simulate(robot, traj, wrench=wrench, method=args.method, feedback=args.feedback,
-                           plant=args.plant, progress=bar if show_bar else None,
-                           on_infeasible_path="warn" if args.run_anyway else "raise", **options)
+            settings = SimulationSettings(method=args.method, tda=options,
+                                          controller=ControllerSettings(feedback=args.feedback),
+                                          on_infeasible_path="warn" if args.run_anyway else "raise",
+                                          progress=bar if show_bar else None)
+            res = simulate(robot, traj, settings, wrench=wrench, plant=args.plant)
         except InfeasiblePathError as e:
             load = [flag for key, flag in _INPUT_FLAGS[3:6] if getattr(args, key, None) is not None]
             raise CliError(f"{path_flag}{' with ' + ' / '.join(load) if load else ''}: robot {robot.name} cannot "
@@ -767,9 +770,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jet-axis", type=_floats, help="the water jet's axis in F_p, no unit: only its direction counts "
                    "(default: the pattern's lateral axis, y for 3R3T and 3T, x for 1R2T and 2T)")
     method_arguments(p)
-    p.add_argument("--feedback", default="encoders", choices=("encoders", "true_pose"), help="what the controller "
+    p.add_argument("--feedback", default="encoders", choices=_core.FEEDBACKS, help="what the controller "
                    "measures (default encoders)")
-    p.add_argument("--plant", default="builtin", choices=("builtin", "mujoco"),
+    p.add_argument("--plant", default="builtin", choices=PLANTS,
                    help="the C++ plant, or MuJoCo (needs the mujoco package)")
     p.add_argument("--winch", type=_assignments, metavar="KEY=VALUE,...",
                    help="change the robot's winch, in SI units (e.g. torque_limit=10 in N m, drum_radius=0.05 in m)")

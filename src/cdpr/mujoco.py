@@ -2,9 +2,10 @@
 
 :func:`to_mjcf` writes the robot at a pose with its cables carrying given tensions: the frame's
 exit points as world sites, the platform as a body with the robot's mass, centre of mass and
-inertia (free for 3R3T, on slides and a hinge that follow the other patterns), one spatial tendon per cable (a dead-band spring, so that it cannot push) whose
-stiffness k_i = E S / (l0_i + l_extra,i) and spring length l0_i make it carry t_i at the pose
-(k_i (l_i - l0_i) = t_i), and one actuator per cable. ``cdpr convert robot.yaml robot.xml``
+inertia (free for 3R3T, on slides and a hinge that follow the other patterns), one spatial
+tendon per cable (a dead-band spring, so that it cannot push) whose stiffness
+k_i = E S / (l0_i + l_extra,i) and spring length l0_i make it carry t_i at the pose
+(k_i (l_i - l0_i) = t_i; the core's cable law), and one actuator per cable. ``cdpr convert robot.yaml robot.xml``
 writes the same model from the command line. (``cdpr.simulate(plant="mujoco")`` drives such a
 model with the C++ controller; ``cdpr.sim.mujoco_plant`` says how it differs from the built-in
 plant.) Writing the model needs no mujoco package; loading it does.
@@ -88,10 +89,10 @@ def to_mjcf(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | N
         raise ValueError(f"damping_ratio: expected a finite number >= 0, got {damping_ratio}")
     if not (dt > 0 and np.isfinite(dt)):
         raise ValueError(f"dt: expected a finite time step > 0 (s), got {dt}")
-    l0 = _core.unstrained_lengths(robot.core, q, t)
-    k = robot.ES / (l0 + robot.l_extra)  # k_i = E S / (l0_i + l_extra,i), as the plant's
+    l0 = _core.cable_rest_lengths(robot.core, robot.cable_lengths(q), t)  # the plant's cable law
+    k = _core.cable_stiffness(robot.core, l0)
     xml = mjcf(robot, q, l0, dt=dt, winch=robot.winch if winches else None, integrator=integrator, stiffness=k,
-               damping=2.0 * damping_ratio * np.sqrt(k * robot.mass))
+               damping=_core.cable_damping(robot.core, damping_ratio, k))
     try:
         import mujoco
     except ImportError:  # checked where MuJoCo runs the model (plant="mujoco")

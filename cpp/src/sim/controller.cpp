@@ -1,12 +1,130 @@
 #include "cdpr/sim/controller.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
-#include "cdpr/sim/platform.hpp"
+#include "cdpr/core/line_search.hpp"
 #include "cdpr/kinematics/stiffness.hpp"
+#include "cdpr/sim/cable_law.hpp"
+#include "cdpr/sim/platform.hpp"
 
 namespace cdpr {
+
+const char* to_string(Feedback feedback) {
+  switch (feedback) {
+    case Feedback::Encoders: return "encoders";
+    case Feedback::TruePose: return "true_pose";
+  }
+  return "encoders";
+}
+
+bool feedback_from_string(const char* name, Feedback& out) { return enum_from_name<Feedback, kFeedbackCount>(name, out); }
+
+namespace {
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+// Throws naming `field` unless `gains` holds one finite gain >= 0 per coordinate of the robot.
+void check_gains(const Robot& robot, const VecN& gains, const std::string& field) {
+  if (gains.size() != robot.dof())
+    throw std::invalid_argument(field + ": expected " + std::to_string(robot.dof()) + " gains (one per coordinate of " +
+                                to_string(robot.pattern()) + "), got " + std::to_string(gains.size()));
+  for (Eigen::Index i = 0; i < gains.size(); ++i)
+    if (!std::isfinite(gains(i)))
+      throw std::invalid_argument(field + ": gains must be finite, got " + number(gains(i)) + " for coordinate " +
+                                  std::to_string(i + 1));
+  Eigen::Index worst = 0;
+  if (gains.size() > 0 && gains.minCoeff(&worst) < 0.0)
+    throw std::invalid_argument(field + ": gains must be >= 0 (a negative gain pushes the platform away from its "
+                                "reference), got " + number(gains(worst)) + " for coordinate " +
+                                std::to_string(worst + 1));
+}
+
+}  // namespace
+
+void check_controller_settings(const Robot& robot, const ControllerSettings& settings, const char* prefix) {
+  check_gains(robot, settings.kp, std::string(prefix) + "kp");
+  check_gains(robot, settings.kd, std::string(prefix) + "kd");
+}
+
+double drum_loop_ratio(const Robot& robot, const VecN& kd, double control_rate, const VecN& pose) {
+  const int n = robot.dof();
+  if (kd.size() != n || !all_finite(kd))
+    throw std::invalid_argument("kd: expected " + std::to_string(n) + " finite gains");
+  if (!(control_rate > 0.0) || !std::isfinite(control_rate))
+    throw std::invalid_argument("control_rate: expected a finite number > 0 (Hz), got " + number(control_rate));
+  Geometry g(robot);
+  if (update_geometry(robot, pose, g) != Status::Ok)
+    throw std::invalid_argument("pose: expected one finite pose of the robot's pattern away from a zero-length cable");
+  const WinchParameters& w = robot.winch();
+  const double J = w.drum_inertia + w.gear_ratio * w.gear_ratio * w.rotor_inertia;
+  if (!(J > 0.0)) return std::numeric_limits<double>::infinity();
+  const MatX WWt = g.W * g.W.transpose();
+  const Eigen::LDLT<MatX> gram(WWt);
+  if (gram.info() != Eigen::Success || !(gram.vectorD().cwiseAbs().minCoeff() > 1e-14 * WWt.diagonal().maxCoeff()))
+    throw std::invalid_argument("pose: the wrench matrix is singular there (no drum loop ratio)");
+  const MatX A = gram.solve(g.W);  // (W W^T)^-1 W: a drum length change as a pose change
+  const MatX D = w.drum_radius * w.drum_radius * (A.transpose() * kd.asDiagonal() * A);
+  const Eigen::SelfAdjointEigenSolver<MatX> eigen(D, Eigen::EigenvaluesOnly);
+  return eigen.eigenvalues().maxCoeff() / (J * control_rate);
+}
+
+ControllerSettings default_gains(const Robot& robot, const GainRule& rule) {
+  if (!(rule.bandwidth > 0.0) || !std::isfinite(rule.bandwidth))
+    throw std::invalid_argument("bandwidth: expected a finite number > 0 (rad/s), got " + number(rule.bandwidth));
+  if (!(rule.damping >= 0.0) || !std::isfinite(rule.damping))
+    throw std::invalid_argument("damping: expected a finite damping ratio >= 0, got " + number(rule.damping));
+  if (!(rule.rotation_bandwidth >= 0.0) || !std::isfinite(rule.rotation_bandwidth))
+    throw std::invalid_argument("rotation_bandwidth: expected a finite number > 0 (rad/s), got " +
+                                number(rule.rotation_bandwidth));
+  if (!(rule.control_rate > 0.0) || !std::isfinite(rule.control_rate))
+    throw std::invalid_argument("control_rate: expected a finite number > 0 (Hz), got " + number(rule.control_rate));
+  const MotionPattern pattern = robot.pattern();
+  const auto& rows = screw_indices(pattern);
+  Vec6 inertia;
+  inertia.head<3>().setConstant(robot.mass());
+  inertia.tail<3>() = robot.inertia().diagonal().cwiseMax(kGainInertiaFloor);
+  ControllerSettings s;
+  auto set = [&](double omega_translation, double omega_rotation) {
+    s.kp.resize(robot.dof());
+    s.kd.resize(robot.dof());
+    for (int c = 0; c < robot.dof(); ++c) {
+      const double omega = rows[c] < 3 ? omega_translation : omega_rotation;
+      s.kp(c) = inertia(rows[c]) * omega * omega;
+      s.kd(c) = 2.0 * rule.damping * inertia(rows[c]) * omega;
+    }
+  };
+  const double bw = rule.bandwidth;
+  if (rule.rotation_bandwidth > 0.0) {
+    set(bw, rule.rotation_bandwidth);
+    return s;
+  }
+  auto ratio = [&](double omega_translation, double omega_rotation) {
+    set(omega_translation, omega_rotation);
+    return drum_loop_ratio(robot, s.kd, rule.control_rate, robot.home_pose());
+  };
+  if (ratio(bw, 3.0 * bw) <= kDrumLoopLimit) return s;  // set at 3 x bandwidth
+  const double both = ratio(bw, bw);
+  if (both > kDrumLoopLimit) {
+    const double scale = kDrumLoopLimit / both;  // kd, and so the ratio, is linear in a common scale
+    set(scale * bw, scale * bw);
+    return s;
+  }
+  // The largest rotation bandwidth in [bw, 3 bw] within the limit (the ratio grows with it): the
+  // least -omega at which the ratio holds.
+  const double w_rot = -bisect_threshold(-3.0 * bw, -bw, 1e-3 * bw,
+                                         [&](double minus_omega) { return ratio(bw, -minus_omega) <= kDrumLoopLimit; });
+  set(bw, w_rot);
+  return s;
+}
 
 ControllerInput::ControllerInput(const Robot& robot)
     : l0(VecX::Zero(robot.n_cables())),
@@ -23,6 +141,13 @@ ControllerOutput::ControllerOutput(const Robot& robot)
       pose_measured(VecN::Zero(robot.dof())),
       twist_measured(VecN::Zero(robot.dof())) {}
 
+bool operator==(const ControllerOutput& a, const ControllerOutput& b) {
+  auto same = [](const auto& u, const auto& v) { return u.size() == v.size() && u == v; };
+  return same(a.tau, b.tau) && same(a.tensions, b.tensions) && same(a.pose_measured, b.pose_measured) &&
+         same(a.twist_measured, b.twist_measured) && a.tda_status == b.tda_status && a.fk_failed == b.fk_failed &&
+         std::strcmp(a.message, b.message) == 0;
+}
+
 Controller::Controller(const Robot& robot, const ControllerSettings& settings, TdaMethod method,
                        const TdaSettings& tda, double period)
     : robot_(robot),
@@ -38,11 +163,11 @@ Controller::Controller(const Robot& robot, const ControllerSettings& settings, T
       q_meas_(robot.home_pose()),
       twist_prev_(VecN::Zero(robot.dof())),
       free_(pattern_mask(robot.pattern())),
-      tmax_per_ES_(robot.t_max().cwiseQuotient(robot.ES())),
+      tmax_stretch_per_metre_(robot.n_cables()),
       zero_residual_(VecX::Zero(robot.n_cables())) {
-  const int n = robot.dof();
-  if (s_.kp.size() != n || s_.kd.size() != n || !all_finite(s_.kp) || !all_finite(s_.kd))
-    throw std::invalid_argument("ControllerSettings: kp and kd need one finite gain per coordinate");
+  check_controller_settings(robot, s_);
+  for (int i = 0; i < robot.n_cables(); ++i)
+    tmax_stretch_per_metre_(i) = cable_stretch_per_metre(robot.ES()(i), robot.t_max()(i));
   if (!(period > 0.0) || !std::isfinite(period))
     throw std::invalid_argument("Controller: the control period must be > 0");
   fk_settings_.tolerance = 1e-12;
@@ -103,7 +228,7 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     // residual above twice the stretch every cable would have at t_max.
     double stretch2 = 0.0;
     for (int i = 0; i < m; ++i) {
-      const double stretch = tmax_per_ES_(i) * (in.l0(i) + robot_.l_extra()(i));  // t_max / k_i
+      const double stretch = cable_stretch(tmax_stretch_per_metre_(i), in.l0(i), robot_.l_extra()(i));
       stretch2 += stretch * stretch;
     }
     out.fk_failed = fk_result_.status == Status::InvalidInput || fk_result_.status == Status::Singular ||

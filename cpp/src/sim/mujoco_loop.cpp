@@ -2,7 +2,64 @@
 
 #include <cmath>
 
+#include "cdpr/sim/cable_law.hpp"
+
 namespace cdpr {
+
+namespace {
+
+bool complete(const MujocoPlant& mj) {
+  return mj.step && mj.forward && mj.error && mj.model && mj.data && mj.qpos.data && mj.qvel.data && mj.xpos.data &&
+         mj.xmat.data && mj.ten_length.data && mj.ten_velocity.data && mj.tendon_stiffness.data &&
+         mj.tendon_damping.data && mj.xfrc_applied.data && (mj.winches_locked || mj.ctrl.data);
+}
+
+// Whether the arrays have the lengths the robot's model has (mujoco_loop.hpp, MujocoPlant).
+bool fits(const Robot& robot, const MujocoPlant& mj) {
+  const Eigen::Index m = robot.n_cables(), carriages = mj.winches_locked ? 0 : m;
+  const bool free_joint = robot.pattern() == MotionPattern::Spatial3R3T;
+  return mj.qpos.size >= carriages + (free_joint ? 7 : robot.dof()) &&
+         mj.qvel.size >= carriages + (free_joint ? 6 : robot.dof()) && mj.xpos.size == 3 && mj.xmat.size == 9 &&
+         mj.xfrc_applied.size == 6 && mj.ten_length.size == m && mj.ten_velocity.size == m &&
+         mj.tendon_stiffness.size == m && mj.tendon_damping.size == m && mj.ctrl.size == carriages;
+}
+
+// MuJoCo's error handler set to the plant's trap while it lives, the previous one restored after.
+class ErrorTrap {
+ public:
+  explicit ErrorTrap(const MujocoPlant& mj) : handler_(mj.trap ? mj.error_handler : nullptr) {
+    if (!handler_) return;
+    previous_ = *handler_;
+    *handler_ = mj.trap;
+  }
+  ~ErrorTrap() {
+    if (handler_) *handler_ = previous_;
+  }
+  ErrorTrap(const ErrorTrap&) = delete;
+  ErrorTrap& operator=(const ErrorTrap&) = delete;
+
+ private:
+  void (**handler_)(const char*);
+  void (*previous_)(const char*) = nullptr;
+};
+
+// The platform's pose and twist from MuJoCo's state into the plant's state x [p, q, v, w, ...]
+// (its pose from the body's frame, its twist from the joints' velocities); returns R.
+Mat3 read_platform(const Robot& robot, const MujocoPlant& mj, int carriages, VecX& x) {
+  const Mat3 R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mj.xmat.data);  // orthonormal
+  const Eigen::Quaterniond q(R);
+  x.segment<3>(0) = Eigen::Map<const Vec3>(mj.xpos.data);
+  x.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
+  if (robot.pattern() == MotionPattern::Spatial3R3T) {  // a free joint
+    x.segment<3>(7) = Eigen::Map<const Vec3>(mj.qvel.data + carriages);
+    x.segment<3>(10) = R * Eigen::Map<const Vec3>(mj.qvel.data + carriages + 3);  // MuJoCo's w is in the body frame
+  } else {
+    x.segment<6>(7) = screw_from_coordinates(robot.pattern(), Eigen::Map<const VecX>(mj.qvel.data + carriages, robot.dof()));
+  }
+  return R;
+}
+
+}  // namespace
 
 Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const MujocoPlant& mj, const VecX& l0_ref,
                        const VecX& tensions0, const Simulation::Columns& pose_d, const Simulation::Columns& twist_d,
@@ -11,125 +68,78 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
   const auto ticks = pose_d.cols();
   const double T = 1.0 / s.control_rate;
   const int steps = static_cast<int>(std::lround(T / s.dt));
-  auto invalid = [&](const char* why) {
-    log.message = why;
-    return Status::InvalidInput;
-  };
-  if (!mj.step || !mj.forward || !mj.error || !mj.model || !mj.data || !mj.qpos || !mj.qvel || !mj.xpos || !mj.xmat ||
-      !mj.ten_length || !mj.ten_velocity || !mj.tendon_stiffness || !mj.tendon_damping || !mj.xfrc_applied ||
-      (!mj.winches_locked && !mj.ctrl))
-    return invalid("invalid input: the MuJoCo plant is missing a function or an array");
-  if (const char* why = check_run(robot, s, pose_d, twist_d, twist_rate_d, log)) return invalid(why);
+  log.start();
+  if (!complete(mj)) return log.finish(Status::InvalidInput, "invalid input: the MuJoCo plant is missing a function or an array");
+  if (!fits(robot, mj))
+    return log.finish(Status::InvalidInput,
+                      "invalid input: the MuJoCo model's arrays do not fit the robot's cables and pattern (qpos and qvel "
+                      "need the carriages' and the platform's coordinates; ten_length, ten_velocity, tendon_stiffness "
+                      "and tendon_damping one entry per cable; ctrl one per carriage; xpos, xmat and xfrc_applied 3, 9 "
+                      "and 6)");
+  if (const char* why = check_run(robot, s, pose_d, twist_d, twist_rate_d, log))
+    return log.finish(Status::InvalidInput, why);
   if (l0_ref.size() != m || tensions0.size() != m || !all_finite(l0_ref) || !all_finite(tensions0))
-    return invalid("invalid input: l0_ref and tensions0 need one finite value per cable");
+    return log.finish(Status::InvalidInput, "invalid input: l0_ref and tensions0 need one finite value per cable");
 
-  // Set-up: the controller, and a plant for the winches' torque rules only.
+  // Set-up: the controller and the buffers.
   Controller controller(robot, s.controller, s.method, s.tda, T);
   ControllerInput in(robot);
   ControllerOutput out(robot);
-  const Plant winches(robot, PlantParameters{});
   const WinchParameters& winch = robot.winch();
   const double r = winch.drum_radius, G = winch.gear_ratio;
   const int nw = mj.winches_locked ? 0 : m;  // carriage coordinates come first in qpos and qvel
-  const MotionPattern pattern = robot.pattern();
-  const bool free_joint = pattern == MotionPattern::Spatial3R3T;
-  const int nq = nw + (free_joint ? 7 : robot.dof());
-  const bool com_offset = robot.com().any();
-  VecX x = VecX::Zero(winches.state_size());  // the plant's state [p, q, v, w, theta, theta_dot]
-  VecX applied = VecX::Zero(m), stiffness(m), damping(m);
+  const int nq = nw + (robot.pattern() == MotionPattern::Spatial3R3T ? 7 : robot.dof());
+  VecX x = VecX::Zero(13 + 2 * m);  // the plant's state [p, q, v, w, theta, theta_dot]
+  VecX applied = VecX::Zero(m), tensions(m);
+  Eigen::Map<VecX> stiffness(mj.tendon_stiffness.data, m), damping(mj.tendon_damping.data, m);
+  const Eigen::Map<const VecX> ten_length(mj.ten_length.data, m), ten_velocity(mj.ten_velocity.data, m);
   const VecX l0_ref_tendon = l0_ref.array() + mj.carriage_offset;  // the tendons' spring length
   controller.reset(pose_d.col(0), tensions0);
-  log.tda_infeasible = log.tda_failed = log.slack_ticks = log.fk_failed = log.saturated_ticks = 0;
+  const ErrorTrap trap(mj);
 
   for (Eigen::Index k = 0; k < ticks; ++k) {
     const double time = k * T;
     // mj_step leaves the derived quantities (xmat, tendon lengths and velocities) at its last
     // stage: recompute them at the state it reached.
-    if (mj.forward(mj.model, mj.data) != 0) {
-      log.message = mj.error();
-      return Status::NotConverged;
-    }
+    if (mj.forward(mj.model, mj.data) != 0) return log.finish(Status::NotConverged, mj.error());
     for (int i = 0; i < m; ++i) {
       const double s_i = nw ? mj.qpos[i] : 0.0;
       in.l0(i) = l0_ref(i) - s_i;
-      stiffness(i) = robot.ES()(i) / (in.l0(i) + robot.l_extra()(i));  // k_i = E S / (l0_i + l_extra,i)
-      damping(i) = 2.0 * s.plant.damping_ratio * std::sqrt(stiffness(i) * robot.mass());  // c_i = 2 zeta sqrt(k_i m)
-      mj.tendon_stiffness[i] = stiffness(i);
-      mj.tendon_damping[i] = damping(i);
       in.theta_dot(i) = nw ? mj.qvel[i] / r : 0.0;
-      x(13 + i) = nw ? s_i / r : 0.0;
+      x(13 + i) = s_i / r;
     }
     x.tail(m) = in.theta_dot;
-    // The platform's pose from its body's frame, its twist from the joints' velocities.
-    const Mat3 R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mj.xmat);  // orthonormal
-    const Eigen::Quaterniond q(R);
-    x.segment<3>(0) = Eigen::Map<const Vec3>(mj.xpos);
-    x.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
-    Vec6 twist;
-    if (free_joint) {
-      twist.head<3>() = Eigen::Map<const Vec3>(mj.qvel + nw);
-      twist.tail<3>() = R * Eigen::Map<const Vec3>(mj.qvel + nw + 3);  // MuJoCo's angular velocity is in the body frame
-    } else {
-      twist = screw_from_coordinates(pattern, Eigen::Map<const VecX>(mj.qvel + nw, robot.dof()));
-    }
-    x.segment<6>(7) = twist;
-    in.pose = coordinates_from_pose(pattern, Pose{x.segment<3>(0), R});
-    in.twist = coordinates_from_screw(pattern, twist);
+    cable_stiffness(robot, in.l0, stiffness);
+    cable_damping(robot, s.plant.damping_ratio, stiffness, damping);
+    const Mat3 R = read_platform(robot, mj, nw, x);
+    in.pose = coordinates_from_pose(robot.pattern(), Pose{x.segment<3>(0), R});
+    in.twist = coordinates_from_screw(robot.pattern(), x.segment<6>(7));
     in.pose_d = pose_d.col(k);
     in.twist_d = twist_d.col(k);
     in.twist_rate_d = twist_rate_d.col(k);
     const Status st = controller.update(in, out);
-    if (st == Status::Infeasible) ++log.tda_infeasible;
-    else if (st != Status::Ok) ++log.tda_failed;  // the previous command is kept
-    if (out.fk_failed) ++log.fk_failed;
-    log.fk_failed_at(k) = out.fk_failed ? 1 : 0;
-    winches.applied_torques(x, out.tau, applied);
-    bool any_saturated = false, any_slack = false;
-    for (int i = 0; i < m; ++i) {
-      const double command = out.tau(i);
-      const bool beyond = std::fabs(command) > winch.torque_limit;  // the simulator's rules (simulation.cpp)
-      const double held = beyond ? std::copysign(winch.torque_limit, command) : command;
-      log.saturated(i, k) = beyond ? 1 : 0;
-      log.speed_limited(i, k) = applied(i) != held ? 1 : 0;
-      any_saturated = any_saturated || beyond;
-      // The cable's tension as MuJoCo applies it: the dead-band spring plus the damper.
-      const double stretch = std::max(0.0, mj.ten_length[i] - l0_ref_tendon(i));
-      const double t = stretch > 0.0 ? std::max(0.0, stiffness(i) * stretch + damping(i) * mj.ten_velocity[i]) : 0.0;
-      log.tensions(i, k) = t;
-      log.slack(i, k) = t <= 0.0 ? 1 : 0;
-      any_slack = any_slack || t <= 0.0;
-    }
-    log.saturated_ticks += any_saturated ? 1 : 0;
-    log.slack_ticks += any_slack ? 1 : 0;
-    log.time(k) = time;
-    log.pose.col(k) = in.pose;
-    log.pose_desired.col(k) = in.pose_d;
-    log.pose_measured.col(k) = out.pose_measured;
-    log.tensions_cmd.col(k) = out.tensions;
-    log.l0.col(k) = in.l0;
-    log.l0_measured.col(k) = in.l0;  // (no encoder faults with MuJoCo)
-    log.motor_torque.col(k) = applied;
-    log.tda_status(k) = static_cast<int>(st);
+    log.record_controller(k, time, in.l0, in, out, st);  // (no encoder faults with MuJoCo)
+    applied_torques(winch, out.tau, x.tail(m), applied);
+    log.record_motors(k, winch, out.tau, applied);
+    // The cables' tensions as MuJoCo applies them (the dead-band spring plus the damper): the
+    // tendon's elongation is its length beyond its spring length, the carriage's travel included.
+    for (int i = 0; i < m; ++i)
+      tensions(i) = cable_tension(stiffness(i), damping(i), ten_length(i) - l0_ref_tendon(i), ten_velocity(i));
+    log.record_tensions(k, tensions);
     // The external wrench (at P, held over the tick), applied by MuJoCo at the centre of mass.
     const Mat3 Rq = rotation_from_quaternion(x(3), x(4), x(5), x(6));
     Vec6 we = w_e.at(time, x, Rq);
-    if (com_offset) we.tail<3>() -= (R * robot.com()).cross(we.head<3>());  // moment about the centre of mass
-    Eigen::Map<Vec6>(mj.xfrc_applied) = we;
+    if (robot.com().any()) we.tail<3>() -= (R * robot.com()).cross(we.head<3>());  // moment about the centre of mass
+    Eigen::Map<Vec6>(mj.xfrc_applied.data) = we;
     for (int i = 0; i < nw; ++i) mj.ctrl[i] = G * applied(i) / r;  // the motor force on the carriage
     for (int step = 0; step < steps; ++step)
-      if (mj.step(mj.model, mj.data) != 0) {
-        log.message = mj.error();
-        return Status::NotConverged;
-      }
+      if (mj.step(mj.model, mj.data) != 0) return log.finish(Status::NotConverged, mj.error());
     for (int i = 0; i < nq; ++i)
-      if (!std::isfinite(mj.qpos[i])) {
-        log.message = "not converged: MuJoCo's state stopped being finite";
-        return Status::NotConverged;
-      }
+      if (!std::isfinite(mj.qpos[i]))
+        return log.finish(Status::NotConverged, "not converged: MuJoCo's state stopped being finite");
     report_progress(s, k, ticks);
   }
-  log.message = kNoMessage;
-  return Status::Ok;
+  return log.finish(Status::Ok, kNoMessage);
 }
 
 }  // namespace cdpr

@@ -1,10 +1,10 @@
 #include "cdpr/sim/plant.hpp"
 
 #include "cdpr/kinematics/cable_kernel.hpp"
+#include "cdpr/sim/cable_law.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 namespace cdpr {
@@ -16,20 +16,6 @@ constexpr int kP = 0, kQ = 3, kV = 7, kW = 10, kTheta = 13;
 
 // R(q / |q|) of the quaternion stored at x[3:7] (inside an RK4 stage it is not exactly unit).
 Mat3 rotation_of_state(const VecX& x) { return rotation_from_quaternion(x(kQ), x(kQ + 1), x(kQ + 2), x(kQ + 3)); }
-
-// The motor torque: the command clamped to +-torque_limit (a non-finite command gives none), and
-// none that would speed a motor at or beyond speed_limit up further. Branch-free, so that the
-// loops over the winches vectorise.
-inline double saturated(double tau, double limit) {
-  double t = tau < -limit ? -limit : tau;
-  t = t > limit ? limit : t;
-  return std::fabs(tau) <= std::numeric_limits<double>::max() ? t : 0.0;
-}
-
-inline double speed_limited(double tau, double theta_dot, const WinchParameters& w) {
-  const bool speeding_up = (std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit) & (tau * theta_dot > 0.0);
-  return speeding_up ? 0.0 : tau;
-}
 
 }  // namespace
 
@@ -78,8 +64,7 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
     throw std::invalid_argument("Plant: the platform mass matrix is not positive definite on the pattern's "
                                 "coordinates (mass > 0 and, for rotations, a positive definite inertia are needed)");
   M_inv_p_ = llt.solve(Mat6::Identity());
-  // c_i = 2 zeta sqrt(k_i m) = damping_factor sqrt(k_i)
-  damping_factor_ = 2.0 * p_.damping_ratio * std::sqrt(robot.mass());
+  damping_factor_ = cable_damping_factor(p_.damping_ratio, robot.mass());
   // Default reference: the cable lengths at the home pose (every cable taut at zero tension).
   update_geometry(robot, robot.home_pose(), g_);
   l0_ref_ = g_.l;
@@ -104,13 +89,10 @@ Status Plant::initial_state(const VecN& pose, const VecX& tensions, VecX& x) {
   if (pose.size() != robot_.dof() || !pose.allFinite() || tensions.size() != m || !tensions.allFinite())
     return Status::InvalidInput;
   const Pose P = pose_from_coordinates(robot_.pattern(), pose);
-  const Status s = update_geometry(robot_, P, g_);
+  Status s = update_geometry(robot_, P, g_);
   if (s != Status::Ok) return s;
-  for (int i = 0; i < m; ++i)
-    if (!(robot_.ES()(i) + tensions(i) > 0.0)) return Status::InvalidInput;
-  // k_i (l_i - l0_i) = t_i with k_i = E S / (l0_i + l_extra,i), solved for l0_i (theta = 0).
-  for (int i = 0; i < m; ++i)
-    l0_ref_(i) = (robot_.ES()(i) * g_.l(i) - tensions(i) * robot_.l_extra()(i)) / (robot_.ES()(i) + tensions(i));
+  s = cable_rest_lengths(robot_, g_.l, tensions, l0_ref_);  // theta = 0: l0_i = l0_ref_i
+  if (s != Status::Ok) return s;
   cables_.ES.head(m) = robot_.ES().array();  // every cable intact
   cables_.l0_ref.head(m) = l0_ref_.array();
   x.setZero(state_size());
@@ -164,13 +146,10 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
     // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) = -(u_i . v + c_i . w)
     // (the speed of B_i along u_i; W's column [u_i; c_i] dotted with the twist)
     const A2 e_dot = rd * In(theta_dot + i) - ((u0 * v0 + u1 * v1 + u2 * v2) + (c0 * w0 + c1 * w1 + c2 * w2));
-    const A2 k = In(ES + i) / (l0 + In(l_extra + i));  // k_i = E S / (l0_i + l_extra,i)
-    const A2 e = l - l0;                               // e_i = l_i - l0_i
-    // t_i = max(0, k_i e_i + c_i de_i/dt), c_i = 2 zeta sqrt(k_i m); zero when slack (e_i <= 0)
-    // The slack test as min(pull, 1e300 max(e, 0)), branch-free: 0 for e <= 0, the pull itself for
-    // any elongation above 1e-290 m (Eigen's select would run one cable at a time). A NaN state
-    // gives a NaN tension, which the simulator reports as NotConverged.
-    const A2 t = (k * e + damping * k.sqrt() * e_dot).max(0.0).min(1e300 * e.max(0.0));
+    const A2 k = cable_stiffness<A2>(In(ES + i), l0, In(l_extra + i));
+    const A2 e = l - l0;  // e_i = l_i - l0_i
+    // A NaN state gives a NaN tension, which the simulator reports as NotConverged.
+    const A2 t = cable_tension<A2>(k, cable_damping<A2>(damping, k), e, e_dot);
     Out(l_out + i) = l;
     Out(l0_out + i) = l0;
     Out(t_out + i) = t;
@@ -186,12 +165,17 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
   return wrench;
 }
 
+void applied_torques(const WinchParameters& w, const VecX& tau, const Eigen::Ref<const VecX>& theta_dot,
+                     VecX& applied) {
+  const Eigen::Index m = theta_dot.size();
+  applied.resize(m);
+  for (Eigen::Index i = 0; i < m; ++i)  // a wrong-sized command gives no torque
+    applied(i) = speed_limited_torque(tau.size() == m ? saturated_torque(tau(i), w.torque_limit) : 0.0, theta_dot(i), w);
+}
+
 void Plant::applied_torques(const VecX& x, const VecX& tau, VecX& applied) const {
   const int m = robot_.n_cables();
-  const WinchParameters& w = robot_.winch();
-  applied.resize(m);
-  for (int i = 0; i < m; ++i)  // a wrong-sized command gives no torque
-    applied(i) = speed_limited(tau.size() == m ? saturated(tau(i), w.torque_limit) : 0.0, x(kTheta + m + i), w);
+  cdpr::applied_torques(robot_.winch(), tau, x.segment(kTheta + m, m), applied);
 }
 
 void Plant::set_command(const VecX& tau) {
@@ -200,7 +184,7 @@ void Plant::set_command(const VecX& tau) {
     command_.setZero();
     return;
   }
-  for (int i = 0; i < m; ++i) command_(i) = saturated(tau(i), robot_.winch().torque_limit);
+  for (int i = 0; i < m; ++i) command_(i) = saturated_torque(tau(i), robot_.winch().torque_limit);
 }
 
 void Plant::derivatives(const VecX& x, const VecX& tau, const Vec6& w_e, VecX& dx) {
@@ -256,7 +240,8 @@ void Plant::derivatives(const VecX& x, const Vec6& w_e, VecX& dx) {
   const double* t = cables_.t.data();
   const double G = wp.gear_ratio, r = wp.drum_radius, b = wp.viscous_friction, inv_J = 1.0 / J_;
   const WinchParameters limits = wp;  // a local copy: no store in the loop can change it, so it vectorises
-  for (int i = 0; i < m; ++i) acc[i] = (G * speed_limited(cmd[i], rate[i], limits) - r * t[i] - b * rate[i]) * inv_J;
+  for (int i = 0; i < m; ++i)
+    acc[i] = (G * speed_limited_torque(cmd[i], rate[i], limits) - r * t[i] - b * rate[i]) * inv_J;
   if (wp.coulomb_friction != 0.0)
     for (int i = 0; i < m; ++i) acc[i] -= wp.coulomb_friction * std::tanh(rate[i] / wp.coulomb_smoothing) * inv_J;
   dx.segment(kTheta, m) = x.segment(kTheta + m, m);  // d theta / dt = theta_dot
@@ -277,7 +262,7 @@ double Plant::energy(const VecX& x) {
   E -= robot_.mass() * robot_.gravity().dot(P.p + P.R * robot_.com());  // -m g.(p + c)
   for (int i = 0; i < m; ++i) {
     const double e = cables_.l(i) - cables_.l0(i);
-    if (e > 0.0) E += 0.5 * cables_.ES(i) / (cables_.l0(i) + robot_.l_extra()(i)) * e * e;  // 1/2 k_i e_i^2
+    if (e > 0.0) E += 0.5 * cable_stiffness(cables_.ES(i), cables_.l0(i), robot_.l_extra()(i)) * e * e;  // 1/2 k e^2
     if (!p_.winches_locked) E += 0.5 * J_ * x(kTheta + m + i) * x(kTheta + m + i);
   }
   return E;
@@ -327,6 +312,18 @@ void PlantStepper::step(Integrator method, double dt, const VecX& tau, const Vec
   }
   const double n = x.segment<4>(kQ).norm();
   if (n > 0.0) x.segment<4>(kQ) /= n;
+}
+
+const char* to_string(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::Rk4: return "rk4";
+    case Integrator::SemiImplicitEuler: return "semi_implicit_euler";
+  }
+  return "rk4";
+}
+
+bool integrator_from_string(const char* name, Integrator& out) {
+  return enum_from_name<Integrator, kIntegratorCount>(name, out);
 }
 
 }  // namespace cdpr

@@ -4,6 +4,8 @@
 #include "cdpr/tension/tension_limits.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
 
 namespace cdpr {
 
@@ -24,23 +26,66 @@ Vec6 ExternalWrench::at(double time, const VecX& state, const Mat3& R) const {
   return Vec6::Zero();
 }
 
+const char* to_string(ExternalWrench::Kind kind) {
+  switch (kind) {
+    case ExternalWrench::Kind::None: return "none";
+    case ExternalWrench::Kind::Constant: return "constant";
+    case ExternalWrench::Kind::Step: return "step";
+    case ExternalWrench::Kind::WaterJet: return "water_jet";
+    case ExternalWrench::Kind::Function: return "function";
+  }
+  return "none";
+}
+
+bool external_wrench_kind_from_string(const char* name, ExternalWrench::Kind& out) {
+  return enum_from_name<ExternalWrench::Kind, ExternalWrench::kKindCount>(name, out);
+}
+
+namespace {
+
+const char* const kInvalidInput = "invalid input: ";
+
+bool faults_fit(const SimulationFaults& faults, int m) {
+  auto fits = [m](const VecX& v) { return v.size() == 0 || v.size() == m; };
+  return fits(faults.snap_time) && fits(faults.freeze_start) && fits(faults.freeze_end) &&
+         faults.freeze_start.size() == faults.freeze_end.size();
+}
+
+// nullptr, or why the settings are invalid input (check_settings' static part).
+const char* settings_error(const Robot& robot, const SimulationSettings& s) {
+  const double steps_real = 1.0 / (s.control_rate * s.dt);
+  const long steps = std::isfinite(steps_real) ? std::lround(steps_real) : 0;
+  if (!(s.dt > 0.0) || !(s.control_rate > 0.0) || !std::isfinite(s.dt) || !std::isfinite(s.control_rate) ||
+      steps < 1 || std::fabs(steps_real - steps) > 1e-9 * steps)
+    return "invalid input: dt: 1 / (control_rate dt) must be a whole number of integration steps per control tick, "
+           "with dt and control_rate finite and > 0";
+  if (!(s.plant.damping_ratio >= 0.0) || !std::isfinite(s.plant.damping_ratio))
+    return "invalid input: plant.damping_ratio must be a finite number >= 0";
+  if (!faults_fit(s.faults, robot.n_cables())) return "invalid input: faults need one time per cable (or none)";
+  return nullptr;
+}
+
+}  // namespace
+
+void check_settings(const Robot& robot, const SimulationSettings& settings) {
+  if (const char* why = settings_error(robot, settings))
+    throw std::invalid_argument(why + std::strlen(kInvalidInput));
+  check_controller_settings(robot, settings.controller, "controller.");
+}
+
 const char* check_run(const Robot& robot, const SimulationSettings& s, const Simulation::Columns& pose_d,
                       const Simulation::Columns& twist_d, const Simulation::Columns& twist_rate_d,
                       const SimulationLog& log) {
   const int n = robot.dof(), m = robot.n_cables();
   const auto ticks = pose_d.cols();
-  const double steps_real = 1.0 / (s.control_rate * s.dt);
-  const long steps = std::lround(steps_real);
+  if (const char* why = settings_error(robot, s)) return why;
   if (ticks < 1) return "invalid input: the trajectory has no ticks";
   if (pose_d.rows() != n || twist_d.rows() != n || twist_rate_d.rows() != n || twist_d.cols() != ticks ||
       twist_rate_d.cols() != ticks)
     return "invalid input: the trajectory's poses, twists and twist rates need n rows and one column per tick";
   if (!pose_d.allFinite() || !twist_d.allFinite() || !twist_rate_d.allFinite())
     return "invalid input: the trajectory has a non-finite value";
-  if (!(s.dt > 0.0) || !(s.control_rate > 0.0) || steps < 1 || std::fabs(steps_real - steps) > 1e-9 * steps)
-    return "invalid input: dt and control_rate must be > 0 with 1 / (control_rate dt) a whole number";
-  if (log.time.size() != ticks || log.pose.rows() != n || log.tensions.rows() != m || log.saturated.cols() != ticks)
-    return "invalid input: the log was not built for this robot and trajectory";
+  if (!log.fits(n, m, ticks)) return "invalid input: the log was not built for this robot and trajectory";
   return nullptr;
 }
 
@@ -58,26 +103,75 @@ SimulationLog::SimulationLog(int n, int m, int ticks)
       pose_measured(MatX::Zero(n, ticks)),
       tensions(MatX::Zero(m, ticks)),
       tensions_cmd(MatX::Zero(m, ticks)),
+      motor_torque(MatX::Zero(m, ticks)),
       l0(MatX::Zero(m, ticks)),
       l0_measured(MatX::Zero(m, ticks)),
-      motor_torque(MatX::Zero(m, ticks)),
       slack(Eigen::MatrixXi::Zero(m, ticks)),
       saturated(Eigen::MatrixXi::Zero(m, ticks)),
       speed_limited(Eigen::MatrixXi::Zero(m, ticks)),
       tda_status(Eigen::VectorXi::Zero(ticks)),
       fk_failed_at(Eigen::VectorXi::Zero(ticks)) {}
 
+bool SimulationLog::fits(int n, int m, Eigen::Index ticks) const {
+  auto sized = [ticks](const auto& a, Eigen::Index rows) { return a.rows() == rows && a.cols() == ticks; };
+  return time.size() == ticks && sized(pose, n) && sized(pose_desired, n) && sized(pose_measured, n) &&
+         sized(tensions, m) && sized(tensions_cmd, m) && sized(motor_torque, m) && sized(l0, m) &&
+         sized(l0_measured, m) && sized(slack, m) && sized(saturated, m) && sized(speed_limited, m) &&
+         tda_status.size() == ticks && fk_failed_at.size() == ticks;
+}
+
+bool operator==(const SimulationLog& a, const SimulationLog& b) {
+  auto same = [](const auto& u, const auto& v) { return u.rows() == v.rows() && u.cols() == v.cols() && u == v; };
+  return same(a.time, b.time) && same(a.pose, b.pose) && same(a.pose_desired, b.pose_desired) &&
+         same(a.pose_measured, b.pose_measured) && same(a.tensions, b.tensions) &&
+         same(a.tensions_cmd, b.tensions_cmd) && same(a.motor_torque, b.motor_torque) && same(a.l0, b.l0) &&
+         same(a.l0_measured, b.l0_measured) && same(a.slack, b.slack) && same(a.saturated, b.saturated) &&
+         same(a.speed_limited, b.speed_limited) && same(a.tda_status, b.tda_status) &&
+         same(a.fk_failed_at, b.fk_failed_at) && a.tda_infeasible == b.tda_infeasible &&
+         a.tda_failed == b.tda_failed && a.slack_ticks == b.slack_ticks && a.fk_failed == b.fk_failed &&
+         a.saturated_ticks == b.saturated_ticks && a.largest_stable_dt == b.largest_stable_dt &&
+         a.status == b.status && std::strcmp(a.message, b.message) == 0;
+}
+
+namespace {
+
+// The settings, checked (check_settings) before any member is built from them.
+const SimulationSettings& checked(const Robot& robot, const SimulationSettings& settings) {
+  check_settings(robot, settings);
+  return settings;
+}
+
+// The faults due at `time`: cables snapped in the plant, frozen encoders' readings held in `in`
+// (l0_frozen: what each encoder read last before its freeze).
+void inject_faults(const SimulationFaults& faults, double time, Plant& plant, ControllerInput& in, VecX& l0_frozen) {
+  const int m = static_cast<int>(in.l0.size());
+  if (faults.snap_time.size() == m)
+    for (int i = 0; i < m; ++i)
+      if (time >= faults.snap_time(i) && !plant.cable_snapped(i)) plant.set_cable_snapped(i, true);
+  if (faults.freeze_start.size() != m) return;
+  for (int i = 0; i < m; ++i) {
+    if (time >= faults.freeze_start(i) && time < faults.freeze_end(i)) {
+      in.l0(i) = l0_frozen(i);  // the reading of the tick before the freeze, held
+      in.theta_dot(i) = 0.0;
+    } else {
+      l0_frozen(i) = in.l0(i);
+    }
+  }
+}
+
+}  // namespace
+
 Simulation::Simulation(const Robot& robot, const SimulationSettings& settings)
     : robot_(robot),
-      s_(settings),
+      s_(checked(robot, settings)),
       plant_(robot, settings.plant),
       stepper_(plant_),
-      controller_(robot, settings.controller, settings.method, settings.tda,
-                  settings.control_rate > 0.0 ? 1.0 / settings.control_rate : 1.0),
+      controller_(robot, settings.controller, settings.method, settings.tda, 1.0 / settings.control_rate),
       in_(robot),
       out_(robot),
       x_(VecX::Zero(13 + 2 * robot.n_cables())),
-      tmp_m_(VecX::Zero(robot.n_cables())) {}
+      l0_(VecX::Zero(robot.n_cables())),
+      applied_(VecX::Zero(robot.n_cables())) {}
 
 Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Columns& twist_rate_d,
                        const ExternalWrench& w_e, SimulationLog& log) {
@@ -86,56 +180,26 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
   const MotionPattern pat = robot_.pattern();
   const double T = 1.0 / s_.control_rate;
   const int steps = static_cast<int>(std::lround(T / s_.dt));
-  auto invalid = [&](const char* why) {
-    log.message = why;
-    return Status::InvalidInput;
-  };
-  const SimulationFaults& faults = s_.faults;
-  auto fault_size_ok = [m](const VecX& v) { return v.size() == 0 || v.size() == m; };
-  if (const char* why = check_run(robot_, s_, pose_d, twist_d, twist_rate_d, log)) return invalid(why);
-  if (!fault_size_ok(faults.snap_time) || !fault_size_ok(faults.freeze_start) || !fault_size_ok(faults.freeze_end) ||
-      faults.freeze_start.size() != faults.freeze_end.size())
-    return invalid("invalid input: faults need one time per cable (or none)");
-
+  log.start();
+  if (const char* why = check_run(robot_, s_, pose_d, twist_d, twist_rate_d, log))
+    return log.finish(Status::InvalidInput, why);
   const VecN q0 = pose_d.col(0);
   VecX tensions0(m);
-  if (const char* why = check_step(plant_, controller_.tension_distribution(), s_, pose_d, w_e, x_, log)) {
-    log.message = why;
-    return Status::InvalidInput;
-  }
+  if (const char* why = check_step(plant_, controller_.tension_distribution(), s_, pose_d, w_e, x_, log))
+    return log.finish(Status::InvalidInput, why);
   Status st = start_at_rest(plant_, controller_.tension_distribution(), s_.method, s_.tda, q0, w_e, x_, tensions0);
-  if (st != Status::Ok) {
-    log.message = st == Status::Infeasible ? "infeasible: no tensions within [t_min, t_max] hold the platform at the "
-                                             "trajectory's first pose under the external wrench at t = 0"
-                  : st == Status::Singular ? "singular: the trajectory's first pose is singular"
-                                           : "invalid input: the start state cannot be computed";
-    return st;
-  }
+  if (st != Status::Ok) return log.finish(st, start_message(st));
   controller_.reset(q0, tensions0);
-  log.tda_infeasible = log.tda_failed = log.slack_ticks = log.fk_failed = log.saturated_ticks = 0;
-  const WinchParameters& winch = robot_.winch();
-  const bool freezes = faults.freeze_start.size() == m;
-  VecX l0_frozen = VecX::Zero(m);  // what a frozen encoder keeps reading
+  l0_frozen_.setZero(m);
 
   for (Eigen::Index k = 0; k < ticks; ++k) {
     const double time = k * T;
     // measurements and reference for the controller
     const Pose P_true = plant_.pose(x_);
-    if (faults.snap_time.size() == m)
-      for (int i = 0; i < m; ++i)
-        if (time >= faults.snap_time(i) && !plant_.cable_snapped(i)) plant_.set_cable_snapped(i, true);
-    plant_.unstrained_lengths(x_, in_.l0);
-    log.l0.col(k) = in_.l0;
+    plant_.unstrained_lengths(x_, l0_);
+    in_.l0 = l0_;
     in_.theta_dot = x_.segment(13 + m, m);
-    if (freezes)
-      for (int i = 0; i < m; ++i) {
-        if (time >= faults.freeze_start(i) && time < faults.freeze_end(i)) {
-          in_.l0(i) = l0_frozen(i);  // the reading of the tick before the freeze, held
-          in_.theta_dot(i) = 0.0;
-        } else {
-          l0_frozen(i) = in_.l0(i);
-        }
-      }
+    inject_faults(s_.faults, time, plant_, in_, l0_frozen_);
     in_.pose = coordinates_from_pose(pat, P_true);
     Vec6 tw;
     tw << x_.segment<3>(7), x_.segment<3>(10);
@@ -144,50 +208,20 @@ Status Simulation::run(const Columns& pose_d, const Columns& twist_d, const Colu
     in_.twist_d = twist_d.col(k);
     in_.twist_rate_d = twist_rate_d.col(k);
     st = controller_.update(in_, out_);
-    if (st == Status::Infeasible) ++log.tda_infeasible;
-    else if (st != Status::Ok) ++log.tda_failed;  // the previous command is kept
-    if (out_.fk_failed) ++log.fk_failed;
-    log.fk_failed_at(k) = out_.fk_failed ? 1 : 0;
-    // log the state at this tick
-    log.time(k) = time;
-    log.pose.col(k) = in_.pose;
-    log.pose_desired.col(k) = in_.pose_d;
-    log.pose_measured.col(k) = out_.pose_measured;
-    log.tensions_cmd.col(k) = out_.tensions;
-    log.l0_measured.col(k) = in_.l0;
-    plant_.applied_torques(x_, out_.tau, tmp_m_);
-    log.motor_torque.col(k) = tmp_m_;
-    bool any_saturated = false;
-    for (int i = 0; i < m; ++i) {
-      const double command = out_.tau(i);
-      const bool beyond = std::fabs(command) > winch.torque_limit;
-      const double held = beyond ? std::copysign(winch.torque_limit, command) : command;
-      log.saturated(i, k) = beyond ? 1 : 0;
-      log.speed_limited(i, k) = tmp_m_(i) != held ? 1 : 0;  // the speed limit took the torque away
-      any_saturated = any_saturated || beyond;
-    }
-    log.saturated_ticks += any_saturated ? 1 : 0;
-    log.tda_status(k) = static_cast<int>(st);
+    log.record_controller(k, time, l0_, in_, out_, st);
+    plant_.applied_torques(x_, out_.tau, applied_);
+    log.record_motors(k, robot_.winch(), out_.tau, applied_);
     // integrate over the tick
     const Vec6 wext = w_e.at(time, x_, P_true.R);
     for (int sidx = 0; sidx < steps; ++sidx) {
       stepper_.step(s_.integrator, s_.dt, out_.tau, wext, x_);
-      if (sidx == 0) log.tensions.col(k) = stepper_.start_tensions();  // the tensions at this tick
+      if (sidx == 0) log.record_tensions(k, stepper_.start_tensions());  // the tensions at this tick
     }
-    bool any_slack = false;
-    for (int i = 0; i < m; ++i) {
-      log.slack(i, k) = log.tensions(i, k) <= 0.0 ? 1 : 0;
-      any_slack = any_slack || log.slack(i, k);
-    }
-    log.slack_ticks += any_slack ? 1 : 0;
-    if (!all_finite(x_)) {
-      log.message = "not converged: the state stopped being finite (the integration diverged)";
-      return Status::NotConverged;
-    }
+    if (!all_finite(x_))
+      return log.finish(Status::NotConverged, "not converged: the state stopped being finite (the integration diverged)");
     report_progress(s_, k, ticks);
   }
-  log.message = kNoMessage;
-  return Status::Ok;
+  return log.finish(Status::Ok, kNoMessage);
 }
 
 const char* check_step(Plant& plant, TensionDistribution& tda, const SimulationSettings& s,
@@ -228,6 +262,29 @@ Status start_at_rest(Plant& plant, TensionDistribution& tda, TdaMethod method, c
   if (st != Status::Ok) return st;
   tensions = initial.tensions;
   return plant.initial_state(pose, tensions, x);
+}
+
+const char* start_message(Status st) {
+  switch (st) {
+    case Status::Ok: return kNoMessage;
+    case Status::Infeasible:
+      return "infeasible: no tensions within [t_min, t_max] hold the platform at the trajectory's first pose under "
+             "the external wrench at t = 0";
+    case Status::Singular: return "singular: the trajectory's first pose is singular";
+    default: return "invalid input: the start state cannot be computed";
+  }
+}
+
+RestStart rest_start(const Robot& robot, const SimulationSettings& settings, const VecN& pose,
+                     const ExternalWrench& w_e) {
+  Plant plant(robot, PlantParameters{});
+  TensionDistribution tda(robot);
+  VecX x;
+  RestStart start(robot.n_cables());
+  start.status = start_at_rest(plant, tda, settings.method, settings.tda, pose, w_e, x, start.tensions);
+  start.message = start_message(start.status);
+  start.l0_ref = plant.l0_ref();
+  return start;
 }
 
 Status settle(const Robot& robot, const VecN& pose, const VecX& tensions, const VecN& w_e,

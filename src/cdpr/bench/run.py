@@ -154,8 +154,8 @@ def _simulation_records(quick: bool) -> list[dict]:
             try:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", cdpr.SimulationWarning)  # the speed limit, briefly
-                    cdpr.simulate(rowc, line, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9, plant=plant,
-                                  integrator=integrator)
+                    cdpr.simulate(rowc, line, cdpr.SimulationSettings(integrator=integrator), wrench=[0, 30, 0, 0, 0, 0],
+                                  method="sotda", nu=0.9, plant=plant)
             except ImportError:
                 break
             runs.append(time.perf_counter() - start)
@@ -165,7 +165,7 @@ def _simulation_records(quick: bool) -> list[dict]:
         case = Case(f"rowc line, {duration:g} s closed loop, {integrator}", rowc, rowc.home_pose, np.zeros(6))
         out.append(_record("simulate", case, "cdpr-cpp" if plant == "builtin" else "mujoco",
                            np.array(runs) / (duration * 1000) * 1e6,
-                           api=f"cdpr.simulate(plant='{plant}', integrator='{integrator}') per control tick",
+                           api=f"cdpr.simulate(plant='{plant}', SimulationSettings(integrator='{integrator}')) per control tick",
                            real_time_factor=duration / wall))
     return out
 

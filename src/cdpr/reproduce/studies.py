@@ -11,6 +11,7 @@ import numpy as np
 import cdpr
 from cdpr.sim import trajectory
 from cdpr.sim.external import ExternalWrench
+from cdpr.sim.settings import SimulationSettings
 from cdpr.sim.simulate import settle, simulate
 
 X0 = np.array([1.5, 0.35, 0.59, 0.0, 0.0, 0.0])
@@ -99,7 +100,7 @@ def _static(force: np.ndarray, name: str, out: Path, quick: bool, jet: bool = Fa
         # closed loop: the push starts at 0.2 s; the water jet's force turns with the platform
         push = ExternalWrench.function(lambda t, x, f=force: np.zeros(6) if t < 0.2 else _jet_wrench(f, x)) if jet else \
             ExternalWrench.step(force, at=0.2)
-        res = simulate(robot, hold, wrench=push, method="sotda", nu=nu, small_wrench=force)
+        res = simulate(robot, hold, SimulationSettings(tda={"small_wrench": force}), wrench=push, method="sotda", nu=nu)
         closed.append(res.pose[-1, 1] - X0[1])
     model, locked, closed = (np.array(a) * 1e3 for a in (model, locked, closed))
     _csv(out / f"{name}.csv", ["nu", "model_mm", "locked_mm", "closed_loop_mm"], np.c_[NU, model, locked, closed])

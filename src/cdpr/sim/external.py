@@ -13,11 +13,12 @@ from numpy.typing import ArrayLike
 from cdpr import _core
 from cdpr._checks import vector
 from cdpr.model.patterns import base_wrench, default_direction, pattern_force
+from cdpr.sim.result import same_values
 
 __all__ = ["ExternalWrench"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ExternalWrench:
     """The external wrench on the platform (at P, in F_b). Build one with the class methods; a
     wrench is given by the rule of :mod:`cdpr.patterns` (the pattern's n coordinates, or 6 values
@@ -38,10 +39,20 @@ class ExternalWrench:
     ('none', 'constant')
     >>> cdpr.ExternalWrench.water_jet(12.5).nominal("3R3T").tolist()  # along y_b at the home pose
     [0.0, 12.5, 0.0, 0.0, 0.0, 0.0]
+    >>> cdpr.ExternalWrench.constant([0, 5, 0, 0, 0, 0]) == cdpr.ExternalWrench.constant([0.0, 5.0, 0, 0, 0, 0])
+    True
     """
 
     kind: str = "none"
     spec: dict = field(default_factory=dict)
+
+    def __eq__(self, other: object) -> bool:
+        """The same kind with the same values (vectors element by element; a function by identity)."""
+        if not isinstance(other, ExternalWrench):
+            return NotImplemented
+        return self.kind == other.kind and same_values(self.spec, other.spec)
+
+    __hash__ = None  # type: ignore[assignment]  # (vectors: not hashable)
 
     @classmethod
     def constant(cls, wrench: ArrayLike) -> "ExternalWrench":

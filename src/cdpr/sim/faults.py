@@ -4,12 +4,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Sequence
-
-import numpy as np
-
-from cdpr import _core
-from cdpr.model.robot import Robot
 
 __all__ = ["Fault"]
 
@@ -56,28 +50,3 @@ class Fault:
     @classmethod
     def encoder_freeze(cls, cable: int, at: float, until: float = math.inf) -> "Fault":
         return cls("encoder_freeze", int(cable), float(at), float(until))
-
-
-def _faults_spec(robot: Robot, faults: Sequence[Fault]) -> Any:
-    """The faults as the C++ core's ``SimulationFaults`` (per cable: snap time, encoder freeze
-    start and end; +inf: never), checked against the robot."""
-    m = robot.n_cables
-    snap, start, end = np.full(m, np.inf), np.full(m, np.inf), np.full(m, np.inf)
-    for k, f in enumerate(faults):
-        if not isinstance(f, Fault):
-            raise ValueError(f"faults[{k}]: expected a cdpr.Fault, got {type(f).__name__}")
-        if not 0 <= f.cable < m:
-            raise ValueError(f"faults[{k}]: cable {f.cable} does not exist (robot {robot.name} has cables 0..{m - 1})")
-        if not (math.isfinite(f.at) and f.at >= 0 and f.until > f.at):
-            raise ValueError(f"faults[{k}]: expected 0 <= at < until, got at = {f.at}, until = {f.until}")
-        if f.kind == "cable_snap":
-            snap[f.cable] = min(snap[f.cable], f.at)
-        elif f.kind == "encoder_freeze":
-            if np.isfinite(start[f.cable]):
-                raise ValueError(f"faults[{k}]: cable {f.cable} already has an encoder freeze")
-            start[f.cable], end[f.cable] = f.at, f.until
-        else:
-            raise ValueError(f"faults[{k}]: unknown fault kind {f.kind!r}")
-    out = _core.SimulationFaults()
-    out.snap_time, out.freeze_start, out.freeze_end = snap, start, end
-    return out

@@ -16,8 +16,9 @@ The model:
   its motor force is G tau / r and its viscous damping b / r^2.
 
 Where it differs from the built-in plant (``docs/simulation.md``): MuJoCo's tendon stiffness and
-damping are constants of the model, so k_i = E S / (l0_i + l_extra,i) and c_i = 2 zeta sqrt(k_i m)
-are refreshed once per control tick; the motor's speed limit is applied once per tick; Coulomb
+damping are constants of the model, so the core's cable law (k_i = E S / (l0_i + l_extra,i) and
+c_i = 2 zeta sqrt(k_i m), ``cpp/include/cdpr/sim/cable_law.hpp``) is applied once per control
+tick; the motor's speed limit is applied once per tick; Coulomb
 friction is MuJoCo's dry friction (``frictionloss``) instead of the tanh law; the cable damper:
 the built-in plant's tension is max(0, k e + c de/dt), while MuJoCo 3.14 and later treat a
 dead-band tendon as a cable and saturate its damper smoothly, k e + c de/dt x / sqrt(1 + x^2)
@@ -32,7 +33,7 @@ from __future__ import annotations
 import glob
 import os
 import re
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -181,13 +182,13 @@ def _inertia(robot: Robot) -> str:
 
 def set_cable_stiffness(model: Any, data: Any, robot: Robot, l0_ref: np.ndarray, winch: Any | None,
                         damping_ratio: float) -> np.ndarray:
-    """Sets k_i = E S / (l0_i + l_extra,i) and c_i = 2 zeta sqrt(k_i m) at the current carriage
-    positions (l0_i = l0_ref_i - s_i) and returns l0."""
+    """Sets each tendon's k_i and c_i (the core's cable law, ``cpp/include/cdpr/sim/cable_law.hpp``)
+    at the current carriage positions (l0_i = l0_ref_i - s_i) and returns l0."""
     s = data.qpos[:robot.n_cables] if winch is not None else np.zeros(robot.n_cables)
     l0 = l0_ref - s
-    k = robot.ES / (l0 + robot.l_extra)
+    k = _core.cable_stiffness(robot.core, l0)
     model.tendon_stiffness[:] = k
-    model.tendon_damping[:] = 2.0 * damping_ratio * np.sqrt(k * robot.mass)
+    model.tendon_damping[:] = _core.cable_damping(robot.core, damping_ratio, k)
     return l0
 
 
@@ -271,34 +272,42 @@ def library(mujoco: Any) -> str:
     return names[0]
 
 
-def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, settings: Any, external: Any,
-        progress: Callable[[float], None] | None = None) -> dict:
-    """The closed loop with MuJoCo as the plant; returns the same dictionary as ``_core.simulate``
-    (called by ``cdpr.simulate(plant="mujoco")``, which checks the arguments). The loop runs in C++
-    (cpp/include/cdpr/sim/mujoco_loop.hpp), calling MuJoCo's mj_step and mj_forward on the model
-    built here."""
+def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, settings: Any, external: Any) -> Any:
+    """The closed loop with MuJoCo as the plant (called by ``cdpr.simulate(plant="mujoco")``, which
+    checks the arguments): the model built here, the loop in C++ (``cdpr::run_mujoco_loop``,
+    cpp/include/cdpr/sim/mujoco_loop.hpp) calling MuJoCo's mj_step and mj_forward on it.
+
+    Parameters
+    ----------
+    robot : Robot
+    X, twist, twist_rate : ndarray, shape (ticks, n)
+        The desired poses, twists and twist rates at the ticks (C-ordered).
+    settings : cdpr._core.SimulationSettings
+        The core's settings (:func:`cdpr.sim.settings.core_settings`).
+    external : cdpr._core.ExternalWrench
+
+    Returns
+    -------
+    cdpr._core.SimulationLog
+        As the built-in loop's (``_core.simulate``).
+    """
     mujoco = _mujoco()
     locked = settings.plant.winches_locked
     # The built-in simulator's start: at rest at X[0], holding the TDA's tensions for the wrench at t = 0.
-    start = _core.start_at_rest(robot.core, settings, external, X[0])
-    if start["status"] != "ok":
-        return {"status": start["status"], "message": f"{start['status']}: {start['message']}"}
-    model = mujoco.MjModel.from_xml_string(mjcf(robot, X[0], start["l0_ref"], dt=settings.dt,
+    start = _core.rest_start(robot.core, settings, external, X[0])
+    if start.status != "ok":
+        raise ValueError(f"simulation: {start.message}")
+    model = mujoco.MjModel.from_xml_string(mjcf(robot, X[0], start.l0_ref, dt=settings.dt,
                                                 winch=None if locked else robot.winch,
                                                 integrator="RK4" if settings.integrator == "rk4" else "Euler"))
     data = mujoco.MjData(model)
-    set_cable_stiffness(model, data, robot, start["l0_ref"], None if locked else robot.winch,
-                        settings.plant.damping_ratio)
+    set_cable_stiffness(model, data, robot, start.l0_ref, None if locked else robot.winch, settings.plant.damping_ratio)
     mujoco.mj_forward(model, data)
     check_time_step(model, data)
     platform = model.body("platform").id
-    if progress is not None:
-        settings.progress = progress
     return _core.simulate_mujoco(
-        robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist), np.ascontiguousarray(twist_rate), settings,
-        external, library(mujoco), mujoco.mj_version(), model._address, data._address, data.qpos, data.qvel,
-        data.xpos[platform], data.xmat[platform], data.ten_length, data.ten_velocity, model.tendon_stiffness,
-        model.tendon_damping,
-        data.xfrc_applied[platform],
-        data.ctrl if not locked else np.zeros(0), start["l0_ref"], start["tensions"], bool(locked),
+        robot.core, X, twist, twist_rate, settings, external, library(mujoco), mujoco.mj_version(), model._address,
+        data._address, data.qpos, data.qvel, data.xpos[platform], data.xmat[platform], data.ten_length,
+        data.ten_velocity, model.tendon_stiffness, model.tendon_damping, data.xfrc_applied[platform],
+        data.ctrl if not locked else np.zeros(0), start.l0_ref, start.tensions, bool(locked),
         0.0 if locked else carriage_offset(robot))

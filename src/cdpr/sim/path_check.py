@@ -3,20 +3,18 @@ winches, before a run."""
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from cdpr import _core
-from cdpr.model.patterns import rows
-from cdpr.model.robot import Robot, RobotWarning, checked_robot
+from cdpr._checks import vector
+from cdpr.model.robot import Robot, checked_robot
 from cdpr.sim.external import ExternalWrench
-from cdpr.tension.solve import TensionDistribution
 
 __all__ = ["PathCheck", "check_path", "PATH_CHECK_PERIOD"]
-
-
 
 # The path check samples the desired trajectory every PATH_CHECK_PERIOD seconds (and at its last
 # tick): every tick for control rates up to 200 Hz, every 5th at 1 kHz. A stretch shorter than that
@@ -24,22 +22,92 @@ __all__ = ["PathCheck", "check_path", "PATH_CHECK_PERIOD"]
 PATH_CHECK_PERIOD = 5e-3
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PathCheck:
     """Where a desired trajectory leaves what the robot can do, before a run: at each sample
     (``time``) the tensions that hold the platform on the path (the dynamics M a + b of the
     desired motion, the external wrench and gravity) must exist within [t_min, t_max]
     (``infeasible``, a boolean per sample), and within what the winches can give,
-    G torque_limit / r (``beyond_winches``). ``reasons`` says where, in words."""
+    G torque_limit / r (``beyond_winches``). ``reasons`` says where, in words.
+
+    Examples
+    --------
+    >>> import numpy as np, cdpr
+    >>> check = cdpr.PathCheck(np.array([0.0, 0.005]), np.zeros(2, bool), np.array([False, True]), ["a reason"])
+    >>> check.ok, check == cdpr.PathCheck([0.0, 0.005], [False, False], [False, True], ["a reason"])
+    (False, True)
+    >>> check
+    PathCheck(2 samples over 0.005 s, 0 infeasible, 1 beyond the winches: a reason)
+    """
 
     time: np.ndarray
     infeasible: np.ndarray
     beyond_winches: np.ndarray
     reasons: list[str]
 
+    def __post_init__(self) -> None:
+        for name, dtype in (("time", float), ("infeasible", bool), ("beyond_winches", bool)):
+            a = np.array(getattr(self, name), dtype=dtype)
+            a.setflags(write=False)
+            object.__setattr__(self, name, a)
+        object.__setattr__(self, "reasons", list(self.reasons))
+
     @property
     def ok(self) -> bool:
         return not (self.infeasible.any() or self.beyond_winches.any())
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, PathCheck):
+            return NotImplemented
+        return (np.array_equal(self.time, other.time) and np.array_equal(self.infeasible, other.infeasible)
+                and np.array_equal(self.beyond_winches, other.beyond_winches) and self.reasons == other.reasons)
+
+    __hash__ = None  # type: ignore[assignment]  # (arrays: not hashable)
+
+    def __repr__(self) -> str:
+        span = float(self.time[-1] - self.time[0]) if self.time.size else 0.0
+        words = f": {'; '.join(self.reasons)}" if self.reasons else ""
+        return (f"PathCheck({self.time.size} samples over {span:.3g} s, {int(self.infeasible.sum())} infeasible, "
+                f"{int(self.beyond_winches.sum())} beyond the winches{words})")
+
+    @classmethod
+    def from_core(cls, checked: Any, poses: np.ndarray, t_min: np.ndarray, t_max: np.ndarray) -> "PathCheck":
+        """The core's check (``_core.check_path``) with its reasons in words.
+
+        Parameters
+        ----------
+        checked : cdpr._core.PathCheck
+            The core's result, for the trajectory's ticks.
+        poses : ndarray, shape (k, n)
+            The trajectory's poses at its ticks (the first infeasible one is named).
+        t_min, t_max : ndarray, shape (m,)
+            The robot's tension limits (N).
+
+        Raises
+        ------
+        ValueError
+            With the core's message, when it refused the input (shapes, non-finite values).
+        """
+        if checked.status != "ok":
+            raise ValueError(f"check_path: {checked.message}")
+        time, infeasible = np.asarray(checked.time), np.asarray(checked.infeasible, bool)
+        beyond = np.asarray(checked.beyond_winches, bool)
+        reasons = []
+        if infeasible.any():
+            first = checked.first_infeasible
+            reasons.append(f"{int(infeasible.sum())} of {len(time)} samples (every {checked.stride} ticks) are outside "
+                           f"the robot's wrench-feasible workspace ({_stretches(time, infeasible)}; first at "
+                           f"t = {time[first]:.3f} s, pose {np.array2string(poses[checked.ticks[first]], precision=3)}: "
+                           f"{checked.first_message})")
+        cap = checked.winch_tension
+        if beyond.any() and t_min.max() > cap:
+            reasons.append(f"t_min reaches {t_min.max():g} N but the winches give at most {cap:.4g} N "
+                           "(G torque_limit / r)")
+        elif beyond.any():
+            reasons.append(f"at {int(beyond.sum())} samples ({_stretches(time, beyond)}) the path needs more cable "
+                           f"tension than the winches give ({cap:.4g} N = G torque_limit / r, below t_max "
+                           f"{t_max.max():g} N)")
+        return cls(time, infeasible, beyond, reasons)
 
 
 def _stretches(time: np.ndarray, flags: np.ndarray) -> str:
@@ -50,22 +118,22 @@ def _stretches(time: np.ndarray, flags: np.ndarray) -> str:
     return ", ".join(parts[:4]) + (f" and {len(parts) - 4} more" if len(parts) > 4 else "")
 
 
-def check_path(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, time: np.ndarray,
+def check_path(robot: Robot, X: ArrayLike, twist: ArrayLike, twist_rate: ArrayLike, time: ArrayLike,
                external: ExternalWrench, period: float = PATH_CHECK_PERIOD) -> PathCheck:
     """Checks a sampled trajectory (ticks ``time``, poses ``X``, twists and twist rates in screw
     form) against the robot's wrench-feasible workspace (see :class:`PathCheck`) with an exact
     feasibility test (the minimum-norm QP; the barycenter for r = 0) every ``period`` seconds and
-    at the last tick.
+    at the last tick (``cdpr::check_path``, ``cpp/include/cdpr/sim/path_check.hpp``).
 
     Parameters
     ----------
     robot : Robot
-    X : ndarray, shape (k, n)
+    X : array_like, shape (k, n)
         The desired poses at the ticks, in the pattern's coordinates (m, rad).
-    twist, twist_rate : ndarray, shape (k, n)
+    twist, twist_rate : array_like, shape (k, n)
         The desired twists [v; w] and their rates [a; alpha] (the pattern's rows), m/s and
         rad/s, m/s^2 and rad/s^2.
-    time : ndarray, shape (k,)
+    time : array_like, shape (k,)
         The tick times, s, evenly spaced.
     external : ExternalWrench
         The external wrench during the run (evaluated at every sample when it is a step or a
@@ -98,46 +166,16 @@ def check_path(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.nd
     (False, 11, 1)
     """
     robot = checked_robot(robot)
-    pattern = robot.motion_pattern
-    spec = external.resolve(pattern)
-    time = np.asarray(time, float)
-    stride = max(1, int(round(period / (time[1] - time[0])))) if len(time) > 1 else 1
-    pick = np.unique(np.r_[np.arange(0, len(time), stride), len(time) - 1])
-    X, twist, twist_rate, time = (np.ascontiguousarray(np.asarray(a)[pick]) for a in (X, twist, twist_rate, time))
-    needed = _core.platform_wrench(robot.core, X, twist, twist_rate)
-    if external.kind in ("none", "constant"):
-        w_ext = np.broadcast_to(_core.external_wrench_at(spec, 0.0, _core.plant_states(robot.core, X[:1], twist[:1])[0]),
-                                (len(X), 6))
-    else:
-        states = _core.plant_states(robot.core, X, twist)
-        w_ext = np.array([_core.external_wrench_at(spec, float(t), x) for t, x in zip(time, states)])
-    # W t + w_e + w_g = M a + b: the TDA's problem with M a + b - w_e standing for -w_e.
-    w_tda = w_ext[:, rows(pattern)] - needed
-    method = "qp" if robot.redundancy >= 1 else "barycenter"
-    out = TensionDistribution(robot).solve_path(X, w_tda, method)
-    infeasible = out["status"] != "ok"
-    reasons = []
-    if infeasible.any():
-        first = int(np.flatnonzero(infeasible)[0])
-        reasons.append(f"{int(infeasible.sum())} of {len(X)} samples (every {stride} ticks) are outside the robot's "
-                       f"wrench-feasible workspace ({_stretches(time, infeasible)}; first at t = {time[first]:.3f} s, "
-                       f"pose {np.array2string(X[first], precision=3)}: {out['message'][first]})")
-    cap = robot.winch.max_tension
-    beyond = np.zeros(len(X), dtype=bool)
-    if robot.t_max.max() > cap:
-        if robot.t_min.max() > cap:
-            beyond[:] = True
-            reasons.append(f"t_min reaches {robot.t_min.max():g} N but the winches give at most {cap:.4g} N "
-                           "(G torque_limit / r)")
-        else:
-            with warnings.catch_warnings():  # the capped robot is this one, already warned about
-                warnings.simplefilter("ignore", RobotWarning)
-                capped = robot.replace(t_max=np.minimum(robot.t_max, cap))
-            limited = TensionDistribution(capped).solve_path(X, w_tda, method)["status"] != "ok"
-            beyond = limited & ~infeasible
-            if beyond.any():
-                reasons.append(f"at {int(beyond.sum())} samples ({_stretches(time, beyond)}) the path needs more cable "
-                               f"tension than the winches give ({cap:.4g} N = G torque_limit / r, below t_max "
-                               f"{robot.t_max.max():g} N)")
-    return PathCheck(time, infeasible, beyond, reasons)
+    spec = external.resolve(robot.motion_pattern)
+    X, twist, twist_rate = (_rows(a, name, robot.dof) for a, name in ((X, "X"), (twist, "twist"),
+                                                                     (twist_rate, "twist_rate")))
+    checked = _core.check_path(robot.core, vector(time, "time", len(X)), X, twist, twist_rate, spec, float(period))
+    return PathCheck.from_core(checked, X, robot.t_min, robot.t_max)
 
+
+def _rows(value: ArrayLike, name: str, n: int) -> np.ndarray:
+    """``value`` as a C-ordered (k, n) float array, or a ValueError naming it."""
+    a = np.ascontiguousarray(np.asarray(value, dtype=float))
+    if a.ndim != 2 or a.shape[1] != n:
+        raise ValueError(f"{name}: expected shape (k, {n}), got {a.shape}")
+    return a

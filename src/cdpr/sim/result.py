@@ -10,7 +10,7 @@ from __future__ import annotations
 import csv
 import io
 import json
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike
 
 from cdpr.model.patterns import PATTERNS, coordinate_names as pattern_coordinates
 
-__all__ = ["SimulationResult", "Event", "EVENT_KINDS", "event_log", "PLOT_KINDS", "coordinate_names"]
+__all__ = ["SimulationResult", "Event", "EVENT_KINDS", "event_log", "PLOT_KINDS", "coordinate_names", "same_values"]
 
 PLOT_KINDS = ("tensions", "pose_error", "displacement")
 
@@ -170,6 +170,18 @@ def _array(value: ArrayLike, name: str, shape: tuple[int | None, ...], kind: str
         raise ValueError(f"{name}: expected shape {want}, got {a.shape}")
     a.setflags(write=False)
     return a
+
+
+def same_values(a: Any, b: Any) -> bool:
+    """Whether two field values are equal: arrays element by element (and of one shape),
+    mappings and sequences item by item, anything else by ==."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return np.shape(a) == np.shape(b) and bool(np.array_equal(a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same_values(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(same_values(x, y) for x, y in zip(a, b))
+    return bool(a == b)
 
 
 class _MetaEncoder(json.JSONEncoder):
@@ -329,6 +341,35 @@ class SimulationResult:
             coordinate_names(n, meta.get("motion_pattern"))
         except ValueError as e:
             raise ValueError(f"meta: {e}") from None
+
+    # --- equality and repr ----------------------------------------------------------------------
+    def __eq__(self, other: object) -> bool:
+        """Every field equal: the logs element by element, the events, the event log and meta."""
+        if not isinstance(other, SimulationResult):
+            return NotImplemented
+        return all(same_values(getattr(self, f.name), getattr(other, f.name)) for f in fields(self))
+
+    __hash__ = None  # type: ignore[assignment]  # (arrays: not hashable)
+
+    def __repr__(self) -> str:
+        """The run in one line: robot and method, ticks and duration, sizes, events.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from cdpr.sim.result import SimulationResult, Event
+        >>> z = np.zeros((3, 2))
+        >>> SimulationResult([0, 1, 2], z, z, z, z + 5, z, z, z, z, ["ok"] * 3, meta={"robot": "demo"},
+        ...                  event_log=[Event("slack", 1, 1.0, 2.0, 2)])
+        SimulationResult(demo, 3 ticks over 3 s, 2 coordinates, 2 cables, 1 event: slack)
+        """
+        what = " ".join(str(self.meta[key]) for key in ("robot", "method") if key in self.meta) or "run"
+        kinds = sorted({e.kind for e in self.event_log})
+        events = f"{len(self.event_log)} event{'s' if len(self.event_log) != 1 else ''}: {', '.join(kinds)}" \
+            if self.event_log else "no events"
+        duration = float(self.time[-1] - self.time[0]) + self._period()
+        return (f"SimulationResult({what}, {self.n_ticks} ticks over {duration:.4g} s, {self.dof} coordinates, "
+                f"{self.n_cables} cables, {events})")
 
     # --- sizes and derived logs ---------------------------------------------------------------
     @property

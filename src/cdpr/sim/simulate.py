@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import Any, Callable, Sequence
+from typing import Any, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -24,14 +24,13 @@ from cdpr._checks import vector
 from cdpr.model.patterns import pattern_wrench
 from cdpr.model.robot import Robot, checked_robot
 from cdpr.sim import mujoco_plant
-from cdpr.sim.controller import DRUM_LOOP_LIMIT, DRUM_LOOP_UNSTABLE, drum_loop_ratio, simulation_settings
 from cdpr.sim.external import ExternalWrench
-from cdpr.sim.faults import Fault, _faults_spec
-from cdpr.sim.path_check import check_path
+from cdpr.sim.path_check import PATH_CHECK_PERIOD, PathCheck
 from cdpr.sim.result import ABOVE_T_MAX, SimulationResult, event_log
+from cdpr.sim.settings import SimulationSettings, core_settings, with_keywords
 from cdpr.sim.trajectory import Trajectory
 
-__all__ = ["SimulationWarning", "InfeasiblePathError", "simulate", "settle"]
+__all__ = ["SimulationWarning", "InfeasiblePathError", "simulate", "settle", "PLANTS"]
 
 
 class SimulationWarning(UserWarning):
@@ -54,8 +53,6 @@ class InfeasiblePathError(ValueError):
     def __init__(self, message: str, reasons: Sequence[str]):
         super().__init__(message)
         self.reasons = tuple(reasons)
-
-
 
 
 def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -89,12 +86,12 @@ def _twists(pattern: str, X: np.ndarray, Xd: np.ndarray, Xdd: np.ndarray) -> tup
     return twist, rate
 
 
-def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | ArrayLike | None = None,
-             method: str = "sotda", nu: float | None = None, feedback: str = "encoders", control_rate: float = 1000.0,
-             dt: float = 2.5e-4, plant: str = "builtin", kp: ArrayLike | None = None, kd: ArrayLike | None = None,
-             damping_ratio: float = 0.05, winches_locked: bool = False, integrator: str = "rk4",
-             friction_compensation: bool = False, faults: Sequence[Fault] = (), on_infeasible_path: str = "raise",
-             progress: Callable[[float], None] | None = None, **tda_options: Any) -> SimulationResult:
+PLANTS = ("builtin", "mujoco")
+
+
+def simulate(robot: Robot, trajectory: Trajectory, settings: SimulationSettings | None = None, *,
+             wrench: ExternalWrench | ArrayLike | None = None, method: str | None = None, nu: float | None = None,
+             plant: str = "builtin") -> SimulationResult:
     """Simulates the closed loop along ``trajectory``.
 
     Parameters
@@ -103,42 +100,22 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
         Its winches (``robot.winch``) are the plant's and the controller's.
     trajectory : cdpr.trajectory.Trajectory
         Desired poses in the pattern's coordinates (``hold``, ``line``, ``waypoints``).
+    settings : SimulationSettings, optional
+        Everything else about the run: step, control rate, integrator, cable damping, locked
+        winches, gains, feedback, the TDA's options, faults, what to do with a path the robot
+        cannot follow, progress (default: ``SimulationSettings()``).
     wrench : ExternalWrench, array_like (constant), or None
-        The external wrench w_e (``external_wrench`` before 0.2: deprecated, removed in 0.3).
-        A wrench by the rule of :mod:`cdpr.patterns`: n values in the pattern's coordinates, or 6
-        in F_b with zeros where the pattern cannot take them.
-    method : str
-        The TDA in the loop (any of ``cdpr.METHODS``).
+        The external wrench w_e. A wrench by the rule of :mod:`cdpr.patterns`: n values in the
+        pattern's coordinates, or 6 in F_b with zeros where the pattern cannot take them.
+    method : str, optional
+        The TDA in the loop (any of ``cdpr.METHODS``), in place of ``settings.method``.
     nu : float, optional
-        SOTDA's blend coefficient (default 0); an error for another method. SOTDA's ``small_wrench``
-        defaults to the external wrench's nominal value (or 1 N along ``direction``, by default
-        the pattern's lateral axis).
-    feedback : {"encoders", "true_pose"}
-        Encoders: the pose from forward geometry of the winch lengths (stretch unseen).
-    control_rate, dt : float
-        Control rate (Hz) and integration step (s); 1 / (control_rate dt) must be a whole number.
-    kp, kd : array_like (n,), optional
-        Diagonal PD gains (default: :func:`default_gains`).
+        SOTDA's blend coefficient, in place of ``settings.tda["nu"]`` (default 0); an error for
+        another method. SOTDA's ``small_wrench`` defaults to the external wrench's nominal value
+        (or 1 N along ``direction``, by default the pattern's lateral axis).
     plant : {"builtin", "mujoco"}
-        The C++ plant, or MuJoCo (3R3T robots; the mujoco package is needed) driven by the same
-        C++ controller one tick at a time (:mod:`cdpr.sim.mujoco_plant` says how it differs).
-    damping_ratio : float
-        Cable damping ratio zeta (c_i = 2 zeta sqrt(k_i m)), default 0.05. With no damping at all,
-        the torque-driven winch and the stiff cable form an undamped resonance (~100 rad/s for
-        ROWC) that the PD loop can excite.
-    integrator : {"rk4", "semi_implicit_euler"}
-    faults : sequence of Fault
-        Faults to inject (built-in plant): a cable snapping, an encoder freezing.
-    on_infeasible_path : {"raise", "warn"}
-        Before running, the trajectory is checked at every tick (:func:`check_path`), and with
-        encoder feedback the D gains against the control rate (:func:`cdpr.drum_loop_ratio` above
-        1.5: a drum loop that may shake): where no tensions within the limits (or within what the winches
-        give) hold the platform on it, or the gains would shake the drums, "raise" (default)
-        raises ValueError, "warn" runs anyway with a :class:`SimulationWarning`.
-    progress : callable, optional
-        Called with the fraction done (0..1) every 500 control ticks and at the end.
-    **tda_options
-        Options of the method (``mode``, ``direction``, ``small_wrench``, ...; see :func:`cdpr.solve`).
+        The C++ plant, or MuJoCo (the mujoco package is needed) driven by the same C++ controller
+        (:mod:`cdpr.sim.mujoco_plant` says how it differs).
 
     Returns
     -------
@@ -150,12 +127,15 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
     Raises
     ------
     InfeasiblePathError
-        A trajectory the robot cannot follow, with ``on_infeasible_path="raise"`` (a ValueError).
+        A trajectory the robot cannot follow (:func:`check_path`), with
+        ``settings.on_infeasible_path="raise"`` (a ValueError).
     ValueError
-        For a bad argument (named), a trajectory shorter than half a control tick, an integration
-        step ``dt`` that is unstable for the robot's stiffest mode along the trajectory (checked
-        at rest at its first, middle and last poses; the message gives the largest stable step),
-        or when the simulation cannot start or diverges.
+        For a bad argument or setting (named), a trajectory shorter than half a control tick, D
+        gains that would shake the winch drums with encoder feedback (:func:`cdpr.drum_loop_ratio`
+        above 1.5, unless ``on_infeasible_path="warn"``), an integration step ``dt`` that is
+        unstable for the robot's stiffest mode along the trajectory (checked at rest at its first,
+        middle and last poses; the message gives the largest stable step), or when the simulation
+        cannot start or diverges.
 
     Examples
     --------
@@ -167,43 +147,47 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
     ((200,), (200, 8), [])
     >>> bool(res.position_error_norm[-1] < 0.02)
     True
+    >>> slow = cdpr.SimulationSettings(control_rate=500.0, dt=5e-4, plant=cdpr.PlantParameters(damping_ratio=0.1))
+    >>> cdpr.simulate(robot, traj, slow, method="qp").time.shape
+    (100,)
     """
     robot = checked_robot(robot)
-    if plant not in ("builtin", "mujoco"):
+    if plant not in PLANTS:
         raise ValueError(f"plant: expected 'builtin' or 'mujoco', got {plant!r}")
-    if plant == "mujoco" and faults:
+    settings = with_keywords(settings, method, nu)
+    if plant == "mujoco" and settings.faults:
         raise ValueError("faults: the MuJoCo plant does not inject faults; use plant='builtin'")
-    if on_infeasible_path not in ("raise", "warn"):
-        raise ValueError(f"on_infeasible_path: expected 'raise' or 'warn', got {on_infeasible_path!r}")
-    if integrator not in ("rk4", "semi_implicit_euler"):
-        raise ValueError(f"integrator: expected 'rk4' or 'semi_implicit_euler', got {integrator!r}")
-    if not (dt > 0 and math.isfinite(dt) and control_rate > 0 and math.isfinite(control_rate)):
-        raise ValueError(f"dt and control_rate: expected finite numbers > 0, got {dt}, {control_rate}")
-    if not (damping_ratio >= 0 and math.isfinite(damping_ratio)):
-        raise ValueError(f"damping_ratio: expected a finite number >= 0, got {damping_ratio}")
-    steps = 1.0 / (control_rate * dt)
-    if abs(steps - round(steps)) > 1e-9 * steps or round(steps) < 1:
-        raise ValueError(f"dt: 1 / (control_rate dt) = {steps:g} must be a whole number of steps per tick")
-    if "external_wrench" in tda_options:
-        warnings.warn("simulate(external_wrench=...) is deprecated (removed in 0.3): use wrench=", DeprecationWarning,
-                      stacklevel=2)
-        if wrench is not None:
-            raise ValueError("wrench: given twice (as wrench and as the deprecated external_wrench)")
-        wrench = tda_options.pop("external_wrench")
-    if wrench is None:
-        ext = ExternalWrench()
-    elif isinstance(wrench, ExternalWrench):
-        ext = wrench
-    else:
-        ext = ExternalWrench.constant(wrench)
+    ext = wrench if isinstance(wrench, ExternalWrench) else \
+        ExternalWrench() if wrench is None else ExternalWrench.constant(wrench)
     external = ext.resolve(robot.motion_pattern)
-    fault_spec = _faults_spec(robot, faults)
-    n = robot.dof
-    if nu is not None:
-        tda_options["nu"] = nu  # an error below for a method without nu
-    settings = simulation_settings(robot, method=method, kp=kp, kd=kd, feedback=feedback, control_rate=control_rate,
-                                   friction_compensation=friction_compensation,
-                                   nominal_wrench=ext.nominal(robot.motion_pattern), **tda_options)
+    core = core_settings(robot, settings, ext.nominal(robot.motion_pattern))
+    times, X, twist, twist_rate = _sampled(trajectory, settings.control_rate, robot.motion_pattern, robot.dof)
+    checked = _core.check_path(robot.core, times, X, twist, twist_rate, external, PATH_CHECK_PERIOD)
+    path = PathCheck.from_core(checked, X, robot.t_min, robot.t_max)
+    if not path.ok:
+        _refuse(settings, f"trajectory: robot {robot.name} cannot follow it: " + "; ".join(path.reasons), path.reasons)
+    if settings.controller.feedback == "encoders":
+        ratio = _core.drum_loop_ratio(robot.core, core.controller.kd, settings.control_rate, X[0])
+        if ratio > _core.DRUM_LOOP_UNSTABLE:
+            _refuse(settings, f"kd: the D gains work robot {robot.name}'s winch drums too hard for the control rate "
+                              f"(drum_loop_ratio {ratio:.3g} at the first pose; the encoder loop may shake above "
+                              f"{_core.DRUM_LOOP_UNSTABLE:g}, cdpr.default_gains keeps it at "
+                              f"{_core.DRUM_LOOP_LIMIT:g}): lower kd, the rotations' first, or raise control_rate")
+    if plant == "mujoco":
+        log = mujoco_plant.run(robot, X, twist, twist_rate, core, external)
+    else:
+        log = _core.simulate(robot.core, X, twist, twist_rate, core, external)
+    _raise_if_failed(log, robot.name, settings)
+    res = _result(log, robot, settings, plant, path)
+    problems = res.problems()
+    if problems:
+        warnings.warn(f"simulation of {robot.name}: " + "; ".join(problems), SimulationWarning, stacklevel=2)
+    return res
+
+
+def _sampled(trajectory: Trajectory, control_rate: float, pattern: str,
+             n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The tick times and the desired poses, twists and twist rates at them, (ticks, n) each."""
     ticks = int(round(trajectory.duration * control_rate))
     if ticks < 1:
         raise ValueError(f"trajectory: its duration {trajectory.duration:g} s is shorter than half a control tick "
@@ -211,85 +195,63 @@ def simulate(robot: Robot, trajectory: Trajectory, *, wrench: ExternalWrench | A
     times = np.arange(ticks) / control_rate
     X, Xd, Xdd = trajectory.sample(times)
     if X.shape[1] != n:
-        raise ValueError(f"trajectory: {X.shape[1]} coordinates, robot {robot.name} ({robot.motion_pattern}) has {n}")
-    twist, twist_rate = _twists(robot.motion_pattern, X, Xd, Xdd)
-    path = check_path(robot, X, twist, twist_rate, times, ext)
-    if not path.ok:
-        text = f"trajectory: robot {robot.name} cannot follow it: " + "; ".join(path.reasons)
-        if on_infeasible_path == "raise":
-            raise InfeasiblePathError(text + " (on_infeasible_path='warn' runs it anyway)", path.reasons)
-        warnings.warn(text, SimulationWarning, stacklevel=2)
-    if feedback == "encoders":
-        ratio = drum_loop_ratio(robot, settings.controller.kd, control_rate, X[0])
-        if ratio > DRUM_LOOP_UNSTABLE:
-            text = (f"kd: the D gains work robot {robot.name}'s winch drums too hard for the control rate "
-                    f"(drum_loop_ratio {ratio:.3g} at the first pose; the encoder loop may shake above "
-                    f"{DRUM_LOOP_UNSTABLE:g}, cdpr.default_gains keeps it at {DRUM_LOOP_LIMIT:g}): lower kd, the "
-                    f"rotations' first, or raise control_rate")
-            if on_infeasible_path == "raise":
-                raise ValueError(text + " (on_infeasible_path='warn' runs it anyway)")
-            warnings.warn(text, SimulationWarning, stacklevel=2)
-    settings.dt, settings.integrator = float(dt), integrator
-    settings.plant.damping_ratio, settings.plant.winches_locked = float(damping_ratio), bool(winches_locked)
-    settings.faults = fault_spec
-    if plant == "mujoco":
-        out = mujoco_plant.run(robot, X, twist, twist_rate, settings, external, progress)
-    else:
-        if progress is not None:
-            settings.progress = progress
-        out = _core.simulate(robot.core, np.ascontiguousarray(X), np.ascontiguousarray(twist),
-                             np.ascontiguousarray(twist_rate), settings, external)
-    if out.get("largest_stable_dt", 0.0) > 0.0:
-        raise ValueError(f"simulation: dt = {dt:g} s is unstable for robot {robot.name}'s stiffest mode along the "
-                         f"trajectory (stiff cables on a light platform, or their damping on a small inertia): the "
-                         f"largest stable step is {out['largest_stable_dt']:.3g} s; give dt = "
-                         f"{_stable_divisor(out['largest_stable_dt'], control_rate):.12g}")
-    if out["status"] != "ok":
-        raise ValueError(f"simulation: {out['message']}")
-    for key in ("time", "pose", "pose_desired", "pose_measured", "tensions", "tensions_cmd", "l0", "l0_measured",
-                "motor_torque"):
-        out[key] = _read_only(out[key])  # owned here: SimulationResult keeps them without a copy
-    tda_status = _read_only(_status_names(out))
-    log = event_log(out["time"], slack=out["slack"], saturated=out["saturated"], speed_limited=out["speed_limited"],
-                    tensions=out["tensions"], t_max=robot.t_max,
-                    tda_status=tda_status, fk_failed=out["fk_failed_at"], faults=faults)
-    events = {"tda_infeasible": out["tda_infeasible"], "tda_failed": out["tda_failed"],
-              "slack_ticks": out["slack_ticks"], "fk_failed": out["fk_failed"], "saturated_ticks": out["saturated_ticks"],
-              "speed_limited_ticks": int(np.any(out["speed_limited"], axis=1).sum()),
-              "above_t_max_ticks": int(np.any(out["tensions"] > robot.t_max * (1.0 + ABOVE_T_MAX), axis=1).sum()),
+        raise ValueError(f"trajectory: {X.shape[1]} coordinates, the robot's pattern {pattern} has {n}")
+    twist, twist_rate = _twists(pattern, X, Xd, Xdd)
+    return times, *(np.ascontiguousarray(a) for a in (X, twist, twist_rate))
+
+
+def _refuse(settings: SimulationSettings, text: str, reasons: Sequence[str] | None = None) -> None:
+    """Raises (an InfeasiblePathError with the path check's reasons) or warns, by
+    ``settings.on_infeasible_path``."""
+    if settings.on_infeasible_path == "warn":
+        warnings.warn(text, SimulationWarning, stacklevel=3)
+        return
+    text += " (on_infeasible_path='warn' runs it anyway)"
+    raise InfeasiblePathError(text, reasons) if reasons is not None else ValueError(text)
+
+
+def _raise_if_failed(log: Any, robot_name: str, settings: SimulationSettings) -> None:
+    """A ValueError for a run that did not end ok: an unstable step (with one that divides the
+    control period and is stable), or the log's message."""
+    if log.largest_stable_dt > 0.0:
+        raise ValueError(f"simulation: dt = {settings.dt:g} s is unstable for robot {robot_name}'s stiffest mode along "
+                         f"the trajectory (stiff cables on a light platform, or their damping on a small inertia): the "
+                         f"largest stable step is {log.largest_stable_dt:.3g} s; give dt = "
+                         f"{_stable_divisor(log.largest_stable_dt, settings.control_rate):.12g}")
+    if log.status != "ok":
+        raise ValueError(f"simulation: {log.message}")
+
+
+def _result(log: Any, robot: Robot, settings: SimulationSettings, plant: str, path: PathCheck) -> SimulationResult:
+    """The run's SimulationResult: the log's arrays (read-only views of the core's storage, kept
+    without a copy), its events and the run's description."""
+    tda_status = np.asarray(_core.STATUSES)[log.tda_status]
+    tda_status.setflags(write=False)
+    faults = settings.faults
+    events = {"tda_infeasible": log.tda_infeasible, "tda_failed": log.tda_failed, "slack_ticks": log.slack_ticks,
+              "fk_failed": log.fk_failed, "saturated_ticks": log.saturated_ticks,
+              "speed_limited_ticks": int(np.any(log.speed_limited, axis=1).sum()),
+              "above_t_max_ticks": int(np.any(log.tensions > robot.t_max * (1.0 + ABOVE_T_MAX), axis=1).sum()),
               "path_infeasible_samples": int(path.infeasible.sum()),
               "path_beyond_winches_samples": int(path.beyond_winches.sum())}
-    meta = {"robot": robot.name, "motion_pattern": robot.motion_pattern, "method": method,
-            "nu": float(tda_options.get("nu") or 0.0), "dt": float(dt), "control_rate": float(control_rate),
-            "feedback": feedback, "plant": plant, "cable_names": list(robot.cable_names), "t_min": robot.t_min.tolist(),
-            "t_max": robot.t_max.tolist(), "max_motor_tension": robot.winch.max_tension, "path_check": path.reasons}
-    res = SimulationResult(time=out["time"], pose=out["pose"], pose_desired=out["pose_desired"],
-                           pose_measured=out["pose_measured"], tensions=out["tensions"], tensions_cmd=out["tensions_cmd"],
-                           l0=out["l0"], l0_measured=out["l0_measured"], motor_torque=out["motor_torque"],
-                           slack=out["slack"].astype(bool),
-                           tda_status=tda_status, events=events, meta=meta, event_log=log)
-    problems = res.problems()
-    if problems:
-        warnings.warn(f"simulation of {robot.name}: " + "; ".join(problems), SimulationWarning, stacklevel=2)
-    return res
+    meta = {"robot": robot.name, "motion_pattern": robot.motion_pattern, "method": settings.method,
+            "nu": settings.nu, "dt": settings.dt, "control_rate": settings.control_rate,
+            "feedback": settings.controller.feedback, "plant": plant, "cable_names": list(robot.cable_names),
+            "t_min": robot.t_min.tolist(), "t_max": robot.t_max.tolist(), "max_motor_tension": robot.winch.max_tension,
+            "path_check": path.reasons}
+    log_of_events = event_log(log.time, slack=log.slack, saturated=log.saturated, speed_limited=log.speed_limited,
+                              tensions=log.tensions, t_max=robot.t_max, tda_status=tda_status,
+                              fk_failed=log.fk_failed_at, faults=faults)
+    return SimulationResult(time=log.time, pose=log.pose, pose_desired=log.pose_desired,
+                            pose_measured=log.pose_measured, tensions=log.tensions, tensions_cmd=log.tensions_cmd,
+                            l0=log.l0, l0_measured=log.l0_measured, motor_torque=log.motor_torque,
+                            slack=log.slack.astype(bool), tda_status=tda_status, events=events, meta=meta,
+                            event_log=log_of_events)
 
 
 def _stable_divisor(largest: float, control_rate: float) -> float:
     """The largest step below 80 % of ``largest`` that divides the control period."""
     return 1.0 / (control_rate * math.ceil(1.0 / (control_rate * 0.8 * largest)))
-
-
-def _read_only(a: np.ndarray) -> np.ndarray:
-    a = np.asarray(a)
-    a.setflags(write=False)
-    return a
-
-
-def _status_names(out: dict) -> np.ndarray:
-    """The per-tick TDA statuses as names (the C++ loop returns codes and the names)."""
-    if "status_names" in out:
-        return np.asarray(out["status_names"])[np.asarray(out["tda_status"])]
-    return np.asarray(out["tda_status"])
 
 
 def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike, *, duration: float = 5.0,
@@ -346,10 +308,8 @@ def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike
     q = vector(pose, "pose", robot.dof)
     t = vector(tensions, "tensions", robot.n_cables)
     w = pattern_wrench(robot.motion_pattern, wrench, "wrench")
-    for name, value in (("duration", duration), ("dt", 1.0 if dt is None else dt), ("damping_ratio", damping_ratio)):
-        if not (math.isfinite(value) and (value >= 0 if name == "damping_ratio" else value > 0)):
-            raise ValueError(f"{name}: expected a finite number {'>= 0' if name == 'damping_ratio' else '> 0'}, "
-                             f"got {value}")
+    if dt is not None and not dt > 0:  # (the core takes 0 for "choose one")
+        raise ValueError(f"dt: expected a finite number > 0, got {dt}")
     settings = _core.SettleSettings()
     settings.duration, settings.dt, settings.damping_ratio = float(duration), float(dt or 0.0), float(damping_ratio)
     result = _core.settle(robot.core, q, t, w, settings)

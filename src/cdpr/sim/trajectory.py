@@ -151,6 +151,15 @@ class Trajectory:
     def __setattr__(self, key: str, value: object) -> None:
         raise AttributeError("a Trajectory is immutable; build a new one instead")
 
+    def __eq__(self, other: object) -> bool:
+        """The same knots, law and acceleration fraction."""
+        if not isinstance(other, Trajectory):
+            return NotImplemented
+        return (self._law == other._law and self._accel_fraction == other._accel_fraction
+                and np.array_equal(self._times, other._times) and np.array_equal(self._poses, other._poses))
+
+    __hash__ = None  # type: ignore[assignment]  # (arrays: not hashable)
+
     def __repr__(self) -> str:
         extra = f", accel_fraction={self._accel_fraction:g}" if self._law == "trapezoidal" else ""
         return (f"Trajectory(n={self.n}, segments={self.n_segments}, duration={self.duration:g}, "

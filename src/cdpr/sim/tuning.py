@@ -9,7 +9,7 @@ their default gains during the experiment.
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -17,13 +17,15 @@ from cdpr.model.robot import Robot
 from cdpr.model.patterns import rows
 from cdpr.sim.external import ExternalWrench
 from cdpr.sim.controller import default_gains
+from cdpr.sim.settings import SimulationSettings
 from cdpr.sim.simulate import SimulationWarning, simulate
+from cdpr.sim.result import same_values
 from cdpr.sim.trajectory import hold
 
 __all__ = ["ZieglerNichols", "ziegler_nichols"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ZieglerNichols:
     """What the experiment found: the ultimate gain and period of ``axis``, the resulting
     gains, and the full kp, kd vectors (the other axes at their defaults)."""
@@ -35,6 +37,13 @@ class ZieglerNichols:
     kd: np.ndarray
     trials: int
 
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, ZieglerNichols):
+            return NotImplemented
+        return all(same_values(getattr(self, f.name), getattr(other, f.name)) for f in fields(self))
+
+    __hash__ = None  # type: ignore[assignment]  # (arrays: not hashable)
+
     def __str__(self) -> str:
         return (f"Ziegler-Nichols on axis {self.axis}: ultimate gain {self.ultimate_gain:.4g}, period "
                 f"{self.ultimate_period * 1e3:.1f} ms -> kp {self.kp[self.axis]:.4g}, kd {self.kd[self.axis]:.4g} "
@@ -42,7 +51,7 @@ class ZieglerNichols:
 
 
 def _growth(robot: Robot, axis: int, kp: np.ndarray, kd: np.ndarray, duration: float, push: float,
-            **sim: object) -> tuple[float, float]:
+            settings: SimulationSettings | None = None, plant: str = "builtin") -> tuple[float, float]:
     """Ratio of the late to the early oscillation amplitude of ``axis`` after a short push, and
     the oscillation period (from zero crossings)."""
     pulse = np.zeros(6)
@@ -51,10 +60,13 @@ def _growth(robot: Robot, axis: int, kp: np.ndarray, kd: np.ndarray, duration: f
     def wrench(t: float, state: np.ndarray) -> np.ndarray:
         return pulse if 0.05 <= t < 0.07 else np.zeros(6)
 
+    settings = SimulationSettings() if settings is None else settings
+    gains = settings.controller.replace(kp=kp, kd=kd)
+
     with warnings.catch_warnings():  # the experiment drives the loop to instability on purpose
         warnings.simplefilter("ignore", SimulationWarning)
-        res = simulate(robot, hold(robot.home_pose, duration), wrench=ExternalWrench.function(wrench),
-                       method="qp", kp=kp, kd=kd, **sim)
+        res = simulate(robot, hold(robot.home_pose, duration), settings.replace(controller=gains),
+                       wrench=ExternalWrench.function(wrench), method="qp", plant=plant)
     y = res.pose[:, axis] - robot.home_pose[axis]
     t = res.time
     after = t > 0.1
@@ -67,7 +79,8 @@ def _growth(robot: Robot, axis: int, kp: np.ndarray, kd: np.ndarray, duration: f
 
 
 def ziegler_nichols(robot: Robot, axis: int = 1, *, low: float | None = None, high: float | None = None,
-                    duration: float = 1.5, push: float = 5.0, iterations: int = 14, **sim: object) -> ZieglerNichols:
+                    duration: float = 1.5, push: float = 5.0, iterations: int = 14,
+                    settings: SimulationSettings | None = None, plant: str = "builtin") -> ZieglerNichols:
     """Finds the ultimate gain of ``axis`` (pattern coordinate index) by bisection between a
     gain that decays (``low``) and one that grows (``high``), on the full simulated closed loop
     (encoder feedback, winches, cables), and returns the Ziegler-Nichols PD gains.
@@ -90,9 +103,10 @@ def ziegler_nichols(robot: Robot, axis: int = 1, *, low: float | None = None, hi
         The push along the axis' row of the wrench (N, or N m for a rotation).
     iterations : int, default 14
         Bisection steps (on a log scale) between ``low`` and ``high``.
-    **sim
-        Further arguments of :func:`cdpr.simulate` (``control_rate``, ``dt``, ``plant``, ...);
-        the method is "qp".
+    settings : SimulationSettings, optional
+        The trials' settings (:func:`cdpr.simulate`; its gains are the experiment's, its
+        method "qp"). Default: ``SimulationSettings()``.
+    plant : {"builtin", "mujoco"}, default "builtin"
 
     Returns
     -------
@@ -116,6 +130,7 @@ def ziegler_nichols(robot: Robot, axis: int = 1, *, low: float | None = None, hi
     ...
     ValueError: low: gain 100000 on axis 1 does not decay; give a smaller one
     """
+    settings = SimulationSettings() if settings is None else settings
     kp, kd = default_gains(robot)
     lo = kp[axis] if low is None else float(low)
     hi = 50.0 * kp[axis] if high is None else float(high)
@@ -129,7 +144,7 @@ def ziegler_nichols(robot: Robot, axis: int = 1, *, low: float | None = None, hi
         k = kp.copy()
         k[axis] = gain
         try:
-            return _growth(robot, axis, k, kd_axis, duration, push, **sim)
+            return _growth(robot, axis, k, kd_axis, duration, push, settings, plant)
         except ValueError:  # diverged: certainly growing
             return np.inf, float("nan")
 

@@ -65,6 +65,7 @@ def _closed_loop(study: Study, robot: Robot, poses: np.ndarray, push: np.ndarray
     from cdpr.sim import trajectory
     from cdpr.sim.controller import default_gains
     from cdpr.sim.external import ExternalWrench
+    from cdpr.sim.settings import ControllerSettings, SimulationSettings
     from cdpr.sim.simulate import simulate
 
     cl = study.closed_loop
@@ -72,6 +73,7 @@ def _closed_loop(study: Study, robot: Robot, poses: np.ndarray, push: np.ndarray
     kp, kd = default_gains(robot)
     kp, kd = kp * values.get("kp_scale", 1.0), kd * values.get("kd_scale", 1.0)
     sotda = {k: v for k, v in options.items() if k in ("direction", "small_wrench")}
+    settings = SimulationSettings(controller=ControllerSettings(kp=kp, kd=kd), tda=sotda, on_infeasible_path="warn")
     direction = options.get("direction")
     if direction is None:
         force = patterns.base_wrench(robot.motion_pattern, push)[:3]
@@ -87,8 +89,8 @@ def _closed_loop(study: Study, robot: Robot, poses: np.ndarray, push: np.ndarray
         disp = []
         for blend in (0.0, nu):
             try:
-                res = simulate(robot, trajectory.hold(pose, cl.duration), wrench=ExternalWrench.step(push, at=cl.push_at),
-                               method="sotda", nu=blend, kp=kp, kd=kd, on_infeasible_path="warn", **sotda)
+                res = simulate(robot, trajectory.hold(pose, cl.duration), settings,
+                               wrench=ExternalWrench.step(push, at=cl.push_at), method="sotda", nu=blend)
             except ValueError:
                 res = None
             if res is None or res.problems():  # saturation, slack, a failed solve: no steady displacement

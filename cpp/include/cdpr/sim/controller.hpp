@@ -20,17 +20,66 @@
 //  5. motor torque tau_i = (r t_i + friction compensation) / G.
 #pragma once
 #include "cdpr/kinematics/forward_geometry.hpp"
+#include "cdpr/sim/enum_names.hpp"
 #include "cdpr/tda/tension_distribution.hpp"
 
 namespace cdpr {
 
 enum class Feedback { Encoders, TruePose };
+constexpr int kFeedbackCount = 2;
+// "encoders", "true_pose".
+const char* to_string(Feedback feedback);
+bool feedback_from_string(const char* name, Feedback& out);
 
 struct ControllerSettings {
-  VecN kp, kd;                 // diagonal PD gains, pattern coordinates (n each)
+  VecN kp, kd;                 // diagonal PD gains, pattern coordinates (n each, >= 0)
   Feedback feedback = Feedback::Encoders;
   bool friction_compensation = false;
 };
+
+// Throws std::invalid_argument unless kp and kd hold one finite gain >= 0 per coordinate of the
+// robot, naming the field (`prefix` then kp or kd) and the coordinate (counted from 1).
+void check_controller_settings(const Robot& robot, const ControllerSettings& settings, const char* prefix = "");
+
+// How hard the D term works on a winch drum with encoder feedback: T lambda_max(D_drum) / J, T
+// the control period, J = J_drum + G^2 J_rotor the drum-side winch inertia, and D_drum =
+// r^2 A^T diag(kd) A with A = (W W^T)^-1 W at `pose`: a drum turn is read as a pose change
+// through forward geometry, and the D term's wrench becomes tensions through W's pseudo-inverse.
+// Above about 2 the discrete loop on the drum's inertia is unstable whatever the platform does (a
+// velocity loop u = -c v held over a period T on an inertia J is unstable beyond c T / J = 2;
+// holding their home pose, IPAnema shakes from 1.7 and ROWC from 2.4, where the encoders' view of
+// the cables' stretch adds to it). +inf for a winch without inertia. Set-up only (allocates);
+// throws std::invalid_argument for sizes, non-finite values, a control rate that is not > 0, or a
+// singular pose.
+double drum_loop_ratio(const Robot& robot, const VecN& kd, double control_rate, const VecN& pose);
+// The most default_gains allows (ROWC's nominal gains give 0.97), and the most a run should take
+// (Python's simulate refuses more unless told to run anyway).
+constexpr double kDrumLoopLimit = 1.0;
+constexpr double kDrumLoopUnstable = 1.5;
+
+// The rule of default_gains: translations at `bandwidth` (rad/s), rotations at
+// `rotation_bandwidth` (0: three times `bandwidth`, lowered as below), every axis with damping
+// ratio `damping`, the drum loop judged at `control_rate` (Hz).
+struct GainRule {
+  double bandwidth = 25.0;
+  double damping = 1.0;
+  double rotation_bandwidth = 0.0;
+  double control_rate = 1000.0;
+};
+// Each axis's moment below this (kg m^2) counts as this in the gains: a point mass's zero
+// inertia still gets a rotational gain should its pattern have one.
+constexpr double kGainInertiaFloor = 1e-6;
+
+// Diagonal PD gains placing each axis at its bandwidth omega with damping ratio zeta on the rigid
+// platform: kp = I omega^2, kd = 2 zeta I omega, I the mass (translations) or the principal
+// moment of the inertia's diagonal (rotations), in the pattern's coordinates. With the default
+// rotation bandwidth, the bandwidths are lowered (the rotations' first, down to `bandwidth`, then
+// both together) until drum_loop_ratio at the home pose is at most kDrumLoopLimit: a small
+// platform read through forward geometry from the encoders would otherwise drive its drums
+// unstable (IPAnema's 0.12 m platform at 75 rad/s gives 6). Returns settings with kp and kd set
+// (the rest default). Set-up only; throws std::invalid_argument for a bandwidth or control rate
+// that is not > 0, a negative damping ratio or rotation bandwidth, or a singular home pose.
+ControllerSettings default_gains(const Robot& robot, const GainRule& rule = {});
 
 // One tick's measurements and reference (pattern coordinates; twists in screw form, the
 // pattern rows of [v; w] and [a; alpha]).
@@ -53,12 +102,15 @@ struct ControllerOutput {
   // t_max (the fit can be no worse than the true pose, whose residual is the stretch).
   bool fk_failed = false;
 };
+// Every field equal (vectors by value, the messages as text).
+bool operator==(const ControllerOutput& a, const ControllerOutput& b);
+inline bool operator!=(const ControllerOutput& a, const ControllerOutput& b) { return !(a == b); }
 
 class Controller {
  public:
   // Keeps a reference to robot (its winches give the torques, Robot::winch()). Throws
-  // std::invalid_argument at set-up for gains of the wrong size or non-finite gains, or a control
-  // period that is not positive.
+  // std::invalid_argument at set-up for gains of the wrong size, non-finite or negative gains
+  // (naming the coordinate), or a control period that is not positive.
   Controller(const Robot& robot, const ControllerSettings& settings, TdaMethod method, const TdaSettings& tda,
              double period);
   // Starts at a known pose with a known command (the first encoder tick iterates forward
@@ -88,7 +140,7 @@ class Controller {
   Pose pose_meas_;  // q_meas_ as a pose
   Vec6 free_;  // 1 for the pattern's screw coordinates
   Lu6 fallback_lu_;  // W W^T for the measured twist when the fit failed
-  VecX tmax_per_ES_;  // t_max,i / (E S)_i
+  VecX tmax_stretch_per_metre_;  // t_max,i / (E S)_i (cable_law.hpp)
   VecX zero_residual_;  // zeros (m): length_hessian then gives W W^T
 };
 

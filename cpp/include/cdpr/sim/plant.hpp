@@ -10,20 +10,45 @@
 //   x[13+m:13+2m]       theta_dot_i
 // Unstrained length l0_i = l0_ref_i - r theta_i (r: drum radius; l0_ref set at construction).
 //
-// Cables (elastic, unilateral): with elongation e_i = l_i - l0_i and k_i = E S / (l0_i + l_extra,i)
-//     t_i = max(0, k_i e_i + c_i de_i/dt),  de_i/dt = dl_i/dt + r theta_dot_i,
-//     dl_i/dt = -w_i^T [v; w]  (w_i the wrench matrix column),  c_i = 2 zeta sqrt(k_i m)
-// (zeta: damping ratio; m the platform mass); e_i <= 0 is a slack cable (t_i = 0).
+// Cables: the law of cable_law.hpp (springs k_i = E S / (l0_i + l_extra,i), dampers
+// c_i = 2 zeta sqrt(k_i m), a dead band) with elongation e_i = l_i - l0_i and
+//     de_i/dt = dl_i/dt + r theta_dot_i,  dl_i/dt = -w_i^T [v; w]  (w_i the wrench matrix column).
 // Winch i (drum side, J = J_drum + G^2 J_rotor, G the gear ratio):
 //     J theta_ddot = G tau_i - r t_i - b theta_dot - tau_c tanh(theta_dot / omega_c)
 // tau_i is the motor torque after saturation (|tau| <= torque_limit) and the speed limit (no
-// torque that would speed the motor up beyond speed_limit). Locked winches: theta_dot = 0.
+// torque that would speed the motor up beyond speed_limit): the winch rules below, which every
+// plant applies. Locked winches: theta_dot = 0.
 // Platform: platform.hpp, with w_tot = W t + w_e + w_g. Point-mass patterns: w and q are frozen.
 #pragma once
+#include <cmath>
+#include <limits>
+
 #include "cdpr/kinematics/geometry.hpp"
+#include "cdpr/sim/enum_names.hpp"
 #include "cdpr/sim/platform.hpp"
 
 namespace cdpr {
+
+// The motor's torque limit: the command clamped to +-limit, and none for a non-finite command.
+// Branch-free, so that the loops over the winches vectorise.
+inline double saturated_torque(double tau, double limit) {
+  double t = tau < -limit ? -limit : tau;
+  t = t > limit ? limit : t;
+  return std::fabs(tau) <= std::numeric_limits<double>::max() ? t : 0.0;
+}
+
+// The motor's speed limit: no torque that would speed up a motor turning at or beyond
+// speed_limit (theta_dot: the drum's rate, G theta_dot the motor's).
+inline double speed_limited_torque(double tau, double theta_dot, const WinchParameters& w) {
+  const bool speeding_up = (std::fabs(w.gear_ratio * theta_dot) >= w.speed_limit) & (tau * theta_dot > 0.0);
+  return speeding_up ? 0.0 : tau;
+}
+
+// Both rules, per winch: the torques the motors apply for the commands tau at the drum rates
+// theta_dot (m each; a wrong-sized command gives no torque). Allocation-free for an applied of
+// size m.
+void applied_torques(const WinchParameters& w, const VecX& tau, const Eigen::Ref<const VecX>& theta_dot,
+                     VecX& applied);
 
 // The winches are the robot's (Robot::winch(), winch.hpp).
 struct PlantParameters {
@@ -105,6 +130,10 @@ class Plant {
 };
 
 enum class Integrator { Rk4, SemiImplicitEuler };
+constexpr int kIntegratorCount = 2;
+// "rk4", "semi_implicit_euler".
+const char* to_string(Integrator integrator);
+bool integrator_from_string(const char* name, Integrator& out);
 
 // One fixed step of the plant with constant tau and w_e over the step. After the step the
 // quaternion is renormalised. Allocation-free (buffers in the stepper).

@@ -6,6 +6,7 @@
 // The desired trajectory arrives sampled at the ticks: pose (pattern coordinates), twist and
 // twist rate in screw form (pattern rows of [v; w] and [a; alpha]).
 #pragma once
+#include <cmath>
 #include <functional>
 
 #include "cdpr/sim/controller.hpp"
@@ -16,6 +17,7 @@ namespace cdpr {
 // External wrench on the platform (6-D, at P, in F_b).
 struct ExternalWrench {
   enum class Kind { None, Constant, Step, WaterJet, Function };
+  static constexpr int kKindCount = 5;
   Kind kind = Kind::None;
   Vec6 wrench = Vec6::Zero();  // Constant; Step: the value from step_time on
   double step_time = 0.0;
@@ -27,6 +29,9 @@ struct ExternalWrench {
   std::function<Vec6(double, const VecX&)> function;  // Function(time, plant state), per tick
   Vec6 at(double time, const VecX& state, const Mat3& R) const;
 };
+// "none", "constant", "step", "water_jet", "function".
+const char* to_string(ExternalWrench::Kind kind);
+bool external_wrench_kind_from_string(const char* name, ExternalWrench::Kind& out);
 
 // Faults injected into a run, per cable (empty vectors: none). Times in s; +inf: never.
 //   snap_time     the cable snaps: from then on it carries no tension (Plant::set_cable_snapped)
@@ -50,7 +55,8 @@ struct SimulationSettings {
   SimulationFaults faults;
 };
 
-// Logs at the control ticks (column k = tick k).
+// Logs at the control ticks (column k = tick k), and the run's status. Every loop (Simulation::run,
+// run_mujoco_loop) keeps them with the same bookkeeping, the record_* calls of each tick.
 struct SimulationLog {
   SimulationLog(int n, int m, int ticks);
   VecX time;
@@ -66,13 +72,86 @@ struct SimulationLog {
   Eigen::VectorXi fk_failed_at;             // ticks: 1 where encoder forward geometry failed
   int tda_infeasible = 0, tda_failed = 0, slack_ticks = 0, fk_failed = 0, saturated_ticks = 0;
   double largest_stable_dt = 0.0;           // when run() refused an unstable dt: the largest stable one
+  Status status = Status::InvalidInput;     // what run() returned
   const char* message = "not run";          // why run() did not return Ok ("" when it did)
+
+  // Whether the log was built for n coordinates, m cables and `ticks` ticks.
+  bool fits(int n, int m, Eigen::Index ticks) const;
+  // Zeroes the counts, before the first tick.
+  void start();
+  // Tick k as the controller saw it: the time, the true and desired poses, the unstrained lengths
+  // (the plant's, l0) and what the encoders read (in.l0), the controller's output and status
+  // (counted: infeasible ticks, other failures, forward geometry failures).
+  void record_controller(Eigen::Index k, double time, const VecX& l0, const ControllerInput& in,
+                         const ControllerOutput& out, Status st);
+  // Tick k's motor torques as applied, and the motors that could not give the command: beyond
+  // the torque limit (|command| > torque_limit), or held back by the speed limit.
+  void record_motors(Eigen::Index k, const WinchParameters& winch, const VecX& commanded, const VecX& applied);
+  // Tick k's cable tensions, and the slack cables (tension <= 0).
+  void record_tensions(Eigen::Index k, const Eigen::Ref<const VecX>& tensions);
+  // Ends the run with `st`, `why` the message: returns st.
+  Status finish(Status st, const char* why);
 };
+// (Inline: each loop calls these every tick.)
+inline void SimulationLog::start() {
+  tda_infeasible = tda_failed = slack_ticks = fk_failed = saturated_ticks = 0;
+  status = Status::InvalidInput;
+  message = "not finished";
+}
+
+__attribute__((always_inline)) inline void SimulationLog::record_controller(Eigen::Index k, double t, const VecX& l0_plant, const ControllerInput& in,
+                                      const ControllerOutput& out, Status st) {
+  if (st == Status::Infeasible) ++tda_infeasible;
+  else if (st != Status::Ok) ++tda_failed;  // the previous command is kept
+  if (out.fk_failed) ++fk_failed;
+  fk_failed_at(k) = out.fk_failed ? 1 : 0;
+  tda_status(k) = static_cast<int>(st);
+  time(k) = t;
+  pose.col(k) = in.pose;
+  pose_desired.col(k) = in.pose_d;
+  pose_measured.col(k) = out.pose_measured;
+  tensions_cmd.col(k) = out.tensions;
+  l0.col(k) = l0_plant;
+  l0_measured.col(k) = in.l0;
+}
+
+inline void SimulationLog::record_motors(Eigen::Index k, const WinchParameters& winch, const VecX& commanded,
+                                  const VecX& applied) {
+  bool any = false;
+  for (Eigen::Index i = 0; i < applied.size(); ++i) {
+    const bool beyond = std::fabs(commanded(i)) > winch.torque_limit;
+    saturated(i, k) = beyond ? 1 : 0;
+    // the speed limit took torque away that the torque limit left
+    speed_limited(i, k) = applied(i) != saturated_torque(commanded(i), winch.torque_limit) ? 1 : 0;
+    any = any || beyond;
+  }
+  saturated_ticks += any ? 1 : 0;
+  motor_torque.col(k) = applied;
+}
+
+inline void SimulationLog::record_tensions(Eigen::Index k, const Eigen::Ref<const VecX>& t) {
+  bool any = false;
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    tensions(i, k) = t(i);
+    slack(i, k) = t(i) <= 0.0 ? 1 : 0;
+    any = any || t(i) <= 0.0;
+  }
+  slack_ticks += any ? 1 : 0;
+}
+
+inline Status SimulationLog::finish(Status st, const char* why) {
+  status = st;
+  message = why;
+  return st;
+}
+
+// Every log, count and the status equal (the messages as text).
+bool operator==(const SimulationLog& a, const SimulationLog& b);
+inline bool operator!=(const SimulationLog& a, const SimulationLog& b) { return !(a == b); }
 
 class Simulation {
  public:
-  // Set-up only: throws std::invalid_argument for bad plant or controller settings (gains of
-  // the wrong size, non-positive winch parameters, ...), naming them.
+  // Set-up only: throws std::invalid_argument for bad settings (check_settings), naming them.
   Simulation(const Robot& robot, const SimulationSettings& settings);
   // Runs the loop over the ticks of the trajectory (pose_d: n x ticks, twist_d, twist_rate_d:
   // n x ticks). Initial state: at rest at pose_d(0), the cables carrying the TDA's tensions for
@@ -97,11 +176,19 @@ class Simulation {
   Controller controller_;
   ControllerInput in_;
   ControllerOutput out_;
-  VecX x_, tmp_m_;
+  VecX x_;
+  VecX l0_, applied_;  // the plant's unstrained lengths and applied motor torques at a tick
+  VecX l0_frozen_;     // what a frozen encoder keeps reading
 };
 
+// The settings' own checks, before anything is built from them: throws std::invalid_argument
+// naming the field when dt and the control rate do not give a whole number of steps per tick,
+// the damping ratio is negative, the gains are not one finite gain >= 0 per coordinate, or the
+// faults are not one time per cable. Set-up only.
+void check_settings(const Robot& robot, const SimulationSettings& settings);
 // The checks every loop makes before its first tick (Simulation::run, run_mujoco_loop): nullptr,
-// or why the trajectory, dt and control rate, or the log are invalid input.
+// or why the settings (check_settings but the gains, which the controller checks), the
+// trajectory or the log are invalid input.
 const char* check_run(const Robot& robot, const SimulationSettings& settings, const Simulation::Columns& pose_d,
                       const Simulation::Columns& twist_d, const Simulation::Columns& twist_rate_d,
                       const SimulationLog& log);
@@ -123,6 +210,21 @@ const char* check_step(Plant& plant, TensionDistribution& tda, const SimulationS
 // when those tensions cannot be found.
 Status start_at_rest(Plant& plant, TensionDistribution& tda, TdaMethod method, const TdaSettings& settings,
                      const VecN& pose, const ExternalWrench& w_e, VecX& x, VecX& tensions);
+// Why start_at_rest returned `st`, for a log ("" when Ok).
+const char* start_message(Status st);
+
+// start_at_rest for a plant outside the built-in loop (the MuJoCo loop's caller builds its model
+// from it): the tensions the start state holds and the unstrained lengths l0_ref that give them.
+struct RestStart {
+  explicit RestStart(int m) : tensions(VecX::Zero(m)), l0_ref(VecX::Zero(m)) {}
+  Status status = Status::InvalidInput;
+  VecX tensions, l0_ref;
+  const char* message = "not computed";
+};
+// The start state at `pose` for the settings' method and the external wrench at t = 0 (the
+// robot's winches, any damping). Set-up only (allocates).
+RestStart rest_start(const Robot& robot, const SimulationSettings& settings, const VecN& pose,
+                     const ExternalWrench& w_e);
 
 // settle(): the platform at rest with the winches locked.
 struct SettleSettings {
