@@ -5,6 +5,7 @@ resumes with identical results, and the study file's errors."""
 from __future__ import annotations
 
 import os
+from contextlib import nullcontext
 import signal
 import subprocess
 import sys
@@ -64,20 +65,28 @@ def test_wrench_and_nu_axes(rowc):
     for fy in (5.0, 50.0):
         for nu in (0.0, 0.5):
             s = cdpr.solve(rowc, rowc.home_pose, [0, fy, 0, 0, 0, 0], "sotda", nu=nu)
-            assert ds.directional_displacement_is.sel(fy=fy, nu=nu).item() == s.directional_displacement
+            assert ds.directional_displacement_is.sel(fy=fy, nu=nu).item() == s.sotda.directional_displacement_is
 
 
 def test_closed_loop_quantity_equals_the_simulation(rowc):
+    """The study's closed-loop outputs against cdpr.simulate's runs: the displacements, and the
+    transient's overshoot above t_max (SOTDA at nu = 1 commands cables at t_max, so the plant's
+    tensions pass it: an event that does not void the steady displacement)."""
     cl = ClosedLoop(duration=0.6, push_at=0.1)
     ds = run_study(Study(rowc, [X0], axes={"kp_scale": [1.0, 2.0]}, wrenches=JET, quantities=["closed_loop"],
                          closed_loop=cl, options={"nu": 1.0})).dataset
     kp, kd = cdpr.default_gains(rowc)
     for scale in (1.0, 2.0):
+        peak = -np.inf
         for nu, name in ((0.0, "closed_loop_displacement_bary"), (1.0, "closed_loop_displacement_is")):
             gains = cdpr.SimulationSettings(controller=cdpr.ControllerSettings(kp=kp * scale, kd=kd))
-            res = cdpr.simulate(rowc, trajectory.hold(rowc.home_pose, 0.6), gains, wrench=ExternalWrench.step(JET, at=0.1),
-                                method="sotda", nu=nu)
+            with pytest.warns(cdpr.SimulationWarning, match="tension above t_max") if nu == 1.0 else nullcontext():
+                res = cdpr.simulate(rowc, trajectory.hold(rowc.home_pose, 0.6), gains,
+                                    wrench=ExternalWrench.step(JET, at=0.1), method="sotda", nu=nu)
             assert ds[name].sel(kp_scale=scale).item() == pytest.approx(res.pose[-1, 1] - X0[1], rel=1e-12, abs=1e-15)
+            peak = max(peak, np.max(res.tensions - rowc.t_max))
+        assert ds.closed_loop_ok.sel(kp_scale=scale).item()
+        assert ds.closed_loop_peak_over_t_max.sel(kp_scale=scale).item() == peak > 0
     bary = ds.closed_loop_displacement_bary.values
     so = ds.closed_loop_displacement_is.values
     np.testing.assert_allclose(ds.closed_loop_reduction.values, 100 * (1 - np.abs(so) / np.abs(bary)))
@@ -199,7 +208,15 @@ def test_study_file_reads_a_robot_file_beside_it(tmp_path):
     save_yaml(cdpr.load_robot("planar5"), tmp_path / "mine.yaml")
     (tmp_path / "s.yaml").write_text("robot: mine.yaml\npositions: {frame: {points: 3}}\n")
     s = load_study(tmp_path / "s.yaml")
-    assert s.robot.n_cables == 5 and s.shape == (3, 3)
+    planar5 = cdpr.load_robot("planar5")
+    for name in ("exit_points", "anchor_points", "t_min", "t_max", "home_pose", "inertia"):
+        np.testing.assert_array_equal(getattr(s.robot, name), getattr(planar5, name), err_msg=name)
+    assert s.robot.mass == planar5.mass and s.robot.motion_pattern == "1R2T"
+    # `frame: {points: 3}`: 3 x 3 positions over the box of the exit points (x and z for a planar robot)
+    x, z = planar5.exit_points[:, 0], planar5.exit_points[:, 2]
+    X, Z = np.meshgrid(np.linspace(x.min(), x.max(), 3), np.linspace(z.min(), z.max(), 3), indexing="ij")
+    assert s.shape == (3, 3)
+    np.testing.assert_allclose(s.positions.positions, np.c_[X.ravel(), Z.ravel()], rtol=0, atol=1e-15)
 
 
 def test_cli_workspace_and_study(tmp_path):

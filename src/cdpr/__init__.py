@@ -5,6 +5,7 @@
 """
 
 import importlib
+import sys
 from typing import Any
 
 from cdpr.model import patterns
@@ -13,7 +14,8 @@ from cdpr.model.robot import ForwardGeometryResult, Robot, RobotWarning, load_ro
 from cdpr.model.robot_file import RobotFileError
 from cdpr.model.winch import WinchParameters
 from cdpr.tension.feasible import FeasibleSet, feasible_polygon, feasible_set
-from cdpr.tension.solve import METHODS, SOTDA_MODES, SotdaCandidates, TdaSolution, TensionDistribution, method_options, solve
+from cdpr.tension.solve import (METHODS, SOTDA_MODES, PathSolution, SotdaCandidates, SotdaDetails, TdaSolution,
+                                TensionDistribution, method_options, solve)
 from cdpr.analysis import Boundary, Grid, Workspace, workspace, workspace_boundary
 from cdpr.sim import trajectory, tuning
 from cdpr.sim.controller import Controller, ControllerOutput, default_gains, drum_loop_ratio
@@ -23,9 +25,10 @@ from cdpr.sim.path_check import PathCheck, check_path
 from cdpr.sim.result import Event, SimulationResult
 from cdpr.sim.settings import ControllerSettings, PlantParameters, SimulationSettings
 from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, settle, simulate
-from cdpr import _moved
 
-_moved.install()
+# The package's public modules under their short names too (``from cdpr.trajectory import line``).
+for _name, _module in (("trajectory", trajectory), ("tuning", tuning), ("patterns", patterns)):
+    sys.modules.setdefault(f"cdpr.{_name}", _module)
 
 # The modules that need matplotlib, mujoco, zarr or a server load when first read: `import cdpr`
 # stays light, and cdpr.plots.robot_3d or cdpr.mujoco.to_mjcf work after it.
@@ -37,7 +40,7 @@ def __getattr__(name: str) -> Any:
         return importlib.import_module(f"cdpr.{name}")
     raise AttributeError(f"module 'cdpr' has no attribute {name!r}")
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = [
     "Robot",
@@ -53,7 +56,9 @@ __all__ = [
     "METHODS",
     "SOTDA_MODES",
     "TdaSolution",
+    "SotdaDetails",
     "SotdaCandidates",
+    "PathSolution",
     "FeasibleSet",
     "TensionDistribution",
     "solve",
