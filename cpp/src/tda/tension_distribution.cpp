@@ -1,5 +1,7 @@
 #include "cdpr/tda/tension_distribution.hpp"
 
+#include "cdpr/core/enum_names.hpp"
+
 #include <cmath>
 #include <cstring>
 
@@ -38,14 +40,7 @@ const char* settings_group(TdaMethod method) {
 }
 
 bool tda_method_from_string(const char* name, TdaMethod& out) {
-  for (int k = 0; k < kTdaMethodCount; ++k) {
-    const auto method = static_cast<TdaMethod>(k);
-    if (std::strcmp(name, to_string(method)) == 0) {
-      out = method;
-      return true;
-    }
-  }
-  return false;
+  return enum_from_name<TdaMethod, kTdaMethodCount>(name, out);
 }
 
 TensionDistribution::TensionDistribution(const Robot& robot, int sotda_capacity)

@@ -20,7 +20,7 @@
 //  5. motor torque tau_i = (r t_i + friction compensation) / G.
 #pragma once
 #include "cdpr/kinematics/forward_geometry.hpp"
-#include "cdpr/sim/enum_names.hpp"
+#include "cdpr/core/enum_names.hpp"
 #include "cdpr/tda/tension_distribution.hpp"
 
 namespace cdpr {

@@ -24,7 +24,7 @@
 #include <limits>
 
 #include "cdpr/kinematics/geometry.hpp"
-#include "cdpr/sim/enum_names.hpp"
+#include "cdpr/core/enum_names.hpp"
 #include "cdpr/sim/platform.hpp"
 
 namespace cdpr {
