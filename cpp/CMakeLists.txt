@@ -161,6 +161,7 @@ if(CDPR_BUILD_TESTS)
     tests/test_sim_plant.cpp
     tests/test_lu6.cpp
     tests/test_sim_controller.cpp
+    tests/test_sim_cable_law.cpp
     tests/test_workspace.cpp
   )
   target_link_libraries(cdpr_core_tests PRIVATE cdpr::core)

@@ -46,7 +46,7 @@ T cable_damping(double factor, const T& stiffness) {
 // t_i from the spring, the damper and the elongation e and its rate (file comment). Branch-free:
 // the dead band is min(pull, 1e300 max(e, 0)), 0 for e <= 0 and the pull itself for any
 // elongation above 1e-290 m (a branch would run an array one cable at a time). A NaN elongation
-// gives a NaN tension.
+// gives no defined tension (0 or NaN): the loops check that the state stays finite instead.
 template <typename T>
 T cable_tension(const T& stiffness, const T& damping, const T& e, const T& e_dot) {
   using namespace cable_law_detail;
