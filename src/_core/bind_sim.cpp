@@ -44,30 +44,15 @@ Eigen::Map<const MatX> columns(const In2& a) {
   return {a.data(), static_cast<Eigen::Index>(a.shape(1)), static_cast<Eigen::Index>(a.shape(0))};
 }
 
-// Read-only numpy views of C++ storage, owned by the Python object that holds it (bound with
-// rv_policy::reference_internal): an n x ticks column-major matrix is a C-ordered (ticks, n) array.
-template <typename T>
-using View = nb::ndarray<nb::numpy, const T>;
-template <typename Matrix>
-View<typename Matrix::Scalar> rows_view(const Matrix& columns) {
-  const size_t shape[2] = {static_cast<size_t>(columns.cols()), static_cast<size_t>(columns.rows())};
-  return View<typename Matrix::Scalar>(columns.data(), 2, shape, nb::handle());
-}
-template <typename Vector>
-View<typename Vector::Scalar> vector_view(const Vector& v) {
-  const size_t shape[1] = {static_cast<size_t>(v.size())};
-  return View<typename Vector::Scalar>(v.data(), 1, shape, nb::handle());
-}
-constexpr auto kView = nb::rv_policy::reference_internal;
-
-// Binds a read-only property viewing a member of C++ storage.
+// Binds a read-only property viewing a member of C++ storage (arrays.hpp's views, kept alive by
+// the result's Python object): an n x ticks column-major log is a C-ordered (ticks, n) array.
 template <typename Class, typename Member>
 void bind_rows(nb::class_<Class>& cls, const char* name, Member Class::*member, const char* doc) {
-  cls.def_prop_ro(name, [member](const Class& c) { return rows_view(c.*member); }, kView, doc);
+  cls.def_prop_ro(name, [member](const Class& c) { return columns_as_rows(c.*member, nb::find(c)); }, doc);
 }
 template <typename Class, typename Member>
 void bind_vector(nb::class_<Class>& cls, const char* name, Member Class::*member, const char* doc) {
-  cls.def_prop_ro(name, [member](const Class& c) { return vector_view(c.*member); }, kView, doc);
+  cls.def_prop_ro(name, [member](const Class& c) { return vector_view(c.*member, nb::find(c)); }, doc);
 }
 
 // The controller alone, one tick per call, for plants outside the C++ loop (MuJoCo, hardware).
