@@ -107,7 +107,8 @@ def test_cpp_simulator_benchmark_runs_the_documented_experiment(cpp_build):
     line = trajectory.line([0.9, 0.35, 0.59, 0, 0, 0], [2.1, 0.35, 0.59, 0, 0, 0], 10.0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", cdpr.SimulationWarning)  # tensions above t_max at the start, briefly
-        res = cdpr.simulate(robot, line, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9, kp=kp, kd=kd)
+        gains = cdpr.SimulationSettings(controller=cdpr.ControllerSettings(kp=kp, kd=kd))
+        res = cdpr.simulate(robot, line, gains, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9)
     assert res.time[5000] == pytest.approx(5.0, abs=1e-12)
     np.testing.assert_allclose(pose, res.pose[5000], rtol=0, atol=1e-9)
     np.testing.assert_allclose(tensions, res.tensions[5000], rtol=0, atol=1e-6)

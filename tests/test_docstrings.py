@@ -19,7 +19,7 @@ CLASSES = ["cdpr.Robot", "cdpr.TensionDistribution", "cdpr.studies.Study", "cdpr
            "cdpr.sim.result.SimulationResult"]
 # Plain result dataclasses: what a function returns, built by the package, not by its callers.
 RESULTS = {"cdpr.analysis.boundary.Boundary", "cdpr.analysis.workspace.Workspace",
-           "cdpr.model.robot.ForwardGeometryResult", "cdpr.sim.controller.ControllerOutput",
+           "cdpr.model.robot.ForwardGeometryResult", "cdpr._core.ControllerOutput",
            "cdpr.sim.path_check.PathCheck", "cdpr.sim.result.Event", "cdpr.sim.tuning.ZieglerNichols",
            "cdpr.studies.run.StudyResult", "cdpr.tension.feasible.FeasibleSet",
            "cdpr.tension.solve.SotdaCandidates", "cdpr.tension.solve.TdaSolution"}
