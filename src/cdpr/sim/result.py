@@ -19,7 +19,8 @@ from numpy.typing import ArrayLike
 
 from cdpr.model.patterns import PATTERNS, coordinate_names as pattern_coordinates
 
-__all__ = ["SimulationResult", "Event", "EVENT_KINDS", "event_log", "PLOT_KINDS", "coordinate_names", "same_values"]
+__all__ = ["SimulationResult", "Event", "EVENT_KINDS", "event_log", "PLOT_KINDS", "coordinate_names", "same_values",
+           "FieldsEqual"]
 
 PLOT_KINDS = ("tensions", "pose_error", "displacement")
 
@@ -184,6 +185,17 @@ def same_values(a: Any, b: Any) -> bool:
     return bool(a == b)
 
 
+class FieldsEqual:
+    """A dataclass's equality field by field (:func:`same_values`); not hashable (its arrays)."""
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, type(self)):
+            return NotImplemented
+        return all(same_values(getattr(self, f.name), getattr(other, f.name)) for f in fields(self))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
 class _MetaEncoder(json.JSONEncoder):
     def default(self, o: Any) -> Any:
         if isinstance(o, np.ndarray):
@@ -200,7 +212,7 @@ def _meta_hook(d: dict[str, Any]) -> Any:
 
 
 @dataclass(frozen=True, eq=False)
-class SimulationResult:
+class SimulationResult(FieldsEqual):
     """The logs of a closed-loop simulation, at the control ticks (k ticks, m cables, n coordinates).
 
     Arrays are stored read-only; the shapes are checked at construction.
@@ -343,13 +355,8 @@ class SimulationResult:
             raise ValueError(f"meta: {e}") from None
 
     # --- equality and repr ----------------------------------------------------------------------
-    def __eq__(self, other: object) -> bool:
-        """Every field equal: the logs element by element, the events, the event log and meta."""
-        if not isinstance(other, SimulationResult):
-            return NotImplemented
-        return all(same_values(getattr(self, f.name), getattr(other, f.name)) for f in fields(self))
-
-    __hash__ = None  # type: ignore[assignment]  # (arrays: not hashable)
+    # (FieldsEqual: every field equal, the logs element by element, the events, the event log and
+    # meta)
 
     def __repr__(self) -> str:
         """The run in one line: robot and method, ticks and duration, sizes, events.

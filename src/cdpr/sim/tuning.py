@@ -9,7 +9,7 @@ their default gains during the experiment.
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -19,14 +19,14 @@ from cdpr.sim.external import ExternalWrench
 from cdpr.sim.controller import default_gains
 from cdpr.sim.settings import SimulationSettings
 from cdpr.sim.simulate import SimulationWarning, simulate
-from cdpr.sim.result import same_values
+from cdpr.sim.result import FieldsEqual
 from cdpr.sim.trajectory import hold
 
 __all__ = ["ZieglerNichols", "ziegler_nichols"]
 
 
 @dataclass(frozen=True, eq=False)
-class ZieglerNichols:
+class ZieglerNichols(FieldsEqual):
     """What the experiment found: the ultimate gain and period of ``axis``, the resulting
     gains, and the full kp, kd vectors (the other axes at their defaults)."""
 
@@ -36,13 +36,6 @@ class ZieglerNichols:
     kp: np.ndarray
     kd: np.ndarray
     trials: int
-
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, ZieglerNichols):
-            return NotImplemented
-        return all(same_values(getattr(self, f.name), getattr(other, f.name)) for f in fields(self))
-
-    __hash__ = None  # type: ignore[assignment]  # (arrays: not hashable)
 
     def __str__(self) -> str:
         return (f"Ziegler-Nichols on axis {self.axis}: ultimate gain {self.ultimate_gain:.4g}, period "
