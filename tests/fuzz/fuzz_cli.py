@@ -200,10 +200,10 @@ def _would_run(*args: Any, **kwargs: Any) -> Any:
 _real_simulate = _simulate_module.simulate
 
 
-def _checked_simulate(robot: Any, trajectory: Any, **kwargs: Any) -> Any:
+def _checked_simulate(robot: Any, trajectory: Any, *args: Any, **kwargs: Any) -> Any:
     if not trajectory.duration <= MAX_CHECKED_DURATION:
         raise WouldRun("long simulation: not run by the fuzzer")
-    return _real_simulate(robot, trajectory, **kwargs)
+    return _real_simulate(robot, trajectory, *args, **kwargs)
 
 
 @contextlib.contextmanager
