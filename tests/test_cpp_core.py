@@ -107,7 +107,8 @@ def test_cpp_simulator_benchmark_runs_the_documented_experiment(cpp_build):
     line = trajectory.line([0.9, 0.35, 0.59, 0, 0, 0], [2.1, 0.35, 0.59, 0, 0, 0], 10.0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", cdpr.SimulationWarning)  # tensions above t_max at the start, briefly
-        res = cdpr.simulate(robot, line, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9, kp=kp, kd=kd)
+        gains = cdpr.SimulationSettings(controller=cdpr.ControllerSettings(kp=kp, kd=kd))
+        res = cdpr.simulate(robot, line, gains, wrench=[0, 30, 0, 0, 0, 0], method="sotda", nu=0.9)
     assert res.time[5000] == pytest.approx(5.0, abs=1e-12)
     np.testing.assert_allclose(pose, res.pose[5000], rtol=0, atol=1e-9)
     np.testing.assert_allclose(tensions, res.tensions[5000], rtol=0, atol=1e-6)
@@ -128,8 +129,9 @@ def test_cpp_controller_loop_example_matches_simulate(cpp_build):
     robot = cdpr.Robot.from_arrays(base.exit_points, base.anchor_points, t_min=10.0, t_max=150.0, ES=base.ES,
                                    mass=base.mass, inertia=base.inertia, home_pose=base.home_pose)
     push = cdpr.ExternalWrench.step([0, 30, 0, 0, 0, 0], 0.2)
-    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.001), wrench=push, method="sotda", nu=0.9,
-                        small_wrench=[0, 1, 0, 0, 0, 0])
+    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 1.001),
+                        cdpr.SimulationSettings(tda={"small_wrench": [0, 1, 0, 0, 0, 0]}), wrench=push, method="sotda",
+                        nu=0.9)
     expected = 1e3 * (res.pose[1000, 1] - robot.home_pose[1])
     assert abs(shown - expected) < 1e-5, (shown, expected)
     assert "0 infeasible" in run.stdout

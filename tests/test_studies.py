@@ -79,9 +79,10 @@ def test_closed_loop_quantity_equals_the_simulation(rowc):
     for scale in (1.0, 2.0):
         peak = -np.inf
         for nu, name in ((0.0, "closed_loop_displacement_bary"), (1.0, "closed_loop_displacement_is")):
+            gains = cdpr.SimulationSettings(controller=cdpr.ControllerSettings(kp=kp * scale, kd=kd))
             with pytest.warns(cdpr.SimulationWarning, match="tension above t_max") if nu == 1.0 else nullcontext():
-                res = cdpr.simulate(rowc, trajectory.hold(rowc.home_pose, 0.6), wrench=ExternalWrench.step(JET, at=0.1),
-                                    method="sotda", nu=nu, kp=kp * scale, kd=kd)
+                res = cdpr.simulate(rowc, trajectory.hold(rowc.home_pose, 0.6), gains,
+                                    wrench=ExternalWrench.step(JET, at=0.1), method="sotda", nu=nu)
             assert ds[name].sel(kp_scale=scale).item() == pytest.approx(res.pose[-1, 1] - X0[1], rel=1e-12, abs=1e-15)
             peak = max(peak, np.max(res.tensions - rowc.t_max))
         assert ds.closed_loop_ok.sel(kp_scale=scale).item()

@@ -23,6 +23,7 @@ from cdpr.sim.external import ExternalWrench
 from cdpr.sim.faults import Fault
 from cdpr.sim.path_check import PathCheck, check_path
 from cdpr.sim.result import Event, SimulationResult
+from cdpr.sim.settings import ControllerSettings, PlantParameters, SimulationSettings
 from cdpr.sim.simulate import InfeasiblePathError, SimulationWarning, settle, simulate
 
 # The package's public modules under their short names too (``from cdpr.trajectory import line``).
@@ -67,6 +68,9 @@ __all__ = [
     "trajectory",
     "simulate",
     "settle",
+    "SimulationSettings",
+    "ControllerSettings",
+    "PlantParameters",
     "ExternalWrench",
     "Fault",
     "PathCheck",

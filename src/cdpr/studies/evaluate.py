@@ -69,6 +69,7 @@ def _closed_loop(study: Study, robot: Robot, poses: np.ndarray, push: np.ndarray
     from cdpr.sim import trajectory
     from cdpr.sim.controller import default_gains
     from cdpr.sim.external import ExternalWrench
+    from cdpr.sim.settings import ControllerSettings, SimulationSettings
     from cdpr.sim.simulate import simulate
     from cdpr.tension.solve import solve
 
@@ -77,6 +78,7 @@ def _closed_loop(study: Study, robot: Robot, poses: np.ndarray, push: np.ndarray
     kp, kd = default_gains(robot)
     kp, kd = kp * values.get("kp_scale", 1.0), kd * values.get("kd_scale", 1.0)
     sotda = {k: v for k, v in options.items() if k in ("direction", "small_wrench")}
+    settings = SimulationSettings(controller=ControllerSettings(kp=kp, kd=kd), tda=sotda, on_infeasible_path="warn")
     rows = [r for r in robot.pattern.rows if r < 3]
     trans = list(robot.pattern.translation_rows)
     nu = float(options.get("nu", 1.0))
@@ -88,8 +90,8 @@ def _closed_loop(study: Study, robot: Robot, poses: np.ndarray, push: np.ndarray
         disp, peak = [], -np.inf
         for blend in (0.0, nu):
             try:
-                res = simulate(robot, trajectory.hold(pose, cl.duration), wrench=ExternalWrench.step(push, at=cl.push_at),
-                               method="sotda", nu=blend, kp=kp, kd=kd, on_infeasible_path="warn", **sotda)
+                res = simulate(robot, trajectory.hold(pose, cl.duration), settings,
+                               wrench=ExternalWrench.step(push, at=cl.push_at), method="sotda", nu=blend)
             except ValueError:
                 res = None
             if res is None or any(e.kind not in _HOLD_KEEPING_EVENTS for e in res.event_log):
