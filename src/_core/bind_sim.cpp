@@ -237,8 +237,6 @@ MujocoArray<T> mujoco_array(Array& a) {
   return {a.data(), static_cast<Eigen::Index>(a.shape(0))};
 }
 
-using Out1 = nb::ndarray<double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
-
 // The loop with MuJoCo as the plant (mujoco_loop.hpp): the model and data by address, their
 // arrays as numpy views into them (mujoco_plant.py passes both; they outlive the call): never
 // converted, since a copy would not be the model's memory.
