@@ -38,7 +38,6 @@ from typing import Any
 import numpy as np
 
 from cdpr import _core
-from cdpr.model.patterns import rows
 from cdpr.model.pose import rotation_matrix
 from cdpr.model.robot import Robot
 
@@ -149,7 +148,7 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
 def _position_and_rotation(robot: Robot, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """P and R of a pose in the pattern's coordinates."""
     screw = np.zeros(6)
-    screw[list(rows(robot.motion_pattern))] = pose
+    screw[list(robot.pattern.rows)] = pose
     return screw[:3], rotation_matrix(screw)
 
 
@@ -157,10 +156,10 @@ def _platform_joints(robot: Robot, R: np.ndarray) -> str:
     """The platform's joints: a free joint for 3R3T, else one per coordinate of the pattern, in
     its order (slides along the base frame's axes, a hinge about y), whose velocities are then the
     pattern's twist. (A joint's axis is written in the body's frame, turned by R at the pose.)"""
-    if robot.motion_pattern == "3R3T":
+    if robot.pattern.dof == 6:
         return "<freejoint/>"
     parts = []
-    for k in rows(robot.motion_pattern):
+    for k in robot.pattern.rows:
         axis = R.T @ np.eye(3)[k % 3]
         kind = "slide" if k < 3 else "hinge"
         parts.append(f'<joint name="platform_{"xyz"[k % 3]}{"" if k < 3 else "_turn"}" type="{kind}" '
@@ -173,10 +172,10 @@ def _inertia(robot: Robot) -> str:
     moments it does not use are written equal to one it does (MuJoCo wants a rigid body's, and
     they move nothing); a point mass gets a sphere of 1 cm radius."""
     I = robot.inertia
-    if robot.motion_pattern == "3R3T":
+    if robot.pattern.dof == 6:
         return (f'fullinertia="{I[0, 0]:.17g} {I[1, 1]:.17g} {I[2, 2]:.17g} {I[0, 1]:.17g} {I[0, 2]:.17g} '
                 f'{I[1, 2]:.17g}"')
-    moment = I[1, 1] if robot.motion_pattern == "1R2T" else 0.4 * robot.mass * 0.01**2
+    moment = I[1, 1] if not robot.pattern.point_mass else 0.4 * robot.mass * 0.01**2
     return f'diaginertia="{moment:.17g} {moment:.17g} {moment:.17g}"'
 
 

@@ -25,7 +25,6 @@ from numpy.typing import ArrayLike
 
 from cdpr import _core
 from cdpr._checks import vector
-from cdpr.model.patterns import rows
 from cdpr.model.robot import Robot
 from cdpr.sim.faults import Fault
 from cdpr.tension.solve import tda_settings
@@ -292,7 +291,7 @@ def core_settings(robot: Robot, settings: SimulationSettings, nominal_wrench: Ar
     if settings.method == "sotda" and options.get("small_wrench") is None:
         # the nominal external wrench, not the loop's wrench demand of each tick
         nominal = np.zeros(6) if nominal_wrench is None else np.asarray(nominal_wrench, float)
-        options["small_wrench"] = nominal[list(rows(robot.motion_pattern))]
+        options["small_wrench"] = nominal[list(robot.pattern.rows)]
     core.tda = tda_settings(robot, settings.method, **options)
     core.faults = _faults(settings.faults, robot.n_cables, robot.name)
     if settings.progress is not None:

@@ -21,7 +21,6 @@ from numpy.typing import ArrayLike
 
 from cdpr import _core
 from cdpr._checks import vector
-from cdpr.model.patterns import pattern_wrench
 from cdpr.model.robot import Robot, checked_robot
 from cdpr.sim import mujoco_plant
 from cdpr.sim.external import ExternalWrench
@@ -307,7 +306,7 @@ def settle(robot: Robot, pose: ArrayLike, tensions: ArrayLike, wrench: ArrayLike
     robot = checked_robot(robot)
     q = vector(pose, "pose", robot.dof)
     t = vector(tensions, "tensions", robot.n_cables)
-    w = pattern_wrench(robot.motion_pattern, wrench, "wrench")
+    w = robot.pattern.pattern_wrench(wrench, "wrench")
     if dt is not None and not dt > 0:  # (the core takes 0 for "choose one")
         raise ValueError(f"dt: expected a finite number > 0, got {dt}")
     settings = _core.SettleSettings()

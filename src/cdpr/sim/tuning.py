@@ -14,7 +14,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from cdpr.model.robot import Robot
-from cdpr.model.patterns import rows
 from cdpr.sim.external import ExternalWrench
 from cdpr.sim.controller import default_gains
 from cdpr.sim.settings import SimulationSettings
@@ -48,7 +47,7 @@ def _growth(robot: Robot, axis: int, kp: np.ndarray, kd: np.ndarray, duration: f
     """Ratio of the late to the early oscillation amplitude of ``axis`` after a short push, and
     the oscillation period (from zero crossings)."""
     pulse = np.zeros(6)
-    pulse[rows(robot.motion_pattern)[axis]] = push  # the pattern coordinate's row of the 6-D wrench
+    pulse[robot.pattern.rows[axis]] = push  # the pattern coordinate's row of the 6-D wrench
 
     def wrench(t: float, state: np.ndarray) -> np.ndarray:
         return pulse if 0.05 <= t < 0.07 else np.zeros(6)
