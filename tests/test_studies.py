@@ -252,6 +252,11 @@ def test_closed_loop_default_direction_on_a_planar_robot():
     assert ds.closed_loop_ok.item()
     assert ds.closed_loop_displacement_is.item() == pytest.approx(res.pose[-1, 0] - robot.home_pose[0], rel=1e-12,
                                                                   abs=1e-15)
+    # the overshoot above t_max over both runs (the barycenter's at nu = 0, then SOTDA's)
+    bary = cdpr.simulate(robot, trajectory.hold(robot.home_pose, cl.duration),
+                         wrench=ExternalWrench.step(push, at=0.1), method="sotda", nu=0.0)
+    peak = max(np.max(run.tensions - robot.t_max) for run in (bary, res))
+    assert ds.closed_loop_peak_over_t_max.item() == peak
 
 
 def _tiny_study(t_max=(50.0, 100.0)):
