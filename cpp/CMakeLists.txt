@@ -37,6 +37,7 @@ set(CDPR_CORE_SOURCES
   src/core/pose.cpp
   src/model/motion_pattern.cpp
   src/model/winch.cpp
+  src/model/pulley.cpp
   src/model/robot.cpp
   src/kinematics/geometry.cpp
   src/kinematics/forward_geometry.cpp
@@ -146,6 +147,7 @@ if(CDPR_BUILD_TESTS)
     tests/alloc_counter.cpp
     tests/test_geometry.cpp
     tests/test_stiffness.cpp
+    tests/test_pulley.cpp
     tests/test_tension_space.cpp
     tests/test_polygon.cpp
     tests/test_polytope.cpp

@@ -15,13 +15,61 @@ Geometry::Geometry(const Robot& robot) {
   W.setZero(n, m);
   wg6.setZero();
   wg.setZero(n);
+  if (!robot.has_pulleys()) return;
+  pulleys = true;
+  tangent_points = robot.exit_points();
+  free_length.setZero(m);
+  wrap_angle.setZero(m);
+  swivel_direction.setZero(3, m);
+  plane_normal.setZero(3, m);
+  swivel_term.setZero(m);
 }
+
+namespace {
+
+// Replaces the point-exit values of each cable that runs over a pulley by its route's
+// (model/pulley.hpp); the others keep them, with s_i = l_i. Singular, with the route's message,
+// if a route does not exist (that cable keeps its point-exit values: finite, but not the robot's).
+Status route_over_pulleys(const Robot& robot, Geometry& g) {
+  Status status = Status::Ok;
+  const VecX& radius = robot.pulley_radius();
+  PulleyRoute route;
+  for (Eigen::Index i = 0; i < g.l.size(); ++i) {
+    if (!(radius(i) > 0.0)) {
+      g.free_length(i) = g.l(i);
+      continue;
+    }
+    const Vec3 a = robot.exit_points().col(i);
+    const Vec3 B = a - g.L.col(i);  // p + b_i
+    if (route_over_pulley(a, robot.pulley_axis().col(i), radius(i), B, route) != Status::Ok) {
+      status = Status::Singular;
+      g.message = route.message;
+      continue;
+    }
+    g.tangent_points.col(i) = route.tangent_point;
+    g.L.col(i) = route.tangent_point - B;
+    g.l(i) = route.length;
+    g.u.col(i) = route.u;
+    g.k(i) = robot.ES()(i) / (route.length + robot.l_extra()(i));
+    g.W6.col(i).head<3>() = route.u;
+    g.W6.col(i).tail<3>() = g.b.col(i).cross(route.u);
+    g.free_length(i) = route.free_length;
+    g.wrap_angle(i) = route.wrap_angle;
+    g.swivel_direction.col(i) = route.swivel_direction;
+    g.plane_normal.col(i) = route.plane_normal;
+    g.swivel_term(i) = route.swivel_term;
+  }
+  return status;
+}
+
+}  // namespace
 
 Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
   if (!all_finite(pose.p) || !all_finite(pose.R)) return Status::InvalidInput;
   const int m = robot.n_cables(), n = robot.dof();
   const auto& idx = screw_indices(robot.pattern());
   g.pose = pose;
+  g.message = kNoMessage;
   Status status = Status::Ok;
   // Two cables at a time (cable_kernel.hpp; an odd count repeats its last cable in the second
   // lane and stores one), read from and written to the column-major storage entry by entry.
@@ -55,6 +103,8 @@ Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
       ko[c] = k(lane);
     }
   }
+  if (status == Status::Singular) g.message = kZeroLengthCableMessage;
+  if (g.pulleys && status == Status::Ok) status = route_over_pulleys(robot, g);
   const Vec3 mg = robot.mass() * robot.gravity();
   g.wg6.head<3>() = mg;                                                   // w_g = [m g; c x m g]
   g.wg6.tail<3>() = (pose.R * robot.com()).cross(mg);
@@ -78,15 +128,27 @@ Status check_geometry(const Robot& robot, const Geometry& g) {
   if (g.W.rows() != n || g.W.cols() != m || g.wg.size() != n || g.W6.cols() != m || g.l.size() != m ||
       !all_finite(g.W) || !all_finite(g.wg) || !all_finite(g.l))
     return Status::InvalidInput;
-  return g.l.minCoeff() > 1e-12 ? Status::Ok : Status::Singular;
+  return g.l.minCoeff() > 1e-12 && g.message[0] == '\0' ? Status::Ok : Status::Singular;
 }
 
-const char* geometry_message(const Robot& robot, const VecN& q, Status status) {
+const char* geometry_message(const Robot& robot, const VecN& q, const Geometry& g, Status status) {
   if (status == Status::Ok) return kNoMessage;
-  if (status == Status::Singular) return kZeroLengthCableMessage;
+  if (status == Status::Singular) return g.message[0] ? g.message : kZeroLengthCableMessage;
   if (q.size() != robot.dof()) return "invalid input: the pose needs one value per coordinate of the pattern";
   if (!all_finite(q)) return "invalid input: the pose has a non-finite coordinate";
   return "invalid input: the pose is so far away that the cable lengths overflow (coordinates beyond 1e150 m)";
+}
+
+void pulley_angles(const Robot& robot, const Geometry& g, VecX& swivel, VecX& wrap) {
+  const int m = robot.n_cables();
+  swivel.setZero(m);
+  wrap.setZero(m);
+  if (!g.pulleys) return;
+  for (int i = 0; i < m; ++i) {
+    if (!(robot.pulley_radius()(i) > 0.0)) continue;
+    swivel(i) = swivel_angle(robot.pulley_axis().col(i), g.swivel_direction.col(i));
+    wrap(i) = g.wrap_angle(i);
+  }
 }
 
 Status update_geometry(const Robot& robot, const VecN& q, Geometry& g) {

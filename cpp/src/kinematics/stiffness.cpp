@@ -12,15 +12,22 @@ void active_stiffness_of_cable(const Geometry& g, int i, Mat6& A) {
   // expanded into outer products with c = b x u (the moment row of W) so that no 3 x 3 product
   // is formed: P B = B + u c^T, B P = B - c u^T, B P B = b b^T - |b|^2 I + c c^T,
   // [u]x B = b u^T - (u.b) I.
+  // Over a pulley, 1 / s_i (the free length) and the swivel term kappa_i g g^T, g = [q_i; b_i x q_i]
+  // (model/pulley.hpp).
   const Vec3 u = g.u.col(i), b = g.b.col(i);
   const Vec3 c = b.cross(u);
   const Mat3 B = skew(b);
-  const double s = 1.0 / g.l(i);
+  const double s = 1.0 / (g.pulleys ? g.free_length(i) : g.l(i));
   A.topLeftCorner<3, 3>() = s * (Mat3::Identity() - u * u.transpose());
   A.topRightCorner<3, 3>() = -s * (B + u * c.transpose());
   A.bottomLeftCorner<3, 3>() = s * (B - c * u.transpose());
   A.bottomRightCorner<3, 3>() = -s * (b * b.transpose() + c * c.transpose()) - b * u.transpose();
   A.bottomRightCorner<3, 3>().diagonal().array() += s * b.squaredNorm() + u.dot(b);
+  if (g.pulleys && g.swivel_term(i) != 0.0) {
+    Vec6 w;
+    w << g.plane_normal.col(i), b.cross(g.plane_normal.col(i));
+    A.noalias() += g.swivel_term(i) * w * w.transpose();
+  }
 }
 
 namespace {
@@ -35,6 +42,18 @@ namespace {
 // The Gram block's own weights: none, k_i (K_p) or 1 (W W^T).
 enum class Gram { None, Passive, Unit };
 
+// The pulleys' swivel terms sum_i c_i kappa_i g_i g_i^T, g_i = [q_i; b_i x q_i] (model/pulley.hpp).
+void add_swivel_terms(const Geometry& g, const Eigen::Ref<const VecX>& c, Mat6& K) {
+  for (Eigen::Index i = 0; i < g.W6.cols(); ++i) {
+    const double weight = c(i) * g.swivel_term(i);
+    if (weight == 0.0) continue;
+    const Vec3 q = g.plane_normal.col(i);
+    Vec6 w;
+    w << q, g.b.col(i).cross(q);
+    K.noalias() += weight * w * w.transpose();
+  }
+}
+
 void stiffness_sum(const Geometry& g, const Eigen::Ref<const VecX>& c, Gram gram, Mat6& K) {
   // The Gram matrix is symmetric: its lower triangle only, in aligned column pieces (12 of the
   // 18 two-entry pieces of a whole 6 x 6 update), mirrored at the end.
@@ -42,8 +61,9 @@ void stiffness_sum(const Geometry& g, const Eigen::Ref<const VecX>& c, Gram gram
   Mat3 S = Mat3::Zero();
   Vec3 beta = Vec3::Zero();
   double sigma = 0.0, delta = 0.0;
+  const double* length = g.pulleys ? g.free_length.data() : g.l.data();  // over a pulley: s_i
   for (Eigen::Index i = 0; i < g.W6.cols(); ++i) {
-    const double alpha = c(i) / g.l(i);
+    const double alpha = c(i) / length[i];
     const Vec6 w = g.W6.col(i);
     const Vec3 b = g.b.col(i), u = g.u.col(i);
     const double own = gram == Gram::Passive ? g.k(i) : gram == Gram::Unit ? 1.0 : 0.0;
@@ -66,6 +86,7 @@ void stiffness_sum(const Geometry& g, const Eigen::Ref<const VecX>& c, Gram gram
   K.bottomLeftCorner<3, 3>() += B;
   K.bottomRightCorner<3, 3>() -= S;
   K.bottomRightCorner<3, 3>().diagonal().array() += delta;
+  if (g.pulleys) add_swivel_terms(g, c, K);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "cdpr/model/robot.hpp"
 
+#include "cdpr/model/pulley.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -69,6 +71,35 @@ void require_size(const VecX& v, Eigen::Index m, const std::string& field) {
 
 }  // namespace
 
+void Robot::check_pulleys(Eigen::Index m) {
+  if (d_.pulley_radius.size() == 0 && d_.pulley_axis.cols() == 0) {
+    d_.pulley_radius.setZero(m);
+    d_.pulley_axis.setZero(3, m);
+    return;
+  }
+  require_size(d_.pulley_radius, m, "pulley.radius");
+  if (d_.pulley_axis.cols() != m) {
+    std::ostringstream s;
+    s << "pulley.axis: expected " << m << " axes (one per cable), got " << d_.pulley_axis.cols();
+    invalid(s.str());
+  }
+  require_finite_per_cable(d_.pulley_radius, "pulley.radius");
+  require_finite_per_cable(d_.pulley_axis, "pulley.axis");
+  const bool planar = d_.pattern == MotionPattern::Planar1R2T || d_.pattern == MotionPattern::Point2T;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double r = d_.pulley_radius(i);
+    if (r < 0.0) invalid(cable_field(i, "pulley.radius") + ": must be >= 0 (m; 0 for a point exit)");
+    if (r == 0.0) continue;
+    const double norm = d_.pulley_axis.col(i).norm();
+    if (!(norm > 0.0)) invalid(cable_field(i, "pulley.axis") + ": the zero vector gives no swivel axis");
+    if (planar && d_.pulley_axis(1, i) != 0.0)
+      invalid(cable_field(i, "pulley.axis") + ": a planar pattern (" + to_string(d_.pattern) +
+              ") moves in the x-z plane; the swivel axis must have y = 0");
+    d_.pulley_axis.col(i) /= norm;
+    has_pulleys_ = true;
+  }
+}
+
 Robot::Robot(RobotDescription d) : d_(std::move(d)) {
   const Eigen::Index m = d_.exit_points.cols();
   const int n = cdpr::dof(d_.pattern);
@@ -93,6 +124,7 @@ Robot::Robot(RobotDescription d) : d_(std::move(d)) {
   require_finite_per_cable(d_.t_max, "t_max");
   require_finite_per_cable(d_.ES, ": E S");
   require_finite_per_cable(d_.l_extra, "l_extra");
+  check_pulleys(m);
   require_finite(d_.com, "platform.com");
   require_finite(d_.inertia, "platform.inertia");
   require_finite(d_.gravity, "gravity");
@@ -153,6 +185,13 @@ Robot::Robot(RobotDescription d) : d_(std::move(d)) {
     invalid(s.str());
   }
   const Pose home = pose_from_coordinates(d_.pattern, d_.home_pose);
+  for (Eigen::Index i = 0; i < m && has_pulleys_; ++i) {
+    if (!(d_.pulley_radius(i) > 0.0)) continue;
+    PulleyRoute route;
+    const Vec3 B = home.p + home.R * d_.anchor_points.col(i);
+    if (route_over_pulley(d_.exit_points.col(i), d_.pulley_axis.col(i), d_.pulley_radius(i), B, route) != Status::Ok)
+      invalid(cable_field(i, ": at the home pose, ") + route.message);
+  }
   for (Eigen::Index i = 0; i < m; ++i) {
     const double l = (d_.exit_points.col(i) - home.p - home.R * d_.anchor_points.col(i)).norm();
     if (!std::isfinite(l))

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace cdpr {
@@ -139,8 +140,9 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
   for (int i = 0; i < m2; i += 2) {
     // b_i, L_i, l_i, u_i, c_i = b_i x u_i (cable_kernel.hpp). A cable shorter than 1e-12 m is
     // slack (l0_i > 0), so its u_i never pulls.
-    const CablePair cp = cable_pair(frame, In(ax + i), In(ay + i), In(az + i), In(bpx + i), In(bpy + i),
-                                    In(bpz + i), [](const A2&, A2&) {});
+    CablePair cp = cable_pair(frame, In(ax + i), In(ay + i), In(az + i), In(bpx + i), In(bpy + i),
+                              In(bpz + i), [](const A2&, A2&) {});
+    if (robot_.has_pulleys()) route_over_pulleys(i, cp);
     const A2 &l = cp.l, &u0 = cp.u0, &u1 = cp.u1, &u2 = cp.u2, &c0 = cp.c0, &c1 = cp.c1, &c2 = cp.c2;
     const A2 l0 = In(l0_ref + i) - r * In(theta + i);  // l0_i = l0_ref_i - r theta_i
     // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) = -(u_i . v + c_i . w)
@@ -163,6 +165,30 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
   Vec6 wrench;
   wrench << F0.sum(), F1.sum(), F2.sum(), M0.sum(), M1.sum(), M2.sum();
   return wrench;
+}
+
+void Plant::route_over_pulleys(int i, CablePair& cp) const {
+  // Each lane's cable over its pulley (model/pulley.hpp): l_i = r_p beta_i + |T_i B_i|, u_i and
+  // c_i = b_i x u_i of the free segment. A route that does not exist gives the cable a NaN length,
+  // which the simulator reports as NotConverged (the platform has reached a pulley's singularity).
+  const int m = robot_.n_cables();
+  PulleyRoute route;
+  for (int lane = 0; lane < 2 && i + lane < m; ++lane) {
+    const int c = i + lane;
+    const double radius = robot_.pulley_radius()(c);
+    if (!(radius > 0.0)) continue;
+    const Vec3 a = robot_.exit_points().col(c);
+    const Vec3 b(cp.b0(lane), cp.b1(lane), cp.b2(lane));
+    const Vec3 B = a - Vec3(cp.L0(lane), cp.L1(lane), cp.L2(lane));
+    if (route_over_pulley(a, robot_.pulley_axis().col(c), radius, B, route) != Status::Ok) {
+      cp.l(lane) = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    const Vec3 bu = b.cross(route.u);
+    cp.l(lane) = route.length;
+    cp.u0(lane) = route.u(0), cp.u1(lane) = route.u(1), cp.u2(lane) = route.u(2);
+    cp.c0(lane) = bu(0), cp.c1(lane) = bu(1), cp.c2(lane) = bu(2);
+  }
 }
 
 void applied_torques(const WinchParameters& w, const VecX& tau, const Eigen::Ref<const VecX>& theta_dot,

@@ -81,7 +81,7 @@ FeasibleSet feasible_set(const Robot& robot, const VecX& pose, const VecX& w_e) 
   const VecN q = pose.size() <= kMaxDof ? VecN(pose) : VecN();
   out.status = pose.size() <= kMaxDof ? update_geometry(robot, q, g) : Status::InvalidInput;
   if (out.status != Status::Ok) {
-    out.message = geometry_message(robot, q, out.status);
+    out.message = geometry_message(robot, q, g, out.status);
     if (out.status == Status::Singular) out.f = -(VecN(w_e) + g.wg);  // complete but for that cable's direction
     return out;
   }

@@ -196,7 +196,7 @@ Status SotdaSolver::solve_prepared(Status geometry_status, const VecN& w_e, cons
   if (const char* why = input_error(w_e, s, out)) return invalid(why);
   if (geometry_status != Status::Ok) {
     out.message = geometry_status == Status::Singular
-                      ? kZeroLengthCableMessage
+                      ? geometry_message(robot_, VecN(), *g_, geometry_status)
                       : "invalid input: the pose is not finite, or the geometry is not this robot's";
     return out.status = geometry_status;
   }

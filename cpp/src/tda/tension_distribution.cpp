@@ -113,7 +113,7 @@ Status TensionDistribution::solve(TdaMethod method, const Geometry& geometry, co
   }
   const Status g = check_geometry(robot_, geometry);
   if (g != Status::Ok) {
-    out.message = g == Status::Singular ? kZeroLengthCableMessage
+    out.message = g == Status::Singular ? geometry_message(robot_, VecN(), geometry, g)
                                         : "invalid input: the geometry is not this robot's, or not finite";
     return out.status = g;
   }

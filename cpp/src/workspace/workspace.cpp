@@ -64,7 +64,7 @@ Status WorkspaceEvaluator::evaluate(const VecN& pose, const Eigen::Ref<const Mat
     return fail(Status::InvalidInput, "invalid input: the load quantities need the feasible set, supported for r <= 4");
 
   const Status g = update_geometry(robot_, pose, geometry_);
-  if (g != Status::Ok) return fail(g, geometry_message(robot_, pose, g));
+  if (g != Status::Ok) return fail(g, geometry_message(robot_, pose, geometry_, g));
 
   // Wrench feasibility and margin: the smallest optimally-safe margin over the set.
   double margin = std::numeric_limits<double>::infinity();

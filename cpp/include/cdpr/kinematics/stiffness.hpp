@@ -12,6 +12,8 @@ void passive_stiffness(const Geometry& g, Mat6& K_p);
 
 // The active stiffness per unit tension of cable i (K_a is linear in t):
 //   A_i = (1 / l_i) G_i^T P_i G_i - [[0, 0], [0, [u_i]x [b_i]x]],  P_i = I - u_i u_i^T, G_i = [I, -[b_i]x]
+// Over a pulley (model/pulley.hpp), 1 / s_i for 1 / l_i plus the swivel term kappa_i g_i g_i^T,
+// g_i = G_i^T q_i = [q_i; b_i x q_i].
 void active_stiffness_of_cable(const Geometry& g, int i, Mat6& A_i);
 
 // K_a = sum_i t_i A_i   (active part, from the tensions; any weights: SOTDA's K_j = sum_i N_ij A_i,

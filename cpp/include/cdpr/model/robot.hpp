@@ -26,6 +26,11 @@ struct RobotDescription {
   VecX t_min, t_max;    // tension limits (N), m each
   VecX ES;              // axial stiffness E S of each cable (N)
   VecX l_extra;         // extra length from drum to exit point (m), m each
+  // Swivelling pulleys (kinematics/pulley.hpp): radius r_p,i (m, 0 for a point exit) and swivel
+  // axis e_i in F_b (3 x m, normalised by Robot; unused where the radius is 0). Both may be left
+  // empty: every cable then leaves from its exit point.
+  VecX pulley_radius;
+  Mat3X pulley_axis;
   double mass = 0.0;    // platform mass (kg)
   Vec3 com = Vec3::Zero();          // centre of mass c^p in F_p (m)
   Mat3 inertia = Mat3::Zero();      // inertia at the centre of mass, in F_p (kg m^2)
@@ -55,6 +60,10 @@ class Robot {
   const VecX& t_max() const { return d_.t_max; }
   const VecX& ES() const { return d_.ES; }
   const VecX& l_extra() const { return d_.l_extra; }
+  const VecX& pulley_radius() const { return d_.pulley_radius; }
+  const Mat3X& pulley_axis() const { return d_.pulley_axis; }
+  // Whether any cable runs over a pulley (a radius > 0); without one, the point-exit model.
+  bool has_pulleys() const { return has_pulleys_; }
   double mass() const { return d_.mass; }
   const Vec3& com() const { return d_.com; }
   const Mat3& inertia() const { return d_.inertia; }
@@ -63,7 +72,12 @@ class Robot {
   const WinchParameters& winch() const { return d_.winch; }
 
  private:
+  // Checks the pulley fields (sizes, finite, radius >= 0, a nonzero axis, in the plane for planar
+  // patterns), normalises the axes and sets has_pulleys_; empty fields become point exits.
+  void check_pulleys(Eigen::Index m);
+
   RobotDescription d_;
+  bool has_pulleys_ = false;
 };
 
 }  // namespace cdpr

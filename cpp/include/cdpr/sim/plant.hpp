@@ -23,6 +23,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cdpr/kinematics/cable_kernel.hpp"
 #include "cdpr/kinematics/geometry.hpp"
 #include "cdpr/core/enum_names.hpp"
 #include "cdpr/sim/platform.hpp"
@@ -120,6 +121,9 @@ class Plant {
   // velocities in x), and returns the cables' wrench W t at P. The hot path of the simulator:
   // no Geometry, no W matrix.
   Vec6 evaluate_cables(const VecX& x, const Mat3& R);
+  // The lengths, u_i and b_i x u_i of cables i and i + 1 over their pulleys, in place of the
+  // point-exit values the cable kernel gave.
+  void route_over_pulleys(int i, CablePair& cp) const;
   VecX command_;  // the motor torques, saturated (set_command)
   // buffers
   struct Cables {  // one array entry per cable, padded to an even count (plant.cpp)
