@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
     field("t_max", d.t_max);
     field("ES", d.ES);
     field("l_extra", d.l_extra);
+    field("pulley_radius", d.pulley_radius);
+    field("pulley_axis", d.pulley_axis);
     field("mass", cdpr::VecX::Constant(1, d.mass));
     field("com", d.com);
     field("inertia", d.inertia);

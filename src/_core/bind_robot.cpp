@@ -19,13 +19,15 @@ namespace {
 Robot make_robot(const std::string& name, const std::string& pattern, const RowMatX& exit_points,
                  const RowMatX& anchor_points, const VecX& t_min, const VecX& t_max, const VecX& ES,
                  const VecX& l_extra, double mass, const Vec3& com, const Mat3& inertia, const Vec3& gravity,
-                 const VecX& home_pose, const WinchParameters& winch) {
+                 const VecX& home_pose, const WinchParameters& winch, const VecX& pulley_radius,
+                 const RowMatX& pulley_axis) {
   RobotDescription d;
   d.name = name;
   if (!motion_pattern_from_string(pattern, d.pattern))
     raise_value("motion_pattern: unknown pattern '" + pattern + "' (expected 3R3T, 1R2T, 3T or 2T)");
   if (exit_points.cols() != 3) raise_value("exit_points: expected an (m, 3) array");
   if (anchor_points.cols() != 3) raise_value("anchor_points: expected an (m, 3) array");
+  if (pulley_axis.cols() != 3) raise_value("pulley_axis: expected an (m, 3) array");
   d.exit_points = exit_points.transpose();
   d.anchor_points = anchor_points.transpose();
   d.t_min = t_min;
@@ -38,6 +40,8 @@ Robot make_robot(const std::string& name, const std::string& pattern, const RowM
   d.gravity = gravity;
   d.home_pose = home_pose;
   d.winch = winch;
+  d.pulley_radius = pulley_radius;
+  d.pulley_axis = pulley_axis.transpose();
   try {
     return Robot(std::move(d));
   } catch (const std::invalid_argument& e) {
@@ -58,8 +62,7 @@ void geometry_at(const Robot& robot, const In2& poses, size_t k, Geometry& g) {
   if (status == Status::InvalidInput)
     raise_value("pose " + std::to_string(k) + (all_finite(q) ? ": the cable lengths overflow (coordinates beyond 1e150 m)"
                                                               : ": non-finite coordinate"));
-  if (status == Status::Singular)
-    raise_value("pose " + std::to_string(k) + ": a cable has zero length (anchor point on its exit point)");
+  if (status == Status::Singular) raise_value("pose " + std::to_string(k) + ": " + g.message);
 }
 
 template <typename Fill>
@@ -117,13 +120,14 @@ void bind_robot(nb::module_& m) {
   keys["defaults"] = key_tuple(robot_file_keys::kDefaults);
   keys["platform"] = key_tuple(robot_file_keys::kPlatform);
   keys["cables"] = key_tuple(robot_file_keys::kCable);
+  keys["pulley"] = key_tuple(robot_file_keys::kPulley);
   m.attr("ROBOT_FILE_KEYS") = keys;
 
   nb::class_<Robot>(m, "Robot", "The immutable robot model of the C++ core (see cdpr.Robot)")
       .def(nb::new_(&make_robot), nb::arg("name"), nb::arg("motion_pattern"), nb::arg("exit_points"),
            nb::arg("anchor_points"), nb::arg("t_min"), nb::arg("t_max"), nb::arg("ES"), nb::arg("l_extra"),
            nb::arg("mass"), nb::arg("com"), nb::arg("inertia"), nb::arg("gravity"), nb::arg("home_pose"),
-           nb::arg("winch"))
+           nb::arg("winch"), nb::arg("pulley_radius"), nb::arg("pulley_axis"))
       .def_prop_ro("name", &Robot::name)
       .def_prop_ro("motion_pattern", [](const Robot& r) { return std::string(to_string(r.pattern())); })
       .def_prop_ro("n_cables", &Robot::n_cables)
@@ -139,7 +143,10 @@ void bind_robot(nb::module_& m) {
       .def_prop_ro("inertia", [](const Robot& r) { return Mat3(r.inertia()); })
       .def_prop_ro("gravity", [](const Robot& r) { return Vec3(r.gravity()); })
       .def_prop_ro("home_pose", [](const Robot& r) { return VecX(r.home_pose()); })
-      .def_prop_ro("winch", [](const Robot& r) { return r.winch(); });
+      .def_prop_ro("winch", [](const Robot& r) { return r.winch(); })
+      .def_prop_ro("pulley_radius", [](const Robot& r) { return VecX(r.pulley_radius()); })
+      .def_prop_ro("pulley_axis", [](const Robot& r) { return RowMatX(r.pulley_axis().transpose()); })
+      .def_prop_ro("has_pulleys", &Robot::has_pulleys);
 
   m.def("inertia_error", [](const std::string& pattern, const Mat3& inertia) -> nb::object {
     MotionPattern p;
@@ -160,6 +167,21 @@ void bind_robot(nb::module_& m) {
     const size_t mc = robot.n_cables();
     return per_pose(robot, poses, {mc, 3},
                     [&](const Geometry& g, size_t, double* out) { store(g.u.transpose(), out); });
+  });
+  m.def("tangent_points", [](const Robot& robot, const In2& poses) {
+    const size_t mc = robot.n_cables();
+    return per_pose(robot, poses, {mc, 3},
+                    [&](const Geometry& g, size_t, double* out) { store(g.tangent_points.transpose(), out); });
+  });
+  // Row 0 the swivel angles, row 1 the wrap angles (geometry.hpp's pulley_angles).
+  m.def("pulley_angles", [](const Robot& robot, const In2& poses) {
+    const size_t mc = robot.n_cables();
+    VecX swivel, wrap;
+    return per_pose(robot, poses, {2, mc}, [&](const Geometry& g, size_t, double* out) {
+      pulley_angles(robot, g, swivel, wrap);
+      store(swivel.transpose(), out);
+      store(wrap.transpose(), out + mc);
+    });
   });
   m.def("cable_stiffness", [](const Robot& robot, const In2& poses) {
     const size_t mc = robot.n_cables();

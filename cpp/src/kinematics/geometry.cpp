@@ -15,9 +15,9 @@ Geometry::Geometry(const Robot& robot) {
   W.setZero(n, m);
   wg6.setZero();
   wg.setZero(n);
+  tangent_points = robot.exit_points();  // constant without pulleys
   if (!robot.has_pulleys()) return;
   pulleys = true;
-  tangent_points = robot.exit_points();
   free_length.setZero(m);
   wrap_angle.setZero(m);
   swivel_direction.setZero(3, m);

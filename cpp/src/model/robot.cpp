@@ -3,6 +3,7 @@
 #include "cdpr/model/pulley.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -89,13 +90,18 @@ void Robot::check_pulleys(Eigen::Index m) {
   for (Eigen::Index i = 0; i < m; ++i) {
     const double r = d_.pulley_radius(i);
     if (r < 0.0) invalid(cable_field(i, "pulley.radius") + ": must be >= 0 (m; 0 for a point exit)");
-    if (r == 0.0) continue;
+    if (r == 0.0) {  // a point exit: no axis
+      d_.pulley_axis.col(i).setZero();
+      continue;
+    }
     const double norm = d_.pulley_axis.col(i).norm();
     if (!(norm > 0.0)) invalid(cable_field(i, "pulley.axis") + ": the zero vector gives no swivel axis");
     if (planar && d_.pulley_axis(1, i) != 0.0)
       invalid(cable_field(i, "pulley.axis") + ": a planar pattern (" + to_string(d_.pattern) +
               ") moves in the x-z plane; the swivel axis must have y = 0");
-    d_.pulley_axis.col(i) /= norm;
+    // A unit axis (as a robot file written by cdpr holds it) is kept bit for bit: normalising it
+    // again could move its last bit, and a saved robot would not read back equal.
+    if (std::fabs(norm - 1.0) > 4.0 * std::numeric_limits<double>::epsilon()) d_.pulley_axis.col(i) /= norm;
     has_pulleys_ = true;
   }
 }

@@ -25,6 +25,7 @@ const std::set<std::string> kTopKeys = key_set(robot_file_keys::kTop);
 const std::set<std::string> kDefaultKeys = key_set(robot_file_keys::kDefaults);
 const std::set<std::string> kPlatformKeys = key_set(robot_file_keys::kPlatform);
 const std::set<std::string> kCableKeys = key_set(robot_file_keys::kCable);
+const std::set<std::string> kPulleyKeys = key_set(robot_file_keys::kPulley);
 const std::set<std::string> kWinchKeys = [] {
   std::set<std::string> keys;
   for (const WinchField& f : kWinchFields) keys.insert(f.name);
@@ -99,6 +100,21 @@ std::optional<double> axial_stiffness(const YAML::Node& node, const std::string&
   return std::nullopt;
 }
 
+// The value of a pulley key for a cable: its own, else the defaults' (recorded as defaulted).
+struct PulleyKey {
+  YAML::Node node;
+  std::string where;
+};
+PulleyKey pulley_key(const YAML::Node& own, const YAML::Node& defaults, const char* key, const std::string& where,
+                     std::vector<std::pair<std::string, std::string>>& defaulted) {
+  if (own && own[key]) return {own[key], where + ".pulley." + key};
+  if (defaults && defaults[key]) {
+    defaulted.emplace_back(where + ".pulley." + key, std::string("defaults.pulley.") + key);
+    return {defaults[key], std::string("defaults.pulley.") + key};
+  }
+  return {YAML::Node(), where + ".pulley." + key};
+}
+
 // A robot file's description, with the fields its cables took from `defaults` as Robot's checks
 // name them ("cables[2].t_max") and as the file wrote them ("defaults.t_max").
 struct ParsedFile {
@@ -153,6 +169,9 @@ ParsedFile parse(const YAML::Node& d) {
     fail("platform.inertia", "required for motion pattern " + std::string(to_string(r.pattern)));
   }
 
+  const YAML::Node default_pulley = defaults["pulley"];
+  if (default_pulley) check_keys(default_pulley, kPulleyKeys, "defaults.pulley");
+
   const YAML::Node cables = d["cables"];
   if (!cables.IsSequence() || cables.size() == 0) fail("cables", "expected a non-empty list of cables");
   const Eigen::Index m = static_cast<Eigen::Index>(cables.size());
@@ -162,6 +181,8 @@ ParsedFile parse(const YAML::Node& d) {
   r.t_max.resize(m);
   r.ES.resize(m);
   r.l_extra.resize(m);
+  r.pulley_radius.setZero(m);
+  r.pulley_axis.setZero(3, m);
   for (Eigen::Index i = 0; i < m; ++i) {
     const std::string where = "cables[" + std::to_string(i) + "]";
     const YAML::Node c = cables[static_cast<size_t>(i)];
@@ -193,6 +214,16 @@ ParsedFile parse(const YAML::Node& d) {
                                          : 0.0;
     if (!c["l_extra"]) parsed.defaulted.emplace_back(where + ".l_extra", "defaults.l_extra");
     if (c["name"] && !c["name"].IsScalar()) fail(where + ".name", "expected text");
+    const YAML::Node pulley = c["pulley"];
+    if (pulley) check_keys(pulley, kPulleyKeys, where + ".pulley");
+    if (pulley || default_pulley) {
+      const PulleyKey radius = pulley_key(pulley, default_pulley, "radius", where, parsed.defaulted);
+      if (!radius.node) fail(radius.where, "required key is missing (m; 0 for a point exit)");
+      r.pulley_radius(i) = number(radius.node, radius.where);
+      const PulleyKey axis = pulley_key(pulley, default_pulley, "axis", where, parsed.defaulted);
+      if (axis.node) r.pulley_axis.col(i) = point(axis.node, r.pattern, axis.where);
+      else if (r.pulley_radius(i) != 0.0) fail(axis.where, "required key is missing (the swivel axis, a vector)");
+    }
   }
 
   if (d["winch"]) {

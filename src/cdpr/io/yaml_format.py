@@ -55,6 +55,9 @@ def robot_to_dict(robot: Robot) -> dict[str, Any]:
     data["home_pose"] = robot.home_pose.tolist()
     per_cable = {"t_min": robot.t_min, "t_max": robot.t_max, "EA": robot.ES, "l_extra": robot.l_extra}
     defaults = {key: float(v[0]) for key, v in per_cable.items() if _same(v)}
+    pulleys = _pulleys(robot)
+    if pulleys and all(p == pulleys[0] for p in pulleys):
+        defaults["pulley"] = pulleys[0]
     if defaults:
         data["defaults"] = defaults
     inertia = robot.inertia
@@ -71,10 +74,20 @@ def robot_to_dict(robot: Robot) -> dict[str, Any]:
         if not point_mass:
             cable["anchor_point"] = robot.anchor_points[i].tolist()
         cable.update({key: float(v[i]) for key, v in per_cable.items() if key not in defaults})
+        if pulleys and "pulley" not in defaults:
+            cable["pulley"] = pulleys[i]
         cables.append(cable)
     data["cables"] = cables
     data["winch"] = robot.winch.as_dict()
     return data
+
+
+def _pulleys(robot: Robot) -> list[dict[str, Any]]:
+    """Each cable's pulley as the file writes it (none when the robot has no pulleys)."""
+    if not robot.has_pulleys:
+        return []
+    return [{"radius": float(r), "axis": a.tolist()} if r > 0 else {"radius": 0.0}
+            for r, a in zip(robot.pulley_radius, robot.pulley_axis)]
 
 
 class _Dumper(yaml.SafeDumper):

@@ -68,6 +68,14 @@ def _per_cable(value: ArrayLike, m: int, name: str) -> np.ndarray:
     return a.copy()
 
 
+def _pulleys(spec: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
+    """The spec's pulley radii (m,) and axes (m, 3), zeros where it has none (point exits)."""
+    m = len(spec.exit_points)
+    radius = np.zeros(m) if spec.pulley_radius is None else np.asarray(spec.pulley_radius, dtype=float)
+    axis = np.zeros((m, 3)) if spec.pulley_axis is None else np.asarray(spec.pulley_axis, dtype=float)
+    return radius, np.ascontiguousarray(axis.reshape(-1, 3))
+
+
 def _array(value: ArrayLike, name: str) -> np.ndarray:
     try:
         return np.asarray(value, dtype=float)
@@ -125,7 +133,7 @@ class Robot:
             model = _core.Robot(
                 spec.name, spec.motion_pattern, np.ascontiguousarray(spec.exit_points), np.ascontiguousarray(spec.anchor_points),
                 spec.t_min, spec.t_max, spec.ES, spec.l_extra, float(spec.mass), spec.com, spec.inertia,
-                spec.gravity, spec.home_pose, spec.winch.core(),
+                spec.gravity, spec.home_pose, spec.winch.core(), *_pulleys(spec),
             )
         except ValueError as e:
             raise RobotFileError(f"{spec.origin or spec.name}: {spec.named_as_written(str(e))}") from None
@@ -191,6 +199,8 @@ class Robot:
         home_pose: ArrayLike | None = None,
         l_extra: ArrayLike = 0.0,
         winch: WinchParameters | None = None,
+        pulley_radius: ArrayLike = 0.0,
+        pulley_axis: ArrayLike | None = None,
         name: str = "robot",
         cable_names: tuple[str, ...] | None = None,
     ) -> "Robot":
@@ -219,6 +229,12 @@ class Robot:
             Extra cable length from drum to exit point (m), in k_i = E S / (l_i + l_extra,i).
         winch : WinchParameters, optional
             Every cable's winch and motor (default: ROWC's, :class:`cdpr.WinchParameters`).
+        pulley_radius : float or array_like, shape (m,)
+            Radius r_p of a swivelling pulley at each exit point (m); 0 (the default) for a cable
+            that leaves from its exit point (docs/robot-files.md, "Pulleys").
+        pulley_axis : array_like, shape (3,) or (m, 3), optional
+            The swivel axes in F_b, pointing the way each cable arrives from its winch (normalised;
+            required where a radius is > 0).
 
         name : str, default "robot"
             The robot's name (in messages and its repr).
@@ -264,9 +280,18 @@ class Robot:
             home_pose = np.r_[c, 0.0, 0.0, 0.0][rows(motion_pattern)].tolist()
         per = {key: _per_cable(value, m, key).tolist() for key, value in
                (("t_min", t_min), ("t_max", t_max), ("EA", ES), ("l_extra", l_extra))}
+        radius = _per_cable(pulley_radius, m, "pulley_radius")
+        axis = None if pulley_axis is None else _array(pulley_axis, "pulley_axis")
+        if axis is not None:
+            if axis.shape == (3,):
+                axis = np.tile(axis, (m, 1))
+            if axis.shape != (m, 3):
+                raise RobotFileError(f"pulley_axis: expected shape (3,) or ({m}, 3), got {axis.shape}")
         cables = []
         for i in range(m):
             cable: dict[str, Any] = {"exit_point": a[i].tolist(), **{key: per[key][i] for key in per}}
+            if radius[i] != 0.0 or axis is not None:
+                cable["pulley"] = {"radius": float(radius[i]), **({} if axis is None else {"axis": axis[i].tolist()})}
             if b is not None:
                 cable["anchor_point"] = b[i].tolist()
             if cable_names is not None:
@@ -283,7 +308,8 @@ class Robot:
     def replace(self, **changes: Any) -> "Robot":
         """A new robot with some fields changed (checked as at construction): any of
         ``exit_points``, ``anchor_points``, ``t_min``, ``t_max``, ``ES``, ``l_extra``, ``mass``,
-        ``com``, ``inertia``, ``gravity``, ``home_pose``, ``winch``, ``name``.
+        ``com``, ``inertia``, ``gravity``, ``home_pose``, ``winch``, ``pulley_radius``,
+        ``pulley_axis``, ``name``.
 
         Parameters
         ----------
@@ -313,6 +339,7 @@ class Robot:
         fields = {"exit_points": self.exit_points, "anchor_points": self.anchor_points, "t_min": self.t_min,
                   "t_max": self.t_max, "ES": self.ES, "l_extra": self.l_extra, "mass": self.mass, "com": self.com,
                   "inertia": self.inertia, "gravity": self.gravity, "home_pose": self.home_pose, "winch": self.winch,
+                  "pulley_radius": self.pulley_radius, "pulley_axis": self.pulley_axis if self.has_pulleys else None,
                   "name": self.name}
         unknown = sorted(set(changes) - set(fields))
         if unknown:
@@ -400,6 +427,21 @@ class Robot:
         return _readonly(self._spec.l_extra)
 
     @property
+    def pulley_radius(self) -> np.ndarray:
+        """Each exit point's pulley radius r_p (m), 0 for a point exit."""
+        return _readonly(self._model.pulley_radius)
+
+    @property
+    def pulley_axis(self) -> np.ndarray:
+        """Each pulley's unit swivel axis in F_b, shape (m, 3) (zero for a point exit)."""
+        return _readonly(self._model.pulley_axis)
+
+    @property
+    def has_pulleys(self) -> bool:
+        """Whether any cable runs over a swivelling pulley (a radius > 0)."""
+        return self._model.has_pulleys
+
+    @property
     def mass(self) -> float:
         return self._spec.mass
 
@@ -464,6 +506,9 @@ class Robot:
     def cable_lengths(self, pose: ArrayLike) -> np.ndarray:
         """Cable lengths l_i = |a_i - p - R b_i^p| (m): shape (m,), or (N, m) for N poses.
 
+        Over a pulley, l_i = r_p beta_i + |T_i B_i|, measured from the exit point (the wrapped arc
+        plus the free segment; :meth:`pulley_angles`).
+
         Parameters
         ----------
         pose : array_like, shape (n,) or (N, n)
@@ -490,6 +535,8 @@ class Robot:
 
     def cable_vectors(self, pose: ArrayLike) -> np.ndarray:
         """Cable vectors L_i = a_i - p - b_i in F_b: shape (m, 3), or (N, m, 3).
+
+        Over a pulley, the free segment L_i = T_i - p - b_i (:meth:`tangent_points`).
 
         Parameters
         ----------
@@ -518,7 +565,8 @@ class Robot:
         return self._per_pose(_core.cable_vectors, pose)
 
     def unit_vectors(self, pose: ArrayLike) -> np.ndarray:
-        """Unit vectors u_i = L_i / l_i (from the anchor towards the exit point): (m, 3) or (N, m, 3).
+        """Unit vectors u_i = L_i / |L_i| (from the anchor towards the exit point, or towards the
+        pulley's tangent point): (m, 3) or (N, m, 3).
 
         Parameters
         ----------
@@ -544,6 +592,70 @@ class Robot:
         ((8, 3), True)
         """
         return self._per_pose(_core.unit_vectors, pose)
+
+    def tangent_points(self, pose: ArrayLike) -> np.ndarray:
+        """Where each cable leaves its pulley, T_i in F_b (the exit point a_i for a point exit):
+        (m, 3) or (N, m, 3).
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+            One pose or N poses in the motion pattern's coordinates (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (m, 3) or (N, m, 3)
+            T_i, m; the free segment runs from T_i to the anchor point B_i.
+
+        Raises
+        ------
+        ValueError
+            If the pose does not have n coordinates, or a pulley's route does not exist there
+            (the anchor point on its swivel axis, or inside its pulley circle).
+
+        Examples
+        --------
+        >>> import numpy as np, cdpr
+        >>> r = cdpr.load_robot("rowc_pulleys")
+        >>> T = r.tangent_points(r.home_pose)
+        >>> bool(np.all(np.linalg.norm(T - r.exit_points, axis=1) < 2 * r.pulley_radius))
+        True
+        """
+        return self._per_pose(_core.tangent_points, pose)
+
+    def pulley_angles(self, pose: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Each pulley's swivel angle gamma_i and wrap angle beta_i (rad), zero for a point exit.
+
+        gamma_i turns the pulley plane about its swivel axis e_i from a reference direction (the
+        base x axis projected onto the plane perpendicular to e_i; the y axis when |e_x| > 0.9);
+        beta_i is the arc the cable wraps from the exit point to its tangent point
+        (docs/theory.md, "Swivelling pulleys").
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+            One pose or N poses in the motion pattern's coordinates (m, rad).
+
+        Returns
+        -------
+        swivel, wrap : ndarray, shape (m,) or (N, m)
+            gamma_i in (-pi, pi] and beta_i in (0, 2 pi), rad.
+
+        Raises
+        ------
+        ValueError
+            If the pose does not have n coordinates, or a pulley's route does not exist there.
+
+        Examples
+        --------
+        >>> import numpy as np, cdpr
+        >>> r = cdpr.load_robot("rowc_pulleys")
+        >>> swivel, wrap = r.pulley_angles(r.home_pose)
+        >>> np.degrees(wrap).round(1)
+        array([132.9, 132.9,  65.3,  65.3,  65.3,  65.3, 132.9, 132.9])
+        """
+        angles = self._per_pose(_core.pulley_angles, pose)
+        return angles[..., 0, :], angles[..., 1, :]
 
     def cable_stiffness(self, pose: ArrayLike) -> np.ndarray:
         """Cable stiffness k_i = E S / (l_i + l_extra,i) (N/m): (m,) or (N, m).

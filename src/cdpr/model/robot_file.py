@@ -15,6 +15,7 @@ The format (every key is listed here; any other key is an error)::
       S: 0.75e-6
       # EA: 60000.0                 # ... or the axial stiffness E S directly (N), not both
       l_extra: 0.0                  # m, drum to exit point (documented default: 0)
+      pulley: {radius: 0.02, axis: [0, 0, 1]}   # a swivelling pulley at every exit point (optional)
     platform:                       # required
       mass: 3.0                     # kg
       com: [0, 0, 0]                # m in F_p (documented default: [0, 0, 0])
@@ -23,7 +24,8 @@ The format (every key is listed here; any other key is an error)::
     cables:                         # required list, one entry per cable
       - exit_point: [3.0, 0.14, 1.5]     # a_i in F_b (m)
         anchor_point: [0.1, -0.05, -0.15] # b_i^p in F_p (m); omitted (= P) for point masses
-        # optional per cable: name, t_min, t_max, E, S, EA, l_extra (override the defaults)
+        # optional per cable: name, t_min, t_max, E, S, EA, l_extra, pulley (override the
+        # defaults; pulley key by key: radius in m, 0 for a point exit; axis, the swivel axis)
     winch:                          # optional, every cable's winch and motor; each key optional,
       drum_radius: 0.045            # m          (documented default: ROWC's winch, as here)
       gear_ratio: 5.0               # motor turns per drum turn
@@ -43,6 +45,11 @@ zero-length cable at the home pose, at least n cables) by the C++ core, which na
 the same way (``platform.mass``, ``cables[2].t_min``, ``winch.drum_radius``). Every error is a
 ``RobotFileError`` (a ``ValueError``) whose one-line message names the file and field.
 ``Robot.from_arrays`` builds the same description and goes through the same checks.
+
+A ``pulley`` (docs/robot-files.md, "Pulleys") puts the exit point on a swivelling pulley of that
+radius: the swivel axis (any nonzero vector, normalised; [x, z] for planar patterns) points the
+way the cable travels as it arrives from the winch. Without one, the cable leaves from the exit
+point itself.
 """
 
 from __future__ import annotations
@@ -67,6 +74,7 @@ __all__ = ["RobotFileError", "RobotSpec", "read_robot_file", "parse_robot_dict"]
 TOP_KEYS = set(_core.ROBOT_FILE_KEYS["top"])
 DEFAULT_KEYS = set(_core.ROBOT_FILE_KEYS["defaults"])
 PLATFORM_KEYS = set(_core.ROBOT_FILE_KEYS["platform"])
+PULLEY_KEYS = set(_core.ROBOT_FILE_KEYS["pulley"])
 CABLE_KEYS = set(_core.ROBOT_FILE_KEYS["cables"])
 WINCH_KEYS = set(_core.WINCH_FIELDS)  # the core's kWinchFields (winch.hpp)
 
@@ -93,6 +101,8 @@ class RobotSpec:
     gravity: np.ndarray  # (3,)
     home_pose: np.ndarray  # (n,)
     winch: WinchParameters = field(default_factory=WinchParameters)
+    pulley_radius: np.ndarray | None = None  # (m,), 0 for a point exit; None: no pulleys
+    pulley_axis: np.ndarray | None = None  # (m, 3) swivel axes; None: no pulleys
     description: str = ""
     source: str = ""
     cable_names: tuple[str, ...] = field(default_factory=tuple)
@@ -157,6 +167,30 @@ def _stiffness(d: dict, where: str) -> float | None:
     return None
 
 
+def _pulley(own: dict | None, defaults: dict | None, pattern: str, where: str,
+            defaulted: dict[str, str]) -> tuple[float, np.ndarray]:
+    """A cable's pulley radius and axis, key by key from its own ``pulley`` or the defaults'."""
+    own = {} if own is None else _check_keys(own, PULLEY_KEYS, f"{where}.pulley")
+    found: dict[str, tuple[Any, str]] = {}
+    for key in ("radius", "axis"):
+        if key in own:
+            found[key] = (own[key], f"{where}.pulley.{key}")
+        elif defaults and key in defaults:
+            found[key] = (defaults[key], f"defaults.pulley.{key}")
+            defaulted[f"{where}.pulley.{key}"] = f"defaults.pulley.{key}"
+    if "radius" not in found:
+        raise RobotFileError(f"{where}.pulley.radius: required key is missing (m; 0 for a point exit)")
+    radius = _number(*found["radius"])
+    if "axis" in found:
+        value, at = found["axis"]
+        axis = _point(value, pattern, at)
+    elif radius != 0.0:
+        raise RobotFileError(f"{where}.pulley.axis: required key is missing (the swivel axis, a vector)")
+    else:
+        axis = np.zeros(3)
+    return radius, axis
+
+
 def parse_robot_dict(data: Any, origin: str = "robot") -> RobotSpec:
     """Validates a robot description read from YAML (a dict) and returns its RobotSpec.
 
@@ -198,6 +232,7 @@ def _parse(data: Any) -> RobotSpec:
 
     defaults = _check_keys(d.get("defaults", {}), DEFAULT_KEYS, "defaults")
     default_es = _stiffness(defaults, "defaults")
+    default_pulley = _check_keys(defaults["pulley"], PULLEY_KEYS, "defaults.pulley") if "pulley" in defaults else None
 
     platform = _check_keys(d["platform"], PLATFORM_KEYS, "platform")
     if "mass" not in platform:
@@ -221,7 +256,8 @@ def _parse(data: Any) -> RobotSpec:
     cables = d["cables"]
     if not isinstance(cables, list) or not cables:
         raise RobotFileError("cables: expected a non-empty list of cables")
-    rows: dict[str, list] = {k: [] for k in ("exit", "anchor", "t_min", "t_max", "ES", "l_extra", "name")}
+    rows: dict[str, list] = {k: [] for k in ("exit", "anchor", "t_min", "t_max", "ES", "l_extra", "name",
+                                              "pulley_radius", "pulley_axis")}
     defaulted: dict[str, str] = {}
     for i, c in enumerate(cables):
         where = f"cables[{i}]"
@@ -255,6 +291,12 @@ def _parse(data: Any) -> RobotSpec:
         else:
             rows["l_extra"].append(_number(defaults.get("l_extra", 0.0), "defaults.l_extra"))
             defaulted[f"{where}.l_extra"] = "defaults.l_extra"
+        if "pulley" in c or default_pulley is not None:
+            radius, axis = _pulley(c.get("pulley"), default_pulley, pattern, where, defaulted)
+        else:
+            radius, axis = 0.0, np.zeros(3)
+        rows["pulley_radius"].append(radius)
+        rows["pulley_axis"].append(axis)
         cname = c.get("name", str(i + 1))
         if not isinstance(cname, (str, int)):
             raise RobotFileError(f"{where}.name: expected text, got {shown(cname)}")
@@ -278,6 +320,8 @@ def _parse(data: Any) -> RobotSpec:
         gravity=gravity,
         home_pose=home,
         winch=winch,
+        pulley_radius=np.array(rows["pulley_radius"]),
+        pulley_axis=np.array(rows["pulley_axis"]),
         description=d.get("description", "").strip(),
         source=d.get("source", "").strip(),
         cable_names=tuple(rows["name"]),

@@ -87,6 +87,12 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
         Each tendon's stiffness (N/m) and damping (N s/m); 1 and 0 by default, for a caller that
         sets them after loading (`set_cable_stiffness`, once per control tick).
 
+    Raises
+    ------
+    ValueError
+        For a robot with pulleys: the MJCF export models point exits only (a MuJoCo model of a
+        swivelling pulley needs a hinged body with a wrapping cylinder, not built yet).
+
     Returns
     -------
     str
@@ -102,6 +108,9 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     >>> xml.count("<spatial ")
     8
     """
+    if robot.has_pulleys:
+        raise ValueError(f"{robot.name}: the MuJoCo model has no pulleys yet (its cables leave from the exit points); "
+                         "simulate this robot with the built-in plant (plant='builtin'), which models them")
     pose = np.asarray(pose, float)
     l0_ref = np.asarray(l0_ref, float)
     u = robot.unit_vectors(pose)  # (m, 3), from B_i towards A_i
