@@ -40,6 +40,8 @@ def test_cpp_reads_every_shipped_model_as_python_does(dump, name):
     m = robot.n_cables
     np.testing.assert_array_equal(np.reshape(cpp["exit_points"], (m, 3)), robot.exit_points)
     np.testing.assert_array_equal(np.reshape(cpp["anchor_points"], (m, 3)), robot.anchor_points)
+    np.testing.assert_array_equal(cpp["pulley_radius"], robot.pulley_radius)
+    np.testing.assert_array_equal(np.reshape(cpp["pulley_axis"], (m, 3)), robot.pulley_axis)
     for key in ("t_min", "t_max", "l_extra", "com", "gravity", "home_pose"):
         np.testing.assert_array_equal(cpp[key], getattr(robot, key), err_msg=key)
     # E S = E x S in both (one multiplication of the same doubles), or EA as written.
@@ -81,6 +83,17 @@ BAD = {
                                                 "exit_point: [3.0, 0.14, 1.4],", 1), "key 'exit_point' given twice"),
     "default-t-max": (lambda t: t.replace("t_max: 200.0", "t_max: .inf", 1), "defaults.t_max: not a finite number (inf)"),
     "default-stiffness": (lambda t: t.replace("E: 80.0e9", "E: .nan", 1), "defaults: E S: not a finite number (nan)"),
+    "pulley-radius": (lambda t: t.replace("defaults:\n", "defaults:\n  pulley: {radius: -0.02, axis: [0, 0, 1]}\n", 1),
+                      "defaults.pulley.radius: must be >= 0"),
+    "pulley-axis": (lambda t: t.replace("anchor_point: [ 0.1,  0.05, -0.15]}",
+                                        "anchor_point: [ 0.1,  0.05, -0.15], pulley: {radius: 0.02, axis: [0, 0, 0]}}", 1),
+                    "cables[1].pulley.axis: the zero vector gives no swivel axis"),
+    "pulley-key": (lambda t: t.replace("defaults:\n", "defaults:\n  pulley: {radius: 0.02, axle: [0, 0, 1]}\n", 1),
+                   "defaults.pulley: unknown key"),
+    "pulley-no-axis": (lambda t: t.replace("defaults:\n", "defaults:\n  pulley: {radius: 0.02}\n", 1),
+                       "cables[0].pulley.axis: required key is missing"),
+    "pulley-on-axis": (lambda t: t.replace("defaults:\n", "defaults:\n  pulley: {radius: 0.02, axis: [-1.4, 0.16, -1.06]}\n", 1),
+                       "at the home pose, singular: a cable's anchor point is on its pulley's swivel axis"),
 }
 
 

@@ -21,7 +21,8 @@ def load_dict(d: dict) -> cdpr.Robot:
 
 
 def test_shipped_models_load_with_the_documented_values():
-    assert cdpr.shipped_models() == ["caroca", "cogiro", "ipanema", "planar5", "point5", "rowc", "spatial7", "spatial9"]
+    assert cdpr.shipped_models() == ["caroca", "cogiro", "ipanema", "planar5", "point5", "rowc", "rowc_pulleys",
+                                     "spatial7", "spatial9"]
     rowc = cdpr.load_robot("rowc")
     assert (rowc.n_cables, rowc.dof, rowc.motion_pattern) == (8, 6, "3R3T")
     np.testing.assert_allclose(rowc.ES, 80e9 * 0.75e-6)
@@ -35,6 +36,10 @@ def test_shipped_models_load_with_the_documented_values():
     assert caroca.exit_points[6, 0] == 1.359 and "1.350" in caroca.source
     for name in ("planar5", "point5"):
         assert cdpr.load_robot(name).redundancy == 2
+    pulleys = cdpr.load_robot("rowc_pulleys")  # rowc over 20 mm pulleys, axes up
+    assert np.array_equal(pulleys.exit_points, rowc.exit_points) and np.all(pulleys.pulley_radius == 0.02)
+    assert np.all(pulleys.pulley_axis == [0.0, 0.0, 1.0]) and "ASSUMED" in pulleys.description + pulleys.source
+    assert not any(cdpr.load_robot(n).has_pulleys for n in cdpr.shipped_models() if n != "rowc_pulleys")
 
 
 def test_load_robot_by_path(tmp_path):

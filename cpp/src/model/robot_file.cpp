@@ -104,15 +104,16 @@ std::optional<double> axial_stiffness(const YAML::Node& node, const std::string&
 struct PulleyKey {
   YAML::Node node;
   std::string where;
+  bool given = false;
 };
 PulleyKey pulley_key(const YAML::Node& own, const YAML::Node& defaults, const char* key, const std::string& where,
                      std::vector<std::pair<std::string, std::string>>& defaulted) {
-  if (own && own[key]) return {own[key], where + ".pulley." + key};
+  if (own && own[key]) return {own[key], where + ".pulley." + key, true};
   if (defaults && defaults[key]) {
     defaulted.emplace_back(where + ".pulley." + key, std::string("defaults.pulley.") + key);
-    return {defaults[key], std::string("defaults.pulley.") + key};
+    return {defaults[key], std::string("defaults.pulley.") + key, true};
   }
-  return {YAML::Node(), where + ".pulley." + key};
+  return {YAML::Node(), where + ".pulley." + key, false};
 }
 
 // A robot file's description, with the fields its cables took from `defaults` as Robot's checks
@@ -218,10 +219,10 @@ ParsedFile parse(const YAML::Node& d) {
     if (pulley) check_keys(pulley, kPulleyKeys, where + ".pulley");
     if (pulley || default_pulley) {
       const PulleyKey radius = pulley_key(pulley, default_pulley, "radius", where, parsed.defaulted);
-      if (!radius.node) fail(radius.where, "required key is missing (m; 0 for a point exit)");
+      if (!radius.given) fail(radius.where, "required key is missing (m; 0 for a point exit)");
       r.pulley_radius(i) = number(radius.node, radius.where);
       const PulleyKey axis = pulley_key(pulley, default_pulley, "axis", where, parsed.defaulted);
-      if (axis.node) r.pulley_axis.col(i) = point(axis.node, r.pattern, axis.where);
+      if (axis.given) r.pulley_axis.col(i) = point(axis.node, r.pattern, axis.where);
       else if (r.pulley_radius(i) != 0.0) fail(axis.where, "required key is missing (the swivel axis, a vector)");
     }
   }
