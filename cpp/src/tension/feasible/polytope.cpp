@@ -35,7 +35,7 @@ constexpr double kRefineAbove = 1e-3;
 constexpr double kZeroRate = 1e-12;
 
 // The edge walk takes vertices with at most r + kMaxExtraActive active bounds and leaves the rest
-// to the combinations: it tries every r - 1 of them, C(8, 3) = 56 at r = 4 (edges_seen holds 64).
+// to the combinations: it tries every r - 1 of them, C(8, 3) = 56 at r = 4 (kMaxEdgesAtVertex).
 constexpr int kMaxExtraActive = 4;
 constexpr int kMaxActive = kMaxPolytopeRedundancy + kMaxExtraActive;
 
@@ -337,6 +337,7 @@ PolytopeSolver::PolytopeSolver(int m, int r)
   rank_.assign(capacity_, 0);
   int slots = 64;
   while (slots < 2 * capacity_ && slots < (1 << 16)) slots *= 2;
+  slot_mask_ = static_cast<std::uint32_t>(slots - 1);
   seen_key_.assign(slots, 0);
   seen_index_.assign(slots, 0);
   walk_active_.assign(capacity_, 0);
@@ -403,28 +404,69 @@ int PolytopeSolver::enumerate(const MatX& N, double relax, bool stop_at_first, F
 
 // ---- r >= 3: the vertices by the edge walk -------------------------------------------------------
 
+namespace {
+
+// Each stage of the walk, and next_subset, is called from one place, most inside its loops: forced
+// inline there, they compile as one body would (no calls, the loops' bounds seen whole).
+#define CDPR_WALK_STAGE __attribute__((always_inline)) inline
+
+// The walk holds a vertex's active bounds as a 64-bit set, bit 2 i + bound: at most 32 cables.
+constexpr int kMaxWalkCables = 32;
+
+// A vertex has at most kMaxActive active bounds (else it is left to the combinations), so at most
+// C(kMaxActive, r - 1) edges: C(8, 3) = 56 at r = 4.
+constexpr int kMaxEdgesAtVertex = 64;
+static_assert(kMaxActive == 8 && kMaxPolytopeRedundancy == 4, "C(kMaxActive, r - 1) <= kMaxEdgesAtVertex");
+
+// The hash set's slot of a key: Fibonacci hashing, the key times 2^64 over the golden ratio, its
+// top bits (kHashShift leaves 24 of them, more than the slots' at most 16 bits).
+constexpr std::uint64_t kFibonacciMultiplier = 0x9E3779B97F4A7C15ull;
+constexpr int kHashShift = 40;
+
+// The next k-subset pick[0 .. k) of 0 .. n - 1 in lexicographic order; false after the last.
+CDPR_WALK_STAGE bool next_subset(int* pick, int k, int n) {
+  int j = k - 1;
+  while (j >= 0 && pick[j] == n - k + j) --j;
+  if (j < 0) return false;
+  ++pick[j];
+  for (int l = j + 1; l < k; ++l) pick[l] = pick[l - 1] + 1;
+  return true;
+}
+
+}  // namespace
+
+CDPR_WALK_STAGE int PolytopeSolver::walk_redundancy() const {
+  const int r = r_;
+  // walk() returns -1 before any stage otherwise; said here, the loops over r may assume it.
+  if (r < 3 || r > kMaxPolytopeRedundancy) __builtin_unreachable();
+  return r;
+}
+
+CDPR_WALK_STAGE int PolytopeSolver::walk_cables() const {
+  const int m = m_;
+  if (m < 3 || m > kMaxWalkCables) __builtin_unreachable();  // as walk_redundancy(): r <= m <= 32
+  return m;
+}
+
+// The active bounds of the vertex the walk is leaving.
+struct PolytopeSolver::ActiveBounds {
+  int count = 0;
+  int code[kMaxActive];                               // bound 2 i + (1 at a maximum), increasing
+  double normal[kMaxActive][kMaxPolytopeRedundancy];  // outward: N_i at a maximum, -N_i at a minimum
+};
+
 int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
-  const int r = r_, m = m_;
-  if (r < 3 || m > 32) return -1;  // active bounds as a 64-bit set: bit 2 i + bound
+  if (r_ < 3 || m_ > kMaxWalkCables) return -1;
   if (enumerate(N, 0.0, true, out) == 0) return 0;  // a first vertex, by combinations
-  const auto slots = static_cast<std::uint32_t>(seen_key_.size());
-  if (++stamp_ == 0) {  // wrapped around: forget every stamp
-    std::fill(seen_stamp_.begin(), seen_stamp_.end(), 0u);
-    stamp_ = 1;
-  }
-  // The vertex already stored under key, or -1 after storing `index` under it.
-  auto insert = [&](std::uint64_t key, int index) {
-    for (auto h = static_cast<std::uint32_t>((key * 0x9E3779B97F4A7C15ull) >> 40) & (slots - 1);;
-         h = (h + 1) & (slots - 1)) {
-      if (seen_stamp_[h] != stamp_) {
-        seen_stamp_[h] = stamp_;
-        seen_key_[h] = key;
-        seen_index_[h] = index;
-        return -1;
-      }
-      if (seen_key_[h] == key) return seen_index_[h];
-    }
-  };
+  const int count = walk_from_first_vertex(N, out);
+  if (count < 0 || !label_vertices(N, count, out)) return -1;
+  order_like_enumeration(count, out);
+  return count;
+}
+
+CDPR_WALK_STAGE int PolytopeSolver::walk_from_first_vertex(const MatX& N, FeasiblePolytope& out) {
+  const int r = walk_redundancy(), m = walk_cables();
+  forget_vertices();
   // A row of N below the enumeration's pivot threshold (kRankRatio of the largest row): a bound of
   // that cable hardly moves with lam, and the walk leaves such sets to the combinations.
   double row_max2 = 0.0;
@@ -433,154 +475,214 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
     for (int a = 0; a < r; ++a) row2 += N(i, a) * N(i, a);
     row_max2 = std::max(row_max2, row2);
   }
-
-  double* t = g_.data();          // m: t_i - t0_i = N_i lam at the vertex being left
-  double* t_next = t + m;          // m: the same at a neighbour
-  double* rates = t_next + m;      // m: N_i d along an edge (g_ holds m r >= 3 m entries for r >= 3)
-  // The bounds active at tensions - t0 = ts (within the tolerance); 0 when they are outside the
-  // limits or a cable has both bounds active (a flat set: left to the combinations).
-  auto bounds_at = [&](const double* ts) {
-    std::uint64_t set = 0;
-    for (int i = 0; i < m; ++i) {
-      const double d = ts[i];
-      const bool at_min = std::fabs(lo_(i) - d) <= tol_, at_max = std::fabs(d - hi_(i)) <= tol_;
-      if (lo_(i) - d > tol_ || d - hi_(i) > tol_ || (at_min && at_max)) return std::uint64_t{0};
-      set |= (std::uint64_t{at_min} << (2 * i)) | (std::uint64_t{at_max} << (2 * i + 1));
-    }
-    return set;
-  };
-  const double* column[kMaxPolytopeRedundancy];  // N's columns (column-major: contiguous)
-  for (int a = 0; a < r; ++a) column[a] = N.data() + static_cast<std::size_t>(a) * m;
-  auto active_bounds = [&](const double* lam, double* ts) {
-    for (int i = 0; i < m; ++i) ts[i] = lam[0] * column[0][i];
-    for (int a = 1; a < r; ++a)
-      for (int i = 0; i < m; ++i) ts[i] += lam[a] * column[a][i];
-    return bounds_at(ts);
-  };
+  row_max2_ = row_max2;
+  for (int a = 0; a < r; ++a) column_[a] = N.data() + static_cast<std::size_t>(a) * m;
   double lam[kMaxPolytopeRedundancy];
   for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, 0);
-  if ((walk_active_[0] = active_bounds(lam, t)) == 0) return -1;
-  insert(walk_active_[0], 0);
-  // The bound each vertex was reached by (-1: the first vertex). Only that edge is skipped: every
-  // other one is walked, also where it leads to a vertex already found, since such an arrival
-  // is the check that two vertices do not share their active bounds (see `seen` below).
-  int* arrived = order_.data();
-  arrived[0] = -1;
+  if ((walk_active_[0] = active_bounds(lam, g_.data())) == 0) return -1;
+  remember_vertex(walk_active_[0], 0);
+  // The bound each vertex was reached by (order_; -1: the first vertex). Only that edge is
+  // skipped: every other one is walked, also where it leads to a vertex already found, since such
+  // an arrival is the check that two vertices do not share their active bounds (arrive()).
+  order_[0] = -1;
   int count = 1;
-  for (int v = 0; v < count; ++v) {
-    for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, v);
-    active_bounds(lam, t);
-    // The active bounds' outward normals a_j (N_i at a maximum, -N_i at a minimum).
-    int code[kMaxActive], ns = 0;
-    double normal[kMaxActive][kMaxPolytopeRedundancy];
-    for (std::uint64_t set = walk_active_[v]; set; set &= set - 1) {
-      if (ns == r + kMaxExtraActive) return -1;  // more: left to the combinations
-      code[ns] = __builtin_ctzll(set);
-      double row2 = 0.0;
-      for (int a = 0; a < r; ++a) {
-        normal[ns][a] = (code[ns] & 1 ? 1.0 : -1.0) * N(code[ns] >> 1, a);
-        row2 += normal[ns][a] * normal[ns][a];
-      }
-      if (!(row2 > kRankRatio2 * row_max2)) return -1;  // a near-zero row (see row_max2)
-      ++ns;
+  for (int v = 0; v < count; ++v)  // breadth first: count grows as vertices are found
+    if (!walk_edges_of(N, v, count, out)) return -1;
+  return count;
+}
+
+CDPR_WALK_STAGE bool PolytopeSolver::walk_edges_of(const MatX& N, int v, int& count, FeasiblePolytope& out) {
+  const int r = walk_redundancy();
+  double lam[kMaxPolytopeRedundancy];
+  for (int a = 0; a < r; ++a) lam[a] = out.vertices(a, v);
+  active_bounds(lam, g_.data());  // t - t0 at the vertex, for the ratio tests
+  ActiveBounds active;
+  if (!active_normals(N, walk_active_[v], active)) return false;
+  // Each edge keeps r - 1 of the active bounds (a subset of rank r - 1) and every other active
+  // bound; at a degenerate vertex several subsets give one edge, walked once (edges_seen).
+  std::uint32_t edges_seen[kMaxEdgesAtVertex];
+  int edges = 0;
+  int pick[kMaxPolytopeRedundancy];
+  for (int k = 0; k < r - 1; ++k) pick[k] = k;
+  const int ns = active.count, arrived = order_[v];
+  do {
+    double d[kMaxPolytopeRedundancy];
+    std::uint32_t kept = 0;
+    int sign = edge_sign(active, pick, d, kept);
+    for (int e = 0; e < edges && sign != 0; ++e) sign = edges_seen[e] == kept ? 0 : sign;
+    if (sign != 0 && leads_back(active, pick, arrived)) sign = 0;
+    if (sign != 0) {
+      edges_seen[edges++] = kept;
+      if (!follow_edge(v, lam, sign, d, count, out)) return false;
     }
-    if (ns < r) return -1;  // fewer than r active bounds: not a vertex (a zero tolerance's round-off)
-    // Each edge keeps r - 1 of the active bounds (a subset of rank r - 1) and every other active
-    // bound; at a degenerate vertex several subsets give one edge, walked once (edges_seen).
-    std::uint32_t edges_seen[64];
-    int edges = 0;
-    int pick[kMaxPolytopeRedundancy];
-    for (int k = 0; k < r - 1; ++k) pick[k] = k;
-    for (;;) {
-      // The direction d orthogonal to the picked normals: their generalised cross product.
-      double d[kMaxPolytopeRedundancy];
-      const bool independent = null_direction(r, normal[pick[0]], normal[pick[r > 2 ? 1 : 0]],
-                                              normal[pick[r > 3 ? 2 : 0]], d);
-      // The sign that keeps every active bound (a_j d <= 0) and leaves at least one; the bounds
-      // it keeps name the edge.
-      int sign = 0;
-      std::uint32_t kept = 0;
-      if (independent) {
-        bool plus = true, minus = true, moves = false;
-        for (int j = 0; j < ns; ++j) {
-          double ad = 0.0;
-          for (int a = 0; a < r; ++a) ad += normal[j][a] * d[a];
-          plus = plus && ad <= kZeroRate;
-          minus = minus && ad >= -kZeroRate;
-          moves = moves || std::fabs(ad) > kZeroRate;
-          kept |= std::uint32_t{std::fabs(ad) <= kZeroRate} << j;
-        }
-        sign = !moves ? 0 : plus ? 1 : minus ? -1 : 0;
-      }
-      for (int e = 0; e < edges && sign != 0; ++e) sign = edges_seen[e] == kept ? 0 : sign;
-      // At a simple vertex the edge back along the bound it was reached by leads where it came from.
-      if (sign != 0 && ns == r && arrived[v] >= 0) {
-        int missing = r * (r - 1) / 2;
-        for (int k = 0; k < r - 1; ++k) missing -= pick[k];
-        sign = code[missing] == arrived[v] ? 0 : sign;
-      }
-      if (sign != 0) {
-        edges_seen[edges++] = kept;
-        // The ratio test: the first inactive bound met along the edge, the smallest slack / rate
-        // (compared as slack_i rate_best < slack_best rate_i: one division in all).
-        double slack = 1.0, rate = 0.0;  // the best so far: none (an infinite step)
-        int entering = -1;
-        for (int i = 0; i < m; ++i) rates[i] = sign * d[0] * column[0][i];  // N d, column by column
-        for (int a = 1; a < r; ++a)
-          for (int i = 0; i < m; ++i) rates[i] += sign * d[a] * column[a][i];
-        for (int i = 0; i < m; ++i) {
-          const double nd = rates[i];
-          const int c = 2 * i + (nd > 0.0 ? 1 : 0);
-          if (std::fabs(nd) <= kZeroRate || (walk_active_[v] >> c & 1)) continue;
-          const double s_i = nd > 0.0 ? hi_(i) - t[i] : t[i] - lo_(i), r_i = std::fabs(nd);
-          if (s_i * rate < slack * r_i) {
-            slack = s_i;
-            rate = r_i;
-            entering = c;
-          }
-        }
-        if (!(rate > 0.0)) return -1;  // unbounded: not a set of tensions within limits
-        const double step = slack / rate;
-        double next[kMaxPolytopeRedundancy];
-        for (int a = 0; a < r; ++a) next[a] = lam[a] + step * sign * d[a];
-        for (int i = 0; i < m; ++i) t_next[i] = t[i] + step * rates[i];
-        const std::uint64_t set = bounds_at(t_next);
-        if (set == 0) return -1;  // round-off left the set, or a flat set
-        const int seen = insert(set, count);
-        if (seen >= 0) {  // the same active bounds: the same vertex, or bounds so close to parallel
-          double d2 = 0.0;  // that two vertices share them (then left to the combinations)
-          for (int a = 0; a < r; ++a) d2 += (out.vertices(a, seen) - next[a]) * (out.vertices(a, seen) - next[a]);
-          if (d2 > tol_ * tol_) return -1;
-        } else {
-          if (count >= capacity_ || 2 * static_cast<std::uint32_t>(count) >= slots) return -1;
-          for (int a = 0; a < r; ++a) out.vertices(a, count) = next[a];
-          arrived[count] = entering;
-          walk_active_[count++] = set;
-        }
-      }
-      // Next subset of r - 1 active bounds.
-      int k = r - 2;
-      while (k >= 0 && pick[k] == ns - (r - 1) + k) --k;
-      if (k < 0) break;
-      ++pick[k];
-      for (int j = k + 1; j < r - 1; ++j) pick[j] = pick[j - 1] + 1;
+  } while (next_subset(pick, r - 1, ns));
+  return true;
+}
+
+CDPR_WALK_STAGE bool PolytopeSolver::active_normals(const MatX& N, std::uint64_t set, ActiveBounds& active) const {
+  const int r = walk_redundancy();
+  int ns = 0;
+  for (; set; set &= set - 1) {
+    if (ns == r + kMaxExtraActive) return false;  // more: left to the combinations
+    const int c = active.code[ns] = __builtin_ctzll(set);
+    double* normal = active.normal[ns];
+    double row2 = 0.0;
+    for (int a = 0; a < r; ++a) {
+      normal[a] = (c & 1 ? 1.0 : -1.0) * N(c >> 1, a);
+      row2 += normal[a] * normal[a];
+    }
+    if (!(row2 > kRankRatio2 * row_max2_)) return false;  // a near-zero row (walk_from_first_vertex)
+    ++ns;
+  }
+  active.count = ns;
+  return ns >= r;  // fewer than r active bounds: not a vertex (a zero tolerance's round-off)
+}
+
+CDPR_WALK_STAGE int PolytopeSolver::edge_sign(const ActiveBounds& active, const int* pick, double* d,
+                                              std::uint32_t& kept) const {
+  const int r = walk_redundancy();
+  // The direction d orthogonal to the picked normals: their generalised cross product.
+  if (!null_direction(r, active.normal[pick[0]], active.normal[pick[r > 2 ? 1 : 0]],
+                      active.normal[pick[r > 3 ? 2 : 0]], d))
+    return 0;
+  bool plus = true, minus = true, moves = false;
+  const int ns = active.count;
+  for (int j = 0; j < ns; ++j) {
+    double ad = 0.0;
+    for (int a = 0; a < r; ++a) ad += active.normal[j][a] * d[a];
+    plus = plus && ad <= kZeroRate;
+    minus = minus && ad >= -kZeroRate;
+    moves = moves || std::fabs(ad) > kZeroRate;
+    kept |= std::uint32_t{std::fabs(ad) <= kZeroRate} << j;
+  }
+  return !moves ? 0 : plus ? 1 : minus ? -1 : 0;
+}
+
+CDPR_WALK_STAGE bool PolytopeSolver::leads_back(const ActiveBounds& active, const int* pick, int arrived) const {
+  const int r = walk_redundancy();
+  if (active.count != r || arrived < 0) return false;
+  int missing = r * (r - 1) / 2;  // 0 + 1 + ... + (r - 1), less the picked positions
+  for (int k = 0; k < r - 1; ++k) missing -= pick[k];
+  return active.code[missing] == arrived;
+}
+
+CDPR_WALK_STAGE bool PolytopeSolver::follow_edge(int v, const double* lam, int sign, const double* d, int& count,
+                                                 FeasiblePolytope& out) {
+  const int r = walk_redundancy(), m = walk_cables();
+  const double* t = g_.data();  // t - t0 at vertex v
+  double* t_next = g_.data() + m;
+  double* rates = t_next + m;  // N d along the edge (g_ holds m r >= 3 m entries for r >= 3)
+  const double* const* column = column_;
+  for (int i = 0; i < m; ++i) rates[i] = sign * d[0] * column[0][i];  // column by column
+  for (int a = 1; a < r; ++a)
+    for (int i = 0; i < m; ++i) rates[i] += sign * d[a] * column[a][i];
+  double slack, rate;
+  const int entering = ratio_test(walk_active_[v], t, rates, slack, rate);
+  if (!(rate > 0.0)) return false;  // unbounded: not a set of tensions within limits
+  const double step = slack / rate;
+  double next[kMaxPolytopeRedundancy];
+  for (int a = 0; a < r; ++a) next[a] = lam[a] + step * sign * d[a];
+  for (int i = 0; i < m; ++i) t_next[i] = t[i] + step * rates[i];
+  const std::uint64_t set = bounds_at(t_next);
+  if (set == 0) return false;  // round-off left the set, or a flat set
+  return arrive(set, next, entering, count, out);
+}
+
+CDPR_WALK_STAGE int PolytopeSolver::ratio_test(std::uint64_t active, const double* t, const double* rates,
+                                               double& slack, double& rate) const {
+  // The smallest slack / rate, compared as slack_i rate_best < slack_best rate_i: no division.
+  const int m = walk_cables();
+  slack = 1.0;  // the best so far: none (an infinite step)
+  rate = 0.0;
+  int entering = -1;
+  for (int i = 0; i < m; ++i) {
+    const double nd = rates[i];
+    const int c = 2 * i + (nd > 0.0 ? 1 : 0);
+    if (std::fabs(nd) <= kZeroRate || (active >> c & 1)) continue;
+    const double s_i = nd > 0.0 ? hi_(i) - t[i] : t[i] - lo_(i), r_i = std::fabs(nd);
+    if (s_i * rate < slack * r_i) {
+      slack = s_i;
+      rate = r_i;
+      entering = c;
     }
   }
-  // Each vertex's cables and bounds: the first independent r of its active bounds (by cable,
-  // greedily: the first combination the enumeration would have found it by).
+  return entering;
+}
+
+CDPR_WALK_STAGE bool PolytopeSolver::arrive(std::uint64_t set, const double* next, int entering, int& count,
+                                            FeasiblePolytope& out) {
+  const int r = walk_redundancy();
+  const int seen = remember_vertex(set, count);
+  if (seen >= 0) {  // the same active bounds: the same vertex, or bounds so close to parallel
+    double d2 = 0.0;  // that two vertices share them (then left to the combinations)
+    for (int a = 0; a < r; ++a) d2 += (out.vertices(a, seen) - next[a]) * (out.vertices(a, seen) - next[a]);
+    return !(d2 > tol_ * tol_);
+  }
+  if (count >= capacity_ || 2 * static_cast<std::uint32_t>(count) >= slot_mask_ + 1) return false;
+  for (int a = 0; a < r; ++a) out.vertices(a, count) = next[a];
+  order_[count] = entering;
+  walk_active_[count++] = set;
+  return true;
+}
+
+CDPR_WALK_STAGE std::uint64_t PolytopeSolver::bounds_at(const double* ts) const {
+  const int m = walk_cables();
+  std::uint64_t set = 0;
+  for (int i = 0; i < m; ++i) {
+    const double d = ts[i];
+    const bool at_min = std::fabs(lo_(i) - d) <= tol_, at_max = std::fabs(d - hi_(i)) <= tol_;
+    if (lo_(i) - d > tol_ || d - hi_(i) > tol_ || (at_min && at_max)) return 0;
+    set |= (std::uint64_t{at_min} << (2 * i)) | (std::uint64_t{at_max} << (2 * i + 1));
+  }
+  return set;
+}
+
+CDPR_WALK_STAGE std::uint64_t PolytopeSolver::active_bounds(const double* lam, double* ts) const {
+  const int r = walk_redundancy(), m = walk_cables();
+  for (int i = 0; i < m; ++i) ts[i] = lam[0] * column_[0][i];
+  for (int a = 1; a < r; ++a)
+    for (int i = 0; i < m; ++i) ts[i] += lam[a] * column_[a][i];
+  return bounds_at(ts);
+}
+
+CDPR_WALK_STAGE void PolytopeSolver::forget_vertices() {
+  if (++stamp_ == 0) {  // wrapped around: forget every stamp
+    std::fill(seen_stamp_.begin(), seen_stamp_.end(), 0u);
+    stamp_ = 1;
+  }
+}
+
+CDPR_WALK_STAGE int PolytopeSolver::remember_vertex(std::uint64_t key, int index) {
+  // Open addressing with linear probing. At most half the slots are ever filled (arrive()).
+  for (auto h = static_cast<std::uint32_t>((key * kFibonacciMultiplier) >> kHashShift) & slot_mask_;;
+       h = (h + 1) & slot_mask_) {
+    if (seen_stamp_[h] != stamp_) {
+      seen_stamp_[h] = stamp_;
+      seen_key_[h] = key;
+      seen_index_[h] = index;
+      return -1;
+    }
+    if (seen_key_[h] == key) return seen_index_[h];
+  }
+}
+
+CDPR_WALK_STAGE bool PolytopeSolver::label_vertices(const MatX& N, int count, FeasiblePolytope& out) {
+  const int r = walk_redundancy();
   for (int v = 0; v < count; ++v) {
-    double q[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
-    int k = 0;
     const bool simple = __builtin_popcountll(walk_active_[v]) == r;  // r active bounds at a vertex: independent
-    for (std::uint64_t set = walk_active_[v]; set && k < r; set &= set - 1) {
-      if (simple) {
-        const int c = __builtin_ctzll(set);
-        out.cables(k, v) = c >> 1;
-        out.bounds(k, v) = c & 1;
-        ++k;
-        continue;
-      }
-      const int c = __builtin_ctzll(set);
+    if (!defining_bounds(N, v, simple, out) || !resolve_vertex(N, v, out)) return false;
+    degenerate_(v) = simple ? 0 : 1;
+  }
+  return true;
+}
+
+CDPR_WALK_STAGE bool PolytopeSolver::defining_bounds(const MatX& N, int v, bool simple, FeasiblePolytope& out) const {
+  const int r = walk_redundancy();
+  double q[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];  // the chosen rows, orthonormalised
+  int k = 0;
+  for (std::uint64_t set = walk_active_[v]; set && k < r; set &= set - 1) {
+    const int c = __builtin_ctzll(set);
+    if (!simple) {  // greedy Gram-Schmidt: row c less its components along the rows chosen so far
       double norm2 = 0.0, row2 = 0.0;
       for (int a = 0; a < r; ++a) {
         q[k][a] = N(c >> 1, a);
@@ -592,38 +694,42 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
         for (int a = 0; a < r; ++a) q[k][a] -= dot * q[j][a];
       }
       for (int a = 0; a < r; ++a) norm2 += q[k][a] * q[k][a];
-      if (!(norm2 > kRankRatio2 * row2 && row2 > 0.0)) continue;
+      if (!(norm2 > kRankRatio2 * row2 && row2 > 0.0)) continue;  // dependent on the rows chosen
       const double inverse = 1.0 / std::sqrt(norm2);
       for (int a = 0; a < r; ++a) q[k][a] *= inverse;
-      out.cables(k, v) = c >> 1;
-      out.bounds(k, v) = c & 1;
-      ++k;
     }
-    if (k < r) return -1;
-    // The vertex solved from those bounds as the enumeration solves it (the walk's point has the
-    // round-off of every step that led to it): refused, as not a vertex by the enumeration's rule,
-    // when their rows are dependent or when another tension leaves its limits there.
-    int chosen[kMaxPolytopeRedundancy];
-    double A[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], Ainv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
-    double rhs[kMaxPolytopeRedundancy], solved[kMaxPolytopeRedundancy];
-    for (int e = 0; e < r; ++e) {
-      chosen[e] = out.cables(e, v);
-      rhs[e] = out.bounds(e, v) ? hi_(chosen[e]) : lo_(chosen[e]);
-      for (int a = 0; a < r; ++a) A[e][a] = N(chosen[e], a);
-    }
-    if (!invert_full_pivot(r, A, kRankRatio, Ainv)) return -1;
-    refined_solution(N, r, chosen, Ainv, rhs, kRefineAbove * tol_, solved);
-    for (int i = 0; i < m; ++i) {
-      double d = 0.0;
-      for (int a = 0; a < r; ++a) d += N(i, a) * solved[a];
-      if (lo_(i) - d > tol_ || d - hi_(i) > tol_) return -1;
-    }
-    for (int a = 0; a < r; ++a) out.vertices(a, v) = solved[a];
-    degenerate_(v) = simple ? 0 : 1;
+    out.cables(k, v) = c >> 1;
+    out.bounds(k, v) = c & 1;
+    ++k;
   }
-  // The enumeration's order (cable combinations in lexicographic order, then bound patterns in
-  // binary order), so that both paths give the same result.
+  return k == r;
+}
+
+CDPR_WALK_STAGE bool PolytopeSolver::resolve_vertex(const MatX& N, int v, FeasiblePolytope& out) const {
+  const int r = walk_redundancy(), m = walk_cables();
+  int chosen[kMaxPolytopeRedundancy];
+  double A[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy], Ainv[kMaxPolytopeRedundancy][kMaxPolytopeRedundancy];
+  double rhs[kMaxPolytopeRedundancy], solved[kMaxPolytopeRedundancy];
+  for (int e = 0; e < r; ++e) {
+    chosen[e] = out.cables(e, v);
+    rhs[e] = out.bounds(e, v) ? hi_(chosen[e]) : lo_(chosen[e]);
+    for (int a = 0; a < r; ++a) A[e][a] = N(chosen[e], a);
+  }
+  if (!invert_full_pivot(r, A, kRankRatio, Ainv)) return false;
+  refined_solution(N, r, chosen, Ainv, rhs, kRefineAbove * tol_, solved);
+  for (int i = 0; i < m; ++i) {
+    double d = 0.0;
+    for (int a = 0; a < r; ++a) d += N(i, a) * solved[a];
+    if (lo_(i) - d > tol_ || d - hi_(i) > tol_) return false;
+  }
+  for (int a = 0; a < r; ++a) out.vertices(a, v) = solved[a];
+  return true;
+}
+
+CDPR_WALK_STAGE void PolytopeSolver::order_like_enumeration(int count, FeasiblePolytope& out) {
+  const int r = walk_redundancy();
   for (int v = 0; v < count; ++v) {
+    // Sort key: the cables (8 bits each, in order), then the bound pattern (bit k: cable k at its max).
     std::uint64_t key = 0, mask = 0;
     for (int k = 0; k < r; ++k) key = (key << 8) | static_cast<std::uint64_t>(out.cables(k, v));
     for (int k = r - 1; k >= 0; --k) mask = (mask << 1) | static_cast<std::uint64_t>(out.bounds(k, v));
@@ -631,8 +737,13 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
     order_[v] = v;
   }
   std::sort(order_.begin(), order_.begin() + count, [&](int x, int y) { return rank_[x] < rank_[y]; });
+  permute_vertices(count, out);
+}
+
+CDPR_WALK_STAGE void PolytopeSolver::permute_vertices(int count, FeasiblePolytope& out) {
+  const int r = walk_redundancy();
   for (int v = 0; v < count; ++v) {  // position v takes vertex order_[v]: permuted cycle by cycle
-    if (order_[v] < 0) continue;
+    if (order_[v] < 0) continue;     // placed already, by an earlier cycle
     double keep_lam[kMaxPolytopeRedundancy];
     int keep_cable[kMaxPolytopeRedundancy], keep_bound[kMaxPolytopeRedundancy];
     const int keep_degenerate = degenerate_(v);
@@ -645,7 +756,7 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
     for (int at = v;;) {
       const int from = order_[at];
       order_[at] = -1;
-      if (from == v) {
+      if (from == v) {  // the cycle closes: the first position's vertex goes to its last
         for (int a = 0; a < r; ++a) {
           out.vertices(a, at) = keep_lam[a];
           out.cables(a, at) = keep_cable[a];
@@ -663,8 +774,9 @@ int PolytopeSolver::walk(const MatX& N, FeasiblePolytope& out) {
       at = from;
     }
   }
-  return count;
 }
+
+#undef CDPR_WALK_STAGE
 
 int PolytopeSolver::affine_basis(const FeasiblePolytope& out, const int* idx, int n, int max_dim, Basis& q) {
   const int r = r_;

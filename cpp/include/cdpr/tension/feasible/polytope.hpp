@@ -153,6 +153,64 @@ class PolytopeSolver {
   // largest, two vertices with the same active bounds (bounds within the tolerance of parallel to
   // an edge).
   int walk(const MatX& N, FeasiblePolytope& out);
+  // walk()'s stages, in order, and their parts (polytope.cpp).
+  struct ActiveBounds;  // a vertex's active bounds: their ids and outward normals
+  // r_, which the stages may take to be 3 or 4 (walk() returns before them otherwise).
+  int walk_redundancy() const;
+  int walk_cables() const;
+  // The vertices reached from out's first vertex along the edges, breadth first (each one's
+  // active bounds in walk_active_, the bound it was reached by in order_), or -1 for what the
+  // walk leaves to enumerate. Sets column_ and row_max2_ for the stages below.
+  int walk_from_first_vertex(const MatX& N, FeasiblePolytope& out);
+  // Walks every edge of vertex v but the one back where it was reached from, storing the
+  // vertices found (count grows); false for what the walk leaves to enumerate.
+  bool walk_edges_of(const MatX& N, int v, int& count, FeasiblePolytope& out);
+  // The outward normals of the bounds in set (bit 2 i + bound); false for more than
+  // r + kMaxExtraActive of them, a row of N below kRankRatio of the largest, or fewer than r.
+  bool active_normals(const MatX& N, std::uint64_t set, ActiveBounds& active) const;
+  // The edge keeping the picked r - 1 active bounds: its unit direction d and the sign (+1, -1)
+  // that keeps every active bound and leaves at least one; 0 when there is none. kept: the bounds
+  // it keeps (bit j for active.code[j]), which name the edge.
+  int edge_sign(const ActiveBounds& active, const int* pick, double* d, std::uint32_t& kept) const;
+  // At a simple vertex reached through bound arrived (-1: the first vertex), whether the edge
+  // leaving that bound (the one not picked) is the one back.
+  bool leads_back(const ActiveBounds& active, const int* pick, int arrived) const;
+  // From vertex v (lam; t - t0 in g_) along sign * d to the first bound met, and arrive() there;
+  // false for an unbounded edge, a point that round-off put outside the set, or what arrive() refuses.
+  bool follow_edge(int v, const double* lam, int sign, const double* d, int& count, FeasiblePolytope& out);
+  // The first bound not in active met from t (t - t0) moving at rates (per unit step), with its
+  // slack and |rate| (rate 0: none is met); -1 if none.
+  int ratio_test(std::uint64_t active, const double* t, const double* rates, double& slack, double& rate) const;
+  // The point next with active bounds set, reached through bound entering: a new vertex (stored
+  // as vertex count), or one found already, which must lie within the tolerance of it (else two
+  // vertices share their active bounds: false); false also when no room is left.
+  bool arrive(std::uint64_t set, const double* next, int entering, int& count, FeasiblePolytope& out);
+  // The bounds active at ts = t - t0 (within the tolerance), bit 2 i + bound; 0 when a tension
+  // is outside its limits or a cable has both bounds active (a flat set).
+  std::uint64_t bounds_at(const double* ts) const;
+  // ts = N lam (by column_), and bounds_at(ts).
+  std::uint64_t active_bounds(const double* lam, double* ts) const;
+  // Empties the hash set of active bounds (a new stamp; the slots are not cleared).
+  void forget_vertices();
+  // The vertex stored under key in the hash set, or -1 after storing index under it.
+  int remember_vertex(std::uint64_t key, int index);
+  // Each vertex's cables and bounds (defining_bounds) and its lam solved from them
+  // (resolve_vertex); false when one is refused.
+  bool label_vertices(const MatX& N, int count, FeasiblePolytope& out);
+  // Vertex v's cables and bounds: the first r independent ones of its active bounds, by cable
+  // (greedily: the first combination the enumeration finds it by; simple: r active bounds, all
+  // taken); false if fewer than r.
+  bool defining_bounds(const MatX& N, int v, bool simple, FeasiblePolytope& out) const;
+  // Vertex v solved from its cables and bounds as the enumeration solves it (the walk's point
+  // carries the round-off of every step to it); false, as not a vertex by the enumeration's
+  // rule, when their rows are dependent or another tension leaves its limits there.
+  bool resolve_vertex(const MatX& N, int v, FeasiblePolytope& out) const;
+  // The enumeration's order (cable combinations in lexicographic order, then bound patterns in
+  // binary order), so that both searches give the same result.
+  void order_like_enumeration(int count, FeasiblePolytope& out);
+  // Moves vertex order_[v] to position v for every v < count, in place, cycle by cycle (order_
+  // is consumed).
+  void permute_vertices(int count, FeasiblePolytope& out);
   // Fills out's tensions (clamped), dimension, volume, centroid and centroid_tensions (clamped
   // when clamp) from its count vertices, those of the set relaxed by relax.
   void finish(const VecX& t0, const MatX& N, const VecX& t_min, const VecX& t_max, double relax, bool clamp,
@@ -217,6 +275,9 @@ class PolytopeSolver {
   std::vector<std::uint32_t> seen_stamp_;              // the call that filled each slot of the hash set
   std::vector<int> seen_index_;                        // the vertex each slot holds
   std::uint32_t stamp_ = 0;
+  std::uint32_t slot_mask_ = 0;                        // the hash set's slots less one (a power of 2)
+  const double* column_[kMaxPolytopeRedundancy] = {};  // walk: N's columns (column-major: contiguous)
+  double row_max2_ = 0.0;                              // walk: the largest squared row of N
   std::vector<double> g_;              // m x r: walk's tensions, neighbour tensions and rates
 };
 
