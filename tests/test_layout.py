@@ -143,3 +143,67 @@ def test_the_command_line_parser_loads_neither_matplotlib_nor_xarray():
             "print(sorted(m for m in ('matplotlib', 'xarray', 'dask', 'mujoco') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip().splitlines()[-1] == "[]"
+
+
+# ---- the robot followed through simulate ------------------------------------------------------
+def modules_receiving(obj, call) -> list[str]:
+    """The package's modules whose functions receive ``obj`` as an argument (not as ``self``: the
+    robot's own methods answer about it where it lives) while ``call()`` runs, in the order of the
+    calls, a module called again straight after itself counted once."""
+    visits: list[str] = []
+
+    def profile(frame, event, arg):
+        if event != "call":
+            return
+        module = frame.f_globals.get("__name__", "")
+        if module != "cdpr" and not module.startswith("cdpr."):
+            return
+        code = frame.f_code
+        arguments = code.co_varnames[:code.co_argcount + code.co_kwonlyargcount]
+        if any(frame.f_locals.get(a) is obj for a in arguments if a != "self") and visits[-1:] != [module]:
+            visits.append(module)
+
+    previous = sys.getprofile()
+    sys.setprofile(profile)
+    try:
+        call()
+    finally:
+        sys.setprofile(previous)
+    return visits
+
+
+def returns_to_a_module_left(visits: list[str]) -> int:
+    """How many times the sequence comes back to a module it had left."""
+    return sum(1 for k, module in enumerate(visits) if module in visits[:k])
+
+
+def test_the_return_count_counts_returns():
+    assert returns_to_a_module_left([]) == 0
+    assert returns_to_a_module_left(["a", "b", "c"]) == 0
+    assert returns_to_a_module_left(["a", "b", "a", "c", "b", "a"]) == 3
+
+
+def test_the_tracer_sees_the_modules_a_robot_passes():
+    """Two solves through cdpr.solve (tension/solve.py) with a model call between them: the robot
+    goes tension -> model -> tension, one return."""
+    robot = cdpr.load_robot("rowc")
+    wrench = np.zeros(6)
+
+    def call():
+        cdpr.solve(robot, robot.home_pose, wrench)
+        cdpr.model.robot.checked_robot(robot)
+        cdpr.solve(robot, robot.home_pose, wrench)
+
+    visits = modules_receiving(robot, call)
+    assert visits[0] == "cdpr.tension.solve" and "cdpr.model.robot" in visits
+    assert returns_to_a_module_left(visits) >= 1
+
+
+def test_the_robot_comes_back_to_a_module_at_most_five_times_in_simulate():
+    """Issue 25's check: followed through cdpr.simulate (ROWC, a short hold, SimulationSettings),
+    the robot comes back to a module it had left at most 5 times."""
+    robot = cdpr.load_robot("rowc")
+    path = cdpr.trajectory.hold(robot.home_pose, 0.05)
+    visits = modules_receiving(robot, lambda: cdpr.simulate(robot, path, settings=cdpr.SimulationSettings()))
+    assert visits[0] == "cdpr.sim.simulate"
+    assert returns_to_a_module_left(visits) <= 5, visits
