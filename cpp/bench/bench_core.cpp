@@ -79,6 +79,31 @@ int main(int argc, char** argv) {
       keep(res.tensions);
     });
   }
+  // Over swivelling pulleys (the shipped rowc_pulleys): what the route over each pulley adds to the
+  // geometry, the stiffness and the solvers that use them.
+  {
+    const Robot pulleys(cdpr_test::rowc_pulleys_description());
+    Geometry pg(pulleys);
+    TensionDistribution ptda(pulleys);
+    settings.sotda.mode = SotdaMode::Vertices;
+    measure("pulleys: geometry (routes, lengths, W, w_g)", [&] {
+      update_geometry(pulleys, x0, pg);
+      keep(pg.W);
+    });
+    update_geometry(pulleys, x0, pg);
+    measure("pulleys: stiffness K (geometry given)", [&] {
+      stiffness(pulleys, pg, t, K);
+      keep(K);
+    });
+    for (TdaMethod method : {TdaMethod::Barycenter, TdaMethod::Sotda, TdaMethod::ClosedForm}) {
+      char name[96];
+      std::snprintf(name, sizeof name, "pulleys: tda %-12s (pose -> tensions)", to_string(method));
+      measure(name, [&] {
+        ptda.solve(method, x0, we, settings, res);
+        keep(res.tensions);
+      });
+    }
+  }
   // The tension space and the feasible set (barycenter TDA) on robots of other sizes: what the
   // size-specific code paths (tension_space.cpp, polygon.cpp) are measured against.
   RobotDescription rowc7 = cdpr_test::rowc_description();  // ROWC without its last cable (r = 1)

@@ -58,9 +58,10 @@ enum class RobotKind {
   Normal,      // exit points on a frame around the workspace, anchors facing them
   Tight,       // t_max - t_min a millionth of t_min (+ 1e-6 N): almost every wrench is infeasible
   Concurrent,  // every cable through one point (one platform anchor; one exit point for point masses)
+  Pulleys,     // Normal, every cable over a swivelling pulley (radius 5-50 mm, vertical axis)
 };
 const char* kind_name(RobotKind k) {
-  return k == RobotKind::Normal ? "normal" : k == RobotKind::Tight ? "tight" : "concurrent";
+  return k == RobotKind::Normal ? "normal" : k == RobotKind::Tight ? "tight" : k == RobotKind::Pulleys ? "pulleys" : "concurrent";
 }
 
 struct TestRobot {
@@ -131,6 +132,12 @@ RobotDescription random_description(MotionPattern pattern, int m, RobotKind kind
     d.com = Vec3(0.3 * platform * (2 * U(rng) - 1), 0.0, 0.3 * platform * (2 * U(rng) - 1));
     if (!planar(pattern)) d.com.y() = 0.3 * platform * (2 * U(rng) - 1);
     d.inertia = (d.mass * platform * platform / 6.0) * Mat3::Identity();
+  }
+  if (kind == RobotKind::Pulleys) {  // a zero-length pose then puts an anchor on its swivel axis
+    d.pulley_radius.resize(m);
+    for (int i = 0; i < m; ++i) d.pulley_radius(i) = 0.005 + 0.045 * U(rng);
+    d.pulley_axis = Mat3X::Zero(3, m);
+    d.pulley_axis.row(2).setOnes();
   }
   d.home_pose = VecN::Zero(dof(pattern));
   const Pose centre_pose{centre, Mat3::Identity()};
@@ -740,7 +747,7 @@ std::vector<TestRobot> make_pool(std::mt19937& gen) {
   const MotionPattern patterns[] = {MotionPattern::Spatial3R3T, MotionPattern::Planar1R2T, MotionPattern::Point3T,
                                     MotionPattern::Point2T};
   const int redundancies[] = {1, 2, 3, 4, 6};
-  const RobotKind kinds[] = {RobotKind::Normal, RobotKind::Normal, RobotKind::Tight, RobotKind::Concurrent};
+  const RobotKind kinds[] = {RobotKind::Normal, RobotKind::Pulleys, RobotKind::Tight, RobotKind::Concurrent};
   int made = 0;
   for (MotionPattern pattern : patterns)
     for (int r : redundancies)

@@ -19,6 +19,16 @@ inline cdpr::RobotDescription rowc_offset_description() {
   return d;
 }
 
+// The shipped rowc_pulleys: ROWC over 20 mm pulleys with vertical swivel axes (+z).
+inline cdpr::RobotDescription rowc_pulleys_description() {
+  cdpr::RobotDescription d = rowc_description();
+  d.name = "rowc_pulleys";
+  d.pulley_radius = cdpr::VecX::Constant(8, 0.02);
+  d.pulley_axis = cdpr::Mat3X::Zero(3, 8);
+  d.pulley_axis.row(2).setOnes();
+  return d;
+}
+
 // A planar (1R2T, x-z plane) 4-cable robot with an offset centre of mass (in plane).
 inline cdpr::RobotDescription planar4_description() {
   using namespace cdpr;
