@@ -264,3 +264,30 @@ def test_the_plant_settles_at_the_static_equilibrium_over_pulleys():
         assert np.abs(res.pose[-1] - static.x).max() < 1e-7, (name, res.pose[-1] - static.x)
         settled[name] = res.pose[-1, 1] - robot.home_pose[1]
     assert abs(settled["rowc_pulleys"] - settled["rowc"]) > 1e-5
+
+
+def test_swivel_angles_turn_with_the_anchor_and_paths_follow_the_route():
+    """Turning the platform's position about a pulley's vertical axis by an angle turns that
+    pulley's swivel angle by the same angle and leaves its wrap unchanged; the drawn path runs
+    A -> arc -> T -> B with the wrapped length."""
+    robot = cdpr.load_robot("rowc_pulleys")
+    q = robot.home_pose.copy()
+    a = robot.exit_points[2]  # cable 3, axis +z through a
+    swivel0, wrap0 = robot.pulley_angles(q)
+    for turn in (0.05, -0.1):
+        c, s = np.cos(turn), np.sin(turn)
+        q1 = q.copy()
+        q1[:2] = a[:2] + np.array([[c, -s], [s, c]]) @ (q[:2] - a[:2])
+        q1[5] = turn  # the platform turns with it, so B_3 keeps its place relative to a
+        swivel, wrap = robot.pulley_angles(q1)
+        assert abs(np.angle(np.exp(1j * (swivel[2] - swivel0[2] - turn)))) < 1e-12
+        assert abs(wrap[2] - wrap0[2]) < 1e-12
+    path = robot.cable_paths(q, arc_points=200)
+    np.testing.assert_allclose(path[:, 0], robot.exit_points, atol=1e-15)
+    np.testing.assert_allclose(path[:, -2], robot.tangent_points(q), atol=1e-15)
+    np.testing.assert_allclose(path[:, -1], robot.tangent_points(q) - robot.cable_vectors(q), atol=1e-15)
+    # the polyline's length: the arc's chords fall short of r beta by r beta^3 / (24 k^2)
+    drawn = np.linalg.norm(np.diff(path, axis=1), axis=2).sum(axis=1)
+    np.testing.assert_allclose(drawn, robot.cable_lengths(q), atol=1e-6)
+    with pytest.raises(ValueError, match="arc_points"):
+        robot.cable_paths(q, arc_points=1)

@@ -623,6 +623,57 @@ class Robot:
         """
         return self._per_pose(_core.tangent_points, pose)
 
+    def cable_paths(self, pose: ArrayLike, arc_points: int = 12) -> np.ndarray:
+        """Each cable's path from its exit point to its anchor point, as points: the exit point
+        A_i, the wrapped arc over its pulley (``arc_points`` points from A_i to the tangent point
+        T_i, all at A_i for a point exit) and the anchor point B_i.
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+            One pose or N poses in the motion pattern's coordinates (m, rad).
+        arc_points : int, default 12
+            Points along each wrapped arc, its ends included (>= 2).
+
+        Returns
+        -------
+        ndarray, shape (m, arc_points + 1, 3) or (N, m, arc_points + 1, 3)
+            The polyline of each cable in F_b, m: for drawing it.
+
+        Raises
+        ------
+        ValueError
+            If the pose does not have n coordinates, a pulley's route does not exist there, or
+            ``arc_points`` < 2.
+
+        Examples
+        --------
+        >>> import numpy as np, cdpr
+        >>> r = cdpr.load_robot("rowc_pulleys")
+        >>> path = r.cable_paths(r.home_pose)
+        >>> path.shape
+        (8, 13, 3)
+        >>> bool(np.allclose(np.linalg.norm(np.diff(path, axis=1), axis=2).sum(axis=1), r.cable_lengths(r.home_pose), atol=1e-3))
+        True
+        """
+        if not (isinstance(arc_points, (int, np.integer)) and arc_points >= 2):
+            raise ValueError(f"arc_points: expected an integer >= 2, got {arc_points!r}")
+        q, batched = self._poses(pose)
+        T = _core.tangent_points(self._model, q)
+        B = T - _core.cable_vectors(self._model, q)
+        wrap = _core.pulley_angles(self._model, q)[:, 1, :]
+        a, e, r = self._spec.exit_points, self.pulley_axis, self.pulley_radius
+        # The pulley plane: n from the swivel axis towards B (model/pulley.hpp); C = A + r n.
+        d = B - a
+        radial = d - np.einsum("nij,ij->ni", d, e)[..., None] * e
+        norm = np.linalg.norm(radial, axis=-1, keepdims=True)
+        n = np.divide(radial, norm, out=np.zeros_like(radial), where=norm > 0)
+        phi = wrap[..., None] * np.linspace(0.0, 1.0, arc_points)  # (N, m, k)
+        arc = (a[None, :, None, :] + r[None, :, None, None] * (
+            (1.0 - np.cos(phi))[..., None] * n[:, :, None, :] + np.sin(phi)[..., None] * e[None, :, None, :]))
+        paths = np.concatenate([arc, B[:, :, None, :]], axis=2)
+        return paths if batched else paths[0]
+
     def pulley_angles(self, pose: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Each pulley's swivel angle gamma_i and wrap angle beta_i (rad), zero for a point exit.
 
