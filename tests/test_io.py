@@ -176,6 +176,11 @@ def test_shipped_ipanema_is_the_wirex_file():
     for field in ("exit_points", "anchor_points", "t_min", "t_max", "ES", "l_extra", "home_pose", "gravity", "com",
                   "inertia"):
         np.testing.assert_array_equal(getattr(robot, field), getattr(shipped, field), err_msg=field)
+    # the file's pulleys (100 mm, swivel axes along the base frames' z) are read; the shipped
+    # model leaves them out
+    np.testing.assert_array_equal(robot.pulley_radius, 0.1)
+    np.testing.assert_array_equal(robot.pulley_axis, np.tile([0.0, 0.0, 1.0], (8, 1)))
+    assert not shipped.has_pulleys
     assert robot.winch == shipped.winch and robot.mass == shipped.mass
     assert "WireX" in shipped.source and "MIT" in shipped.source and "ASSUMED" in shipped.source
 
@@ -203,8 +208,38 @@ def test_wirex_files_without_their_winch_or_cable_load_with_defaults():
         load_wirex(WIREX / "2DIPAnema2.wcrfx")
 
 
+def test_wirex_pulley_axes_are_the_base_frames_z_axes(tmp_path):
+    """A <base> turned so that its z axis is (0, 0.6, 0.8): the pulley's swivel axis; a base
+    without a radius is a point exit; a cable over WireX's pulley has the length WireX's model
+    gives it, r beta + l_f with beta = acos(l_f / |BM|) + acos(b_z / |BM|) in the base frame
+    (Kinematics.cpp, doInverseKinematicsPulleyEx), evaluated here by that formula."""
+    text = (WIREX / "IPAnema.wcrfx").read_text()
+    old = '<base x="-2.000000" y="1.500000" z="2.000000" a11="1.000000" a21="0.000000" a31="0.000000" ' \
+          'a12="0.000000" a22="1.000000" a32="0.000000" a13="0.000000" a23="0.000000" a33="1.000000" radius="0.100000" />'
+    assert old in text
+    new = old.replace('a12="0.000000" a22="1.000000" a32="0.000000" a13="0.000000" a23="0.000000" a33="1.000000"',
+                      'a12="0.000000" a22="0.800000" a32="-0.600000" a13="0.000000" a23="0.600000" a33="0.800000"')
+    path = tmp_path / "turned.wcrfx"
+    path.write_text(text.replace(old, new, 1))
+    robot = quiet(load_wirex, path)
+    i = int(np.argmax(np.all(robot.exit_points == [-2.0, 1.5, 2.0], axis=1)))
+    np.testing.assert_allclose(robot.pulley_axis[i], [0.0, 0.6, 0.8], atol=1e-15)
+    R = np.array([[1, 0, 0], [0, 0.8, 0.6], [0, -0.6, 0.8]])  # the base frame, columns a_1j, a_2j, a_3j
+    q = robot.home_pose
+    B = q[:3] + robot.anchor_points[i]
+    b = R.T @ (B - robot.exit_points[i])
+    r = robot.pulley_radius[i]
+    bxy, bz = np.hypot(b[0], b[1]), b[2]
+    BM = np.hypot(bxy - r, bz)
+    lf = np.sqrt(bz ** 2 + (bxy - r) ** 2 - r ** 2)
+    beta = np.arccos(lf / BM) + np.arccos(bz / BM)
+    assert abs(robot.cable_lengths(q)[i] - (r * beta + lf)) < 1e-12
+    assert abs(robot.pulley_angles(q)[1][i] - beta) < 1e-12
+
+
 def test_wirex_planar_point_mass():
     robot = load_wirex(WIREX / "small_planar.wcrfx")
+    assert not robot.has_pulleys  # a planar robot's pulley axes (WireX's z) leave its plane
     assert robot.motion_pattern == "2T" and robot.name == "small_planar"
     # WireX's (x, y) plane is the project's (x, z) plane; chain 3's platform offset is folded in
     np.testing.assert_array_equal(robot.exit_points, [[0, 0, 1], [1, 0, 1], [0.9, 0, 0], [0, 0, 0]])

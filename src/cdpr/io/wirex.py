@@ -45,6 +45,18 @@ def _xyz(element: ET.Element, where: str, planar: bool) -> list[float]:
     return [x, y, z]
 
 
+def _pulley(base: ET.Element, where: str, planar: bool) -> dict[str, Any] | None:
+    """The swivelling pulley of a chain's <base>: its ``radius`` and, as the swivel axis, the z
+    axis of the base frame (the column a13, a23, a33 of its orientation; identity when not given),
+    along which WireX's cable arrives from the winch, as in cdpr (docs/robot-files.md). None for
+    no pulley (radius 0), and for a planar robot, whose pulley axes leave its plane (WireX's z)."""
+    radius = attribute(base, "radius", where, 0.0)
+    axis = [attribute(base, key, where, 1.0 if key == "a33" else 0.0) for key in ("a13", "a23", "a33")]
+    if radius == 0.0 or planar:
+        return None
+    return {"radius": radius, "axis": axis}
+
+
 def _check_children(parent: ET.Element, read: set[str], ignored: set[str], where: str) -> None:
     for e in parent:
         if e.tag not in read | ignored:
@@ -157,7 +169,9 @@ def load_wirex(path: str | os.PathLike, *, home_pose: Any = None, name: str | No
     """A robot from a WireX robot file (``.wcrfx``).
 
     Each ``<chain>`` is a cable: its ``<base>`` x, y, z the exit point, its ``<platform>`` x, y, z
-    the anchor point. The ``<platform>`` gives the mass, ``<centerofgravity>`` the centre of
+    the anchor point. The ``<base>``'s ``radius`` is the cable's swivelling pulley there, its
+    swivel axis the base frame's z axis (``a13``, ``a23``, ``a33``), as WireX's pulley model
+    takes them (planar robots: no pulleys, their axes leave the plane). The ``<platform>`` gives the mass, ``<centerofgravity>`` the centre of
     mass and ``<inertiatensor>`` the inertia (attributes Ixx ... Iyz; one left out is 0). The
     ``<winch>`` the chains name gives ``t_max`` (its cable's ``f_max``), the drum radius, gear
     ratio, rotor inertia (``<motor inertia>``), speed limit (``<motor angular_velocity>``, rpm)
@@ -233,8 +247,12 @@ def load_wirex(path: str | os.PathLike, *, home_pose: Any = None, name: str | No
     cables = []
     for c in chains:
         cwh = f"{origin}: {describe(c)}"
+        base = child(c, "base", cwh)
         cable: dict[str, Any] = {"name": c.attrib.get("id", str(len(cables) + 1)),
-                                 "exit_point": _xyz(child(c, "base", cwh), f"{cwh}: <base>", planar)}
+                                 "exit_point": _xyz(base, f"{cwh}: <base>", planar)}
+        pulley = _pulley(base, f"{cwh}: <base>", planar)
+        if pulley:
+            cable["pulley"] = pulley
         anchor = _xyz(child(c, "platform", cwh), f"{cwh}: <platform>", planar)
         if point_mass:  # no rotation: the platform point's offset moves the cable's base point
             cable["exit_point"] = (np.array(cable["exit_point"]) - anchor).tolist()
