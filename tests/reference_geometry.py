@@ -1,6 +1,8 @@
 """An independent numpy implementation of conventions.md's geometry, for tests only: cable
 vectors, the wrench matrix and the elastic cable wrench, written from the formulas (not from the
-library), plus a finite-difference stiffness."""
+library), plus a finite-difference stiffness. Cables over swivelling pulleys take the wrap angle
+by WireX's formulation (two arc cosines in the pulley's cylinder coordinates), not the library's
+algebraic sine and cosine."""
 
 from __future__ import annotations
 
@@ -24,11 +26,31 @@ def full_pose(pattern: str, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.array([q[0], 0.0, q[1]]), np.eye(3)
 
 
+def _over_pulleys(robot: cdpr.Robot, B: np.ndarray, L: np.ndarray, l: np.ndarray) -> None:
+    """L and l of each cable over its pulley, in place: in the pulley's cylinder coordinates
+    (b_z along the axis e, b_xy from it), |BM| = hypot(b_xy - r, b_z), the free length
+    l_f = sqrt(|BM|^2 - r^2) and the wrap beta = acos(l_f / |BM|) + acos(b_z / |BM|)."""
+    for i in np.flatnonzero(robot.pulley_radius > 0):
+        a, e, r = robot.exit_points[i], robot.pulley_axis[i], robot.pulley_radius[i]
+        d = B[i] - a
+        bz = d @ e
+        radial = d - bz * e
+        bxy = np.linalg.norm(radial)
+        n = radial / bxy
+        BM = np.hypot(bxy - r, bz)
+        lf = np.sqrt(BM ** 2 - r ** 2)
+        beta = np.arccos(lf / BM) + np.arccos(bz / BM)
+        T = a + r * (1 - np.cos(beta)) * n + r * np.sin(beta) * e
+        L[i] = T - B[i]
+        l[i] = r * beta + lf
+
+
 def geometry(robot: cdpr.Robot, p: np.ndarray, R: np.ndarray) -> dict:
     b = robot.anchor_points @ R.T  # b_i = R b_i^p
     L = robot.exit_points - p - b  # L_i = a_i - p - b_i
     l = np.linalg.norm(L, axis=1)
-    u = L / l[:, None]
+    _over_pulleys(robot, p + b, L, l)  # over a pulley: the free segment T_i - B_i, r beta + l_f
+    u = L / np.linalg.norm(L, axis=1)[:, None]
     W6 = np.vstack([u.T, np.cross(b, u).T])  # column i = [u_i; b_i x u_i]
     mg = robot.mass * robot.gravity
     wg6 = np.concatenate([mg, np.cross(R @ robot.com, mg)])

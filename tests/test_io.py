@@ -76,6 +76,22 @@ def test_caspr_euler_xyz_home_pose_is_converted():
     np.testing.assert_allclose(robot.home_pose[:3], [0.1, 0, 2.0])
 
 
+def test_caspr_base_rotating_pulley_is_the_cables_pulley():
+    """CASPR's <base_rotating_pulley> (the point where the cable enters, its radius, the direction
+    it enters along) is cdpr's exit point, pulley radius and swivel axis: the robot equals the
+    same cable set with point exits given that pulley."""
+    # the small planar robot cannot hold itself at its home pose (a RobotWarning), nor over the pulley
+    springs = quiet(load_caspr, CASPR / "small_planar_bodies.xml", CASPR / "small_planar_cables.xml", "springs")
+    rotating = quiet(load_caspr, CASPR / "small_planar_bodies.xml", CASPR / "small_planar_cables.xml", "rotating")
+    np.testing.assert_array_equal(rotating.exit_points, springs.exit_points)
+    assert rotating.pulley_radius.tolist() == [0.05, 0.0, 0.0, 0.0]
+    np.testing.assert_array_equal(rotating.pulley_axis[0], [0.0, 0.0, 1.0])  # (0 0 2), normalised
+    by_hand = quiet(springs.replace, pulley_radius=[0.05, 0, 0, 0], pulley_axis=[[0, 0, 1]] + [[0, 0, 0]] * 3)
+    q = rotating.home_pose
+    np.testing.assert_array_equal(rotating.cable_lengths(q), by_hand.cable_lengths(q))
+    assert rotating.cable_lengths(q)[0] != springs.cable_lengths(q)[0]
+
+
 def test_caspr_point_mass_folds_the_anchor_into_the_exit_point():
     robot = load_caspr(CASPR / "small_point_bodies.xml", CASPR / "small_point_cables.xml")
     assert robot.motion_pattern == "3T"
@@ -91,7 +107,7 @@ def test_caspr_point_mass_folds_the_anchor_into_the_exit_point():
     ("pulley", r"<cable_ideal name=\"routed\">: <attachments>: exactly two <attachment>"),
     ("vsd", r"<cable_vsd_torsion_spring name=\"v\"> .*cable type not supported"),
     ("no_max", r"<cable_ideal name=\"nomax\">: <properties>: expected one <force_max>, found 0"),
-    ("missing", r"<cable_set id='missing'> not found \(present: springs, pulley, vsd, no_max\)"),
+    ("missing", r"<cable_set id='missing'> not found \(present: springs, rotating, pulley, vsd, no_max\)"),
 ])
 def test_caspr_rejections_name_the_element(cable_set, match):
     with pytest.raises(RobotFileError, match=match):

@@ -2,6 +2,7 @@
 // bisection on the tangency condition, finite differences of the lengths (-W^T) and of the cable
 // wrench (K), the point-exit limit r_p -> 0, forward geometry's round trip and the plant's wrench.
 #include <cstdio>
+#include <cstring>
 #include <random>
 
 #include "alloc_counter.hpp"
@@ -81,7 +82,7 @@ TEST_CASE("pulley: the route matches the tangent point found by bisection (rando
     const Vec3 B = a + Vec3(G(rng), G(rng), G(rng)) * (k % 3 == 0 ? 0.2 : 1.5);
     PulleyRoute route;
     if (route_over_pulley(a, e, r, B, route) != Status::Ok) {
-      CHECK(route.message == kAnchorInsidePulleyMessage);  // random anchors near a pulley fall inside it
+      CHECK(std::strcmp(route.message, kAnchorInsidePulleyMessage) == 0);  // random anchors near a pulley fall inside it
       continue;
     }
     const double phi = wrap_by_bisection(a, e, r, B);
@@ -206,9 +207,9 @@ TEST_CASE("pulley: an anchor on the swivel axis or inside the circle is Singular
   PulleyRoute route;
   const Vec3 a(0.0, 0.0, 0.0), e(0.0, 0.0, 1.0);
   CHECK(route_over_pulley(a, e, 0.05, Vec3(0.0, 0.0, -1.0), route) == Status::Singular);
-  CHECK(route.message == kAnchorOnSwivelAxisMessage);
+  CHECK(std::strcmp(route.message, kAnchorOnSwivelAxisMessage) == 0);
   CHECK(route_over_pulley(a, e, 0.05, Vec3(0.05, 0.0, 0.01), route) == Status::Singular);  // 0.01 from C
-  CHECK(route.message == kAnchorInsidePulleyMessage);
+  CHECK(std::strcmp(route.message, kAnchorInsidePulleyMessage) == 0);
   CHECK(route_over_pulley(a, e, 0.05, Vec3(0.05, 0.0, 0.2), route) == Status::Ok);
   // Through the geometry and a solver: the status and the line, no NaN.
   RobotDescription d = rowc_pulley_description(0.03);
@@ -218,7 +219,7 @@ TEST_CASE("pulley: an anchor on the swivel axis or inside the circle is Singular
   // Cable 1's anchor (0.1, -0.05, -0.15) on its vertical axis through (3, 0.14, 1.5).
   q.head<3>() = Vec3(3.0 - 0.1, 0.14 + 0.05, 1.0);
   CHECK(update_geometry(robot, q, g) == Status::Singular);
-  CHECK(g.message == kAnchorOnSwivelAxisMessage);
+  CHECK(std::strcmp(g.message, kAnchorOnSwivelAxisMessage) == 0);
   CHECK(check_geometry(robot, g) == Status::Singular);
   CHECK(g.W.allFinite() && g.l.allFinite());
   TensionDistribution tda(robot);

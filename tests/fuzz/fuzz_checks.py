@@ -33,7 +33,7 @@ import numpy as np
 
 import cdpr
 from cdpr.model.robot import RobotWarning
-from cdpr.model.robot_file import CABLE_KEYS, DEFAULT_KEYS, PLATFORM_KEYS, WINCH_KEYS, RobotFileError
+from cdpr.model.robot_file import CABLE_KEYS, DEFAULT_KEYS, PLATFORM_KEYS, PULLEY_KEYS, WINCH_KEYS, RobotFileError
 
 # A message may repeat the offending value, so it may be a few times the input's size, but not more.
 MESSAGE_BASE = 1000
@@ -80,7 +80,7 @@ _ROOTS = ("top level", "name", "description", "source", "motion_pattern", "gravi
           "platform", "cables", "winch")
 _SUBKEYS = {"defaults": DEFAULT_KEYS, "platform": PLATFORM_KEYS, "cables": CABLE_KEYS, "winch": WINCH_KEYS}
 _FIELD = re.compile(r"(?P<root>" + "|".join(re.escape(r) for r in _ROOTS) + r")(?P<index>\[\d+\])?"
-                    r"(?:\.(?P<key>[A-Za-z_]+))?(?:\[\d+\])*(?=$|[:\s(])")
+                    r"(?:\.(?P<key>[A-Za-z_]+))?(?:\.(?P<sub>[A-Za-z_]+))?(?:\[\d+\])*(?=$|[:\s(])")
 _FILE_LEVEL = ("not valid YAML", "cannot read the robot file")
 
 
@@ -103,6 +103,8 @@ def robot_message_problem(message: str, origin: str, n_cables: int | None = None
     root, key = m["root"], m["key"]
     if key is not None and root in _SUBKEYS and key not in _SUBKEYS[root]:
         return f"names {root}.{key}, which is not a field of {root}"
+    if m["sub"] is not None and (key != "pulley" or m["sub"] not in PULLEY_KEYS):
+        return f"names {root}.{key}.{m['sub']}, which is not a field of {root}.{key}"
     if root == "cables" and m["index"] and n_cables is not None and int(m["index"][1:-1]) >= n_cables:
         return f"names {m['index']} but the file has {n_cables} cables"
     return None
@@ -112,7 +114,8 @@ def check_robot(robot: cdpr.Robot, data: Any = None) -> None:
     """A robot that loaded: every array finite, and (when the parsed file ``data`` is known) the
     file's name, pattern and number of cables."""
     arrays = {name: getattr(robot, name) for name in ("exit_points", "anchor_points", "t_min", "t_max", "ES",
-                                                      "l_extra", "com", "inertia", "gravity", "home_pose")}
+                                                      "l_extra", "com", "inertia", "gravity", "home_pose",
+                                                      "pulley_radius", "pulley_axis")}
     arrays["mass"] = np.array(robot.mass)
     arrays.update({f"winch.{k}": np.array(v) for k, v in robot.winch.as_dict().items()})
     for name, a in arrays.items():

@@ -105,9 +105,21 @@ def _cable(cable: ET.Element, com: np.ndarray, origin: str) -> dict[str, Any]:
     if reference not in ("joint", "com"):
         raise RobotFileError(f"{where}: attribute 'attachment_reference' must be 'joint' or 'com', got {reference!r}")
     attachments = list(child(cable, "attachments", where))
-    if len(attachments) != 2 or any(a.tag != "attachment" for a in attachments):
-        raise RobotFileError(f"{where}: <attachments>: exactly two <attachment> (base and platform) are supported, "
-                             f"found {len(attachments)} (pulleys and routing through several points are not)")
+    if attachments and attachments[0].tag == "base_rotating_pulley":
+        pulley = attachments.pop(0)
+        pw = f"{where}: <base_rotating_pulley>"
+        # the point where the cable enters the pulley, on its swivel axis, and the direction it
+        # enters along: cdpr's exit point and pulley axis (docs/robot-files.md)
+        out["exit_point"] = np.array(numbers(child_text(pulley, "fixed_location", pw), 3, f"{pw}: <fixed_location>"))
+        out["pulley"] = {"radius": parse_number(child_text(pulley, "pulley_radius", pw), f"{pw}: <pulley_radius>"),
+                         "axis": numbers(child_text(pulley, "cable_entry_vector", pw), 3, f"{pw}: <cable_entry_vector>")}
+        if len(attachments) != 1 or attachments[0].tag != "attachment":
+            raise RobotFileError(f"{where}: <attachments>: a <base_rotating_pulley> is followed by exactly one "
+                                 f"<attachment> (on the platform), found {len(attachments)}")
+    elif len(attachments) != 2 or any(a.tag != "attachment" for a in attachments):
+        raise RobotFileError(f"{where}: <attachments>: exactly two <attachment> (base and platform), or a "
+                             f"<base_rotating_pulley> and one <attachment>, are supported, found {len(attachments)} "
+                             f"(routing through several points is not)")
     points: dict[int, np.ndarray] = {}
     for a in attachments:
         aw = f"{where}: <attachment>"
@@ -116,6 +128,10 @@ def _cable(cable: ET.Element, com: np.ndarray, origin: str) -> dict[str, Any]:
             raise RobotFileError(f"{aw}: <link> must be 0 (the base) for one attachment and 1 (the platform) for "
                                  f"the other, got {link:g}")
         points[int(link)] = np.array(numbers(child_text(a, "location", aw), 3, f"{aw}: <location>"))
+    if "pulley" in out:
+        if 1 not in points:
+            raise RobotFileError(f"{where}: <attachment> after the <base_rotating_pulley>: <link> must be 1 (the platform)")
+        points[0] = out["exit_point"]
     out["exit_point"] = points[0]
     out["anchor_point"] = points[1] + (com if reference == "com" else 0.0)
     if "name" in cable.attrib:
@@ -148,7 +164,9 @@ def load_caspr(bodies_xml: str | os.PathLike, cables_xml: str | os.PathLike, cab
     1R2T, ``T_XYZ`` -> 3T, ``P_XZ`` -> 2T) and, from ``q_initial``, the home pose; its
     ``<physical>`` the mass, centre of mass and inertia. Each ``<cable_ideal>`` or
     ``<cable_linear_spring>`` of the cable set gives a cable: its link-0 attachment the exit
-    point, its link-1 attachment the anchor point, ``force_min`` / ``force_max`` the tension
+    point, its link-1 attachment the anchor point (a ``<base_rotating_pulley>`` first in place of
+    the link-0 attachment: its ``fixed_location`` the exit point, its ``pulley_radius`` and
+    ``cable_entry_vector`` the cable's swivelling pulley), ``force_min`` / ``force_max`` the tension
     limits, a spring's ``K`` the axial stiffness E S. For the point-mass patterns an anchor
     point off P is folded into the exit point (a_i - b_i: the same cable at every pose, as the
     platform does not turn).

@@ -703,7 +703,7 @@ class Robot:
         >>> r = cdpr.load_robot("rowc_pulleys")
         >>> swivel, wrap = r.pulley_angles(r.home_pose)
         >>> np.degrees(wrap).round(1)
-        array([132.9, 132.9,  65.3,  65.3,  65.3,  65.3, 132.9, 132.9])
+        array([128. , 128. ,  62.7,  62.7,  62.7,  62.7, 128. , 128. ])
         """
         angles = self._per_pose(_core.pulley_angles, pose)
         return angles[..., 0, :], angles[..., 1, :]
