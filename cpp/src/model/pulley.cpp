@@ -10,6 +10,17 @@ namespace {
 // a direction: the zero-length rule of the point exit (kinematics/geometry.cpp).
 constexpr double kSmallestDistance = 1e-12;
 
+// beta in (0, 2 pi) from its sine and cosine by the half angle, with one arc tangent of an
+// argument in [-1, 1] (half the cost of atan2): tan(beta / 2) = sin / (1 + cos) where cos >= 0
+// (beta / 2 within pi / 4 of 0 or of pi), cot(beta / 2) = sin / (1 - cos) where cos < 0.
+double wrap_angle(double sin_b, double cos_b) {
+  if (cos_b >= 0.0) {
+    const double half = std::atan(sin_b / (1.0 + cos_b));
+    return sin_b > 0.0 ? 2.0 * half : 2.0 * M_PI + 2.0 * half;
+  }
+  return M_PI - 2.0 * std::atan(sin_b / (1.0 - cos_b));
+}
+
 }  // namespace
 
 Status route_over_pulley(const Vec3& a, const Vec3& e, double r, const Vec3& anchor, PulleyRoute& route) {
@@ -29,19 +40,18 @@ Status route_over_pulley(const Vec3& a, const Vec3& e, double r, const Vec3& anc
   }
   const double s = std::sqrt(s2);
   const double x = h - r;  // B's coordinate along n, from the centre
-  const double inv_D2 = 1.0 / (s2 + r * r);
+  const double inv_D2 = 1.0 / (s2 + r * r), inv_h = 1.0 / h, inv_s = 1.0 / s;
   const double sin_b = (z * r + x * s) * inv_D2;
   const double cos_b = (z * s - x * r) * inv_D2;
-  const Vec3 n = radial / h;
+  const Vec3 n = radial * inv_h;
   route.swivel_direction = n;
   route.plane_normal = e.cross(n);
-  route.wrap_angle = std::atan2(sin_b, cos_b);
-  if (route.wrap_angle < 0.0) route.wrap_angle += 2.0 * M_PI;  // beta in (0, 2 pi): sin beta < 0 past half a turn
+  route.wrap_angle = wrap_angle(sin_b, cos_b);
   route.u = -(sin_b * n + cos_b * e);
   route.tangent_point = a + r * (1.0 - cos_b) * n + r * sin_b * e;
   route.free_length = s;
   route.length = r * route.wrap_angle + s;
-  route.swivel_term = sin_b / h - 1.0 / s;
+  route.swivel_term = sin_b * inv_h - inv_s;
   route.message = kNoMessage;
   return Status::Ok;
 }
