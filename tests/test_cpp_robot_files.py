@@ -42,6 +42,7 @@ def test_cpp_reads_every_shipped_model_as_python_does(dump, name):
     np.testing.assert_array_equal(np.reshape(cpp["anchor_points"], (m, 3)), robot.anchor_points)
     np.testing.assert_array_equal(cpp["pulley_radius"], robot.pulley_radius)
     np.testing.assert_array_equal(np.reshape(cpp["pulley_axis"], (m, 3)), robot.pulley_axis)
+    np.testing.assert_array_equal(cpp["frame_stiffness"], robot.frame_stiffness)
     for key in ("t_min", "t_max", "l_extra", "com", "gravity", "home_pose"):
         np.testing.assert_array_equal(cpp[key], getattr(robot, key), err_msg=key)
     # E S = E x S in both (one multiplication of the same doubles), or EA as written.
@@ -92,6 +93,8 @@ BAD = {
                    "defaults.pulley: unknown key"),
     "pulley-no-axis": (lambda t: t.replace("defaults:\n", "defaults:\n  pulley: {radius: 0.02}\n", 1),
                        "cables[0].pulley.axis: required key is missing"),
+    "frame-stiffness": (lambda t: t.replace("defaults:\n", "defaults:\n  frame_stiffness: -1.0e6\n", 1),
+                        "defaults.frame_stiffness: must be > 0"),
     "pulley-on-axis": (lambda t: t.replace("defaults:\n", "defaults:\n  pulley: {radius: 0.02, axis: [-1.4, 0.16, -1.06]}\n", 1),
                        "at the home pose, singular: a cable's anchor point is on its pulley's swivel axis"),
 }

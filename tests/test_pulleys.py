@@ -233,37 +233,48 @@ def test_tension_distributions_hold_the_platform_over_pulleys(name):
         assert np.all(sol.tensions >= robot.t_min - 1e-9) and np.all(sol.tensions <= robot.t_max + 1e-9)
 
 
-def test_the_plant_settles_at_the_static_equilibrium_over_pulleys():
-    """Locked winches, 12.5 N along y ramped in smoothly: the built-in plant (its own cable forces
-    over the pulleys, integrated) settles where scipy's root finder puts the full nonlinear
-    statics W(X) t(X) + w_e + w_g = 0 with t_i = E S (l_i(X) - l0_i) / (l0_i + l_extra,i) at the
-    locked unstrained lengths; the pulleys move that equilibrium far more than the agreement."""
+def _settled_and_static(robot: cdpr.Robot, we: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The pose where the built-in plant settles under ``we`` ramped in smoothly (locked winches),
+    and the root of the full nonlinear statics W(X) t(X) + w_e + w_g = 0 by scipy, with the cable
+    law written here: t_i = (l_i(X) - l0_i) / ((l0_i + l_extra,i) / E S + 1 / k_frame,i) (the
+    cable and the frame's spring in series) at the locked unstrained lengths."""
     from scipy.optimize import root
     from cdpr import trajectory
-    we = np.array([0.0, 12.5, 0.0, 0.0, 0.0, 0.0])
     ramp = 1.0
     smooth = lambda s: 0.0 if s <= 0 else 1.0 if s >= 1 else s ** 3 * (10 - 15 * s + 6 * s * s)
+    # zeta = 0.5: the lateral mode, across the cables, is damped only by their small angles
+    settings = cdpr.SimulationSettings(plant=cdpr.PlantParameters(damping_ratio=0.5, winches_locked=True))
+    wrench = cdpr.ExternalWrench.function(lambda t, state: smooth(t / ramp) * we)
+    res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 3.0), settings, wrench=wrench, method="barycenter")
+    assert res.events.get("slack_ticks", 0) == 0
+    t0, l_home = res.tensions[0], robot.cable_lengths(robot.home_pose)
+    ES, le, c = robot.ES, robot.l_extra, 1.0 / robot.frame_stiffness
+    l0 = (ES * (l_home - t0 * c) - t0 * le) / (ES + t0)  # t0 = (l - l0) / ((l0 + le) / ES + c)
+
+    def statics(x):
+        t = np.maximum(0.0, (robot.cable_lengths(x) - l0) / ((l0 + le) / ES + c))
+        return robot.wrench_matrix(x) @ t + we + robot.gravity_wrench(x)
+
+    static = root(statics, robot.home_pose, tol=1e-12)
+    assert np.abs(statics(static.x)).max() < 1e-8, static.message
+    return res.pose[-1], static.x
+
+
+def test_the_plant_settles_at_the_static_equilibrium_over_pulleys_and_frame_springs():
+    """Locked winches, 12.5 N along y: the built-in plant (its own cable forces over the pulleys,
+    through the frame's springs, integrated) settles where the independent statics put it; the
+    pulleys and the frame springs each move that equilibrium far more than the agreement."""
+    we = np.array([0.0, 12.5, 0.0, 0.0, 0.0, 0.0])
     settled = {}
     for name in ("rowc", "rowc_pulleys"):
-        robot = cdpr.load_robot(name)
-        # zeta = 0.5: the lateral mode, across the cables, is damped only by their small angles
-        settings = cdpr.SimulationSettings(plant=cdpr.PlantParameters(damping_ratio=0.5, winches_locked=True))
-        wrench = cdpr.ExternalWrench.function(lambda t, state: smooth(t / ramp) * we)
-        res = cdpr.simulate(robot, trajectory.hold(robot.home_pose, 3.0), settings, wrench=wrench, method="barycenter")
-        assert res.events.get("slack_ticks", 0) == 0
-        t0, l_home = res.tensions[0], robot.cable_lengths(robot.home_pose)
-        l0 = (robot.ES * l_home - t0 * robot.l_extra) / (robot.ES + t0)  # t0 = E S (l - l0) / (l0 + l_extra)
-
-        def statics(x):
-            t = np.maximum(0.0, robot.ES * (robot.cable_lengths(x) - l0) / (l0 + robot.l_extra))
-            return robot.wrench_matrix(x) @ t + we + robot.gravity_wrench(x)
-
-        static = root(statics, robot.home_pose, tol=1e-12)
-        assert np.abs(statics(static.x)).max() < 1e-8, static.message
-        # the ringing left 2 s after the ramp (measured: 3e-8 m) and the integrator's error
-        assert np.abs(res.pose[-1] - static.x).max() < 1e-7, (name, res.pose[-1] - static.x)
-        settled[name] = res.pose[-1, 1] - robot.home_pose[1]
-    assert abs(settled["rowc_pulleys"] - settled["rowc"]) > 1e-5
+        for frame in (np.inf, 2e5):
+            robot = cdpr.load_robot(name).replace(frame_stiffness=frame)
+            simulated, static = _settled_and_static(robot, we)
+            # the ringing left 2 s after the ramp (measured: 3e-8 m) and the integrator's error
+            assert np.abs(simulated - static).max() < 1e-7, (name, frame, simulated - static)
+            settled[name, frame] = simulated[1] - robot.home_pose[1]
+    assert abs(settled["rowc_pulleys", np.inf] - settled["rowc", np.inf]) > 1e-5
+    assert abs(settled["rowc", 2e5] - settled["rowc", np.inf]) > 1e-5
 
 
 def test_swivel_angles_turn_with_the_anchor_and_paths_follow_the_route():

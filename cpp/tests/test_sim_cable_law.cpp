@@ -36,7 +36,7 @@ TEST_CASE("cable law: rest lengths carry the tensions at rest, stiffness and dam
     CHECK_NEAR(k(i), k_direct, 1e-12 * k_direct);
     CHECK_NEAR(k_direct * (lengths(i) - l0(i)), tensions(i), 1e-9 * tensions(i));  // carries t_i at rest
     CHECK_NEAR(c(i), 2.0 * 0.3 * std::sqrt(k_direct * robot.mass()), 1e-12 * c(i));
-    CHECK_NEAR(cable_stretch(cable_stretch_per_metre(ES, tensions(i)), l0(i), lx), lengths(i) - l0(i),
+    CHECK_NEAR(cable_stretch(cable_stretch_per_metre(ES, tensions(i)), l0(i), lx, 0.0), lengths(i) - l0(i),
                1e-12 * lengths(i));
   }
   VecX bad = tensions;

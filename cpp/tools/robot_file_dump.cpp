@@ -1,6 +1,7 @@
 // Reads a robot file with cdpr::load_robot_file and prints the validated description as JSON
 // (numbers in full precision), or the error on stderr with exit status 2: what
 // tests/test_cpp_robot_files.py compares with Python's loader.
+#include <cmath>
 #include <cstdio>
 #include <iterator>
 #include <stdexcept>
@@ -12,7 +13,10 @@ namespace {
 
 void print_numbers(const double* v, long n) {
   std::printf("[");
-  for (long k = 0; k < n; ++k) std::printf("%s%.17g", k ? ", " : "", v[k]);
+  // JSON has no infinity: 1e999, which a JSON reader takes as one (a rigid frame's stiffness).
+  for (long k = 0; k < n; ++k)
+    std::isinf(v[k]) ? std::printf("%s%s1e999", k ? ", " : "", v[k] < 0 ? "-" : "")
+                     : std::printf("%s%.17g", k ? ", " : "", v[k]);
   std::printf("]");
 }
 
@@ -44,6 +48,7 @@ int main(int argc, char** argv) {
     field("l_extra", d.l_extra);
     field("pulley_radius", d.pulley_radius);
     field("pulley_axis", d.pulley_axis);
+    field("frame_stiffness", d.frame_stiffness);
     field("mass", cdpr::VecX::Constant(1, d.mass));
     field("com", d.com);
     field("inertia", d.inertia);

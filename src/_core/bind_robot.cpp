@@ -20,7 +20,7 @@ Robot make_robot(const std::string& name, const std::string& pattern, const RowM
                  const RowMatX& anchor_points, const VecX& t_min, const VecX& t_max, const VecX& ES,
                  const VecX& l_extra, double mass, const Vec3& com, const Mat3& inertia, const Vec3& gravity,
                  const VecX& home_pose, const WinchParameters& winch, const VecX& pulley_radius,
-                 const RowMatX& pulley_axis) {
+                 const RowMatX& pulley_axis, const VecX& frame_stiffness) {
   RobotDescription d;
   d.name = name;
   if (!motion_pattern_from_string(pattern, d.pattern))
@@ -42,6 +42,7 @@ Robot make_robot(const std::string& name, const std::string& pattern, const RowM
   d.winch = winch;
   d.pulley_radius = pulley_radius;
   d.pulley_axis = pulley_axis.transpose();
+  d.frame_stiffness = frame_stiffness;
   try {
     return Robot(std::move(d));
   } catch (const std::invalid_argument& e) {
@@ -127,7 +128,8 @@ void bind_robot(nb::module_& m) {
       .def(nb::new_(&make_robot), nb::arg("name"), nb::arg("motion_pattern"), nb::arg("exit_points"),
            nb::arg("anchor_points"), nb::arg("t_min"), nb::arg("t_max"), nb::arg("ES"), nb::arg("l_extra"),
            nb::arg("mass"), nb::arg("com"), nb::arg("inertia"), nb::arg("gravity"), nb::arg("home_pose"),
-           nb::arg("winch"), nb::arg("pulley_radius"), nb::arg("pulley_axis"))
+           nb::arg("winch"), nb::arg("pulley_radius"), nb::arg("pulley_axis"),
+           nb::arg("frame_stiffness"))
       .def_prop_ro("name", &Robot::name)
       .def_prop_ro("motion_pattern", [](const Robot& r) { return std::string(to_string(r.pattern())); })
       .def_prop_ro("n_cables", &Robot::n_cables)
@@ -146,7 +148,8 @@ void bind_robot(nb::module_& m) {
       .def_prop_ro("winch", [](const Robot& r) { return r.winch(); })
       .def_prop_ro("pulley_radius", [](const Robot& r) { return VecX(r.pulley_radius()); })
       .def_prop_ro("pulley_axis", [](const Robot& r) { return RowMatX(r.pulley_axis().transpose()); })
-      .def_prop_ro("has_pulleys", &Robot::has_pulleys);
+      .def_prop_ro("has_pulleys", &Robot::has_pulleys)
+      .def_prop_ro("frame_stiffness", [](const Robot& r) { return VecX(r.frame_stiffness()); });
 
   m.def("inertia_error", [](const std::string& pattern, const Mat3& inertia) -> nb::object {
     MotionPattern p;

@@ -105,6 +105,10 @@ Status update_geometry(const Robot& robot, const Pose& pose, Geometry& g) {
   }
   if (status == Status::Singular) g.message = kZeroLengthCableMessage;
   if (g.pulleys && status == Status::Ok) status = route_over_pulleys(robot, g);
+  if (robot.has_frame_compliance()) {  // the frame's spring in series: k_i / (1 + k_i / frame_stiffness_i)
+    const VecX& compliance = robot.frame_compliance();
+    for (int i = 0; i < m; ++i) g.k(i) = series_stiffness(g.k(i), compliance(i));
+  }
   const Vec3 mg = robot.mass() * robot.gravity();
   g.wg6.head<3>() = mg;                                                   // w_g = [m g; c x m g]
   g.wg6.tail<3>() = (pose.R * robot.com()).cross(mg);

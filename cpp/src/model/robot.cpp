@@ -106,6 +106,19 @@ void Robot::check_pulleys(Eigen::Index m) {
   }
 }
 
+void Robot::check_frame_stiffness(Eigen::Index m) {
+  if (d_.frame_stiffness.size() == 0) d_.frame_stiffness.setConstant(m, std::numeric_limits<double>::infinity());
+  require_size(d_.frame_stiffness, m, "frame_stiffness");
+  frame_compliance_.resize(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double k = d_.frame_stiffness(i);
+    if (!(k > 0.0))  // NaN too
+      invalid(cable_field(i, "frame_stiffness") + ": must be > 0 (N/m; .inf, or no key, for a rigid frame)");
+    frame_compliance_(i) = 1.0 / k;  // 0 for +inf
+    has_frame_compliance_ = has_frame_compliance_ || frame_compliance_(i) > 0.0;
+  }
+}
+
 Robot::Robot(RobotDescription d) : d_(std::move(d)) {
   const Eigen::Index m = d_.exit_points.cols();
   const int n = cdpr::dof(d_.pattern);
@@ -131,6 +144,7 @@ Robot::Robot(RobotDescription d) : d_(std::move(d)) {
   require_finite_per_cable(d_.ES, ": E S");
   require_finite_per_cable(d_.l_extra, "l_extra");
   check_pulleys(m);
+  check_frame_stiffness(m);
   require_finite(d_.com, "platform.com");
   require_finite(d_.inertia, "platform.inertia");
   require_finite(d_.gravity, "gravity");

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <iterator>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -183,6 +184,7 @@ ParsedFile parse(const YAML::Node& d) {
   r.ES.resize(m);
   r.l_extra.resize(m);
   r.pulley_radius.setZero(m);
+  r.frame_stiffness.setConstant(m, std::numeric_limits<double>::infinity());
   r.pulley_axis.setZero(3, m);
   for (Eigen::Index i = 0; i < m; ++i) {
     const std::string where = "cables[" + std::to_string(i) + "]";
@@ -214,6 +216,12 @@ ParsedFile parse(const YAML::Node& d) {
                    : defaults["l_extra"] ? number(defaults["l_extra"], "defaults.l_extra")
                                          : 0.0;
     if (!c["l_extra"]) parsed.defaulted.emplace_back(where + ".l_extra", "defaults.l_extra");
+    if (c["frame_stiffness"]) {
+      r.frame_stiffness(i) = number(c["frame_stiffness"], where + ".frame_stiffness");
+    } else if (defaults["frame_stiffness"]) {
+      r.frame_stiffness(i) = number(defaults["frame_stiffness"], "defaults.frame_stiffness");
+      parsed.defaulted.emplace_back(where + ".frame_stiffness", "defaults.frame_stiffness");
+    }
     if (c["name"] && !c["name"].IsScalar()) fail(where + ".name", "expected text");
     const YAML::Node pulley = c["pulley"];
     if (pulley) check_keys(pulley, kPulleyKeys, where + ".pulley");

@@ -9,13 +9,14 @@ Status cable_rest_lengths(const Robot& robot, const VecX& lengths, const VecX& t
   for (int i = 0; i < m; ++i)
     if (!(robot.ES()(i) + tensions(i) > 0.0)) return Status::InvalidInput;
   l0.resize(m);
-  for (int i = 0; i < m; ++i) l0(i) = cable_rest_length(robot.ES()(i), robot.l_extra()(i), lengths(i), tensions(i));
+  for (int i = 0; i < m; ++i)
+    l0(i) = cable_rest_length(robot.ES()(i), robot.l_extra()(i), lengths(i), tensions(i), robot.frame_compliance()(i));
   return Status::Ok;
 }
 
 void cable_stiffness(const Robot& robot, const Eigen::Ref<const VecX>& l0, Eigen::Ref<VecX> stiffness) {
   for (Eigen::Index i = 0; i < l0.size(); ++i)
-    stiffness(i) = cable_stiffness(robot.ES()(i), l0(i), robot.l_extra()(i));
+    stiffness(i) = series_stiffness(cable_stiffness(robot.ES()(i), l0(i), robot.l_extra()(i)), robot.frame_compliance()(i));
 }
 
 void cable_damping(const Robot& robot, double damping_ratio, const Eigen::Ref<const VecX>& stiffness,

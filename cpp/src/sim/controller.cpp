@@ -228,7 +228,8 @@ Status Controller::update(const ControllerInput& in, ControllerOutput& out) {
     // residual above twice the stretch every cable would have at t_max.
     double stretch2 = 0.0;
     for (int i = 0; i < m; ++i) {
-      const double stretch = cable_stretch(tmax_stretch_per_metre_(i), in.l0(i), robot_.l_extra()(i));
+      const double stretch = cable_stretch(tmax_stretch_per_metre_(i), in.l0(i), robot_.l_extra()(i),
+                                           robot_.t_max()(i) * robot_.frame_compliance()(i));
       stretch2 += stretch * stretch;
     }
     out.fk_failed = fk_result_.status == Status::InvalidInput || fk_result_.status == Status::Singular ||

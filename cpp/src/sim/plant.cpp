@@ -34,8 +34,9 @@ Plant::Plant(const Robot& robot, const PlantParameters& parameters)
   Cables& c = cables_;
   const int m2 = m + (m % 2);
   for (Eigen::ArrayXd* a : {&c.ax, &c.ay, &c.az, &c.bpx, &c.bpy, &c.bpz, &c.ES, &c.l_extra, &c.l0_ref, &c.theta,
-                            &c.theta_dot, &c.l, &c.l0, &c.t})
+                            &c.theta_dot, &c.l, &c.l0, &c.t, &c.compliance})
     a->setOnes(m2);
+  c.compliance.head(m) = robot.frame_compliance().array();
   c.ax.head(m) = robot.exit_points().row(0).transpose().array();
   c.ay.head(m) = robot.exit_points().row(1).transpose().array();
   c.az.head(m) = robot.exit_points().row(2).transpose().array();
@@ -134,7 +135,8 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
   const A2 w0 = bcast(w(0)), w1 = bcast(w(1)), w2 = bcast(w(2));
   const double damping = damping_factor_;
   const double *ax = c.ax.data(), *ay = c.ay.data(), *az = c.az.data(), *bpx = c.bpx.data(), *bpy = c.bpy.data(),
-               *bpz = c.bpz.data(), *ES = c.ES.data(), *l_extra = c.l_extra.data(), *l0_ref = c.l0_ref.data();
+               *bpz = c.bpz.data(), *ES = c.ES.data(), *l_extra = c.l_extra.data(), *l0_ref = c.l0_ref.data(),
+               *compliance = c.compliance.data();
   double *l_out = c.l.data(), *l0_out = c.l0.data(), *t_out = c.t.data();
   A2 F0 = A2::Zero(), F1 = A2::Zero(), F2 = A2::Zero(), M0 = A2::Zero(), M1 = A2::Zero(), M2 = A2::Zero();
   for (int i = 0; i < m2; i += 2) {
@@ -148,7 +150,8 @@ Vec6 Plant::evaluate_cables(const VecX& x, const Mat3& R) {
     // de_i/dt = dl_i/dt + r theta_dot_i, dl_i/dt = -u_i . (v + w x b_i) = -(u_i . v + c_i . w)
     // (the speed of B_i along u_i; W's column [u_i; c_i] dotted with the twist)
     const A2 e_dot = rd * In(theta_dot + i) - ((u0 * v0 + u1 * v1 + u2 * v2) + (c0 * w0 + c1 * w1 + c2 * w2));
-    const A2 k = cable_stiffness<A2>(In(ES + i), l0, In(l_extra + i));
+    A2 k = cable_stiffness<A2>(In(ES + i), l0, In(l_extra + i));
+    if (robot_.has_frame_compliance()) k = series_stiffness(k, In(compliance + i));
     const A2 e = l - l0;  // e_i = l_i - l0_i
     // A NaN state gives a NaN tension, which the simulator reports as NotConverged.
     const A2 t = cable_tension<A2>(k, cable_damping<A2>(damping, k), e, e_dot);

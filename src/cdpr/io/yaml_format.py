@@ -54,6 +54,8 @@ def robot_to_dict(robot: Robot) -> dict[str, Any]:
     data["gravity"] = robot.gravity.tolist()
     data["home_pose"] = robot.home_pose.tolist()
     per_cable = {"t_min": robot.t_min, "t_max": robot.t_max, "EA": robot.ES, "l_extra": robot.l_extra}
+    if np.any(np.isfinite(robot.frame_stiffness)):
+        per_cable["frame_stiffness"] = robot.frame_stiffness
     defaults = {key: float(v[0]) for key, v in per_cable.items() if _same(v)}
     pulleys = _pulleys(robot)
     if pulleys and all(p == pulleys[0] for p in pulleys):

@@ -134,6 +134,7 @@ class Robot:
                 spec.name, spec.motion_pattern, np.ascontiguousarray(spec.exit_points), np.ascontiguousarray(spec.anchor_points),
                 spec.t_min, spec.t_max, spec.ES, spec.l_extra, float(spec.mass), spec.com, spec.inertia,
                 spec.gravity, spec.home_pose, spec.winch.core(), *_pulleys(spec),
+                np.full(len(spec.exit_points), np.inf) if spec.frame_stiffness is None else spec.frame_stiffness,
             )
         except ValueError as e:
             raise RobotFileError(f"{spec.origin or spec.name}: {spec.named_as_written(str(e))}") from None
@@ -201,6 +202,7 @@ class Robot:
         winch: WinchParameters | None = None,
         pulley_radius: ArrayLike = 0.0,
         pulley_axis: ArrayLike | None = None,
+        frame_stiffness: ArrayLike = np.inf,
         name: str = "robot",
         cable_names: tuple[str, ...] | None = None,
     ) -> "Robot":
@@ -235,6 +237,9 @@ class Robot:
         pulley_axis : array_like, shape (3,) or (m, 3), optional
             The swivel axes in F_b, pointing the way each cable arrives from its winch (normalised;
             required where a radius is > 0).
+        frame_stiffness : float or array_like, shape (m,)
+            The frame's stiffness at each exit point along the cable (N/m), in series with the
+            cable; ``inf`` (the default) for a rigid frame.
 
         name : str, default "robot"
             The robot's name (in messages and its repr).
@@ -280,6 +285,7 @@ class Robot:
             home_pose = np.r_[c, 0.0, 0.0, 0.0][rows(motion_pattern)].tolist()
         per = {key: _per_cable(value, m, key).tolist() for key, value in
                (("t_min", t_min), ("t_max", t_max), ("EA", ES), ("l_extra", l_extra))}
+        frame = _per_cable(frame_stiffness, m, "frame_stiffness")
         radius = _per_cable(pulley_radius, m, "pulley_radius")
         axis = None if pulley_axis is None else _array(pulley_axis, "pulley_axis")
         if axis is not None:
@@ -290,6 +296,8 @@ class Robot:
         cables = []
         for i in range(m):
             cable: dict[str, Any] = {"exit_point": a[i].tolist(), **{key: per[key][i] for key in per}}
+            if frame[i] != np.inf:
+                cable["frame_stiffness"] = float(frame[i])
             if radius[i] != 0.0 or axis is not None:
                 cable["pulley"] = {"radius": float(radius[i]), **({} if axis is None else {"axis": axis[i].tolist()})}
             if b is not None:
@@ -309,7 +317,7 @@ class Robot:
         """A new robot with some fields changed (checked as at construction): any of
         ``exit_points``, ``anchor_points``, ``t_min``, ``t_max``, ``ES``, ``l_extra``, ``mass``,
         ``com``, ``inertia``, ``gravity``, ``home_pose``, ``winch``, ``pulley_radius``,
-        ``pulley_axis``, ``name``.
+        ``pulley_axis``, ``frame_stiffness``, ``name``.
 
         Parameters
         ----------
@@ -340,6 +348,7 @@ class Robot:
                   "t_max": self.t_max, "ES": self.ES, "l_extra": self.l_extra, "mass": self.mass, "com": self.com,
                   "inertia": self.inertia, "gravity": self.gravity, "home_pose": self.home_pose, "winch": self.winch,
                   "pulley_radius": self.pulley_radius, "pulley_axis": self.pulley_axis if self.has_pulleys else None,
+                  "frame_stiffness": self.frame_stiffness,
                   "name": self.name}
         unknown = sorted(set(changes) - set(fields))
         if unknown:
@@ -435,6 +444,12 @@ class Robot:
     def pulley_axis(self) -> np.ndarray:
         """Each pulley's unit swivel axis in F_b, shape (m, 3) (zero for a point exit)."""
         return _readonly(self._model.pulley_axis)
+
+    @property
+    def frame_stiffness(self) -> np.ndarray:
+        """The frame's stiffness at each exit point along the cable (N/m, in series with the
+        cable); ``inf`` for a rigid frame."""
+        return _readonly(self._model.frame_stiffness)
 
     @property
     def has_pulleys(self) -> bool:

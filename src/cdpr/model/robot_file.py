@@ -16,6 +16,7 @@ The format (every key is listed here; any other key is an error)::
       # EA: 60000.0                 # ... or the axial stiffness E S directly (N), not both
       l_extra: 0.0                  # m, drum to exit point (documented default: 0)
       pulley: {radius: 0.02, axis: [0, 0, 1]}   # a swivelling pulley at every exit point (optional)
+      frame_stiffness: 2.0e6        # N/m along the cable at the exit point, in series (default .inf: rigid)
     platform:                       # required
       mass: 3.0                     # kg
       com: [0, 0, 0]                # m in F_p (documented default: [0, 0, 0])
@@ -24,7 +25,7 @@ The format (every key is listed here; any other key is an error)::
     cables:                         # required list, one entry per cable
       - exit_point: [3.0, 0.14, 1.5]     # a_i in F_b (m)
         anchor_point: [0.1, -0.05, -0.15] # b_i^p in F_p (m); omitted (= P) for point masses
-        # optional per cable: name, t_min, t_max, E, S, EA, l_extra, pulley (override the
+        # optional per cable: name, t_min, t_max, E, S, EA, l_extra, pulley, frame_stiffness (override the
         # defaults; pulley key by key: radius in m, 0 for a point exit; axis, the swivel axis)
     winch:                          # optional, every cable's winch and motor; each key optional,
       drum_radius: 0.045            # m          (documented default: ROWC's winch, as here)
@@ -103,6 +104,7 @@ class RobotSpec:
     winch: WinchParameters = field(default_factory=WinchParameters)
     pulley_radius: np.ndarray | None = None  # (m,), 0 for a point exit; None: no pulleys
     pulley_axis: np.ndarray | None = None  # (m, 3) swivel axes; None: no pulleys
+    frame_stiffness: np.ndarray | None = None  # (m,) N/m in series with each cable; None: a rigid frame
     description: str = ""
     source: str = ""
     cable_names: tuple[str, ...] = field(default_factory=tuple)
@@ -257,7 +259,7 @@ def _parse(data: Any) -> RobotSpec:
     if not isinstance(cables, list) or not cables:
         raise RobotFileError("cables: expected a non-empty list of cables")
     rows: dict[str, list] = {k: [] for k in ("exit", "anchor", "t_min", "t_max", "ES", "l_extra", "name",
-                                              "pulley_radius", "pulley_axis")}
+                                              "pulley_radius", "pulley_axis", "frame_stiffness")}
     defaulted: dict[str, str] = {}
     for i, c in enumerate(cables):
         where = f"cables[{i}]"
@@ -295,6 +297,11 @@ def _parse(data: Any) -> RobotSpec:
             radius, axis = _pulley(c.get("pulley"), default_pulley, pattern, where, defaulted)
         else:
             radius, axis = 0.0, np.zeros(3)
+        if "frame_stiffness" in c:
+            rows["frame_stiffness"].append(_number(c["frame_stiffness"], f"{where}.frame_stiffness"))
+        else:
+            rows["frame_stiffness"].append(_number(defaults.get("frame_stiffness", np.inf), "defaults.frame_stiffness"))
+            defaulted[f"{where}.frame_stiffness"] = "defaults.frame_stiffness"
         rows["pulley_radius"].append(radius)
         rows["pulley_axis"].append(axis)
         cname = c.get("name", str(i + 1))
@@ -322,6 +329,7 @@ def _parse(data: Any) -> RobotSpec:
         winch=winch,
         pulley_radius=np.array(rows["pulley_radius"]),
         pulley_axis=np.array(rows["pulley_axis"]),
+        frame_stiffness=np.array(rows["frame_stiffness"]),
         description=d.get("description", "").strip(),
         source=d.get("source", "").strip(),
         cable_names=tuple(rows["name"]),

@@ -17,7 +17,7 @@ struct Geometry {
   Mat3X L;   // L_i = a_i - p - b_i (over a pulley: T_i - p - b_i, the free segment)
   VecX l;    // l_i = |L_i| (over a pulley: r_p,i beta_i + |L_i|, measured from A_i)
   Mat3X u;   // u_i = L_i / |L_i| (from B_i towards A_i, or towards T_i)
-  VecX k;    // cable stiffness k_i = E S / (l_i + l_extra,i)
+  VecX k;    // cable stiffness k_i = E S / (l_i + l_extra,i), in series with the frame's (robot.hpp)
   Mat6X W6;  // spatial wrench matrix, column i = [u_i; b_i x u_i] (moments about P)
   MatX W;    // the rows of W6 of the motion pattern's coordinates: n x m
   Vec6 wg6;  // gravity wrench [m g; c x m g], c = R c^p

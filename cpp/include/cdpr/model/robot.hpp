@@ -17,6 +17,13 @@ Vec3 principal_moments(const Mat3& inertia);
 // two, as every rigid body's; a 1R2T platform a moment Iyy > 0; a point mass none.
 const char* inertia_error(MotionPattern pattern, const Mat3& inertia);
 
+// A cable of stiffness k in series with a frame of compliance c = 1 / k_frame: k / (1 + k c)
+// (exactly k for a rigid frame, c = 0). For doubles or Eigen arrays.
+template <typename T, typename C>
+auto series_stiffness(const T& k, const C& compliance) {
+  return k / (1.0 + k * compliance);
+}
+
 // Plain data as a robot file holds it (per-cable vectors already expanded).
 struct RobotDescription {
   std::string name;
@@ -31,6 +38,9 @@ struct RobotDescription {
   // empty: every cable then leaves from its exit point.
   VecX pulley_radius;
   Mat3X pulley_axis;
+  // The frame's stiffness at each exit point along the cable (N/m), in series with the cable:
+  // k_i = 1 / (1 / k_cable,i + 1 / frame_stiffness_i). +inf, or left empty, for a rigid frame.
+  VecX frame_stiffness;
   double mass = 0.0;    // platform mass (kg)
   Vec3 com = Vec3::Zero();          // centre of mass c^p in F_p (m)
   Mat3 inertia = Mat3::Zero();      // inertia at the centre of mass, in F_p (kg m^2)
@@ -64,6 +74,10 @@ class Robot {
   const Mat3X& pulley_axis() const { return d_.pulley_axis; }
   // Whether any cable runs over a pulley (a radius > 0); without one, the point-exit model.
   bool has_pulleys() const { return has_pulleys_; }
+  const VecX& frame_stiffness() const { return d_.frame_stiffness; }
+  // 1 / frame_stiffness_i (m/N; 0 for a rigid frame), and whether any is > 0.
+  const VecX& frame_compliance() const { return frame_compliance_; }
+  bool has_frame_compliance() const { return has_frame_compliance_; }
   double mass() const { return d_.mass; }
   const Vec3& com() const { return d_.com; }
   const Mat3& inertia() const { return d_.inertia; }
@@ -76,8 +90,13 @@ class Robot {
   // patterns), normalises the axes and sets has_pulleys_; empty fields become point exits.
   void check_pulleys(Eigen::Index m);
 
+  // Checks frame_stiffness (size, > 0, +inf for rigid; empty becomes rigid) and sets the compliance.
+  void check_frame_stiffness(Eigen::Index m);
+
   RobotDescription d_;
   bool has_pulleys_ = false;
+  VecX frame_compliance_;
+  bool has_frame_compliance_ = false;
 };
 
 }  // namespace cdpr

@@ -1,7 +1,8 @@
 // The elastic cable, one law for every plant (the built-in plant, the MuJoCo loop's tendons, an
 // exported MuJoCo model): with unstrained length l0_i and extra length l_extra,i (drum to exit
 // point), cable i is a spring of stiffness
-//     k_i = E S / (l0_i + l_extra,i)
+//     k_i = E S / (l0_i + l_extra,i), in series with the frame's spring at its exit point
+//     (robot.hpp's series_stiffness; a rigid frame leaves k_i as it is),
 // in parallel with a damper c_i = 2 zeta sqrt(k_i m) (zeta: the damping ratio, m: the platform's
 // mass), and it cannot push (a dead band): with elongation e_i = l_i - l0_i,
 //     t_i = max(0, k_i e_i + c_i de_i/dt)  for e_i > 0,   t_i = 0 for e_i <= 0 (slack).
@@ -54,16 +55,18 @@ T cable_tension(const T& stiffness, const T& damping, const T& e, const T& e_dot
 }
 
 // The unstrained length at which a cable of length l carries tension t at rest: k (l - l0) = t
-// solved for l0, l0 = (E S l - t l_extra) / (E S + t) (E S + t > 0).
-inline double cable_rest_length(double ES, double l_extra, double length, double tension) {
-  return (ES * length - tension * l_extra) / (ES + tension);
+// solved for l0, l0 = (E S (l - t c) - t l_extra) / (E S + t) (E S + t > 0), c the frame's
+// compliance at the exit point (0 for a rigid frame: the frame's spring takes t c of l - l0).
+inline double cable_rest_length(double ES, double l_extra, double length, double tension, double compliance) {
+  return (ES * (length - tension * compliance) - tension * l_extra) / (ES + tension);
 }
 
 // The elongation under tension t of a cable at unstrained length l0: t / k_i, which is the
-// stretch of one metre of cable, t / E S, times the cable's spring length l0 + l_extra.
+// stretch of one metre of cable, t / E S, times the cable's spring length l0 + l_extra, plus the
+// frame's give t c at the exit point (c its compliance, 0 for a rigid frame).
 inline double cable_stretch_per_metre(double ES, double tension) { return tension / ES; }
-inline double cable_stretch(double stretch_per_metre, double l0, double l_extra) {
-  return stretch_per_metre * (l0 + l_extra);
+inline double cable_stretch(double stretch_per_metre, double l0, double l_extra, double frame_give) {
+  return stretch_per_metre * (l0 + l_extra) + frame_give;
 }
 
 // Every cable's unstrained length at which, of length lengths_i, it carries tensions_i at rest

@@ -128,6 +128,7 @@ class Plant {
   // buffers
   struct Cables {  // one array entry per cable, padded to an even count (plant.cpp)
     Eigen::ArrayXd ax, ay, az, bpx, bpy, bpz, ES, l_extra;  // a_i, b_i^p, E S, l_extra (constant)
+    Eigen::ArrayXd compliance;                               // 1 / frame_stiffness_i (constant)
     Eigen::ArrayXd l0_ref, theta, theta_dot;                 // copies of l0_ref_ and the state
     Eigen::ArrayXd l, l0, t;                                 // results
   } cables_;
