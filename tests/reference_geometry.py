@@ -56,3 +56,9 @@ def fd_stiffness(robot: cdpr.Robot, q: np.ndarray, t: np.ndarray, h: float = 1e-
         e[j] = h
         K[:, c] = -(wrench(e) - wrench(-e)) / (2 * h)
     return K
+
+
+def anchor_points(robot: cdpr.Robot, q) -> np.ndarray:
+    """B_i = p + R b_i^p in F_b (m, 3) at a pose in the pattern's coordinates."""
+    p, R = full_pose(robot.motion_pattern, np.asarray(q, dtype=float))
+    return p + robot.anchor_points @ R.T

@@ -116,7 +116,7 @@ def test_the_polygon_figure_of_an_infeasible_wrench_says_so(rowc):
     _whole(fig)
 
 
-@pytest.mark.parametrize("name", ["rowc", "cogiro", "caroca", "ipanema", "planar5", "point5", "spatial7", "spatial9"])
+@pytest.mark.parametrize("name", ["rowc", "cogiro", "caroca", "ipanema", "planar5", "point5", "spatial7", "spatial9", "rowc_pulleys"])
 def test_the_robot_figure_holds_everything_it_draws(name):
     """The frame, the platform and the cables inside the 3-D limits (cogiro's and caroca's
     platforms hang below their exit points), on every shipped robot, with and without a path."""

@@ -492,12 +492,49 @@ def _ticks_3d(ax: Any, share: np.ndarray) -> None:
         axis.labelpad = 12
 
 
+def _cable_polylines(robot: Robot, paths: np.ndarray) -> list[np.ndarray]:
+    """Each cable's points to draw, from ``robot.cable_paths`` at a pose: the whole path (the arc
+    over the pulley, the free segment) for a cable over a pulley, its two ends for a point exit
+    (whose arc points all sit at the exit point)."""
+    radius = np.asarray(robot.pulley_radius, dtype=float)
+    return [paths[i] if radius[i] > 0 else paths[i, [0, -1]] for i in range(robot.n_cables)]
+
+
+def _pulley_outlines(robot: Robot, paths: np.ndarray, points: int = 49) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """The pulleys at a pose, for drawing: (cable index, its circle as ``points`` points closing
+    on themselves, a stretch of its swivel axis through the exit point as 2 points), for every
+    cable over a pulley.
+
+    The circle lies in the pulley's plane, the one that holds the swivel axis e_i and the anchor
+    point B_i (the last point of ``paths[i]``, from ``robot.cable_paths``): its centre is
+    C_i = A_i + r_i n_i, n_i the unit vector across the axis towards B_i, so that the circle
+    passes through the exit point A_i with the axis as its tangent there. The axis' stretch
+    reaches 3 r_i to each side of A_i."""
+    a = np.asarray(robot.exit_points, dtype=float)
+    radius, axis = np.asarray(robot.pulley_radius, dtype=float), np.asarray(robot.pulley_axis, dtype=float)
+    angle = np.linspace(0.0, 2 * np.pi, points)[:, None]
+    out = []
+    for i in np.flatnonzero(radius > 0):
+        r, e = radius[i], axis[i]
+        d = paths[i, -1] - a[i]
+        across = d - (d @ e) * e
+        n = across / np.linalg.norm(across)  # (the route exists: B_i is off the axis)
+        circle = a[i] + r * n + r * (np.cos(angle) * n + np.sin(angle) * e)
+        out.append((int(i), circle, a[i] + 3 * r * np.outer([-1.0, 1.0], e)))
+    return out
+
+
 def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | None = None, *,
              path: ArrayLike | None = None, ax: Any = None, title: str | None = None) -> Any:
     """The robot in 3-D: the frame (exit points and their bounding box), the platform (its
     anchor points' box, at the pose), the cables coloured by tension with a colour bar from
     t_min to t_max, and optionally a path of the platform's reference point. The axes' limits
     hold everything drawn.
+
+    A cable over a swivelling pulley is drawn along its path (:meth:`Robot.cable_paths`): the
+    arc it wraps from the exit point to the tangent point, then its free segment to the anchor
+    point; each pulley is drawn as its circle in its plane, with a short stretch of its swivel
+    axis through the exit point (true size: zoom in to see a small pulley).
 
     Parameters
     ----------
@@ -527,6 +564,10 @@ def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | 
     >>> rowc = cdpr.load_robot("rowc")
     >>> t = cdpr.solve(rowc, rowc.home_pose, [0, 12.5, 0, 0, 0, 0], "sotda", nu=0.5).tensions
     >>> fig = robot_3d(rowc, rowc.home_pose, t)
+    >>> pulleys = cdpr.load_robot("rowc_pulleys")
+    >>> fig = robot_3d(pulleys)
+    >>> sum(line.get_label() == "pulleys" for line in fig.axes[0].get_lines())
+    1
     """
     from matplotlib import cm, colors
 
@@ -536,7 +577,8 @@ def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | 
     full = _full_pose(robot, pose)
     R, p = rotation_matrix(full), full[:3]
     a = np.asarray(robot.exit_points, dtype=float)
-    anchors = a - np.asarray(robot.cable_vectors(pose))  # B_i = a_i - L_i = p + R b_i^p
+    paths = np.asarray(robot.cable_paths(pose))  # A_i, the arc over the pulley to T_i, B_i = p + R b_i^p
+    anchors = paths[:, -1]
     if ax is None:
         fig = plt.figure(figsize=(7.2, 5.6))
         ax = fig.add_subplot(projection="3d")
@@ -545,6 +587,10 @@ def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | 
         ax.plot(*edge.T, color="0.6", lw=0.7, ls=":")
     ax.scatter(*a.T, marker="^", color="k", s=28, label="exit points", depthshade=False)
     drawn = [a, anchors, p[None]]  # every point drawn, for the limits
+    for k, (_, circle, swivel) in enumerate(_pulley_outlines(robot, paths)):
+        ax.plot(*circle.T, color="k", lw=0.9, label="pulleys" if k == 0 else None)
+        ax.plot(*swivel.T, color="0.35", lw=0.7, ls="--", label="swivel axes" if k == 0 else None)
+        drawn += [circle, swivel]
     b = np.asarray(robot.anchor_points, dtype=float)
     if np.any(b.max(axis=0) > b.min(axis=0)):  # the platform: its anchor points' box in F_p, at the pose
         for edge in _box_edges(b.min(axis=0), b.max(axis=0)):
@@ -558,9 +604,9 @@ def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | 
         t = np.asarray(tensions, dtype=float)
         if t.shape != (robot.n_cables,) or not np.all(np.isfinite(t)):
             raise ValueError(f"tensions: expected {robot.n_cables} finite values, got shape {t.shape}")
-    for i in range(robot.n_cables):
+    for i, line in enumerate(_cable_polylines(robot, paths)):
         colour = "0.45" if tensions is None else cmap(norm(t[i]))
-        ax.plot(*np.stack([a[i], anchors[i]]).T, color=colour, lw=1.8)
+        ax.plot(*line.T, color=colour, lw=1.8)
         ax.text(*a[i], f" {i + 1}", fontsize=8)
     if tensions is not None:
         bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, shrink=0.65, pad=0.2)
