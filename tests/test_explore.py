@@ -30,6 +30,7 @@ uvicorn = pytest.importorskip("uvicorn", reason="the explore extra is not instal
 
 from cdpr.explore import ApiError, Explorer  # noqa: E402
 from cdpr.explore.server import make_app  # noqa: E402
+from reference_geometry import anchor_points  # noqa: E402
 
 
 def _free_port() -> int:
@@ -93,7 +94,48 @@ def test_api_answers_what_cdpr_computes(name):
         np.testing.assert_allclose(d["polygon"]["is"], sol.sotda.point_is, rtol=1e-9, atol=1e-9)
     else:
         assert d["polygon"] is None
+    # without pulleys: each cable straight from its exit point to its anchor point, no pulley
+    assert d["pulleys"] is None
+    np.testing.assert_allclose(d["cable_paths"], np.stack([robot.exit_points, d["anchors"]], axis=1), atol=1e-12)
     json.dumps(d, allow_nan=False)  # strict JSON: no NaN
+
+
+def _pulley_robots() -> dict[str, cdpr.Robot]:
+    rowc = cdpr.load_robot("rowc")
+    return {"rowc_pulleys": cdpr.load_robot("rowc_pulleys"),
+            "three_of_eight": rowc.replace(pulley_radius=[0.03] * 3 + [0.0] * 5, pulley_axis=[0, 0, 1])}
+
+
+@pytest.mark.parametrize("kind", ["rowc_pulleys", "three_of_eight"])
+def test_api_sends_the_cables_paths_over_the_pulleys(kind):
+    """Each cable's path from its exit point, over its pulley's arc, to the tangent point and the
+    anchor point (a point exit's: its two ends), and each pulley's circle through its exit and
+    tangent points, at the pose asked for."""
+    robot = _pulley_robots()[kind]
+    pose = [1.2, 0.3, 0.7, 0.05, -0.04, 0.1]
+    d = Explorer(robot).solve({"pose": pose, "map": False})
+    T, B, r = robot.tangent_points(pose), anchor_points(robot, pose), robot.pulley_radius
+    assert len(d["cable_paths"]) == robot.n_cables
+    for i, path in enumerate(np.array(line, dtype=float) for line in d["cable_paths"]):
+        np.testing.assert_allclose(path[0], robot.exit_points[i], atol=1e-9)
+        np.testing.assert_allclose(path[-1], B[i], atol=1e-9)
+        np.testing.assert_allclose(path[-2], T[i], atol=1e-9)
+        assert len(path) == (13 if r[i] > 0 else 2)  # the arc's 12 points and B_i, or A_i and B_i
+    over = np.flatnonzero(r > 0)
+    assert [q["cable"] for q in d["pulleys"]] == list(over + 1)
+    for q in d["pulleys"]:
+        i, circle = q["cable"] - 1, np.array(q["circle"], dtype=float)
+        assert q["radius"] == r[i]
+        np.testing.assert_allclose(circle[0], circle[-1], atol=1e-12)  # closed
+        e, u = robot.pulley_axis[i], B[i] - robot.exit_points[i]
+        n = (u - (u @ e) * e) / np.linalg.norm(u - (u @ e) * e)  # across the axis, towards B_i
+        centre = robot.exit_points[i] + r[i] * n
+        np.testing.assert_allclose(circle[:-1].mean(axis=0), centre, atol=1e-9)
+        np.testing.assert_allclose(np.linalg.norm(circle - centre, axis=1), r[i], rtol=1e-6)
+        assert np.linalg.norm(T[i] - centre) == pytest.approx(r[i], rel=1e-6)
+        assert np.linalg.norm(circle - robot.exit_points[i], axis=1).min() < 1e-9
+        np.testing.assert_allclose(np.mean(q["axis"], axis=0), robot.exit_points[i], atol=1e-9)
+    json.dumps(d, allow_nan=False)
 
 
 def test_api_limits_and_methods(rowc):
@@ -244,11 +286,59 @@ def test_the_page_in_a_browser(server, tmp_path, record_property):
         legend = page.evaluate("Array.from(document.querySelectorAll('#robot-view .legend .traces'), t => "
                                "[t.textContent, getComputedStyle(t.querySelector('path')).stroke])")
         assert legend[0][0] == "cables" and legend[0][1] not in ("rgb(0, 0, 0)", "none", "")
+        lines = _drawn_lines(page)  # no pulleys: each cable one straight segment, from A_i to B_i
+        assert "pulleys" not in lines and [len(c) for c in lines["cables"]] == [2] * 8
+        np.testing.assert_allclose([c[0] for c in lines["cables"]], rowc.exit_points, atol=1e-9)
+        np.testing.assert_allclose([c[1] for c in lines["cables"]], anchor_points(rowc, pose), atol=1e-9)
         assert _own_messages(page) == []  # no favicon 404, no plotly colour warning
         page.fill("#t_min-all", "300")  # bad limits from the page: the API's error shown, nothing else changes
         page.dispatch_event("#t_min-all", "change")
         page.wait_for_function("document.getElementById('status').textContent === 'error'", timeout=60_000)
         assert "t_min exceeds t_max" in page.text_content("#message")
+
+
+def _drawn_lines(page) -> dict[str, list[np.ndarray]]:
+    """The 3-D view's line traces as plotly holds them: by trace name, each polyline (the
+    points between nulls) as an array (k, 3)."""
+    traces = page.evaluate("Array.from(document.getElementById('robot-view').data, t => [t.name, t.mode, t.x, t.y, t.z])")
+    out: dict[str, list[np.ndarray]] = {}
+    for name, mode, x, y, z in traces:
+        if mode != "lines":
+            continue
+        lines, points = out.setdefault(name, []), []
+        for q in zip(x, y, z):
+            if q[0] is None:
+                lines.append(np.array(points, dtype=float)) if points else None
+                points = []
+            else:
+                points.append(q)
+        if points:
+            lines.append(np.array(points, dtype=float))
+    return out
+
+
+def test_the_page_draws_the_cables_over_their_pulleys():
+    """rowc_pulleys: the 3-D view draws each cable along its path (its last two points the
+    tangent point and the anchor point), each pulley's circle and its swivel axis, with a legend
+    entry for the pulleys."""
+    robot = cdpr.load_robot("rowc_pulleys")
+    with _serving(robot) as url, _page(url) as page:
+        lines = _drawn_lines(page)
+        cables = lines["cables"]  # (the first "cables" trace; its legend twin has no points)
+        assert len(cables) == robot.n_cables
+        T, B = robot.tangent_points(robot.home_pose), anchor_points(robot, robot.home_pose)
+        for i, path in enumerate(cables):
+            assert len(path) == 13
+            np.testing.assert_allclose(path[0], robot.exit_points[i], atol=1e-9)
+            np.testing.assert_allclose(path[-2], T[i], atol=1e-9)
+            np.testing.assert_allclose(path[-1], B[i], atol=1e-9)
+        assert len(lines["pulleys"]) == len(lines["swivel axes"]) == robot.n_cables
+        for i, circle in enumerate(lines["pulleys"]):
+            assert np.linalg.norm(circle - robot.exit_points[i], axis=1).min() < 1e-9
+            assert np.ptp(circle, axis=0).max() == pytest.approx(2 * robot.pulley_radius[i], rel=1e-3)
+        legend = page.evaluate("Array.from(document.querySelectorAll('#robot-view .legend .traces'), t => t.textContent)")
+        assert "pulleys" in legend and "swivel axes" in legend
+        assert _own_messages(page) == []
 
 
 def _svg_box(page, selector: str) -> dict:

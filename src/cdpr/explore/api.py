@@ -1,7 +1,7 @@
 """The explorer's JSON API, as plain functions (the server in server.py only routes to them):
 what the page shows for a robot, a pose, a wrench, tension limits, a method and nu. Every
 number comes from the C++ core through cdpr's own functions (cdpr.solve, cdpr.feasible_set, the
-SOTDA displacement map)."""
+SOTDA displacement map, Robot.cable_paths)."""
 
 from __future__ import annotations
 
@@ -145,18 +145,33 @@ class Explorer:
         options = {"nu": float(nu)} if method == "sotda" else {}
         sol = tda.solve(pose, wrench, method, **options)
         a = np.asarray(robot.exit_points)
-        anchors = a - np.asarray(robot.cable_vectors(pose))
+        paths = np.asarray(robot.cable_paths(pose))  # A_i, the arc over the pulley to T_i, B_i
+        anchors = paths[:, -1]
         status, message, beyond = self._own_limits(sol.status, sol.message, sol.tensions)
         out = {"status": status, "message": message, "solver_status": sol.status, "method": method, "nu": float(nu),
                "tensions": _list(sol.tensions), "t_min": _list(t_min), "t_max": _list(t_max),
                "robot_t_min": _list(base.t_min), "robot_t_max": _list(base.t_max), "beyond_robot_limits": beyond,
                "outside_frame": self._outside_frame(pose, anchors),
                "lengths": _list(lengths), "exit_points": _list(a), "anchors": _list(anchors),
-               "platform": _list(np.vstack([anchors, anchors[:1]])), "polygon": None}  # (a closed loop; point masses: P)
+               "platform": _list(np.vstack([anchors, anchors[:1]])),  # (a closed loop; point masses: P)
+               **self._cables(robot, paths), "polygon": None}
         if robot.redundancy == 2:  # the polygon and its points always, the map when asked for
             out["polygon"] = self._polygon(robot, tda, pose, wrench, float(nu), bool(request.get("map", True)))
         out["compute_ms"] = (time.perf_counter() - start) * 1e3
         return out
+
+    @staticmethod
+    def _cables(robot: Robot, paths: np.ndarray) -> dict:
+        """The cables' polylines as the page draws them (a point exit's: A_i, B_i; over a pulley:
+        A_i, the wrapped arc to T_i, B_i) and, for a robot with pulleys, each pulley's circle and
+        a stretch of its swivel axis (None without pulleys)."""
+        from cdpr.plots import _cable_polylines, _pulley_outlines
+
+        radius = np.asarray(robot.pulley_radius, dtype=float)
+        pulleys = [{"cable": i + 1, "radius": float(radius[i]), "circle": _list(circle), "axis": _list(swivel)}
+                   for i, circle, swivel in _pulley_outlines(robot, paths)]
+        return {"cable_paths": [_list(line) for line in _cable_polylines(robot, paths)],
+                "pulleys": pulleys if robot.has_pulleys else None}
 
     def _own_limits(self, status: str, message: str, tensions: np.ndarray) -> tuple[str, str, list[dict]]:
         """The answer's status and message against the robot's own limits, and the cables that

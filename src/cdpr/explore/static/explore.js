@@ -197,20 +197,29 @@ function colour(t, lo, hi) {  // plasma-like, from dark blue (t_min) through red
 
 // --- the 3-D robot (plotly) --------------------------------------------------------------------
 
+// Polylines as one trace's coordinates: each line's points, then a null that breaks the line.
+function joined(lines) {
+  const x = [], y = [], z = [];
+  for (const line of lines) {
+    for (const q of line) { x.push(q[0]); y.push(q[1]); z.push(q[2]); }
+    x.push(null); y.push(null); z.push(null);
+  }
+  return { x, y, z };
+}
+
 function drawRobot(d, lo, hi) {
   const info = state.info;
-  // every cable in one trace (segments between nulls, coloured by tension), the exit points, the
+  // every cable in one trace (its path between nulls, coloured by tension), the exit points, the
   // platform: few traces redraw fast. The cables' legend entry is a trace of its own in the
-  // cables' colour (a trace coloured by numbers has no single colour for its legend line).
-  const cx = [], cy = [], cz = [], cc = [];
-  d.exit_points.forEach((a, i) => {
-    const b = d.anchors[i], t = d.tensions[i];
-    cx.push(a[0], b[0], null); cy.push(a[1], b[1], null); cz.push(a[2], b[2], null); cc.push(t, t, t);
-  });
+  // cables' colour (a trace coloured by numbers has no single colour for its legend line). A
+  // cable's path is its exit and anchor points, or, over a pulley, the arc it wraps to its
+  // tangent point between them.
+  const cables = joined(d.cable_paths);
+  const cc = d.cable_paths.flatMap((line, i) => [...line.map(() => d.tensions[i]), d.tensions[i]]);
   const scale = PLASMA.map((c, k) => [k / (PLASMA.length - 1), `rgb(${c.join(",")})`]);
   const mean = d.tensions.reduce((s, t) => s + t, 0) / d.tensions.length;
   const traces = [
-    { type: "scatter3d", mode: "lines", name: "cables", x: cx, y: cy, z: cz, hoverinfo: "none", showlegend: false,
+    { type: "scatter3d", mode: "lines", name: "cables", ...cables, hoverinfo: "none", showlegend: false,
       line: { width: 6, color: cc, cmin: lo, cmax: hi, colorscale: scale,
               colorbar: { title: { text: "tension (N)" }, thickness: 14 } } },
     { type: "scatter3d", mode: "lines", name: "cables", x: [null], y: [null], z: [null], hoverinfo: "none",
@@ -222,6 +231,12 @@ function drawRobot(d, lo, hi) {
       y: d.platform.map(p => p[1]), z: d.platform.map(p => p[2]),
       line: { color: "#1f77b4", width: 4 }, marker: { size: 3, color: "#1f77b4" } },
   ];
+  if (d.pulleys) {  // each pulley's circle at its true size (a line's width does not grow when zooming out)
+    traces.push({ type: "scatter3d", mode: "lines", name: "pulleys", ...joined(d.pulleys.map(q => q.circle)),
+                  hoverinfo: "none", line: { color: "#000000", width: 3 } },
+                { type: "scatter3d", mode: "lines", name: "swivel axes", ...joined(d.pulleys.map(q => q.axis)),
+                  hoverinfo: "none", line: { color: "#777777", width: 2, dash: "dash" } });
+  }
   const scene = { aspectmode: "data", camera: { eye: { x: 0.35, y: -1.9, z: 0.55 } },
                   xaxis: { title: { text: "x (m)" } }, yaxis: { title: { text: "y (m)" } }, zaxis: { title: { text: "z (m)" } } };
   return Plotly.react("robot-view", traces, { margin: { l: 0, r: 0, t: 30, b: 0 }, scene, uirevision: "keep",
