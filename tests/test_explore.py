@@ -92,6 +92,9 @@ def test_api_answers_what_cdpr_computes(name):
         fs = cdpr.feasible_set(robot, robot.home_pose, w)
         np.testing.assert_allclose(d["polygon"]["vertices"], fs.vertices, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(d["polygon"]["is"], sol.sotda.point_is, rtol=1e-9, atol=1e-9)
+        for which in ("so", "is", "bary"):  # in metres, as the API's SotdaResult has them
+            assert d["polygon"][f"directional_displacement_{which}"] == pytest.approx(
+                getattr(sol.sotda, f"directional_displacement_{which}"), rel=1e-12)
     else:
         assert d["polygon"] is None
     # without pulleys: each cable straight from its exit point to its anchor point, no pulley
@@ -407,12 +410,21 @@ def test_the_map_stays_inside_the_polygon_and_captions_tell_values_apart():
             assert min(outside) > 200, f"map colour {outside} outside the edge {a.round()} - {b.round()}"
             assert min(inside) < 200, f"no map colour {inside} inside the edge {a.round()} - {b.round()}"
         p = page.evaluate("window.cdprLast.polygon")
-        values = [p["dpd_so_mm"], p["dpd_is_mm"], p["dpd_bary_mm"]]
+        values = [p[f"directional_displacement_{k}"] * 1e3 for k in ("so", "is", "bary")]  # (m: the page shows mm)
         assert len({f"{v:.3f}" for v in values}) == 1  # what three decimals would show
         text = page.text_content("#polygon-caption")
         shown = [float(v) for v in re.findall(r"(\d+\.\d+) mm", text)]
         assert len(shown) == 3 and len(set(shown)) == 3
         np.testing.assert_allclose(shown, values, rtol=1e-3)
+        # the pointer's readout over the polygon's middle: the map's node there (sent in m), in mm
+        middle = np.array(outline).mean(axis=0)
+        page.mouse.move(svg["x0"] + middle[0], svg["y0"] + middle[1])
+        read = re.fullmatch(r"λ = \((\S+), (\S+)\) N: dᵀdp (\S+) mm", page.text_content("#polygon-readout"))
+        assert read is not None
+        lam1, lam2, value = map(float, read.groups())
+        grid = p["map"]
+        i, j = np.abs(np.array(grid["lam1"]) - lam1).argmin(), np.abs(np.array(grid["lam2"]) - lam2).argmin()
+        assert value == pytest.approx(grid["directional_displacement"][j][i] * 1e3, rel=1e-5)
         assert _own_messages(page) == []
 
 
@@ -478,10 +490,10 @@ def test_api_map_as_computed(rowc):
     d = Explorer(robot).solve({"wrench": [5, 0, 0]})
     _, _, v = displacement_map(robot, robot.home_pose, [5, 0, 0], grid=len(d["polygon"]["map"]["lam1"]),
                                direction=[1, 0, 0])
-    shown = np.array(d["polygon"]["map"]["values_mm"], dtype=float)
-    np.testing.assert_allclose(shown[np.isfinite(v)], v[np.isfinite(v)] * 1e3, rtol=1e-12)
+    shown = np.array(d["polygon"]["map"]["directional_displacement"], dtype=float)
+    np.testing.assert_allclose(shown[np.isfinite(v)], v[np.isfinite(v)], rtol=1e-12)  # both in metres
     assert np.array_equal(np.isnan(shown), np.isnan(v))
-    filled = np.array(d["polygon"]["map"]["filled_mm"], dtype=float)
+    filled = np.array(d["polygon"]["map"]["directional_displacement_filled"], dtype=float)
     assert np.isfinite(filled).sum() > np.isfinite(v).sum()
     np.testing.assert_array_equal(filled[np.isfinite(v)], shown[np.isfinite(v)])
 

@@ -1,7 +1,7 @@
 """The explorer's JSON API, as plain functions (the server in server.py only routes to them):
 what the page shows for a robot, a pose, a wrench, tension limits, a method and nu. Every
 number comes from the C++ core through cdpr's own functions (cdpr.solve, cdpr.feasible_set, the
-SOTDA displacement map, Robot.cable_paths)."""
+SOTDA displacement map, Robot.cable_paths), in SI units (the page converts for display)."""
 
 from __future__ import annotations
 
@@ -217,8 +217,9 @@ class Explorer:
         so = tda.solve(pose, wrench, "sotda", nu=nu)
         result = {"status": "ok", "message": "", "vertices": _list(fs.vertices), "barycenter": _list(so.sotda.point_bary),
                   "so": _list(so.sotda.point_so), "is": _list(so.sotda.point_is),
-                  "dpd_so_mm": so.sotda.directional_displacement_so * 1e3, "dpd_bary_mm": so.sotda.directional_displacement_bary * 1e3,
-                  "dpd_is_mm": so.sotda.directional_displacement_is * 1e3, "map": None}
+                  "directional_displacement_so": float(so.sotda.directional_displacement_so),
+                  "directional_displacement_bary": float(so.sotda.directional_displacement_bary),
+                  "directional_displacement_is": float(so.sotda.directional_displacement_is), "map": None}
         if fs.shape == "polygon" and with_map:
             from cdpr.plots import _fill_outside, displacement_map
 
@@ -227,6 +228,6 @@ class Explorer:
             # the nodes just outside the polygon take their inside neighbours' values, so that the
             # page, which clips the map to the polygon, colours it up to its edges
             # (not rounded: on a small robot the map's values differ in their sixth significant digit)
-            result["map"] = {"lam1": _list(L1[0]), "lam2": _list(L2[:, 0]), "values_mm": _list(values * 1e3, None),
-                             "filled_mm": _list(_fill_outside(values) * 1e3, None)}
+            result["map"] = {"lam1": _list(L1[0]), "lam2": _list(L2[:, 0]), "directional_displacement": _list(values, None),
+                             "directional_displacement_filled": _list(_fill_outside(values), None)}
         return result

@@ -280,23 +280,27 @@ function star(x, y, r) {
   return points.join(" ");
 }
 
+// The API's directional displacements are in metres; the page shows them in mm.
+const MM = 1e3;
+
 // The d^T dp map as an image (a pixel a node, lam2 upwards), coloured between the values inside
-// the polygon; made once per map and reused while only nu or the method change.
+// the polygon; made once per map and reused while only nu or the method change. Its colour bar's
+// range, vmin and vmax, in mm.
 function mapImage(map) {
   const nx = map.lam1.length, ny = map.lam2.length;
-  const inside = map.values_mm.flat().filter(v => v !== null);
+  const inside = map.directional_displacement.flat().filter(v => v !== null);
   const vmin = Math.min(...inside), vmax = Math.max(...inside);
   const canvas = document.createElement("canvas");
   canvas.width = nx; canvas.height = ny;
   const ctx = canvas.getContext("2d"), image = ctx.createImageData(nx, ny);
   for (let j = 0; j < ny; j++) for (let i = 0; i < nx; i++) {
-    const v = map.filled_mm[j][i], o = 4 * ((ny - 1 - j) * nx + i);
+    const v = map.directional_displacement_filled[j][i], o = 4 * ((ny - 1 - j) * nx + i);
     if (v === null) continue;  // transparent
     const c = ramp(VIRIDIS_RGB, (v - vmin) / Math.max(vmax - vmin, 1e-300));
     image.data.set([c[0], c[1], c[2], 255], o);
   }
   ctx.putImageData(image, 0, 0);
-  return { url: canvas.toDataURL(), vmin, vmax };
+  return { url: canvas.toDataURL(), vmin: vmin * MM, vmax: vmax * MM };
 }
 
 function drawPolygon(d) {
@@ -376,8 +380,10 @@ function drawPolygon(d) {
   legend.append(node("circle", { cx: 150, cy: -4, r: 5, class: "is" }));
   legend.append(node("text", { x: 160, y: 0, class: "tick" }, `IS (nu = ${d.nu})`));
   svg.append(legend);
-  const [so, is, bary] = distinctTexts([p.dpd_so_mm, p.dpd_is_mm, p.dpd_bary_mm]);
-  const gain = 100 * (p.dpd_bary_mm - p.dpd_so_mm) / Math.abs(p.dpd_bary_mm);
+  const [so, is, bary] = distinctTexts([p.directional_displacement_so, p.directional_displacement_is,
+                                        p.directional_displacement_bary].map(v => v * MM));
+  const gain = 100 * (p.directional_displacement_bary - p.directional_displacement_so) /
+    Math.abs(p.directional_displacement_bary);
   caption("polygon-caption", `dᵀdp: SO ${so} mm, IS (nu = ${d.nu}) ${is} mm, barycenter ${bary} mm ` +
           `(SO ${Number(gain).toPrecision(3)} % below the barycenter)`);
 }
@@ -391,8 +397,8 @@ function readout(event) {
   const nx = map.lam1.length, ny = map.lam2.length;
   const i = Math.round((l1 - map.lam1[0]) / (map.lam1[nx - 1] - map.lam1[0]) * (nx - 1));
   const j = Math.round((l2 - map.lam2[0]) / (map.lam2[ny - 1] - map.lam2[0]) * (ny - 1));
-  const v = i >= 0 && i < nx && j >= 0 && j < ny ? map.values_mm[j][i] : null;
-  out.textContent = v === null ? "" : `λ = (${short(l1)}, ${short(l2)}) N: dᵀdp ${Number(v).toPrecision(6)} mm`;
+  const v = i >= 0 && i < nx && j >= 0 && j < ny ? map.directional_displacement[j][i] : null;
+  out.textContent = v === null ? "" : `λ = (${short(l1)}, ${short(l2)}) N: dᵀdp ${Number(v * MM).toPrecision(6)} mm`;
 }
 
 // The tensions as bars from 0, against each cable's limits: the page's (dashed) and, where they
