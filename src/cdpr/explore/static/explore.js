@@ -197,20 +197,29 @@ function colour(t, lo, hi) {  // plasma-like, from dark blue (t_min) through red
 
 // --- the 3-D robot (plotly) --------------------------------------------------------------------
 
+// Polylines as one trace's coordinates: each line's points, then a null that breaks the line.
+function joined(lines) {
+  const x = [], y = [], z = [];
+  for (const line of lines) {
+    for (const q of line) { x.push(q[0]); y.push(q[1]); z.push(q[2]); }
+    x.push(null); y.push(null); z.push(null);
+  }
+  return { x, y, z };
+}
+
 function drawRobot(d, lo, hi) {
   const info = state.info;
-  // every cable in one trace (segments between nulls, coloured by tension), the exit points, the
+  // every cable in one trace (its path between nulls, coloured by tension), the exit points, the
   // platform: few traces redraw fast. The cables' legend entry is a trace of its own in the
-  // cables' colour (a trace coloured by numbers has no single colour for its legend line).
-  const cx = [], cy = [], cz = [], cc = [];
-  d.exit_points.forEach((a, i) => {
-    const b = d.anchors[i], t = d.tensions[i];
-    cx.push(a[0], b[0], null); cy.push(a[1], b[1], null); cz.push(a[2], b[2], null); cc.push(t, t, t);
-  });
+  // cables' colour (a trace coloured by numbers has no single colour for its legend line). A
+  // cable's path is its exit and anchor points, or, over a pulley, the arc it wraps to its
+  // tangent point between them.
+  const cables = joined(d.cable_paths);
+  const cc = d.cable_paths.flatMap((line, i) => [...line.map(() => d.tensions[i]), d.tensions[i]]);
   const scale = PLASMA.map((c, k) => [k / (PLASMA.length - 1), `rgb(${c.join(",")})`]);
   const mean = d.tensions.reduce((s, t) => s + t, 0) / d.tensions.length;
   const traces = [
-    { type: "scatter3d", mode: "lines", name: "cables", x: cx, y: cy, z: cz, hoverinfo: "none", showlegend: false,
+    { type: "scatter3d", mode: "lines", name: "cables", ...cables, hoverinfo: "none", showlegend: false,
       line: { width: 6, color: cc, cmin: lo, cmax: hi, colorscale: scale,
               colorbar: { title: { text: "tension (N)" }, thickness: 14 } } },
     { type: "scatter3d", mode: "lines", name: "cables", x: [null], y: [null], z: [null], hoverinfo: "none",
@@ -222,6 +231,12 @@ function drawRobot(d, lo, hi) {
       y: d.platform.map(p => p[1]), z: d.platform.map(p => p[2]),
       line: { color: "#1f77b4", width: 4 }, marker: { size: 3, color: "#1f77b4" } },
   ];
+  if (d.pulleys) {  // each pulley's circle at its true size (a line's width does not grow when zooming out)
+    traces.push({ type: "scatter3d", mode: "lines", name: "pulleys", ...joined(d.pulleys.map(q => q.circle)),
+                  hoverinfo: "none", line: { color: "#000000", width: 3 } },
+                { type: "scatter3d", mode: "lines", name: "swivel axes", ...joined(d.pulleys.map(q => q.axis)),
+                  hoverinfo: "none", line: { color: "#777777", width: 2, dash: "dash" } });
+  }
   const scene = { aspectmode: "data", camera: { eye: { x: 0.35, y: -1.9, z: 0.55 } },
                   xaxis: { title: { text: "x (m)" } }, yaxis: { title: { text: "y (m)" } }, zaxis: { title: { text: "z (m)" } } };
   return Plotly.react("robot-view", traces, { margin: { l: 0, r: 0, t: 30, b: 0 }, scene, uirevision: "keep",
@@ -265,23 +280,27 @@ function star(x, y, r) {
   return points.join(" ");
 }
 
+// The API's directional displacements are in metres; the page shows them in mm.
+const MM = 1e3;
+
 // The d^T dp map as an image (a pixel a node, lam2 upwards), coloured between the values inside
-// the polygon; made once per map and reused while only nu or the method change.
+// the polygon; made once per map and reused while only nu or the method change. Its colour bar's
+// range, vmin and vmax, in mm.
 function mapImage(map) {
   const nx = map.lam1.length, ny = map.lam2.length;
-  const inside = map.values_mm.flat().filter(v => v !== null);
+  const inside = map.directional_displacement.flat().filter(v => v !== null);
   const vmin = Math.min(...inside), vmax = Math.max(...inside);
   const canvas = document.createElement("canvas");
   canvas.width = nx; canvas.height = ny;
   const ctx = canvas.getContext("2d"), image = ctx.createImageData(nx, ny);
   for (let j = 0; j < ny; j++) for (let i = 0; i < nx; i++) {
-    const v = map.filled_mm[j][i], o = 4 * ((ny - 1 - j) * nx + i);
+    const v = map.directional_displacement_filled[j][i], o = 4 * ((ny - 1 - j) * nx + i);
     if (v === null) continue;  // transparent
     const c = ramp(VIRIDIS_RGB, (v - vmin) / Math.max(vmax - vmin, 1e-300));
     image.data.set([c[0], c[1], c[2], 255], o);
   }
   ctx.putImageData(image, 0, 0);
-  return { url: canvas.toDataURL(), vmin, vmax };
+  return { url: canvas.toDataURL(), vmin: vmin * MM, vmax: vmax * MM };
 }
 
 function drawPolygon(d) {
@@ -361,8 +380,10 @@ function drawPolygon(d) {
   legend.append(node("circle", { cx: 150, cy: -4, r: 5, class: "is" }));
   legend.append(node("text", { x: 160, y: 0, class: "tick" }, `IS (nu = ${d.nu})`));
   svg.append(legend);
-  const [so, is, bary] = distinctTexts([p.dpd_so_mm, p.dpd_is_mm, p.dpd_bary_mm]);
-  const gain = 100 * (p.dpd_bary_mm - p.dpd_so_mm) / Math.abs(p.dpd_bary_mm);
+  const [so, is, bary] = distinctTexts([p.directional_displacement_so, p.directional_displacement_is,
+                                        p.directional_displacement_bary].map(v => v * MM));
+  const gain = 100 * (p.directional_displacement_bary - p.directional_displacement_so) /
+    Math.abs(p.directional_displacement_bary);
   caption("polygon-caption", `dᵀdp: SO ${so} mm, IS (nu = ${d.nu}) ${is} mm, barycenter ${bary} mm ` +
           `(SO ${Number(gain).toPrecision(3)} % below the barycenter)`);
 }
@@ -376,8 +397,8 @@ function readout(event) {
   const nx = map.lam1.length, ny = map.lam2.length;
   const i = Math.round((l1 - map.lam1[0]) / (map.lam1[nx - 1] - map.lam1[0]) * (nx - 1));
   const j = Math.round((l2 - map.lam2[0]) / (map.lam2[ny - 1] - map.lam2[0]) * (ny - 1));
-  const v = i >= 0 && i < nx && j >= 0 && j < ny ? map.values_mm[j][i] : null;
-  out.textContent = v === null ? "" : `λ = (${short(l1)}, ${short(l2)}) N: dᵀdp ${Number(v).toPrecision(6)} mm`;
+  const v = i >= 0 && i < nx && j >= 0 && j < ny ? map.directional_displacement[j][i] : null;
+  out.textContent = v === null ? "" : `λ = (${short(l1)}, ${short(l2)}) N: dᵀdp ${Number(v * MM).toPrecision(6)} mm`;
 }
 
 // The tensions as bars from 0, against each cable's limits: the page's (dashed) and, where they
