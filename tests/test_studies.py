@@ -464,3 +464,23 @@ def test_a_store_on_a_file_system_without_locks_runs_and_says_so(tmp_path, monke
     with pytest.warns(UserWarning, match="the store cannot be locked .*a second run on it at the same time would not"):
         result = run_study(_tiny_study(), tmp_path / "s.zarr", threads=1)
     xr.testing.assert_identical(run_study(_tiny_study(), threads=1).dataset, result.dataset.compute())
+
+
+def test_pulley_and_frame_parameters_are_the_robots_with_them():
+    """A study over pulley_radius and frame_compliance gives, case by case, what the solver gives
+    on the robot built with that pulley (vertical axes) and frame stiffness (1 / compliance)."""
+    from cdpr.studies import Study, run_study
+    rowc = cdpr.load_robot("rowc")
+    jet = [0, 12.5, 0, 0, 0, 0]
+    study = Study(rowc, [[1.5, 0.35, 0.59]], axes={"pulley_radius": [0.0, 0.02], "frame_compliance": [0.0, 5e-6]},
+                  options={"small_wrench": jet}, quantities=["directional_displacement_bary"], wrenches=jet)
+    ds = run_study(study).dataset
+    for radius in (0.0, 0.02):
+        for compliance in (0.0, 5e-6):
+            robot = rowc.replace(pulley_radius=radius, pulley_axis=[0, 0, 1] if radius else None,
+                                 frame_stiffness=1 / compliance if compliance else np.inf)
+            sol = cdpr.TensionDistribution(robot).solve(rowc.home_pose, np.array(jet, float), "sotda", small_wrench=jet)
+            value = float(ds.directional_displacement_bary.sel(pulley_radius=radius, frame_compliance=compliance).squeeze())
+            assert value == pytest.approx(sol.sotda.directional_displacement_bary, rel=1e-12)
+    assert float(ds.directional_displacement_bary.sel(pulley_radius=0.02, frame_compliance=5e-6).squeeze()) > \
+        1.1 * float(ds.directional_displacement_bary.sel(pulley_radius=0.0, frame_compliance=0.0).squeeze())

@@ -69,6 +69,14 @@ PARAMETERS: dict[str, Parameter] = {
     "l_extra": Parameter("robot", "m", "extra cable length in series with every cable, k_i = E S / (l_i + l_extra): "
                          "the compliance of winch, drum and pulleys as an equivalent length",
                          lambda r, v: {"l_extra": np.full(r.n_cables, v)}),
+    "pulley_radius": Parameter("robot", "m", "a swivelling pulley of this radius at every exit point (0: point exits); "
+                               "the robot's own axes, vertical (+z) where it has none",
+                               lambda r, v: {"pulley_radius": np.full(r.n_cables, v),
+                                             "pulley_axis": np.where(r.pulley_radius[:, None] > 0, r.pulley_axis,
+                                                                     [0.0, 0.0, 1.0]) if v > 0 else None}),
+    "frame_compliance": Parameter("robot", "m/N", "1 / the frame's stiffness along the cable at every exit point, "
+                                  "a spring in series with the cable (0: rigid)",
+                                  lambda r, v: {"frame_stiffness": np.full(r.n_cables, 1.0 / v if v != 0 else np.inf)}),
     "frame_scale": Parameter("robot", "1", "the exit points scaled about their centroid",
                              lambda r, v: _scaled_spread(r, v, (0, 1, 2))),
     "exit_spread_x": Parameter("robot", "1", "the exit points' spread along x scaled about their centroid",
