@@ -100,30 +100,35 @@ def study_sensitivity(out: Path, quick: bool) -> dict:
 
 
 def study_prototype_gap(out: Path, quick: bool) -> dict:
-    """The closed-loop displacement and its reduction over E S, winch compliance, gains and
-    t_max, against the prototype's measurements."""
+    """The closed-loop displacement and its reduction over the pulleys, the frame's stiffness,
+    E S, winch compliance and gains, against the prototype's measurements."""
     import matplotlib.pyplot as plt
 
     changes: dict = {}
     if quick:
         base = load_study("rowc_prototype_gap")
-        changes = {"axes": {"ES_scale": [0.5, 1.0], "l_extra": [0.0, 3.0], "kp_scale": [1.0, 2.0], "t_max": [200.0]},
+        changes = {"axes": {"pulley_radius": [0.0, 0.03], "frame_compliance": [0.0, 2e-5], "ES_scale": [0.5, 1.0],
+                            "l_extra": [0.0, 3.0], "kp_scale": [1.0, 2.0]},
                    "closed_loop": dataclasses.replace(base.closed_loop, duration=1.2)}
     study, ds = _run("rowc_prototype_gap", out, quick, **changes)
     table = ds.isel(point=0).to_dataframe().reset_index()
-    lengths = study.robot.cable_lengths(study.robot.home_pose)
-    # the cables' stiffness against the model's, k = E S / (l + l_extra), averaged over the cables at X0
-    table["stiffness_factor"] = [float(np.mean(es * lengths / (lengths + le))) for es, le in
-                                 zip(table.ES_scale, table.l_extra)]
+    lengths, ES = study.robot.cable_lengths(study.robot.home_pose), study.robot.ES
+    # the cables' stiffness against the model's E S / l, averaged over the cables at X0 (the
+    # point-exit lengths): k = s E S / (l + l_extra) in series with the frame's 1 / c
+    cable = lambda s, le, c: (s * ES / (lengths + le)) / (1.0 + c * s * ES / (lengths + le))
+    table["stiffness_factor"] = [float(np.mean(cable(s, le, c) * lengths / ES)) for s, le, c in
+                                 zip(table.ES_scale, table.l_extra, table.frame_compliance)]
     table["bary_mm"] = table.closed_loop_displacement_bary * 1e3
     table["so_mm"] = table.closed_loop_displacement_is * 1e3
     ok = table[table.closed_loop_ok.astype(bool)]
     inside = ok[(ok.bary_mm >= MEASURED_MM[0]) & (ok.bary_mm <= MEASURED_MM[1]) & (ok.closed_loop_reduction >= 20.0)]
     model_cables = ok[(ok.ES_scale == 1.0) & (ok.l_extra == 0.0)]
-    _csv(out / "prototype_gap.csv", ["ES_scale", "l_extra_m", "kp_scale", "t_max_N", "stiffness_factor", "ok",
-                                     "bary_mm", "so_mm", "reduction_pct"],
-         table[["ES_scale", "l_extra", "kp_scale", "t_max", "stiffness_factor", "closed_loop_ok", "bary_mm", "so_mm",
-                "closed_loop_reduction"]].to_numpy(dtype=float))
+    # the seed's own explanation: its cables and winches, with the pulleys and the frame's give
+    seed_named = model_cables[(model_cables.pulley_radius > 0) | (model_cables.frame_compliance > 0)]
+    _csv(out / "prototype_gap.csv", ["pulley_radius_m", "frame_compliance_m_per_N", "ES_scale", "l_extra_m", "kp_scale",
+                                     "stiffness_factor", "ok", "bary_mm", "so_mm", "reduction_pct"],
+         table[["pulley_radius", "frame_compliance", "ES_scale", "l_extra", "kp_scale", "stiffness_factor",
+                "closed_loop_ok", "bary_mm", "so_mm", "closed_loop_reduction"]].to_numpy(dtype=float))
     fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
     ax.axvspan(*MEASURED_MM, ymin=0, ymax=1, color="0.9", label="measured displacement (26-36 mm)")
     ax.axhline(MEASURED_REDUCTION_PCT, color="k", ls=":", lw=0.8, label="measured reduction (24.8 %)")
@@ -136,13 +141,16 @@ def study_prototype_gap(out: Path, quick: bool) -> dict:
     ax.legend(fontsize=8, loc="lower right")
     ax.grid(True, alpha=0.3)
     files = _save(fig, out, "fig_prototype_gap")
-    cases = lambda frame: [{"ES_scale": float(r.ES_scale), "l_extra_m": float(r.l_extra), "kp_scale": float(r.kp_scale),
-                            "t_max_N": float(r.t_max), "stiffness_factor": float(r.stiffness_factor),
+    cases = lambda frame: [{"pulley_radius_m": float(r.pulley_radius), "frame_compliance_m_per_N": float(r.frame_compliance),
+                            "ES_scale": float(r.ES_scale), "l_extra_m": float(r.l_extra), "kp_scale": float(r.kp_scale),
+                            "stiffness_factor": float(r.stiffness_factor),
                             "bary_mm": float(r.bary_mm), "so_mm": float(r.so_mm),
                             "reduction_pct": float(r.closed_loop_reduction)} for r in frame.itertuples()]
     return {"cases": len(table), "ok_cases": len(ok), "events_cases": len(table) - len(ok),
             "nu": float(study.options.get("nu", 1.0)), "inside_measured": cases(inside),
             "model_cables_max_reduction_pct": float(model_cables.closed_loop_reduction.max()) if len(model_cables) else None,
             "model_cables_max_bary_mm": float(model_cables.bary_mm.max()) if len(model_cables) else None,
+            "seed_named_max_bary_mm": float(seed_named.bary_mm.max()) if len(seed_named) else None,
+            "seed_named_max_reduction_pct": float(seed_named.closed_loop_reduction.max()) if len(seed_named) else None,
             "ok_stiffness_factor_min": float(ok.stiffness_factor.min()) if len(ok) else None,
             "figures": files}

@@ -87,16 +87,25 @@ def _design_sections(results: dict) -> list:
         lines += ["## 8. What would explain the prototype's measurements? (study `rowc_prototype_gap`)", "",
                   "The prototype moved 26 to 36 mm under the 30 N push and the SO tensions reduced that by up to "
                   "24.8 %; the model gives much less of both. The closed loop (encoders, PD + feedforward, SOTDA) was "
-                  f"run at X0 with the 30 N push over E S, the compliance of winch, drum and pulleys (as extra cable "
-                  f"length), the proportional gains and t_max: {g['cases']} cases, {g['events_cases']} of which had "
-                  "events (saturation or slack: the loop is unstable or the winches run out of torque) and are left "
-                  "out.", "",
+                  f"run at X0 with the 30 N push over what the seed names and more: swivelling pulleys (0 or 30 mm, "
+                  "ASSUMED), the frame's stiffness at the exit points (rigid, 200 or 50 kN/m, ASSUMED), the cables' "
+                  "E S (a linear stand-in for a softer polymer cable: cdpr has no nonlinear cable law yet), the "
+                  f"compliance of winch and drum (as extra cable length) and the proportional gains: {g['cases']} "
+                  f"cases, {g['events_cases']} of which had events (saturation or slack: the loop is unstable or the "
+                  "winches run out of torque) and are left out.", "",
                   f"![prototype gap]({g['figures'][0]})", ""]
         if g["model_cables_max_reduction_pct"] is not None:
-            lines.append(f"- With the model's cables (E S as modelled, no extra compliance), the gains and t_max move the "
+            lines.append(f"- With the model's cables and winches (E S as modelled, no extra length), the gains, pulleys "
+                         f"and frame move the "
                          f"displacement up to {_fmt(g['model_cables_max_bary_mm'], 1)} mm but the reduction stays at "
                          f"or below {_fmt(g['model_cables_max_reduction_pct'], 1)} %: the controller can explain the "
                          "displacement, not the reduction.")
+        if g.get("seed_named_max_bary_mm") is not None:
+            lines.append(f"- The seed's explanation, with its cables and winches: pulleys of 30 mm and a frame as soft "
+                         f"as 50 kN/m at every exit point give at most {_fmt(g['seed_named_max_bary_mm'], 1)} mm and a "
+                         f"reduction of at most {_fmt(g['seed_named_max_reduction_pct'], 1)} %: with plausible values "
+                         "the pulleys and the frame do not explain the measurements; a much softer cable (or winch) "
+                         "is still needed.")
         if inside:
             lo = min(c["stiffness_factor"] for c in inside)
             hi = max(c["stiffness_factor"] for c in inside)
@@ -105,16 +114,19 @@ def _design_sections(results: dict) -> list:
             lines += [f"- {len(inside)} case(s) give both the measured displacement (26 to 36 mm) and a reduction of at "
                       f"least 20 %; every one has cables {_fmt(lo, 2)} to {_fmt(hi, 2)} times as stiff as the model's "
                       f"(E S {', '.join(f'{v:g}' for v in es)} times the model's, with "
-                      f"{', '.join(f'{v:g}' for v in extra)} m of equivalent extra length in winches and pulleys):", "",
-                      _row("E S / model", "extra length (m)", "kp / default", "t_max (N)", "cable stiffness / model",
-                           "nu = 0 (mm)", f"nu = {g['nu']:g} (mm)", "reduction (%)"), _row(*["---"] * 8)]
-            lines += [_row(_fmt(c["ES_scale"]), _fmt(c["l_extra_m"], 1), _fmt(c["kp_scale"], 1), f"{c['t_max_N']:g}",
-                           _fmt(c["stiffness_factor"]), _fmt(c["bary_mm"], 1), _fmt(c["so_mm"], 1),
-                           _fmt(c["reduction_pct"], 1)) for c in inside]
+                      f"{', '.join(f'{v:g}' for v in extra)} m of equivalent extra length in winches and drums, "
+                      "frame and pulleys included):", "",
+                      _row("pulley (mm)", "frame (kN/m)", "E S / model", "extra length (m)", "kp / default",
+                           "cable stiffness / model", "nu = 0 (mm)", f"nu = {g['nu']:g} (mm)", "reduction (%)"),
+                      _row(*["---"] * 9)]
+            frame = lambda c: "rigid" if c == 0 else f"{1e-3 / c:g}"
+            lines += [_row(f"{1e3 * c['pulley_radius_m']:g}", frame(c["frame_compliance_m_per_N"]), _fmt(c["ES_scale"]),
+                           _fmt(c["l_extra_m"], 1), _fmt(c["kp_scale"], 1), _fmt(c["stiffness_factor"]),
+                           _fmt(c["bary_mm"], 1), _fmt(c["so_mm"], 1), _fmt(c["reduction_pct"], 1)) for c in inside]
             lines += ["", f"- What could explain the measurements: cables {_fmt(lo, 2)} to {_fmt(hi, 2)} times as stiff as "
                       "the model's (a lower E S than the seed's, or compliance in series with the cables), with the "
-                      "controller's gains and t_max placing the displacement within the measured range. What could "
-                      "not: the controller's gains or t_max with the model's cables.", ""]
+                      "controller's gains placing the displacement within the measured range. What could not: the "
+                      "controller's gains with the model's cables, nor pulleys and a frame of plausible stiffness.", ""]
         else:
             lines += ["- No case gives both the measured displacement and a reduction of 20 % or more within these "
                       "axes.", ""]
