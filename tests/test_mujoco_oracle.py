@@ -252,7 +252,7 @@ def _loop_arguments(robot):
                 qvel=data.qvel, xpos=data.xpos[1], xmat=data.xmat[1], ten_length=data.ten_length, ten_velocity=data.ten_velocity,
                 tendon_stiffness=model.tendon_stiffness, tendon_damping=model.tendon_damping,
                 xfrc_applied=data.xfrc_applied[1], ctrl=data.ctrl, l0_ref=start.l0_ref, tensions0=start.tensions,
-                winches_locked=False, carriage_offset=carriage_offset(robot))
+                winches_locked=False, carriage_offset=carriage_offset(robot), swivel_spring=np.zeros(0))
     return args, model, data
 
 

@@ -245,7 +245,7 @@ SimulationLog run_mujoco(const Robot& robot, const In2& pose_d, const In2& twist
                          std::uintptr_t model, std::uintptr_t data, const In1& qpos, const In1& qvel, const In1& xpos,
                          const In1& xmat, const In1& ten_length, const In1& ten_velocity, Out1 tendon_stiffness,
                          Out1 tendon_damping, Out1 xfrc_applied, Out1 ctrl, const VecX& l0_ref, const VecX& tensions0,
-                         bool winches_locked, double carriage_offset) {
+                         bool winches_locked, double carriage_offset, Out1 swivel_spring) {
   MujocoPlant mj;
   load_mujoco_library(library, version, mj);
   mj.model = reinterpret_cast<const void*>(model);
@@ -260,6 +260,7 @@ SimulationLog run_mujoco(const Robot& robot, const In2& pose_d, const In2& twist
   mj.tendon_damping = mujoco_array<double>(tendon_damping);
   mj.xfrc_applied = mujoco_array<double>(xfrc_applied);
   mj.ctrl = mujoco_array<double>(ctrl);
+  mj.swivel_spring = mujoco_array<double>(swivel_spring);
   mj.winches_locked = winches_locked;
   mj.carriage_offset = carriage_offset;
   SimulationLog log(robot.dof(), robot.n_cables(), static_cast<int>(pose_d.shape(0)));
@@ -386,7 +387,8 @@ void bind_sim(nb::module_& m) {
         nb::arg("xpos").noconvert(), nb::arg("xmat").noconvert(), nb::arg("ten_length").noconvert(),
         nb::arg("ten_velocity").noconvert(), nb::arg("tendon_stiffness").noconvert(),
         nb::arg("tendon_damping").noconvert(), nb::arg("xfrc_applied").noconvert(), nb::arg("ctrl").noconvert(),
-        nb::arg("l0_ref"), nb::arg("tensions0"), nb::arg("winches_locked"), nb::arg("carriage_offset"));
+        nb::arg("l0_ref"), nb::arg("tensions0"), nb::arg("winches_locked"), nb::arg("carriage_offset"),
+        nb::arg("swivel_spring").noconvert());
   nb::class_<SettleSettings>(m, "SettleSettings")
       .def(nb::init<>())
       .def_rw("duration", &SettleSettings::duration)

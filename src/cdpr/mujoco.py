@@ -5,7 +5,10 @@ exit points as world sites, the platform as a body with the robot's mass, centre
 inertia (free for 3R3T, on slides and a hinge that follow the other patterns), one spatial
 tendon per cable (a dead-band spring, so that it cannot push) whose stiffness
 k_i = E S / (l0_i + l_extra,i) and spring length l0_i make it carry t_i at the pose
-(k_i (l_i - l0_i) = t_i; the core's cable law), and one actuator per cable. ``cdpr convert robot.yaml robot.xml``
+(k_i (l_i - l0_i) = t_i; the core's cable law), and one actuator per cable. Over swivelling
+pulleys each pulley is a hinged body about its swivel axis with a wrapping cylinder, the tendon
+wrapping it as the core's route does (l_i the wrapped length), the hinge held at the pose's
+swivel angle by a spring (``cdpr.sim.mujoco_plant`` says why). ``cdpr convert robot.yaml robot.xml``
 writes the same model from the command line. (``cdpr.simulate(plant="mujoco")`` drives such a
 model with the C++ controller; ``cdpr.sim.mujoco_plant`` says how it differs from the built-in
 plant.) Writing the model needs no mujoco package; loading it does.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "cdpr/kinematics/geometry.hpp"
 #include "cdpr/sim/cable_law.hpp"
 
 namespace cdpr {
@@ -18,7 +19,9 @@ bool complete(const MujocoPlant& mj) {
 bool fits(const Robot& robot, const MujocoPlant& mj) {
   const Eigen::Index m = robot.n_cables(), carriages = mj.winches_locked ? 0 : m;
   const bool free_joint = robot.pattern() == MotionPattern::Spatial3R3T;
-  return mj.qpos.size >= carriages + (free_joint ? 7 : robot.dof()) &&
+  const Eigen::Index pulleys = (robot.pulley_radius().array() > 0.0).count();
+  return mj.qpos.size >= carriages + (free_joint ? 7 : robot.dof()) + pulleys &&
+         mj.swivel_spring.size == pulleys && (pulleys == 0 || mj.swivel_spring.data) &&
          mj.qvel.size >= carriages + (free_joint ? 6 : robot.dof()) && mj.xpos.size == 3 && mj.xmat.size == 9 &&
          mj.xfrc_applied.size == 6 && mj.ten_length.size == m && mj.ten_velocity.size == m &&
          mj.tendon_stiffness.size == m && mj.tendon_damping.size == m && mj.ctrl.size == carriages;
@@ -59,6 +62,23 @@ Mat3 read_platform(const Robot& robot, const MujocoPlant& mj, int carriages, Vec
   return R;
 }
 
+// Each pulley's hinge spring angle set to the pulley's swivel angle at the platform's pose (the
+// anchor in its plane), taken within half a turn of the hinge's angle (MuJoCo's hinge angle is
+// not wrapped to (-pi, pi]). At a singular route (an anchor on an axis or inside a pulley circle)
+// the springs keep their angles.
+void hold_pulleys(const Robot& robot, const MujocoPlant& mj, int nq, const Pose& pose, Geometry& geometry,
+                  VecX& swivel, VecX& wrap) {
+  if (update_geometry(robot, pose, geometry) != Status::Ok) return;
+  pulley_angles(robot, geometry, swivel, wrap);
+  Eigen::Index j = 0;
+  for (int i = 0; i < robot.n_cables(); ++i) {
+    if (!(robot.pulley_radius()(i) > 0.0)) continue;
+    const double angle = mj.qpos[nq + j];
+    mj.swivel_spring[j] = angle + std::remainder(swivel(i) - angle, 2.0 * M_PI);
+    ++j;
+  }
+}
+
 }  // namespace
 
 Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const MujocoPlant& mj, const VecX& l0_ref,
@@ -73,9 +93,9 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
   if (!fits(robot, mj))
     return log.finish(Status::InvalidInput,
                       "invalid input: the MuJoCo model's arrays do not fit the robot's cables and pattern (qpos and qvel "
-                      "need the carriages' and the platform's coordinates; ten_length, ten_velocity, tendon_stiffness "
-                      "and tendon_damping one entry per cable; ctrl one per carriage; xpos, xmat and xfrc_applied 3, 9 "
-                      "and 6)");
+                      "need the carriages' and the platform's coordinates, and qpos the pulleys' after them; "
+                      "ten_length, ten_velocity, tendon_stiffness and tendon_damping one entry per cable; ctrl one "
+                      "per carriage; swivel_spring one per pulley; xpos, xmat and xfrc_applied 3, 9 and 6)");
   if (const char* why = check_run(robot, s, pose_d, twist_d, twist_rate_d, log))
     return log.finish(Status::InvalidInput, why);
   if (l0_ref.size() != m || tensions0.size() != m || !all_finite(l0_ref) || !all_finite(tensions0))
@@ -94,6 +114,8 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
   Eigen::Map<VecX> stiffness(mj.tendon_stiffness.data, m), damping(mj.tendon_damping.data, m);
   const Eigen::Map<const VecX> ten_length(mj.ten_length.data, m), ten_velocity(mj.ten_velocity.data, m);
   const VecX l0_ref_tendon = l0_ref.array() + mj.carriage_offset;  // the tendons' spring length
+  Geometry geometry(robot);  // at MuJoCo's platform pose, for the pulleys' swivel angles
+  VecX swivel(m), wrap(m);
   controller.reset(pose_d.col(0), tensions0);
   const ErrorTrap trap(mj);
 
@@ -114,6 +136,7 @@ Status run_mujoco_loop(const Robot& robot, const SimulationSettings& s, const Mu
     const Mat3 R = read_platform(robot, mj, nw, x);
     in.pose = coordinates_from_pose(robot.pattern(), Pose{x.segment<3>(0), R});
     in.twist = coordinates_from_screw(robot.pattern(), x.segment<6>(7));
+    if (mj.swivel_spring.size) hold_pulleys(robot, mj, nq, Pose{x.segment<3>(0), R}, geometry, swivel, wrap);
     in.pose_d = pose_d.col(k);
     in.twist_d = twist_d.col(k);
     in.twist_rate_d = twist_rate_d.col(k);

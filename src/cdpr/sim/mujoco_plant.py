@@ -13,7 +13,21 @@ The model:
   carriage -> exit point -> platform anchor, so moving the carriage by s away from the exit point
   shortens the unstrained length by s, exactly as a drum turned by theta = s / r does
   (l0 = l0_ref - r theta). The carriage's mass is the winch inertia seen at the cable, J / r^2;
-  its motor force is G tau / r and its viscous damping b / r^2.
+  its motor force is G tau / r and its viscous damping b / r^2;
+- over a swivelling pulley (``robot.has_pulleys``) the pulley is a body on a world-fixed hinge
+  about its swivel axis e_i through the exit point A_i, carrying a wrapping cylinder of radius
+  r_p,i centred at A_i + r_p,i n_i with the pulley plane's normal as its axis, and a side site
+  that makes the tendon wrap the side the core's route takes. The tendon runs from a site on the
+  axis before A_i (the carriage, behind A_i on the axis, or with locked winches `pulley_lead`
+  before it) over the cylinder to the anchor: MuJoCo's wrapping is the core's route (the tangent
+  from the axis touches the circle at A_i, the arc, the free segment to B_i), so its length is
+  the core's l_i = r_p beta_i + |T_i B_i| to rounding (7e-16 m on rowc_pulleys) whenever the
+  hinge holds the anchor in the pulley plane, and the spring lengths use that wrapped length.
+  MuJoCo's cylinder has no groove (the cable may slide along it), so a cable pushes its pulley
+  out of the anchor's plane instead of holding it there: each hinge is a stiff torsional spring
+  whose angle the loop sets once per control tick to the core's swivel angle at the platform's
+  pose (``PULLEY_SPRING``); the exported model alone holds its pulleys at the reference pose's
+  angles (set ``model.qpos_spring`` through `swivel_springs` to move them).
 
 Where it differs from the built-in plant (``docs/simulation.md``): MuJoCo's tendon stiffness and
 damping are constants of the model, so the core's cable law (k_i = E S / (l0_i + l_extra,i) and
@@ -24,8 +38,13 @@ the built-in plant's tension is max(0, k e + c de/dt), while MuJoCo 3.14 and lat
 dead-band tendon as a cable and saturate its damper smoothly, k e + c de/dt x / sqrt(1 + x^2)
 with x = k e / (c |de/dt|) (never negative; the same to within c |de/dt| / (2 x^2)), and older
 MuJoCo applies c de/dt on both sides (a cable whose k e + c de/dt is negative pushes; the logged
-tensions are clamped either way); and MuJoCo's "Euler" integrator, used for
-``integrator="semi_implicit_euler"``, is MuJoCo's own semi-implicit scheme, not the built-in one.
+tensions are clamped either way); MuJoCo's "Euler" integrator, used for
+``integrator="semi_implicit_euler"``, is MuJoCo's own semi-implicit scheme, not the built-in one;
+and the pulleys swivel with their springs' lag (the angle set per tick, a mode at
+``PULLEY_FREQUENCY``) where the core's massless pulleys keep the anchor in their plane at every
+instant: at rest the two agree (tests/test_mujoco_pulleys.py: settled poses to 2e-15 m with
+locked winches, 3e-13 m in closed loop), in motion the lag parts them more than point exits do
+(1e-5 m under a 30 N step push on rowc_pulleys, against 3e-8 m; docs/simulation.md).
 """
 
 from __future__ import annotations
@@ -41,7 +60,22 @@ from cdpr import _core
 from cdpr.model.pose import rotation_matrix
 from cdpr.model.robot import Robot
 
-__all__ = ["mjcf", "carriage_offset", "set_cable_stiffness", "step_spectral_radius", "check_time_step"]
+__all__ = ["mjcf", "carriage_offset", "pulley_lead", "tendon_lead", "swivel_springs", "set_cable_stiffness",
+           "step_spectral_radius", "check_time_step"]
+
+# The pulleys' hinges (mjcf, _pulley_bodies). MuJoCo wraps a tendon over a cylinder as over a
+# smooth one, free to slide along its axis: turned out of the anchor's plane, the pulley lets the
+# cable take a helix that is shorter (d^2 l / d gamma^2 = h^2 / L - h sin beta < 0 for rowc_pulleys,
+# -0.015 to -0.023 m/rad at home), so the cable pushes its pulley away from the plane instead of
+# holding it there as a real pulley's groove does. The hinge is therefore a torsional spring towards
+# the pulley's swivel angle at the platform's pose (the C++ loop sets its angle each control tick,
+# as it refreshes the tendons' stiffness), of stiffness PULLEY_SPRING t_max,i h_i (h_i the anchor's
+# distance from the axis at the reference pose: t |d^2 l / d gamma^2| <= t h), its mode at
+# PULLEY_FREQUENCY with critical damping (the body's inertia sized for that; its mass sits on the
+# axis, where gravity turns it not).
+PULLEY_SPRING = 2.0
+PULLEY_FREQUENCY = 1000.0  # rad/s: settled within a few ms, and omega dt = 0.25 at dt = 2.5e-4 s
+PULLEY_MASS = 0.025  # kg
 
 
 def carriage_offset(robot: Robot) -> float:
@@ -87,17 +121,16 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
         Each tendon's stiffness (N/m) and damping (N s/m); 1 and 0 by default, for a caller that
         sets them after loading (`set_cable_stiffness`, once per control tick).
 
-    Raises
-    ------
-    ValueError
-        For a robot with pulleys: the MJCF export models point exits only (a MuJoCo model of a
-        swivelling pulley needs a hinged body with a wrapping cylinder, not built yet).
-
     Returns
     -------
     str
         The MJCF text: one actuator per cable (the carriage's motor, or with locked winches a
-        motor along the tendon that adds tension).
+        motor along the tendon that adds tension). Over pulleys, one body ``pulley{i}`` per
+        cable with a pulley, after the platform, on the hinge ``swivel{i}`` (its qpos the swivel
+        angle gamma_i of ``robot.pulley_angles``, starting at ``pose``'s) with the wrapping
+        cylinder ``pulley{i}`` and the side site ``side{i}``; each tendon's spring length is
+        l0_ref_i plus its length before A_i (`tendon_lead`). A robot without pulleys gets the
+        model it always had, byte for byte.
 
     Examples
     --------
@@ -108,9 +141,6 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     >>> xml.count("<spatial ")
     8
     """
-    if robot.has_pulleys:
-        raise ValueError(f"{robot.name}: the MuJoCo model has no pulleys yet (its cables leave from the exit points); "
-                         "simulate this robot with the built-in plant (plant='builtin'), which models them")
     pose = np.asarray(pose, float)
     l0_ref = np.asarray(l0_ref, float)
     u = robot.unit_vectors(pose)  # (m, 3), from B_i towards A_i
@@ -120,14 +150,23 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     k = np.ones(m) if stiffness is None else np.asarray(stiffness, float)
     c = np.zeros(m) if damping is None else np.asarray(damping, float)
     offset = carriage_offset(robot) if winch is not None else 0.0
+    over = robot.pulley_radius > 0  # the cables that run over a pulley
+    lead = pulley_lead(robot)
     parts = [f'<mujoco model="{robot.name}">',
              f'<option timestep="{dt:.17g}" integrator="{integrator}" gravity="{_vec(robot.gravity)}"/>',
              "<worldbody>"]
     for i in range(m):
         a = robot.exit_points[i]
-        parts.append(f'<site name="exit{i}" pos="{_vec(a)}"/>')
+        if over[i]:  # on the swivel axis, before A_i: MuJoCo wraps from a point outside the cylinder
+            parts.append(f'<site name="exit{i}" pos="{_vec(a - lead * robot.pulley_axis[i])}"/>')
+        else:
+            parts.append(f'<site name="exit{i}" pos="{_vec(a)}"/>')
+            if winch is None and lead > 0:  # the same length before A_i as over the pulleys
+                parts.append(f'<site name="lead{i}" pos="{_vec(a + lead * u[i])}"/>')
         if winch is not None:
-            d = -u[i]  # from the exit point away from the platform
+            # Over a pulley the carriage is behind A_i on the swivel axis, the way the cable arrives;
+            # a point exit's is on the line from A_i through the anchor at the reference pose.
+            d = -robot.pulley_axis[i] if over[i] else -u[i]
             J = winch.drum_inertia + winch.gear_ratio**2 * winch.rotor_inertia
             r = winch.drum_radius
             parts.append(
@@ -140,11 +179,17 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
                  f'<inertial pos="{_vec(robot.com)}" mass="{robot.mass:.17g}" {_inertia(robot)}/>')
     for i in range(m):
         parts.append(f'<site name="anchor{i}" pos="{_vec(robot.anchor_points[i])}"/>')
-    parts.append("</body></worldbody><tendon>")
+    parts.append("</body>")
+    if robot.has_pulleys:
+        parts.append(_pulley_bodies(robot, pose, position + robot.anchor_points @ R.T))
+    parts.append("</worldbody><tendon>")
+    pre = offset if winch is not None else lead  # the tendon's length before A_i
     for i in range(m):
-        start = f'<site site="carriage_site{i}"/>' if winch is not None else ""
-        parts.append(f'<spatial name="cable{i}" springlength="0 {l0_ref[i] + offset:.17g}" stiffness="{k[i]:.17g}" '
-                     f'damping="{c[i]:.17g}">{start}<site site="exit{i}"/><site site="anchor{i}"/></spatial>')
+        start = (f'<site site="carriage_site{i}"/>' if winch is not None else
+                 f'<site site="lead{i}"/>' if lead > 0 and not over[i] else "")
+        wrap = f'<geom geom="pulley{i}" sidesite="side{i}"/>' if over[i] else ""
+        parts.append(f'<spatial name="cable{i}" springlength="0 {l0_ref[i] + pre:.17g}" stiffness="{k[i]:.17g}" '
+                     f'damping="{c[i]:.17g}">{start}<site site="exit{i}"/>{wrap}<site site="anchor{i}"/></spatial>')
     parts.append("</tendon><actuator>")
     for i in range(m):  # a tendon motor's positive force lengthens the tendon: gear -1 pulls
         parts.append(f'<motor name="winch{i}" joint="winch{i}" gear="1"/>' if winch is not None else
@@ -152,6 +197,63 @@ def mjcf(robot: Robot, pose: np.ndarray, l0_ref: np.ndarray, *, dt: float, winch
     parts.append("</actuator>")
     parts.append("</mujoco>")
     return "".join(parts)
+
+
+def pulley_lead(robot: Robot) -> float:
+    """The length (m) of each tendon before its exit point A_i when the winches are locked: 0
+    without pulleys (the tendon starts at A_i); with them the largest pulley radius, the distance
+    along the swivel axis from the tendon's first site to A_i (MuJoCo wraps a tendon over a
+    cylinder only from a point outside it, and A_i lies on the circle). The point exits of such a
+    robot start as far behind A_i, on the line from the anchor at the reference pose."""
+    return float(np.max(robot.pulley_radius)) if robot.has_pulleys else 0.0
+
+
+def tendon_lead(robot: Robot, winch: Any | None) -> float:
+    """Each tendon's length (m) before its exit point A_i at s = 0 in the model `mjcf` writes:
+    the carriage's offset with free winches, else `pulley_lead`; its spring length is l0_ref_i
+    plus this."""
+    return carriage_offset(robot) if winch is not None else pulley_lead(robot)
+
+
+def _pulley_bodies(robot: Robot, pose: np.ndarray, anchors: np.ndarray) -> str:
+    """One body per pulley (its cable's radius > 0) on a world-fixed hinge about the swivel axis
+    e_i through A_i, at the reference pose's swivel angle gamma_i (the hinge's ref, so that its
+    qpos is gamma_i as ``robot.pulley_angles`` gives it; its spring angle too): the pulley plane
+    holds the axis and the anchor B_i (``anchors``, in F_b). The body carries the wrapping
+    cylinder of radius r_p,i centred at C_i = A_i + r_p,i n_i, its axis the plane's normal
+    q_i = e_i x n_i, and the side site outside it at the middle of the wrapped arc (beta_i at the
+    reference pose), which makes MuJoCo wrap the side the core's route takes (the arc from A_i
+    towards +e_i). The hinge's spring, damping and the body's inertia: PULLEY_SPRING."""
+    swivel, wrap = robot.pulley_angles(pose)
+    parts = []
+    for i in np.flatnonzero(robot.pulley_radius > 0):
+        a, e, rp = robot.exit_points[i], robot.pulley_axis[i], robot.pulley_radius[i]
+        radial = (anchors[i] - a) - np.dot(anchors[i] - a, e) * e
+        h = np.linalg.norm(radial)
+        n = radial / h
+        centre = rp * n  # in the body's frame: A_i at its origin, the base frame's axes at the reference pose
+        side = centre + 2.0 * rp * (np.sin(wrap[i] / 2) * e - np.cos(wrap[i] / 2) * n)
+        spring = PULLEY_SPRING * robot.t_max[i] * h
+        inertia = spring / PULLEY_FREQUENCY**2
+        gamma = np.degrees(swivel[i])  # MJCF's angles are in degrees
+        parts.append(
+            f'<body name="pulley{i}" pos="{_vec(a)}">'
+            f'<joint name="swivel{i}" type="hinge" axis="{_vec(e)}" ref="{gamma:.17g}" springref="{gamma:.17g}" '
+            f'stiffness="{spring:.17g}" damping="{2.0 * spring / PULLEY_FREQUENCY:.17g}"/>'
+            f'<inertial pos="0 0 0" mass="{PULLEY_MASS:.17g}" diaginertia="{_vec([inertia] * 3)}"/>'
+            f'<geom name="pulley{i}" type="cylinder" size="{rp:.17g} {rp / 4:.17g}" pos="{_vec(centre)}" '
+            f'zaxis="{_vec(np.cross(e, n))}" mass="0" contype="0" conaffinity="0"/>'
+            f'<site name="side{i}" pos="{_vec(side)}"/></body>')
+    return "".join(parts)
+
+
+def swivel_springs(model: Any, robot: Robot) -> np.ndarray:
+    """The pulleys' hinge spring angles in ``model`` (a view of ``model.qpos_spring``, one per
+    cable over a pulley in cable order; empty without pulleys): set them to the swivel angles of
+    the platform's pose (``robot.pulley_angles``) to hold the pulleys in the anchors' planes."""
+    pulleys = int(np.count_nonzero(robot.pulley_radius > 0))
+    start = model.nq - pulleys  # the hinges come last in qpos
+    return model.qpos_spring[start:model.nq]
 
 
 def _position_and_rotation(robot: Robot, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -280,6 +382,24 @@ def library(mujoco: Any) -> str:
     return names[0]
 
 
+def _model_and_data(robot: Robot, pose: np.ndarray, settings: Any, external: Any) -> tuple[Any, Any, Any]:
+    """`run`'s MuJoCo model and data at the built-in simulator's start (at rest at ``pose``,
+    holding the TDA's tensions for the wrench at t = 0), and that start; the time step checked."""
+    mujoco = _mujoco()
+    locked = settings.plant.winches_locked
+    start = _core.rest_start(robot.core, settings, external, pose)
+    if start.status != "ok":
+        raise ValueError(f"simulation: {start.message}")
+    model = mujoco.MjModel.from_xml_string(mjcf(robot, pose, start.l0_ref, dt=settings.dt,
+                                                winch=None if locked else robot.winch,
+                                                integrator="RK4" if settings.integrator == "rk4" else "Euler"))
+    data = mujoco.MjData(model)
+    set_cable_stiffness(model, data, robot, start.l0_ref, None if locked else robot.winch, settings.plant.damping_ratio)
+    mujoco.mj_forward(model, data)
+    check_time_step(model, data)
+    return model, data, start
+
+
 def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, settings: Any, external: Any) -> Any:
     """The closed loop with MuJoCo as the plant (called by ``cdpr.simulate(plant="mujoco")``, which
     checks the arguments): the model built here, the loop in C++ (``cdpr::run_mujoco_loop``,
@@ -301,21 +421,11 @@ def run(robot: Robot, X: np.ndarray, twist: np.ndarray, twist_rate: np.ndarray, 
     """
     mujoco = _mujoco()
     locked = settings.plant.winches_locked
-    # The built-in simulator's start: at rest at X[0], holding the TDA's tensions for the wrench at t = 0.
-    start = _core.rest_start(robot.core, settings, external, X[0])
-    if start.status != "ok":
-        raise ValueError(f"simulation: {start.message}")
-    model = mujoco.MjModel.from_xml_string(mjcf(robot, X[0], start.l0_ref, dt=settings.dt,
-                                                winch=None if locked else robot.winch,
-                                                integrator="RK4" if settings.integrator == "rk4" else "Euler"))
-    data = mujoco.MjData(model)
-    set_cable_stiffness(model, data, robot, start.l0_ref, None if locked else robot.winch, settings.plant.damping_ratio)
-    mujoco.mj_forward(model, data)
-    check_time_step(model, data)
+    model, data, start = _model_and_data(robot, X[0], settings, external)
     platform = model.body("platform").id
     return _core.simulate_mujoco(
         robot.core, X, twist, twist_rate, settings, external, library(mujoco), mujoco.mj_version(), model._address,
         data._address, data.qpos, data.qvel, data.xpos[platform], data.xmat[platform], data.ten_length,
         data.ten_velocity, model.tendon_stiffness, model.tendon_damping, data.xfrc_applied[platform],
         data.ctrl if not locked else np.zeros(0), start.l0_ref, start.tensions, bool(locked),
-        0.0 if locked else carriage_offset(robot))
+        tendon_lead(robot, None if locked else robot.winch), swivel_springs(model, robot))

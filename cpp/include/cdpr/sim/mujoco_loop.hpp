@@ -3,7 +3,8 @@
 // simulation.hpp, with MuJoCo integrating a model the caller built (src/cdpr/sim/mujoco_plant.py
 // writes it: a platform body, free or on the pattern's joints, one spatial tendon per cable, and
 // with free winches one carriage on a slide joint per cable, the carriages first in qpos and
-// qvel). No control tick goes through Python.
+// qvel; over swivelling pulleys one hinged pulley per such cable, after the platform). No control
+// tick goes through Python.
 //
 // MuJoCo is reached through its C API's mj_step and mj_forward, as function pointers, and through
 // the arrays of the caller's mjModel and mjData: the core needs no MuJoCo header or library to
@@ -47,8 +48,17 @@ struct MujocoPlant {
   // base frame's axes, a hinge about y: qvel is the pattern's twist).
   MujocoArray<const double> qpos, qvel, xpos, xmat, ten_length, ten_velocity;
   MujocoArray<double> tendon_stiffness, tendon_damping, xfrc_applied, ctrl;
-  bool winches_locked = false;  // true: no carriages, the tendons start at the exit points
-  double carriage_offset = 0.0; // carriage to exit point at s = 0 (0 when locked)
+  // Over swivelling pulleys: the pulleys' hinges, one per cable with a pulley in cable order,
+  // follow the platform's coordinates in qpos, and swivel_spring views their spring angles
+  // (mjModel's qpos_spring there; empty without pulleys). MuJoCo's wrapping cylinder has no
+  // groove, so a cable does not hold its pulley in the anchor's plane (mujoco_plant.py): each tick
+  // the loop sets each hinge's spring angle to the pulley's swivel angle at the platform's pose.
+  MujocoArray<double> swivel_spring;
+  bool winches_locked = false;  // true: no carriages, the tendons start before the exit points
+  // Each tendon's length before its exit point at s = 0 (its spring length is l0_ref + this):
+  // carriage to exit point with free winches; with locked winches 0, or over pulleys the short
+  // stretch of the swivel axis before the exit point that MuJoCo's wrapping needs.
+  double carriage_offset = 0.0;
   // MuJoCo's global error handler (mju_user_error) and the handler that turns an error into a
   // guarded call's nonzero return: run_mujoco_loop sets the one for the run and restores the
   // other after it (both null: the handler is left alone).
