@@ -7,20 +7,21 @@ import pytest
 import cdpr
 
 
-def test_series_stiffness_and_the_static_displacement():
+@pytest.mark.parametrize("name", ["rowc", "planar5", "point5", "spatial7", "spatial9"])
+def test_series_stiffness_and_the_static_displacement(name):
     """k_i = 1 / (1 / k_cable,i + 1 / k_frame,i), and K^-1 dw_e is the displacement that scipy's
     root of the full statics gives under a small extra wrench (to its second order, dw^2)."""
     from scipy.optimize import root
-    rowc = cdpr.load_robot("rowc")
-    frame = np.linspace(1e5, 8e5, 8)
+    rowc = cdpr.load_robot(name)
+    frame = np.linspace(1e5, 8e5, rowc.n_cables)
     robot = rowc.replace(frame_stiffness=frame)
     x0 = robot.home_pose
     np.testing.assert_allclose(robot.cable_stiffness(x0), 1 / (1 / rowc.cable_stiffness(x0) + 1 / frame), rtol=1e-15)
-    t0 = cdpr.TensionDistribution(robot).solve(x0, np.zeros(6), "barycenter").tensions
+    t0 = cdpr.TensionDistribution(robot).solve(x0, np.zeros(robot.dof), "barycenter").tensions
     l_home = robot.cable_lengths(x0)
     # k_i at the pose frozen, as K assumes: t_i = t0_i + k_i (l_i(X) - l_i(X0))
     k = robot.cable_stiffness(x0)
-    dw = np.array([0.3, 1.0, -0.2, 0.01, 0.02, -0.01])
+    dw = 0.1 * np.array([0.3, 1.0, -0.2, 0.01, 0.02, -0.01])[list(robot.pattern.rows)]
 
     def statics(x):
         t = t0 + k * (robot.cable_lengths(x) - l_home)
@@ -28,11 +29,12 @@ def test_series_stiffness_and_the_static_displacement():
 
     moved = root(statics, x0, tol=1e-13).x
     predicted = np.linalg.solve(robot.stiffness(x0, t0), dw)
-    # first order in dw: the rest, ~|dX|^2 |K'| / |K| ~ 1e-4 of |dX| at |dX| ~ 1e-4 m
+    # first order in dw: the rest (the pose's angles against the screw's rotation vector, K's
+    # change) is ~|dX| of |dX|, below 1e-4 of it at |dX| <= 5e-5
     assert np.abs(moved - x0 - predicted).max() < 1e-3 * np.abs(predicted).max()
     # the frame's springs make the robot softer than the rigid frame's
     rigid = np.linalg.solve(rowc.stiffness(x0, t0), dw)
-    assert np.abs(predicted[1]) > 1.05 * np.abs(rigid[1])
+    assert np.linalg.norm(predicted) > 1.005 * np.linalg.norm(rigid)  # by k_cable / k_frame: 1.2 % (spatial9) and more
 
 
 def test_a_rigid_frame_is_the_model_without_springs_bit_for_bit():

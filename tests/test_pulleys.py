@@ -71,6 +71,8 @@ def test_lengths_and_directions_match_a_tangent_found_numerically():
         lengths, u, T = robot.cable_lengths(q), robot.unit_vectors(q), robot.tangent_points(q)
         _, wrap = robot.pulley_angles(q)
         B = T - robot.cable_vectors(q)  # the free segment ends at p + R b_i^p
+        radial = (B - robot.exit_points) - np.sum((B - robot.exit_points) * robot.pulley_axis, axis=1)[:, None] * robot.pulley_axis
+        np.testing.assert_allclose(robot.swivel_directions(q), radial / np.linalg.norm(radial, axis=1)[:, None], atol=1e-14)
         np.testing.assert_allclose(B, q[:3] + robot.anchor_points @ cdpr.rotation_matrix(q).T, atol=1e-14)
         for i in range(robot.n_cables):
             phi, T_ref, l_ref = tangent_by_root(robot.exit_points[i], robot.pulley_axis[i], robot.pulley_radius[i], B[i])

@@ -176,6 +176,11 @@ void bind_robot(nb::module_& m) {
     return per_pose(robot, poses, {mc, 3},
                     [&](const Geometry& g, size_t, double* out) { store(g.tangent_points.transpose(), out); });
   });
+  m.def("swivel_directions", [](const Robot& robot, const In2& poses) {
+    const size_t mc = robot.n_cables();
+    return per_pose(robot, poses, {mc, 3},
+                    [&](const Geometry& g, size_t, double* out) { store(g.swivel_direction.transpose(), out); });
+  });
   // Row 0 the swivel angles, row 1 the wrap angles (geometry.hpp's pulley_angles).
   m.def("pulley_angles", [](const Robot& robot, const In2& poses) {
     const size_t mc = robot.n_cables();

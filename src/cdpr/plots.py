@@ -500,25 +500,23 @@ def _cable_polylines(robot: Robot, paths: np.ndarray) -> list[np.ndarray]:
     return [paths[i] if radius[i] > 0 else paths[i, [0, -1]] for i in range(robot.n_cables)]
 
 
-def _pulley_outlines(robot: Robot, paths: np.ndarray, points: int = 49) -> list[tuple[int, np.ndarray, np.ndarray]]:
+def _pulley_outlines(robot: Robot, pose: np.ndarray, points: int = 49) -> list[tuple[int, np.ndarray, np.ndarray]]:
     """The pulleys at a pose, for drawing: (cable index, its circle as ``points`` points closing
     on themselves, a stretch of its swivel axis through the exit point as 2 points), for every
     cable over a pulley.
 
     The circle lies in the pulley's plane, the one that holds the swivel axis e_i and the anchor
-    point B_i (the last point of ``paths[i]``, from ``robot.cable_paths``): its centre is
-    C_i = A_i + r_i n_i, n_i the unit vector across the axis towards B_i, so that the circle
+    point B_i at ``pose``: its centre is C_i = A_i + r_i n_i, n_i the unit vector across the axis
+    towards B_i (``robot.swivel_directions``), so that the circle
     passes through the exit point A_i with the axis as its tangent there. The axis' stretch
     reaches 3 r_i to each side of A_i."""
     a = np.asarray(robot.exit_points, dtype=float)
     radius, axis = np.asarray(robot.pulley_radius, dtype=float), np.asarray(robot.pulley_axis, dtype=float)
     angle = np.linspace(0.0, 2 * np.pi, points)[:, None]
+    swivel = robot.swivel_directions(pose)
     out = []
     for i in np.flatnonzero(radius > 0):
-        r, e = radius[i], axis[i]
-        d = paths[i, -1] - a[i]
-        across = d - (d @ e) * e
-        n = across / np.linalg.norm(across)  # (the route exists: B_i is off the axis)
+        r, e, n = radius[i], axis[i], swivel[i]
         circle = a[i] + r * n + r * (np.cos(angle) * n + np.sin(angle) * e)
         out.append((int(i), circle, a[i] + 3 * r * np.outer([-1.0, 1.0], e)))
     return out
@@ -587,7 +585,7 @@ def robot_3d(robot: Robot, pose: ArrayLike | None = None, tensions: ArrayLike | 
         ax.plot(*edge.T, color="0.6", lw=0.7, ls=":")
     ax.scatter(*a.T, marker="^", color="k", s=28, label="exit points", depthshade=False)
     drawn = [a, anchors, p[None]]  # every point drawn, for the limits
-    for k, (_, circle, swivel) in enumerate(_pulley_outlines(robot, paths)):
+    for k, (_, circle, swivel) in enumerate(_pulley_outlines(robot, pose)):
         ax.plot(*circle.T, color="k", lw=0.9, label="pulleys" if k == 0 else None)
         ax.plot(*swivel.T, color="0.35", lw=0.7, ls="--", label="swivel axes" if k == 0 else None)
         drawn += [circle, swivel]

@@ -15,12 +15,12 @@ Geometry::Geometry(const Robot& robot) {
   W.setZero(n, m);
   wg6.setZero();
   wg.setZero(n);
-  tangent_points = robot.exit_points();  // constant without pulleys
+  tangent_points = robot.exit_points();  // constant without pulleys, as the zero swivel directions
+  swivel_direction.setZero(3, m);
   if (!robot.has_pulleys()) return;
   pulleys = true;
   free_length.setZero(m);
   wrap_angle.setZero(m);
-  swivel_direction.setZero(3, m);
   plane_normal.setZero(3, m);
   swivel_term.setZero(m);
 }

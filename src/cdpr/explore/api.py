@@ -154,14 +154,14 @@ class Explorer:
                "outside_frame": self._outside_frame(pose, anchors),
                "lengths": _list(lengths), "exit_points": _list(a), "anchors": _list(anchors),
                "platform": _list(np.vstack([anchors, anchors[:1]])),  # (a closed loop; point masses: P)
-               **self._cables(robot, paths), "polygon": None}
+               **self._cables(robot, pose, paths), "polygon": None}
         if robot.redundancy == 2:  # the polygon and its points always, the map when asked for
             out["polygon"] = self._polygon(robot, tda, pose, wrench, float(nu), bool(request.get("map", True)))
         out["compute_ms"] = (time.perf_counter() - start) * 1e3
         return out
 
     @staticmethod
-    def _cables(robot: Robot, paths: np.ndarray) -> dict:
+    def _cables(robot: Robot, pose: np.ndarray, paths: np.ndarray) -> dict:
         """The cables' polylines as the page draws them (a point exit's: A_i, B_i; over a pulley:
         A_i, the wrapped arc to T_i, B_i) and, for a robot with pulleys, each pulley's circle and
         a stretch of its swivel axis (None without pulleys)."""
@@ -169,7 +169,7 @@ class Explorer:
 
         radius = np.asarray(robot.pulley_radius, dtype=float)
         pulleys = [{"cable": i + 1, "radius": float(radius[i]), "circle": _list(circle), "axis": _list(swivel)}
-                   for i, circle, swivel in _pulley_outlines(robot, paths)]
+                   for i, circle, swivel in _pulley_outlines(robot, pose)]
         return {"cable_paths": [_list(line) for line in _cable_polylines(robot, paths)],
                 "pulleys": pulleys if robot.has_pulleys else None}
 

@@ -678,16 +678,39 @@ class Robot:
         B = T - _core.cable_vectors(self._model, q)
         wrap = _core.pulley_angles(self._model, q)[:, 1, :]
         a, e, r = self._spec.exit_points, self.pulley_axis, self.pulley_radius
-        # The pulley plane: n from the swivel axis towards B (model/pulley.hpp); C = A + r n.
-        d = B - a
-        radial = d - np.einsum("nij,ij->ni", d, e)[..., None] * e
-        norm = np.linalg.norm(radial, axis=-1, keepdims=True)
-        n = np.divide(radial, norm, out=np.zeros_like(radial), where=norm > 0)
+        n = _core.swivel_directions(self._model, q)  # in the pulley plane, from the axis towards B
         phi = wrap[..., None] * np.linspace(0.0, 1.0, arc_points)  # (N, m, k)
         arc = (a[None, :, None, :] + r[None, :, None, None] * (
             (1.0 - np.cos(phi))[..., None] * n[:, :, None, :] + np.sin(phi)[..., None] * e[None, :, None, :]))
         paths = np.concatenate([arc, B[:, :, None, :]], axis=2)
         return paths if batched else paths[0]
+
+    def swivel_directions(self, pose: ArrayLike) -> np.ndarray:
+        """Each pulley's n_i: the unit vector in its plane, perpendicular to its swivel axis, from
+        the axis towards the anchor point (the centre is A_i + r_p n_i); zero for a point exit.
+
+        Parameters
+        ----------
+        pose : array_like, shape (n,) or (N, n)
+            One pose or N poses in the motion pattern's coordinates (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (m, 3) or (N, m, 3)
+
+        Raises
+        ------
+        ValueError
+            If the pose does not have n coordinates, or a pulley's route does not exist there.
+
+        Examples
+        --------
+        >>> import cdpr
+        >>> r = cdpr.load_robot("rowc_pulleys")
+        >>> r.swivel_directions(r.home_pose)[0].round(3).tolist()
+        [-0.994, 0.114, 0.0]
+        """
+        return self._per_pose(_core.swivel_directions, pose)
 
     def pulley_angles(self, pose: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Each pulley's swivel angle gamma_i and wrap angle beta_i (rad), zero for a point exit.

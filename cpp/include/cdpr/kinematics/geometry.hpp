@@ -22,7 +22,8 @@ struct Geometry {
   MatX W;    // the rows of W6 of the motion pattern's coordinates: n x m
   Vec6 wg6;  // gravity wrench [m g; c x m g], c = R c^p
   VecN wg;   // its pattern rows
-  // Over swivelling pulleys (robot.has_pulleys(); empty otherwise but tangent_points), per cable
+  // Over swivelling pulleys (robot.has_pulleys(); empty otherwise but tangent_points and
+  // swivel_direction), per cable
   // (model/pulley.hpp), for a cable without a pulley: T_i = a_i, |L_i|, zero angles and directions.
   bool pulleys = false;
   Mat3X tangent_points;     // T_i (a_i without pulleys)
